@@ -1,0 +1,166 @@
+"""Fast numeric evaluation of CasADi functions, one point or a batch.
+
+CasADi's Python call costs ~15 µs however small the function, which is more than a whole
+``mj_inverse``. So each function is turned into C by CasADi's code generator, compiled once
+with the system C compiler into a cache directory (keyed by the source's hash) and called
+through ctypes; a batch runs as a C loop over the points. Where no compiler is available the
+same interface falls back to CasADi's virtual machine (``Function.map``), with identical
+results up to rounding.
+
+Environment: ``ZONETRAJ_CACHE_DIR`` (default ``~/.cache/zonetraj``) holds the compiled
+libraries; ``ZONETRAJ_NO_COMPILE=1`` forces the fallback; ``CC`` names the compiler.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+_BATCH_TEMPLATE = """
+int zt_batch(long long n_points, const casadi_real** inputs, const long long* in_sizes,
+             casadi_real** outputs, const long long* out_sizes) {{
+  const casadi_real* arg[{sz_arg}];
+  casadi_real* res[{sz_res}];
+  casadi_int iw[{sz_iw}];
+  casadi_real w[{sz_w}];
+  long long k;
+  int i;
+  for (i = 0; i < {sz_arg}; ++i) arg[i] = 0;
+  for (i = 0; i < {sz_res}; ++i) res[i] = 0;
+  for (k = 0; k < n_points; ++k) {{
+    for (i = 0; i < {n_in}; ++i) arg[i] = inputs[i] + k * in_sizes[i];
+    for (i = 0; i < {n_out}; ++i) res[i] = outputs[i] + k * out_sizes[i];
+    if ({name}(arg, res, iw, w, 0)) return 1;
+  }}
+  return 0;
+}}
+"""
+
+
+def cache_dir() -> Path:
+    return Path(os.environ.get("ZONETRAJ_CACHE_DIR", Path.home() / ".cache" / "zonetraj"))
+
+
+def _compile(function: ca.Function) -> ctypes.CDLL | None:
+    """Generate, compile (cached) and load ``function``; None when no C compiler works."""
+    if os.environ.get("ZONETRAJ_NO_COMPILE") == "1":
+        return None
+    compiler = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        generator = ca.CodeGenerator(f"{function.name()}.c", {"with_header": False, "casadi_int": "long long"})
+        generator.add(function)
+        generator.generate(tmp + os.sep)
+        source = (Path(tmp) / f"{function.name()}.c").read_text()
+        source += _BATCH_TEMPLATE.format(name=function.name(), n_in=function.n_in(), n_out=function.n_out(),
+                                         sz_arg=max(function.sz_arg(), 1), sz_res=max(function.sz_res(), 1),
+                                         sz_iw=max(function.sz_iw(), 1), sz_w=max(function.sz_w(), 1))
+        digest = hashlib.sha256((compiler + source).encode()).hexdigest()[:20]
+        library = cache_dir() / f"{function.name()}_{digest}.so"
+        if not library.exists():
+            library.parent.mkdir(parents=True, exist_ok=True)
+            c_file = Path(tmp) / "batch.c"
+            c_file.write_text(source)
+            partial = Path(tmp) / "lib.so"
+            done = subprocess.run([compiler, "-O2", "-shared", "-fPIC", "-o", str(partial), str(c_file)],
+                                  capture_output=True, text=True)
+            if done.returncode != 0:
+                return None
+            shutil.move(str(partial), str(library.with_suffix(".tmp")))
+            os.replace(library.with_suffix(".tmp"), library)  # atomic: never a half-written library
+    lib = ctypes.CDLL(str(library))
+    lib.zt_batch.restype = ctypes.c_int
+    lib.zt_batch.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+    return lib
+
+
+class NumericFunction:
+    """A CasADi function of dense vector inputs, evaluated at one point or at a batch.
+
+    Call with one array per input, each of shape (size,) for one point or (N, size) for N
+    points (inputs may mix both: single points are broadcast). Outputs are returned with their
+    matrix shape, (rows, cols) — or (rows,) for column vectors — with a leading N axis for a
+    batch.
+    """
+
+    def __init__(self, function: ca.Function) -> None:
+        for i in range(function.n_in()):
+            if function.size2_in(i) != 1:
+                raise ValueError(f"input {i} of {function.name()} must be a column vector")
+        inputs = function.mx_in()
+        dense_outputs = [ca.densify(o) for o in function.call(inputs)]
+        self.function = ca.Function(function.name(), inputs, dense_outputs).expand()
+        self.in_sizes = [self.function.size1_in(i) for i in range(self.function.n_in())]
+        self.out_shapes = [self.function.size_out(i) for i in range(self.function.n_out())]
+        self._lib = _compile(self.function)
+        self._prepare_single_call()
+
+    @property
+    def compiled(self) -> bool:
+        """True when evaluation runs in compiled C, False on CasADi's virtual machine."""
+        return self._lib is not None
+
+    def _prepare_single_call(self) -> None:
+        # Preallocated buffers and pointer tables make a one-point call a few copies and one C call.
+        self._in_buf = [np.zeros(s) for s in self.in_sizes]
+        self._out_buf = [np.zeros(r * c) for r, c in self.out_shapes]
+        self._in_ptrs = (ctypes.c_void_p * len(self._in_buf))(*[b.ctypes.data for b in self._in_buf])
+        self._out_ptrs = (ctypes.c_void_p * len(self._out_buf))(*[b.ctypes.data for b in self._out_buf])
+        self._in_sz = (ctypes.c_longlong * len(self.in_sizes))(*self.in_sizes)
+        self._out_sz = (ctypes.c_longlong * len(self.out_shapes))(*[r * c for r, c in self.out_shapes])
+
+    def __call__(self, *inputs: np.ndarray) -> tuple[np.ndarray, ...]:
+        arrays = [np.asarray(x, dtype=float) for x in inputs]
+        if len(arrays) != len(self.in_sizes):
+            raise TypeError(f"{self.function.name()} takes {len(self.in_sizes)} inputs, got {len(arrays)}")
+        for a, size in zip(arrays, self.in_sizes):
+            if a.shape[-1:] != (size,) or a.ndim > 2:
+                raise ValueError(f"{self.function.name()}: expected shape ({size},) or (N, {size}), got {a.shape}")
+        batch = [a.shape[0] for a in arrays if a.ndim == 2]
+        if not batch:
+            return self._call_single(arrays)
+        n_points = batch[0]
+        if any(b != n_points for b in batch):
+            raise ValueError(f"{self.function.name()}: batch sizes differ: {batch}")
+        stacked = [np.ascontiguousarray(np.broadcast_to(a, (n_points, a.shape[-1]))) for a in arrays]
+        return self._call_batch(stacked, n_points)
+
+    def _shape(self, flat: np.ndarray, shape: tuple[int, int], lead: tuple[int, ...]) -> np.ndarray:
+        rows, cols = shape
+        if cols == 1:
+            return flat.reshape(*lead, rows)
+        # CasADi stores matrices column-major.
+        return np.swapaxes(flat.reshape(*lead, cols, rows), -1, -2)
+
+    def _call_single(self, arrays: list[np.ndarray]) -> tuple[np.ndarray, ...]:
+        if self._lib is None:
+            outs = self.function.call([ca.DM(a) for a in arrays])
+            return tuple(np.array(o.full()).reshape(s) if s[1] > 1 else o.full().ravel()
+                         for o, s in zip(outs, self.out_shapes))
+        for buf, a in zip(self._in_buf, arrays):
+            buf[:] = a
+        if self._lib.zt_batch(1, self._in_ptrs, self._in_sz, self._out_ptrs, self._out_sz):
+            raise FloatingPointError(f"{self.function.name()} failed to evaluate")
+        return tuple(self._shape(b.copy(), s, ()) for b, s in zip(self._out_buf, self.out_shapes))
+
+    def _call_batch(self, arrays: list[np.ndarray], n_points: int) -> tuple[np.ndarray, ...]:
+        if self._lib is None:
+            mapped = self.function.map(n_points, "serial")
+            outs = mapped.call([ca.DM(a.T) for a in arrays])
+            flats = [np.asarray(o.full()).T.reshape(n_points, -1) for o in outs]
+        else:
+            flats = [np.empty((n_points, r * c)) for r, c in self.out_shapes]
+            in_ptrs = (ctypes.c_void_p * len(arrays))(*[a.ctypes.data for a in arrays])
+            out_ptrs = (ctypes.c_void_p * len(flats))(*[f.ctypes.data for f in flats])
+            if self._lib.zt_batch(n_points, in_ptrs, self._in_sz, out_ptrs, self._out_sz):
+                raise FloatingPointError(f"{self.function.name()} failed to evaluate")
+        return tuple(self._shape(f, s, (n_points,)) for f, s in zip(flats, self.out_shapes))

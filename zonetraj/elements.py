@@ -1,0 +1,74 @@
+"""The nonzero elements of M, S and K, named as the paper names them.
+
+Each element is a scalar CasADi SX expression in the dynamics' symbol ``q``. The dynamics core
+has already rewritten every element without the coordinates it does not depend on, so
+``ca.depends_on`` tells the dependence exactly and structural zeros are exact SX zeros.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from zonetraj.dynamics import Dynamics
+
+MATRICES = ("M", "S", "K")
+
+
+@dataclass(frozen=True)
+class Element:
+    """One nonzero element of M, S or K.
+
+    Attributes:
+        name: the paper's 1-based name, e.g. ``m11``, ``m23``, ``s21``, ``k12`` (K's second index
+            is the pair index h); with an index ≥ 10 the two indices are separated: ``k1_10``.
+        matrix: ``"M"``, ``"S"`` or ``"K"``.
+        index: 0-based (row, column) in that matrix; K's column is the pair index h.
+        expr: the element as a scalar SX expression of ``Dynamics.q`` (n, 1).
+        depends_on: 0-based indices of the joints the element depends on.
+    """
+
+    name: str
+    matrix: str
+    index: tuple[int, int]
+    expr: ca.SX
+    depends_on: tuple[int, ...]
+
+    @property
+    def constant(self) -> bool:
+        """True when the element depends on no joint."""
+        return not self.depends_on
+
+
+def element_name(matrix: str, row: int, column: int) -> str:
+    """The paper's name of element (row, column) (0-based) of ``matrix``: m23, k12, k1_10."""
+    sep = "_" if max(row, column) >= 9 else ""
+    return f"{matrix.lower()}{row + 1}{sep}{column + 1}"
+
+
+def list_elements(dynamics: Dynamics) -> list[Element]:
+    """Every element of M, S, K that is not identically zero, in matrix then row-major order.
+
+    M is symmetric: only its upper triangle is listed (m23, not m32).
+    """
+    matrices = {"M": dynamics.M_expr, "S": dynamics.S_expr, "K": dynamics.K_expr}
+    elements: list[Element] = []
+    for matrix in MATRICES:
+        expr = matrices[matrix]
+        for row in range(expr.size1()):
+            for column in range(row if matrix == "M" else 0, expr.size2()):
+                entry = expr[row, column]
+                if entry.is_zero():
+                    continue
+                joints = tuple(s for s in range(dynamics.n) if ca.depends_on(entry, dynamics.q[s]))
+                elements.append(Element(element_name(matrix, row, column), matrix, (row, column), entry, joints))
+    return elements
+
+
+def find_element(elements: list[Element], name: str) -> Element:
+    """The element called ``name``; KeyError listing the known names otherwise."""
+    for element in elements:
+        if element.name == name:
+            return element
+    raise KeyError(f"no element {name!r}; the nonzero elements are {', '.join(e.name for e in elements)}")

@@ -47,6 +47,19 @@ def element_name(matrix: str, row: int, column: int) -> str:
     return f"{matrix.lower()}{row + 1}{sep}{column + 1}"
 
 
+def element_unit(element: Element, dynamics: Dynamics) -> str:
+    """SI unit of an element: τ_i (N·m for a hinge, N for a slide) per q̈_j, q̇_j² or q̇_j q̇_l.
+
+    E.g. rpr3: m11 kg·m², m22 kg, m23 kg·m, s31 kg·m², k11 kg·m.
+    """
+    types = dynamics.robot.joint_types
+    length = {"hinge": 0, "slide": 1}  # the power of m in a joint's coordinate
+    row, column = element.index
+    over = {"M": (column,), "S": (column, column), "K": dynamics.pairs[column] if element.matrix == "K" else ()}
+    power = (2 if types[row] == "hinge" else 1) - sum(length[types[j]] for j in over[element.matrix])
+    return {-1: "kg/m", 0: "kg", 1: "kg·m", 2: "kg·m²"}[power]
+
+
 def list_elements(dynamics: Dynamics) -> list[Element]:
     """Every element of M, S, K that is not identically zero, in matrix then row-major order.
 

@@ -118,10 +118,13 @@ class Zone:
     def _numeric(self) -> NumericFunction:
         return NumericFunction(self.elements_function)
 
+    def element_values(self, q: np.ndarray) -> np.ndarray:
+        """The terms' element values e(q): (m,) for q (n,), (N, m) for q (N, n)."""
+        return self._numeric(self._check(q))[0]
+
     def normalized(self, q: np.ndarray) -> np.ndarray:
         """n_e(q) for each term: (m,) for q (n,), (N, m) for q (N, n)."""
-        values = self._numeric(self._check(q))[0]
-        return (np.abs(values) - self._low) / self._range
+        return (np.abs(self.element_values(q)) - self._low) / self._range
 
     def combined(self, normalized: np.ndarray) -> np.ndarray:
         """The combination of normalized moduli (…, m) → (…): min, max or weighted mean."""

@@ -19,7 +19,7 @@ import numpy as np
 
 from zonetraj.arms import write_atomically
 from zonetraj.element_derivatives import ElementDerivatives
-from zonetraj.elements import Element, list_elements
+from zonetraj.elements import Element, element_unit, list_elements
 from zonetraj.errors import InputError, ModelError
 from zonetraj.extrema import StationaryPoint, element_extrema, moduli, sobol
 from zonetraj.robot import Robot
@@ -47,12 +47,13 @@ class ElementReport:
     ``index`` is 0-based (row, column) in ``matrix`` (the ``name`` is 1-based, as in the paper).
     Points are full configurations (n,) — or (k, n) for the ``*_points`` sets — with NaN for
     the joints the element does not depend on (any value). Values are in the element's units
-    (M: kg or kg·m or kg·m²; S and K: kg, kg·m, kg·m² per the joints involved).
+    ``unit`` (kg, kg·m, kg·m², … by the joints involved, :func:`~zonetraj.elements.element_unit`).
     """
 
     name: str
     matrix: str
     index: tuple[int, int]
+    unit: str
     depends_on: tuple[int, ...]
     constant: bool
     min: float
@@ -145,13 +146,13 @@ def _validate(alpha: float, combine: str, grid: int, weights: dict[str, float] |
         raise InputError("weights must be finite, non-negative and not all zero")
 
 
-def _report(element: Element, extrema=None, value: float | None = None, n: int = 0) -> ElementReport:
+def _report(element: Element, unit: str, extrema=None, value: float | None = None, n: int = 0) -> ElementReport:
     if extrema is None:  # constant: every configuration is an extremum
         anywhere = np.full((1, n), np.nan)
         low, high = moduli(value, value)
-        return ElementReport(element.name, element.matrix, element.index, element.depends_on, True, value, value,
-                             low, high, anywhere, anywhere, anywhere, anywhere, False)
-    return ElementReport(element.name, element.matrix, element.index, element.depends_on, False, extrema.min,
+        return ElementReport(element.name, element.matrix, element.index, unit, element.depends_on, True, value,
+                             value, low, high, anywhere, anywhere, anywhere, anywhere, False)
+    return ElementReport(element.name, element.matrix, element.index, unit, element.depends_on, False, extrema.min,
                          extrema.max, extrema.abs_min, extrema.abs_max, extrema.argmin_points, extrema.argmax_points,
                          extrema.abs_argmin_points, extrema.abs_argmax_points, extrema.abs_min_on_zero_set,
                          extrema.stationary_points, extrema.failed_starts)
@@ -226,13 +227,14 @@ def analyze(robot: Robot, alpha: float = DEFAULT_ALPHA, combine: str = DEFAULT_C
     reports: list[ElementReport] = []
     for element in elements:
         if element.constant:
-            reports.append(_report(element, value=float(ca.evalf(element.expr)), n=robot.n))
+            reports.append(_report(element, element_unit(element, dynamics), value=float(ca.evalf(element.expr)),
+                                   n=robot.n))
             continue
         i = varying.index(element)
         say(f"extrema of {element.name} ({i + 1}/{len(varying)}, joints "
             f"{', '.join(robot.joint_names[s] for s in element.depends_on)})")
         found = element_extrema(lambda q, i=i: derivatives.evaluate(i, q), robot.bounds, element.depends_on)
-        reports.append(_report(element, found))
+        reports.append(_report(element, element_unit(element, dynamics), found))
     say(f"zone: {combine} at alpha = {alpha:g}")
     zone = build_zone(robot, varying, [r for r in reports if not r.constant], alpha, combine, grid, weights)
     joints = [{"name": j.name, "type": j.type, "range": list(j.range)} for j in robot.joints]
@@ -252,7 +254,7 @@ def _array(data: list, n: int | None = None) -> np.ndarray:
 
 
 def _element_to_dict(e: ElementReport) -> dict:
-    return {"name": e.name, "matrix": e.matrix, "index": list(e.index), "depends_on": list(e.depends_on),
+    return {"name": e.name, "matrix": e.matrix, "index": list(e.index), "unit": e.unit, "depends_on": list(e.depends_on),
             "constant": e.constant, "min": e.min, "max": e.max, "abs_min": e.abs_min, "abs_max": e.abs_max,
             "argmin": _list(e.argmin), "argmax": _list(e.argmax),
             "argmin_points": _list(e.argmin_points), "argmax_points": _list(e.argmax_points),
@@ -268,7 +270,7 @@ def _element_from_dict(d: dict, n: int) -> ElementReport:
     points = {k: _array(d[k], n) for k in ("argmin_points", "argmax_points", "abs_argmin_points", "abs_argmax_points")}
     stationary = [StationaryPoint(_array(p["q"]), p["value"], p["kind"], _array(p["hessian_eigenvalues"]))
                   for p in d["stationary_points"]]
-    return ElementReport(d["name"], d["matrix"], tuple(d["index"]), tuple(d["depends_on"]), d["constant"], d["min"],
+    return ElementReport(d["name"], d["matrix"], tuple(d["index"]), d["unit"], tuple(d["depends_on"]), d["constant"], d["min"],
                          d["max"], d["abs_min"], d["abs_max"], **points, abs_min_on_zero_set=d["abs_min_on_zero_set"],
                          stationary_points=stationary, failed_starts=d["failed_starts"])
 

@@ -1,0 +1,71 @@
+"""``zonetraj analyze MODEL [--alpha A] [--combine C] [--grid N] [--weights W] --out DIR``:
+the elements' extrema and the zone, written to DIR/zone.json and DIR/figures/*.png."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from zonetraj.errors import InputError
+from zonetraj.robot import load_robot
+from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, ZoneAnalysis, analyze
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser("analyze", help="find the extrema of the elements of M, S, K and the zone they mark")
+    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA,
+                        help=f"zone level in (0, 1]: normalized modulus counted as near the minimum "
+                             f"(default {DEFAULT_ALPHA})")
+    parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
+                        help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
+    parser.add_argument("--grid", type=int, default=DEFAULT_GRID,
+                        help=f"grid points per zone joint (default {DEFAULT_GRID})")
+    parser.add_argument("--weights", help="element weights for --combine score, e.g. m11=2,s21=1 (others 0)")
+    parser.add_argument("--no-figures", action="store_true", help="write zone.json only")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    parser.set_defaults(handler=handle)
+
+
+def parse_weights(text: str) -> dict[str, float]:
+    """'m11=2,s21=1' → {'m11': 2.0, 's21': 1.0}; InputError if malformed."""
+    weights: dict[str, float] = {}
+    for item in filter(None, text.replace(" ", "").split(",")):
+        name, sep, value = item.partition("=")
+        try:
+            weights[name] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not name:
+            raise InputError(f"--weights item {item!r} is not NAME=NUMBER (e.g. m11=2,s21=1)")
+    return weights
+
+
+def summary(analysis: ZoneAnalysis) -> str:
+    """The extrema table and the zone's fraction, as text."""
+    lines = [f"{'element':<8}{'unit':<7}{'min':>11}{'max':>11}{'min|e|':>11}{'max|e|':>11}  depends on"]
+    for e in analysis.elements:
+        joints = ", ".join(analysis.joints[s]["name"] for s in e.depends_on) or "(constant)"
+        lines.append(f"{e.name:<8}{e.unit:<7}{e.min:>11.5g}{e.max:>11.5g}{e.abs_min:>11.5g}{e.abs_max:>11.5g}  {joints}")
+    zone = analysis.zone
+    lines.append(f"zone: {zone.combine}, alpha = {zone.alpha:g}: {100 * zone.fraction:.2f}% of the workspace "
+                 f"(joints {', '.join(analysis.joints[s]['name'] for s in zone.joints)})")
+    return "\n".join(lines)
+
+
+def handle(args: argparse.Namespace) -> int:
+    robot = load_robot(args.model)
+    weights = parse_weights(args.weights) if args.weights else None
+    progress = lambda message: print(f"analyze: {message}", file=sys.stderr, flush=True)
+    analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, weights=weights,
+                       progress=progress)
+    analysis.to_json(args.out / "zone.json")
+    if not args.no_figures:
+        from zonetraj.zone_plots import analysis_figures  # matplotlib only when drawing
+
+        progress("figures")
+        analysis_figures(analysis, args.out / "figures")
+    print(summary(analysis))
+    print(f"wrote {args.out / 'zone.json'}" + ("" if args.no_figures else f" and {args.out / 'figures'}/"))
+    return 0

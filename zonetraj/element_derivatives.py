@@ -13,10 +13,12 @@ and their second-derivative counterparts (up to fourth derivatives of A),
                    + tr(D_a H D_{b+s+t}ᵀ).
 
 :class:`TraceDerivatives` builds those. Where the derivatives run hot (Newton's iteration over
-many seeds) :class:`ElementDerivatives` uses CasADi's automatic differentiation of the folded
-elements instead: folding removed the trigonometric identities the traces carry, so the AD form
-is several times smaller (rpr3: 83 vs 1,071 instructions for all gradients and Hessians). The
-tests check that both give the same numbers.
+many starts) :class:`ElementDerivatives` compiles, per element, whichever of the two forms has
+fewer instructions after common-subexpression elimination: CasADi's automatic differentiation
+of the folded element, or the trace formulas. Measured: for rpr3 AD wins by far (277 vs 1,894
+instructions for all values, gradients and Hessians: folding removed the trigonometric
+identities the traces carry); for skew5's m12 the traces win (13,779 vs 16,599). The tests check
+that both forms give the same numbers.
 """
 
 from __future__ import annotations
@@ -102,6 +104,7 @@ class ElementDerivatives:
         self.q = dynamics.q
         self.n = dynamics.n
         self.elements = elements
+        self._traces = TraceDerivatives(dynamics)
         parts = [self._parts(e) for e in elements]
         size = sum(ca.Function("zt_size", [self.q], list(p)).n_instructions() for p in parts)
         self._combined = size <= _COMBINED_INSTRUCTIONS
@@ -110,9 +113,16 @@ class ElementDerivatives:
         self._parts_cache = parts
         self._single: dict[int, NumericFunction] = {}
 
-    def _parts(self, element: Element) -> tuple[ca.SX, ca.SX, ca.SX]:
+    def _parts(self, element: Element) -> tuple[ca.SX, ...]:
+        """(e, ∇eᵀ (1, n), ∇²e (n, n)) in the smaller of the AD and trace forms."""
         hess, grad = ca.hessian(element.expr, self.q)
-        return element.expr, grad.T, hess
+        forms = [ca.cse([element.expr, grad.T, hess])]
+        # The trace form costs ~0.06 s of symbolic work per element of a 5-joint arm; for elements
+        # of one or two joints (rpr3, planar2r) AD was the smaller in every case measured.
+        if len(element.depends_on) > 2:
+            traces = self._traces
+            forms.append(ca.cse([traces.value(element), traces.gradient(element).T, traces.hessian(element)]))
+        return tuple(min(forms, key=lambda f: ca.Function("zt_size", [self.q], f).n_instructions()))
 
     def _compile(self, name: str, outputs: list[ca.SX]) -> NumericFunction:
         return NumericFunction(ca.Function(name, [self.q], outputs))

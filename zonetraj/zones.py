@@ -191,8 +191,9 @@ def build_zone(robot: Robot, elements: list[Element], reports: list[ElementRepor
     score = zone.score(q)
     inside = score <= alpha
     if not inside.any():
+        smallest = float(score.min())
         raise InputError(f"the zone is empty: with combine={combine!r} the smallest combined normalized modulus "
-                         f"is {score.min():.3g} > alpha = {alpha:g}; use --alpha {min(1.0, score.min() * 1.5):.2g} "
+                         f"is {smallest:.3g} > alpha = {alpha:g}; use --alpha {math.ceil(smallest * 100) / 100:g} "
                          "or larger, or --combine union")
     if zone_grid is not None:
         zone_grid.mask = inside.reshape(zone_grid.mask.shape)

@@ -10,7 +10,8 @@ import pytest
 
 from zonetraj.robot import MODELS_DIR, Robot, load_robot
 
-ARMS = {"rpr3": "rpr3", "planar2r": MODELS_DIR / "planar2r.xml", "skew5": MODELS_DIR / "skew5.xml"}
+ARMS = {"rpr3": "rpr3", "planar2r": MODELS_DIR / "planar2r.xml", "skew5": MODELS_DIR / "skew5.xml",
+        "chain7": MODELS_DIR / "chain7.xml"}
 
 
 @pytest.fixture(scope="session")
@@ -20,5 +21,5 @@ def rpr3() -> Robot:
 
 @pytest.fixture(scope="session", params=sorted(ARMS))
 def arm(request) -> Robot:
-    """Each test arm in turn: rpr3, a planar 2R, and the awkward skew5."""
+    """Each test arm in turn: rpr3, a planar 2R, the awkward skew5 and the 7-joint chain7."""
     return load_robot(ARMS[request.param])

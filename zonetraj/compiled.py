@@ -88,11 +88,11 @@ class NumericFunction:
 
     Call with one array per input, each of shape (size,) for one point or (N, size) for N
     points (inputs may mix both: single points are broadcast). Outputs are returned with their
-    matrix shape, (rows, cols) — or (rows,) for column vectors — with a leading N axis for a
-    batch.
+    matrix shape (rows, cols), or (rows,) for those flagged in ``vector_outputs`` (default:
+    every column output), with a leading N axis for a batch.
     """
 
-    def __init__(self, function: ca.Function) -> None:
+    def __init__(self, function: ca.Function, vector_outputs: tuple[bool, ...] | None = None) -> None:
         for i in range(function.n_in()):
             if function.size2_in(i) != 1:
                 raise ValueError(f"input {i} of {function.name()} must be a column vector")
@@ -101,6 +101,8 @@ class NumericFunction:
         self.function = ca.Function(function.name(), inputs, dense_outputs).expand()
         self.in_sizes = [self.function.size1_in(i) for i in range(self.function.n_in())]
         self.out_shapes = [self.function.size_out(i) for i in range(self.function.n_out())]
+        self.vector_outputs = vector_outputs or tuple(c == 1 for _, c in self.out_shapes)
+        self._all_vectors = all(self.vector_outputs)
         self._lib = _compile(self.function)
         self._prepare_single_call()
 
@@ -119,11 +121,12 @@ class NumericFunction:
         self._out_sz = (ctypes.c_longlong * len(self.out_shapes))(*[r * c for r, c in self.out_shapes])
 
     def __call__(self, *inputs: np.ndarray) -> tuple[np.ndarray, ...]:
-        arrays = [np.asarray(x, dtype=float) for x in inputs]
-        if len(arrays) != len(self.in_sizes):
-            raise TypeError(f"{self.function.name()} takes {len(self.in_sizes)} inputs, got {len(arrays)}")
+        if len(inputs) != len(self.in_sizes):
+            raise TypeError(f"{self.function.name()} takes {len(self.in_sizes)} inputs, got {len(inputs)}")
+        arrays = [x if type(x) is np.ndarray and x.dtype == np.float64 else np.asarray(x, dtype=float)
+                  for x in inputs]
         for a, size in zip(arrays, self.in_sizes):
-            if a.shape[-1:] != (size,) or a.ndim > 2:
+            if a.ndim not in (1, 2) or a.shape[-1] != size:
                 raise ValueError(f"{self.function.name()}: expected shape ({size},) or (N, {size}), got {a.shape}")
         batch = [a.shape[0] for a in arrays if a.ndim == 2]
         if not batch:
@@ -134,23 +137,26 @@ class NumericFunction:
         stacked = [np.ascontiguousarray(np.broadcast_to(a, (n_points, a.shape[-1]))) for a in arrays]
         return self._call_batch(stacked, n_points)
 
-    def _shape(self, flat: np.ndarray, shape: tuple[int, int], lead: tuple[int, ...]) -> np.ndarray:
+    def _shape(self, flat: np.ndarray, shape: tuple[int, int], vector: bool, lead: tuple[int, ...]) -> np.ndarray:
         rows, cols = shape
-        if cols == 1:
-            return flat.reshape(*lead, rows)
+        if vector:
+            return flat.reshape(*lead, rows * cols)
         # CasADi stores matrices column-major.
         return np.swapaxes(flat.reshape(*lead, cols, rows), -1, -2)
 
     def _call_single(self, arrays: list[np.ndarray]) -> tuple[np.ndarray, ...]:
         if self._lib is None:
             outs = self.function.call([ca.DM(a) for a in arrays])
-            return tuple(np.array(o.full()).reshape(s) if s[1] > 1 else o.full().ravel()
-                         for o, s in zip(outs, self.out_shapes))
-        for buf, a in zip(self._in_buf, arrays):
-            buf[:] = a
-        if self._lib.zt_batch(1, self._in_ptrs, self._in_sz, self._out_ptrs, self._out_sz):
-            raise FloatingPointError(f"{self.function.name()} failed to evaluate")
-        return tuple(self._shape(b.copy(), s, ()) for b, s in zip(self._out_buf, self.out_shapes))
+            flats = [np.asarray(o.full()).ravel(order="F") for o in outs]
+        else:
+            for buf, a in zip(self._in_buf, arrays):
+                buf[:] = a
+            if self._lib.zt_batch(1, self._in_ptrs, self._in_sz, self._out_ptrs, self._out_sz):
+                raise FloatingPointError(f"{self.function.name()} failed to evaluate")
+            flats = [b.copy() for b in self._out_buf]
+        if self._all_vectors:  # the common case (inverse, forward): no reshaping needed
+            return tuple(flats)
+        return tuple(self._shape(f, s, v, ()) for f, s, v in zip(flats, self.out_shapes, self.vector_outputs))
 
     def _call_batch(self, arrays: list[np.ndarray], n_points: int) -> tuple[np.ndarray, ...]:
         if self._lib is None:
@@ -163,4 +169,5 @@ class NumericFunction:
             out_ptrs = (ctypes.c_void_p * len(flats))(*[f.ctypes.data for f in flats])
             if self._lib.zt_batch(n_points, in_ptrs, self._in_sz, out_ptrs, self._out_sz):
                 raise FloatingPointError(f"{self.function.name()} failed to evaluate")
-        return tuple(self._shape(f, s, (n_points,)) for f, s in zip(flats, self.out_shapes))
+        return tuple(self._shape(f, s, v, (n_points,))
+                     for f, s, v in zip(flats, self.out_shapes, self.vector_outputs))

@@ -245,7 +245,7 @@ class Dynamics:
     def forward_function(self) -> ca.Function:
         """CasADi Function (q, qd, tau) → q̈, all (n, 1)."""
         qd, tau = ca.SX.sym("qd", self.n), ca.SX.sym("tau", self.n)
-        qdd = ca.solve(self.M_expr, tau - self.bias_function(self.q, qd), "symbolicqr")
+        qdd = ca.solve(self.M_expr, tau - self.bias_function(self.q, qd))
         return ca.Function("zt_forward", [self.q, qd, tau], [qdd], ["q", "qd", "tau"], ["qdd"])
 
     @functools.cached_property
@@ -258,7 +258,7 @@ class Dynamics:
 
     @functools.cached_property
     def _numeric_matrices(self) -> NumericFunction:
-        return NumericFunction(self.matrices_function)
+        return NumericFunction(self.matrices_function, vector_outputs=(False, False, False, True))
 
     @functools.cached_property
     def _numeric_inverse(self) -> NumericFunction:
@@ -268,7 +268,8 @@ class Dynamics:
     def _numeric_mass_bias(self) -> NumericFunction:
         qd = ca.SX.sym("qd", self.n)
         return NumericFunction(ca.Function("zt_mass_bias", [self.q, qd],
-                                           [self.M_expr, self.bias_function(self.q, qd)]))
+                                           [self.M_expr, self.bias_function(self.q, qd)]),
+                               vector_outputs=(False, True))
 
     def matrices(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(M, S, K, G) at q: shapes (n, n), (n, n), (n, n(n−1)/2), (n,) — with a leading N for a batch."""

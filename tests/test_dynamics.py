@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import mujoco
 import numpy as np
 import pytest
@@ -171,10 +173,15 @@ def test_numeric_function_rejects_wrong_shapes(rpr3):
         rpr3.dynamics.inverse(np.zeros((4, 3)), np.zeros((5, 3)), np.zeros(3))
 
 
+@functools.cache
+def skew5():
+    return load_robot(MODELS_DIR / "skew5.xml")
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.floats(-1, 1), min_size=9, max_size=9))
 def test_forward_inverse_round_trip_property(values):
-    robot = load_robot(MODELS_DIR / "skew5.xml")
+    robot = skew5()
     v = np.array(values)
     low, high = robot.bounds.T
     q = low + (v[:5] + 1) / 2 * (high - low)

@@ -304,11 +304,13 @@ class Dynamics:
     def velocity_products(self, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """({q̇²}, {q̇_j q̇_l}_{j<l}) of shapes (…, n) and (…, n(n−1)/2), the vectors of eq. (1)."""
         qd = np.asarray(qd, dtype=float)
-        j, l = (np.array(idx, dtype=int) for idx in zip(*self.pairs)) if self.pairs else ([], [])
-        return qd**2, qd[..., j] * qd[..., l]
+        first = [j for j, _ in self.pairs]
+        second = [l for _, l in self.pairs]
+        return qd**2, qd[..., first] * qd[..., second]
 
     def coriolis_matrix(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """C(q, q̇) (n, n) with C q̇ = S{q̇²} + 2K{q̇ᵢq̇ⱼ}: C_ij = s_ij q̇_j + Σ_{l≠j} k_i(j,l) q̇_l.
+        """C(q, q̇) (n, n) at one state, q and qd (n,), with C q̇ = S{q̇²} + 2K{q̇ᵢq̇ⱼ}:
+        C_ij = s_ij q̇_j + Σ_{l≠j} k_i(j,l) q̇_l (the Christoffel form).
 
         Assembled from S and K; Ṁ − 2C is then skew-symmetric (the power identity)."""
         _, s, k, _ = self.matrices(q)

@@ -7,10 +7,11 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from zonetraj.arms import RPR3Parameters
 from zonetraj.element_derivatives import ElementDerivatives, TraceDerivatives
 from zonetraj.elements import element_unit, find_element, list_elements
+from zonetraj.paper import AGREEMENT_TOLERANCE, PRINTED_ELEMENTS
 
-M1, R1, M2, L2, M3, L3 = 3.0, 0.01, 3.0, 0.5, 1.0, 0.5  # rpr3 defaults (method.md §4)
 
 
 def _random_q(robot, count, seed=7):
@@ -35,25 +36,16 @@ def test_rpr3_lists_the_papers_nonzero_elements_without_q1(rpr3):
         find_element(elements, "m32")
 
 
-def test_rpr3_elements_match_the_corrected_closed_forms_not_the_misprints(rpr3):
+def test_rpr3_elements_are_the_papers_closed_forms(rpr3):
+    """Each listed element equals the paper's formula (corrected where method.md marks a misprint)."""
     dyn = rpr3.dynamics
     elements = list_elements(dyn)
     q = _random_q(rpr3, 20)
-    q2, q3 = q[:, 1], q[:, 2]
-    rho = q2 + L2 + L3 * np.cos(q3)
-    i_cyl = M1 * R1**2  # + MuJoCo's 1e-9 point-mass stand-ins, below 1e-8
-    expected = {
-        "m11": i_cyl + M2 * (L2**2 / 3 + q2**2) + M3 * rho**2,
-        "m22": np.full_like(q2, M2 + M3), "m23": -M3 * L3 * np.sin(q3), "m33": np.full_like(q2, M3 * L3**2),
-        "s21": -M2 * q2 - M3 * rho, "s23": -M3 * L3 * np.cos(q3), "s31": M3 * L3 * rho * np.sin(q3),
-        "k11": M2 * q2 + M3 * rho, "k12": -M3 * L3 * rho * np.sin(q3),
-    }
-    for name, value in expected.items():
-        np.testing.assert_allclose(_values(find_element(elements, name), dyn, q), value, atol=1e-8, err_msg=name)
-    printed_s21 = -M2 * q2 - M3 * (q2 + L2 + L3 * np.sin(q3))
-    printed_k11 = M2 * q2 + M3 * L3 * rho
-    assert np.abs(_values(find_element(elements, "s21"), dyn, q) - printed_s21).max() > 0.1
-    assert np.abs(_values(find_element(elements, "k11"), dyn, q) - printed_k11).max() > 0.1
+    for printed in PRINTED_ELEMENTS:
+        closed = printed.corrected or printed.printed
+        np.testing.assert_allclose(_values(find_element(elements, printed.name), dyn, q),
+                                   closed(q[:, 1], q[:, 2], RPR3Parameters()), atol=AGREEMENT_TOLERANCE,
+                                   err_msg=printed.name)
 
 
 def test_symmetric_mass_elements_are_listed_once(arm):

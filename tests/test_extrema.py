@@ -13,8 +13,9 @@ from zonetraj.elements import list_elements
 from zonetraj.extrema import element_extrema, moduli
 from zonetraj.newton import MAXIMUM, MINIMUM
 
-GRID_POINTS = {1: 20001, 2: 401, 3: 41, 4: 21}  # per axis, by the number of joints the element depends on
+GRID_POINTS = {1: 20001, 2: 401, 3: 41, 4: 21, 5: 11}  # per axis, by the number of joints the element depends on
 RELATIVE = 1e-6
+POLISHED = 5  # grid points polished per extremum
 
 
 @pytest.mark.parametrize(("u_min", "u_max", "expected"), [
@@ -73,23 +74,34 @@ def test_extrema_equal_brute_force(arm):
         q = _grid(arm, element.depends_on, GRID_POINTS[len(element.depends_on)])
         values = values_fn(q)[0].reshape(len(q), -1)[:, i]
         scale = np.abs(values).max()
-        # Never worse than the grid (Newton polishes), and equal to the grid's best, polished, within 1e-6.
+        # Never worse than the grid, nor than the grid's best points polished by an independent
+        # optimizer; equal to the latter within 1e-6 where the grid is dense (d ≤ 2) — on coarser
+        # grids the polished points may sit in a worse basin than Newton's answer.
         assert found.min <= values.min() + 1e-12 * scale, element.name
         assert found.max >= values.max() - 1e-12 * scale, element.name
-        best_min = min(_polish(arm, element, q[k], +1.0) for k in np.argsort(values)[:3])
-        best_max = max(_polish(arm, element, q[k], -1.0) for k in np.argsort(-values)[:3])
-        assert abs(found.min - best_min) <= RELATIVE * scale, (element.name, found.min, best_min)
-        assert abs(found.max - best_max) <= RELATIVE * scale, (element.name, found.max, best_max)
+        best_min = min(_polish(arm, element, q[k], +1.0) for k in np.argsort(values)[:POLISHED])
+        best_max = max(_polish(arm, element, q[k], -1.0) for k in np.argsort(-values)[:POLISHED])
+        assert found.min <= best_min + RELATIVE * scale, (element.name, found.min, best_min)
+        assert found.max >= best_max - RELATIVE * scale, (element.name, found.max, best_max)
+        dense = len(element.depends_on) <= 2
+        if dense:
+            assert abs(found.min - best_min) <= RELATIVE * scale, (element.name, found.min, best_min)
+            assert abs(found.max - best_max) <= RELATIVE * scale, (element.name, found.max, best_max)
         # Moduli: against |e| on the same grid.
         modulus = np.abs(values)
         assert found.abs_max >= modulus.max() - 1e-12 * scale
-        assert abs(found.abs_max - max(abs(best_min), abs(best_max))) <= RELATIVE * scale
+        assert found.abs_max >= max(abs(best_min), abs(best_max)) - RELATIVE * scale
+        if dense:
+            assert abs(found.abs_max - max(abs(best_min), abs(best_max))) <= RELATIVE * scale
         if values.min() < 0 < values.max():
             assert found.abs_min == 0.0 and found.abs_min_on_zero_set
         else:
             assert found.abs_min <= modulus.min() + 1e-12 * scale
-            best_abs_min = min(abs(_polish(arm, element, q[k], np.sign(values[k]))) for k in np.argsort(modulus)[:3])
-            assert abs(found.abs_min - best_abs_min) <= RELATIVE * scale, element.name
+            best_abs_min = min(abs(_polish(arm, element, q[k], np.sign(values[k])))
+                               for k in np.argsort(modulus)[:POLISHED])
+            assert found.abs_min <= best_abs_min + RELATIVE * scale, element.name
+            if dense:
+                assert abs(found.abs_min - best_abs_min) <= RELATIVE * scale, element.name
         # The reported points attain the reported values.
         for points, target, modulus_of in ((found.argmin_points, found.min, False),
                                            (found.argmax_points, found.max, False),

@@ -19,7 +19,7 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
+import timeit
 from pathlib import Path
 
 import numpy as np
@@ -46,15 +46,6 @@ def timed_analyze(model: str, grid: int, cache: str) -> tuple[float, float]:
     return float(seconds), float(fraction)
 
 
-def best_of(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
 def grid_evaluation(grid: int, repeats: int) -> None:
     sys.path.insert(0, str(ROOT))
     from zonetraj.arms import RPR3Parameters
@@ -77,8 +68,8 @@ def grid_evaluation(grid: int, repeats: int) -> None:
         return ((np.abs(values) - low) / span).min(axis=1) <= zone.alpha
 
     assert np.array_equal(numpy_union(), zone.contains(q))  # same set, or the timing means nothing
-    compiled_s = best_of(lambda: zone.contains(q), repeats)
-    numpy_s = best_of(numpy_union, repeats)
+    compiled_s = min(timeit.repeat(lambda: zone.contains(q), number=1, repeat=repeats))
+    numpy_s = min(timeit.repeat(numpy_union, number=1, repeat=repeats))
     points = len(q)
     print(f"(b) zone membership on the {grid}×{grid} grid ({points} points, {len(closed)} elements):")
     print(f"    compiled (zonetraj)      {1e9 * compiled_s / points:8.1f} ns/point")

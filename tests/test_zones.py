@@ -159,7 +159,8 @@ def test_score_weights(rpr3):
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [
-    ({"alpha": 0.0}, r"alpha = 0.0 is outside \(0, 1\]"), ({"alpha": 1.5}, "outside"), ({"alpha": float("nan")}, "outside"),
+    ({"alpha": 0.0}, r"alpha = 0.0 is outside \(0, 1\]"), ({"alpha": 1.5}, "outside"),
+    ({"alpha": float("nan")}, "outside"),
     ({"combine": "mean"}, "unknown combination 'mean'"), ({"grid": 2}, "at least 3"),
     ({"combine": "union", "weights": {"m11": 1.0}}, "'score' combination only"),
     ({"combine": "score", "weights": {"m99": 1.0}}, "unknown elements m99"),
@@ -197,7 +198,7 @@ def test_long_arms_get_a_sample_set_with_the_same_interface(tmp_path):
     reports = []
     for i, e in enumerate(elements):
         found = element_extrema(lambda q, i=i: batch.evaluate(i, q), arm.bounds, e.depends_on)
-        reports.append(zones._report(e, element_unit(e, arm.dynamics), found))
+        reports.append(zones.ElementReport.of(e, element_unit(e, arm.dynamics), found))
     zone = zones.build_zone(arm, elements, reports, alpha=0.2, combine="union", grid=GRID)
     assert zone.grid is None and zone.joints == [1, 2, 3, 4]
     q = np.tile(arm.bounds.mean(axis=1), (len(zone.samples.points), 1))

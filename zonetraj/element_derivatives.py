@@ -24,6 +24,8 @@ that both forms give the same numbers.
 from __future__ import annotations
 
 import functools
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import casadi as ca
 import numpy as np
@@ -110,8 +112,11 @@ class ElementDerivatives:
         self._combined = size <= _COMBINED_INSTRUCTIONS
         if self._combined:
             self._all = self._compile("zt_element_derivatives", [ca.vertcat(*c) for c in zip(*parts)])
-        self._parts_cache = parts
-        self._single: dict[int, NumericFunction] = {}
+        else:
+            # The C compiler runs outside the GIL: compile the elements on all cores at once.
+            with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+                self._single = list(pool.map(lambda ip: self._compile(f"zt_element_{ip[0]}", list(ip[1])),
+                                             enumerate(parts)))
 
     def _parts(self, element: Element) -> tuple[ca.SX, ...]:
         """(e, ∇eᵀ (1, n), ∇²e (n, n)) in the smaller of the AD and trace forms."""
@@ -134,7 +139,5 @@ class ElementDerivatives:
             m, n = len(self.elements), self.n
             return (values.reshape(-1, m)[:, index], grads.reshape(-1, m, n)[:, index],
                     hessians.reshape(-1, m, n, n)[:, index])
-        if index not in self._single:
-            self._single[index] = self._compile(f"zt_element_{index}", list(self._parts_cache[index]))
         value, grad, hess = self._single[index](q)
         return value.reshape(-1), grad.reshape(-1, self.n), hess.reshape(-1, self.n, self.n)

@@ -7,7 +7,9 @@ has already rewritten every element without the coordinates it does not depend o
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol, TypeVar
 
 import casadi as ca
 
@@ -79,8 +81,15 @@ def list_elements(dynamics: Dynamics) -> list[Element]:
     return elements
 
 
-def find_element(elements: list[Element], name: str) -> Element:
-    """The element called ``name``; KeyError listing the known names otherwise."""
+class _Named(Protocol):
+    name: str
+
+
+Named = TypeVar("Named", bound=_Named)
+
+
+def find_element(elements: Sequence[Named], name: str) -> Named:
+    """The element (or element report) called ``name``; KeyError listing the known names otherwise."""
     for element in elements:
         if element.name == name:
             return element

@@ -67,6 +67,23 @@ class ElementExtrema:
     stationary_points: list[StationaryPoint]
     failed_starts: int
 
+    @property
+    def argmin(self) -> np.ndarray:
+        """(n,) one configuration where the minimum is attained (NaN: any value)."""
+        return self.argmin_points[0]
+
+    @property
+    def argmax(self) -> np.ndarray:
+        """(n,) one configuration where the maximum is attained (NaN: any value)."""
+        return self.argmax_points[0]
+
+
+def constant_extrema(value: float, n: int) -> ElementExtrema:
+    """The extrema of an element that is ``value`` everywhere: attained at any configuration."""
+    anywhere = np.full((1, n), np.nan)
+    low, high = moduli(value, value)
+    return ElementExtrema(value, value, low, high, anywhere, anywhere, anywhere, anywhere, False, [], 0)
+
 
 def moduli(u_min: float, u_max: float) -> tuple[float, float]:
     """(min|e|, max|e|) from min e and max e over a connected box: the paper's rule, with its

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
@@ -19,9 +19,9 @@ import numpy as np
 
 from zonetraj.arms import write_atomically
 from zonetraj.element_derivatives import ElementDerivatives
-from zonetraj.elements import Element, element_unit, list_elements
+from zonetraj.elements import Element, element_unit, find_element, list_elements
 from zonetraj.errors import InputError, ModelError
-from zonetraj.extrema import StationaryPoint, element_extrema, moduli, sobol
+from zonetraj.extrema import ElementExtrema, StationaryPoint, constant_extrema, element_extrema, sobol
 from zonetraj.robot import Robot
 from zonetraj.zone_model import (COMBINATIONS, DEFAULT_SHARPNESS, DEFAULT_SMOOTHING, Zone, ZoneGrid, ZoneSamples,
                                  ZoneTerm)
@@ -40,14 +40,13 @@ SAMPLES_LOG2 = 15
 Progress = Callable[[str], None]
 
 
-@dataclass
-class ElementReport:
-    """One nonzero element and its extrema over the workspace box.
+@dataclass(kw_only=True)
+class ElementReport(ElementExtrema):
+    """One nonzero element and its extrema over the workspace box (see :class:`ElementExtrema`).
 
-    ``index`` is 0-based (row, column) in ``matrix`` (the ``name`` is 1-based, as in the paper).
-    Points are full configurations (n,) — or (k, n) for the ``*_points`` sets — with NaN for
-    the joints the element does not depend on (any value). Values are in the element's units
-    ``unit`` (kg, kg·m, kg·m², … by the joints involved, :func:`~zonetraj.elements.element_unit`).
+    ``index`` is 0-based (row, column) in ``matrix`` (the ``name`` is 1-based, as in the paper);
+    values are in ``unit`` (kg, kg·m, kg·m², … by the joints involved,
+    :func:`~zonetraj.elements.element_unit`).
     """
 
     name: str
@@ -56,27 +55,11 @@ class ElementReport:
     unit: str
     depends_on: tuple[int, ...]
     constant: bool
-    min: float
-    max: float
-    abs_min: float
-    abs_max: float
-    argmin_points: np.ndarray
-    argmax_points: np.ndarray
-    abs_argmin_points: np.ndarray
-    abs_argmax_points: np.ndarray
-    abs_min_on_zero_set: bool
-    stationary_points: list[StationaryPoint] = field(default_factory=list)
-    failed_starts: int = 0
 
-    @property
-    def argmin(self) -> np.ndarray:
-        """(n,) one configuration where the minimum is attained (NaN: any value)."""
-        return self.argmin_points[0]
-
-    @property
-    def argmax(self) -> np.ndarray:
-        """(n,) one configuration where the maximum is attained (NaN: any value)."""
-        return self.argmax_points[0]
+    @classmethod
+    def of(cls, element: Element, unit: str, extrema: ElementExtrema) -> ElementReport:
+        return cls(**vars(extrema), name=element.name, matrix=element.matrix, index=element.index, unit=unit,
+                   depends_on=element.depends_on, constant=element.constant)
 
 
 @dataclass
@@ -93,10 +76,7 @@ class ZoneAnalysis:
 
     def element(self, name: str) -> ElementReport:
         """The report of element ``name`` (KeyError listing the names otherwise)."""
-        for report in self.elements:
-            if report.name == name:
-                return report
-        raise KeyError(f"no element {name!r}; the nonzero elements are {', '.join(e.name for e in self.elements)}")
+        return find_element(self.elements, name)
 
     def to_dict(self) -> dict:
         """The JSON-ready form (docs/zones.md describes it)."""
@@ -144,18 +124,6 @@ def _validate(alpha: float, combine: str, grid: int, weights: dict[str, float] |
     values = np.array(list(weights.values()), dtype=float)
     if not np.all(np.isfinite(values)) or (values < 0).any() or values.sum() == 0:
         raise InputError("weights must be finite, non-negative and not all zero")
-
-
-def _report(element: Element, unit: str, extrema=None, value: float | None = None, n: int = 0) -> ElementReport:
-    if extrema is None:  # constant: every configuration is an extremum
-        anywhere = np.full((1, n), np.nan)
-        low, high = moduli(value, value)
-        return ElementReport(element.name, element.matrix, element.index, unit, element.depends_on, True, value,
-                             value, low, high, anywhere, anywhere, anywhere, anywhere, False)
-    return ElementReport(element.name, element.matrix, element.index, unit, element.depends_on, False, extrema.min,
-                         extrema.max, extrema.abs_min, extrema.abs_max, extrema.argmin_points, extrema.argmax_points,
-                         extrema.abs_argmin_points, extrema.abs_argmax_points, extrema.abs_min_on_zero_set,
-                         extrema.stationary_points, extrema.failed_starts)
 
 
 def _zone_points(robot: Robot, joints: list[int], grid: int) -> tuple[np.ndarray, ZoneGrid | None, np.ndarray]:
@@ -224,18 +192,19 @@ def analyze(robot: Robot, alpha: float = DEFAULT_ALPHA, combine: str = DEFAULT_C
     elements = list_elements(dynamics)
     varying = [e for e in elements if not e.constant]
     _validate(alpha, combine, grid, weights, [e.name for e in varying])
+    say(f"compiling the derivatives of {len(varying)} elements")
     derivatives = ElementDerivatives(dynamics, varying)
     reports: list[ElementReport] = []
     for element in elements:
+        unit = element_unit(element, dynamics)
         if element.constant:
-            reports.append(_report(element, element_unit(element, dynamics), value=float(ca.evalf(element.expr)),
-                                   n=robot.n))
+            reports.append(ElementReport.of(element, unit, constant_extrema(float(ca.evalf(element.expr)), robot.n)))
             continue
         i = varying.index(element)
         say(f"extrema of {element.name} ({i + 1}/{len(varying)}, joints "
             f"{', '.join(robot.joint_names[s] for s in element.depends_on)})")
         found = element_extrema(lambda q, i=i: derivatives.evaluate(i, q), robot.bounds, element.depends_on)
-        reports.append(_report(element, element_unit(element, dynamics), found))
+        reports.append(ElementReport.of(element, unit, found))
     say(f"zone: {combine} at alpha = {alpha:g}")
     zone = build_zone(robot, varying, [r for r in reports if not r.constant], alpha, combine, grid, weights)
     joints = [{"name": j.name, "type": j.type, "range": list(j.range)} for j in robot.joints]
@@ -255,7 +224,8 @@ def _array(data: list, n: int | None = None) -> np.ndarray:
 
 
 def _element_to_dict(e: ElementReport) -> dict:
-    return {"name": e.name, "matrix": e.matrix, "index": list(e.index), "unit": e.unit, "depends_on": list(e.depends_on),
+    return {"name": e.name, "matrix": e.matrix, "index": list(e.index), "unit": e.unit,
+            "depends_on": list(e.depends_on),
             "constant": e.constant, "min": e.min, "max": e.max, "abs_min": e.abs_min, "abs_max": e.abs_max,
             "argmin": _list(e.argmin), "argmax": _list(e.argmax),
             "argmin_points": _list(e.argmin_points), "argmax_points": _list(e.argmax_points),
@@ -271,9 +241,10 @@ def _element_from_dict(d: dict, n: int) -> ElementReport:
     points = {k: _array(d[k], n) for k in ("argmin_points", "argmax_points", "abs_argmin_points", "abs_argmax_points")}
     stationary = [StationaryPoint(_array(p["q"]), p["value"], p["kind"], _array(p["hessian_eigenvalues"]))
                   for p in d["stationary_points"]]
-    return ElementReport(d["name"], d["matrix"], tuple(d["index"]), d["unit"], tuple(d["depends_on"]), d["constant"], d["min"],
-                         d["max"], d["abs_min"], d["abs_max"], **points, abs_min_on_zero_set=d["abs_min_on_zero_set"],
-                         stationary_points=stationary, failed_starts=d["failed_starts"])
+    scalars = {k: d[k] for k in ("name", "matrix", "unit", "constant", "min", "max", "abs_min", "abs_max",
+                                 "abs_min_on_zero_set", "failed_starts")}
+    return ElementReport(**scalars, **points, index=tuple(d["index"]), depends_on=tuple(d["depends_on"]),
+                         stationary_points=stationary)
 
 
 def _zone_to_dict(zone: Zone) -> dict:

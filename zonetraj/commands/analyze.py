@@ -47,7 +47,8 @@ def summary(analysis: ZoneAnalysis) -> str:
     lines = [f"{'element':<8}{'unit':<7}{'min':>11}{'max':>11}{'min|e|':>11}{'max|e|':>11}  depends on"]
     for e in analysis.elements:
         joints = ", ".join(analysis.joints[s]["name"] for s in e.depends_on) or "(constant)"
-        lines.append(f"{e.name:<8}{e.unit:<7}{e.min:>11.5g}{e.max:>11.5g}{e.abs_min:>11.5g}{e.abs_max:>11.5g}  {joints}")
+        values = "".join(f"{v:>11.5g}" for v in (e.min, e.max, e.abs_min, e.abs_max))
+        lines.append(f"{e.name:<8}{e.unit:<7}{values}  {joints}")
     zone = analysis.zone
     lines.append(f"zone: {zone.combine}, alpha = {zone.alpha:g}: {100 * zone.fraction:.2f}% of the workspace "
                  f"(joints {', '.join(analysis.joints[s]['name'] for s in zone.joints)})")

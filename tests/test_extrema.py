@@ -160,3 +160,19 @@ def test_rpr3_extremal_sets_are_lines_and_curves(rpr3):
     m11 = found["m11"]
     assert m11.max == pytest.approx(3.2503 + 1e-9, abs=1e-8)  # at q2 = l2, q3 = 0 (a box edge)
     np.testing.assert_allclose(m11.argmax_points[0, 1:], [0.5, 0.0], atol=1e-9)
+
+
+def test_zero_set_found_even_when_no_start_sees_the_sign_change():
+    """e = c − (q − x0)² with its small positive cap between two grid starts: every start is
+    negative, Newton finds the maximum c > 0, and the zero set {x0 ± √c} is still sampled."""
+    c, x0 = 1e-4, 0.5125
+    bounds = np.array([[0.0, 1.0]])
+
+    def evaluate(q):
+        d = q[:, 0] - x0
+        return c - d**2, (-2 * d)[:, None], np.full((len(q), 1, 1), -2.0)
+    found = element_extrema(evaluate, bounds, (0,))
+    assert found.max == pytest.approx(c, abs=1e-15)
+    assert found.abs_min_on_zero_set and found.abs_min == 0.0
+    np.testing.assert_allclose(sorted(set(np.round(found.abs_argmin_points[:, 0], 12))),
+                               [x0 - np.sqrt(c), x0 + np.sqrt(c)], atol=1e-12)

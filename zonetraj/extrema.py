@@ -33,6 +33,7 @@ _BOX_STARTS = 32  # projected-Newton starts per sense (min, max) beyond d = 2
 _SAME_POINT = 1e-6  # points closer than this (in box-normalized coordinates) are one point
 _SAME_VALUE = 1e-9  # values within this fraction of the element's scale are equal
 _MAX_SET_POINTS = 24  # sample points kept per extremal set
+_MAX_STATIONARY = 48  # stationary points kept per element (a degenerate curve of them is sampled)
 _SEED = 20140101
 
 
@@ -120,15 +121,21 @@ def _distinct(points: np.ndarray, lower: np.ndarray, width: np.ndarray) -> np.nd
     return np.array(kept, dtype=int)
 
 
-def _zero_set(evaluate_value: Callable[[np.ndarray], np.ndarray], starts: np.ndarray,
+def _zero_set(evaluate_value: Callable[[np.ndarray], np.ndarray], points: np.ndarray,
               values: np.ndarray) -> np.ndarray:
-    """Sample points of {e = 0}: bisection between spread-out positive starts and the nearest
-    negative start to each."""
-    positive, negative = starts[values > 0], starts[values < 0]
-    if len(positive) > _MAX_SET_POINTS:
-        positive = positive[np.linspace(0, len(positive) - 1, _MAX_SET_POINTS).astype(int)]
-    nearest = ((positive[:, None, :] - negative[None, :, :]) ** 2).sum(axis=2).argmin(axis=1)
-    a, b = positive, negative[nearest]
+    """Sample points of {e = 0}: bisection between spread-out points where e > 0 and the nearest
+    point where e < 0 to each, and the other way round (the box is convex: each segment stays in
+    it, and pairing from both sides finds the crossings on every side of a small cap)."""
+    def pairs(source: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        keep = np.linspace(0, len(source) - 1, min(len(source), _MAX_SET_POINTS // 2)).astype(int)
+        source = source[keep]
+        nearest = ((source[:, None, :] - target[None, :, :]) ** 2).sum(axis=2).argmin(axis=1)
+        return source, target[nearest]
+
+    positive, negative = points[values > 0], points[values < 0]
+    from_positive, to_negative = pairs(positive, negative)
+    from_negative, to_positive = pairs(negative, positive)
+    a, b = np.concatenate([from_positive, to_positive]), np.concatenate([to_negative, from_negative])
     for _ in range(60):
         middle = 0.5 * (a + b)
         above = evaluate_value(middle) > 0
@@ -171,7 +178,7 @@ def element_extrema(evaluate: ElementEvaluate, bounds: np.ndarray, depends_on: t
 
     interior = stationary_points(reduced, starts, lower, upper, scale=scale)
     found = interior.x[interior.converged]
-    found = found[_distinct(found, lower, width)] if len(found) else found
+    found = found[_distinct(found, lower, width)][:_MAX_STATIONARY] if len(found) else found
     stationary: list[StationaryPoint] = []
     if len(found):
         f_found, _, h_found = reduced(found)
@@ -191,7 +198,7 @@ def element_extrema(evaluate: ElementEvaluate, bounds: np.ndarray, depends_on: t
                               f"from any of {len(chosen)} starts (status: {run.status[0]}); the element may not be "
                               "smooth on the box — report this model")
         candidates_x.append(run.x[run.converged])
-        candidates_f.append(reduced(run.x[run.converged])[0] if run.converged.any() else np.empty(0))
+        candidates_f.append(reduced(run.x[run.converged])[0])
     xs, fs = np.concatenate(candidates_x), np.concatenate(candidates_f)
 
     def attaining(target: float) -> np.ndarray:
@@ -204,7 +211,8 @@ def element_extrema(evaluate: ElementEvaluate, bounds: np.ndarray, depends_on: t
     abs_min, abs_max = moduli(u_min, u_max)
     on_zero_set = u_min < 0 < u_max
     if on_zero_set:
-        zeros = _zero_set(lambda x: reduced(x)[0], starts, values)
+        distinct = _distinct(xs, lower, width)  # the candidates hold points of both signs
+        zeros = _zero_set(lambda x: reduced(x)[0], xs[distinct], fs[distinct])
         abs_argmin = embed(zeros[_distinct(zeros, lower, width)])
     else:
         abs_argmin = argmin if u_min >= 0 else argmax

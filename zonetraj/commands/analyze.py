@@ -11,6 +11,8 @@ from zonetraj.errors import InputError
 from zonetraj.robot import load_robot
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, ZoneAnalysis, analyze
 
+UNSELECTIVE_FRACTION = 0.95  # a zone this large is worth a note: it hardly constrains a path
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("analyze", help="find the extrema of the elements of M, S, K and the zone they mark")
@@ -52,6 +54,9 @@ def summary(analysis: ZoneAnalysis) -> str:
     zone = analysis.zone
     lines.append(f"zone: {zone.combine}, alpha = {zone.alpha:g}: {100 * zone.fraction:.2f}% of the workspace "
                  f"(joints {', '.join(analysis.joints[s]['name'] for s in zone.joints)})")
+    if zone.fraction >= UNSELECTIVE_FRACTION:
+        lines.append(f"note: the zone covers almost the whole workspace, so it will hardly constrain a path; with "
+                     f"{len(zone.terms)} elements try a smaller --alpha or --combine score (e.g. --alpha 0.3)")
     return "\n".join(lines)
 
 

@@ -52,3 +52,9 @@ def test_missing_model_and_unknown_combination_exit_2(tmp_path, capsys):
         main(["analyze", "rpr3", "--combine", "mean", "--out", str(tmp_path)])
     assert exit_info.value.code == 2
     assert "invalid choice: 'mean'" in capsys.readouterr().err
+
+
+def test_a_zone_covering_the_workspace_gets_a_note(tmp_path, capsys):
+    assert main(["analyze", "rpr3", "--alpha", "1", "--grid", "21", "--no-figures", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "100.00% of the workspace" in out and "note: the zone covers almost the whole workspace" in out

@@ -11,7 +11,7 @@ import pytest
 from zonetraj import zones
 from zonetraj.element_derivatives import ElementDerivatives
 from zonetraj.elements import element_unit, list_elements
-from zonetraj.errors import InputError
+from zonetraj.errors import InputError, ModelError
 from zonetraj.extrema import element_extrema
 from zonetraj.robot import MODELS_DIR, load_robot
 from zonetraj.zones import analyze, load_zone, load_zone_analysis
@@ -208,3 +208,16 @@ def test_long_arms_get_a_sample_set_with_the_same_interface(tmp_path):
     g = zone.g(q[:2000])
     excess = zone.score(q[:2000]) - zone.alpha
     assert (g >= excess - 1e-12).all() and (g <= excess + zone.band + 1e-12).all()
+
+
+def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
+    """An XY gantry (two perpendicular slides): M is constant, S and K vanish."""
+    model = tmp_path / "gantry.xml"
+    model.write_text("""<mujoco><worldbody>
+      <body name="x"><joint name="x" type="slide" axis="1 0 0" range="-1 1"/>
+        <inertial pos="0 0 0" mass="2" diaginertia="0.01 0.01 0.01"/>
+        <body name="y"><joint name="y" type="slide" axis="0 1 0" range="-1 1"/>
+          <inertial pos="0.1 0.2 0" mass="1" diaginertia="0.01 0.01 0.01"/>
+        </body></body></worldbody></mujoco>""")
+    with pytest.raises(ModelError, match="no element .* varies with q"):
+        analyze(load_robot(model), grid=GRID)

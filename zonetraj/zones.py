@@ -142,14 +142,11 @@ def _zone_points(robot: Robot, joints: list[int], grid: int) -> tuple[np.ndarray
 
 def build_zone(robot: Robot, elements: list[Element], reports: list[ElementReport], alpha: float, combine: str,
                grid: int, weights: dict[str, float] | None = None) -> Zone:
-    """The zone of the varying elements (with their reports), measured on a grid or a sample.
+    """The zone of the varying elements (nonempty, with their reports), measured on a grid or a sample.
 
     Raises InputError when no grid point or sample lies inside, suggesting a larger α.
     """
     joints = sorted({s for e in elements for s in e.depends_on})
-    if not joints:
-        raise ModelError(f"no element of {robot.name}'s M, S, K varies with q: the zone is undefined "
-                         "(every configuration is equivalent)")
     terms = [ZoneTerm(r.name, r.abs_min, r.abs_max, (weights or {}).get(r.name, 1.0 if weights is None else 0.0))
              for r in reports]
     function = ca.Function("zt_zone_elements", [robot.dynamics.q], [ca.vertcat(*[e.expr for e in elements])])
@@ -160,9 +157,10 @@ def build_zone(robot: Robot, elements: list[Element], reports: list[ElementRepor
     inside = score <= alpha
     if not inside.any():
         smallest = float(score.min())
+        other = "" if combine == "union" else ", or --combine union"
         raise InputError(f"the zone is empty: with combine={combine!r} the smallest combined normalized modulus "
                          f"is {smallest:.3g} > alpha = {alpha:g}; use --alpha {math.ceil(smallest * 100) / 100:g} "
-                         "or larger, or --combine union")
+                         f"or larger{other}")
     if zone_grid is not None:
         zone_grid.mask = inside.reshape(zone_grid.mask.shape)
         zone.grid = zone_grid
@@ -186,12 +184,16 @@ def analyze(robot: Robot, alpha: float = DEFAULT_ALPHA, combine: str = DEFAULT_C
 
     Raises:
         InputError: bad alpha / combine / grid / weights, or an empty zone.
+        ModelError: no element varies with q (a single joint about the vertical, say).
     """
     say = progress or (lambda _message: None)
     dynamics = robot.dynamics
     elements = list_elements(dynamics)
     varying = [e for e in elements if not e.constant]
     _validate(alpha, combine, grid, weights, [e.name for e in varying])
+    if not varying:
+        raise ModelError(f"no element of {robot.name}'s M, S, K varies with q: the zone is undefined "
+                         "(every configuration is dynamically the same)")
     say(f"compiling the derivatives of {len(varying)} elements")
     derivatives = ElementDerivatives(dynamics, varying)
     reports: list[ElementReport] = []

@@ -133,6 +133,10 @@ def test_zone_json_round_trips(rpr3, rpr3_analyses, tmp_path):
     assert {"name", "matrix", "index", "depends_on", "constant", "min", "max", "abs_min", "abs_max", "argmin",
             "argmax", "stationary_points"} <= set(m23)
     assert set(m23["stationary_points"][0]) >= {"q", "kind", "hessian_eigenvalues"}
+    where = {e["name"]: (e["argmin_at_bounds"], e["argmax_at_bounds"]) for e in data["elements"]}
+    assert where["m23"] == ({}, {})  # interior: sin q3 = ±1
+    assert where["m11"] == ({"q3": "lower"}, {"q2": "upper"})  # minimum on a face (edge of the 2-D box)
+    assert where["k11"][0] == {"q2": "lower", "q3": "lower"}  # minimum at a corner
     assert {"alpha", "combine", "axes", "mask", "fraction"} <= set(data["zone"])
     assert data["model"]["sha256"] == rpr3.model_hash
 

@@ -36,6 +36,7 @@ FORMAT = "zonetraj.zone/1"
 # A dense mask is kept while grid**d stays below this; beyond it, a Sobol sample of SAMPLES points.
 MAX_GRID_POINTS = 4_000_000
 SAMPLES_LOG2 = 15
+_AT_BOUND = 1e-9  # a coordinate this close to a bound (relative to the range) is on it
 
 Progress = Callable[[str], None]
 
@@ -55,6 +56,19 @@ class ElementReport(ElementExtrema):
     unit: str
     depends_on: tuple[int, ...]
     constant: bool
+
+    def at_bounds(self, point: np.ndarray, bounds: np.ndarray) -> dict[int, str]:
+        """Which joints of ``point`` (n,) sit at a bound of ``bounds`` (n, 2): {joint: "lower" |
+        "upper"} — none for an interior point, one for a face, … all of the element's joints for
+        a corner of its box."""
+        width = bounds[:, 1] - bounds[:, 0]
+        out = {}
+        for s in self.depends_on:
+            if abs(point[s] - bounds[s, 0]) <= _AT_BOUND * width[s]:
+                out[s] = "lower"
+            elif abs(point[s] - bounds[s, 1]) <= _AT_BOUND * width[s]:
+                out[s] = "upper"
+        return out
 
     @classmethod
     def of(cls, element: Element, unit: str, extrema: ElementExtrema) -> ElementReport:
@@ -78,12 +92,17 @@ class ZoneAnalysis:
         """The report of element ``name`` (KeyError listing the names otherwise)."""
         return find_element(self.elements, name)
 
+    @property
+    def bounds(self) -> np.ndarray:
+        """(n, 2) the workspace box, rad or m."""
+        return np.array([j["range"] for j in self.joints], dtype=float)
+
     def to_dict(self) -> dict:
         """The JSON-ready form (docs/zones.md describes it)."""
         return {"format": FORMAT,
                 "model": {"name": self.robot_name, "path": self.model_path, "sha256": self.robot_hash},
                 "joints": self.joints, "grid": self.grid,
-                "elements": [_element_to_dict(e) for e in self.elements],
+                "elements": [_element_to_dict(e, self.bounds, [j["name"] for j in self.joints]) for e in self.elements],
                 "zone": _zone_to_dict(self.zone)}
 
     def to_json(self, path: str | Path) -> None:
@@ -225,11 +244,14 @@ def _array(data: list, n: int | None = None) -> np.ndarray:
     return out
 
 
-def _element_to_dict(e: ElementReport) -> dict:
+def _element_to_dict(e: ElementReport, bounds: np.ndarray, names: list[str]) -> dict:
+    def where(point: np.ndarray) -> dict[str, str]:
+        return {names[s]: side for s, side in e.at_bounds(point, bounds).items()}
     return {"name": e.name, "matrix": e.matrix, "index": list(e.index), "unit": e.unit,
             "depends_on": list(e.depends_on),
             "constant": e.constant, "min": e.min, "max": e.max, "abs_min": e.abs_min, "abs_max": e.abs_max,
             "argmin": _list(e.argmin), "argmax": _list(e.argmax),
+            "argmin_at_bounds": where(e.argmin), "argmax_at_bounds": where(e.argmax),
             "argmin_points": _list(e.argmin_points), "argmax_points": _list(e.argmax_points),
             "abs_argmin_points": _list(e.abs_argmin_points), "abs_argmax_points": _list(e.abs_argmax_points),
             "abs_min_on_zero_set": e.abs_min_on_zero_set,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from zonetraj.cli import main
+from zonetraj.robot import MODELS_DIR
 from zonetraj.zones import load_zone_analysis
 
 
@@ -58,3 +59,10 @@ def test_a_zone_covering_the_workspace_gets_a_note(tmp_path, capsys):
     assert main(["analyze", "rpr3", "--alpha", "1", "--grid", "21", "--no-figures", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "100.00% of the workspace" in out and "note: the zone covers almost the whole workspace" in out
+
+
+def test_analyze_an_arm_whose_zone_has_one_joint(tmp_path):
+    out = tmp_path / "planar2r"
+    assert main(["analyze", str(MODELS_DIR / "planar2r.xml"), "--grid", "51", "--out", str(out)]) == 0
+    assert load_zone_analysis(out / "zone.json").zone.joints == [1]
+    assert [p.name for p in (out / "figures").glob("*.png")] == ["zone.png"]

@@ -14,6 +14,7 @@ from zonetraj.elements import element_unit, list_elements
 from zonetraj.errors import InputError, ModelError
 from zonetraj.extrema import element_extrema
 from zonetraj.robot import MODELS_DIR, load_robot
+from zonetraj.zone_plots import zone_figure
 from zonetraj.zones import analyze, load_zone, load_zone_analysis
 
 GRID = 61
@@ -212,6 +213,11 @@ def test_long_arms_get_a_sample_set_with_the_same_interface(tmp_path):
     g = zone.g(q[:2000])
     excess = zone.score(q[:2000]) - zone.alpha
     assert (g >= excess - 1e-12).all() and (g <= excess + zone.band + 1e-12).all()
+    joints = [{"name": j.name, "type": j.type, "range": list(j.range)} for j in arm.joints]
+    analysis = zones.ZoneAnalysis(arm.name, str(arm.path), arm.model_hash, joints, GRID, reports, zone)
+    analysis.to_json(tmp_path / "zone.json")
+    assert load_zone_analysis(tmp_path / "zone.json").to_dict() == analysis.to_dict()
+    assert zone_figure(analysis, tmp_path / "zone.png").stat().st_size > 10_000  # pairs of joints
 
 
 def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):

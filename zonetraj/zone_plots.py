@@ -149,6 +149,8 @@ def zone_figure(analysis: ZoneAnalysis, path: Path, title: str = "") -> Path:
     """The zone on its grid (Fig. 13) with each element's near-minimum region outlined; for a
     zone over more than two joints, the fraction inside projected onto pairs of joints."""
     zone = analysis.zone
+    if len(zone.joints) == 1:
+        return _line_zone_figure(analysis, path, title)
     if len(zone.joints) != 2 or zone.grid is None:
         return _projected_zone_figure(analysis, path, title)
     j0, j1 = zone.joints
@@ -173,6 +175,29 @@ def zone_figure(analysis: ZoneAnalysis, path: Path, title: str = "") -> Path:
     return _save(fig, path)
 
 
+def _line_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Path:
+    """A zone over one joint: each element's normalized modulus against it, the level α and the
+    zone shaded."""
+    zone = analysis.zone
+    joint = zone.joints[0]
+    ranges = np.array([j["range"] for j in analysis.joints], dtype=float)
+    axis = np.linspace(*ranges[joint], 4 * _GRID)
+    q = np.tile(ranges.mean(axis=1), (len(axis), 1))
+    q[:, joint] = axis
+    fig, ax = plt.subplots(figsize=(7.2, 4.4))
+    ax.fill_between(axis, 0, 1, where=zone.contains(q), color="0.85", label="zone", step="mid")
+    for term, values in zip(zone.terms, zone.normalized(q).T):
+        ax.plot(axis, values, lw=1.5, label=f"{term.name}")
+    ax.axhline(zone.alpha, color="k", ls="--", lw=1, label=f"α = {zone.alpha:g}")
+    ax.set_xlim(ranges[joint])
+    ax.set_ylim(0, 1)
+    ax.set_xlabel(_label(analysis, joint))
+    ax.set_ylabel("normalized modulus n_e (1)")
+    ax.set_title(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace")
+    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
+    return _save(fig, path)
+
+
 def _projected_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Path:
     zone = analysis.zone
     if zone.grid is not None:
@@ -180,14 +205,18 @@ def _projected_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Pa
     else:
         points, inside = zone.samples.points, zone.samples.inside
     pairs = [(a, b) for a in range(len(zone.joints)) for b in range(a + 1, len(zone.joints))][:6]
-    fig, axes = plt.subplots(1, len(pairs), figsize=(4.2 * len(pairs), 3.8), squeeze=False)
-    for ax, (a, b) in zip(axes[0], pairs):
+    columns = min(3, len(pairs))
+    rows = -(-len(pairs) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(4.4 * columns, 3.6 * rows), squeeze=False, layout="constrained")
+    for ax in axes.ravel()[len(pairs):]:
+        ax.set_visible(False)
+    for ax, (a, b) in zip(axes.ravel(), pairs):
         total, ex, ey = np.histogram2d(points[:, a], points[:, b], bins=24)
         hits, _, _ = np.histogram2d(points[inside, a], points[inside, b], bins=[ex, ey])
         image = ax.pcolormesh(ex, ey, (hits / np.maximum(total, 1)).T, cmap="Greens", vmin=0, vmax=1)
         ax.set_xlabel(_label(analysis, zone.joints[a]))
         ax.set_ylabel(_label(analysis, zone.joints[b]))
-    fig.colorbar(image, ax=axes[0].tolist(), label="fraction of the other joints' box inside")
+    fig.colorbar(image, ax=axes.ravel().tolist(), label="fraction of the other joints' box inside")
     fig.suptitle(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace")
     return _save(fig, path)
 

@@ -138,6 +138,12 @@ def test_zone_json_round_trips(rpr3, rpr3_analyses, tmp_path):
     assert where["m23"] == ({}, {})  # interior: sin q3 = ±1
     assert where["m11"] == ({"q3": "lower"}, {"q2": "upper"})  # minimum on a face (edge of the 2-D box)
     assert where["k11"][0] == {"q2": "lower", "q3": "lower"}  # minimum at a corner
+    sets = {e["name"]: e["extremal_sets"] for e in data["elements"]}
+    assert sets["m23"]["max"] == {"dimension": 1, "kind": "line", "points": 1}  # q3 = −π/2, any q2
+    assert sets["m23"]["abs_min"]["kind"] == "line"  # q3 = 0: a zero of a one-joint element
+    assert sets["s21"]["abs_min"]["kind"] == "curve" and sets["s21"]["abs_min"]["points"] >= 10
+    assert sets["m11"]["min"] == {"dimension": 0, "kind": "points", "points": 2}  # q3 = ±3π/4
+    assert sets["m22"] == {}  # constant
     assert {"alpha", "combine", "axes", "mask", "fraction"} <= set(data["zone"])
     assert data["model"]["sha256"] == rpr3.model_hash
 

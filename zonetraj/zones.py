@@ -70,6 +70,25 @@ class ElementReport(ElementExtrema):
                 out[s] = "upper"
         return out
 
+    def extremal_set(self, which: str, zone_joints: list[int]) -> dict:
+        """What the set where ``which`` ("min", "max", "abs_min", "abs_max") is attained looks like
+        in the zone's joint space: its ``dimension`` and ``kind`` (point, points, line, curve,
+        plane, surface, …) and how many sample ``points`` are listed. Free joints (the zone's
+        joints this element does not depend on) add straight dimensions; a zero level set adds
+        len(depends_on) − 1 curved ones."""
+        points = getattr(self, {"min": "argmin_points", "max": "argmax_points", "abs_min": "abs_argmin_points",
+                                "abs_max": "abs_argmax_points"}[which])
+        free = len(set(zone_joints) - set(self.depends_on))
+        curved = len(self.depends_on) - 1 if which == "abs_min" and self.abs_min_on_zero_set else 0
+        dimension = free + curved
+        if dimension == 0:
+            kind = "point" if len(points) == 1 else "points"
+        elif dimension <= 2:
+            kind = ("line", "plane")[dimension - 1] if curved == 0 else ("curve", "surface")[dimension - 1]
+        else:
+            kind = f"{dimension}-dimensional set"
+        return {"dimension": dimension, "kind": kind, "points": len(points)}
+
     @classmethod
     def of(cls, element: Element, unit: str, extrema: ElementExtrema) -> ElementReport:
         return cls(**vars(extrema), name=element.name, matrix=element.matrix, index=element.index, unit=unit,
@@ -102,7 +121,8 @@ class ZoneAnalysis:
         return {"format": FORMAT,
                 "model": {"name": self.robot_name, "path": self.model_path, "sha256": self.robot_hash},
                 "joints": self.joints, "grid": self.grid,
-                "elements": [_element_to_dict(e, self.bounds, [j["name"] for j in self.joints]) for e in self.elements],
+                "elements": [_element_to_dict(e, self.bounds, [j["name"] for j in self.joints], self.zone.joints)
+                             for e in self.elements],
                 "zone": _zone_to_dict(self.zone)}
 
     def to_json(self, path: str | Path) -> None:
@@ -244,9 +264,10 @@ def _array(data: list, n: int | None = None) -> np.ndarray:
     return out
 
 
-def _element_to_dict(e: ElementReport, bounds: np.ndarray, names: list[str]) -> dict:
+def _element_to_dict(e: ElementReport, bounds: np.ndarray, names: list[str], zone_joints: list[int]) -> dict:
     def where(point: np.ndarray) -> dict[str, str]:
         return {names[s]: side for s, side in e.at_bounds(point, bounds).items()}
+    sets = {} if e.constant else {w: e.extremal_set(w, zone_joints) for w in ("min", "max", "abs_min", "abs_max")}
     return {"name": e.name, "matrix": e.matrix, "index": list(e.index), "unit": e.unit,
             "depends_on": list(e.depends_on),
             "constant": e.constant, "min": e.min, "max": e.max, "abs_min": e.abs_min, "abs_max": e.abs_max,
@@ -254,7 +275,7 @@ def _element_to_dict(e: ElementReport, bounds: np.ndarray, names: list[str]) -> 
             "argmin_at_bounds": where(e.argmin), "argmax_at_bounds": where(e.argmax),
             "argmin_points": _list(e.argmin_points), "argmax_points": _list(e.argmax_points),
             "abs_argmin_points": _list(e.abs_argmin_points), "abs_argmax_points": _list(e.abs_argmax_points),
-            "abs_min_on_zero_set": e.abs_min_on_zero_set,
+            "abs_min_on_zero_set": e.abs_min_on_zero_set, "extremal_sets": sets,
             "stationary_points": [{"q": _list(p.q), "value": p.value, "kind": p.kind,
                                    "hessian_eigenvalues": p.hessian_eigenvalues.tolist()}
                                   for p in e.stationary_points],

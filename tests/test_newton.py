@@ -87,6 +87,28 @@ def test_newton_converges_quadratically_near_a_nondegenerate_minimum():
     assert linear[-1] < 1e-3, linear  # the last step gains many digits, unlike linear convergence
 
 
+def test_newton_converges_quadratically_to_an_rpr3_maximum(rpr3):
+    """m23 = −m3 l3 sin q3 has a nondegenerate maximum at q3 = −π/2."""
+    dyn = rpr3.dynamics
+    elements = [e for e in list_elements(dyn) if not e.constant]
+    batch = ElementDerivatives(dyn, elements)
+    index = elements.index(find_element(elements, "m23"))
+
+    def reduced(x):
+        q = np.column_stack([np.zeros(len(x)), np.zeros(len(x)), x])
+        value, grad, hess = batch.evaluate(index, q)
+        return value, grad[:, 2:], hess[:, 2:, 2:]
+    bounds = rpr3.bounds[2:]
+    run = stationary_points(reduced, np.array([[-0.9]]), bounds[:, 0], bounds[:, 1], scale=0.5, record=True)
+    assert run.status[0] == CONVERGED
+    errors = _errors(run, np.array([-np.pi / 2]))
+    errors = errors[errors > 1e-14]
+    assert len(errors) >= 4
+    assert (errors[1:] / errors[:-1] ** 2).max() < 1.0
+    _, _, hess = reduced(run.x)
+    assert classify(np.linalg.eigvalsh(hess[0])) == MAXIMUM
+
+
 def test_newton_converges_quadratically_on_an_rpr3_element(rpr3):
     """m11's stationary point (q2, q3) = (−l2/2, 0) = (−0.25, 0): a nondegenerate saddle."""
     dyn = rpr3.dynamics

@@ -237,3 +237,8 @@ def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
         </body></body></worldbody></mujoco>""")
     with pytest.raises(ModelError, match="no element .* varies with q"):
         analyze(load_robot(model), grid=GRID)
+
+
+def test_analysis_is_deterministic(rpr3):
+    first, second = (analyze(rpr3, grid=21).to_dict() for _ in range(2))
+    assert json.dumps(first) == json.dumps(second)

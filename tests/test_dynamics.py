@@ -188,3 +188,15 @@ def test_forward_inverse_round_trip_property(values):
     qd = np.array([v[5], v[6], v[7], v[8], v[5] - v[8]]) * 3
     tau = robot.dynamics.inverse(q, qd, qd[::-1])
     np.testing.assert_allclose(robot.dynamics.forward(q, qd, tau), qd[::-1], rtol=1e-8, atol=1e-8)
+
+
+def test_one_joint_arm_has_empty_coriolis_and_matches_mujoco(tmp_path):
+    path = tmp_path / "pendulum.xml"
+    path.write_text('<mujoco><worldbody><body><joint name="j" type="hinge" axis="0 1 0" range="-2 2"/>'
+                    '<inertial pos="0.3 0 0" mass="1" diaginertia="0.01 0.01 0.01"/></body></worldbody></mujoco>')
+    robot = load_robot(path)
+    q, qd, qdd = random_states(robot, 20, seed=12)
+    assert robot.dynamics.K(q).shape == (20, 1, 0)
+    mass_ref, tau_ref = mujoco_reference(robot, q, qd, qdd)
+    np.testing.assert_allclose(robot.dynamics.M(q), mass_ref, rtol=1e-12)
+    np.testing.assert_allclose(robot.dynamics.inverse(q, qd, qdd), tau_ref, rtol=1e-10, atol=1e-12)

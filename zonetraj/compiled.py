@@ -49,6 +49,15 @@ def cache_dir() -> Path:
     return Path(os.environ.get("ZONETRAJ_CACHE_DIR", Path.home() / ".cache" / "zonetraj"))
 
 
+# Generated code is straight-line arithmetic: on a 117 KB element of chain7, -O1 ran as fast as
+# -O2 (0.68 µs per point) and compiled in 64% of the time (-O0 was 4× slower to run).
+_LARGE_SOURCE_BYTES = 64_000
+
+
+def _optimization(source: str) -> str:
+    return "-O1" if len(source) > _LARGE_SOURCE_BYTES else "-O2"
+
+
 def _compile(function: ca.Function) -> ctypes.CDLL | None:
     """Generate, compile (cached) and load ``function``; None when no C compiler works."""
     if os.environ.get("ZONETRAJ_NO_COMPILE") == "1":
@@ -71,7 +80,7 @@ def _compile(function: ca.Function) -> ctypes.CDLL | None:
             c_file = Path(tmp) / "batch.c"
             c_file.write_text(source)
             partial = Path(tmp) / "lib.so"
-            done = subprocess.run([compiler, "-O2", "-shared", "-fPIC", "-o", str(partial), str(c_file)],
+            done = subprocess.run([compiler, _optimization(source), "-shared", "-fPIC", "-o", str(partial), str(c_file)],
                                   capture_output=True, text=True)
             if done.returncode != 0:
                 return None

@@ -187,6 +187,9 @@ class Dynamics:
         folded, start = [], 0
         for m in matrices:
             stop = start + m.numel()
+            if stop == start:  # K of a one-joint arm has no columns
+                folded.append(m)
+                continue
             scale = max(np.abs(values[start:stop]).max(), np.abs(variation[start:stop]).max(), 1e-300)
             elements = []
             for e in range(start, stop):

@@ -1,0 +1,336 @@
+"""Time parameterization of a joint-space path: TOPPRA (time-optimal) and Ruckig (jerk-limited).
+
+Both take the path as waypoints (K, n), interpolate it (:mod:`zonetraj.interpolation`: a C²
+spline that stays in the joint ranges and the zone) and return a :class:`MotionLaw` sampled at
+dt with τ from the arm's own inverse dynamics.
+
+TOPPRA: velocity and acceleration limits, and the effort limits through toppra's joint-torque
+constraint evaluated by ``robot.dynamics.inverse`` (batched, compiled). Grid rule: N =
+max(``gridpoints``, 2·(knot intervals) + 1) points uniform in s. TOPPRA enforces its
+constraints at the gridpoints only and overshoots between them (up to ~0.8 % in velocity at
+100 points), so the limits handed to it are shrunk by ``margin`` (1 %), the sampled law is
+checked against the true limits, and if it still exceeds one the grid is doubled (up to
+MAX_GRIDPOINTS).
+
+Ruckig: see :func:`ruckig_law`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Callable
+
+import numpy as np
+import ruckig
+import toppra
+import toppra.algorithm
+import toppra.constraint
+from toppra.algorithm import ParameterizationReturnCode
+
+from zonetraj.errors import InputError, SolverError
+from zonetraj.interpolation import JointPath, interpolate_path
+from zonetraj.limits import Limits
+from zonetraj.motion import MotionLaw, ZoneLike
+from zonetraj.robot import Robot
+
+DEFAULT_GRIDPOINTS = 100
+MAX_GRIDPOINTS = 6400
+DEFAULT_MARGIN = 0.01
+# toppra's LP solver misbehaves with infinite bounds; "unlimited" becomes this.
+_UNLIMITED = 1e9
+
+
+class BatchedJointTorqueConstraint(toppra.constraint.JointTorqueConstraint):
+    """toppra's joint-torque constraint with the inverse dynamics evaluated as one batch per
+    coefficient (a, b, c) instead of one Python call per gridpoint; same equations:
+    c = ID(p, 0, 0), a = ID(p, 0, p') − c, b = ID(p, p', p'') − c."""
+
+    def __init__(self, inverse_batch: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray],
+                 tau_lim: np.ndarray) -> None:
+        super().__init__(inv_dyn=None, tau_lim=tau_lim, fs_coef=np.zeros(len(tau_lim)),
+                         discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
+        self.inverse_batch = inverse_batch
+
+    def compute_constraint_params(self, path, gridpoints):
+        if path.dof != self.get_dof():
+            raise ValueError(f"constraint has {self.get_dof()} joints, the path {path.dof}")
+        p, ps, pss = path(gridpoints), path(gridpoints, 1), path(gridpoints, 2)
+        zero = np.zeros_like(p)
+        c = self.inverse_batch(p, zero, zero)
+        a = self.inverse_batch(p, zero, ps) - c
+        b = self.inverse_batch(p, ps, pss) - c
+        dof = self.get_dof()
+        F = np.vstack([np.eye(dof), -np.eye(dof)])
+        g = np.concatenate([self.tau_lim[:, 1], -self.tau_lim[:, 0]])
+        return toppra.constraint.canlinear_colloc_to_interpolate(a, b, c, F, g, None, None, gridpoints,
+                                                                 identical=True)
+
+
+@dataclass(frozen=True)
+class PathTiming:
+    """A parameterization s(t) of a path: gridpoints s_i with path speeds ṡ_i and constant
+    path acceleration u_i on each grid interval (TOPPRA's solution)."""
+
+    path: JointPath
+    s: np.ndarray          # (N,)
+    sd: np.ndarray         # (N,)
+    t: np.ndarray          # (N,) time at each gridpoint, s
+    u: np.ndarray          # (N-1,)
+
+    @classmethod
+    def from_speeds(cls, path: JointPath, s: np.ndarray, sd: np.ndarray) -> PathTiming:
+        sd = np.maximum(sd, 0.0)
+        ds = np.diff(s)
+        mean_speed = sd[:-1] + sd[1:]
+        if np.any(mean_speed <= 0):
+            i = int(np.argmax(mean_speed <= 0))
+            raise SolverError(f"TOPPRA stopped the motion between s = {s[i]:.4g} and {s[i + 1]:.4g}: the path "
+                              "cannot be traversed there under the limits")
+        t = np.concatenate([[0.0], np.cumsum(2 * ds / mean_speed)])
+        return cls(path=path, s=s, sd=sd, t=t, u=(sd[1:] ** 2 - sd[:-1] ** 2) / (2 * ds))
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def sample(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """t (M,), q, q̇, q̈ (M, n) at period dt. The duration is rounded up to a whole number of
+        periods by slowing the whole law uniformly (by less than dt/duration), which keeps every
+        limit: velocities and accelerations shrink, efforts move towards the static ones."""
+        periods = max(1, math.ceil(self.duration / dt - 1e-9))
+        slow = self.duration / (periods * dt)
+        t = np.arange(periods + 1) * dt
+        tau = np.minimum(t * slow, self.duration)  # time in the TOPPRA solution
+        i = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, len(self.u) - 1)
+        h = tau - self.t[i]
+        s = np.clip(self.s[i] + self.sd[i] * h + 0.5 * self.u[i] * h ** 2, self.s[i], self.s[i + 1])
+        sd = np.maximum(self.sd[i] + self.u[i] * h, 0.0) * slow
+        sdd = self.u[i] * slow ** 2
+        s[-1], sd[-1] = self.s[-1], self.sd[-1] * slow
+        ps, pss = self.path(s, 1), self.path(s, 2)
+        return t, self.path(s), ps * sd[:, None], ps * sdd[:, None] + pss * (sd ** 2)[:, None]
+
+
+def _bounds(values: np.ndarray) -> np.ndarray:
+    finite = np.where(np.isinf(values), _UNLIMITED, values)
+    return np.column_stack([-finite, finite])
+
+
+def _constraints(robot: Robot, limits: Limits, scale: float) -> dict[str, toppra.constraint.Constraint]:
+    constraints = {
+        "velocity": toppra.constraint.JointVelocityConstraint(_bounds(limits.velocity * scale)),
+        "acceleration": toppra.constraint.JointAccelerationConstraint(_bounds(limits.acceleration * scale)),
+    }
+    if np.isfinite(limits.effort).any():
+        constraints["effort"] = BatchedJointTorqueConstraint(robot.dynamics.inverse, _bounds(limits.effort * scale))
+    return constraints
+
+
+def _toppra(path: JointPath, constraints: list, grid: np.ndarray) -> toppra.algorithm.TOPPRA:
+    return toppra.algorithm.TOPPRA(constraints, path.spline, gridpoints=grid, solver_wrapper="seidel",
+                                   parametrizer="ParametrizeConstAccel")
+
+
+def _explain_infeasible(robot: Robot, path: JointPath, constraints: dict, grid: np.ndarray,
+                        limits: Limits, status: ParameterizationReturnCode) -> str:
+    """Which constraint makes the path impossible, and where (first gridpoint where it fails)."""
+    def where(i: int) -> str:
+        return f"at s = {grid[i]:.4g} of {path.length:.4g} (q = {np.array2string(path(grid[i:i + 1])[0], precision=4)})"
+
+    if "effort" in constraints:
+        static = robot.dynamics.inverse(path(grid), np.zeros((len(grid), robot.n)), np.zeros((len(grid), robot.n)))
+        over = np.abs(static) > limits.effort
+        if over.any():
+            i, j = np.unravel_index(int(np.argmax(over)), over.shape)
+            return (f"effort limit of joint {j + 1} ({limits.effort[j]:.4g}) is below the static (gravity) effort "
+                    f"{abs(static[i, j]):.4g} {where(i)}: no speed can hold it; raise the limit or move the path")
+    for name, constraint in constraints.items():
+        feasible = _toppra(path, [constraint], grid).compute_feasible_sets()
+        if np.isnan(feasible).any():
+            return f"{name} limits cannot be met {where(int(np.argmax(np.isnan(feasible).any(axis=1))))}"
+    feasible = _toppra(path, list(constraints.values()), grid).compute_feasible_sets()
+    if np.isnan(feasible).any():
+        i = int(np.argmax(np.isnan(feasible).any(axis=1)))
+        return f"the {' + '.join(constraints)} limits together cannot be met {where(i)}"
+    return (f"TOPPRA status {status.name}: the path's velocity sets are not controllable with "
+            f"{len(grid)} gridpoints (each limit alone is feasible); try a smoother path")
+
+
+def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: int = DEFAULT_GRIDPOINTS,
+                  margin: float = DEFAULT_MARGIN) -> PathTiming:
+    """TOPPRA's time-optimal rest-to-rest timing of ``path`` under ``limits`` shrunk by ``margin``.
+
+    Raises:
+        SolverError: the path is infeasible; the message names the constraint and where.
+    """
+    if limits.velocity.shape != (robot.n,):
+        raise InputError(f"limits are for {limits.velocity.size} joints, {robot.name} has {robot.n}")
+    if not 0 <= margin < 1:
+        raise InputError(f"margin {margin} must be in [0, 1): the share the limits given to TOPPRA are shrunk by")
+    n_grid = max(int(gridpoints), 2 * (len(path.s_knots) - 1) + 1)
+    grid = np.linspace(0.0, path.length, n_grid)
+    constraints = _constraints(robot, limits, 1.0 - margin)
+    algorithm = _toppra(path, list(constraints.values()), grid)
+    _, sd, _, _ = algorithm.compute_parameterization(0.0, 0.0, return_data=True)
+    status = algorithm.problem_data.return_code
+    if status != ParameterizationReturnCode.Ok or sd is None or np.isnan(sd).any():
+        raise SolverError("TOPPRA found no feasible timing: "
+                          + _explain_infeasible(robot, path, constraints, grid, limits, status))
+    return PathTiming.from_speeds(path, grid, sd)
+
+
+KINEMATIC_AND_EFFORT = ("velocity limits", "acceleration limits", "effort limits")
+
+
+def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
+               gridpoints: int = DEFAULT_GRIDPOINTS, margin: float = DEFAULT_MARGIN) -> MotionLaw:
+    """The time-optimal motion law along the waypoints ``path`` (K, n), rest to rest.
+
+    Args:
+        limits: velocity, acceleration and effort limits (jerk is not limited by TOPPRA).
+        zone: if given, the interpolated path is kept inside it (and the law is checked).
+        dt: sample period, s.
+        gridpoints: the smallest TOPPRA grid (see the module docstring for the rule).
+        margin: share by which the limits given to TOPPRA are shrunk.
+
+    Raises:
+        InputError: bad path or options, or the path cannot be interpolated inside the zone.
+        SolverError: TOPPRA infeasible (which limit, where), or the limits still exceeded
+            between gridpoints at MAX_GRIDPOINTS.
+    """
+    _check_dt(dt)
+    joint_path = interpolate_path(robot, path, zone)
+    n_grid = gridpoints
+    while True:
+        timing = toppra_timing(robot, joint_path, limits, gridpoints=n_grid, margin=margin)
+        law = MotionLaw.from_samples(robot, *timing.sample(dt), method="toppra", limits=limits, zone=zone,
+                                     info={"gridpoints": len(timing.s), "margin": margin,
+                                           "knots_inserted": joint_path.inserted,
+                                           "unrounded_duration": timing.duration})
+        report = law.check(robot, limits, zone)
+        over = [f for f in report.findings if f.name in KINEMATIC_AND_EFFORT and not f.ok]
+        if not over:
+            _raise_on_geometry(report)
+            return law
+        if 2 * len(timing.s) > MAX_GRIDPOINTS:
+            raise SolverError(f"TOPPRA's law exceeds a limit between gridpoints even with {len(timing.s)} "
+                              f"gridpoints: {over[0].line()}; raise margin (now {margin})")
+        n_grid = 2 * len(timing.s)
+
+
+def _raise_on_geometry(report) -> None:
+    for name in ("joint ranges", "zone"):
+        if name in [f.name for f in report.findings] and not report[name].ok:
+            raise SolverError(f"the sampled law leaves {name} between the interpolation's check points: "
+                              f"{report[name].line()}; give a denser path")
+
+
+def _check_dt(dt: float) -> None:
+    if not (np.isfinite(dt) and 0 < dt <= 0.1):
+        raise InputError(f"sample period dt = {dt} s must be in (0, 0.1] (controllers run at 1–10 ms)")
+
+
+# ---------------------------------------------------------------------------------------- Ruckig
+RUCKIG_SLOWDOWN = 0.8
+RUCKIG_MAX_ATTEMPTS = 12
+_RUCKIG_OK = (ruckig.Result.Working, ruckig.Result.Finished)
+
+
+def reference_limits(limits: Limits, speed: float) -> Limits:
+    """Limits for the TOPPRA reference a jerk-limited follower can track at ``speed`` (0, 1]:
+    accelerations speed²·a_max (at most √(j_max·v_max), so that braking fits), velocities
+    speed·v_max but low enough that a state at the reference's (v, a) can still stop
+    accelerating within v_max: v ≤ v_max − a²/(2 j_max), the condition Ruckig puts on targets."""
+    acceleration = np.minimum(speed ** 2 * limits.acceleration, np.sqrt(limits.jerk * limits.velocity))
+    velocity = np.minimum(speed * limits.velocity, limits.velocity - acceleration ** 2 / (2 * limits.jerk))
+    return replace(limits, velocity=velocity * (1 - 1e-6), acceleration=acceleration)
+
+
+def follow_reference(q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray, limits: Limits,
+                     dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """Ruckig tracking a moving target: at every period the target is the reference's state at
+    the next sample (position, velocity, acceleration; at rest once the reference ends) and one
+    jerk-limited step is taken towards it, until the final state is reached.
+
+    q_ref, qd_ref, qdd_ref: (M, n) reference at period dt. Returns q, q̇, q̈ (N, n) starting at
+    the reference's first position at rest, and how many steps needed Ruckig's unsynchronized
+    fallback (time synchronization can fail numerically on the last millimetres).
+    """
+    n = q_ref.shape[1]
+    otg = ruckig.Ruckig(n, dt)
+    inp, out = ruckig.InputParameter(n), ruckig.OutputParameter(n)
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = (limits.velocity.tolist(), limits.acceleration.tolist(),
+                                                            limits.jerk.tolist())
+    inp.current_position, inp.current_velocity, inp.current_acceleration = q_ref[0].tolist(), [0.0] * n, [0.0] * n
+    states = [(q_ref[0], np.zeros(n), np.zeros(n))]
+    last = len(q_ref) - 1
+    fallbacks = 0
+    for k in range(1, 100 * len(q_ref)):
+        j = min(k, last)
+        inp.target_position, inp.target_velocity = q_ref[j].tolist(), qd_ref[j].tolist()
+        inp.target_acceleration = qdd_ref[j].tolist() if j < last else [0.0] * n
+        try:
+            result = otg.update(inp, out)
+        except ruckig.RuckigError:
+            inp.synchronization = ruckig.Synchronization.No
+            result = otg.update(inp, out)
+            inp.synchronization = ruckig.Synchronization.Time
+            fallbacks += 1
+        if result not in _RUCKIG_OK:
+            raise SolverError(f"Ruckig failed with status {result.name} at step {k}: check that the limits are finite "
+                              "and positive")
+        states.append((np.array(out.new_position), np.array(out.new_velocity), np.array(out.new_acceleration)))
+        out.pass_to_input(inp)
+        if j == last and result == ruckig.Result.Finished:
+            q, qd, qdd = (np.array(x) for x in zip(*states))
+            return q, qd, qdd, fallbacks
+    raise SolverError(f"Ruckig did not reach the path's end within {100 * len(q_ref)} steps")
+
+
+def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
+               gridpoints: int = DEFAULT_GRIDPOINTS, tolerance: float | None = None,
+               progress: Callable[[str], None] | None = None) -> MotionLaw:
+    """A jerk-limited motion law following the waypoints ``path`` (K, n), rest to rest.
+
+    Scheme: a TOPPRA reference along the path under :func:`reference_limits` (and the effort
+    limits) is tracked by Ruckig (:func:`follow_reference`) under the true velocity,
+    acceleration and jerk limits. The follower lags the reference and so cuts its curves
+    slightly; the law's largest joint-space distance from the path is recorded in
+    ``info["max_deviation"]``. Wherever the law exceeds an effort limit, leaves a joint range
+    or the zone (or deviates more than ``tolerance``, if given), the reference is slowed
+    (speed × RUCKIG_SLOWDOWN) and followed again.
+
+    Raises:
+        InputError: bad path or options, or non-finite velocity/acceleration/jerk limits.
+        SolverError: still violating after RUCKIG_MAX_ATTEMPTS slowdowns (the message names
+            what), or the reference itself is infeasible (e.g. gravity alone exceeds an effort limit).
+    """
+    _check_dt(dt)
+    for name in ("velocity", "acceleration", "jerk"):
+        if not np.all(np.isfinite(getattr(limits, name))):
+            raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
+    joint_path = interpolate_path(robot, path, zone)
+    speed = 1.0
+    for attempt in range(1, RUCKIG_MAX_ATTEMPTS + 1):
+        reference = toppra_timing(robot, joint_path, reference_limits(limits, speed), gridpoints=gridpoints)
+        _, q_ref, qd_ref, qdd_ref = reference.sample(dt)
+        q, qd, qdd, fallbacks = follow_reference(q_ref, qd_ref, qdd_ref, limits, dt)
+        deviation = float(joint_path.deviation(q).max())
+        law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
+                                     zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
+                                                      "reference_duration": reference.duration,
+                                                      "attempts": attempt, "unsynchronized_steps": fallbacks,
+                                                      "gridpoints": len(reference.s),
+                                                      "knots_inserted": joint_path.inserted})
+        report = law.check(robot, limits, zone)
+        problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
+        if tolerance is not None and deviation > tolerance:
+            problems.append(f"deviation from the path {deviation:.4g} > tolerance {tolerance:.4g}")
+        if not problems:
+            return law
+        if progress is not None:
+            progress(f"ruckig: attempt {attempt} at speed {speed:.3f}: {problems[0]}; slowing the reference")
+        speed *= RUCKIG_SLOWDOWN
+    raise SolverError(f"the Ruckig law still fails after slowing the reference to speed {speed / RUCKIG_SLOWDOWN:.3f}: "
+                      f"{problems[0]}; loosen the limits or give a path farther from the boundary")

@@ -181,12 +181,12 @@ class MotionLaw:
         - ``jerk limits`` (when ``check_jerk``, default: for jerk-limited methods, i.e. "ruckig"):
           |Δq̈/Δt| ≤ jerk limit·(1 + LIMIT_RTOL).
         - ``zone``: every sample inside ``zone`` (``zone.contains``), when a zone is given.
-        - ``q̇ consistent with q``: per step, |Δq/Δt − mean of the two q̇| ≤ Δt·max|q̈|/4 (the
-          trapezoid rule's error bound when |q̈| stays below its sampled maximum), plus a
-          CONSISTENCY_RTOL share of max|q̇| for rounding.
+        - ``q̇ consistent with q``: per step, |Δq/Δt − mean of the two q̇| ≤ Δt·max|q̈|/2 (twice
+          the trapezoid rule's error bound Δt·max|q̈|/4), plus 1e-9·max|q̇| for rounding.
         - ``q̈ consistent with q̇``: per step, Δq̇/Δt lies between the two sampled q̈ (true when
-          q̈ moves monotonically within a step, as it does for jumps and ramps), widened by
-          CONSISTENCY_RTOL·max|q̈|.
+          q̈ moves monotonically within a step, as across TOPPRA's jumps), widened by
+          CONSISTENCY_RTOL·max|q̈| for non-monotone moves within a step (Ruckig's jerk can
+          switch sign inside a period: up to j_max·Δt/4, 0.25 % of a_max with the defaults).
         - ``τ = inverse dynamics``: |τ − ID(q, q̇, q̈)| ≤ TAU_RTOL·(1 + max|ID|) per joint.
         """
         findings = [self._check_model(robot)]
@@ -232,7 +232,7 @@ class MotionLaw:
         steps = np.diff(self.t)[:, None]
         slope_q = np.diff(self.q, axis=0) / steps
         mean_qd = 0.5 * (self.qd[1:] + self.qd[:-1])
-        bound_v = steps * np.abs(self.qdd).max(axis=0) / 4 + CONSISTENCY_RTOL * np.abs(self.qd).max(axis=0) + 1e-12
+        bound_v = steps * np.abs(self.qdd).max(axis=0) / 2 + 1e-9 * np.abs(self.qd).max(axis=0) + 1e-12
         velocity = _worst_finding("qd consistent with q", np.abs(slope_q - mean_qd) - bound_v, 0.0, self.t)
 
         slope_qd = np.diff(self.qd, axis=0) / steps

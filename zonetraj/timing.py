@@ -94,8 +94,8 @@ class PathTiming:
     def duration(self) -> float:
         return float(self.t[-1])
 
-    def sample(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """t (M,), q, q̇, q̈ (M, n) at period dt. The duration is rounded up to a whole number of
+    def parameter(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """t, s, ṡ, s̈ (M,) at period dt. The duration is rounded up to a whole number of
         periods by slowing the whole law uniformly (by less than dt/duration), which keeps every
         limit: velocities and accelerations shrink, efforts move towards the static ones."""
         periods = max(1, math.ceil(self.duration / dt - 1e-9))
@@ -106,10 +106,20 @@ class PathTiming:
         h = tau - self.t[i]
         s = np.clip(self.s[i] + self.sd[i] * h + 0.5 * self.u[i] * h ** 2, self.s[i], self.s[i + 1])
         sd = np.maximum(self.sd[i] + self.u[i] * h, 0.0) * slow
-        sdd = self.u[i] * slow ** 2
         s[-1], sd[-1] = self.s[-1], self.sd[-1] * slow
-        ps, pss = self.path(s, 1), self.path(s, 2)
-        return t, self.path(s), ps * sd[:, None], ps * sdd[:, None] + pss * (sd ** 2)[:, None]
+        return t, s, sd, self.u[i] * slow ** 2
+
+    def sample(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """t (M,), q, q̇, q̈ (M, n) at period dt (see :meth:`parameter`)."""
+        t, s, sd, sdd = self.parameter(dt)
+        return (t, *joint_motion(self.path, s, sd, sdd))
+
+
+def joint_motion(path: JointPath, s: np.ndarray, sd: np.ndarray,
+                 sdd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, q̇ = p′ṡ, q̈ = p′s̈ + p″ṡ² (M, n) along ``path`` for the path motion s, ṡ, s̈ (M,)."""
+    ps, pss = path(s, 1), path(s, 2)
+    return path(s), ps * sd[:, None], ps * sdd[:, None] + pss * (sd ** 2)[:, None]
 
 
 def _bounds(values: np.ndarray) -> np.ndarray:
@@ -232,8 +242,11 @@ def _check_dt(dt: float) -> None:
 
 
 # ---------------------------------------------------------------------------------------- Ruckig
-RUCKIG_SLOWDOWN = 0.8
-RUCKIG_MAX_ATTEMPTS = 12
+RUCKIG_SLOWDOWN = 0.9
+WINDOW_GROWTH = 1.5
+RUCKIG_MAX_ATTEMPTS = 20
+# Largest joint-space distance (rad and m mixed) the Ruckig law may keep from the path by default.
+DEFAULT_DEVIATION_TOLERANCE = 1e-3
 _RUCKIG_OK = (ruckig.Result.Working, ruckig.Result.Finished)
 
 
@@ -247,15 +260,38 @@ def reference_limits(limits: Limits, speed: float) -> Limits:
     return replace(limits, velocity=velocity * (1 - 1e-6), acceleration=acceleration)
 
 
+def moving_average(values: np.ndarray, window: int, before: float, after: float) -> np.ndarray:
+    """The causal moving average over ``window`` samples of ``values`` (M,) held at ``before``
+    before the start and ``after`` after the end: (M + window − 1,)."""
+    padded = np.concatenate([np.full(window - 1, before), values, np.full(window - 1, after)])
+    return np.convolve(padded, np.full(window, 1.0 / window), mode="valid")
+
+
+def smoothed_reference(path: JointPath, timing: PathTiming, window: float,
+                       dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """TOPPRA's path motion s(t) averaged over a sliding ``window`` (s), as joint motion q, q̇,
+    q̈ (M, n).
+
+    TOPPRA's s̈ is bang-bang: its jumps would need infinite jerk. The moving average of s(t)
+    keeps the motion on the path (only its timing changes, ``window`` seconds longer) and turns
+    each jump Δs̈ into a ramp of slope Δs̈/window.
+    """
+    _, s, sd, sdd = timing.parameter(dt)
+    samples = max(1, math.ceil(window / dt - 1e-9))
+    return joint_motion(path, moving_average(s, samples, s[0], s[-1]), moving_average(sd, samples, 0.0, 0.0),
+                        moving_average(sdd, samples, 0.0, 0.0))
+
+
 def follow_reference(q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray, limits: Limits,
                      dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """Ruckig tracking a moving target: at every period the target is the reference's state at
     the next sample (position, velocity, acceleration; at rest once the reference ends) and one
-    jerk-limited step is taken towards it, until the final state is reached.
+    jerk-limited step is taken towards it, until the final state is reached. Target states are
+    clipped to what Ruckig accepts (|a| ≤ a_max, |v| ≤ v_max − a²/(2 j_max)).
 
     q_ref, qd_ref, qdd_ref: (M, n) reference at period dt. Returns q, q̇, q̈ (N, n) starting at
     the reference's first position at rest, and how many steps needed Ruckig's unsynchronized
-    fallback (time synchronization can fail numerically on the last millimetres).
+    fallback (time synchronization can fail numerically on the last micrometres).
     """
     n = q_ref.shape[1]
     otg = ruckig.Ruckig(n, dt)
@@ -263,13 +299,17 @@ def follow_reference(q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray,
     inp.max_velocity, inp.max_acceleration, inp.max_jerk = (limits.velocity.tolist(), limits.acceleration.tolist(),
                                                             limits.jerk.tolist())
     inp.current_position, inp.current_velocity, inp.current_acceleration = q_ref[0].tolist(), [0.0] * n, [0.0] * n
+    target_acc = np.clip(qdd_ref, -limits.acceleration, limits.acceleration) * (1 - 1e-9)
+    target_acc[-1] = 0.0
+    speed_room = (limits.velocity - target_acc ** 2 / (2 * limits.jerk)) * (1 - 1e-9)
+    target_vel = np.clip(qd_ref, -speed_room, speed_room)
     states = [(q_ref[0], np.zeros(n), np.zeros(n))]
     last = len(q_ref) - 1
     fallbacks = 0
     for k in range(1, 100 * len(q_ref)):
         j = min(k, last)
-        inp.target_position, inp.target_velocity = q_ref[j].tolist(), qd_ref[j].tolist()
-        inp.target_acceleration = qdd_ref[j].tolist() if j < last else [0.0] * n
+        inp.target_position, inp.target_velocity = q_ref[j].tolist(), target_vel[j].tolist()
+        inp.target_acceleration = target_acc[j].tolist()
         try:
             result = otg.update(inp, out)
         except ruckig.RuckigError:
@@ -289,17 +329,19 @@ def follow_reference(q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray,
 
 
 def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
-               gridpoints: int = DEFAULT_GRIDPOINTS, tolerance: float | None = None,
+               gridpoints: int = DEFAULT_GRIDPOINTS, tolerance: float | None = DEFAULT_DEVIATION_TOLERANCE,
                progress: Callable[[str], None] | None = None) -> MotionLaw:
     """A jerk-limited motion law following the waypoints ``path`` (K, n), rest to rest.
 
     Scheme: a TOPPRA reference along the path under :func:`reference_limits` (and the effort
-    limits) is tracked by Ruckig (:func:`follow_reference`) under the true velocity,
-    acceleration and jerk limits. The follower lags the reference and so cuts its curves
-    slightly; the law's largest joint-space distance from the path is recorded in
-    ``info["max_deviation"]``. Wherever the law exceeds an effort limit, leaves a joint range
-    or the zone (or deviates more than ``tolerance``, if given), the reference is slowed
-    (speed × RUCKIG_SLOWDOWN) and followed again.
+    limits) is smoothed (:func:`smoothed_reference`, first window max(a_max/j_max): an
+    acceleration step then ramps at j_max) and tracked by Ruckig (:func:`follow_reference`)
+    under the true velocity, acceleration and jerk limits, so those hold exactly. Where the
+    reference still asks for more jerk than allowed, the follower lags and cuts corners; the
+    law's largest joint-space distance from the path is recorded in ``info["max_deviation"]``.
+    If the law exceeds an effort limit, the reference is slowed (speed × RUCKIG_SLOWDOWN); if
+    it leaves a joint range or the zone, or deviates more than ``tolerance`` (rad and m mixed;
+    None: any deviation), the window grows (× WINDOW_GROWTH); then it is followed again.
 
     Raises:
         InputError: bad path or options, or non-finite velocity/acceleration/jerk limits.
@@ -311,26 +353,34 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         if not np.all(np.isfinite(getattr(limits, name))):
             raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
     joint_path = interpolate_path(robot, path, zone)
-    speed = 1.0
+    speed, window = 1.0, float(np.max(limits.acceleration / limits.jerk))
     for attempt in range(1, RUCKIG_MAX_ATTEMPTS + 1):
         reference = toppra_timing(robot, joint_path, reference_limits(limits, speed), gridpoints=gridpoints)
-        _, q_ref, qd_ref, qdd_ref = reference.sample(dt)
-        q, qd, qdd, fallbacks = follow_reference(q_ref, qd_ref, qdd_ref, limits, dt)
+        q, qd, qdd, fallbacks = follow_reference(*smoothed_reference(joint_path, reference, window, dt), limits, dt)
         deviation = float(joint_path.deviation(q).max())
         law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
                                      zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
                                                       "reference_duration": reference.duration,
-                                                      "attempts": attempt, "unsynchronized_steps": fallbacks,
+                                                      "smoothing_window": window, "attempts": attempt,
+                                                      "unsynchronized_steps": fallbacks,
                                                       "gridpoints": len(reference.s),
                                                       "knots_inserted": joint_path.inserted})
         report = law.check(robot, limits, zone)
+        overloaded = not report["effort limits"].ok
         problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
         if tolerance is not None and deviation > tolerance:
             problems.append(f"deviation from the path {deviation:.4g} > tolerance {tolerance:.4g}")
         if not problems:
             return law
+        if overloaded:
+            speed *= RUCKIG_SLOWDOWN
+        elif window * WINDOW_GROWTH > reference.duration:
+            break  # a window longer than the motion smooths nothing more
+        else:
+            window *= WINDOW_GROWTH
         if progress is not None:
-            progress(f"ruckig: attempt {attempt} at speed {speed:.3f}: {problems[0]}; slowing the reference")
-        speed *= RUCKIG_SLOWDOWN
-    raise SolverError(f"the Ruckig law still fails after slowing the reference to speed {speed / RUCKIG_SLOWDOWN:.3f}: "
-                      f"{problems[0]}; loosen the limits or give a path farther from the boundary")
+            progress(f"ruckig: attempt {attempt}: {problems[0]}; next: reference speed {speed:.3f}, "
+                     f"smoothing window {window:.3f} s")
+    raise SolverError(f"the Ruckig law still fails after {attempt} attempts (reference speed "
+                      f"{speed:.3f}, smoothing window {window:.3f} s): {problems[0]}; loosen the limits or the "
+                      "tolerance, or give a path farther from the boundary")

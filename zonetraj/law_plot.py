@@ -1,0 +1,53 @@
+"""The figure of a motion law: q, q̇, q̈ and τ against t, with the joint ranges and limits drawn."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after choosing the headless backend)
+import numpy as np  # noqa: E402
+
+from zonetraj.limits import Limits  # noqa: E402
+from zonetraj.motion import MotionLaw  # noqa: E402
+from zonetraj.robot import Robot  # noqa: E402
+
+
+def plot_law(law: MotionLaw, robot: Robot, path: str | Path, limits: Limits | None = None) -> Path:
+    """Write a PNG of ``law`` to ``path`` (atomically) and return the path.
+
+    Each joint has one colour; its joint range (q panel) and its velocity, acceleration and
+    effort limits (±, dashed) are drawn in the same colour.
+    """
+    limits = limits if limits is not None else law.limits
+    units = ["rad" if t == "hinge" else "m" for t in robot.joint_types]
+    panels = [("q", law.q, None, ""), ("q̇", law.qd, "velocity", "/s"), ("q̈", law.qdd, "acceleration", "/s²"),
+              ("τ", law.tau, "effort", "")]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 10), sharex=True)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, (symbol, values, limit_name, suffix) in zip(axes, panels):
+        for j in range(law.n):
+            colour = colours[j % len(colours)]
+            unit = ("N·m" if units[j] == "rad" else "N") if symbol == "τ" else units[j] + suffix
+            ax.plot(law.t, values[:, j], color=colour, lw=1.2, label=f"{robot.joint_names[j]} [{unit}]")
+            bound = robot.bounds[j] if limit_name is None else (
+                None if limits is None else np.array([-1, 1]) * getattr(limits, limit_name)[j])
+            if bound is not None and np.all(np.isfinite(bound)):
+                for b in bound:
+                    ax.axhline(b, color=colour, lw=0.8, ls="--", alpha=0.7)
+        ax.set_ylabel(symbol)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7, ncol=law.n)
+    axes[0].set_title(f"{law.method} motion law, {law.duration:.3f} s, {law.t.size} samples "
+                      f"(dashed: joint ranges / ± limits)")
+    axes[-1].set_xlabel("t [s]")
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(f".{path.name}.tmp")
+    fig.savefig(partial, dpi=110, format="png")
+    plt.close(fig)
+    partial.replace(path)
+    return path

@@ -12,7 +12,7 @@ from __future__ import annotations
 import csv
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -217,7 +217,9 @@ class MotionLaw:
             return Finding("joint ranges", False, math.inf, RANGE_ATOL, "joint count differs")
         bounds = robot.bounds
         excess = np.maximum(bounds[:, 0] - self.q, self.q - bounds[:, 1])
-        return _worst_finding("joint ranges", excess, RANGE_ATOL, self.t)
+        k, j = np.unravel_index(int(np.argmax(excess)), excess.shape)
+        return Finding("joint ranges", bool(excess[k, j] <= RANGE_ATOL), float(excess[k, j]), RANGE_ATOL,
+                       f"(rad or m past the range, < 0: inside) at t = {self.t[k]:.4f} s, joint {j + 1}")
 
     def _check_zone(self, zone: ZoneLike) -> Finding:
         inside = np.asarray(zone.contains(self.q), dtype=bool)
@@ -232,23 +234,25 @@ class MotionLaw:
         steps = np.diff(self.t)[:, None]
         slope_q = np.diff(self.q, axis=0) / steps
         mean_qd = 0.5 * (self.qd[1:] + self.qd[:-1])
-        bound_v = steps * np.abs(self.qdd).max(axis=0) / 2 + 1e-9 * np.abs(self.qd).max(axis=0) + 1e-12
-        velocity = _worst_finding("qd consistent with q", np.abs(slope_q - mean_qd) - bound_v, 0.0, self.t)
-
+        allowed_v = steps * np.abs(self.qdd).max(axis=0) / 2 + 1e-9 * np.abs(self.qd).max(axis=0) + 1e-12
+        velocity = _ratio_finding("qd consistent with q", np.abs(slope_q - mean_qd) / allowed_v, self.t,
+                                  "(residual / allowance)")
         slope_qd = np.diff(self.qd, axis=0) / steps
         low = np.minimum(self.qdd[1:], self.qdd[:-1])
         high = np.maximum(self.qdd[1:], self.qdd[:-1])
         widen = CONSISTENCY_RTOL * np.abs(self.qdd).max(axis=0) + 1e-12
-        outside = np.maximum(low - slope_qd, slope_qd - high) - widen
-        acceleration = _worst_finding("qdd consistent with qd", outside, 0.0, self.t)
+        outside = np.maximum(np.maximum(low - slope_qd, slope_qd - high), 0.0)
+        acceleration = _ratio_finding("qdd consistent with qd", outside / widen, self.t,
+                                      "(distance outside the bracket / allowance)")
         return [velocity, acceleration]
 
     def _check_dynamics(self, robot: Robot) -> Finding:
         if robot.n != self.n:
-            return Finding("tau = inverse dynamics", False, math.inf, 0.0, "joint count differs")
+            return Finding("tau = inverse dynamics", False, math.inf, 1.0, "joint count differs")
         expected = robot.dynamics.inverse(self.q, self.qd, self.qdd)
-        bound = TAU_RTOL * (1 + np.abs(expected).max(axis=0))
-        return _worst_finding("tau = inverse dynamics", np.abs(self.tau - expected) - bound, 0.0, self.t)
+        allowed = TAU_RTOL * (1 + np.abs(expected).max(axis=0))
+        return _ratio_finding("tau = inverse dynamics", np.abs(self.tau - expected) / allowed, self.t,
+                              "(residual / allowance)")
 
     # ------------------------------------------------------------------ files
     def metadata(self) -> dict[str, Any]:
@@ -273,18 +277,15 @@ class MotionLaw:
 
 def _limit_finding(name: str, magnitude: np.ndarray, limit: np.ndarray, t: np.ndarray) -> Finding:
     """|x| ≤ limit·(1 + LIMIT_RTOL), worst as a ratio |x|/limit."""
-    ratio = magnitude / limit
+    finding = _ratio_finding(name, magnitude / limit, t, "(ratio to limit)")
+    return replace(finding, ok=finding.worst <= 1 + LIMIT_RTOL, bound=1 + LIMIT_RTOL)
+
+
+def _ratio_finding(name: str, ratio: np.ndarray, t: np.ndarray, what: str) -> Finding:
+    """``ratio`` (N, n) of a quantity to what it may reach must stay ≤ 1."""
     k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     worst = float(ratio[k, j])
-    return Finding(name, worst <= 1 + LIMIT_RTOL, worst, 1 + LIMIT_RTOL,
-                   f"(ratio to limit) at t = {t[k]:.4f} s, joint {j + 1}")
-
-
-def _worst_finding(name: str, excess: np.ndarray, bound: float, t: np.ndarray) -> Finding:
-    """``excess`` (N, n) must stay ≤ ``bound`` everywhere."""
-    k, j = np.unravel_index(int(np.argmax(excess)), excess.shape)
-    worst = float(excess[k, j])
-    return Finding(name, worst <= bound, worst, bound, f"at t = {t[k]:.4f} s, joint {j + 1}")
+    return Finding(name, worst <= 1.0, worst, 1.0, f"{what} at t = {t[k]:.4f} s, joint {j + 1}")
 
 
 def load_law(path: str | Path, sidecar: str | Path | None = None) -> MotionLaw:
@@ -295,6 +296,8 @@ def load_law(path: str | Path, sidecar: str | Path | None = None) -> MotionLaw:
             is not a finite number, t not increasing) name the line.
     """
     path = Path(path)
+    if not path.is_file():
+        raise InputError(f"law file {path} not found")
     sidecar = Path(sidecar) if sidecar is not None else path.with_suffix(".json")
     meta = _read_sidecar(sidecar)
     table = _read_table(path, int(meta["joints"]))
@@ -325,8 +328,6 @@ def _read_sidecar(sidecar: Path) -> dict[str, Any]:
 
 def _read_table(path: Path, n: int) -> np.ndarray:
     """The CSV's numbers as (N, 1 + 4n), checked line by line."""
-    if not path.is_file():
-        raise InputError(f"law file {path} not found")
     expected = csv_header(n)
     rows: list[list[float]] = []
     with path.open(newline="") as handle:

@@ -1,0 +1,51 @@
+"""Constraint violations of a motion, by group, each relative to the constraint's own scale.
+
+Groups: ``joint_range`` (fraction of the joint's range), ``velocity``, ``acceleration``,
+``effort`` (fractions of the limit), ``dynamics`` (|τ − inverse(q, q̇, q̈)| as a fraction of
+the effort limit, or in N·m/N where unlimited), ``boundary`` (rest-to-rest and endpoint
+mismatch, in rad/m and rad/s, m/s) and ``zone`` (in the units of g). 0 means satisfied.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from zonetraj.limits import Limits
+from zonetraj.robot import Robot
+from zonetraj.zone_modes import ZoneConstraint
+
+
+def _excess(values: np.ndarray, limit: np.ndarray) -> float:
+    """Largest (|value| − limit)/limit over samples and joints, ≥ 0; joints with inf limit ignored."""
+    finite = np.isfinite(limit)
+    if not finite.any():
+        return 0.0
+    return float(max(0.0, ((np.abs(values[:, finite]) - limit[finite]) / limit[finite]).max()))
+
+
+def violations(robot: Robot, limits: Limits, fractions: np.ndarray, q: np.ndarray, qd: np.ndarray,
+               qdd: np.ndarray, tau: np.ndarray, zone_constraint: ZoneConstraint | None,
+               start: np.ndarray, goal: np.ndarray) -> dict[str, float]:
+    """Violations by group (see module docstring) of samples at time fractions (K,) with q, qd,
+    qdd, tau (K, n). Boundary conditions are checked at the samples with fraction 0 and 1."""
+    lo, hi = robot.bounds.T
+    width = hi - lo
+    result = {
+        "joint_range": float(max(0.0, (np.maximum(lo - q, q - hi) / width).max())),
+        "velocity": _excess(qd, limits.velocity),
+        "acceleration": _excess(qdd, limits.acceleration),
+        "effort": _excess(tau, limits.effort),
+    }
+    scale = np.where(np.isfinite(limits.effort), limits.effort, 1.0)
+    result["dynamics"] = float((np.abs(tau - robot.dynamics.inverse(q, qd, qdd)) / scale).max())
+    first, last = np.argmin(fractions), np.argmax(fractions)
+    result["boundary"] = float(max(np.abs(q[first] - start).max(), np.abs(q[last] - goal).max(),
+                                   np.abs(qd[first]).max(), np.abs(qd[last]).max()))
+    result["zone"] = 0.0 if zone_constraint is None else float(zone_constraint.violation(fractions, q).max())
+    return result
+
+
+def most_violated(groups: dict[str, float]) -> tuple[str, float]:
+    """The group with the largest violation and its value."""
+    name = max(groups, key=groups.get)
+    return name, groups[name]

@@ -1,0 +1,75 @@
+"""How a planning mode turns the zone into bounds on g(q(t)) along the motion.
+
+The zone's g (``zonetraj.zones.Zone.g``) is ≤ 0 inside. At each time fraction f = t/T the
+constraint is lower(f) ≤ g(q(t)) ≤ upper(f):
+
+- ``inside``: upper = −margin, lower = −∞ — the whole motion stays in the zone.
+- ``outside``: the motion is forced through the complement of the zone. Start and goal may lie
+  in the zone, so the complement cannot be required at the ends; instead g must rise out of
+  the zone no slower than a linear ramp. With φ = ``exit_fraction`` (0 < φ ≤ ½), gₛ = min(g(start),
+  margin), g_g = min(g(goal), margin), rₛ(f) = max(0, 1 − f/φ) and r_g(f) = max(0, 1 − (1 − f)/φ):
+
+      lower(f) = margin + (gₛ − margin)·rₛ(f) + (g_g − margin)·r_g(f),   upper = +∞
+
+  so for φT ≤ t ≤ (1 − φ)T the arm is outside the zone by at least ``margin``, and in the
+  first and last φT it may only be as deep in the zone as the ramp from its endpoint allows.
+- ``free`` and ``naive``: no zone constraint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from zonetraj.errors import InputError
+
+MODES = ("inside", "free", "outside", "naive")
+ZONE_MODES = ("inside", "outside")
+
+
+@dataclass(frozen=True)
+class ZoneConstraint:
+    """The bounds on g of :mod:`zonetraj.zone_modes` for one planning problem.
+
+    ``zone`` implements the Zone interface (``g``, ``g_expr``); ``g_start``/``g_goal`` are g at
+    the endpoints; ``margin`` and g are in the zone's units of g.
+    """
+
+    zone: object
+    mode: str
+    margin: float
+    exit_fraction: float
+    g_start: float
+    g_goal: float
+
+    def __post_init__(self) -> None:
+        if self.mode not in ZONE_MODES:
+            raise InputError(f"zone constraint mode {self.mode!r} must be one of {ZONE_MODES}")
+        if not 0 < self.exit_fraction <= 0.5:
+            raise InputError(f"exit_fraction {self.exit_fraction} must be in (0, 0.5]")
+        if not (np.isfinite(self.margin) and self.margin >= 0):
+            raise InputError(f"zone margin {self.margin} must be a finite number ≥ 0")
+
+    def bounds(self, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) bounds on g at time fractions t/T, each shaped like ``fractions``."""
+        f = np.asarray(fractions, dtype=float)
+        if self.mode == "inside":
+            return np.full(f.shape, -np.inf), np.full(f.shape, -self.margin)
+        ramp_start = np.maximum(0.0, 1 - f / self.exit_fraction)
+        ramp_goal = np.maximum(0.0, 1 - (1 - f) / self.exit_fraction)
+        m = self.margin
+        lower = m + (min(self.g_start, m) - m) * ramp_start + (min(self.g_goal, m) - m) * ramp_goal
+        return lower, np.full(f.shape, np.inf)
+
+    def violation(self, fractions: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """(K,) how far g(q) lies beyond its bounds at each sample (0 where it holds); q (K, n)."""
+        lower, upper = self.bounds(fractions)
+        g = np.asarray(self.zone.g(q), dtype=float)
+        return np.maximum.reduce([lower - g, g - upper, np.zeros_like(g)])
+
+    def g_function(self, n: int) -> ca.Function:
+        """CasADi Function q (n, 1) → g (1, 1), from the zone's symbolic g."""
+        q = ca.SX.sym("q", n)
+        return ca.Function("zt_zone_g", [q], [self.zone.g_expr(q)])

@@ -1,7 +1,8 @@
 """A smooth joint-space path through waypoints that stays in the joint ranges and the zone.
 
-The waypoints are joined by a C² cubic spline q = p(s) in the chord-length parameter s (the
-cumulative joint-space distance between waypoints, mixed rad and m, so |p'(s)| ≈ 1). A cubic
+The waypoints (thinned to a spacing of at least MIN_SPACING_FRACTION of the path's length) are
+joined by a C² cubic spline q = p(s) in the chord-length parameter s (the cumulative joint-space
+distance between waypoints, mixed rad and m, so |p'(s)| ≈ 1). A cubic
 spline can overshoot between waypoints — past a joint range when waypoints sit on it, or out of
 a curved zone — so the spline is checked densely (CHECKS_PER_INTERVAL points inside every knot
 interval) and, wherever it leaves, the midpoint of the straight segment between the two
@@ -24,8 +25,10 @@ from zonetraj.robot import Robot
 
 CHECKS_PER_INTERVAL = 16
 MAX_REFINEMENTS = 8
-# Waypoints closer than this (joint-space norm) are one waypoint: a spline needs distinct knots.
-DUPLICATE_DISTANCE = 1e-9
+# A waypoint closer than this fraction of the path's length to the previous one kept is dropped:
+# planners sample densely near the rest ends (1e-5 apart), and a spline through knots that close
+# turns the waypoints' rounding into third derivatives of 1e6 and more, i.e. jerk spikes.
+MIN_SPACING_FRACTION = 1e-3
 # Resolution of the polyline used to measure distances to the path.
 DEVIATION_SAMPLES_PER_INTERVAL = 32
 
@@ -36,7 +39,7 @@ class JointPath:
 
     Attributes:
         spline: toppra's cubic spline p(s), s in [0, length].
-        knots: (K, n) the knots (the given waypoints plus inserted midpoints), rad or m.
+        knots: (K, n) the knots (the given waypoints, thinned, plus inserted midpoints), rad or m.
         s_knots: (K,) their path parameters.
         inserted: how many midpoints the overshoot refinement inserted.
     """
@@ -95,17 +98,25 @@ def _outside(robot: Robot, zone: ZoneLike | None, q: np.ndarray) -> tuple[np.nda
 
 
 def _distinct_waypoints(robot: Robot, path: np.ndarray) -> np.ndarray:
+    """The waypoints checked for shape and thinned to MIN_SPACING_FRACTION (first and last kept exactly)."""
     path = np.asarray(path, dtype=float)
     if path.ndim != 2 or path.shape[1] != robot.n:
         raise InputError(f"a path is a (K, n) array of waypoints with n = {robot.n} joints for {robot.name}, "
                          f"got shape {path.shape}")
     if not np.all(np.isfinite(path)):
         raise InputError("the path holds NaN or inf: give finite waypoints")
-    keep = np.concatenate([[True], np.linalg.norm(np.diff(path, axis=0), axis=1) > DUPLICATE_DISTANCE])
-    distinct = path[keep]
-    if len(distinct) < 2:
+    length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+    if length <= 1e-9:
         raise InputError("the path's waypoints are all the same configuration: a motion needs two distinct waypoints")
-    return distinct
+    spacing = MIN_SPACING_FRACTION * length
+    kept = [path[0]]
+    for q in path[1:-1]:
+        if np.linalg.norm(q - kept[-1]) >= spacing:
+            kept.append(q)
+    if len(kept) > 1 and np.linalg.norm(path[-1] - kept[-1]) < spacing:
+        kept.pop()  # the last waypoint is kept exactly; drop its too-close predecessor instead
+    kept.append(path[-1])
+    return np.array(kept)
 
 
 def interpolate_path(robot: Robot, path: np.ndarray, zone: ZoneLike | None = None) -> JointPath:

@@ -29,7 +29,7 @@ FORMAT_VERSION = 1
 LIMIT_RTOL = 1e-6
 RANGE_ATOL = 1e-6
 TAU_RTOL = 1e-8
-CONSISTENCY_RTOL = 1e-2
+CONSISTENCY_RTOL = 2e-2
 
 
 class ZoneLike(Protocol):
@@ -185,8 +185,10 @@ class MotionLaw:
           the trapezoid rule's error bound Δt·max|q̈|/4), plus 1e-9·max|q̇| for rounding.
         - ``q̈ consistent with q̇``: per step, Δq̇/Δt lies between the two sampled q̈ (true when
           q̈ moves monotonically within a step, as across TOPPRA's jumps), widened by
-          CONSISTENCY_RTOL·max|q̈| for non-monotone moves within a step (Ruckig's jerk can
-          switch sign inside a period: up to j_max·Δt/4, 0.25 % of a_max with the defaults).
+          CONSISTENCY_RTOL·max(max|q̈|, acceleration limit) for non-monotone moves within a step:
+          a jerk j there takes the mean out of the bracket by up to j·Δt/4 (Ruckig switching
+          its jerk's sign inside a period: 0.25 % of a_max with the default limits; the
+          path-curvature jerk before a TOPPRA jump: up to ~1 %).
         - ``τ = inverse dynamics``: |τ − ID(q, q̇, q̈)| ≤ TAU_RTOL·(1 + max|ID|) per joint.
         """
         findings = [self._check_model(robot)]
@@ -202,7 +204,10 @@ class MotionLaw:
                 findings.append(_limit_finding("jerk limits", np.abs(self.jerk), limits.jerk, self.t[:-1]))
         if zone is not None:
             findings.append(self._check_zone(zone))
-        findings.extend(self._check_consistency())
+        scale = np.abs(self.qdd).max(axis=0)
+        if limits is not None:
+            scale = np.maximum(scale, np.where(np.isfinite(limits.acceleration), limits.acceleration, 0.0))
+        findings.extend(self._check_consistency(scale))
         findings.append(self._check_dynamics(robot))
         return LawCheck(findings)
 
@@ -230,7 +235,7 @@ class MotionLaw:
         return Finding("zone", False, float(distance.max()), 0.0,
                        f"{int((~inside).sum())} samples outside, first at t = {self.t[k]:.4f} s, q = {self.q[k]}")
 
-    def _check_consistency(self) -> list[Finding]:
+    def _check_consistency(self, acceleration_scale: np.ndarray) -> list[Finding]:
         steps = np.diff(self.t)[:, None]
         slope_q = np.diff(self.q, axis=0) / steps
         mean_qd = 0.5 * (self.qd[1:] + self.qd[:-1])
@@ -240,7 +245,7 @@ class MotionLaw:
         slope_qd = np.diff(self.qd, axis=0) / steps
         low = np.minimum(self.qdd[1:], self.qdd[:-1])
         high = np.maximum(self.qdd[1:], self.qdd[:-1])
-        widen = CONSISTENCY_RTOL * np.abs(self.qdd).max(axis=0) + 1e-12
+        widen = CONSISTENCY_RTOL * acceleration_scale + 1e-12
         outside = np.maximum(np.maximum(low - slope_qd, slope_qd - high), 0.0)
         acceleration = _ratio_finding("qdd consistent with qd", outside / widen, self.t,
                                       "(distance outside the bracket / allowance)")

@@ -244,7 +244,8 @@ def _check_dt(dt: float) -> None:
 # ---------------------------------------------------------------------------------------- Ruckig
 RUCKIG_SLOWDOWN = 0.9
 WINDOW_GROWTH = 1.5
-RUCKIG_MAX_ATTEMPTS = 20
+MAX_WIDENINGS = 2
+RUCKIG_MAX_ATTEMPTS = 30
 # Largest joint-space distance (rad and m mixed) the Ruckig law may keep from the path by default.
 DEFAULT_DEVIATION_TOLERANCE = 1e-3
 _RUCKIG_OK = (ruckig.Result.Working, ruckig.Result.Finished)
@@ -261,10 +262,11 @@ def reference_limits(limits: Limits, speed: float) -> Limits:
 
 
 def moving_average(values: np.ndarray, window: int, before: float, after: float) -> np.ndarray:
-    """The causal moving average over ``window`` samples of ``values`` (M,) held at ``before``
-    before the start and ``after`` after the end: (M + window − 1,)."""
-    padded = np.concatenate([np.full(window - 1, before), values, np.full(window - 1, after)])
-    return np.convolve(padded, np.full(window, 1.0 / window), mode="valid")
+    """The moving average over ``window`` samples of ``values`` (M,) held at ``before`` before
+    the start and ``after`` after the end: (M + window,), from the all-``before`` average to the
+    all-``after`` one (so a smoothed motion starts and ends exactly at rest)."""
+    padded = np.concatenate([np.full(window, before), values, np.full(window, after)])
+    return np.convolve(padded, np.full(window, 1.0 / window), mode="valid")[:-1]
 
 
 def smoothed_reference(path: JointPath, timing: PathTiming, window: float,
@@ -334,14 +336,18 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
     """A jerk-limited motion law following the waypoints ``path`` (K, n), rest to rest.
 
     Scheme: a TOPPRA reference along the path under :func:`reference_limits` (and the effort
-    limits) is smoothed (:func:`smoothed_reference`, first window max(a_max/j_max): an
-    acceleration step then ramps at j_max) and tracked by Ruckig (:func:`follow_reference`)
-    under the true velocity, acceleration and jerk limits, so those hold exactly. Where the
-    reference still asks for more jerk than allowed, the follower lags and cuts corners; the
-    law's largest joint-space distance from the path is recorded in ``info["max_deviation"]``.
-    If the law exceeds an effort limit, the reference is slowed (speed × RUCKIG_SLOWDOWN); if
-    it leaves a joint range or the zone, or deviates more than ``tolerance`` (rad and m mixed;
-    None: any deviation), the window grows (× WINDOW_GROWTH); then it is followed again.
+    limits) is smoothed by a moving average of its path motion (:func:`smoothed_reference`;
+    window max(a_ref/j_max), the time a joint needs to ramp up to the reference's acceleration)
+    and then tracked by Ruckig (:func:`follow_reference`) under the true velocity,
+    acceleration and jerk limits, so those hold exactly. A reference whose jerk is within the
+    limits is followed to ~1e-6; one that is not makes the follower lag and cut corners, so
+    the reference's jerk is checked before it is followed. Each failure changes one knob and
+    the law is made again: a reference jerk above the limit, a law that leaves a joint range or
+    the zone, or deviates from the path by more than ``tolerance`` (rad and m mixed; None: any)
+    lengthens the window (× WINDOW_GROWTH, up to MAX_WIDENINGS times), and then slows the
+    reference (speed × RUCKIG_SLOWDOWN, or by the cube root of the jerk excess if that is
+    more: path-curvature jerk scales as speed³); a law over an effort limit slows the reference. The law's largest joint-space distance from the
+    path is ``info["max_deviation"]``.
 
     Raises:
         InputError: bad path or options, or non-finite velocity/acceleration/jerk limits.
@@ -353,34 +359,45 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         if not np.all(np.isfinite(getattr(limits, name))):
             raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
     joint_path = interpolate_path(robot, path, zone)
-    speed, window = 1.0, float(np.max(limits.acceleration / limits.jerk))
+    speed, widen = 1.0, 0
     for attempt in range(1, RUCKIG_MAX_ATTEMPTS + 1):
-        reference = toppra_timing(robot, joint_path, reference_limits(limits, speed), gridpoints=gridpoints)
-        q, qd, qdd, fallbacks = follow_reference(*smoothed_reference(joint_path, reference, window, dt), limits, dt)
-        deviation = float(joint_path.deviation(q).max())
-        law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
-                                     zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
-                                                      "reference_duration": reference.duration,
-                                                      "smoothing_window": window, "attempts": attempt,
-                                                      "unsynchronized_steps": fallbacks,
-                                                      "gridpoints": len(reference.s),
-                                                      "knots_inserted": joint_path.inserted})
-        report = law.check(robot, limits, zone)
-        overloaded = not report["effort limits"].ok
-        problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
-        if tolerance is not None and deviation > tolerance:
-            problems.append(f"deviation from the path {deviation:.4g} > tolerance {tolerance:.4g}")
-        if not problems:
-            return law
+        tracked = reference_limits(limits, speed)
+        reference = toppra_timing(robot, joint_path, tracked, gridpoints=gridpoints)
+        window = max(dt, float(np.max(tracked.acceleration / limits.jerk))) * WINDOW_GROWTH ** widen
+        q_ref, qd_ref, qdd_ref = smoothed_reference(joint_path, reference, window, dt)
+        jerk_ratio = float(np.max(np.abs(np.diff(qdd_ref, axis=0)) / dt / limits.jerk))
+        if jerk_ratio > 1.0:
+            problem, overloaded = f"the smoothed reference needs {jerk_ratio:.3g}× the jerk limit", False
+        else:
+            q, qd, qdd, fallbacks = follow_reference(q_ref, qd_ref, qdd_ref, limits, dt)
+            deviation = float(joint_path.deviation(q).max())
+            law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
+                                         zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
+                                                          "reference_duration": reference.duration,
+                                                          "smoothing_window": window, "attempts": attempt,
+                                                          "unsynchronized_steps": fallbacks,
+                                                          "gridpoints": len(reference.s),
+                                                          "knots_inserted": joint_path.inserted})
+            report = law.check(robot, limits, zone)
+            overloaded = not report["effort limits"].ok
+            problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
+            if tolerance is not None and deviation > tolerance:
+                problems.append(f"deviation from the path {deviation:.4g} > tolerance {tolerance:.4g}")
+            if not problems:
+                return law
+            problem = problems[0]
+        # Efforts grow with speed; jerk and corner cutting shrink with a longer window, and then with
+        # speed: the path-curvature jerk p‴ṡ³ + 3p″ṡs̈ scales as speed³.
         if overloaded:
             speed *= RUCKIG_SLOWDOWN
-        elif window * WINDOW_GROWTH > reference.duration:
-            break  # a window longer than the motion smooths nothing more
+        elif widen < MAX_WIDENINGS:
+            widen += 1
         else:
-            window *= WINDOW_GROWTH
+            speed *= min(RUCKIG_SLOWDOWN, 0.99 * max(jerk_ratio, 1.0) ** (-1 / 3))
+            widen = 0
         if progress is not None:
-            progress(f"ruckig: attempt {attempt}: {problems[0]}; next: reference speed {speed:.3f}, "
-                     f"smoothing window {window:.3f} s")
-    raise SolverError(f"the Ruckig law still fails after {attempt} attempts (reference speed "
-                      f"{speed:.3f}, smoothing window {window:.3f} s): {problems[0]}; loosen the limits or the "
-                      "tolerance, or give a path farther from the boundary")
+            progress(f"ruckig: attempt {attempt}: {problem}; next: reference speed {speed:.3f}, "
+                     f"window × {WINDOW_GROWTH ** widen:.3g}")
+    raise SolverError(f"the Ruckig law still fails after {RUCKIG_MAX_ATTEMPTS} attempts (reference speed down to "
+                      f"{speed / RUCKIG_SLOWDOWN:.3f}): {problem}; loosen the limits or the tolerance, or give a "
+                      "smoother path or one farther from the boundary")

@@ -9,7 +9,7 @@ from scipy.interpolate import CubicSpline
 
 from ellipse_zone import EllipseZone
 from zonetraj.errors import InputError, SolverError
-from zonetraj.interpolation import interpolate_path
+from zonetraj.interpolation import MIN_SPACING_FRACTION, interpolate_path
 from zonetraj.limits import Limits
 from zonetraj.motion import RANGE_ATOL
 from zonetraj.timing import DEFAULT_DEVIATION_TOLERANCE, BatchedJointTorqueConstraint, reference_limits, ruckig_law, toppra_law
@@ -77,6 +77,17 @@ def test_bad_paths_are_rejected_with_the_place(rpr3, path, zone, message):
         return
     with pytest.raises(InputError, match=message):
         interpolate_path(rpr3, path, zone)
+
+
+def test_dense_waypoints_are_thinned_and_the_path_still_passes_near_them(rpr3):
+    s = np.linspace(0, 1, 5001) ** 3  # clustered at the start, like a planner's rest-to-rest samples
+    dense = np.column_stack([0.5 + 2 * s, 0.2 * np.sin(np.pi * s), np.cos(np.pi * s)])
+    joint_path = interpolate_path(rpr3, dense)
+    assert len(joint_path.knots) <= 1 / MIN_SPACING_FRACTION + 2
+    assert np.min(np.diff(joint_path.s_knots)) >= MIN_SPACING_FRACTION * joint_path.length * 0.999
+    assert np.array_equal(joint_path.knots[[0, -1]], dense[[0, -1]])
+    assert 0 < joint_path.waypoint_distance(dense) < 1e-3
+    assert interpolate_path(rpr3, CURVED).waypoint_distance(CURVED) < 1e-12  # nothing dropped: through every one
 
 
 def test_deviation_matches_brute_force_distance(rpr3):

@@ -28,7 +28,7 @@ MAX_REFINEMENTS = 8
 # A waypoint closer than this fraction of the path's length to the previous one kept is dropped:
 # planners sample densely near the rest ends (1e-5 apart), and a spline through knots that close
 # turns the waypoints' rounding into third derivatives of 1e6 and more, i.e. jerk spikes.
-MIN_SPACING_FRACTION = 1e-3
+MIN_SPACING_FRACTION = 1e-2
 # Resolution of the polyline used to measure distances to the path.
 DEVIATION_SAMPLES_PER_INTERVAL = 32
 
@@ -57,6 +57,11 @@ class JointPath:
     def __call__(self, s: np.ndarray, order: int = 0) -> np.ndarray:
         """p(s), p'(s) or p''(s) for s (M,) → (M, n)."""
         return self.spline(np.asarray(s, dtype=float), order)
+
+    def waypoint_distance(self, waypoints: np.ndarray) -> float:
+        """The largest distance of the given waypoints (K, n) from the path: 0 unless thinning
+        dropped some (then about their spacing² × curvature)."""
+        return float(self.deviation(np.asarray(waypoints, dtype=float)).max())
 
     def deviation(self, q: np.ndarray) -> np.ndarray:
         """(N,) joint-space distance from each configuration q (N, n) to the path."""

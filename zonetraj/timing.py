@@ -217,6 +217,7 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         law = MotionLaw.from_samples(robot, *timing.sample(dt), method="toppra", limits=limits, zone=zone,
                                      info={"gridpoints": len(timing.s), "margin": margin,
                                            "knots_inserted": joint_path.inserted,
+                                           "waypoint_distance": joint_path.waypoint_distance(path),
                                            "unrounded_duration": timing.duration})
         report = law.check(robot, limits, zone)
         over = [f for f in report.findings if f.name in KINEMATIC_AND_EFFORT and not f.ok]
@@ -377,7 +378,8 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
                                                           "smoothing_window": window, "attempts": attempt,
                                                           "unsynchronized_steps": fallbacks,
                                                           "gridpoints": len(reference.s),
-                                                          "knots_inserted": joint_path.inserted})
+                                                          "knots_inserted": joint_path.inserted,
+                                                          "waypoint_distance": joint_path.waypoint_distance(path)})
             report = law.check(robot, limits, zone)
             overloaded = not report["effort limits"].ok
             problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]

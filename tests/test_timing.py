@@ -142,10 +142,14 @@ def test_toppra_grid_is_doubled_until_the_law_keeps_the_limits(rpr3, limits):
     assert law.check(rpr3, limits).ok
 
 
-def test_toppra_names_the_effort_limit_gravity_breaks(rpr3, limits):
+@pytest.mark.parametrize("path", [CURVED, np.linspace([0.5, -0.45, 0.0], [2.5, 0.45, 0.0], 5)],
+                         ids=["curved", "q3 still"])  # q3 still: toppra's own LP divides by zero here
+def test_toppra_names_the_effort_limit_gravity_breaks(rpr3, path):
     weak = Limits.for_robot(rpr3, effort=[20.0, 50.0, 1.0])
-    with pytest.raises(SolverError, match=r"effort limit of joint 3 \(1\) is below the static .* at s = "):
-        toppra_law(rpr3, CURVED, weak)
+    static = rpr3.dynamics.inverse(path[0], np.zeros(3), np.zeros(3))[2]
+    with pytest.raises(SolverError, match=rf"effort limit of joint 3 \(1\) is below the static \(gravity\) "
+                                          rf"effort {abs(static):.4g} at s = 0 of"):
+        toppra_law(rpr3, path, weak)
 
 
 def test_toppra_is_deterministic(rpr3, limits):

@@ -142,29 +142,42 @@ def _toppra(path: JointPath, constraints: list, grid: np.ndarray) -> toppra.algo
                                    parametrizer="ParametrizeConstAccel")
 
 
-def _explain_infeasible(robot: Robot, path: JointPath, constraints: dict, grid: np.ndarray,
-                        limits: Limits, status: ParameterizationReturnCode) -> str:
-    """Which constraint makes the path impossible, and where (first gridpoint where it fails)."""
-    def where(i: int) -> str:
-        return f"at s = {grid[i]:.4g} of {path.length:.4g} (q = {np.array2string(path(grid[i:i + 1])[0], precision=4)})"
+def _where(path: JointPath, grid: np.ndarray, i: int) -> str:
+    q = np.array2string(path(grid[i:i + 1])[0], precision=4)
+    return f"at s = {grid[i]:.4g} of {path.length:.4g} (q = {q})"
 
-    if "effort" in constraints:
-        static = robot.dynamics.inverse(path(grid), np.zeros((len(grid), robot.n)), np.zeros((len(grid), robot.n)))
-        over = np.abs(static) > limits.effort
-        if over.any():
-            i, j = np.unravel_index(int(np.argmax(over)), over.shape)
-            return (f"effort limit of joint {j + 1} ({limits.effort[j]:.4g}) is below the static (gravity) effort "
-                    f"{abs(static[i, j]):.4g} {where(i)}: no speed can hold it; raise the limit or move the path")
+
+def _static_effort_problem(robot: Robot, path: JointPath, grid: np.ndarray, limits: Limits) -> str | None:
+    """Why no speed can work if gravity alone exceeds an effort limit somewhere, else None."""
+    zeros = np.zeros((len(grid), robot.n))
+    static = np.abs(robot.dynamics.inverse(path(grid), zeros, zeros))
+    over = static > limits.effort
+    if not over.any():
+        return None
+    i, j = np.unravel_index(int(np.argmax(over)), over.shape)
+    return (f"effort limit of joint {j + 1} ({limits.effort[j]:.4g}) is below the static (gravity) effort "
+            f"{static[i, j]:.4g} {_where(path, grid, i)}: no speed can hold it; raise the limit or move the path")
+
+
+def _feasible_sets(path: JointPath, constraints: list, grid: np.ndarray) -> np.ndarray:
+    """(N, 2) TOPPRA's feasible sets of ṡ² per gridpoint, NaN where empty (or where its LP fails)."""
+    try:
+        return _toppra(path, constraints, grid).compute_feasible_sets()
+    except ZeroDivisionError:  # toppra's seidel LP divides by zero on some degenerate empty sets
+        return np.full((len(grid), 2), np.nan)
+
+
+def _explain_infeasible(path: JointPath, constraints: dict, grid: np.ndarray, status: str) -> str:
+    """Which constraint makes the path impossible, and where (first gridpoint where it fails)."""
     for name, constraint in constraints.items():
-        feasible = _toppra(path, [constraint], grid).compute_feasible_sets()
-        if np.isnan(feasible).any():
-            return f"{name} limits cannot be met {where(int(np.argmax(np.isnan(feasible).any(axis=1))))}"
-    feasible = _toppra(path, list(constraints.values()), grid).compute_feasible_sets()
-    if np.isnan(feasible).any():
-        i = int(np.argmax(np.isnan(feasible).any(axis=1)))
-        return f"the {' + '.join(constraints)} limits together cannot be met {where(i)}"
-    return (f"TOPPRA status {status.name}: the path's velocity sets are not controllable with "
-            f"{len(grid)} gridpoints (each limit alone is feasible); try a smoother path")
+        empty = np.isnan(_feasible_sets(path, [constraint], grid)).any(axis=1)
+        if empty.any():
+            return f"{name} limits cannot be met {_where(path, grid, int(np.argmax(empty)))}"
+    empty = np.isnan(_feasible_sets(path, list(constraints.values()), grid)).any(axis=1)
+    if empty.any():
+        return f"the {' + '.join(constraints)} limits together cannot be met {_where(path, grid, int(np.argmax(empty)))}"
+    return (f"TOPPRA status {status}: the path's velocity sets are not controllable with {len(grid)} gridpoints "
+            "(each limit alone is feasible); try a smoother path")
 
 
 def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: int = DEFAULT_GRIDPOINTS,
@@ -180,13 +193,17 @@ def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: 
         raise InputError(f"margin {margin} must be in [0, 1): the share the limits given to TOPPRA are shrunk by")
     n_grid = max(int(gridpoints), 2 * (len(path.s_knots) - 1) + 1)
     grid = np.linspace(0.0, path.length, n_grid)
+    if np.isfinite(limits.effort).any() and (problem := _static_effort_problem(robot, path, grid, limits)):
+        raise SolverError(f"TOPPRA found no feasible timing: {problem}")
     constraints = _constraints(robot, limits, 1.0 - margin)
     algorithm = _toppra(path, list(constraints.values()), grid)
-    _, sd, _, _ = algorithm.compute_parameterization(0.0, 0.0, return_data=True)
-    status = algorithm.problem_data.return_code
-    if status != ParameterizationReturnCode.Ok or sd is None or np.isnan(sd).any():
-        raise SolverError("TOPPRA found no feasible timing: "
-                          + _explain_infeasible(robot, path, constraints, grid, limits, status))
+    try:
+        _, sd, _, _ = algorithm.compute_parameterization(0.0, 0.0, return_data=True)
+        status = algorithm.problem_data.return_code.name
+    except ZeroDivisionError:  # toppra's seidel LP on a degenerate empty set
+        sd, status = None, "LP division by zero"
+    if status != ParameterizationReturnCode.Ok.name or sd is None or np.isnan(sd).any():
+        raise SolverError("TOPPRA found no feasible timing: " + _explain_infeasible(path, constraints, grid, status))
     return PathTiming.from_speeds(path, grid, sd)
 
 

@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from zonetraj.errors import InputError
 from zonetraj.limits import Limits
+from zonetraj.plan_laws import plan_law
 from zonetraj.planning import plan
 from zonetraj.timing import ruckig_law, toppra_law
 from zonetraj.zones import analyze
@@ -54,3 +56,26 @@ def test_laws_of_inside_plans_stay_inside_the_zone(rpr3, zone, inside_plan):
         report = law.check(rpr3, limits, zone)
         assert report.ok, report.summary()
         assert report["zone"].ok and zone.contains(law.q).all()
+
+
+def test_nlp_law_samples_the_plans_own_motion(rpr3, zone, inside_plan):
+    law = plan_law(rpr3, inside_plan, "nlp", zone=zone)
+    assert law.duration == pytest.approx(np.ceil(inside_plan.duration_s / 1e-3) * 1e-3, abs=1e-12)
+    _, q, _, _ = inside_plan.knots.evaluate(np.array([0.0, inside_plan.duration_s]))
+    assert np.allclose(law.q[[0, -1]], q, atol=1e-12)
+    report = law.check(rpr3, zone=zone)
+    # the NLP holds its limits at the collocation points and within 2 % between them (plan's dense tolerance)
+    assert all(f.ok for f in report.findings if "limits" not in f.name), report.summary()
+    assert max(report[name].worst for name in ("velocity limits", "acceleration limits", "effort limits")) <= 1.02
+
+
+@pytest.mark.parametrize("timing", ["toppra", "ruckig"])
+def test_plan_law_retimes_the_plans_path_inside_its_zone(rpr3, zone, inside_plan, timing):
+    law = plan_law(rpr3, inside_plan, timing, zone=zone)
+    assert law.method == timing and law.zone["alpha"] == zone.alpha
+    assert law.check(rpr3, zone=zone).ok
+
+
+def test_plan_law_rejects_unknown_timings(rpr3, inside_plan):
+    with pytest.raises(InputError, match="timing 'fast' is not one of toppra, ruckig, nlp"):
+        plan_law(rpr3, inside_plan, "fast")

@@ -3,7 +3,8 @@
 Groups: ``joint_range`` (fraction of the joint's range), ``velocity``, ``acceleration``,
 ``effort`` (fractions of the limit), ``dynamics`` (|τ − inverse(q, q̇, q̈)| as a fraction of
 the effort limit, or in N·m/N where unlimited), ``boundary`` (rest-to-rest and endpoint
-mismatch, in rad/m and rad/s, m/s) and ``zone`` (in the units of g). 0 means satisfied.
+mismatch, in rad/m and rad/s, m/s) and ``zone`` (in the units of g; only for a hard zone bound,
+``inside`` mode). 0 means satisfied.
 """
 
 from __future__ import annotations
@@ -41,7 +42,8 @@ def violations(robot: Robot, limits: Limits, fractions: np.ndarray, q: np.ndarra
     first, last = np.argmin(fractions), np.argmax(fractions)
     result["boundary"] = float(max(np.abs(q[first] - start).max(), np.abs(q[last] - goal).max(),
                                    np.abs(qd[first]).max(), np.abs(qd[last]).max()))
-    result["zone"] = 0.0 if zone_constraint is None else float(zone_constraint.violation(fractions, q).max())
+    hard = zone_constraint is not None and zone_constraint.hard
+    result["zone"] = float(zone_constraint.violation(fractions, q).max()) if hard else 0.0
     return result
 
 

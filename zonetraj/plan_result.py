@@ -73,6 +73,8 @@ class Plan:
         max_violation: the largest constraint violation at the collocation points, as a
             fraction of each constraint's scale (see ``violations`` per group).
         dense_violations: per group, the largest violation on the dense samples (same scale).
+        zone_time_fraction: the fraction of the dense samples (≈ of the time) inside the zone
+            (exact membership, ``Zone.contains``); None when planned without a zone.
         notes: human-readable remarks (projections, IK choices).
     """
 
@@ -95,6 +97,7 @@ class Plan:
     max_violation: float
     violations: dict[str, float]
     dense_violations: dict[str, float]
+    zone_time_fraction: float | None = None
     settings: dict = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
 
@@ -117,7 +120,8 @@ class Plan:
             "objective_value": self.objective_value, "energy_J": self.energy_J,
             "solver": {"status": self.solver_status, "iterations": self.iterations, "wall_time_s": self.wall_time_s},
             "max_violation": self.max_violation, "violations": self.violations,
-            "dense_violations": self.dense_violations, "settings": self.settings, "notes": self.notes,
+            "dense_violations": self.dense_violations, "zone_time_fraction": self.zone_time_fraction,
+            "settings": self.settings, "notes": self.notes,
             "knots": {"q": self.knots.q.tolist(), "qd": self.knots.qd.tolist(), "qdd": self.knots.qdd.tolist(),
                       "qdd_mid": self.knots.qdd_mid.tolist()},
             "time_law": self.time_law.to_dict(),

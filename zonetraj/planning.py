@@ -11,6 +11,8 @@ Objectives: :mod:`zonetraj.objectives`. Transcription: :mod:`zonetraj.transcript
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from zonetraj.errors import InputError, SolverError
@@ -76,8 +78,8 @@ def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, l
     return float(slow)
 
 
-def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.ndarray, margin: float, exit_fraction: float,
-                     project_endpoints: bool, notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
+def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.ndarray, margin: float,
+                     exit_fraction: float, penalty: float, project_endpoints: bool, notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
     if mode not in ZONE_MODES:
         return None, start, goal
     if zone is None:
@@ -99,7 +101,7 @@ def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.
             notes.append(f"{name} projected into the zone: {np.round(q, 6).tolist()} -> "
                          f"{np.round(projected, 6).tolist()}")
         start, goal = endpoints["start"], endpoints["goal"]
-    constraint = ZoneConstraint(zone=zone, mode=mode, margin=margin, exit_fraction=exit_fraction,
+    constraint = ZoneConstraint(zone=zone, mode=mode, margin=margin, exit_fraction=exit_fraction, penalty=penalty,
                                 g_start=float(zone.g(start)), g_goal=float(zone.g(goal)))
     return constraint, start, goal
 
@@ -107,7 +109,7 @@ def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.
 def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str = "inside",
          objective: str = "energy", *, duration_s: float | None = None, intervals: int = 50,
          limits: Limits | None = None, effort_weights: np.ndarray | None = None, energy_weight: float = 1.0,
-         zone_margin: float = 1e-3, exit_fraction: float = 0.25,
+         zone_margin: float = 5e-3, exit_fraction: float = 0.25, outside_penalty: float = 1000.0,
          project_endpoints: bool = False, guess: Plan | None = None, dense_per_interval: int = 10,
          ipopt_options: dict | None = None) -> Plan:
     """Plan a rest-to-rest motion of ``robot`` from ``start`` to ``goal`` (each (n,), rad or m).
@@ -123,6 +125,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
         zone_margin: how far inside (``inside``) or outside (``outside``) the zone the
             collocation points must be, in the units of g.
         exit_fraction: ``outside`` mode's ramp length as a fraction of T (:mod:`zonetraj.zone_modes`).
+        outside_penalty: ρ of ``outside`` mode's exact penalty (:mod:`zonetraj.zone_modes`).
         project_endpoints: in ``inside`` mode, replace an endpoint outside the zone by the
             nearest zone point (in range-normalized joint coordinates) instead of raising.
         guess: a Plan whose motion warm-starts the solver (default: the naive straight line).
@@ -153,9 +156,9 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
     goal = _configuration(robot, goal, "goal")
     notes: list[str] = []
     constraint, start, goal = _zone_constraint(robot, zone, mode, start, goal, zone_margin, exit_fraction,
-                                               project_endpoints, notes)
+                                               outside_penalty, project_endpoints, notes)
     settings = {"intervals": intervals, "free_time": duration_s is None, "limits": limits.to_dict(),
-                "zone_margin": zone_margin, "exit_fraction": exit_fraction,
+                "zone_margin": zone_margin, "exit_fraction": exit_fraction, "outside_penalty": outside_penalty,
                 "effort_weights": goal_objective.effort_weights.tolist(), "energy_weight": energy_weight,
                 "transcription": "C2 quintic Hermite spline, Hermite-Simpson collocation points, Simpson quadrature"}
 
@@ -163,7 +166,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
     line = straight_line_knots(start, goal, naive_T, intervals)
     if mode == "naive":
         tau = _points_tau(robot, line)
-        return _finish(robot, mode, goal_objective, start, goal, line, tau, None, limits, dense_per_interval,
+        return _finish(robot, mode, goal_objective, start, goal, line, tau, zone, None, limits, dense_per_interval,
                        "not optimized", 0, 0.0, settings, notes)
     initial = _resample(guess.knots, intervals, duration_s) if guess is not None else line
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
@@ -177,7 +180,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
         raise SolverError(f"IPOPT failed ({solution.status}) after {solution.iterations} iterations; most violated "
                           f"constraint group: {group} ({amount:.3g}); relax that constraint, lengthen the duration "
                           "or choose other endpoints")
-    return _finish(robot, mode, goal_objective, start, goal, solution.knots, solution.tau, constraint, limits,
+    return _finish(robot, mode, goal_objective, start, goal, solution.knots, solution.tau, zone, constraint, limits,
                    dense_per_interval, solution.status, solution.iterations, solution.wall_time_s, settings, notes)
 
 
@@ -199,7 +202,7 @@ def _points_tau(robot: Robot, knots: Knots) -> np.ndarray:
 
 
 def _finish(robot: Robot, mode: str, objective: Objective, start: np.ndarray, goal: np.ndarray, knots: Knots,
-            tau: np.ndarray, constraint: ZoneConstraint | None, limits: Limits, per_interval: int, status: str,
+            tau: np.ndarray, zone, constraint: ZoneConstraint | None, limits: Limits, per_interval: int, status: str,
             iterations: int, wall_time_s: float, settings: dict, notes: list[str]) -> Plan:
     """Check the motion at its points and densely, and package it as a Plan (or raise SolverError)."""
     fractions = collocation_fractions(knots.intervals)
@@ -208,11 +211,9 @@ def _finish(robot: Robot, mode: str, objective: Objective, start: np.ndarray, go
     t, dq, dqd, dqdd = knots.sample(per_interval)
     dtau = robot.dynamics.inverse(dq, dqd, dqdd)
     dense_groups = violations(robot, limits, t / knots.duration_s, dq, dqd, dqdd, dtau, constraint, start, goal)
-    # The dense zone check is strict: g ≤ 0 (inside) or g ≥ the ramp (outside) without the margin.
-    if constraint is not None:
-        strict = ZoneConstraint(zone=constraint.zone, mode=constraint.mode, margin=0.0,
-                                exit_fraction=constraint.exit_fraction, g_start=constraint.g_start,
-                                g_goal=constraint.g_goal)
+    # The dense check of a hard zone bound is strict: g ≤ 0 without the margin.
+    if constraint is not None and constraint.hard:
+        strict = dataclasses.replace(constraint, margin=0.0)
         dense_groups["zone"] = float(strict.violation(t / knots.duration_s, dq).max())
     for label, checked, tolerance in (("collocation points", groups, POINT_TOLERANCE),
                                       ("dense samples", dense_groups, DENSE_TOLERANCE)):
@@ -232,4 +233,6 @@ def _finish(robot: Robot, mode: str, objective: Objective, start: np.ndarray, go
                 dense=TimeLaw(t=t, q=dq, qd=dqd, qdd=dqdd, tau=dtau), dense_per_interval=per_interval,
                 objective_value=objective.value(knots.duration_s, tau, qd), energy_J=energy, solver_status=status,
                 iterations=iterations, wall_time_s=wall_time_s, max_violation=max(groups.values()),
-                violations=groups, dense_violations=dense_groups, settings=settings, notes=notes)
+                violations=groups, dense_violations=dense_groups,
+                zone_time_fraction=None if zone is None else float(np.mean(zone.contains(dq))),
+                settings=settings, notes=notes)

@@ -81,6 +81,21 @@ def collocation_fractions(intervals: int) -> np.ndarray:
     return np.concatenate([np.arange(intervals + 1), np.arange(intervals) + 0.5]) / intervals
 
 
+def check_fractions(intervals: int) -> np.ndarray:
+    """(4N+1,) time fractions of the zone's check points: the collocation points, then the
+    quarter points (s = ¼ of every interval, then s = ¾ of every interval)."""
+    quarter = np.arange(intervals)
+    return np.concatenate([collocation_fractions(intervals), (quarter + 0.25) / intervals,
+                           (quarter + 0.75) / intervals])
+
+
+def quarter_simpson_weights(intervals: int) -> np.ndarray:
+    """(4N+1,) composite Simpson weights ×(12/h) on step h/4 for the points of :func:`check_fractions`."""
+    knots = np.full(intervals + 1, 2.0)
+    knots[[0, -1]] = 1.0
+    return np.concatenate([knots, np.full(intervals, 2.0), np.full(2 * intervals, 4.0)])
+
+
 def _bounded(opti: ca.Opti, lower: np.ndarray, values: ca.MX, upper: np.ndarray) -> None:
     """lower ≤ values ≤ upper row by row ((n,) bounds on an (n, K) matrix), skipping unbounded rows."""
     for i in range(values.shape[0]):
@@ -124,17 +139,26 @@ class Transcription:
             interior = ca.horzcat(*[sum(float(w) * d for w, d in zip(row, data)) / h**r
                                     for row in spline.bernstein(r)[1:-1]])
             _bounded(opti, lower, interior, upper)
+        # Effort and zone are nonlinear: bounded at the collocation points and at the quarter
+        # points between them, which keeps the motion from bulging past them in between.
+        quarters = [ca.horzcat(combine(0.25, r), combine(0.75, r)) for r in range(3)]
         _bounded(opti, -p.limits.effort, self.Tau, p.limits.effort)
+        _bounded(opti, -p.limits.effort, dyn.inverse_function.map(2 * N)(*quarters), p.limits.effort)
         if p.duration_s is None:
             opti.subject_to(opti.bounded(FREE_TIME_BOUNDS_S[0], self.T, FREE_TIME_BOUNDS_S[1]))
+        penalty = 0
         if p.zone_constraint is not None:
-            lower, upper = p.zone_constraint.bounds(collocation_fractions(N))
-            g = p.zone_constraint.g_function(n).map(points)(q)
-            finite_lower, finite_upper = np.isfinite(lower), np.isfinite(upper)
-            if finite_upper.all():
-                opti.subject_to(g.T <= upper)
-            if finite_lower.all():
-                opti.subject_to(g.T >= lower)
+            zone = p.zone_constraint
+            lower, upper = zone.bounds(check_fractions(N))
+            g = zone.g_function(n).map(4 * N + 1)(ca.horzcat(q, quarters[0])).T
+            if zone.mode == "inside":
+                opti.subject_to(g <= upper)
+            else:
+                # Soft: depth σ below the ramp costs ρ·∫σ dt (Simpson on the quarter points).
+                self.Sigma = opti.variable(4 * N + 1)
+                opti.subject_to(g >= lower - self.Sigma)
+                opti.subject_to(self.Sigma >= 0)
+                penalty = zone.penalty * h / 12 * ca.dot(ca.DM(quarter_simpson_weights(N)), self.Sigma)
 
         weights = simpson_weights(N)
         acc_scale = np.where(np.isfinite(p.limits.acceleration), p.limits.acceleration, 1.0)
@@ -151,7 +175,7 @@ class Transcription:
         if objective.uses_effort:
             stage = stage + ca.sum1(ca.DM(objective.effort_weights) * self.Tau**2)
         self.cost = objective.time_weight * self.T + h / 6 * ca.mtimes(stage, ca.DM(weights))
-        opti.minimize(self.cost + regularization)
+        opti.minimize(self.cost + penalty + regularization)
         plugin = {"expand": True, "print_time": False, "detect_simple_bounds": True}
         opti.solver("ipopt", plugin, {**IPOPT_OPTIONS, **p.ipopt_options})
         self._set_guess(p.guess)

@@ -4,15 +4,21 @@ The zone's g (``zonetraj.zones.Zone.g``) is ≤ 0 inside. At each time fraction 
 constraint is lower(f) ≤ g(q(t)) ≤ upper(f):
 
 - ``inside``: upper = −margin, lower = −∞ — the whole motion stays in the zone.
-- ``outside``: the motion is forced through the complement of the zone. Start and goal may lie
+- ``outside``: the motion is pushed through the complement of the zone. Start and goal may lie
   in the zone, so the complement cannot be required at the ends; instead g must rise out of
   the zone no slower than a linear ramp. With φ = ``exit_fraction`` (0 < φ ≤ ½), gₛ = min(g(start),
   margin), g_g = min(g(goal), margin), rₛ(f) = max(0, 1 − f/φ) and r_g(f) = max(0, 1 − (1 − f)/φ):
 
       lower(f) = margin + (gₛ − margin)·rₛ(f) + (g_g − margin)·r_g(f),   upper = +∞
 
-  so for φT ≤ t ≤ (1 − φ)T the arm is outside the zone by at least ``margin``, and in the
-  first and last φT it may only be as deep in the zone as the ramp from its endpoint allows.
+  so for φT ≤ t ≤ (1 − φ)T the arm is to be outside the zone by at least ``margin``, and in the
+  first and last φT only as deep in the zone as the ramp from its endpoint allows. A zone can
+  separate start from goal (rpr3's zone holds the whole line q3 = 0, so every motion that
+  changes the sign of q3 crosses it), so this bound is soft: the objective gains
+  ρ·∫ max(0, lower(t) − g(q(t))) dt with ρ = ``penalty`` (objective units per unit of g per s,
+  default 1000). It is an exact penalty: wherever the bound can be met at a finite cost
+  the optimum meets it, and the motion crosses the zone only where it must, as briefly and
+  as shallowly as possible. ``Plan.zone_time_fraction`` reports how long it stayed inside.
 - ``free`` and ``naive``: no zone constraint.
 """
 
@@ -43,6 +49,7 @@ class ZoneConstraint:
     exit_fraction: float
     g_start: float
     g_goal: float
+    penalty: float = 1000.0
 
     def __post_init__(self) -> None:
         if self.mode not in ZONE_MODES:
@@ -51,6 +58,13 @@ class ZoneConstraint:
             raise InputError(f"exit_fraction {self.exit_fraction} must be in (0, 0.5]")
         if not (np.isfinite(self.margin) and self.margin >= 0):
             raise InputError(f"zone margin {self.margin} must be a finite number ≥ 0")
+        if not (np.isfinite(self.penalty) and self.penalty > 0):
+            raise InputError(f"outside penalty {self.penalty} must be a positive finite number")
+
+    @property
+    def hard(self) -> bool:
+        """True when the bound must hold (``inside``); ``outside``'s is an exact penalty."""
+        return self.mode == "inside"
 
     def bounds(self, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) bounds on g at time fractions t/T, each shaped like ``fractions``."""

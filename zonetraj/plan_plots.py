@@ -1,0 +1,64 @@
+"""Figure of a plan: q(t), τ(t), and the path over the zone in two of the zone's joints."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from zonetraj.plan_result import Plan  # noqa: E402
+from zonetraj.zone_plots import _save  # noqa: E402  (the zone figures' atomic PNG writer)
+
+MAP_RESOLUTION = 161
+
+
+def _map_joints(plan: Plan, zone) -> tuple[int, int]:
+    """The two joints of the map: the zone's first two (rpr3: q2, q3), else the two that move most."""
+    if zone is not None and len(zone.joints) >= 2:
+        return zone.joints[0], zone.joints[1]
+    travel = np.ptp(plan.path, axis=0)
+    first, second = np.argsort(-travel)[:2]
+    return int(min(first, second)), int(max(first, second))
+
+
+def plan_figure(plan: Plan, bounds: np.ndarray, zone=None) -> plt.Figure:
+    """The figure: q(t) and τ(t) over the dense samples, and the path on the (qᵢ, qⱼ) map with the
+    zone (exact membership, other joints at their mean along the path) shaded; ``bounds`` (n, 2)."""
+    figure, (ax_q, ax_tau, ax_map) = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
+    d = plan.dense
+    for j, name in enumerate(plan.joint_names):
+        ax_q.plot(d.t, d.q[:, j], label=name)
+        ax_tau.plot(d.t, d.tau[:, j], label=name)
+    ax_tau.plot(plan.time_law.t, plan.time_law.tau, ".", color="0.3", markersize=2)
+    ax_q.set(xlabel="t (s)", ylabel="q (rad or m)", title="joint motion")
+    ax_tau.set(xlabel="t (s)", ylabel="τ (N·m or N)", title="efforts (dots: NLP's collocation points)")
+    for axis in (ax_q, ax_tau):
+        axis.legend(fontsize=8)
+        axis.grid(alpha=0.3)
+    i, j = _map_joints(plan, zone)
+    if zone is not None:
+        axes = [np.linspace(*bounds[k], MAP_RESOLUTION) for k in (i, j)]
+        grid_i, grid_j = np.meshgrid(*axes, indexing="ij")
+        q = np.tile(plan.path.mean(axis=0), (grid_i.size, 1))
+        q[:, i], q[:, j] = grid_i.ravel(), grid_j.ravel()
+        inside = np.asarray(zone.contains(q), dtype=float).reshape(grid_i.shape)
+        ax_map.contourf(axes[0], axes[1], inside.T, levels=[0.5, 1.5], colors=["#b7dfb0"])
+        ax_map.contour(axes[0], axes[1], inside.T, levels=[0.5], colors=["#4a8a44"], linewidths=0.8)
+    ax_map.plot(plan.path[:, i], plan.path[:, j], color="C3", label=f"{plan.mode} path")
+    ax_map.plot(*plan.start[[i, j]], "o", color="k", label="start")
+    ax_map.plot(*plan.goal[[i, j]], "s", color="k", label="goal")
+    ax_map.set(xlim=bounds[i], ylim=bounds[j], xlabel=plan.joint_names[i], ylabel=plan.joint_names[j],
+               title="path over the zone (green)" if zone is not None else "path")
+    ax_map.legend(fontsize=8, loc="upper right")
+    figure.suptitle(f"{plan.robot_name}: {plan.mode} / {plan.objective}, T = {plan.duration_s:.3g} s, "
+                    f"J = {plan.objective_value:.4g}, energy {plan.energy_J:.4g} J")
+    return figure
+
+
+def write_plan_figure(plan: Plan, bounds: np.ndarray, path: Path, zone=None) -> Path:
+    """Draw :func:`plan_figure` and write it as a PNG atomically."""
+    return _save(plan_figure(plan, bounds, zone), Path(path))

@@ -245,7 +245,7 @@ class Dynamics:
     def forward_function(self) -> ca.Function:
         """CasADi Function (q, qd, tau) → q̈, all (n, 1)."""
         qd, tau = ca.SX.sym("qd", self.n), ca.SX.sym("tau", self.n)
-        qdd = ca.solve(self.M_expr, tau - self.bias_function(self.q, qd), "symbolicqr")
+        qdd = ca.solve(self.M_expr, tau - self.bias_function(self.q, qd))
         return ca.Function("zt_forward", [self.q, qd, tau], [qdd], ["q", "qd", "tau"], ["qdd"])
 
     @functools.cached_property
@@ -258,7 +258,7 @@ class Dynamics:
 
     @functools.cached_property
     def _numeric_matrices(self) -> NumericFunction:
-        return NumericFunction(self.matrices_function)
+        return NumericFunction(self.matrices_function, vector_outputs=(False, False, False, True))
 
     @functools.cached_property
     def _numeric_inverse(self) -> NumericFunction:
@@ -268,7 +268,8 @@ class Dynamics:
     def _numeric_mass_bias(self) -> NumericFunction:
         qd = ca.SX.sym("qd", self.n)
         return NumericFunction(ca.Function("zt_mass_bias", [self.q, qd],
-                                           [self.M_expr, self.bias_function(self.q, qd)]))
+                                           [self.M_expr, self.bias_function(self.q, qd)]),
+                               vector_outputs=(False, True))
 
     def matrices(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(M, S, K, G) at q: shapes (n, n), (n, n), (n, n(n−1)/2), (n,) — with a leading N for a batch."""
@@ -303,11 +304,13 @@ class Dynamics:
     def velocity_products(self, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """({q̇²}, {q̇_j q̇_l}_{j<l}) of shapes (…, n) and (…, n(n−1)/2), the vectors of eq. (1)."""
         qd = np.asarray(qd, dtype=float)
-        j, l = (np.array(idx, dtype=int) for idx in zip(*self.pairs)) if self.pairs else ([], [])
-        return qd**2, qd[..., j] * qd[..., l]
+        first = [j for j, _ in self.pairs]
+        second = [l for _, l in self.pairs]
+        return qd**2, qd[..., first] * qd[..., second]
 
     def coriolis_matrix(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """C(q, q̇) (n, n) with C q̇ = S{q̇²} + 2K{q̇ᵢq̇ⱼ}: C_ij = s_ij q̇_j + Σ_{l≠j} k_i(j,l) q̇_l.
+        """C(q, q̇) (n, n) at one state, q and qd (n,), with C q̇ = S{q̇²} + 2K{q̇ᵢq̇ⱼ}:
+        C_ij = s_ij q̇_j + Σ_{l≠j} k_i(j,l) q̇_l (the Christoffel form).
 
         Assembled from S and K; Ṁ − 2C is then skew-symmetric (the power identity)."""
         _, s, k, _ = self.matrices(q)

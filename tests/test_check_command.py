@@ -46,3 +46,15 @@ def test_missing_file_is_a_one_line_error(tmp_path, capsys):
     assert main(["check", "rpr3", str(tmp_path / "none.csv")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "law file" in err and "not found" in err
+
+
+def test_plan_with_timing_writes_a_law_that_check_accepts(files, tmp_path, capsys):
+    folder, _ = files
+    out = tmp_path / "plan"
+    code = main(["plan", "rpr3", "--zone", str(folder / "zone.json"), "--start", "0.5,-0.45,0",
+                 "--goal", "2.5,0.45,0", "--objective", "time", "--free-time", "--intervals", "20",
+                 "--timing", "toppra", "--out", str(out)])
+    assert code == 0, capsys.readouterr().err
+    assert "toppra law:" in capsys.readouterr().out
+    assert {"law.csv", "law.json", "law.png"} <= {p.name for p in out.iterdir()}
+    assert main(["check", "rpr3", str(out / "law.csv"), "--zone", str(folder / "zone.json")]) == 0

@@ -4,11 +4,12 @@ or Ruckig, or the NLP's own time law sampled at the controller's period."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from zonetraj.errors import InputError
+from zonetraj.errors import InputError, SolverError
 from zonetraj.limits import Limits
 from zonetraj.motion import MotionLaw, ZoneLike
 from zonetraj.plan_result import Plan
@@ -49,3 +50,21 @@ def plan_law(robot: Robot, plan: Plan, timing: str, limits: Limits | None = None
     if timing == "ruckig":
         return ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, progress=progress)
     return nlp_law(robot, plan, limits, zone=kept, dt=dt)
+
+
+def write_plan_law(robot: Robot, plan: Plan, timing: str, zone: ZoneLike | None, out_dir: Path,
+                   progress: Callable[[str], None] | None = None) -> tuple[MotionLaw, list[Path]]:
+    """Make ``plan``'s law by ``timing``, check it, and write OUT/law.csv, law.json and law.png.
+
+    Raises:
+        SolverError: the law fails its own check (the message names the finding).
+    """
+    from zonetraj.law_plot import plot_law  # matplotlib only when drawing
+
+    law = plan_law(robot, plan, timing, zone=zone, progress=progress)
+    report = law.check(robot, zone=zone if plan.mode == "inside" else None)
+    if not report.ok:
+        raise SolverError(f"the {timing} law of this plan fails its check: {report.failures()[0].line()}")
+    written = list(law.to_csv(Path(out_dir) / "law.csv"))
+    written.append(plot_law(law, robot, Path(out_dir) / "law.png"))
+    return law, written

@@ -15,6 +15,7 @@ from zonetraj.commands.args import parse_configuration, parse_vector
 from zonetraj.errors import InputError
 from zonetraj.limits import Limits
 from zonetraj.objectives import OBJECTIVES
+from zonetraj.plan_laws import TIMINGS, write_plan_law
 from zonetraj.robot import Robot, load_robot
 from zonetraj.zone_modes import MODES
 
@@ -40,6 +41,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     for kind in ("velocity", "acceleration", "effort"):
         parser.add_argument(f"--{kind}-limit", help=f"{kind} limit, one value or one per joint (default: the model's)")
     parser.add_argument("--out", required=True, type=Path, help="output directory")
+    # Motion law (issue 5): the plan's path timed for a controller, DIR/law.csv + law.json + law.png.
+    parser.add_argument("--timing", choices=TIMINGS,
+                        help="also write the motion law at 1 ms: toppra (time-optimal on the path), "
+                             "ruckig (jerk-limited) or nlp (the planner's own time law)")
     parser.set_defaults(handler=handle)
 
 
@@ -88,6 +93,11 @@ def handle(args: argparse.Namespace) -> int:
                   project_endpoints=args.project_endpoints)
     written = result.write(args.out)
     written.append(write_plan_figure(result, robot.bounds, args.out / "plan.png", zone))
+    if args.timing:
+        progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)
+        law, law_files = write_plan_law(robot, result, args.timing, zone, args.out, progress)
+        written.extend(law_files)
+        print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
     for note in result.notes:
         print(f"plan: {note}", file=sys.stderr)
     print(f"{result.mode} / {result.objective}: T = {result.duration_s:.4g} s, objective {result.objective_value:.6g}, "

@@ -12,7 +12,8 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.interpolation import MIN_SPACING_FRACTION, interpolate_path
 from zonetraj.limits import Limits
 from zonetraj.motion import RANGE_ATOL
-from zonetraj.timing import DEFAULT_DEVIATION_TOLERANCE, BatchedJointTorqueConstraint, reference_limits, ruckig_law, toppra_law
+from zonetraj.timing import (DEFAULT_DEVIATION_TOLERANCE, BatchedJointTorqueConstraint, reference_limits, ruckig_law,
+                             smoothest_path, toppra_law)
 
 S = np.linspace(0, 1, 30)
 CURVED = np.column_stack([0.5 + 2 * S, 0.2 * np.sin(np.pi * S), 1.0 * np.cos(np.pi * S)])  # inside EllipseZone()
@@ -212,3 +213,18 @@ def test_reference_limits_leave_room_for_ruckigs_target_condition(limits):
 def test_ruckig_needs_finite_kinematic_limits(rpr3, limits):
     with pytest.raises(InputError, match="finite jerk limits"):
         ruckig_law(rpr3, CURVED, Limits.for_robot(rpr3, jerk=np.inf))
+
+
+def test_smoothest_path_stays_within_its_budget_and_lowers_the_third_derivative(rpr3):
+    s = np.linspace(0, 1, 2001) ** 2
+    dense = np.column_stack([0.5 + 2 * s, 0.2 * np.sin(np.pi * s), np.cos(np.pi * s)])
+    dense += 3e-5 * np.sin(4000 * s)[:, None]  # a ripple far inside the budget: harmless to TOPPRA, costly in jerk
+    faithful = interpolate_path(rpr3, dense, EllipseZone())
+    smooth = smoothest_path(rpr3, dense, EllipseZone(), faithful, budget=5e-4)
+    assert len(smooth.knots) < len(faithful.knots)
+    dense_smooth = smooth(np.linspace(0, smooth.length, 20001))
+    assert faithful.deviation(dense_smooth).max() <= 5e-4 * 1.01
+    assert EllipseZone().contains(dense_smooth).all()
+    third = lambda path: np.abs(path.spline.cspl.c[0]).max()
+    assert third(smooth) < 0.5 * third(faithful)
+    assert smoothest_path(rpr3, dense, None, faithful, budget=0.0) is faithful

@@ -102,8 +102,9 @@ def _outside(robot: Robot, zone: ZoneLike | None, q: np.ndarray) -> tuple[np.nda
     return bad, reasons
 
 
-def _distinct_waypoints(robot: Robot, path: np.ndarray) -> np.ndarray:
-    """The waypoints checked for shape and thinned to MIN_SPACING_FRACTION (first and last kept exactly)."""
+def _distinct_waypoints(robot: Robot, path: np.ndarray, spacing_fraction: float) -> np.ndarray:
+    """The waypoints checked for shape and thinned to ``spacing_fraction`` of the path's length
+    (first and last kept exactly)."""
     path = np.asarray(path, dtype=float)
     if path.ndim != 2 or path.shape[1] != robot.n:
         raise InputError(f"a path is a (K, n) array of waypoints with n = {robot.n} joints for {robot.name}, "
@@ -113,7 +114,7 @@ def _distinct_waypoints(robot: Robot, path: np.ndarray) -> np.ndarray:
     length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
     if length <= 1e-9:
         raise InputError("the path's waypoints are all the same configuration: a motion needs two distinct waypoints")
-    spacing = MIN_SPACING_FRACTION * length
+    spacing = spacing_fraction * length
     kept = [path[0]]
     for q in path[1:-1]:
         if np.linalg.norm(q - kept[-1]) >= spacing:
@@ -124,15 +125,17 @@ def _distinct_waypoints(robot: Robot, path: np.ndarray) -> np.ndarray:
     return np.array(kept)
 
 
-def interpolate_path(robot: Robot, path: np.ndarray, zone: ZoneLike | None = None) -> JointPath:
-    """The refined spline through the waypoints ``path`` (K, n) (see the module docstring).
+def interpolate_path(robot: Robot, path: np.ndarray, zone: ZoneLike | None = None, *,
+                     spacing_fraction: float = MIN_SPACING_FRACTION) -> JointPath:
+    """The refined spline through the waypoints ``path`` (K, n) (see the module docstring),
+    thinned to ``spacing_fraction`` of the path's length (coarser: smoother, less faithful).
 
     Raises:
         InputError: the path is malformed; a waypoint is outside the joint ranges or the zone;
             or the spline still leaves them after MAX_REFINEMENTS rounds (the message names the
             waypoints between which it leaves).
     """
-    knots = _distinct_waypoints(robot, path)
+    knots = _distinct_waypoints(robot, path, spacing_fraction)
     bad, reasons = _outside(robot, zone, knots)
     if bad.any():
         k = int(np.argmax(bad))

@@ -29,7 +29,7 @@ import toppra.constraint
 from toppra.algorithm import ParameterizationReturnCode
 
 from zonetraj.errors import InputError, SolverError
-from zonetraj.interpolation import JointPath, interpolate_path
+from zonetraj.interpolation import MIN_SPACING_FRACTION, JointPath, interpolate_path
 from zonetraj.limits import Limits
 from zonetraj.motion import MotionLaw, ZoneLike
 from zonetraj.robot import Robot
@@ -266,6 +266,8 @@ MAX_WIDENINGS = 2
 RUCKIG_MAX_ATTEMPTS = 30
 # Largest joint-space distance (rad and m mixed) the Ruckig law may keep from the path by default.
 DEFAULT_DEVIATION_TOLERANCE = 1e-3
+# How many times the waypoint spacing may double to smooth the path Ruckig follows.
+SMOOTHING_DOUBLINGS = 4
 _RUCKIG_OK = (ruckig.Result.Working, ruckig.Result.Finished)
 
 
@@ -348,6 +350,26 @@ def follow_reference(q_ref: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray,
     raise SolverError(f"Ruckig did not reach the path's end within {100 * len(q_ref)} steps")
 
 
+def smoothest_path(robot: Robot, path: np.ndarray, zone: ZoneLike | None, faithful: JointPath,
+                   budget: float) -> JointPath:
+    """The coarsest thinning of the waypoints (spacing MIN_SPACING_FRACTION × 2^k, k ≤
+    SMOOTHING_DOUBLINGS) whose path stays within ``budget`` (joint-space distance) of the
+    ``faithful`` path and inside the ranges and the zone. A spline through fewer knots has far
+    smaller third derivatives, and the path-curvature jerk p‴ṡ³ is what slows a jerk-limited law."""
+    best = faithful
+    probe = faithful(np.linspace(0.0, faithful.length, 2001))
+    for k in range(1, SMOOTHING_DOUBLINGS + 1):
+        try:
+            candidate = interpolate_path(robot, path, zone, spacing_fraction=MIN_SPACING_FRACTION * 2 ** k)
+        except InputError:
+            break  # too coarse to stay inside: keep the last that did
+        dense = candidate(np.linspace(0.0, candidate.length, 2001))
+        if max(candidate.deviation(probe).max(), faithful.deviation(dense).max()) > budget:
+            break
+        best = candidate
+    return best
+
+
 def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
                gridpoints: int = DEFAULT_GRIDPOINTS, tolerance: float | None = DEFAULT_DEVIATION_TOLERANCE,
                progress: Callable[[str], None] | None = None) -> MotionLaw:
@@ -376,7 +398,8 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
     for name in ("velocity", "acceleration", "jerk"):
         if not np.all(np.isfinite(getattr(limits, name))):
             raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
-    joint_path = interpolate_path(robot, path, zone)
+    faithful = interpolate_path(robot, path, zone)
+    joint_path = smoothest_path(robot, path, zone, faithful, 0.5 * tolerance if tolerance is not None else 0.0)
     speed, widen = 1.0, 0
     for attempt in range(1, RUCKIG_MAX_ATTEMPTS + 1):
         tracked = reference_limits(limits, speed)
@@ -388,7 +411,7 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             problem, overloaded = f"the smoothed reference needs {jerk_ratio:.3g}× the jerk limit", False
         else:
             q, qd, qdd, fallbacks = follow_reference(q_ref, qd_ref, qdd_ref, limits, dt)
-            deviation = float(joint_path.deviation(q).max())
+            deviation = float(faithful.deviation(q).max())
             law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
                                          zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
                                                           "reference_duration": reference.duration,
@@ -396,6 +419,7 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
                                                           "unsynchronized_steps": fallbacks,
                                                           "gridpoints": len(reference.s),
                                                           "knots_inserted": joint_path.inserted,
+                                                          "knots": len(joint_path.knots),
                                                           "waypoint_distance": joint_path.waypoint_distance(path)})
             report = law.check(robot, limits, zone)
             overloaded = not report["effort limits"].ok

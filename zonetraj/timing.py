@@ -375,19 +375,20 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
                progress: Callable[[str], None] | None = None) -> MotionLaw:
     """A jerk-limited motion law following the waypoints ``path`` (K, n), rest to rest.
 
-    Scheme: a TOPPRA reference along the path under :func:`reference_limits` (and the effort
-    limits) is smoothed by a moving average of its path motion (:func:`smoothed_reference`;
+    Scheme: a TOPPRA reference along the path (thinned by :func:`smoothest_path`) under
+    :func:`reference_limits` (and the effort limits) is smoothed by a moving average of its path motion (:func:`smoothed_reference`;
     window max(a_ref/j_max), the time a joint needs to ramp up to the reference's acceleration)
     and then tracked by Ruckig (:func:`follow_reference`) under the true velocity,
     acceleration and jerk limits, so those hold exactly. A reference whose jerk is within the
     limits is followed to ~1e-6; one that is not makes the follower lag and cut corners, so
-    the reference's jerk is checked before it is followed. Each failure changes one knob and
-    the law is made again: a reference jerk above the limit, a law that leaves a joint range or
-    the zone, or deviates from the path by more than ``tolerance`` (rad and m mixed; None: any)
-    lengthens the window (× WINDOW_GROWTH, up to MAX_WIDENINGS times), and then slows the
-    reference (speed × RUCKIG_SLOWDOWN, or by the cube root of the jerk excess if that is
-    more: path-curvature jerk scales as speed³); a law over an effort limit slows the reference. The law's largest joint-space distance from the
-    path is ``info["max_deviation"]``.
+    the reference's jerk is checked before it is followed. Each failure — a reference jerk
+    above the limit; a law over an effort limit, outside a joint range or the zone, or farther
+    than ``tolerance`` (rad and m mixed; None: any) from the path — changes one knob and the law
+    is made again: the window lengthens (× WINDOW_GROWTH, up to MAX_WIDENINGS times), then the
+    reference slows (speed × RUCKIG_SLOWDOWN, or by the cube root of a jerk excess if that is
+    more: path-curvature jerk scales as speed³) and the window restarts. ``tolerance`` also
+    bounds the path smoothing (:func:`smoothest_path`, half of it). The law's largest
+    joint-space distance from the faithful path is ``info["max_deviation"]``.
 
     Raises:
         InputError: bad path or options, or non-finite velocity/acceleration/jerk limits.
@@ -429,12 +430,13 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             if not problems:
                 return law
             problem = problems[0]
-        # Efforts grow with speed; jerk and corner cutting shrink with a longer window, and then with
-        # speed: the path-curvature jerk p‴ṡ³ + 3p″ṡs̈ scales as speed³.
-        if overloaded:
-            speed *= RUCKIG_SLOWDOWN
-        elif widen < MAX_WIDENINGS:
+        # A longer window lowers the reference's jumps in jerk and its peak accelerations (so
+        # efforts); past MAX_WIDENINGS the speed drops: efforts fall with it, and the
+        # path-curvature jerk p‴ṡ³ + 3p″ṡs̈ as speed³.
+        if widen < MAX_WIDENINGS:
             widen += 1
+        elif overloaded:
+            speed, widen = speed * RUCKIG_SLOWDOWN, 0
         else:
             speed *= min(RUCKIG_SLOWDOWN, 0.99 * max(jerk_ratio, 1.0) ** (-1 / 3))
             widen = 0

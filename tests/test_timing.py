@@ -228,3 +228,15 @@ def test_smoothest_path_stays_within_its_budget_and_lowers_the_third_derivative(
     third = lambda path: np.abs(path.spline.cspl.c[0]).max()
     assert third(smooth) < 0.5 * third(faithful)
     assert smoothest_path(rpr3, dense, None, faithful, budget=0.0) is faithful
+
+
+def test_both_laws_work_on_every_test_arm(arm):
+    limits = Limits.for_robot(arm)
+    low, high = arm.bounds[:, 0], arm.bounds[:, 1]
+    middle, span = (low + high) / 2, np.minimum(high - low, 2.0)
+    path = np.linspace(middle - 0.2 * span, middle + 0.2 * span, 4)
+    path[1:-1, 0] += 0.05 * span[0]  # a bend, so the path is not a straight line
+    for law in (toppra_law(arm, path, limits), ruckig_law(arm, path, limits)):
+        report = law.check(arm, limits)
+        assert report.ok, report.summary()
+        assert law.q.shape[1] == arm.n and np.allclose(law.q[[0, -1]], path[[0, -1]], atol=1e-9)

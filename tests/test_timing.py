@@ -11,9 +11,9 @@ from ellipse_zone import EllipseZone
 from zonetraj.errors import InputError, SolverError
 from zonetraj.interpolation import MIN_SPACING_FRACTION, interpolate_path
 from zonetraj.limits import Limits
-from zonetraj.motion import RANGE_ATOL
+from zonetraj.motion import RANGE_ATOL, MotionLaw
 from zonetraj.timing import (DEFAULT_DEVIATION_TOLERANCE, BatchedJointTorqueConstraint, reference_limits, ruckig_law,
-                             smoothest_path, toppra_law)
+                             smoothest_path, toppra_law, toppra_timing)
 
 S = np.linspace(0, 1, 30)
 CURVED = np.column_stack([0.5 + 2 * S, 0.2 * np.sin(np.pi * S), 1.0 * np.cos(np.pi * S)])  # inside EllipseZone()
@@ -138,8 +138,13 @@ def test_toppra_law_respects_every_limit_and_rides_one_almost_always(rpr3, limit
 
 
 def test_toppra_grid_is_doubled_until_the_law_keeps_the_limits(rpr3, limits):
-    law = toppra_law(rpr3, CURVED, limits, gridpoints=15, margin=0.0)
-    assert law.info["gridpoints"] > 59  # 2·29 + 1 from the grid rule, then doubled
+    swinging = np.array([[0.5, -0.3, -1.0], [1.2, 0.3, 0.8], [1.8, -0.2, -0.5], [2.5, 0.3, 1.0]])
+    coarse = toppra_timing(rpr3, interpolate_path(rpr3, swinging), limits, gridpoints=3, margin=0.0)
+    assert len(coarse.s) == 7  # the grid rule: 2 points per knot interval
+    overshoot = MotionLaw.from_samples(rpr3, *coarse.sample(1e-3), method="toppra").check(rpr3, limits)
+    assert not overshoot["velocity limits"].ok  # between 7 gridpoints TOPPRA overshoots (by ~20 %)
+    law = toppra_law(rpr3, swinging, limits, gridpoints=3, margin=0.0)
+    assert law.info["gridpoints"] in {7 * 2 ** k for k in range(1, 10)}
     assert law.check(rpr3, limits).ok
 
 

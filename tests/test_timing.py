@@ -245,3 +245,20 @@ def test_both_laws_work_on_every_test_arm(arm):
         report = law.check(arm, limits)
         assert report.ok, report.summary()
         assert law.q.shape[1] == arm.n and np.allclose(law.q[[0, -1]], path[[0, -1]], atol=1e-9)
+
+
+def test_toppra_failure_reports_its_status_and_where_it_broke(rpr3, limits, monkeypatch):
+    from toppra.algorithm import ParameterizationReturnCode
+
+    def broken(self, sd_start, sd_end, return_data=False):
+        controllable = np.zeros((self._N + 1, 2))
+        controllable[:6] = np.nan  # the backward pass lost every velocity at gridpoint 5
+        self.problem_data.return_code = ParameterizationReturnCode.FailUncontrollable
+        return None, None, None, controllable
+
+    monkeypatch.setattr(toppra.algorithm.TOPPRA, "compute_parameterization", broken)
+    joint_path = interpolate_path(rpr3, CURVED)
+    grid = np.linspace(0, joint_path.length, 100)
+    with pytest.raises(SolverError, match=rf"status FailUncontrollable: no path speed at s = {grid[5]:.4g} of "
+                                          r".* under the velocity \+ acceleration \+ effort limits"):
+        toppra_law(rpr3, CURVED, limits)

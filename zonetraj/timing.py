@@ -159,25 +159,17 @@ def _static_effort_problem(robot: Robot, path: JointPath, grid: np.ndarray, limi
             f"{static[i, j]:.4g} {_where(path, grid, i)}: no speed can hold it; raise the limit or move the path")
 
 
-def _feasible_sets(path: JointPath, constraints: list, grid: np.ndarray) -> np.ndarray:
-    """(N, 2) TOPPRA's feasible sets of ṡ² per gridpoint, NaN where empty (or where its LP fails)."""
-    try:
-        return _toppra(path, constraints, grid).compute_feasible_sets()
-    except ZeroDivisionError:  # toppra's seidel LP divides by zero on some degenerate empty sets
-        return np.full((len(grid), 2), np.nan)
-
-
-def _explain_infeasible(path: JointPath, constraints: dict, grid: np.ndarray, status: str) -> str:
-    """Which constraint makes the path impossible, and where (first gridpoint where it fails)."""
-    for name, constraint in constraints.items():
-        empty = np.isnan(_feasible_sets(path, [constraint], grid)).any(axis=1)
-        if empty.any():
-            return f"{name} limits cannot be met {_where(path, grid, int(np.argmax(empty)))}"
-    empty = np.isnan(_feasible_sets(path, list(constraints.values()), grid)).any(axis=1)
-    if empty.any():
-        return f"the {' + '.join(constraints)} limits together cannot be met {_where(path, grid, int(np.argmax(empty)))}"
-    return (f"TOPPRA status {status}: the path's velocity sets are not controllable with {len(grid)} gridpoints "
-            "(each limit alone is feasible); try a smoother path")
+def _explain_uncontrollable(path: JointPath, constraints: dict, grid: np.ndarray, controllable: np.ndarray | None,
+                            status: str) -> str:
+    """Where TOPPRA's backward pass lost every controllable velocity. (At rest every limit is
+    met once the static efforts are — checked before — so a failure here is TOPPRA's own
+    reachability pass, and the place it breaks is the useful fact.)"""
+    limits = " + ".join(constraints)
+    if controllable is None or not np.isnan(controllable).any():
+        return f"TOPPRA status {status} with {len(grid)} gridpoints under the {limits} limits; try a smoother path"
+    i = int(np.nonzero(np.isnan(controllable).any(axis=1))[0].max())
+    return (f"TOPPRA status {status}: no path speed {_where(path, grid, i)} can be brought to rest at the end "
+            f"under the {limits} limits; smooth the path there or relax those limits")
 
 
 def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: int = DEFAULT_GRIDPOINTS,
@@ -198,12 +190,13 @@ def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: 
     constraints = _constraints(robot, limits, 1.0 - margin)
     algorithm = _toppra(path, list(constraints.values()), grid)
     try:
-        _, sd, _, _ = algorithm.compute_parameterization(0.0, 0.0, return_data=True)
+        _, sd, _, controllable = algorithm.compute_parameterization(0.0, 0.0, return_data=True)
         status = algorithm.problem_data.return_code.name
     except ZeroDivisionError:  # toppra's seidel LP on a degenerate empty set
-        sd, status = None, "LP division by zero"
+        sd, controllable, status = None, None, "LP division by zero"
     if status != ParameterizationReturnCode.Ok.name or sd is None or np.isnan(sd).any():
-        raise SolverError("TOPPRA found no feasible timing: " + _explain_infeasible(path, constraints, grid, status))
+        raise SolverError("TOPPRA found no feasible timing: "
+                          + _explain_uncontrollable(path, constraints, grid, controllable, status))
     return PathTiming.from_speeds(path, grid, sd)
 
 

@@ -46,7 +46,10 @@ def point_function(robot: Robot, name: str) -> ca.Function:
     dyn = robot.dynamics
     transform = dyn.transforms[body - 1]  # links are MuJoCo's bodies 1… in order
     p = transform[:3, :3] @ ca.DM(offset) + transform[:3, 3]
-    return ca.Function(f"zt_point_{body}", [dyn.q], [p, ca.jacobian(p, dyn.q)])
+    # A name unique per model and point: compiled functions of one name would share one symbol.
+    kind = "site" if site >= 0 else "body"
+    return ca.Function(f"zt_point_{robot.model_hash[:8]}_{kind}{site if site >= 0 else body}", [dyn.q],
+                       [p, ca.jacobian(p, dyn.q)])
 
 
 @dataclass(frozen=True)

@@ -18,7 +18,7 @@ import numpy as np
 from zonetraj.errors import InputError, SolverError
 from zonetraj.limits import Limits
 from zonetraj.objectives import NEEDS_DURATION, Objective
-from zonetraj.plan_checks import most_violated, violations
+from zonetraj.plan_checks import at_limit, continuity, most_violated, violations
 from zonetraj.plan_result import Knots, Plan, TimeLaw
 from zonetraj.projection import project_into_zone
 from zonetraj.robot import Robot
@@ -160,7 +160,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
     settings = {"intervals": intervals, "free_time": duration_s is None, "limits": limits.to_dict(),
                 "zone_margin": zone_margin, "exit_fraction": exit_fraction, "outside_penalty": outside_penalty,
                 "effort_weights": goal_objective.effort_weights.tolist(), "energy_weight": energy_weight,
-                "transcription": "C2 quintic Hermite spline, Hermite-Simpson collocation points, Simpson quadrature"}
+                "transcription": "Hermite-Simpson collocation, piecewise-quadratic qdd integrated exactly (C2)"}
 
     naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits, intervals, dense_per_interval)
     line = straight_line_knots(start, goal, naive_T, intervals)
@@ -174,12 +174,15 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
                          ipopt_options=ipopt_options or {})
     solution = Transcription(problem).solve()
     if not solution.success:
-        groups = violations(robot, limits, collocation_fractions(intervals), *_points(solution.knots),
-                            solution.tau, constraint, start, goal)
+        q, qd, qdd = _points(solution.knots)
+        groups = violations(robot, limits, collocation_fractions(intervals), q, qd, qdd, solution.tau, constraint,
+                            start, goal)
+        groups["continuity"] = continuity(solution.knots)
         group, amount = most_violated(groups)
+        active = at_limit(robot, limits, qd, qdd, solution.tau)
         raise SolverError(f"IPOPT failed ({solution.status}) after {solution.iterations} iterations; most violated "
-                          f"constraint group: {group} ({amount:.3g}); relax that constraint, lengthen the duration "
-                          "or choose other endpoints")
+                          f"constraint group: {group} ({amount:.3g}); at their limits: {', '.join(active) or 'none'}; "
+                          "relax those limits, lengthen the duration or choose other endpoints")
     return _finish(robot, mode, goal_objective, start, goal, solution.knots, solution.tau, zone, constraint, limits,
                    dense_per_interval, solution.status, solution.iterations, solution.wall_time_s, settings, notes)
 
@@ -208,6 +211,7 @@ def _finish(robot: Robot, mode: str, objective: Objective, start: np.ndarray, go
     fractions = collocation_fractions(knots.intervals)
     q, qd, qdd = _points(knots)
     groups = violations(robot, limits, fractions, q, qd, qdd, tau, constraint, start, goal)
+    groups["continuity"] = continuity(knots)
     t, dq, dqd, dqdd = knots.sample(per_interval)
     dtau = robot.dynamics.inverse(dq, dqd, dqdd)
     dense_groups = violations(robot, limits, t / knots.duration_s, dq, dqd, dqdd, dtau, constraint, start, goal)

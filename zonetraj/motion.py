@@ -54,6 +54,15 @@ def zone_parameters(zone: ZoneLike | None) -> dict[str, Any] | None:
     return params
 
 
+def sample_times(duration: float, dt: float) -> tuple[np.ndarray, float]:
+    """Sample times t = k·dt (M,) covering ``duration`` (s) rounded up to whole periods, and the
+    factor λ = duration / t[-1] ≤ 1 by which a law must be slowed to end on the last sample:
+    its own time is λ·t, q̇ scales by λ and q̈ by λ² — which keeps velocity and acceleration
+    limits and moves efforts towards the static ones (between the moving and the resting τ)."""
+    periods = max(1, math.ceil(duration / dt - 1e-9))
+    return np.arange(periods + 1) * dt, duration / (periods * dt)
+
+
 def csv_header(n: int) -> list[str]:
     """``t, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun``."""
     return ["t"] + [f"{name}{i}" for name in ("q", "qd", "qdd", "tau") for i in range(1, n + 1)]

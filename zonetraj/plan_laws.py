@@ -3,7 +3,6 @@ or Ruckig, or the NLP's own time law sampled at the controller's period."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Callable
 
@@ -11,7 +10,7 @@ import numpy as np
 
 from zonetraj.errors import InputError, SolverError
 from zonetraj.limits import Limits
-from zonetraj.motion import MotionLaw, ZoneLike
+from zonetraj.motion import MotionLaw, ZoneLike, sample_times
 from zonetraj.plan_result import Plan
 from zonetraj.robot import Robot
 from zonetraj.timing import ruckig_law, toppra_law
@@ -20,13 +19,10 @@ TIMINGS = ("toppra", "ruckig", "nlp")
 
 
 def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3) -> MotionLaw:
-    """The plan's own motion (its exact spline) sampled at period dt (s). Its duration is rounded
-    up to whole periods by slowing it uniformly (q̇ × λ, q̈ × λ², λ ≥ 1 − dt/T), which keeps
-    the velocity and acceleration limits and moves efforts towards the static ones."""
+    """The plan's own motion (its exact spline) sampled at period dt (s), its duration rounded
+    up to whole periods by slowing it uniformly (:func:`~zonetraj.motion.sample_times`)."""
     duration = plan.duration_s
-    periods = max(1, math.ceil(duration / dt - 1e-9))
-    slow = duration / (periods * dt)
-    t = np.arange(periods + 1) * dt
+    t, slow = sample_times(duration, dt)
     _, q, qd, qdd = plan.knots.evaluate(np.minimum(t * slow, duration))
     return MotionLaw.from_samples(robot, t, q, qd * slow, qdd * slow ** 2, method="nlp", limits=limits, zone=zone,
                                   info={"objective": plan.objective, "mode": plan.mode, "unrounded_duration": duration,

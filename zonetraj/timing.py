@@ -31,7 +31,7 @@ from toppra.algorithm import ParameterizationReturnCode
 from zonetraj.errors import InputError, SolverError
 from zonetraj.interpolation import MIN_SPACING_FRACTION, JointPath, interpolate_path
 from zonetraj.limits import Limits
-from zonetraj.motion import MotionLaw, ZoneLike
+from zonetraj.motion import MotionLaw, ZoneLike, sample_times
 from zonetraj.robot import Robot
 
 DEFAULT_GRIDPOINTS = 100
@@ -95,12 +95,9 @@ class PathTiming:
         return float(self.t[-1])
 
     def parameter(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """t, s, ṡ, s̈ (M,) at period dt. The duration is rounded up to a whole number of
-        periods by slowing the whole law uniformly (by less than dt/duration), which keeps every
-        limit: velocities and accelerations shrink, efforts move towards the static ones."""
-        periods = max(1, math.ceil(self.duration / dt - 1e-9))
-        slow = self.duration / (periods * dt)
-        t = np.arange(periods + 1) * dt
+        """t, s, ṡ, s̈ (M,) at period dt, the duration rounded up to whole periods by slowing
+        the whole motion uniformly (:func:`~zonetraj.motion.sample_times`)."""
+        t, slow = sample_times(self.duration, dt)
         tau = np.minimum(t * slow, self.duration)  # time in the TOPPRA solution
         i = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, len(self.u) - 1)
         h = tau - self.t[i]

@@ -14,6 +14,7 @@ from zonetraj.elements import element_unit, list_elements
 from zonetraj.errors import InputError, ModelError
 from zonetraj.extrema import element_extrema
 from zonetraj.robot import MODELS_DIR, load_robot
+from zonetraj.zone_plots import zone_figure
 from zonetraj.zones import analyze, load_zone, load_zone_analysis
 
 GRID = 61
@@ -137,6 +138,12 @@ def test_zone_json_round_trips(rpr3, rpr3_analyses, tmp_path):
     assert where["m23"] == ({}, {})  # interior: sin q3 = ±1
     assert where["m11"] == ({"q3": "lower"}, {"q2": "upper"})  # minimum on a face (edge of the 2-D box)
     assert where["k11"][0] == {"q2": "lower", "q3": "lower"}  # minimum at a corner
+    sets = {e["name"]: e["extremal_sets"] for e in data["elements"]}
+    assert sets["m23"]["max"] == {"dimension": 1, "kind": "line", "points": 1}  # q3 = −π/2, any q2
+    assert sets["m23"]["abs_min"]["kind"] == "line"  # q3 = 0: a zero of a one-joint element
+    assert sets["s21"]["abs_min"]["kind"] == "curve" and sets["s21"]["abs_min"]["points"] >= 10
+    assert sets["m11"]["min"] == {"dimension": 0, "kind": "points", "points": 2}  # q3 = ±3π/4
+    assert sets["m22"] == {}  # constant
     assert {"alpha", "combine", "axes", "mask", "fraction"} <= set(data["zone"])
     assert data["model"]["sha256"] == rpr3.model_hash
 
@@ -212,6 +219,11 @@ def test_long_arms_get_a_sample_set_with_the_same_interface(tmp_path):
     g = zone.g(q[:2000])
     excess = zone.score(q[:2000]) - zone.alpha
     assert (g >= excess - 1e-12).all() and (g <= excess + zone.band + 1e-12).all()
+    joints = [{"name": j.name, "type": j.type, "range": list(j.range)} for j in arm.joints]
+    analysis = zones.ZoneAnalysis(arm.name, str(arm.path), arm.model_hash, joints, GRID, reports, zone)
+    analysis.to_json(tmp_path / "zone.json")
+    assert load_zone_analysis(tmp_path / "zone.json").to_dict() == analysis.to_dict()
+    assert zone_figure(analysis, tmp_path / "zone.png").stat().st_size > 10_000  # pairs of joints
 
 
 def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
@@ -225,3 +237,8 @@ def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
         </body></body></worldbody></mujoco>""")
     with pytest.raises(ModelError, match="no element .* varies with q"):
         analyze(load_robot(model), grid=GRID)
+
+
+def test_analysis_is_deterministic(rpr3):
+    first, second = (analyze(rpr3, grid=21).to_dict() for _ in range(2))
+    assert json.dumps(first) == json.dumps(second)

@@ -30,6 +30,7 @@ LIMIT_RTOL = 1e-6
 RANGE_ATOL = 1e-6
 TAU_RTOL = 1e-8
 CONSISTENCY_RTOL = 2e-2
+CONSISTENCY_WINDOW = 10
 
 
 class ZoneLike(Protocol):
@@ -52,6 +53,13 @@ def zone_parameters(zone: ZoneLike | None) -> dict[str, Any] | None:
     if hasattr(zone, "fraction"):
         params["fraction"] = float(zone.fraction)
     return params
+
+
+def mechanical_energy_J(t: np.ndarray, tau: np.ndarray, qd: np.ndarray) -> float:
+    """∫ Σᵢ |τᵢ q̇ᵢ| dt by the trapezoid rule over samples t (K,), tau and qd (K, n): the work
+    the actuators do, motoring and braking alike (no regeneration), in J."""
+    power = np.abs(np.asarray(tau) * np.asarray(qd)).sum(axis=1)
+    return float(np.sum((power[1:] + power[:-1]) * np.diff(t)) / 2)
 
 
 def sample_times(duration: float, dt: float) -> tuple[np.ndarray, float]:
@@ -169,6 +177,11 @@ class MotionLaw:
         return float(self.t[-1] - self.t[0])
 
     @property
+    def energy_J(self) -> float:
+        """The actuators' mechanical energy ∫ Σ|τᵢ q̇ᵢ| dt, J (:func:`mechanical_energy_J`)."""
+        return mechanical_energy_J(self.t, self.tau, self.qd)
+
+    @property
     def dt(self) -> float:
         """The sample period, s (the median step: laws zonetraj makes are uniform)."""
         return float(np.median(np.diff(self.t)))
@@ -192,12 +205,11 @@ class MotionLaw:
         - ``zone``: every sample inside ``zone`` (``zone.contains``), when a zone is given.
         - ``q̇ consistent with q``: per step, |Δq/Δt − mean of the two q̇| ≤ Δt·max|q̈|/2 (twice
           the trapezoid rule's error bound Δt·max|q̈|/4), plus 1e-9·max|q̇| for rounding.
-        - ``q̈ consistent with q̇``: per step, Δq̇/Δt lies between the two sampled q̈ (true when
-          q̈ moves monotonically within a step, as across TOPPRA's jumps), widened by
-          CONSISTENCY_RTOL·max(max|q̈|, acceleration limit) for non-monotone moves within a step:
-          a jerk j there takes the mean out of the bracket by up to j·Δt/4 (Ruckig switching
-          its jerk's sign inside a period: 0.25 % of a_max with the default limits; the
-          path-curvature jerk before a TOPPRA jump: up to ~1 %).
+        - ``q̈ consistent with q̇``: over every window of CONSISTENCY_WINDOW steps, |Δq̇ − the
+          trapezoid integral of q̈| ≤ Σ Δt/2·|Δq̈| (the trapezoid rule's bound for q̈ moving
+          monotonically within each step, jumps included) + CONSISTENCY_RTOL·max(max|q̈|,
+          acceleration limit)·(window duration), the slack for moves hidden inside a step (Ruckig
+          switching its jerk's sign, a TOPPRA bang-bang switch within one period).
         - ``τ = inverse dynamics``: |τ − ID(q, q̇, q̈)| ≤ TAU_RTOL·(1 + max|ID|) per joint.
         """
         findings = [self._check_model(robot)]
@@ -251,13 +263,19 @@ class MotionLaw:
         allowed_v = steps * np.abs(self.qdd).max(axis=0) / 2 + 1e-9 * np.abs(self.qd).max(axis=0) + 1e-12
         velocity = _ratio_finding("qd consistent with q", np.abs(slope_q - mean_qd) / allowed_v, self.t,
                                   "(residual / allowance)")
-        slope_qd = np.diff(self.qd, axis=0) / steps
-        low = np.minimum(self.qdd[1:], self.qdd[:-1])
-        high = np.maximum(self.qdd[1:], self.qdd[:-1])
-        widen = CONSISTENCY_RTOL * acceleration_scale + 1e-12
-        outside = np.maximum(np.maximum(low - slope_qd, slope_qd - high), 0.0)
-        acceleration = _ratio_finding("qdd consistent with qd", outside / widen, self.t,
-                                      "(distance outside the bracket / allowance)")
+        # q̈ against q̇ over windows of CONSISTENCY_WINDOW steps: Δq̇ must equal the trapezoid
+        # integral of q̈. The trapezoid rule errs by at most Δt/2 per step times the change of q̈
+        # in it when q̈ moves monotonically (jumps included); moves hidden inside a step (a
+        # bang-bang switch of TOPPRA within one period) get CONSISTENCY_RTOL·scale of slack.
+        area = np.vstack([np.zeros((1, self.n)), np.cumsum(0.5 * (self.qdd[1:] + self.qdd[:-1]) * steps, axis=0)])
+        variation = np.vstack([np.zeros((1, self.n)),
+                               np.cumsum(0.5 * steps * np.abs(np.diff(self.qdd, axis=0)), axis=0)])
+        w = min(CONSISTENCY_WINDOW, len(self.t) - 1)
+        residual = np.abs((self.qd[w:] - self.qd[:-w]) - (area[w:] - area[:-w]))
+        span = (self.t[w:] - self.t[:-w])[:, None]
+        allowed_a = CONSISTENCY_RTOL * acceleration_scale * span + (variation[w:] - variation[:-w]) + 1e-12
+        acceleration = _ratio_finding("qdd consistent with qd", residual / allowed_a, self.t,
+                                      "(residual / allowance)")
         return [velocity, acceleration]
 
     def _check_dynamics(self, robot: Robot) -> Finding:

@@ -25,6 +25,18 @@ def _map_joints(plan: Plan, zone) -> tuple[int, int]:
     return int(min(first, second)), int(max(first, second))
 
 
+def shade_zone(ax: plt.Axes, zone, bounds: np.ndarray, i: int, j: int, reference_q: np.ndarray) -> None:
+    """Shade the zone (exact membership) on the (qᵢ, qⱼ) plane through ``reference_q`` (n,), the
+    other joints held there; ``bounds`` (n, 2)."""
+    axes = [np.linspace(*bounds[k], MAP_RESOLUTION) for k in (i, j)]
+    grid_i, grid_j = np.meshgrid(*axes, indexing="ij")
+    q = np.tile(reference_q, (grid_i.size, 1))
+    q[:, i], q[:, j] = grid_i.ravel(), grid_j.ravel()
+    inside = np.asarray(zone.contains(q), dtype=float).reshape(grid_i.shape)
+    ax.contourf(axes[0], axes[1], inside.T, levels=[0.5, 1.5], colors=["#b7dfb0"])
+    ax.contour(axes[0], axes[1], inside.T, levels=[0.5], colors=["#4a8a44"], linewidths=0.8)
+
+
 def plan_figure(plan: Plan, bounds: np.ndarray, zone=None) -> plt.Figure:
     """The figure: q(t) and τ(t) over the dense samples, and the path on the (qᵢ, qⱼ) map with the
     zone (exact membership, other joints at their mean along the path) shaded; ``bounds`` (n, 2)."""
@@ -41,13 +53,7 @@ def plan_figure(plan: Plan, bounds: np.ndarray, zone=None) -> plt.Figure:
         axis.grid(alpha=0.3)
     i, j = _map_joints(plan, zone)
     if zone is not None:
-        axes = [np.linspace(*bounds[k], MAP_RESOLUTION) for k in (i, j)]
-        grid_i, grid_j = np.meshgrid(*axes, indexing="ij")
-        q = np.tile(plan.path.mean(axis=0), (grid_i.size, 1))
-        q[:, i], q[:, j] = grid_i.ravel(), grid_j.ravel()
-        inside = np.asarray(zone.contains(q), dtype=float).reshape(grid_i.shape)
-        ax_map.contourf(axes[0], axes[1], inside.T, levels=[0.5, 1.5], colors=["#b7dfb0"])
-        ax_map.contour(axes[0], axes[1], inside.T, levels=[0.5], colors=["#4a8a44"], linewidths=0.8)
+        shade_zone(ax_map, zone, bounds, i, j, plan.path.mean(axis=0))
     ax_map.plot(plan.path[:, i], plan.path[:, j], color="C3", label=f"{plan.mode} path")
     ax_map.plot(*plan.start[[i, j]], "o", color="k", label="start")
     ax_map.plot(*plan.goal[[i, j]], "s", color="k", label="goal")

@@ -10,7 +10,9 @@ max(``gridpoints``, 2·(knot intervals) + 1) points uniform in s. TOPPRA enforce
 constraints at the gridpoints only and overshoots between them (up to ~0.8 % in velocity at
 100 points), so the limits handed to it are shrunk by ``margin`` (1 %), the sampled law is
 checked against the true limits, and if it still exceeds one the grid is doubled (up to
-MAX_GRIDPOINTS).
+MAX_GRIDPOINTS). On fine grids TOPPRA's path acceleration chatters between neighbouring
+intervals, so a law can keep a last percent of overshoot however fine the grid: then the margin
+is doubled (up to MAX_MARGIN) and the grid starts again; ``law.info["margin"]`` records the one used.
 
 Ruckig: see :func:`ruckig_law`.
 """
@@ -37,6 +39,7 @@ from zonetraj.robot import Robot
 DEFAULT_GRIDPOINTS = 100
 MAX_GRIDPOINTS = 6400
 DEFAULT_MARGIN = 0.01
+MAX_MARGIN = 0.08
 # toppra's LP solver misbehaves with infinite bounds; "unlimited" becomes this.
 _UNLIMITED = 1e9
 
@@ -218,11 +221,11 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
     """
     _check_dt(dt)
     joint_path = interpolate_path(robot, path, zone)
-    n_grid = gridpoints
+    n_grid, used_margin = gridpoints, margin
     while True:
-        timing = toppra_timing(robot, joint_path, limits, gridpoints=n_grid, margin=margin)
+        timing = toppra_timing(robot, joint_path, limits, gridpoints=n_grid, margin=used_margin)
         law = MotionLaw.from_samples(robot, *timing.sample(dt), method="toppra", limits=limits, zone=zone,
-                                     info={"gridpoints": len(timing.s), "margin": margin,
+                                     info={"gridpoints": len(timing.s), "margin": used_margin,
                                            "knots_inserted": joint_path.inserted,
                                            "waypoint_distance": joint_path.waypoint_distance(path),
                                            "unrounded_duration": timing.duration})
@@ -231,10 +234,15 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         if not over:
             _raise_on_geometry(report)
             return law
-        if 2 * len(timing.s) > MAX_GRIDPOINTS:
+        if 2 * len(timing.s) <= MAX_GRIDPOINTS:
+            n_grid = 2 * len(timing.s)
+        elif 2 * used_margin <= MAX_MARGIN:
+            # TOPPRA's path acceleration chatters on fine grids, so refining alone may never
+            # clear the last percent between gridpoints: shrink the limits it sees instead.
+            n_grid, used_margin = gridpoints, 2 * used_margin
+        else:
             raise SolverError(f"TOPPRA's law exceeds a limit between gridpoints even with {len(timing.s)} "
-                              f"gridpoints: {over[0].line()}; raise margin (now {margin})")
-        n_grid = 2 * len(timing.s)
+                              f"gridpoints and a margin of {used_margin:g}: {over[0].line()}")
 
 
 def _raise_on_geometry(report) -> None:

@@ -1,0 +1,163 @@
+"""The comparison study: the same motion planned inside, free of, and outside the zone, and naive.
+
+For one start/goal pair and one duration T, each mode is planned for minimum energy (the NLP at
+fixed T, so energies compare like for like) and then retimed by a motion-law method (TOPPRA by
+default, so durations compare the time-optimal traversal of each path under the same limits).
+A mode that fails keeps its solver status in the report instead of a result.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from zonetraj.arms import write_atomically
+from zonetraj.errors import SolverError, ZonetrajError
+from zonetraj.limits import Limits
+from zonetraj.motion import MotionLaw
+from zonetraj.plan_result import Plan
+from zonetraj.robot import Robot
+
+MODES = ("inside", "free", "outside", "naive")
+# The study's T is this multiple of the shortest T at which the straight line keeps the limits:
+# slack enough for the longer inside/outside paths, tight enough that effort matters.
+DURATION_FACTOR = 2.0
+# Endpoints by default: the points at these fractions of every joint range, moved into the zone.
+DEFAULT_ENDPOINT_FRACTIONS = (0.25, 0.75)
+# How deep inside the zone (units of g) the default endpoints are put: twice the planner's
+# default zone margin, so that they pass its endpoint check.
+ENDPOINT_MARGIN = 1e-2
+
+Progress = Callable[[str], None]
+
+
+@dataclass
+class ModeResult:
+    """One mode of the study: its plan and law, or the error that stopped it."""
+
+    mode: str
+    plan: Plan | None = None
+    law: MotionLaw | None = None
+    error: str | None = None
+
+    def row(self, robot: Robot) -> dict:
+        """The figures compared across modes (None where the mode failed)."""
+        if self.plan is None:
+            return {"mode": self.mode, "error": self.error}
+        plan, law = self.plan, self.law
+        peak = np.abs(plan.dense.tau).max(axis=0) / robot.effort_limits
+        return {
+            "mode": self.mode, "error": self.error,
+            "energy_J": plan.energy_J, "duration_s": plan.duration_s,
+            "peak_effort_fraction": float(peak.max()),
+            "zone_time_fraction": plan.zone_time_fraction,
+            "solver_status": plan.solver_status, "iterations": plan.iterations, "wall_time_s": plan.wall_time_s,
+            "law_method": None if law is None else law.method,
+            "law_duration_s": None if law is None else law.duration,
+            "law_energy_J": None if law is None else law.energy_J,
+        }
+
+
+@dataclass
+class Comparison:
+    """The study's inputs and one :class:`ModeResult` per mode."""
+
+    robot: Robot
+    zone: object
+    start: np.ndarray
+    goal: np.ndarray
+    duration_s: float
+    timing: str
+    results: list[ModeResult]
+
+    def rows(self) -> list[dict]:
+        return [r.row(self.robot) for r in self.results]
+
+    def to_dict(self) -> dict:
+        return {"format": "zonetraj.comparison/1", "robot": self.robot.name, "model_hash": self.robot.model_hash,
+                "zone": None if self.zone is None else {"alpha": self.zone.alpha, "combine": self.zone.combine,
+                                                        "fraction": self.zone.fraction},
+                "start": self.start.tolist(), "goal": self.goal.tolist(), "duration_s": self.duration_s,
+                "objective": "energy", "timing": self.timing, "modes": self.rows()}
+
+    def table(self) -> str:
+        """The comparison as a text table."""
+        head = (f"{'mode':<9}{'energy J':>10}{'T s':>7}{'peak τ/limit':>13}{'in zone':>9}"
+                f"{self.timing + ' s':>12}{self.timing + ' J':>12}")
+        lines = [head]
+        for row in self.rows():
+            if row.get("energy_J") is None:
+                lines.append(f"{row['mode']:<9}  failed: {row['error']}")
+                continue
+            zone = "—" if row["zone_time_fraction"] is None else f"{100 * row['zone_time_fraction']:.0f}%"
+            law_t = "—" if row["law_duration_s"] is None else f"{row['law_duration_s']:.3f}"
+            law_e = "—" if row["law_energy_J"] is None else f"{row['law_energy_J']:.3f}"
+            lines.append(f"{row['mode']:<9}{row['energy_J']:>10.3f}{row['duration_s']:>7.2f}"
+                         f"{row['peak_effort_fraction']:>13.2f}{zone:>9}{law_t:>12}{law_e:>12}")
+        return "\n".join(lines)
+
+    def write(self, out_dir: Path) -> list[Path]:
+        """DIR/comparison.json and DIR/comparison.png, atomically."""
+        from zonetraj.report_plot import comparison_figure  # matplotlib only when drawing
+
+        out_dir = Path(out_dir)
+        path = out_dir / "comparison.json"
+        write_atomically(path, json.dumps(self.to_dict(), indent=1) + "\n")
+        return [path, comparison_figure(self, out_dir / "comparison.png")]
+
+    @property
+    def failures(self) -> list[ModeResult]:
+        return [r for r in self.results if r.error is not None]
+
+
+def default_endpoints(robot: Robot, zone) -> tuple[np.ndarray, np.ndarray]:
+    """Start and goal (n,) each: the configurations at 25% and 75% of every joint range, moved to
+    the nearest point inside the zone (range-normalized distance)."""
+    from zonetraj.projection import project_into_zone
+
+    low, high = robot.bounds.T
+    corners = [low + f * (high - low) for f in DEFAULT_ENDPOINT_FRACTIONS]
+    return tuple(project_into_zone(robot, zone, q, ENDPOINT_MARGIN) for q in corners)
+
+
+def compare_modes(robot: Robot, zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None = None,
+                  timing: str = "toppra", intervals: int = 50, limits: Limits | None = None,
+                  out_dir: Path | None = None, progress: Progress | None = None) -> Comparison:
+    """Plan start → goal (each (n,), rad or m) in every mode for minimum energy at one T (s;
+    default DURATION_FACTOR × the naive line's shortest feasible T) and retime each path by
+    ``timing``. With ``out_dir``, each mode's plan, law and figures go to ``out_dir/MODE/``.
+    """
+    from zonetraj.plan_laws import plan_law, write_plan_law
+    from zonetraj.planning import plan, shortest_naive_duration
+
+    say = progress or (lambda message: None)
+    limits = limits or Limits.for_robot(robot)
+    if duration_s is None:
+        duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits, intervals, per_interval=10)
+        say(f"duration T = {duration_s:.3f} s ({DURATION_FACTOR:g}× the straight line's shortest)")
+    results = []
+    for mode in MODES:
+        say(f"{mode}: planning (energy, T = {duration_s:.3f} s, N = {intervals})")
+        result = ModeResult(mode)
+        try:
+            result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
+                               duration_s=duration_s, intervals=intervals, limits=limits)
+            say(f"{mode}: {timing} law")
+            if out_dir is None:
+                result.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone)
+            else:
+                from zonetraj.plan_plots import write_plan_figure
+
+                result.plan.write(Path(out_dir) / mode)
+                write_plan_figure(result.plan, robot.bounds, Path(out_dir) / mode / "plan.png", zone)
+                result.law, _ = write_plan_law(robot, result.plan, timing, zone, Path(out_dir) / mode)
+        except (SolverError, ZonetrajError) as exc:
+            result.error = str(exc)
+            say(f"{mode}: failed: {exc}")
+        results.append(result)
+    return Comparison(robot=robot, zone=zone, start=np.asarray(start, float), goal=np.asarray(goal, float),
+                      duration_s=float(duration_s), timing=timing, results=results)

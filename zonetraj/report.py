@@ -3,7 +3,9 @@
 For one start/goal pair and one duration T, each mode is planned for minimum energy (the NLP at
 fixed T, so energies compare like for like) and then retimed by a motion-law method (TOPPRA by
 default, so durations compare the time-optimal traversal of each path under the same limits).
-A mode that fails keeps its solver status in the report instead of a result.
+The free plan is solved from the straight line and from the inside plan, the cheaper kept (it
+relaxes inside, so it should never cost more). A mode that fails keeps its solver status in the
+report instead of a result.
 """
 
 from __future__ import annotations
@@ -124,6 +126,21 @@ def default_endpoints(robot: Robot, zone) -> tuple[np.ndarray, np.ndarray]:
     return tuple(project_into_zone(robot, zone, q, ENDPOINT_MARGIN) for q in corners)
 
 
+def _better_from(found: Plan, inside: Plan, robot: Robot, zone, start: np.ndarray, goal: np.ndarray,
+                 duration_s: float, intervals: int, limits: Limits) -> Plan:
+    """The free plan warm-started from the inside plan too, keeping the cheaper: ``free`` relaxes
+    ``inside``, but IPOPT finds local optima, and a free plan dearer than the inside one would
+    misreport what the zone costs."""
+    from zonetraj.planning import plan
+
+    try:
+        second = plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
+                      intervals=intervals, limits=limits, guess=inside)
+    except SolverError:
+        return found
+    return second if second.objective_value < found.objective_value else found
+
+
 def compare_modes(robot: Robot, zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None = None,
                   timing: str = "toppra", intervals: int = 50, limits: Limits | None = None,
                   out_dir: Path | None = None, progress: Progress | None = None) -> Comparison:
@@ -146,6 +163,9 @@ def compare_modes(robot: Robot, zone, start: np.ndarray, goal: np.ndarray, *, du
         try:
             result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
                                duration_s=duration_s, intervals=intervals, limits=limits)
+            if mode == "free" and results and results[0].plan is not None:
+                result.plan = _better_from(result.plan, results[0].plan, robot, zone, start, goal, duration_s,
+                                           intervals, limits)
             say(f"{mode}: {timing} law")
             if out_dir is None:
                 result.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone)

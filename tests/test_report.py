@@ -1,0 +1,78 @@
+"""The comparison study and the main job (`zonetraj run`) on the paper's arm."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from zonetraj.cli import main
+from zonetraj.report import MODES, compare_modes, default_endpoints
+from zonetraj.zones import analyze
+
+
+@pytest.fixture(scope="module")
+def zone(rpr3):
+    return analyze(rpr3, grid=61).zone
+
+
+@pytest.fixture(scope="module")
+def comparison(rpr3, zone):
+    start, goal = default_endpoints(rpr3, zone)
+    return compare_modes(rpr3, zone, start, goal, intervals=25)
+
+
+def test_default_endpoints_lie_inside_the_zone(rpr3, zone):
+    start, goal = default_endpoints(rpr3, zone)
+    assert zone.contains(start) and zone.contains(goal)
+    assert np.all(rpr3.bounds[:, 0] <= start) and np.all(start <= rpr3.bounds[:, 1])
+
+
+def test_every_mode_plans_and_is_retimed(comparison):
+    assert [r.mode for r in comparison.results] == list(MODES)
+    assert not comparison.failures, [r.error for r in comparison.failures]
+    for result in comparison.results:
+        assert result.plan.duration_s == pytest.approx(comparison.duration_s)
+        assert result.law.method == "toppra"
+
+
+def test_energy_ordering_of_the_study(comparison):
+    """Free relaxes inside, and both optimize what naive does not: E_free ≤ E_inside ≤ E_naive."""
+    energy = {r.mode: r.plan.energy_J for r in comparison.results}
+    assert energy["free"] <= energy["inside"] * (1 + 1e-6)
+    assert energy["inside"] < energy["naive"]
+
+
+def test_zone_modes_keep_their_promise(comparison):
+    fractions = {r.mode: r.plan.zone_time_fraction for r in comparison.results}
+    assert fractions["inside"] == 1.0
+    assert fractions["outside"] < fractions["inside"]
+
+
+def test_report_rows_match_plans_and_laws(comparison):
+    rows = {row["mode"]: row for row in comparison.rows()}
+    for result in comparison.results:
+        row = rows[result.mode]
+        assert row["energy_J"] == result.plan.energy_J
+        assert row["law_duration_s"] == result.law.duration
+        assert row["peak_effort_fraction"] == pytest.approx(
+            np.max(np.abs(result.plan.dense.tau) / comparison.robot.effort_limits))
+
+
+def test_run_writes_the_whole_pipeline(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", "--grid", "41", "--intervals", "20", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    for mode in MODES:
+        assert (out / mode / "plan.json").is_file() and (out / mode / "law.csv").is_file()
+        assert mode in printed
+    report = json.loads((out / "comparison.json").read_text())
+    assert [m["mode"] for m in report["modes"]] == list(MODES)
+    assert (out / "zone.json").is_file() and (out / "comparison.png").stat().st_size > 10_000
+    assert any((out / "figures").glob("*.png"))
+
+
+def test_run_rejects_a_bad_start(tmp_path, capsys):
+    assert main(["run", "--start", "1,2", "--out", str(tmp_path / "x")]) == 2
+    assert "--start has 2 values but rpr3 has 3 joints" in capsys.readouterr().err

@@ -11,8 +11,8 @@ from zonetraj.cli import main
 from zonetraj.robot import MODELS_DIR, load_robot
 
 
-def test_run_prints_model_and_matrices_of_default_arm(capsys):
-    assert main(["run"]) == 0
+def test_info_prints_model_and_matrices_of_default_arm(capsys):
+    assert main(["info"]) == 0
     out = capsys.readouterr().out
     assert "robot 'rpr3': 3 joints" in out
     for label in ("M(q)", "S(q)", "K(q)", "G(q)"):

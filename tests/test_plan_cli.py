@@ -63,3 +63,14 @@ def test_user_errors_exit_2_with_one_line(zone_file, tmp_path, capsys, arguments
     errors = [line for line in err.splitlines() if line.startswith("zonetraj: error:")]
     assert len(errors) == 1 and message in errors[0] and "Traceback" not in err
     assert not (tmp_path / "never").exists()
+
+
+def test_zone_of_another_model_is_refused(rpr3, tmp_path, capsys):
+    from zonetraj.robot import MODELS_DIR, load_robot
+
+    other = tmp_path / "zone.json"
+    analyze(load_robot(MODELS_DIR / "planar2r.xml")).to_json(other)
+    code = main(["plan", "rpr3", "--zone", str(other), "--start", "0,-0.2,-1", "--goal", "3,-0.2,1",
+                 "--duration", "2", "--out", str(tmp_path / "never")])
+    assert code == 2
+    assert "was analyzed for model" in capsys.readouterr().err

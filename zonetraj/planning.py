@@ -1,7 +1,7 @@
 """``plan``: a rest-to-rest motion between two configurations, inside (or outside) the zone.
 
 Modes (:mod:`zonetraj.zone_modes`): ``inside`` keeps g(q) ≤ −margin at every collocation point
-(and checks it on 10× denser samples); ``free`` ignores the zone; ``outside`` forces the motion
+(and checks it on 10× denser samples); ``free`` ignores the zone; ``outside`` pushes the motion
 through the zone's complement; ``naive`` is the unoptimized baseline — the straight line in
 joint space with the smooth rest-to-rest time law q(t) = q₀ + (q₁ − q₀)(3σ² − 2σ³), σ = t/T, of
 the given duration (or, with a free final time, the shortest duration within the limits); its
@@ -154,6 +154,9 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
         raise InputError("objective 'time' optimizes the duration: drop duration_s (use --free-time)")
     start = _configuration(robot, start, "start")
     goal = _configuration(robot, goal, "goal")
+    if zone is not None and zone.n != robot.n:
+        raise InputError(f"the zone is of an arm with {zone.n} joints, {robot.name} has {robot.n}: "
+                         f"analyze {robot.name} and use its zone")
     notes: list[str] = []
     constraint, start, goal = _zone_constraint(robot, zone, mode, start, goal, zone_margin, exit_fraction,
                                                outside_penalty, project_endpoints, notes)

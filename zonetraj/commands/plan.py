@@ -73,10 +73,17 @@ def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
 def handle(args: argparse.Namespace) -> int:
     from zonetraj.plan_plots import write_plan_figure  # matplotlib only when drawing
     from zonetraj.planning import plan
-    from zonetraj.zones import load_zone
+    from zonetraj.zones import load_zone_analysis
 
     robot = load_robot(args.model)
-    zone = load_zone(args.zone) if args.zone else None
+    zone = None
+    if args.zone:
+        analysis = load_zone_analysis(args.zone)
+        if analysis.robot_hash != robot.model_hash:
+            raise InputError(f"{args.zone} was analyzed for model {analysis.model_path} (sha256 "
+                             f"{analysis.robot_hash[:12]}), not {robot.path} (sha256 {robot.model_hash[:12]}): "
+                             f"run `zonetraj analyze {args.model} --out DIR` and pass DIR/zone.json")
+        zone = analysis.zone
     if args.duration is None and not args.free_time:
         raise InputError("give --duration T (s) or --free-time")
     start = _endpoint(args, robot, "start", zone)

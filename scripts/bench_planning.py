@@ -1,0 +1,97 @@
+"""Benchmark of the planner's NLP: IPOPT solve time per mode, rpr3 at N = 50 and 100, and a 7-joint arm.
+
+Each problem is built once and solved ``--repeats`` times from the same warm start (the
+straight line); the table gives the median wall time of ``Transcription.solve`` (IPOPT and its
+function evaluations, after CasADi has built the expanded functions on the first solve, which
+is reported separately as "first"), IPOPT's iterations and the time per iteration. The target
+is ≤ 0.5 s for rpr3 inside/energy at N = 100 on one core; the ratio column divides each median
+by the free-mode median of the same arm and N, measured in the same run.
+
+    python scripts/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json]
+
+The 7-joint arm is ``models/arm7r.xml`` at N = 10 and 20, solved once each (one IPOPT solve
+there takes seconds: the Hessian of its inverse dynamics dominates); its zone comes from
+``--zone7`` (a ``zonetraj analyze`` of that model, ~1 min) and its inside/outside rows are
+skipped without one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from zonetraj.limits import Limits
+from zonetraj.objectives import Objective
+from zonetraj.planning import shortest_naive_duration, straight_line_knots
+from zonetraj.robot import MODELS_DIR, load_robot
+from zonetraj.transcription import NLPProblem, Transcription
+from zonetraj.zone_modes import ZoneConstraint
+from zonetraj.zones import analyze, load_zone
+
+RPR3_PAIR = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
+ARM7_PAIR = (np.array([0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0]), np.array([1.5, -0.2, 0.5, -1.0, 0.5, 2.0, 0.5]))
+DURATION_S = 2.0
+
+
+def measure(robot, zone, mode: str, start, goal, intervals: int, repeats: int) -> dict:
+    limits = Limits.for_robot(robot)
+    constraint = None
+    if mode in ("inside", "outside"):
+        constraint = ZoneConstraint(zone=zone, mode=mode, margin=5e-3, exit_fraction=0.25,
+                                    g_start=float(zone.g(start)), g_goal=float(zone.g(goal)))
+    problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=DURATION_S,
+                         limits=limits, objective=Objective.for_limits("energy", limits.effort),
+                         zone_constraint=constraint, guess=straight_line_knots(start, goal, DURATION_S, intervals))
+    started = time.perf_counter()
+    nlp = Transcription(problem)
+    first = nlp.solve()
+    first_s = time.perf_counter() - started
+    times, iterations = [], first.iterations
+    for _ in range(repeats):
+        solution = nlp.solve()
+        times.append(solution.wall_time_s)
+        iterations = solution.iterations
+    median = statistics.median(times)
+    return {"status": solution.status, "first_s": first_s, "median_s": median, "iterations": iterations,
+            "ms_per_iteration": 1e3 * median / max(iterations, 1), "objective": solution.objective_value}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--zone7", type=Path, help="zone.json of models/arm7r.xml (inside/outside rows need it)")
+    args = parser.parse_args()
+    rpr3 = load_robot("rpr3")
+    arm7 = load_robot(MODELS_DIR / "arm7r.xml")
+    # arm7r's zone (α = 0.1, union of its 172 varying elements) covers the whole box, so its
+    # outside mode has nothing to avoid and is left out.
+    cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, (50, 100), args.repeats, ("free", "inside", "outside"))]
+    cases.append((arm7, load_zone(args.zone7) if args.zone7 else None, ARM7_PAIR, (10, 20), 1, ("free", "inside")))
+    print(f"{'arm':<7}{'N':>5}  {'mode':<8}{'status':<18}{'first s':>9}{'median s':>10}{'iter':>6}"
+          f"{'ms/iter':>9}{'ratio':>7}{'energy J':>10}")
+    for robot, zone, (start, goal), sizes, repeats, modes in cases:
+        feasible = shortest_naive_duration(robot, start, goal, Limits.for_robot(robot), 50, 10)
+        if feasible > DURATION_S:
+            print(f"{robot.name}: the straight line needs {feasible:.3g} s > {DURATION_S} s", file=sys.stderr)
+        for intervals in sizes:
+            baseline = None
+            for mode in modes:
+                if mode != "free" and zone is None:
+                    continue
+                print(f"bench: {robot.name} N={intervals} {mode}", file=sys.stderr, flush=True)
+                row = measure(robot, zone, mode, start, goal, intervals, repeats)
+                baseline = baseline or row["median_s"]
+                print(f"{robot.name:<7}{intervals:>5}  {mode:<8}{row['status']:<18}{row['first_s']:>9.3f}"
+                      f"{row['median_s']:>10.3f}{row['iterations']:>6}{row['ms_per_iteration']:>9.2f}"
+                      f"{row['median_s'] / baseline:>7.2f}{row['objective']:>10.4f}", flush=True)
+    print("naive: not optimized (a straight line evaluated in ~1 ms)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -11,8 +11,8 @@ by the free-mode median of the same arm and N, measured in the same run.
 
 The 7-joint arm is ``models/arm7r.xml`` at N = 10 and 20, solved once each (one IPOPT solve
 there takes seconds: the Hessian of its inverse dynamics dominates); its zone comes from
-``--zone7`` (a ``zonetraj analyze`` of that model, ~1 min) and its inside/outside rows are
-skipped without one.
+``--zone7`` (a ``zonetraj analyze`` of that model, ~1 min) and its inside row is skipped
+without one.
 """
 
 from __future__ import annotations
@@ -70,15 +70,17 @@ def main() -> int:
     arm7 = load_robot(MODELS_DIR / "arm7r.xml")
     # arm7r's zone (α = 0.1, union of its 172 varying elements) covers the whole box, so its
     # outside mode has nothing to avoid and is left out.
-    cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, (50, 100), args.repeats, ("free", "inside", "outside"))]
-    cases.append((arm7, load_zone(args.zone7) if args.zone7 else None, ARM7_PAIR, (10, 20), 1, ("free", "inside")))
+    # Its inside rows cost minutes (g sums 172 elements), so only N = 10 has one.
+    rpr3_modes = ("free", "inside", "outside")
+    cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, {50: rpr3_modes, 100: rpr3_modes}, args.repeats),
+             (arm7, load_zone(args.zone7) if args.zone7 else None, ARM7_PAIR, {10: ("free", "inside"), 20: ("free",)}, 1)]
     print(f"{'arm':<7}{'N':>5}  {'mode':<8}{'status':<18}{'first s':>9}{'median s':>10}{'iter':>6}"
           f"{'ms/iter':>9}{'ratio':>7}{'energy J':>10}")
-    for robot, zone, (start, goal), sizes, repeats, modes in cases:
+    for robot, zone, (start, goal), sizes, repeats in cases:
         feasible = shortest_naive_duration(robot, start, goal, Limits.for_robot(robot), 50, 10)
         if feasible > DURATION_S:
             print(f"{robot.name}: the straight line needs {feasible:.3g} s > {DURATION_S} s", file=sys.stderr)
-        for intervals in sizes:
+        for intervals, modes in sizes.items():
             baseline = None
             for mode in modes:
                 if mode != "free" and zone is None:

@@ -7,5 +7,7 @@ joint space they mark.
 
 from zonetraj.errors import InputError, ModelError, SolverError, ZonetrajError
 from zonetraj.robot import Robot, load_robot
+from zonetraj.plan_result import Plan
+from zonetraj.planning import plan
 
-__all__ = ["InputError", "ModelError", "Robot", "SolverError", "ZonetrajError", "load_robot"]
+__all__ = ["InputError", "ModelError", "Plan", "Robot", "SolverError", "ZonetrajError", "load_robot", "plan"]

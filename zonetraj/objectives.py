@@ -12,6 +12,11 @@
 
 Integrals are Simpson's rule over the knots and interval midpoints (the NLP's collocation
 points), exact for the polynomial parts of the motion.
+
+The solver minimizes J + ρ ∫ Σᵢ (q̈ᵢ/q̈_max,i)² dt. The energy is flat wherever a joint does no
+work (q̇ᵢ ≈ 0: its q̈ may chatter at no cost), so ``energy`` and ``time_energy`` use ρ = 0.01
+(in J), which smooths τ and, on rpr3, costs under 0.2 % of the energy; ``effort`` and ``time``
+are not flat and use ρ = 1e-4. ρ is left out of the reported objective value.
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ from zonetraj.errors import InputError
 
 OBJECTIVES = ("energy", "effort", "time", "time_energy")
 NEEDS_DURATION = ("energy", "effort")
+DEFAULT_REGULARIZATION = {"energy": 1e-2, "time_energy": 1e-2, "effort": 1e-4, "time": 1e-4}
 
 
 @dataclass(frozen=True)
@@ -33,6 +39,7 @@ class Objective:
     name: str
     effort_weights: np.ndarray
     energy_weight: float = 1.0
+    regularization: float | None = None
 
     def __post_init__(self) -> None:
         if self.name not in OBJECTIVES:
@@ -43,15 +50,20 @@ class Objective:
         if not (np.isfinite(self.energy_weight) and self.energy_weight > 0):
             raise InputError(f"energy_weight = {self.energy_weight} must be a positive finite number (s/J)")
         object.__setattr__(self, "effort_weights", w)
+        if self.regularization is None:
+            object.__setattr__(self, "regularization", DEFAULT_REGULARIZATION[self.name])
+        if not (np.isfinite(self.regularization) and self.regularization >= 0):
+            raise InputError(f"regularization = {self.regularization} must be a finite number ≥ 0")
 
     @classmethod
     def for_limits(cls, name: str, effort_limits: np.ndarray, effort_weights: np.ndarray | None = None,
-                   energy_weight: float = 1.0) -> Objective:
+                   energy_weight: float = 1.0, regularization: float | None = None) -> Objective:
         """The objective with default effort weights 1/τ_max² (1 where unlimited) unless given."""
         if effort_weights is None:
             limits = np.asarray(effort_limits, dtype=float)
             effort_weights = np.where(np.isfinite(limits), 1 / limits**2, 1.0)
-        return cls(name=name, effort_weights=effort_weights, energy_weight=energy_weight)
+        return cls(name=name, effort_weights=effort_weights, energy_weight=energy_weight,
+                   regularization=regularization)
 
     @property
     def time_weight(self) -> float:

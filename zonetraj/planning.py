@@ -110,7 +110,8 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
          objective: str = "energy", *, duration_s: float | None = None, intervals: int = 50,
          limits: Limits | None = None, effort_weights: np.ndarray | None = None, energy_weight: float = 1.0,
          zone_margin: float = 5e-3, exit_fraction: float = 0.25, outside_penalty: float = 1000.0,
-         project_endpoints: bool = False, guess: Plan | None = None, dense_per_interval: int = 10,
+         regularization: float | None = None, project_endpoints: bool = False, guess: Plan | None = None,
+         dense_per_interval: int = 10,
          ipopt_options: dict | None = None) -> Plan:
     """Plan a rest-to-rest motion of ``robot`` from ``start`` to ``goal`` (each (n,), rad or m).
 
@@ -126,6 +127,8 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
             collocation points must be, in the units of g.
         exit_fraction: ``outside`` mode's ramp length as a fraction of T (:mod:`zonetraj.zone_modes`).
         outside_penalty: ρ of ``outside`` mode's exact penalty (:mod:`zonetraj.zone_modes`).
+        regularization: weight of ∫Σ(q̈ᵢ/q̈_max,i)² dt in the solver's objective (default per
+            objective, :mod:`zonetraj.objectives`); not part of ``objective_value``.
         project_endpoints: in ``inside`` mode, replace an endpoint outside the zone by the
             nearest zone point (in range-normalized joint coordinates) instead of raising.
         guess: a Plan whose motion warm-starts the solver (default: the naive straight line).
@@ -146,7 +149,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
         raise InputError(f"duration {duration_s} s must be a positive finite number (or None for a free final time)")
     limits = limits if limits is not None else Limits.for_robot(robot)
     goal_objective = Objective.for_limits(objective, limits.effort, effort_weights=effort_weights,
-                                          energy_weight=energy_weight)
+                                          energy_weight=energy_weight, regularization=regularization)
     if duration_s is None and objective in NEEDS_DURATION and mode != "naive":
         raise InputError(f"objective {objective!r} needs a fixed duration (it falls towards 0 as T grows): "
                          "pass duration_s (--duration), or use objective 'time' or 'time_energy' for a free final time")
@@ -163,6 +166,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
     settings = {"intervals": intervals, "free_time": duration_s is None, "limits": limits.to_dict(),
                 "zone_margin": zone_margin, "exit_fraction": exit_fraction, "outside_penalty": outside_penalty,
                 "effort_weights": goal_objective.effort_weights.tolist(), "energy_weight": energy_weight,
+                "regularization": goal_objective.regularization,
                 "transcription": "Hermite-Simpson collocation, piecewise-quadratic qdd integrated exactly (C2)"}
 
     naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits, intervals, dense_per_interval)

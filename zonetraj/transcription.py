@@ -7,9 +7,12 @@ them on N uniform intervals of h = T/N — and q̇, q its exact integrals. Decis
 q_k, q̇_k, q̈_k at the knots, q̈ at the midpoints, τ at every collocation point, and T when the
 final time is free. Constraints: continuity of q and q̇ at each knot (the collocation defects,
 here exact integrals of the quadratic q̈, so Simpson's rule for q̇); the dynamics
-τ = inverse(q, q̇, q̈) at every collocation point (SX-expanded); joint range, velocity,
-acceleration, effort and zone bounds at every collocation point. The objective's integral is
-Simpson's rule over the same points.
+τ = inverse(q, q̇, q̈) at every collocation point (SX-expanded); effort and zone bounds at the
+collocation points and at the quarter points between them; joint range, velocity and
+acceleration bounds on the Bernstein coefficients of each interval's polynomials
+(:func:`zonetraj.spline.bernstein`), which are linear in the variables and make those bounds
+hold on the whole motion, not only at points. The objective's integral is Simpson's rule over
+the collocation points.
 
 Why this form of Hermite–Simpson: q̈ as the control keeps the dynamics an explicit inverse-dynamics
 evaluation (no mass-matrix solve in the NLP), and integrating the quadratic q̈ exactly (rather
@@ -37,10 +40,6 @@ from zonetraj.zone_modes import ZoneConstraint
 
 # Range of a free final time, s.
 FREE_TIME_BOUNDS_S = (1e-2, 1e3)
-# Tiny weight of ∫ Σ (q̈ᵢ/q̈_max,i)² dt in the solver's objective: it makes the optimum unique where
-# the objective is flat (joints that do no work, the interior of a bang-bang arc) and keeps
-# IPOPT's iterations deterministic and short; it is left out of the reported objective value.
-REGULARIZATION = 1e-4
 
 IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "max_iter": 1000,
                  "mu_strategy": "adaptive"}
@@ -162,7 +161,7 @@ class Transcription:
 
         weights = simpson_weights(N)
         acc_scale = np.where(np.isfinite(p.limits.acceleration), p.limits.acceleration, 1.0)
-        regularization = REGULARIZATION * h / 6 * ca.sum2(ca.sum1((qdd / acc_scale) ** 2) * weights[None, :])
+        regularization = p.objective.regularization * h / 6 * ca.sum2(ca.sum1((qdd / acc_scale) ** 2) * weights[None, :])
         objective = p.objective
         stage = ca.MX.zeros(1, points)
         if objective.power_weight:

@@ -7,7 +7,7 @@ is reported separately as "first"), IPOPT's iterations and the time per iteratio
 is ≤ 0.5 s for rpr3 inside/energy at N = 100 on one core; the ratio column divides each median
 by the free-mode median of the same arm and N, measured in the same run.
 
-    python scripts/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json]
+    python scripts/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json] [--rpr3-only]
 
 The 7-joint arm is ``models/arm7r.xml`` at N = 10 and 20, solved once each (one IPOPT solve
 there takes seconds: the Hessian of its inverse dynamics dominates); its zone comes from
@@ -64,7 +64,8 @@ def measure(robot, zone, mode: str, start, goal, intervals: int, repeats: int) -
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--zone7", type=Path, help="zone.json of models/arm7r.xml (inside/outside rows need it)")
+    parser.add_argument("--zone7", type=Path, help="zone.json of models/arm7r.xml (its inside row needs it)")
+    parser.add_argument("--rpr3-only", action="store_true", help="skip the 7-joint arm (minutes)")
     args = parser.parse_args()
     rpr3 = load_robot("rpr3")
     arm7 = load_robot(MODELS_DIR / "arm7r.xml")
@@ -74,6 +75,7 @@ def main() -> int:
     rpr3_modes = ("free", "inside", "outside")
     cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, {50: rpr3_modes, 100: rpr3_modes}, args.repeats),
              (arm7, load_zone(args.zone7) if args.zone7 else None, ARM7_PAIR, {10: ("free", "inside"), 20: ("free",)}, 1)]
+    cases = cases[:1] if args.rpr3_only else cases
     print(f"{'arm':<7}{'N':>5}  {'mode':<8}{'status':<18}{'first s':>9}{'median s':>10}{'iter':>6}"
           f"{'ms/iter':>9}{'ratio':>7}{'energy J':>10}")
     for robot, zone, (start, goal), sizes, repeats in cases:

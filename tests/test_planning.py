@@ -191,8 +191,13 @@ def test_warm_start_from_a_plan_converges_faster_to_the_same_optimum(rpr3, zone,
 def test_endpoint_outside_the_zone_is_refused_or_projected(rpr3, zone):
     outside = np.array([0.5, 0.3, 0.6])
     assert not zone.contains(outside)
-    with pytest.raises(InputError, match="not inside the zone .*outside it.*project_endpoints"):
+    with pytest.raises(InputError, match=r"not inside the zone .*start \[0\.5, 0\.3, 0\.6\]: g = .*outside it; "
+                                         r"move .*project_endpoints") as refused:
         plan(rpr3, outside, PAIR_A[1], zone=zone, mode="inside", duration_s=DURATION_S, intervals=INTERVALS)
+    assert "goal" not in str(refused.value)  # the goal is inside: only the start is reported
+    with pytest.raises(InputError, match=r"start .*outside it; goal .*outside it"):
+        plan(rpr3, outside, np.array([0.6, 0.3, 0.5]), zone=zone, mode="inside",
+             duration_s=DURATION_S, intervals=INTERVALS)
     projected = plan(rpr3, outside, PAIR_A[1], zone=zone, mode="inside", duration_s=DURATION_S,
                      intervals=INTERVALS, project_endpoints=True)
     assert zone.contains(projected.start) and projected.start[0] == pytest.approx(outside[0], abs=1e-8)

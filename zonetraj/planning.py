@@ -79,7 +79,9 @@ def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, l
 
 
 def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.ndarray, margin: float,
-                     exit_fraction: float, penalty: float, project_endpoints: bool, notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
+                     exit_fraction: float, penalty: float, project_endpoints: bool,
+                     notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
+    """The zone constraint of ``mode`` (None for free/naive) and the endpoints, projected if asked."""
     if mode not in ZONE_MODES:
         return None, start, goal
     if zone is None:
@@ -87,16 +89,13 @@ def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.
                          "or use mode 'free' or 'naive'")
     if mode == "inside":
         endpoints = {"start": start, "goal": goal}
-        for name, q in endpoints.items():
-            g = float(zone.g(q))
-            if g <= -margin:
-                continue
-            if not project_endpoints:
-                outside = float(zone.distance_outside(q))
-                raise InputError(
-                    f"{name} {np.round(q, 6).tolist()} is not inside the zone (g = {g:.4g}, margin {margin:g}; "
-                    f"{outside:.4g} outside it): move it into the zone or pass project_endpoints=True "
-                    "(--project-endpoints) to use the nearest zone point")
+        shallow = {name: q for name, q in endpoints.items() if float(zone.g(q)) > -margin}
+        if shallow and not project_endpoints:
+            described = "; ".join(f"{name} {np.round(q, 6).tolist()}: g = {float(zone.g(q)):.4g}, "
+                                  f"{float(zone.distance_outside(q)):.4g} outside it" for name, q in shallow.items())
+            raise InputError(f"not inside the zone (with margin {margin:g}): {described}; move the endpoint(s) into "
+                             "the zone or pass project_endpoints=True (--project-endpoints) to use the nearest zone point")
+        for name, q in shallow.items():
             endpoints[name] = projected = project_into_zone(robot, zone, q, margin)
             notes.append(f"{name} projected into the zone: {np.round(q, 6).tolist()} -> "
                          f"{np.round(projected, 6).tolist()}")

@@ -13,15 +13,19 @@ and their second-derivative counterparts (up to fourth derivatives of A),
                    + tr(D_a H D_{b+s+t}ᵀ).
 
 :class:`TraceDerivatives` builds those. Where the derivatives run hot (Newton's iteration over
-many seeds) :class:`ElementDerivatives` uses CasADi's automatic differentiation of the folded
-elements instead: folding removed the trigonometric identities the traces carry, so the AD form
-is several times smaller (rpr3: 83 vs 1,071 instructions for all gradients and Hessians). The
-tests check that both give the same numbers.
+many starts) :class:`ElementDerivatives` compiles, per element, whichever of the two forms has
+fewer instructions after common-subexpression elimination: CasADi's automatic differentiation
+of the folded element, or the trace formulas. Measured: for rpr3 AD wins by far (277 vs 1,894
+instructions for all values, gradients and Hessians: folding removed the trigonometric
+identities the traces carry); for skew5's m12 the traces win (13,779 vs 16,599). The tests check
+that both forms give the same numbers.
 """
 
 from __future__ import annotations
 
 import functools
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import casadi as ca
 import numpy as np
@@ -102,17 +106,28 @@ class ElementDerivatives:
         self.q = dynamics.q
         self.n = dynamics.n
         self.elements = elements
+        self._traces = TraceDerivatives(dynamics)
         parts = [self._parts(e) for e in elements]
         size = sum(ca.Function("zt_size", [self.q], list(p)).n_instructions() for p in parts)
         self._combined = size <= _COMBINED_INSTRUCTIONS
         if self._combined:
             self._all = self._compile("zt_element_derivatives", [ca.vertcat(*c) for c in zip(*parts)])
-        self._parts_cache = parts
-        self._single: dict[int, NumericFunction] = {}
+        else:
+            # The C compiler runs outside the GIL: compile the elements on all cores at once.
+            with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+                self._single = list(pool.map(lambda ip: self._compile(f"zt_element_{ip[0]}", list(ip[1])),
+                                             enumerate(parts)))
 
-    def _parts(self, element: Element) -> tuple[ca.SX, ca.SX, ca.SX]:
+    def _parts(self, element: Element) -> tuple[ca.SX, ...]:
+        """(e, ∇eᵀ (1, n), ∇²e (n, n)) in the smaller of the AD and trace forms."""
         hess, grad = ca.hessian(element.expr, self.q)
-        return element.expr, grad.T, hess
+        forms = [ca.cse([element.expr, grad.T, hess])]
+        # The trace form costs ~0.06 s of symbolic work per element of a 5-joint arm; for elements
+        # of one or two joints (rpr3, planar2r) AD was the smaller in every case measured.
+        if len(element.depends_on) > 2:
+            traces = self._traces
+            forms.append(ca.cse([traces.value(element), traces.gradient(element).T, traces.hessian(element)]))
+        return tuple(min(forms, key=lambda f: ca.Function("zt_size", [self.q], f).n_instructions()))
 
     def _compile(self, name: str, outputs: list[ca.SX]) -> NumericFunction:
         return NumericFunction(ca.Function(name, [self.q], outputs))
@@ -124,7 +139,5 @@ class ElementDerivatives:
             m, n = len(self.elements), self.n
             return (values.reshape(-1, m)[:, index], grads.reshape(-1, m, n)[:, index],
                     hessians.reshape(-1, m, n, n)[:, index])
-        if index not in self._single:
-            self._single[index] = self._compile(f"zt_element_{index}", list(self._parts_cache[index]))
         value, grad, hess = self._single[index](q)
         return value.reshape(-1), grad.reshape(-1, self.n), hess.reshape(-1, self.n, self.n)

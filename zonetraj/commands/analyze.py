@@ -11,6 +11,8 @@ from zonetraj.errors import InputError
 from zonetraj.robot import load_robot
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, ZoneAnalysis, analyze
 
+UNSELECTIVE_FRACTION = 0.95  # a zone this large is worth a note: it hardly constrains a path
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("analyze", help="find the extrema of the elements of M, S, K and the zone they mark")
@@ -47,10 +49,14 @@ def summary(analysis: ZoneAnalysis) -> str:
     lines = [f"{'element':<8}{'unit':<7}{'min':>11}{'max':>11}{'min|e|':>11}{'max|e|':>11}  depends on"]
     for e in analysis.elements:
         joints = ", ".join(analysis.joints[s]["name"] for s in e.depends_on) or "(constant)"
-        lines.append(f"{e.name:<8}{e.unit:<7}{e.min:>11.5g}{e.max:>11.5g}{e.abs_min:>11.5g}{e.abs_max:>11.5g}  {joints}")
+        values = "".join(f"{v:>11.5g}" for v in (e.min, e.max, e.abs_min, e.abs_max))
+        lines.append(f"{e.name:<8}{e.unit:<7}{values}  {joints}")
     zone = analysis.zone
     lines.append(f"zone: {zone.combine}, alpha = {zone.alpha:g}: {100 * zone.fraction:.2f}% of the workspace "
                  f"(joints {', '.join(analysis.joints[s]['name'] for s in zone.joints)})")
+    if zone.fraction >= UNSELECTIVE_FRACTION:
+        lines.append(f"note: the zone covers almost the whole workspace, so it will hardly constrain a path; with "
+                     f"{len(zone.terms)} elements try a smaller --alpha or --combine score (e.g. --alpha 0.3)")
     return "\n".join(lines)
 
 

@@ -9,7 +9,7 @@ by the free-mode median of the same arm and N, measured in the same run.
 
     python scripts/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json] [--rpr3-only]
 
-The 7-joint arm is ``models/arm7r.xml`` at N = 10 and 20, solved once each (one IPOPT solve
+The 7-joint arm is ``models/chain7.xml`` at N = 10 and 20, solved once each (one IPOPT solve
 there takes seconds: the Hessian of its inverse dynamics dominates); its zone comes from
 ``--zone7`` (a ``zonetraj analyze`` of that model, ~1 min) and its inside row is skipped
 without one.
@@ -64,14 +64,14 @@ def measure(robot, zone, mode: str, start, goal, intervals: int, repeats: int) -
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--zone7", type=Path, help="zone.json of models/arm7r.xml (its inside row needs it)")
+    parser.add_argument("--zone7", type=Path, help="zone.json of models/chain7.xml (its inside row needs it)")
     parser.add_argument("--rpr3-only", action="store_true", help="skip the 7-joint arm (minutes)")
     args = parser.parse_args()
     rpr3 = load_robot("rpr3")
-    arm7 = load_robot(MODELS_DIR / "arm7r.xml")
-    # arm7r's zone (α = 0.1, union of its 172 varying elements) covers the whole box, so its
-    # outside mode has nothing to avoid and is left out.
-    # Its inside rows cost minutes (g sums 172 elements), so only N = 10 has one.
+    arm7 = load_robot(MODELS_DIR / "chain7.xml")
+    # chain7's zone (α = 0.1, union of its 175 varying elements) covers the whole box, so its
+    # outside mode has nothing to avoid and is left out; its inside rows cost minutes (g sums 175
+    # elements), so only N = 10 has one.
     rpr3_modes = ("free", "inside", "outside")
     cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, {50: rpr3_modes, 100: rpr3_modes}, args.repeats),
              (arm7, load_zone(args.zone7) if args.zone7 else None, ARM7_PAIR, {10: ("free", "inside"), 20: ("free",)}, 1)]

@@ -1,7 +1,7 @@
 """``plan``: a rest-to-rest motion between two configurations, inside (or outside) the zone.
 
 Modes (:mod:`zonetraj.zone_modes`): ``inside`` keeps g(q) ≤ −margin at every collocation point
-(and checks it on 10× denser samples); ``free`` ignores the zone; ``outside`` forces the motion
+(and checks it on 10× denser samples); ``free`` ignores the zone; ``outside`` pushes the motion
 through the zone's complement; ``naive`` is the unoptimized baseline — the straight line in
 joint space with the smooth rest-to-rest time law q(t) = q₀ + (q₁ − q₀)(3σ² − 2σ³), σ = t/T, of
 the given duration (or, with a free final time, the shortest duration within the limits); its
@@ -79,7 +79,9 @@ def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, l
 
 
 def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.ndarray, margin: float,
-                     exit_fraction: float, penalty: float, project_endpoints: bool, notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
+                     exit_fraction: float, penalty: float, project_endpoints: bool,
+                     notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
+    """The zone constraint of ``mode`` (None for free/naive) and the endpoints, projected if asked."""
     if mode not in ZONE_MODES:
         return None, start, goal
     if zone is None:
@@ -87,16 +89,13 @@ def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.
                          "or use mode 'free' or 'naive'")
     if mode == "inside":
         endpoints = {"start": start, "goal": goal}
-        for name, q in endpoints.items():
-            g = float(zone.g(q))
-            if g <= -margin:
-                continue
-            if not project_endpoints:
-                outside = float(zone.distance_outside(q))
-                raise InputError(
-                    f"{name} {np.round(q, 6).tolist()} is not inside the zone (g = {g:.4g}, margin {margin:g}; "
-                    f"{outside:.4g} outside it): move it into the zone or pass project_endpoints=True "
-                    "(--project-endpoints) to use the nearest zone point")
+        shallow = {name: q for name, q in endpoints.items() if float(zone.g(q)) > -margin}
+        if shallow and not project_endpoints:
+            described = "; ".join(f"{name} {np.round(q, 6).tolist()}: g = {float(zone.g(q)):.4g}, "
+                                  f"{float(zone.distance_outside(q)):.4g} outside it" for name, q in shallow.items())
+            raise InputError(f"not inside the zone (with margin {margin:g}): {described}; move the endpoint(s) into "
+                             "the zone or pass project_endpoints=True (--project-endpoints) to use the nearest zone point")
+        for name, q in shallow.items():
             endpoints[name] = projected = project_into_zone(robot, zone, q, margin)
             notes.append(f"{name} projected into the zone: {np.round(q, 6).tolist()} -> "
                          f"{np.round(projected, 6).tolist()}")
@@ -110,7 +109,8 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
          objective: str = "energy", *, duration_s: float | None = None, intervals: int = 50,
          limits: Limits | None = None, effort_weights: np.ndarray | None = None, energy_weight: float = 1.0,
          zone_margin: float = 5e-3, exit_fraction: float = 0.25, outside_penalty: float = 1000.0,
-         project_endpoints: bool = False, guess: Plan | None = None, dense_per_interval: int = 10,
+         regularization: float | None = None, project_endpoints: bool = False, guess: Plan | None = None,
+         dense_per_interval: int = 10,
          ipopt_options: dict | None = None) -> Plan:
     """Plan a rest-to-rest motion of ``robot`` from ``start`` to ``goal`` (each (n,), rad or m).
 
@@ -126,6 +126,8 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
             collocation points must be, in the units of g.
         exit_fraction: ``outside`` mode's ramp length as a fraction of T (:mod:`zonetraj.zone_modes`).
         outside_penalty: ρ of ``outside`` mode's exact penalty (:mod:`zonetraj.zone_modes`).
+        regularization: weight of ∫Σ(q̈ᵢ/q̈_max,i)² dt in the solver's objective (default per
+            objective, :mod:`zonetraj.objectives`); not part of ``objective_value``.
         project_endpoints: in ``inside`` mode, replace an endpoint outside the zone by the
             nearest zone point (in range-normalized joint coordinates) instead of raising.
         guess: a Plan whose motion warm-starts the solver (default: the naive straight line).
@@ -146,7 +148,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
         raise InputError(f"duration {duration_s} s must be a positive finite number (or None for a free final time)")
     limits = limits if limits is not None else Limits.for_robot(robot)
     goal_objective = Objective.for_limits(objective, limits.effort, effort_weights=effort_weights,
-                                          energy_weight=energy_weight)
+                                          energy_weight=energy_weight, regularization=regularization)
     if duration_s is None and objective in NEEDS_DURATION and mode != "naive":
         raise InputError(f"objective {objective!r} needs a fixed duration (it falls towards 0 as T grows): "
                          "pass duration_s (--duration), or use objective 'time' or 'time_energy' for a free final time")
@@ -154,12 +156,16 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
         raise InputError("objective 'time' optimizes the duration: drop duration_s (use --free-time)")
     start = _configuration(robot, start, "start")
     goal = _configuration(robot, goal, "goal")
+    if zone is not None and zone.n != robot.n:
+        raise InputError(f"the zone is of an arm with {zone.n} joints, {robot.name} has {robot.n}: "
+                         f"analyze {robot.name} and use its zone")
     notes: list[str] = []
     constraint, start, goal = _zone_constraint(robot, zone, mode, start, goal, zone_margin, exit_fraction,
                                                outside_penalty, project_endpoints, notes)
     settings = {"intervals": intervals, "free_time": duration_s is None, "limits": limits.to_dict(),
                 "zone_margin": zone_margin, "exit_fraction": exit_fraction, "outside_penalty": outside_penalty,
                 "effort_weights": goal_objective.effort_weights.tolist(), "energy_weight": energy_weight,
+                "regularization": goal_objective.regularization,
                 "transcription": "Hermite-Simpson collocation, piecewise-quadratic qdd integrated exactly (C2)"}
 
     naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits, intervals, dense_per_interval)

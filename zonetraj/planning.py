@@ -17,6 +17,7 @@ import numpy as np
 
 from zonetraj.errors import InputError, SolverError
 from zonetraj.limits import Limits
+from zonetraj.motion import mechanical_energy_J
 from zonetraj.objectives import NEEDS_DURATION, Objective
 from zonetraj.plan_checks import at_limit, continuity, most_violated, violations
 from zonetraj.plan_result import Knots, Plan, TimeLaw
@@ -236,8 +237,7 @@ def _finish(robot: Robot, mode: str, objective: Objective, start: np.ndarray, go
                                   f"(tolerance {allowed:g}): {fix}")
     order = np.argsort(fractions, kind="stable")
     law = TimeLaw(t=fractions[order] * knots.duration_s, q=q[order], qd=qd[order], qdd=qdd[order], tau=tau[order])
-    power = np.abs(dtau * dqd).sum(axis=1)
-    energy = float(np.sum((power[1:] + power[:-1]) * np.diff(t)) / 2)
+    energy = mechanical_energy_J(t, dtau, dqd)
     return Plan(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names, mode=mode,
                 objective=objective.name, start=start, goal=goal, knots=knots, time_law=law,
                 dense=TimeLaw(t=t, q=dq, qd=dqd, qdd=dqdd, tau=dtau), dense_per_interval=per_interval,

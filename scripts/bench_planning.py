@@ -34,7 +34,7 @@ from zonetraj.zone_modes import ZoneConstraint
 from zonetraj.zones import analyze, load_zone
 
 RPR3_PAIR = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
-ARM7_PAIR = (np.array([0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0]), np.array([1.5, -0.2, 0.5, -1.0, 0.5, 2.0, 0.5]))
+CHAIN7_PAIR = (np.array([0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0]), np.array([1.5, -0.2, 0.5, -1.0, 0.5, 2.0, 0.5]))
 DURATION_S = 2.0
 
 
@@ -68,13 +68,13 @@ def main() -> int:
     parser.add_argument("--rpr3-only", action="store_true", help="skip the 7-joint arm (minutes)")
     args = parser.parse_args()
     rpr3 = load_robot("rpr3")
-    arm7 = load_robot(MODELS_DIR / "chain7.xml")
+    chain7 = load_robot(MODELS_DIR / "chain7.xml")
     # chain7's zone (α = 0.1, union of its 175 varying elements) covers the whole box, so its
     # outside mode has nothing to avoid and is left out; its inside rows cost minutes (g sums 175
     # elements), so only N = 10 has one.
     rpr3_modes = ("free", "inside", "outside")
     cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, {50: rpr3_modes, 100: rpr3_modes}, args.repeats),
-             (arm7, load_zone(args.zone7) if args.zone7 else None, ARM7_PAIR, {10: ("free", "inside"), 20: ("free",)}, 1)]
+             (chain7, load_zone(args.zone7) if args.zone7 else None, CHAIN7_PAIR, {10: ("free", "inside"), 20: ("free",)}, 1)]
     cases = cases[:1] if args.rpr3_only else cases
     print(f"{'arm':<7}{'N':>5}  {'mode':<8}{'status':<18}{'first s':>9}{'median s':>10}{'iter':>6}"
           f"{'ms/iter':>9}{'ratio':>7}{'energy J':>10}")

@@ -40,7 +40,7 @@ def test_every_mode_plans_and_is_retimed(comparison):
 def test_energy_ordering_of_the_study(comparison):
     """Free relaxes inside, and both optimize what naive does not: E_free ≤ E_inside ≤ E_naive."""
     energy = {r.mode: r.plan.energy_J for r in comparison.results}
-    assert energy["free"] <= energy["inside"] * (1 + 1e-6)
+    assert energy["free"] <= energy["inside"]
     assert energy["inside"] < energy["naive"]
 
 

@@ -13,7 +13,7 @@ from zonetraj.limits import Limits
 from zonetraj.motion import MotionLaw, ZoneLike, sample_times
 from zonetraj.plan_result import Plan
 from zonetraj.robot import Robot
-from zonetraj.timing import ruckig_law, toppra_law
+from zonetraj.timing import DEFAULT_DEVIATION_TOLERANCE, ruckig_law, toppra_law
 
 TIMINGS = ("toppra", "ruckig", "nlp")
 
@@ -30,10 +30,12 @@ def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = No
 
 
 def plan_law(robot: Robot, plan: Plan, timing: str, limits: Limits | None = None, zone: ZoneLike | None = None,
-             dt: float = 1e-3, progress: Callable[[str], None] | None = None) -> MotionLaw:
+             dt: float = 1e-3, progress: Callable[[str], None] | None = None,
+             ruckig_tolerance: float = DEFAULT_DEVIATION_TOLERANCE) -> MotionLaw:
     """The motion law of ``plan`` by ``timing`` ("toppra", "ruckig" or "nlp"), sampled at dt (s).
 
-    ``limits`` default to the plan's own; ``zone`` (the plan's zone) constrains the interpolated
+    ``ruckig_tolerance`` is the largest deviation (rad or m, joint space) a Ruckig law may keep
+    from the path. ``limits`` default to the plan's own; ``zone`` (the plan's zone) constrains the interpolated
     path and is recorded in the law only for ``inside`` plans, the only mode that promises it.
     """
     if timing not in TIMINGS:
@@ -44,12 +46,13 @@ def plan_law(robot: Robot, plan: Plan, timing: str, limits: Limits | None = None
     if timing == "toppra":
         return toppra_law(robot, plan.path, limits, zone=kept, dt=dt)
     if timing == "ruckig":
-        return ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, progress=progress)
+        return ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, tolerance=ruckig_tolerance, progress=progress)
     return nlp_law(robot, plan, limits, zone=kept, dt=dt)
 
 
 def write_plan_law(robot: Robot, plan: Plan, timing: str, zone: ZoneLike | None, out_dir: Path,
-                   progress: Callable[[str], None] | None = None) -> tuple[MotionLaw, list[Path]]:
+                   progress: Callable[[str], None] | None = None,
+                   ruckig_tolerance: float = DEFAULT_DEVIATION_TOLERANCE) -> tuple[MotionLaw, list[Path]]:
     """Make ``plan``'s law by ``timing``, check it, and write OUT/law.csv, law.json and law.png.
 
     Raises:
@@ -57,7 +60,7 @@ def write_plan_law(robot: Robot, plan: Plan, timing: str, zone: ZoneLike | None,
     """
     from zonetraj.law_plot import plot_law  # matplotlib only when drawing
 
-    law = plan_law(robot, plan, timing, zone=zone, progress=progress)
+    law = plan_law(robot, plan, timing, zone=zone, progress=progress, ruckig_tolerance=ruckig_tolerance)
     report = law.check(robot, zone=zone if plan.mode == "inside" else None)
     if not report.ok:
         raise SolverError(f"the {timing} law of this plan fails its check: {report.failures()[0].line()}")

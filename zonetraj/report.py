@@ -3,13 +3,14 @@
 For one start/goal pair and one duration T, each mode is planned for minimum energy (the NLP at
 fixed T, so energies compare like for like) and then retimed by a motion-law method (TOPPRA by
 default, so durations compare the time-optimal traversal of each path under the same limits).
-The free plan is solved from the straight line and from the inside plan, the cheaper kept (it
-relaxes inside, so it should never cost more). A mode that fails keeps its solver status in the
+The free plan is the cheapest of its solves from the straight line and from the inside plan and
+of the inside plan itself (free relaxes inside, so it should never cost more). A mode that fails keeps its solver status in the
 report instead of a result.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -126,32 +127,44 @@ def default_endpoints(robot: Robot, zone) -> tuple[np.ndarray, np.ndarray]:
     return tuple(project_into_zone(robot, zone, q, ENDPOINT_MARGIN) for q in corners)
 
 
-def _better_from(found: Plan, inside: Plan, robot: Robot, zone, start: np.ndarray, goal: np.ndarray,
-                 duration_s: float, intervals: int, limits: Limits) -> Plan:
-    """The free plan warm-started from the inside plan too, keeping the cheaper: ``free`` relaxes
-    ``inside``, but IPOPT finds local optima, and a free plan dearer than the inside one would
-    misreport what the zone costs."""
+def _cheapest_free(found: Plan, inside: Plan, robot: Robot, zone, start: np.ndarray, goal: np.ndarray,
+                   duration_s: float, intervals: int, limits: Limits) -> Plan:
+    """The cheapest free motion known, by the energy the study reports.
+
+    ``free`` relaxes ``inside``, but IPOPT finds local optima: the free plan is solved again
+    from the inside plan, and the inside plan itself is a feasible free motion. Reporting a
+    free plan dearer than the inside one would misstate what the zone costs.
+    """
     from zonetraj.planning import plan
 
+    candidates = [found]
     try:
-        second = plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
-                      intervals=intervals, limits=limits, guess=inside)
+        candidates.append(plan(robot, start, goal, zone=zone, mode="free", objective="energy",
+                               duration_s=duration_s, intervals=intervals, limits=limits, guess=inside))
     except SolverError:
-        return found
-    return second if second.objective_value < found.objective_value else found
+        pass
+    best = min(candidates, key=lambda p: p.energy_J)
+    if inside.energy_J < best.energy_J:
+        note = "the free solves ended in costlier local optima than the inside plan, a feasible free motion: kept it"
+        return dataclasses.replace(inside, mode="free", notes=[*inside.notes, note])
+    return best
 
 
 def compare_modes(robot: Robot, zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None = None,
                   timing: str = "toppra", intervals: int = 50, limits: Limits | None = None,
-                  out_dir: Path | None = None, progress: Progress | None = None) -> Comparison:
+                  out_dir: Path | None = None, progress: Progress | None = None,
+                  ruckig_tolerance: float | None = None) -> Comparison:
     """Plan start → goal (each (n,), rad or m) in every mode for minimum energy at one T (s;
     default DURATION_FACTOR × the naive line's shortest feasible T) and retime each path by
-    ``timing``. With ``out_dir``, each mode's plan, law and figures go to ``out_dir/MODE/``.
+    ``timing`` (``ruckig_tolerance``: a Ruckig law's largest deviation from the path, rad or m;
+    default the timing module's). With ``out_dir``, each mode's plan, law and figures go to
+    ``out_dir/MODE/``.
     """
     from zonetraj.plan_laws import plan_law, write_plan_law
     from zonetraj.planning import plan, shortest_naive_duration
 
     say = progress or (lambda message: None)
+    law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
     limits = limits or Limits.for_robot(robot)
     if duration_s is None:
         duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits, intervals, per_interval=10)
@@ -164,17 +177,17 @@ def compare_modes(robot: Robot, zone, start: np.ndarray, goal: np.ndarray, *, du
             result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
                                duration_s=duration_s, intervals=intervals, limits=limits)
             if mode == "free" and results and results[0].plan is not None:
-                result.plan = _better_from(result.plan, results[0].plan, robot, zone, start, goal, duration_s,
-                                           intervals, limits)
+                result.plan = _cheapest_free(result.plan, results[0].plan, robot, zone, start, goal, duration_s,
+                                             intervals, limits)
             say(f"{mode}: {timing} law")
             if out_dir is None:
-                result.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone)
+                result.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
             else:
                 from zonetraj.plan_plots import write_plan_figure
 
                 result.plan.write(Path(out_dir) / mode)
                 write_plan_figure(result.plan, robot.bounds, Path(out_dir) / mode / "plan.png", zone)
-                result.law, _ = write_plan_law(robot, result.plan, timing, zone, Path(out_dir) / mode)
+                result.law, _ = write_plan_law(robot, result.plan, timing, zone, Path(out_dir) / mode, **law_options)
         except (SolverError, ZonetrajError) as exc:
             result.error = str(exc)
             say(f"{mode}: failed: {exc}")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 import numpy as np
 
 from zonetraj.errors import InputError
@@ -26,3 +28,23 @@ def parse_configuration(text: str, robot: Robot, what: str = "configuration") ->
         raise InputError(f"{what} has {q.size} values but {robot.name} has {robot.n} joints "
                          f"({', '.join(robot.joint_names)})")
     return q
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a positive finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text} must be a positive number")
+    return value
+
+
+def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
+    """--ruckig-tolerance: how far (rad or m) a Ruckig law may deviate from the planned path."""
+    from zonetraj.timing import DEFAULT_DEVIATION_TOLERANCE
+
+    parser.add_argument("--ruckig-tolerance", type=positive_float, default=DEFAULT_DEVIATION_TOLERANCE,
+                        help="largest deviation of a ruckig law from the path, rad or m (default "
+                             f"{DEFAULT_DEVIATION_TOLERANCE:g}; paths with sharp turns need more, e.g. 0.01)")

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from zonetraj.commands.args import parse_configuration, parse_vector
+from zonetraj.commands.args import add_ruckig_tolerance, parse_configuration, parse_vector
 from zonetraj.errors import InputError
 from zonetraj.limits import Limits
 from zonetraj.objectives import OBJECTIVES
@@ -45,6 +45,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--timing", choices=TIMINGS,
                         help="also write the motion law at 1 ms: toppra (time-optimal on the path), "
                              "ruckig (jerk-limited) or nlp (the planner's own time law)")
+    add_ruckig_tolerance(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -102,7 +103,8 @@ def handle(args: argparse.Namespace) -> int:
     written.append(write_plan_figure(result, robot.bounds, args.out / "plan.png", zone))
     if args.timing:
         progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)
-        law, law_files = write_plan_law(robot, result, args.timing, zone, args.out, progress)
+        law, law_files = write_plan_law(robot, result, args.timing, zone, args.out, progress,
+                                        ruckig_tolerance=args.ruckig_tolerance)
         written.extend(law_files)
         print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
     for note in result.notes:

@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from zonetraj.commands.analyze import summary
-from zonetraj.commands.args import parse_configuration
+from zonetraj.commands.args import add_ruckig_tolerance, parse_configuration
 from zonetraj.plan_laws import TIMINGS
 from zonetraj.robot import load_robot
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, analyze
@@ -37,6 +37,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                                        "line's shortest feasible T)")
     parser.add_argument("--intervals", type=int, default=50, help="collocation intervals N (default 50)")
     parser.add_argument("--timing", choices=TIMINGS, default="toppra", help="motion-law method (default toppra)")
+    add_ruckig_tolerance(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -62,7 +63,8 @@ def handle(args: argparse.Namespace) -> int:
         goal = default_goal if goal is None else goal
     print(f"start {start.round(4).tolist()} → goal {goal.round(4).tolist()}")
     comparison = compare_modes(robot, zone, start, goal, duration_s=args.duration, timing=args.timing,
-                               intervals=args.intervals, out_dir=args.out, progress=progress)
+                               intervals=args.intervals, out_dir=args.out, progress=progress,
+                               ruckig_tolerance=args.ruckig_tolerance)
     written = comparison.write(args.out)
     print(comparison.table())
     print(f"wrote {args.out}/: zone.json, figures/, {', '.join(r.mode + '/' for r in comparison.results if r.plan)} "

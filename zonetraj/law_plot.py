@@ -4,15 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (after choosing the headless backend)
-import numpy as np  # noqa: E402
-
-from zonetraj.limits import Limits  # noqa: E402
-from zonetraj.motion import MotionLaw  # noqa: E402
-from zonetraj.robot import Robot  # noqa: E402
+from zonetraj.figures import save_png
+from zonetraj.limits import Limits
+from zonetraj.motion import MotionLaw
+from zonetraj.robot import Robot
 
 
 def plot_law(law: MotionLaw, robot: Robot, path: str | Path, limits: Limits | None = None) -> Path:
@@ -44,10 +42,4 @@ def plot_law(law: MotionLaw, robot: Robot, path: str | Path, limits: Limits | No
                       f"(dashed: joint ranges / ± limits)")
     axes[-1].set_xlabel("t [s]")
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_name(f".{path.name}.tmp")
-    fig.savefig(partial, dpi=110, format="png")
-    plt.close(fig)
-    partial.replace(path)
-    return path
+    return save_png(fig, path)

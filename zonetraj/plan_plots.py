@@ -4,14 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from zonetraj.plan_result import Plan  # noqa: E402
-from zonetraj.zone_plots import _save  # noqa: E402  (the zone figures' atomic PNG writer)
+from zonetraj.figures import save_png
+from zonetraj.plan_result import Plan
 
 MAP_RESOLUTION = 161
 
@@ -67,4 +64,4 @@ def plan_figure(plan: Plan, bounds: np.ndarray, zone=None) -> plt.Figure:
 
 def write_plan_figure(plan: Plan, bounds: np.ndarray, path: Path, zone=None) -> Path:
     """Draw :func:`plan_figure` and write it as a PNG atomically."""
-    return _save(plan_figure(plan, bounds, zone), Path(path))
+    return save_png(plan_figure(plan, bounds, zone), path)

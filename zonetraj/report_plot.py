@@ -5,14 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from zonetraj.plan_plots import shade_zone  # noqa: E402
-from zonetraj.zone_plots import _save  # noqa: E402
+from zonetraj.figures import save_png
+from zonetraj.plan_plots import shade_zone
 
 if TYPE_CHECKING:
     from zonetraj.report import Comparison
@@ -52,7 +49,7 @@ def comparison_figure(comparison: Comparison, path: Path) -> Path:
     failed = [r.mode for r in comparison.failures]
     figure.suptitle(f"{robot.name}: energy-optimal plans by zone mode"
                     + (f" (failed: {', '.join(failed)})" if failed else ""))
-    return _save(figure, Path(path))
+    return save_png(figure, path)
 
 
 def _map_joints(comparison: Comparison, zone) -> tuple[int, int]:

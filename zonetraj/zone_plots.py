@@ -4,33 +4,15 @@ lines and the zone — the paper's Figs. 2–13 for rpr3 — drawn from a :class
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from zonetraj.zones import ZoneAnalysis  # noqa: E402
+from zonetraj.figures import save_png
+from zonetraj.zones import ZoneAnalysis
 
 _GRID = 121  # points per axis of the surfaces and maps
-
-
-def _save(fig: plt.Figure, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png.tmp")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
-        os.replace(tmp, path)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
 
 
 def _label(analysis: ZoneAnalysis, joint: int) -> str:
@@ -77,7 +59,7 @@ def surface_figure(analysis: ZoneAnalysis, name: str, path: Path, title: str = "
     ax.set_ylabel(_label(analysis, j1))
     ax.set_zlabel(f"{name} ({report.unit})")
     ax.set_title(title or f"{name}({analysis.joints[j0]['name']}, {analysis.joints[j1]['name']})")
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def projection_figure(analysis: ZoneAnalysis, name: str, joint: int, path: Path, title: str = "") -> Path:
@@ -97,7 +79,7 @@ def projection_figure(analysis: ZoneAnalysis, name: str, joint: int, path: Path,
     ax.set_ylabel(f"{name} ({analysis.element(name).unit})")
     ax.set_title(title or f"projection of {name} onto ({name}, {analysis.joints[joint]['name']})")
     ax.grid(alpha=0.3)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def _draw_points(ax, points: np.ndarray, j0: int, j1: int, ranges: np.ndarray, style: dict) -> None:
@@ -142,7 +124,7 @@ def extremal_lines_figure(analysis: ZoneAnalysis, path: Path, title: str = "") -
     ax.set_ylabel(_label(analysis, j1))
     ax.set_title(title or "extremal lines of the moduli of the nonzero elements")
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def zone_figure(analysis: ZoneAnalysis, path: Path, title: str = "") -> Path:
@@ -172,7 +154,7 @@ def zone_figure(analysis: ZoneAnalysis, path: Path, title: str = "") -> Path:
     ax.set_ylabel(_label(analysis, j1))
     ax.set_title(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace")
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def _line_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Path:
@@ -195,7 +177,7 @@ def _line_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Path:
     ax.set_ylabel("normalized modulus n_e (1)")
     ax.set_title(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace")
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def _projected_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Path:
@@ -218,7 +200,7 @@ def _projected_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Pa
         ax.set_ylabel(_label(analysis, zone.joints[b]))
     fig.colorbar(image, ax=axes.ravel().tolist(), label="fraction of the other joints' box inside")
     fig.suptitle(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace")
-    return _save(fig, path)
+    return save_png(fig, path)
 
 
 def analysis_figures(analysis: ZoneAnalysis, directory: Path) -> list[Path]:

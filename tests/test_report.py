@@ -76,3 +76,13 @@ def test_run_writes_the_whole_pipeline(tmp_path, capsys):
 def test_run_rejects_a_bad_start(tmp_path, capsys):
     assert main(["run", "--start", "1,2", "--out", str(tmp_path / "x")]) == 2
     assert "--start has 2 values but rpr3 has 3 joints" in capsys.readouterr().err
+
+
+def test_a_failed_law_is_reported_with_its_reason(comparison):
+    import dataclasses
+
+    broken = dataclasses.replace(comparison, results=[
+        dataclasses.replace(comparison.results[0], law=None, error="TOPPRA found no feasible timing: test"),
+        *comparison.results[1:]])
+    assert broken.failures == [broken.results[0]]
+    assert "toppra law failed: TOPPRA found no feasible timing: test" in broken.table()

@@ -101,6 +101,8 @@ class Comparison:
             law_e = "—" if row["law_energy_J"] is None else f"{row['law_energy_J']:.3f}"
             lines.append(f"{row['mode']:<9}{row['energy_J']:>10.3f}{row['duration_s']:>7.2f}"
                          f"{row['peak_effort_fraction']:>13.2f}{zone:>9}{law_t:>12}{law_e:>12}")
+            if row["error"]:
+                lines.append(f"{'':<9}  {self.timing} law failed: {row['error']}")
         return "\n".join(lines)
 
     def write(self, out_dir: Path) -> list[Path]:

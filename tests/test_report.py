@@ -86,3 +86,29 @@ def test_a_failed_law_is_reported_with_its_reason(comparison):
         *comparison.results[1:]])
     assert broken.failures == [broken.results[0]]
     assert "toppra law failed: TOPPRA found no feasible timing: test" in broken.table()
+
+
+def test_outside_plan_really_leaves_the_zone():
+    """By exact membership, not the smooth g (which lies up to the zone's band above score − α):
+    on planar2r, start and goal lie in one band of the zone, so the middle of the motion can be
+    and must be outside it."""
+    from zonetraj.planning import plan
+    from zonetraj.robot import MODELS_DIR, load_robot
+
+    robot = load_robot(MODELS_DIR / "planar2r.xml")
+    zone = analyze(robot, grid=101).zone
+    start, goal = default_endpoints(robot, zone)
+    outside = plan(robot, start, goal, zone=zone, mode="outside", duration_s=3.0, intervals=20)
+    t = outside.dense.t / outside.duration_s
+    middle = (t > 0.3) & (t < 0.7)
+    assert zone.contains(start) and zone.contains(goal)
+    assert not zone.contains(outside.path[middle]).any()
+
+
+def test_default_endpoints_share_a_connected_part_of_the_zone():
+    from zonetraj.robot import MODELS_DIR, load_robot
+
+    robot = load_robot(MODELS_DIR / "planar2r.xml")
+    zone = analyze(robot, grid=101).zone
+    start, goal = default_endpoints(robot, zone)
+    assert zone.part(start) == zone.part(goal)

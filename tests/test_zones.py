@@ -242,3 +242,22 @@ def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
 def test_analysis_is_deterministic(rpr3):
     first, second = (analyze(rpr3, grid=21).to_dict() for _ in range(2))
     assert json.dumps(first) == json.dumps(second)
+
+
+def test_disconnected_zone_parts_are_told_apart_and_refused_for_inside_plans():
+    """planar2r's union zone is a set of bands in the elbow angle: a motion inside cannot cross
+    from one band to another, and the planner says so before solving."""
+    from zonetraj.errors import InputError
+    from zonetraj.planning import plan
+    from zonetraj.robot import MODELS_DIR, load_robot
+    from zonetraj.zones import analyze
+
+    robot = load_robot(MODELS_DIR / "planar2r.xml")
+    zone = analyze(robot, grid=101).zone
+    low_band, high_band = np.array([0.0, -2.0]), np.array([0.0, 2.0])
+    assert zone.contains(low_band) and zone.contains(high_band)
+    assert zone.part(low_band) != zone.part(high_band)
+    moved = zone.nearest_in_part(zone.part(low_band), np.array([1.0, 2.0]))
+    assert moved[0] == 1.0 and zone.part(moved) == zone.part(low_band)
+    with pytest.raises(InputError, match="different connected parts of the zone"):
+        plan(robot, low_band, high_band, zone=zone, mode="inside", duration_s=2.0, intervals=10)

@@ -101,6 +101,10 @@ def _zone_constraint(robot: Robot, zone, mode: str, start: np.ndarray, goal: np.
             notes.append(f"{name} projected into the zone: {np.round(q, 6).tolist()} -> "
                          f"{np.round(projected, 6).tolist()}")
         start, goal = endpoints["start"], endpoints["goal"]
+        if zone.part(start) != zone.part(goal):
+            raise InputError(f"start {np.round(start, 6).tolist()} and goal {np.round(goal, 6).tolist()} lie in "
+                             "different connected parts of the zone, so no motion can stay inside it: choose "
+                             "endpoints in one part (see the zone figure), raise alpha, or use mode 'free'")
     constraint = ZoneConstraint(zone=zone, mode=mode, margin=margin, exit_fraction=exit_fraction, penalty=penalty,
                                 g_start=float(zone.g(start)), g_goal=float(zone.g(goal)))
     return constraint, start, goal

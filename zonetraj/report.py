@@ -121,12 +121,17 @@ class Comparison:
 
 def default_endpoints(robot: Robot, zone) -> tuple[np.ndarray, np.ndarray]:
     """Start and goal (n,) each: the configurations at 25% and 75% of every joint range, moved to
-    the nearest point inside the zone (range-normalized distance)."""
+    the nearest point inside the zone (range-normalized distance) — the goal within the start's
+    connected part of the zone, so that an inside motion exists."""
     from zonetraj.projection import project_into_zone
 
     low, high = robot.bounds.T
-    corners = [low + f * (high - low) for f in DEFAULT_ENDPOINT_FRACTIONS]
-    return tuple(project_into_zone(robot, zone, q, ENDPOINT_MARGIN) for q in corners)
+    start_target, goal_target = (low + f * (high - low) for f in DEFAULT_ENDPOINT_FRACTIONS)
+    start = project_into_zone(robot, zone, start_target, ENDPOINT_MARGIN)
+    part = zone.part(start)
+    if part is not None and zone.part(project_into_zone(robot, zone, goal_target, ENDPOINT_MARGIN)) != part:
+        goal_target = zone.nearest_in_part(part, goal_target)
+    return start, project_into_zone(robot, zone, goal_target, ENDPOINT_MARGIN)
 
 
 def _cheapest_free(found: Plan, inside: Plan, robot: Robot, zone, start: np.ndarray, goal: np.ndarray,

@@ -149,6 +149,48 @@ class Zone:
         """True when every configuration of a sampled path (N, n) lies inside."""
         return bool(np.all(self.contains(np.atleast_2d(path))))
 
+    # --- connectivity ------------------------------------------------------------------------
+
+    @functools.cached_property
+    def _parts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """Labels (M,) of the connected parts of the grid mask at its inside points (M, d), and
+        the axes' spans (d,); None for a zone held as samples (no neighbourhood to follow)."""
+        if self.grid is None:
+            return None
+        from scipy import ndimage  # imported lazily: scipy.ndimage is slow to import
+
+        mask = self.grid.mask
+        labels, _ = ndimage.label(mask, structure=np.ones((3,) * mask.ndim))  # diagonal neighbours connect
+        inside = mask.ravel()
+        spans = np.array([axis[-1] - axis[0] for axis in self.grid.axes])
+        return labels.ravel()[inside], self.grid.points()[inside], np.where(spans > 0, spans, 1.0)
+
+    def _nearest_inside(self, q: np.ndarray, part: int | None = None) -> int:
+        labels, points, spans = self._parts
+        distance = (((points - np.asarray(q, dtype=float)[self.joints]) / spans) ** 2).sum(axis=1)
+        if part is not None:
+            distance = np.where(labels == part, distance, np.inf)
+        return int(np.argmin(distance))
+
+    def part(self, q: np.ndarray) -> int | None:
+        """The connected part of the zone nearest q (n,): a label of the grid mask's parts
+        (neighbours along axes and diagonals connect); None for a zone held as samples.
+
+        A motion that stays inside the zone cannot leave its part, so endpoints in different
+        parts make ``inside`` planning infeasible."""
+        if self._parts is None:
+            return None
+        return int(self._parts[0][self._nearest_inside(q)])
+
+    def nearest_in_part(self, part: int, q: np.ndarray) -> np.ndarray:
+        """q (n,) with the zone's joints moved to the grid point of ``part`` nearest to it
+        (range-normalized distance); the other joints are kept."""
+        if self._parts is None:
+            raise ValueError("the zone is held as samples: it has no grid parts")
+        moved = np.array(q, dtype=float)
+        moved[self.joints] = self._parts[1][self._nearest_inside(q, part)]
+        return moved
+
     # --- the smooth constraint -------------------------------------------------------------
 
     def g_expr(self, q: ca.SX | ca.MX) -> ca.SX | ca.MX:

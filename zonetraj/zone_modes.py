@@ -6,10 +6,12 @@ constraint is lower(f) ≤ g(q(t)) ≤ upper(f):
 - ``inside``: upper = −margin, lower = −∞ — the whole motion stays in the zone.
 - ``outside``: the motion is pushed through the complement of the zone. Start and goal may lie
   in the zone, so the complement cannot be required at the ends; instead g must rise out of
-  the zone no slower than a linear ramp. With φ = ``exit_fraction`` (0 < φ ≤ ½), gₛ = min(g(start),
-  margin), g_g = min(g(goal), margin), rₛ(f) = max(0, 1 − f/φ) and r_g(f) = max(0, 1 − (1 − f)/φ):
+  the zone no slower than a linear ramp. With m = margin + the zone's band (g exceeds the exact
+  score − α by up to ``band``, so only g ≥ band + margin guarantees being outside),
+  φ = ``exit_fraction`` (0 < φ ≤ ½), gₛ = min(g(start), m), g_g = min(g(goal), m),
+  rₛ(f) = max(0, 1 − f/φ) and r_g(f) = max(0, 1 − (1 − f)/φ):
 
-      lower(f) = margin + (gₛ − margin)·rₛ(f) + (g_g − margin)·r_g(f),   upper = +∞
+      lower(f) = m + (gₛ − m)·rₛ(f) + (g_g − m)·r_g(f),   upper = +∞
 
   so for φT ≤ t ≤ (1 − φ)T the arm is to be outside the zone by at least ``margin``, and in the
   first and last φT only as deep in the zone as the ramp from its endpoint allows. A zone can
@@ -66,6 +68,13 @@ class ZoneConstraint:
         """True when the bound must hold (``inside``); ``outside``'s is an exact penalty."""
         return self.mode == "inside"
 
+    @property
+    def outside_level(self) -> float:
+        """The g that ``outside`` asks for: margin + the zone's band. g is smooth and lies up to
+        ``band`` above score − α, so g ≥ margin alone would let the motion stay in the zone;
+        g ≥ margin + band guarantees score − α ≥ margin, i.e. truly outside."""
+        return self.margin + self.zone.band
+
     def bounds(self, fractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) bounds on g at time fractions t/T, each shaped like ``fractions``."""
         f = np.asarray(fractions, dtype=float)
@@ -73,7 +82,7 @@ class ZoneConstraint:
             return np.full(f.shape, -np.inf), np.full(f.shape, -self.margin)
         ramp_start = np.maximum(0.0, 1 - f / self.exit_fraction)
         ramp_goal = np.maximum(0.0, 1 - (1 - f) / self.exit_fraction)
-        m = self.margin
+        m = self.outside_level
         lower = m + (min(self.g_start, m) - m) * ramp_start + (min(self.g_goal, m) - m) * ramp_goal
         return lower, np.full(f.shape, np.inf)
 

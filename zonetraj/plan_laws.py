@@ -37,6 +37,11 @@ def plan_law(robot: Robot, plan: Plan, timing: str, limits: Limits | None = None
     ``ruckig_tolerance`` is the largest deviation (rad or m, joint space) a Ruckig law may keep
     from the path. ``limits`` default to the plan's own; ``zone`` (the plan's zone) constrains the interpolated
     path and is recorded in the law only for ``inside`` plans, the only mode that promises it.
+    The law is checked (:meth:`MotionLaw.check`) before it is returned.
+
+    Raises:
+        InputError: unknown ``timing``.
+        SolverError: the method failed, or its law fails its own check (the message names the finding).
     """
     if timing not in TIMINGS:
         raise InputError(f"timing {timing!r} is not one of {', '.join(TIMINGS)}")
@@ -44,26 +49,25 @@ def plan_law(robot: Robot, plan: Plan, timing: str, limits: Limits | None = None
         limits = Limits.from_dict(plan.settings["limits"]) if "limits" in plan.settings else Limits.for_robot(robot)
     kept = zone if plan.mode == "inside" else None
     if timing == "toppra":
-        return toppra_law(robot, plan.path, limits, zone=kept, dt=dt)
-    if timing == "ruckig":
-        return ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, tolerance=ruckig_tolerance, progress=progress)
-    return nlp_law(robot, plan, limits, zone=kept, dt=dt)
+        law = toppra_law(robot, plan.path, limits, zone=kept, dt=dt)
+    elif timing == "ruckig":
+        law = ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, tolerance=ruckig_tolerance, progress=progress)
+    else:
+        law = nlp_law(robot, plan, limits, zone=kept, dt=dt)
+    report = law.check(robot, zone=kept)
+    if not report.ok:
+        raise SolverError(f"the {timing} law of this plan fails its check: {report.failures()[0].line()}")
+    return law
 
 
 def write_plan_law(robot: Robot, plan: Plan, timing: str, zone: ZoneLike | None, out_dir: Path,
                    progress: Callable[[str], None] | None = None,
                    ruckig_tolerance: float = DEFAULT_DEVIATION_TOLERANCE) -> tuple[MotionLaw, list[Path]]:
-    """Make ``plan``'s law by ``timing``, check it, and write OUT/law.csv, law.json and law.png.
-
-    Raises:
-        SolverError: the law fails its own check (the message names the finding).
-    """
+    """Make ``plan``'s checked law by ``timing`` (:func:`plan_law`) and write OUT/law.csv,
+    law.json and law.png."""
     from zonetraj.law_plot import plot_law  # matplotlib only when drawing
 
     law = plan_law(robot, plan, timing, zone=zone, progress=progress, ruckig_tolerance=ruckig_tolerance)
-    report = law.check(robot, zone=zone if plan.mode == "inside" else None)
-    if not report.ok:
-        raise SolverError(f"the {timing} law of this plan fails its check: {report.failures()[0].line()}")
     written = list(law.to_csv(Path(out_dir) / "law.csv"))
     written.append(plot_law(law, robot, Path(out_dir) / "law.png"))
     return law, written

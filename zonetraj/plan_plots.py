@@ -13,11 +13,12 @@ from zonetraj.plan_result import Plan
 MAP_RESOLUTION = 161
 
 
-def _map_joints(plan: Plan, zone) -> tuple[int, int]:
-    """The two joints of the map: the zone's first two (rpr3: q2, q3), else the two that move most."""
+def map_joints(zone, path: np.ndarray) -> tuple[int, int]:
+    """The two joints of a zone map: the zone's first two (rpr3: q2, q3), else the two that
+    move most along ``path`` (K, n)."""
     if zone is not None and len(zone.joints) >= 2:
         return zone.joints[0], zone.joints[1]
-    travel = np.ptp(plan.path, axis=0)
+    travel = np.ptp(path, axis=0)
     first, second = np.argsort(-travel)[:2]
     return int(min(first, second)), int(max(first, second))
 
@@ -48,7 +49,7 @@ def plan_figure(plan: Plan, bounds: np.ndarray, zone=None) -> plt.Figure:
     for axis in (ax_q, ax_tau):
         axis.legend(fontsize=8)
         axis.grid(alpha=0.3)
-    i, j = _map_joints(plan, zone)
+    i, j = map_joints(zone, plan.path)
     if zone is not None:
         shade_zone(ax_map, zone, bounds, i, j, plan.path.mean(axis=0))
     ax_map.plot(plan.path[:, i], plan.path[:, j], color="C3", label=f"{plan.mode} path")

@@ -195,7 +195,7 @@ def compare_modes(robot: Robot, zone, start: np.ndarray, goal: np.ndarray, *, du
                 result.plan.write(Path(out_dir) / mode)
                 write_plan_figure(result.plan, robot.bounds, Path(out_dir) / mode / "plan.png", zone)
                 result.law, _ = write_plan_law(robot, result.plan, timing, zone, Path(out_dir) / mode, **law_options)
-        except (SolverError, ZonetrajError) as exc:
+        except ZonetrajError as exc:
             result.error = str(exc)
             say(f"{mode}: failed: {exc}")
         results.append(result)

@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from zonetraj.figures import save_png
-from zonetraj.plan_plots import shade_zone
+from zonetraj.plan_plots import map_joints, shade_zone
 
 if TYPE_CHECKING:
     from zonetraj.report import Comparison
@@ -22,7 +22,7 @@ def comparison_figure(comparison: Comparison, path: Path) -> Path:
     done = [r for r in comparison.results if r.plan is not None]
     figure, (ax_map, ax_energy, ax_time) = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
     bounds = robot.bounds
-    i, j = _map_joints(comparison, zone)
+    i, j = map_joints(zone, np.vstack([comparison.start, comparison.goal]))
     if zone is not None and done:
         shade_zone(ax_map, zone, bounds, i, j, np.mean([r.plan.path.mean(axis=0) for r in done], axis=0))
     for k, result in enumerate(done):
@@ -50,14 +50,6 @@ def comparison_figure(comparison: Comparison, path: Path) -> Path:
     figure.suptitle(f"{robot.name}: energy-optimal plans by zone mode"
                     + (f" (failed: {', '.join(failed)})" if failed else ""))
     return save_png(figure, path)
-
-
-def _map_joints(comparison: Comparison, zone) -> tuple[int, int]:
-    if zone is not None and len(zone.joints) >= 2:
-        return zone.joints[0], zone.joints[1]
-    travel = np.abs(comparison.goal - comparison.start)
-    first, second = sorted(np.argsort(-travel)[:2])
-    return int(first), int(second)
 
 
 def _axis_label(robot, joint: int) -> str:

@@ -1,13 +1,14 @@
 """Benchmark of the planner's NLP: IPOPT solve time per mode, rpr3 at N = 50 and 100, and a 7-joint arm.
 
-Each problem is built once and solved ``--repeats`` times from the same warm start (the
-straight line); the table gives the median wall time of ``Transcription.solve`` (IPOPT and its
-function evaluations, after CasADi has built the expanded functions on the first solve, which
-is reported separately as "first"), IPOPT's iterations and the time per iteration. The target
-is ≤ 0.5 s for rpr3 inside/energy at N = 100 on one core; the ratio column divides each median
-by the free-mode median of the same arm and N, measured in the same run.
+Each problem is solved ``--repeats`` times from the same warm start (the straight line); the
+table gives the median wall time of the IPOPT call (IPOPT and its compiled callbacks), IPOPT's
+iterations and the time per iteration. "first" is the first solve of the process including
+building the NLP and loading — or, on a cold cache, generating and compiling — its C code
+(``--cold`` empties the NLP cache first to measure that). The target is ≤ 0.5 s for rpr3
+inside/energy at N = 100 on one core; the ratio column divides each median by the free-mode
+median of the same arm and N, measured in the same run.
 
-    python scripts/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json] [--rpr3-only]
+    python scripts/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json] [--rpr3-only] [--cold]
 
 The 7-joint arm is ``models/chain7.xml`` at N = 10 and 20, solved once each (one IPOPT solve
 there takes seconds: the Hessian of its inverse dynamics dominates); its zone comes from
@@ -26,10 +27,12 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj.limits import Limits
+from zonetraj.motion import mechanical_energy_J
 from zonetraj.objectives import Objective
 from zonetraj.planning import shortest_naive_duration, straight_line_knots
 from zonetraj.robot import MODELS_DIR, load_robot
-from zonetraj.transcription import NLPProblem, Transcription
+from zonetraj.compiled import cache_dir
+from zonetraj.transcription import CompiledNLP, NLPProblem, Structure
 from zonetraj.zone_modes import ZoneConstraint
 from zonetraj.zones import analyze, load_zone
 
@@ -48,17 +51,24 @@ def measure(robot, zone, mode: str, start, goal, intervals: int, repeats: int) -
                          limits=limits, objective=Objective.for_limits("energy", limits.effort),
                          zone_constraint=constraint, guess=straight_line_knots(start, goal, DURATION_S, intervals))
     started = time.perf_counter()
-    nlp = Transcription(problem)
-    first = nlp.solve()
+    nlp = CompiledNLP.of(Structure.of(problem), {})
+    first = nlp.solve(problem)
     first_s = time.perf_counter() - started
     times, iterations = [], first.iterations
     for _ in range(repeats):
-        solution = nlp.solve()
+        solution = nlp.solve(problem)
         times.append(solution.wall_time_s)
         iterations = solution.iterations
     median = statistics.median(times)
+    energy = energy_J(robot, solution.knots)
     return {"status": solution.status, "first_s": first_s, "median_s": median, "iterations": iterations,
-            "ms_per_iteration": 1e3 * median / max(iterations, 1), "objective": solution.objective_value}
+            "ms_per_iteration": 1e3 * median / max(iterations, 1), "energy": energy, "compiled": solution.compiled}
+
+
+def energy_J(robot, knots) -> float:
+    """∫Σ|τᵢq̇ᵢ| dt of the motion on 10 samples per interval."""
+    t, q, qd, qdd = knots.sample(10)
+    return mechanical_energy_J(t, robot.dynamics.inverse(q, qd, qdd), qd)
 
 
 def main() -> int:
@@ -66,7 +76,11 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--zone7", type=Path, help="zone.json of models/chain7.xml (its inside row needs it)")
     parser.add_argument("--rpr3-only", action="store_true", help="skip the 7-joint arm (minutes)")
+    parser.add_argument("--cold", action="store_true", help="delete the compiled NLPs first (first = cold build)")
     args = parser.parse_args()
+    if args.cold:
+        for library in cache_dir().glob("zt_nlp_*.so"):
+            library.unlink()
     rpr3 = load_robot("rpr3")
     chain7 = load_robot(MODELS_DIR / "chain7.xml")
     # chain7's zone (α = 0.1, union of its 175 varying elements) covers the whole box, so its
@@ -92,7 +106,7 @@ def main() -> int:
                 baseline = baseline or row["median_s"]
                 print(f"{robot.name:<7}{intervals:>5}  {mode:<8}{row['status']:<18}{row['first_s']:>9.3f}"
                       f"{row['median_s']:>10.3f}{row['iterations']:>6}{row['ms_per_iteration']:>9.2f}"
-                      f"{row['median_s'] / baseline:>7.2f}{row['objective']:>10.4f}", flush=True)
+                      f"{row['median_s'] / baseline:>7.2f}{row['energy']:>10.4f}", flush=True)
     print("naive: not optimized (a straight line evaluated in ~1 ms)")
     return 0
 

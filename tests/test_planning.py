@@ -146,20 +146,13 @@ def test_minimum_time_is_no_slower_than_any_feasible_fixed_duration(rpr3, zone):
 def test_effort_optimal_has_the_lowest_effort_integral(rpr3, zone, plans):
     effort = plan(rpr3, *PAIR_B, zone=zone, mode="inside", objective="effort", duration_s=DURATION_S,
                   intervals=INTERVALS)
-    from zonetraj.objectives import Objective
+    weights = 1 / Limits.for_robot(rpr3).effort ** 2
 
-    measure = Objective.for_limits("effort", Limits.for_robot(rpr3).effort)
-    energy_plan = plans["B", "inside"]
-    assert effort.objective_value == pytest.approx(
-        measure.value(DURATION_S, effort.time_law.tau[_collocation_order(INTERVALS)],
-                      effort.time_law.qd[_collocation_order(INTERVALS)]))
-    assert effort.objective_value <= measure.value(DURATION_S, energy_plan.time_law.tau[_collocation_order(INTERVALS)],
-                                                   energy_plan.time_law.qd[_collocation_order(INTERVALS)])
+    def integral(result) -> float:  # ∫ τᵀWτ dt on the dense samples, independent of the NLP's quadrature
+        return float(np.trapezoid((weights * result.dense.tau**2).sum(axis=1), result.dense.t))
 
-
-def _collocation_order(intervals: int) -> np.ndarray:
-    """Indices that turn the time-ordered time law back into [knots, midpoints] order."""
-    return np.concatenate([np.arange(0, 2 * intervals + 1, 2), np.arange(1, 2 * intervals, 2)])
+    assert effort.objective_value == pytest.approx(integral(effort), rel=1e-3)
+    assert integral(effort) <= integral(plans["B", "inside"])
 
 
 def test_time_energy_trades_time_for_energy(rpr3, zone):

@@ -19,6 +19,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 import casadi as ca
@@ -58,34 +59,59 @@ def _optimization(source: str) -> str:
     return "-O1" if len(source) > _LARGE_SOURCE_BYTES else "-O2"
 
 
-def _compile(function: ca.Function) -> ctypes.CDLL | None:
-    """Generate, compile (cached) and load ``function``; None when no C compiler works."""
+def _compiler() -> str | None:
     if os.environ.get("ZONETRAJ_NO_COMPILE") == "1":
         return None
-    compiler = os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    return os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+
+
+def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
+    """The shared library named ``key`` in the cache, compiled from ``make_source()`` (called only
+    when it is not there yet) and written atomically; None when compilation is off or fails.
+    ``key`` must identify the source (a digest of it, or of what it is generated from)."""
+    compiler = _compiler()
     if compiler is None:
         return None
+    library = cache_dir() / f"{key}_{hashlib.sha256(compiler.encode()).hexdigest()[:8]}.so"
+    if library.exists():
+        return library
+    source = make_source()
+    library.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        generator = ca.CodeGenerator(f"{function.name()}.c", {"with_header": False, "casadi_int": "long long"})
-        generator.add(function)
+        c_file = Path(tmp) / "source.c"
+        c_file.write_text(source)
+        partial = Path(tmp) / "lib.so"
+        done = subprocess.run([compiler, _optimization(source), "-shared", "-fPIC", "-o", str(partial), str(c_file)],
+                              capture_output=True, text=True)
+        if done.returncode != 0:
+            return None
+        shutil.move(str(partial), str(library.with_suffix(".tmp")))
+        os.replace(library.with_suffix(".tmp"), library)  # atomic: never a half-written library
+    return library
+
+
+def generated_source(functions: list[ca.Function], name: str) -> str:
+    """C source of ``functions`` (one file, no header) from CasADi's code generator."""
+    with tempfile.TemporaryDirectory() as tmp:
+        generator = ca.CodeGenerator(f"{name}.c", {"with_header": False, "casadi_int": "long long"})
+        for function in functions:
+            generator.add(function)
         generator.generate(tmp + os.sep)
-        source = (Path(tmp) / f"{function.name()}.c").read_text()
-        source += _BATCH_TEMPLATE.format(name=function.name(), n_in=function.n_in(), n_out=function.n_out(),
-                                         sz_arg=max(function.sz_arg(), 1), sz_res=max(function.sz_res(), 1),
-                                         sz_iw=max(function.sz_iw(), 1), sz_w=max(function.sz_w(), 1))
-        digest = hashlib.sha256((compiler + source).encode()).hexdigest()[:20]
-        library = cache_dir() / f"{function.name()}_{digest}.so"
-        if not library.exists():
-            library.parent.mkdir(parents=True, exist_ok=True)
-            c_file = Path(tmp) / "batch.c"
-            c_file.write_text(source)
-            partial = Path(tmp) / "lib.so"
-            done = subprocess.run([compiler, _optimization(source), "-shared", "-fPIC", "-o", str(partial), str(c_file)],
-                                  capture_output=True, text=True)
-            if done.returncode != 0:
-                return None
-            shutil.move(str(partial), str(library.with_suffix(".tmp")))
-            os.replace(library.with_suffix(".tmp"), library)  # atomic: never a half-written library
+        return (Path(tmp) / f"{name}.c").read_text()
+
+
+def _compile(function: ca.Function) -> ctypes.CDLL | None:
+    """Generate, compile (cached) and load ``function`` with a batch loop; None without a compiler."""
+    if _compiler() is None:
+        return None
+    source = generated_source([function], function.name())
+    source += _BATCH_TEMPLATE.format(name=function.name(), n_in=function.n_in(), n_out=function.n_out(),
+                                     sz_arg=max(function.sz_arg(), 1), sz_res=max(function.sz_res(), 1),
+                                     sz_iw=max(function.sz_iw(), 1), sz_w=max(function.sz_w(), 1))
+    digest = hashlib.sha256(source.encode()).hexdigest()[:20]
+    library = cached_library(f"{function.name()}_{digest}", lambda: source)
+    if library is None:
+        return None
     lib = ctypes.CDLL(str(library))
     lib.zt_batch.restype = ctypes.c_int
     lib.zt_batch.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]

@@ -10,8 +10,8 @@
 - ``time``: the final time T (s); needs a free final time.
 - ``time_energy``: T + w·∫ Σ|τᵢ q̇ᵢ| dt with w = ``energy_weight`` (s/J), fixed or free T.
 
-Integrals are Simpson's rule over the knots and interval midpoints (the NLP's collocation
-points), exact for the polynomial parts of the motion.
+Integrals are composite Simpson over the 4N+1 check points (knots, midpoints and quarter points,
+step h/4, :func:`zonetraj.spline.check_weights`); the NLP integrates on the same points.
 
 The solver minimizes J + ρ ∫ Σᵢ (q̈ᵢ/q̈_max,i)² dt. The energy is flat wherever a joint does no
 work (q̇ᵢ ≈ 0: its q̈ may chatter at no cost), so ``energy`` and ``time_energy`` use ρ = 0.01
@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from zonetraj import spline
 from zonetraj.errors import InputError
 
 OBJECTIVES = ("energy", "effort", "time", "time_energy")
@@ -80,17 +81,11 @@ class Objective:
         return self.name == "effort"
 
     def value(self, duration_s: float, tau: np.ndarray, qd: np.ndarray) -> float:
-        """J of a motion from τ and q̇ (2N+1, n) at the collocation points [knots, midpoints]."""
-        intervals = (len(tau) - 1) // 2
+        """J of a motion from τ and q̇ (4N+1, n) at the check points (order of
+        :func:`zonetraj.spline.check_fractions`)."""
+        intervals = (len(tau) - 1) // 4
         stage = self.power_weight * np.abs(tau * qd).sum(axis=1)
         if self.uses_effort:
             stage = stage + (self.effort_weights * tau**2).sum(axis=1)
         h = duration_s / intervals
-        return float(self.time_weight * duration_s + h / 6 * stage @ simpson_weights(intervals))
-
-
-def simpson_weights(intervals: int) -> np.ndarray:
-    """(2N+1,) Simpson weights ×(6/h) for the points ordered [knots 0…N, midpoints 0…N−1]."""
-    knots = np.full(intervals + 1, 2.0)
-    knots[[0, -1]] = 1.0
-    return np.concatenate([knots, np.full(intervals, 4.0)])
+        return float(self.time_weight * duration_s + h / 12 * stage @ spline.check_weights(intervals))

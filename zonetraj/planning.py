@@ -23,7 +23,8 @@ from zonetraj.plan_checks import at_limit, continuity, most_violated, violations
 from zonetraj.plan_result import Knots, Plan, TimeLaw
 from zonetraj.projection import project_into_zone
 from zonetraj.robot import Robot
-from zonetraj.transcription import FREE_TIME_BOUNDS_S, NLPProblem, Transcription, collocation_fractions
+from zonetraj.spline import check_fractions, collocation_fractions
+from zonetraj.transcription import FREE_TIME_BOUNDS_S, NLPProblem, solve
 from zonetraj.zone_modes import MODES, ZONE_MODES, ZoneConstraint
 
 # Violations (fractions of each constraint's scale, see plan_checks) accepted at the collocation
@@ -183,7 +184,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone=None, mode: str
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
                          limits=limits, objective=goal_objective, zone_constraint=constraint, guess=initial,
                          ipopt_options=ipopt_options or {})
-    solution = Transcription(problem).solve()
+    solution = solve(problem)
     if not solution.success:
         q, qd, qdd = _points(solution.knots)
         groups = violations(robot, limits, collocation_fractions(intervals), q, qd, qdd, solution.tau, constraint,
@@ -213,6 +214,12 @@ def _points(knots: Knots) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _points_tau(robot: Robot, knots: Knots) -> np.ndarray:
     return robot.dynamics.inverse(*_points(knots))
+
+
+def objective_value(robot: Robot, objective: Objective, knots: Knots) -> float:
+    """The objective of the motion ``knots`` on its 4N+1 check points, τ from inverse dynamics."""
+    _, q, qd, qdd = knots.evaluate(check_fractions(knots.intervals) * knots.duration_s)
+    return objective.value(knots.duration_s, robot.dynamics.inverse(q, qd, qdd), qd)
 
 
 def _finish(robot: Robot, mode: str, objective: Objective, start: np.ndarray, goal: np.ndarray, knots: Knots,
@@ -245,7 +252,7 @@ def _finish(robot: Robot, mode: str, objective: Objective, start: np.ndarray, go
     return Plan(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names, mode=mode,
                 objective=objective.name, start=start, goal=goal, knots=knots, time_law=law,
                 dense=TimeLaw(t=t, q=dq, qd=dqd, qdd=dqdd, tau=dtau), dense_per_interval=per_interval,
-                objective_value=objective.value(knots.duration_s, tau, qd), energy_J=energy, solver_status=status,
+                objective_value=objective_value(robot, objective, knots), energy_J=energy, solver_status=status,
                 iterations=iterations, wall_time_s=wall_time_s, max_violation=max(groups.values()),
                 violations=groups, dense_violations=dense_groups,
                 zone_time_fraction=None if zone is None else float(np.mean(zone.contains(dq))),

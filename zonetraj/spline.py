@@ -49,6 +49,27 @@ def bernstein(derivative: int) -> np.ndarray:
     return to_bernstein @ monomials
 
 
+def collocation_fractions(intervals: int) -> np.ndarray:
+    """(2N+1,) time fractions t/T of the collocation points, ordered [knots 0…N, midpoints 0…N−1]."""
+    return np.concatenate([np.arange(intervals + 1), np.arange(intervals) + 0.5]) / intervals
+
+
+def check_fractions(intervals: int) -> np.ndarray:
+    """(4N+1,) time fractions of the check points: the collocation points, then the quarter
+    points (s = ¼ of every interval, then s = ¾ of every interval)."""
+    quarter = np.arange(intervals)
+    return np.concatenate([collocation_fractions(intervals), (quarter + 0.25) / intervals,
+                           (quarter + 0.75) / intervals])
+
+
+def check_weights(intervals: int) -> np.ndarray:
+    """(4N+1,) composite Simpson weights, step h/4, of the check points: ∫₀ᵀ f dt ≈
+    (h/12)·Σ wⱼ f(tⱼ) with h = T/N."""
+    knots = np.full(intervals + 1, 2.0)
+    knots[[0, -1]] = 1.0
+    return np.concatenate([knots, np.full(intervals, 2.0), np.full(2 * intervals, 4.0)])
+
+
 def interval_data(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, qdd_mid: np.ndarray, h: float) -> np.ndarray:
     """The data of every interval, (N, 5, n), from knot arrays (N+1, n) and midpoint q̈ (N, n)."""
     return np.stack([q[:-1], h * qd[:-1], h**2 * qdd[:-1], h**2 * qdd_mid, h**2 * qdd[1:]], axis=1)

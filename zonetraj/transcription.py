@@ -1,18 +1,22 @@
-"""The planner's NLP: Hermite–Simpson collocation with exact kinematics, solved by IPOPT via CasADi Opti.
+"""The planner's NLP: Hermite–Simpson collocation with exact kinematics, solved by IPOPT.
 
 Transcription. The arm is fully actuated, so the dynamics are algebraic in the motion:
 τ = inverse(q, q̇, q̈). The motion (:mod:`zonetraj.spline`) has q̈ piecewise quadratic through
 its values at the knots and interval midpoints — Hermite–Simpson's collocation points, 2N+1 of
-them on N uniform intervals of h = T/N — and q̇, q its exact integrals. Decision variables:
-q_k, q̇_k, q̈_k at the knots, q̈ at the midpoints, τ at every collocation point, and T when the
-final time is free. Constraints: continuity of q and q̇ at each knot (the collocation defects,
-here exact integrals of the quadratic q̈, so Simpson's rule for q̇); the dynamics
-τ = inverse(q, q̇, q̈) at every collocation point (SX-expanded); effort and zone bounds at the
-collocation points and at the quarter points between them; joint range, velocity and
+them on N uniform intervals of h = T/N — and q̇, q its exact integrals. With each interval's two
+quarter points they make the 4N+1 check points (:func:`zonetraj.spline.check_fractions`).
+
+Decision variables, per knot: q, q̇, q̈, τ (with the power slacks, and outside mode's zone slack);
+per interval: q̈ and τ at the midpoint (with the slacks of its three inner points); and T.
+Constraints: continuity of q and q̇ at each knot (exact integrals of the quadratic q̈, so
+Simpson's rule for q̇); τ = inverse(q, q̇, q̈) at the collocation points; effort bounds there (on
+τ) and at the quarter points (on the inverse dynamics inline); joint range, velocity and
 acceleration bounds on the Bernstein coefficients of each interval's polynomials
-(:func:`zonetraj.spline.bernstein`), which are linear in the variables and make those bounds
-hold on the whole motion, not only at points. The objective's integral is Simpson's rule over
-the collocation points.
+(:func:`zonetraj.spline.bernstein`), which make them hold on the whole motion, not only at
+points; the zone bound at every check point. The objective's integral is composite Simpson
+over the 4N+1 check points (:mod:`zonetraj.objectives`), so the solver sees the energy between
+collocation points too. Start, goal, rest, limits, zone bounds and a fixed T enter as bounds,
+objective weights as parameters: one NLP serves every problem of the same :class:`Structure`.
 
 Why this form of Hermite–Simpson: q̈ as the control keeps the dynamics an explicit inverse-dynamics
 evaluation (no mass-matrix solve in the NLP), and integrating the quadratic q̈ exactly (rather
@@ -21,21 +25,34 @@ C² motion: the dense check of the result between collocation points checks the 
 was optimized, τ is continuous, and the motion has no more freedom between points than the
 three q̈ values the constraints see (a quintic spline with free knot accelerations was tried
 first: IPOPT exploited its wiggle between the points, 35× over the acceleration limit there).
+
+Speed. The NLP is two small SX functions — one knot, one interval — mapped over the knots and
+intervals, so CasADi's derivatives of it stay maps of small functions (expanding the whole NLP
+into one SX graph took seconds to build on every call, and its C code did not compile in 20 GB).
+IPOPT's callbacks (objective, constraints, their Jacobian, the Hessian of the Lagrangian) are
+generated as C, compiled once per structure into the cache of :mod:`zonetraj.compiled`, and
+kept loaded for the process; with ``ZONETRAJ_NO_COMPILE=1`` or no C compiler the same NLP runs
+in CasADi's virtual machine.
 """
 
 from __future__ import annotations
 
+import hashlib
+import os
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
 from zonetraj import spline
+from zonetraj.compiled import cached_library, generated_source
 from zonetraj.limits import Limits
-from zonetraj.objectives import Objective, simpson_weights
+from zonetraj.objectives import Objective
 from zonetraj.plan_result import Knots
 from zonetraj.robot import Robot
+from zonetraj.stage_nlp import StageGroup, stage_nlp
 from zonetraj.zone_modes import ZoneConstraint
 
 # Range of a free final time, s.
@@ -44,6 +61,14 @@ FREE_TIME_BOUNDS_S = (1e-2, 1e3)
 IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "max_iter": 1000,
                  "mu_strategy": "adaptive"}
 ACCEPTED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+# Part of the compiled NLP's cache key: change it whenever the formulation below changes.
+FORMULATION = "hermite-simpson-c2/stage-derivatives/1"
+
+# An interval's inner check points as fractions s of it: quarter point, midpoint, quarter point.
+INNER = (0.25, 0.5, 0.75)
+# Composite Simpson weights ×(12/h) of the inner points (the knots weigh 2, the end knots 1).
+INNER_WEIGHTS = (4.0, 2.0, 4.0)
 
 
 @dataclass(frozen=True)
@@ -64,7 +89,10 @@ class NLPProblem:
 
 @dataclass(frozen=True)
 class NLPSolution:
-    """The solver's values: ``knots``, ``tau`` (2N+1, n) at [knots, midpoints], and its report."""
+    """The solver's values: ``knots``, ``tau`` (2N+1, n) at [knots, midpoints], and its report.
+
+    ``compiled`` tells whether IPOPT's callbacks ran as compiled C (else CasADi's VM).
+    """
 
     knots: Knots
     tau: np.ndarray
@@ -72,144 +100,313 @@ class NLPSolution:
     success: bool
     iterations: int
     wall_time_s: float
-    objective_value: float
+    compiled: bool
 
 
-def collocation_fractions(intervals: int) -> np.ndarray:
-    """(2N+1,) time fractions t/T of the points ordered [knots 0…N, midpoints 0…N−1]."""
-    return np.concatenate([np.arange(intervals + 1), np.arange(intervals) + 0.5]) / intervals
+@dataclass(frozen=True)
+class Structure:
+    """What fixes the NLP's symbolic form; everything else is a bound or a parameter."""
+
+    robot: Robot
+    intervals: int
+    zone_mode: str | None  # "inside", "outside", or None without a zone bound
+    zone: object | None
+    power: bool  # the objective integrates |τᵢq̇ᵢ| (slack variables p⁺, p⁻)
+
+    @classmethod
+    def of(cls, problem: NLPProblem) -> Structure:
+        constraint = problem.zone_constraint
+        return cls(robot=problem.robot, intervals=problem.intervals,
+                   zone_mode=None if constraint is None else constraint.mode,
+                   zone=None if constraint is None else constraint.zone,
+                   power=problem.objective.power_weight > 0)
+
+    @property
+    def slack(self) -> bool:
+        """Outside mode's zone bound is soft: one slack σ ≥ 0 per check point."""
+        return self.zone_mode == "outside"
+
+    def zone_function(self) -> ca.Function:
+        q = ca.SX.sym("q", self.robot.n)
+        return ca.Function("zt_zone_g", [q], [self.zone.g_expr(q)])
+
+    def key(self) -> str:
+        """A digest of the structure: the name of its compiled NLP."""
+        parts = [FORMULATION, ca.__version__, self.robot.dynamics.inverse_function.serialize(),
+                 str(self.intervals), str(self.zone_mode), str(self.power)]
+        if self.zone is not None:
+            parts.append(self.zone_function().serialize())
+        return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:20]
 
 
-def check_fractions(intervals: int) -> np.ndarray:
-    """(4N+1,) time fractions of the zone's check points: the collocation points, then the
-    quarter points (s = ¼ of every interval, then s = ¾ of every interval)."""
-    quarter = np.arange(intervals)
-    return np.concatenate([collocation_fractions(intervals), (quarter + 0.25) / intervals,
-                           (quarter + 0.75) / intervals])
+def _rows(sizes: list[tuple[str, int]]) -> dict[str, slice]:
+    """Consecutive row slices of the named blocks, in order."""
+    slices, start = {}, 0
+    for name, size in sizes:
+        slices[name] = slice(start, start + size)
+        start += size
+    return slices
 
 
-def quarter_simpson_weights(intervals: int) -> np.ndarray:
-    """(4N+1,) composite Simpson weights ×(12/h) on step h/4 for the points of :func:`check_fractions`."""
-    knots = np.full(intervals + 1, 2.0)
-    knots[[0, -1]] = 1.0
-    return np.concatenate([knots, np.full(intervals, 2.0), np.full(2 * intervals, 4.0)])
+class Layout:
+    """Rows of the knot and interval variable matrices (one column per knot / interval).
+
+    Knot column: q, qd, qdd, tau (n each), then p_plus, p_minus (n each) with power, then sigma
+    (1) outside. Interval column: qdd, tau at the midpoint (n each), then p_plus, p_minus at the
+    three inner points (3n each, point-major) with power, then sigma at the inner points (3).
+    """
+
+    def __init__(self, n: int, power: bool, slack: bool) -> None:
+        self.n = n
+        knot = [("q", n), ("qd", n), ("qdd", n), ("tau", n)] + [("p_plus", n), ("p_minus", n)] * power
+        interval = [("qdd", n), ("tau", n)] + [("p_plus", 3 * n), ("p_minus", 3 * n)] * power
+        self.knot = _rows(knot + [("sigma", 1)] * slack)
+        self.interval = _rows(interval + [("sigma", 3)] * slack)
+        self.knot_rows = sum(s.stop - s.start for s in self.knot.values())
+        self.interval_rows = sum(s.stop - s.start for s in self.interval.values())
 
 
-def _bounded(opti: ca.Opti, lower: np.ndarray, values: ca.MX, upper: np.ndarray) -> None:
-    """lower ≤ values ≤ upper row by row ((n,) bounds on an (n, K) matrix), skipping unbounded rows."""
-    for i in range(values.shape[0]):
-        if np.isfinite(upper[i]) or np.isfinite(lower[i]):
-            opti.subject_to(opti.bounded(lower[i], values[i, :], upper[i]))
+def parameter_count(n: int) -> int:
+    """Size of the NLP's parameter vector: w_T, w_power, w_effort (n), ρ_reg, 1/q̈_scale (n), ρ_out."""
+    return 2 * n + 4
 
 
-class Transcription:
-    """The NLP of one :class:`NLPProblem`, built once and solvable repeatedly (for benchmarks)."""
+def parameters(problem: NLPProblem) -> np.ndarray:
+    """The parameter vector (see :func:`parameter_count`) of ``problem``."""
+    p, objective = problem, problem.objective
+    acc = np.where(np.isfinite(p.limits.acceleration), p.limits.acceleration, 1.0)
+    penalty = p.zone_constraint.penalty if p.zone_constraint is not None else 0.0
+    return np.concatenate([[objective.time_weight, objective.power_weight], objective.effort_weights,
+                           [objective.regularization], 1 / acc, [penalty]])
 
-    def __init__(self, problem: NLPProblem) -> None:
-        self.problem = p = problem
-        n, N = p.robot.n, p.intervals
-        dyn = p.robot.dynamics
-        opti = self.opti = ca.Opti()
-        self.Q, self.V, self.A = (opti.variable(n, N + 1) for _ in range(3))
-        self.A_mid = opti.variable(n, N)
-        self.Tau = opti.variable(n, 2 * N + 1)
-        self.T = opti.variable() if p.duration_s is None else ca.MX(p.duration_s)
-        h = self.T / N
-        data = [self.Q[:, :-1], h * self.V[:, :-1], h**2 * self.A[:, :-1], h**2 * self.A_mid, h**2 * self.A[:, 1:]]
-        combine = lambda s, r: sum(float(w) * d for w, d in zip(spline.basis(s, r), data)) / h**r
-        opti.subject_to(self.Q[:, 1:] == combine(1.0, 0))
-        opti.subject_to(self.V[:, 1:] == combine(1.0, 1))
-        q = ca.horzcat(self.Q, combine(0.5, 0))
-        qd = ca.horzcat(self.V, combine(0.5, 1))
-        qdd = ca.horzcat(self.A, self.A_mid)
-        points = 2 * N + 1
 
-        opti.subject_to(dyn.inverse_function.map(points)(q, qd, qdd) - self.Tau == 0)
-        opti.subject_to(self.Q[:, 0] == p.start)
-        opti.subject_to(self.Q[:, N] == p.goal)
-        opti.subject_to(self.V[:, 0] == 0)
-        opti.subject_to(self.V[:, N] == 0)
-        # Kinematic bounds on each interval's Bernstein coefficients hold on the whole interval.
-        lo, hi = p.robot.bounds.T
-        # The first and last coefficients are the knot values: simple bounds on the variables.
-        for r, (knots, lower, upper) in enumerate([(self.Q, lo, hi), (self.V, -p.limits.velocity, p.limits.velocity),
-                                                   (self.A, -p.limits.acceleration, p.limits.acceleration)]):
-            _bounded(opti, lower, knots, upper)
-            interior = ca.horzcat(*[sum(float(w) * d for w, d in zip(row, data)) / h**r
-                                    for row in spline.bernstein(r)[1:-1]])
-            _bounded(opti, lower, interior, upper)
-        # Effort and zone are nonlinear: bounded at the collocation points and at the quarter
-        # points between them, which keeps the motion from bulging past them in between.
-        quarters = [ca.horzcat(combine(0.25, r), combine(0.75, r)) for r in range(3)]
-        _bounded(opti, -p.limits.effort, self.Tau, p.limits.effort)
-        _bounded(opti, -p.limits.effort, dyn.inverse_function.map(2 * N)(*quarters), p.limits.effort)
-        if p.duration_s is None:
-            opti.subject_to(opti.bounded(FREE_TIME_BOUNDS_S[0], self.T, FREE_TIME_BOUNDS_S[1]))
-        penalty = 0
-        if p.zone_constraint is not None:
-            zone = p.zone_constraint
-            lower, upper = zone.bounds(check_fractions(N))
-            g = zone.g_function(n).map(4 * N + 1)(ca.horzcat(q, quarters[0])).T
-            if zone.mode == "inside":
-                opti.subject_to(g <= upper)
-            else:
-                # Soft: depth σ below the ramp costs ρ·∫σ dt (Simpson on the quarter points).
-                self.Sigma = opti.variable(4 * N + 1)
-                opti.subject_to(g >= lower - self.Sigma)
-                opti.subject_to(self.Sigma >= 0)
-                penalty = zone.penalty * h / 12 * ca.dot(ca.DM(quarter_simpson_weights(N)), self.Sigma)
+def _stage_cost(n: int, w: ca.SX, tau, qd, qdd, p_plus=None, p_minus=None, sigma=None):
+    """The integrand: w_power Σ(p⁺+p⁻) + Σ w_effort τ² + ρ_reg Σ(q̈/q̈_scale)² + ρ_out σ."""
+    effort, regularization, inverse_scale, penalty = w[2:2 + n], w[2 + n], w[3 + n:3 + 2 * n], w[3 + 2 * n]
+    cost = ca.dot(effort, tau**2) + regularization * ca.sumsqr(qdd * inverse_scale)
+    if p_plus is not None:
+        cost += w[1] * ca.sum1(p_plus + p_minus)
+    if sigma is not None:
+        cost += penalty * sigma
+    return cost
 
-        weights = simpson_weights(N)
-        acc_scale = np.where(np.isfinite(p.limits.acceleration), p.limits.acceleration, 1.0)
-        regularization = p.objective.regularization * h / 6 * ca.sum2(ca.sum1((qdd / acc_scale) ** 2) * weights[None, :])
-        objective = p.objective
-        stage = ca.MX.zeros(1, points)
-        if objective.power_weight:
-            # |τᵢq̇ᵢ| = pᵢ⁺ + pᵢ⁻ at the optimum, with τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ and pᵢ^± ≥ 0.
-            self.P_plus, self.P_minus = opti.variable(n, points), opti.variable(n, points)
-            opti.subject_to(self.Tau * qd == self.P_plus - self.P_minus)
-            opti.subject_to(ca.vec(self.P_plus) >= 0)
-            opti.subject_to(ca.vec(self.P_minus) >= 0)
-            stage = stage + objective.power_weight * ca.sum1(self.P_plus + self.P_minus)
-        if objective.uses_effort:
-            stage = stage + ca.sum1(ca.DM(objective.effort_weights) * self.Tau**2)
-        self.cost = objective.time_weight * self.T + h / 6 * ca.mtimes(stage, ca.DM(weights))
-        opti.minimize(self.cost + penalty + regularization)
-        plugin = {"expand": True, "print_time": False, "detect_simple_bounds": True}
-        opti.solver("ipopt", plugin, {**IPOPT_OPTIONS, **p.ipopt_options})
-        self._set_guess(p.guess)
 
-    def _set_guess(self, guess: Knots) -> None:
-        p = self.problem
-        self.opti.set_initial(self.Q, guess.q.T)
-        self.opti.set_initial(self.V, guess.qd.T)
-        self.opti.set_initial(self.A, guess.qdd.T)
-        self.opti.set_initial(self.A_mid, guess.qdd_mid.T)
-        if p.duration_s is None:
-            self.opti.set_initial(self.T, guess.duration_s)
-        fractions = collocation_fractions(p.intervals)
-        _, q, qd, qdd = guess.evaluate(fractions * guess.duration_s)
-        tau = p.robot.dynamics.inverse(q, qd, qdd)
-        self.opti.set_initial(self.Tau, tau.T)
-        if p.objective.power_weight:
-            self.opti.set_initial(self.P_plus, np.maximum(tau * qd, 0).T)
-            self.opti.set_initial(self.P_minus, np.maximum(-tau * qd, 0).T)
+Rows = list[tuple[str, int, float]]  # residual blocks: (kind, size, interval fraction s of its point)
 
-    def solve(self) -> NLPSolution:
-        """Run IPOPT from the guess; the values are the solution, or the last iterate on failure."""
+
+def _knot_function(structure: Structure, layout: Layout) -> tuple[ca.Function, Rows]:
+    """One knot's residuals and its share e·(h/12)·L of the integral (e: its Simpson weight),
+    of z = [knot column; T]; and its residual blocks (s = 0)."""
+    n = structure.robot.n
+    z, w, e = ca.SX.sym("z", layout.knot_rows + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("e")
+    part = {name: z[rows] for name, rows in layout.knot.items()}
+    q, qd, qdd, tau = part["q"], part["qd"], part["qdd"], part["tau"]
+    residual = [("dynamics", structure.robot.dynamics.inverse_function(q, qd, qdd) - tau)]
+    if structure.power:
+        residual.append(("power", tau * qd - (part["p_plus"] - part["p_minus"])))
+    if structure.zone is not None:
+        residual.append(("zone", structure.zone_function()(q) + part.get("sigma", 0)))
+    h = z[-1] / structure.intervals
+    cost = e * h / 12 * _stage_cost(n, w, tau, qd, qdd, part.get("p_plus"), part.get("p_minus"), part.get("sigma"))
+    function = ca.Function("zt_knot", [z, w, e], [ca.vertcat(*(r for _, r in residual)), cost])
+    return function, [(kind, r.numel(), 0.0) for kind, r in residual]
+
+
+def _interval_function(structure: Structure, layout: Layout) -> tuple[ca.Function, Rows]:
+    """One interval's residuals and its inner points' share of the integral plus w_T·T/N, of
+    z = [left knot column; right knot column; interval column; T]; and its residual blocks with
+    the fraction s of the point each belongs to."""
+    robot, n, k, N = structure.robot, structure.robot.n, layout.knot_rows, structure.intervals
+    z, w, e = ca.SX.sym("z", 2 * k + layout.interval_rows + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("e")
+    a = {name: z[rows] for name, rows in layout.knot.items()}
+    b = {name: z[k + rows.start:k + rows.stop] for name, rows in layout.knot.items()}
+    mid = {name: z[2 * k + rows.start:2 * k + rows.stop] for name, rows in layout.interval.items()}
+    T = z[-1]
+    h = T / N
+    data = [a["q"], h * a["qd"], h**2 * a["qdd"], h**2 * mid["qdd"], h**2 * b["qdd"]]
+
+    def combine(weights: np.ndarray, derivative: int) -> ca.SX:
+        return sum(float(c) * d for c, d in zip(weights, data)) / h**derivative
+
+    residual = [("continuity", b["q"] - combine(spline.basis(1.0, 0), 0), 1.0),
+                ("continuity", b["qd"] - combine(spline.basis(1.0, 1), 1), 1.0)]
+    cost = 0
+    for j, (s, weight) in enumerate(zip(INNER, INNER_WEIGHTS)):
+        q, qd, qdd = (combine(spline.basis(s, r), r) for r in range(3))
+        tau = robot.dynamics.inverse_function(q, qd, qdd)
+        if s == 0.5:
+            residual.append(("dynamics", tau - mid["tau"], s))
+            tau = mid["tau"]
+        else:
+            residual.append(("effort", tau, s))
+        p_plus = p_minus = sigma = None
+        if structure.power:
+            p_plus, p_minus = (mid[name][j * n:(j + 1) * n] for name in ("p_plus", "p_minus"))
+            residual.append(("power", tau * qd - (p_plus - p_minus), s))
+        if structure.slack:
+            sigma = mid["sigma"][j]
+        if structure.zone is not None:
+            residual.append(("zone", structure.zone_function()(q) + (0 if sigma is None else sigma), s))
+        cost += weight * _stage_cost(n, w, tau, qd, qdd, p_plus, p_minus, sigma)
+    # Interior Bernstein coefficients (the end ones are knot values, bounded as variables).
+    for derivative, kind in enumerate(("joint_range", "velocity", "acceleration")):
+        residual += [(kind, combine(row, derivative), 0.5) for row in spline.bernstein(derivative)[1:-1]]
+    cost = e * (h / 12 * cost + w[0] * h)  # Σ over the N intervals of w_T·h is w_T·T
+    function = ca.Function("zt_interval", [z, w, e], [ca.vertcat(*(r for _, r, _ in residual)), cost])
+    return function, [(kind, r.numel(), s) for kind, r, s in residual]
+
+
+def _residual_bounds(blocks: Rows, fractions: np.ndarray, problem: NLPProblem,
+                     interval_width: float) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) of the residual rows, each (rows, len(fractions)), for columns starting at
+    time fractions ``fractions`` (knots: interval_width = 0)."""
+    limits, lo, hi = problem.limits, *problem.robot.bounds.T
+    columns = len(fractions)
+    lower, upper = [], []
+    for kind, size, s in blocks:
+        if kind == "zone":
+            low, high = problem.zone_constraint.bounds(fractions + s * interval_width)
+            lower.append(low[None, :])
+            upper.append(high[None, :])
+            continue
+        bound_low, bound_high = {"joint_range": (lo, hi), "velocity": (-limits.velocity, limits.velocity),
+                                 "acceleration": (-limits.acceleration, limits.acceleration),
+                                 "effort": (-limits.effort, limits.effort)}.get(kind, (np.zeros(size), np.zeros(size)))
+        lower.append(np.repeat(bound_low[:, None], columns, axis=1))
+        upper.append(np.repeat(bound_high[:, None], columns, axis=1))
+    return np.vstack(lower), np.vstack(upper)
+
+
+class CompiledNLP:
+    """The NLP of one :class:`Structure` as an IPOPT solver, with its symbolic ``nlp`` and
+    derivative ``callbacks`` (:func:`zonetraj.stage_nlp.stage_nlp`)."""
+
+    # The most recently used solvers of this process, by structure, options and compile mode.
+    _cache: OrderedDict[tuple, CompiledNLP] = OrderedDict()
+    CACHE_SIZE = 32
+
+    @classmethod
+    def of(cls, structure: Structure, ipopt_options: dict) -> CompiledNLP:
+        digest = structure.key()
+        key = (digest, repr(sorted(ipopt_options.items())), os.environ.get("ZONETRAJ_NO_COMPILE"))
+        if key not in cls._cache:
+            cls._cache[key] = cls(structure, ipopt_options, digest)
+            while len(cls._cache) > cls.CACHE_SIZE:
+                cls._cache.popitem(last=False)
+        cls._cache.move_to_end(key)
+        return cls._cache[key]
+
+    def __init__(self, structure: Structure, ipopt_options: dict, digest: str | None = None) -> None:
+        self.structure = structure
+        n, N = structure.robot.n, structure.intervals
+        self.layout = layout = Layout(n, structure.power, structure.slack)
+        knot_function, self.knot_blocks = _knot_function(structure, layout)
+        interval_function, self.interval_blocks = _interval_function(structure, layout)
+        k, i = layout.knot_rows, layout.interval_rows
+        n_x = k * (N + 1) + i * N + 1
+        knots = np.arange(k * (N + 1)).reshape(k, N + 1, order="F")
+        intervals = k * (N + 1) + np.arange(i * N).reshape(i, N, order="F")
+        T = np.full((1, N + 1), n_x - 1)
+        end_weights = np.full(N + 1, 2.0)
+        end_weights[[0, -1]] = 1.0
+        groups = [StageGroup(knot_function, np.vstack([knots, T]), end_weights),
+                  StageGroup(interval_function, np.vstack([knots[:, :-1], knots[:, 1:], intervals, T[:, :-1]]),
+                             np.ones(N))]
+        self.nlp, self.callbacks = nlp, callbacks = stage_nlp(groups, n_x, parameter_count(n))
+        options = {"print_time": False, "calc_lam_p": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}
+        x, p = nlp["x"], nlp["p"]
+        functions = [ca.Function("nlp", [x, p], [nlp["f"], nlp["g"]], ["x", "p"], ["f", "g"]),
+                     ca.Function("nlp_f", [x, p], [nlp["f"]], ["x", "p"], ["f"]),
+                     ca.Function("nlp_g", [x, p], [nlp["g"]], ["x", "p"], ["g"]), *callbacks.values()]
+        library = cached_library(f"zt_nlp_{digest or structure.key()}", lambda: generated_source(functions, "zt_nlp"))
+        self.compiled = library is not None
+        if self.compiled:
+            self.solver = ca.nlpsol("zt_nlp", "ipopt", str(library), options)
+        else:
+            derivatives = {"grad_f": callbacks["nlp_grad_f"], "jac_g": callbacks["nlp_jac_g"],
+                           "hess_lag": callbacks["nlp_hess_l"]}
+            self.solver = ca.nlpsol("zt_nlp", "ipopt", nlp, {**options, **derivatives})
+
+    def bounds(self, problem: NLPProblem) -> dict[str, np.ndarray]:
+        """lbx, ubx, lbg, ubg of ``problem`` in the NLP's variable and residual order."""
+        n, N, limits, layout = problem.robot.n, problem.intervals, problem.limits, self.layout
+        knot_fractions, interval_fractions = np.arange(N + 1) / N, np.arange(N) / N
+        x_lower = {"knot": np.full((layout.knot_rows, N + 1), -np.inf), "interval": np.full((layout.interval_rows, N), -np.inf)}
+        x_upper = {key: np.full_like(value, np.inf) for key, value in x_lower.items()}
+        lo, hi = problem.robot.bounds.T
+        for name, low, high in (("q", lo, hi), ("qd", -limits.velocity, limits.velocity),
+                                ("qdd", -limits.acceleration, limits.acceleration),
+                                ("tau", -limits.effort, limits.effort)):
+            x_lower["knot"][layout.knot[name]], x_upper["knot"][layout.knot[name]] = low[:, None], high[:, None]
+        x_lower["interval"][layout.interval["tau"]] = -limits.effort[:, None]
+        x_upper["interval"][layout.interval["tau"]] = limits.effort[:, None]
+        for block in ("knot", "interval"):
+            for name in ("p_plus", "p_minus", "sigma"):
+                rows = getattr(layout, block).get(name)
+                if rows is not None:
+                    x_lower[block][rows] = 0.0
+        for column, q in ((0, problem.start), (N, problem.goal)):  # rest to rest between the endpoints
+            for name, value in (("q", q), ("qd", np.zeros(n))):
+                x_lower["knot"][layout.knot[name], column] = x_upper["knot"][layout.knot[name], column] = value
+        T = problem.duration_s
+        T_bounds = FREE_TIME_BOUNDS_S if T is None else (T, T)
+        knot_low, knot_high = _residual_bounds(self.knot_blocks, knot_fractions, problem, 0.0)
+        interval_low, interval_high = _residual_bounds(self.interval_blocks, interval_fractions, problem, 1 / N)
+        flat = lambda *matrices: np.concatenate([m.ravel(order="F") for m in matrices])
+        return {"lbx": np.concatenate([flat(x_lower["knot"], x_lower["interval"]), [T_bounds[0]]]),
+                "ubx": np.concatenate([flat(x_upper["knot"], x_upper["interval"]), [T_bounds[1]]]),
+                "lbg": flat(knot_low, interval_low), "ubg": flat(knot_high, interval_high)}
+
+    def initial(self, problem: NLPProblem) -> np.ndarray:
+        """x₀ from the problem's guess: its motion, τ = inverse along it, the slacks at their
+        smallest feasible values."""
+        robot, guess, layout, N = problem.robot, problem.guess, self.layout, problem.intervals
+        n, T = robot.n, guess.duration_s
+        knot = np.zeros((layout.knot_rows, N + 1))
+        interval = np.zeros((layout.interval_rows, N))
+        fractions = spline.check_fractions(N)
+        _, q, qd, qdd = guess.evaluate(fractions * T)
+        tau = robot.dynamics.inverse(q, qd, qdd)  # (4N+1, n) in check-point order
+        power = tau * qd
+        knots, mids, quarters = slice(0, N + 1), slice(N + 1, 2 * N + 1), slice(2 * N + 1, None)
+        for name, values in (("q", guess.q), ("qd", guess.qd), ("qdd", guess.qdd), ("tau", tau[knots])):
+            knot[layout.knot[name]] = values.T
+        interval[layout.interval["qdd"]] = guess.qdd_mid.T
+        interval[layout.interval["tau"]] = tau[mids].T
+        inner = lambda values: np.concatenate([values[quarters][:N], values[mids], values[quarters][N:]], axis=1).T
+        if self.structure.power:
+            knot[layout.knot["p_plus"]], knot[layout.knot["p_minus"]] = np.maximum(power[knots], 0).T, np.maximum(-power[knots], 0).T
+            interval[layout.interval["p_plus"]] = inner(np.maximum(power, 0))
+            interval[layout.interval["p_minus"]] = inner(np.maximum(-power, 0))
+        if self.structure.slack:
+            lower, _ = problem.zone_constraint.bounds(fractions)
+            sigma = np.maximum(lower - problem.zone_constraint.zone.g(q), 0)[:, None]
+            knot[layout.knot["sigma"]] = sigma[knots].T
+            interval[layout.interval["sigma"]] = inner(sigma)
+        return np.concatenate([knot.ravel(order="F"), interval.ravel(order="F"), [T]])
+
+    def solve(self, problem: NLPProblem) -> NLPSolution:
+        """Run IPOPT on ``problem`` from its guess; the values are the solution, or the last
+        iterate on failure (``success`` tells)."""
         started = time.perf_counter()
-        try:
-            self.opti.solve()
-        except RuntimeError:
-            pass  # the status below tells; the caller decides how to report it
+        result = self.solver(x0=self.initial(problem), p=parameters(problem), **self.bounds(problem))
         wall = time.perf_counter() - started
-        stats = self.opti.stats()
-        n = self.problem.robot.n
-        value = lambda matrix: np.asarray(self.opti.debug.value(matrix)).reshape(n, -1, order="F").T  # (K, n)
-        duration = float(self.opti.debug.value(self.T)) if self.problem.duration_s is None else self.problem.duration_s
-        knots = Knots(duration_s=duration, q=value(self.Q), qd=value(self.V), qdd=value(self.A),
-                      qdd_mid=value(self.A_mid))
-        return NLPSolution(knots=knots, tau=value(self.Tau),
-                           status=str(stats["return_status"]), success=stats["return_status"] in ACCEPTED_STATUSES,
-                           iterations=int(stats["iter_count"]), wall_time_s=wall,
-                           objective_value=float(self.opti.debug.value(self.cost)))
+        stats = self.solver.stats()
+        return NLPSolution(**self._unpack(np.asarray(result["x"]).ravel()), status=str(stats["return_status"]),
+                           success=stats["return_status"] in ACCEPTED_STATUSES, iterations=int(stats["iter_count"]),
+                           wall_time_s=wall, compiled=self.compiled)
+
+    def _unpack(self, x: np.ndarray) -> dict:
+        layout, N = self.layout, self.structure.intervals
+        split = layout.knot_rows * (N + 1)
+        knot = x[:split].reshape(layout.knot_rows, N + 1, order="F")
+        interval = x[split:-1].reshape(layout.interval_rows, N, order="F")
+        part = lambda name: knot[layout.knot[name]].T
+        knots = Knots(duration_s=float(x[-1]), q=part("q"), qd=part("qd"), qdd=part("qdd"),
+                      qdd_mid=interval[layout.interval["qdd"]].T)
+        return {"knots": knots, "tau": np.vstack([part("tau"), interval[layout.interval["tau"]].T])}
+
+
+def solve(problem: NLPProblem) -> NLPSolution:
+    """Solve ``problem`` with the (cached) NLP of its structure."""
+    return CompiledNLP.of(Structure.of(problem), problem.ipopt_options).solve(problem)

@@ -1,0 +1,65 @@
+"""The planner's NLP: assembled stage derivatives against CasADi's own AD, and compiled = VM."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from zonetraj.limits import Limits
+from zonetraj.objectives import Objective
+from zonetraj.planning import plan, straight_line_knots
+from zonetraj.transcription import CompiledNLP, NLPProblem, Structure, parameters
+from zonetraj.zone_modes import ZoneConstraint
+from zonetraj.zones import analyze
+
+START, GOAL = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])
+INTERVALS = 3
+
+
+@pytest.fixture(scope="module")
+def zone(rpr3):
+    return analyze(rpr3).zone
+
+
+def _problem(robot, zone, mode: str | None, objective: str, duration_s: float | None) -> NLPProblem:
+    limits = Limits.for_robot(robot)
+    constraint = None if mode is None else ZoneConstraint(zone=zone, mode=mode, margin=5e-3, exit_fraction=0.25,
+                                                          g_start=float(zone.g(START)), g_goal=float(zone.g(GOAL)))
+    return NLPProblem(robot=robot, start=START, goal=GOAL, intervals=INTERVALS, duration_s=duration_s, limits=limits,
+                      objective=Objective.for_limits(objective, limits.effort), zone_constraint=constraint,
+                      guess=straight_line_knots(START, GOAL, 2.0, INTERVALS))
+
+
+@pytest.mark.parametrize("mode, objective, duration_s", [("inside", "energy", 2.0), ("outside", "time_energy", None),
+                                                         (None, "effort", 2.0)])
+def test_assembled_derivatives_equal_casadi_ad_of_the_whole_nlp(rpr3, zone, monkeypatch, mode, objective,
+                                                                duration_s):
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")  # only the symbolic NLP is needed here
+    problem = _problem(rpr3, zone, mode, objective, duration_s)
+    nlp = CompiledNLP(Structure.of(problem), {})
+    x, p, f, g = (nlp.nlp[k] for k in ("x", "p", "f", "g"))
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+    reference = ca.Function("ad", [x, p, lam_f, lam_g],
+                            [ca.gradient(f, x), ca.jacobian(g, x), ca.triu(ca.hessian(lam_f * f + ca.dot(lam_g, g), x)[0])])
+    rng = np.random.default_rng(0)
+    point = nlp.initial(problem) + 0.1 * rng.standard_normal(x.numel())
+    weights = parameters(problem) * (1 + rng.random(p.numel()))
+    multipliers = rng.standard_normal(g.numel())
+    gradient, jacobian, hessian = (np.asarray(ca.DM(v).full()) for v in reference(point, weights, 0.7, multipliers))
+    _, our_gradient = nlp.callbacks["nlp_grad_f"](point, weights)
+    _, our_jacobian = nlp.callbacks["nlp_jac_g"](point, weights)
+    our_hessian = nlp.callbacks["nlp_hess_l"](point, weights, 0.7, multipliers)
+    scale = lambda a: max(1.0, np.abs(a).max())
+    np.testing.assert_allclose(np.asarray(our_gradient.full()), gradient, atol=1e-10 * scale(gradient))
+    np.testing.assert_allclose(np.asarray(ca.DM(our_jacobian).full()), jacobian, atol=1e-10 * scale(jacobian))
+    np.testing.assert_allclose(np.asarray(ca.DM(our_hessian).full()), hessian, atol=1e-10 * scale(hessian))
+
+
+def test_compiled_and_virtual_machine_nlps_give_the_same_plan(rpr3, zone, monkeypatch):
+    compiled = plan(rpr3, START, GOAL, zone=zone, mode="inside", duration_s=2.0, intervals=30)
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
+    interpreted = plan(rpr3, START, GOAL, zone=zone, mode="inside", duration_s=2.0, intervals=30)
+    assert interpreted.iterations == compiled.iterations
+    np.testing.assert_allclose(interpreted.knots.q, compiled.knots.q, atol=1e-7)
+    assert interpreted.objective_value == pytest.approx(compiled.objective_value, rel=1e-8)

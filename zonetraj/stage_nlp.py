@@ -78,20 +78,23 @@ def _pattern(sparsity: ca.Sparsity) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(rows, dtype=np.int64), np.asarray(cols, dtype=np.int64)
 
 
-def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int) -> tuple[dict, dict[str, ca.Function]]:
-    """The NLP {x, p, f, g} of ``groups`` (g: each group's r, stage-major, in group order) and
-    its derivative callbacks by name (``nlp_grad_f``, ``nlp_jac_g``, ``nlp_hess_l``, ``nlp_grad``)."""
+def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int) -> tuple[dict, dict[str, ca.Function], int]:
+    """The NLP {x, p, f, g} of ``groups`` (g: each group's r, stage-major, in group order), its
+    derivative callbacks by name (``nlp_grad_f``, ``nlp_jac_g``, ``nlp_hess_l``, ``nlp_grad``),
+    and the number of SX instructions of one stage of each group and its derivatives (what the
+    generated code's size grows with)."""
     x, p = ca.MX.sym("x", n_x), ca.MX.sym("p", n_p)
     lam_f = ca.MX.sym("lam_f")
     n_g = sum(g.residuals * g.stages for g in groups)
     lam_g = ca.MX.sym("lam_g", n_g)
     costs, residuals, gradients, jacobians, hessians = [], [], [], [], []
     gradient_rows, jacobian_rows, jacobian_cols, hessian_rows, hessian_cols = [], [], [], [], []
-    g_offset = 0
+    g_offset, instructions = 0, 0
     for group in groups:
         M, m = group.stages, group.residuals
         name = group.function.name()
         first, second = _derivative_functions(group)
+        instructions += sum(f.n_instructions() for f in (group.function, first, second))
         z, e = _gather(x, group.z_index), ca.DM(group.weights).T
         r, c = group.function.map(f"{name}_map", "serial", M, [1], [])(z, p, e)
         costs.append(ca.sum2(c))
@@ -132,4 +135,4 @@ def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int) -> tuple[dict, dict[
                                  ca.gradient(lam_f * f + ca.dot(lam_g, g), p)],
                                 ["x", "p", "lam_f", "lam_g"], ["f", "g", "grad_gamma_x", "grad_gamma_p"]),
     }
-    return {"x": x, "p": p, "f": f, "g": g}, callbacks
+    return {"x": x, "p": p, "f": f, "g": g}, callbacks, instructions

@@ -65,6 +65,11 @@ ACCEPTED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 # Part of the compiled NLP's cache key: change it whenever the formulation below changes.
 FORMULATION = "hermite-simpson-c2/stage-derivatives/1"
 
+# Stage code larger than this (SX instructions of the stage functions and their derivatives)
+# runs in CasADi's VM instead of being compiled: a 7-joint arm's interval Hessian has 2.6
+# million instructions, ~90 MB of C that gcc takes many minutes to compile (rpr3: 17 thousand).
+COMPILE_LIMIT_INSTRUCTIONS = 500_000
+
 # An interval's inner check points as fractions s of it: quarter point, midpoint, quarter point.
 INNER = (0.25, 0.5, 0.75)
 # Composite Simpson weights ×(12/h) of the inner points (the knots weigh 2, the end knots 1).
@@ -312,13 +317,16 @@ class CompiledNLP:
         groups = [StageGroup(knot_function, np.vstack([knots, T]), end_weights),
                   StageGroup(interval_function, np.vstack([knots[:, :-1], knots[:, 1:], intervals, T[:, :-1]]),
                              np.ones(N))]
-        self.nlp, self.callbacks = nlp, callbacks = stage_nlp(groups, n_x, parameter_count(n))
+        nlp, callbacks, instructions = stage_nlp(groups, n_x, parameter_count(n))
+        self.nlp, self.callbacks = nlp, callbacks
         options = {"print_time": False, "calc_lam_p": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}
         x, p = nlp["x"], nlp["p"]
         functions = [ca.Function("nlp", [x, p], [nlp["f"], nlp["g"]], ["x", "p"], ["f", "g"]),
                      ca.Function("nlp_f", [x, p], [nlp["f"]], ["x", "p"], ["f"]),
                      ca.Function("nlp_g", [x, p], [nlp["g"]], ["x", "p"], ["g"]), *callbacks.values()]
-        library = cached_library(f"zt_nlp_{digest or structure.key()}", lambda: generated_source(functions, "zt_nlp"))
+        library = None
+        if instructions <= COMPILE_LIMIT_INSTRUCTIONS:
+            library = cached_library(f"zt_nlp_{digest or structure.key()}", lambda: generated_source(functions, "zt_nlp"))
         self.compiled = library is not None
         if self.compiled:
             self.solver = ca.nlpsol("zt_nlp", "ipopt", str(library), options)

@@ -32,7 +32,7 @@ from zonetraj.objectives import Objective
 from zonetraj.planning import shortest_naive_duration, straight_line_knots
 from zonetraj.robot import MODELS_DIR, load_robot
 from zonetraj.compiled import cache_dir
-from zonetraj.transcription import CompiledNLP, NLPProblem, Structure
+from zonetraj.transcription import NLPProblem, PlanningNLP, Structure
 from zonetraj.zone_modes import ZoneConstraint
 from zonetraj.zones import analyze, load_zone
 
@@ -51,7 +51,7 @@ def measure(robot, zone, mode: str, start, goal, intervals: int, repeats: int) -
                          limits=limits, objective=Objective.for_limits("energy", limits.effort),
                          zone_constraint=constraint, guess=straight_line_knots(start, goal, DURATION_S, intervals))
     started = time.perf_counter()
-    nlp = CompiledNLP.of(Structure.of(problem), {})
+    nlp = PlanningNLP.of(Structure.of(problem), intervals, {})
     first = nlp.solve(problem)
     first_s = time.perf_counter() - started
     times, iterations = [], first.iterations
@@ -79,7 +79,7 @@ def main() -> int:
     parser.add_argument("--cold", action="store_true", help="delete the compiled NLPs first (first = cold build)")
     args = parser.parse_args()
     if args.cold:
-        for library in cache_dir().glob("zt_nlp_*.so"):
+        for library in cache_dir().glob("zt_stages_*.so"):
             library.unlink()
     rpr3 = load_robot("rpr3")
     chain7 = load_robot(MODELS_DIR / "chain7.xml")

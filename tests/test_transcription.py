@@ -9,7 +9,7 @@ import pytest
 from zonetraj.limits import Limits
 from zonetraj.objectives import Objective
 from zonetraj.planning import plan, straight_line_knots
-from zonetraj.transcription import CompiledNLP, NLPProblem, Structure, parameters
+from zonetraj.transcription import PlanningNLP, NLPProblem, Structure, parameters
 from zonetraj.zone_modes import ZoneConstraint
 from zonetraj.zones import analyze
 
@@ -35,9 +35,9 @@ def _problem(robot, zone, mode: str | None, objective: str, duration_s: float | 
                                                          (None, "effort", 2.0)])
 def test_assembled_derivatives_equal_casadi_ad_of_the_whole_nlp(rpr3, zone, monkeypatch, mode, objective,
                                                                 duration_s):
-    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")  # only the symbolic NLP is needed here
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")  # CasADi's AD needs the symbolic stage functions
     problem = _problem(rpr3, zone, mode, objective, duration_s)
-    nlp = CompiledNLP(Structure.of(problem), {})
+    nlp = PlanningNLP(Structure.of(problem), INTERVALS, {})
     x, p, f, g = (nlp.nlp[k] for k in ("x", "p", "f", "g"))
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
     reference = ca.Function("ad", [x, p, lam_f, lam_g],
@@ -47,9 +47,9 @@ def test_assembled_derivatives_equal_casadi_ad_of_the_whole_nlp(rpr3, zone, monk
     weights = parameters(problem) * (1 + rng.random(p.numel()))
     multipliers = rng.standard_normal(g.numel())
     gradient, jacobian, hessian = (np.asarray(ca.DM(v).full()) for v in reference(point, weights, 0.7, multipliers))
-    _, our_gradient = nlp.callbacks["nlp_grad_f"](point, weights)
-    _, our_jacobian = nlp.callbacks["nlp_jac_g"](point, weights)
-    our_hessian = nlp.callbacks["nlp_hess_l"](point, weights, 0.7, multipliers)
+    _, our_gradient = nlp.callbacks["grad_f"](point, weights)
+    _, our_jacobian = nlp.callbacks["jac_g"](point, weights)
+    our_hessian = nlp.callbacks["hess_lag"](point, weights, 0.7, multipliers)
     scale = lambda a: max(1.0, np.abs(a).max())
     np.testing.assert_allclose(np.asarray(our_gradient.full()), gradient, atol=1e-10 * scale(gradient))
     np.testing.assert_allclose(np.asarray(ca.DM(our_jacobian).full()), jacobian, atol=1e-10 * scale(jacobian))

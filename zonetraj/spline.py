@@ -32,6 +32,12 @@ def basis(s: np.ndarray | float, derivative: int = 0) -> np.ndarray:
     return weights.astype(float)
 
 
+def basis_polynomials(derivative: int = 0) -> list[np.ndarray]:
+    """Power-series coefficients in s of the five weights of :func:`basis` (one array each),
+    for evaluating them at a symbolic s."""
+    return [p.deriv(derivative).coef for p in _POSITION_BASIS]
+
+
 def bernstein(derivative: int) -> np.ndarray:
     """(d+1, 5) weights giving the Bernstein coefficients of h^r·q⁽ʳ⁾ on an interval from its data.
 

@@ -6,12 +6,11 @@ its values at the knots and interval midpoints — Hermite–Simpson's collocati
 them on N uniform intervals of h = T/N — and q̇, q its exact integrals. With each interval's two
 quarter points they make the 4N+1 check points (:func:`zonetraj.spline.check_fractions`).
 
-Decision variables, per knot: q, q̇, q̈, τ (with the power slacks, and outside mode's zone slack);
-per interval: q̈ and τ at the midpoint (with the slacks of its three inner points); and T.
-Constraints: continuity of q and q̇ at each knot (exact integrals of the quadratic q̈, so
-Simpson's rule for q̇); τ = inverse(q, q̇, q̈) at the collocation points; effort bounds there (on
-τ) and at the quarter points (on the inverse dynamics inline); joint range, velocity and
-acceleration bounds on the Bernstein coefficients of each interval's polynomials
+Decision variables: q, q̇, q̈ per knot; q̈ per interval midpoint; per check point τ (and the
+energy slacks p⁺, p⁻, and outside mode's zone slack σ); and T. Constraints: continuity of q and
+q̇ at each knot (exact integrals of the quadratic q̈, so Simpson's rule for q̇); τ = inverse(q,
+q̇, q̈) and the effort bounds (on τ) at every check point; joint range, velocity and acceleration
+bounds on the Bernstein coefficients of each interval's polynomials
 (:func:`zonetraj.spline.bernstein`), which make them hold on the whole motion, not only at
 points; the zone bound at every check point. The objective's integral is composite Simpson
 over the 4N+1 check points (:mod:`zonetraj.objectives`), so the solver sees the energy between
@@ -26,13 +25,15 @@ was optimized, τ is continuous, and the motion has no more freedom between poin
 three q̈ values the constraints see (a quintic spline with free knot accelerations was tried
 first: IPOPT exploited its wiggle between the points, 35× over the acceleration limit there).
 
-Speed. The NLP is two small SX functions — one knot, one interval — mapped over the knots and
-intervals, so CasADi's derivatives of it stay maps of small functions (expanding the whole NLP
-into one SX graph took seconds to build on every call, and its C code did not compile in 20 GB).
-IPOPT's callbacks (objective, constraints, their Jacobian, the Hessian of the Lagrangian) are
-generated as C, compiled once per structure into the cache of :mod:`zonetraj.compiled`, and
-kept loaded for the process; with ``ZONETRAJ_NO_COMPILE=1`` or no C compiler the same NLP runs
-in CasADi's virtual machine.
+Speed. The NLP is two small SX functions — one check point (its inverse dynamics, energy and
+zone residuals and its share of the integral; the point's place s in its interval is an input)
+and one interval (continuity and Bernstein coefficients, linear) — mapped over the 4N+1 points
+and N intervals, with exact stage derivatives assembled by :mod:`zonetraj.stage_nlp`. The
+stage functions depend on the arm, the zone, the mode and whether energy is integrated, not on
+N: they are compiled once into the cache of :mod:`zonetraj.compiled`; the per-N assembly is
+built in the process (~0.1 s) and kept for the process. (Expanding the whole NLP into one SX
+graph, as before, took seconds to build on every call, and its C code did not compile in
+20 GB.) With ``ZONETRAJ_NO_COMPILE=1`` or no C compiler the stage functions run in CasADi's VM.
 """
 
 from __future__ import annotations
@@ -47,7 +48,6 @@ import casadi as ca
 import numpy as np
 
 from zonetraj import spline
-from zonetraj.compiled import cached_library, generated_source
 from zonetraj.limits import Limits
 from zonetraj.objectives import Objective
 from zonetraj.plan_result import Knots
@@ -61,19 +61,6 @@ FREE_TIME_BOUNDS_S = (1e-2, 1e3)
 IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "max_iter": 1000,
                  "mu_strategy": "adaptive"}
 ACCEPTED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
-
-# Part of the compiled NLP's cache key: change it whenever the formulation below changes.
-FORMULATION = "hermite-simpson-c2/stage-derivatives/1"
-
-# Stage code larger than this (SX instructions of the stage functions and their derivatives)
-# runs in CasADi's VM instead of being compiled: a 7-joint arm's interval Hessian has 2.6
-# million instructions, ~90 MB of C that gcc takes many minutes to compile (rpr3: 17 thousand).
-COMPILE_LIMIT_INSTRUCTIONS = 500_000
-
-# An interval's inner check points as fractions s of it: quarter point, midpoint, quarter point.
-INNER = (0.25, 0.5, 0.75)
-# Composite Simpson weights ×(12/h) of the inner points (the knots weigh 2, the end knots 1).
-INNER_WEIGHTS = (4.0, 2.0, 4.0)
 
 
 @dataclass(frozen=True)
@@ -96,7 +83,7 @@ class NLPProblem:
 class NLPSolution:
     """The solver's values: ``knots``, ``tau`` (2N+1, n) at [knots, midpoints], and its report.
 
-    ``compiled`` tells whether IPOPT's callbacks ran as compiled C (else CasADi's VM).
+    ``compiled`` tells whether the stage functions ran as compiled C (else CasADi's VM).
     """
 
     knots: Knots
@@ -110,10 +97,9 @@ class NLPSolution:
 
 @dataclass(frozen=True)
 class Structure:
-    """What fixes the NLP's symbolic form; everything else is a bound or a parameter."""
+    """What fixes the stage functions; everything else is N, a bound or a parameter."""
 
     robot: Robot
-    intervals: int
     zone_mode: str | None  # "inside", "outside", or None without a zone bound
     zone: object | None
     power: bool  # the objective integrates |τᵢq̇ᵢ| (slack variables p⁺, p⁻)
@@ -121,10 +107,8 @@ class Structure:
     @classmethod
     def of(cls, problem: NLPProblem) -> Structure:
         constraint = problem.zone_constraint
-        return cls(robot=problem.robot, intervals=problem.intervals,
-                   zone_mode=None if constraint is None else constraint.mode,
-                   zone=None if constraint is None else constraint.zone,
-                   power=problem.objective.power_weight > 0)
+        return cls(robot=problem.robot, zone_mode=None if constraint is None else constraint.mode,
+                   zone=None if constraint is None else constraint.zone, power=problem.objective.power_weight > 0)
 
     @property
     def slack(self) -> bool:
@@ -136,9 +120,8 @@ class Structure:
         return ca.Function("zt_zone_g", [q], [self.zone.g_expr(q)])
 
     def key(self) -> str:
-        """A digest of the structure: the name of its compiled NLP."""
-        parts = [FORMULATION, ca.__version__, self.robot.dynamics.inverse_function.serialize(),
-                 str(self.intervals), str(self.zone_mode), str(self.power)]
+        """A digest of the structure (of the arm's dynamics and the zone's g, not their names)."""
+        parts = [self.robot.dynamics.inverse_function.serialize(), str(self.zone_mode), str(self.power)]
         if self.zone is not None:
             parts.append(self.zone_function().serialize())
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:20]
@@ -154,21 +137,15 @@ def _rows(sizes: list[tuple[str, int]]) -> dict[str, slice]:
 
 
 class Layout:
-    """Rows of the knot and interval variable matrices (one column per knot / interval).
-
-    Knot column: q, qd, qdd, tau (n each), then p_plus, p_minus (n each) with power, then sigma
-    (1) outside. Interval column: qdd, tau at the midpoint (n each), then p_plus, p_minus at the
-    three inner points (3n each, point-major) with power, then sigma at the inner points (3).
-    """
+    """Rows of the variable matrices: a knot column holds q, qd, qdd (n each); an interval column
+    the midpoint's qdd (n); a check-point column tau (n), then p_plus, p_minus (n each) with
+    power, then sigma (1) outside."""
 
     def __init__(self, n: int, power: bool, slack: bool) -> None:
         self.n = n
-        knot = [("q", n), ("qd", n), ("qdd", n), ("tau", n)] + [("p_plus", n), ("p_minus", n)] * power
-        interval = [("qdd", n), ("tau", n)] + [("p_plus", 3 * n), ("p_minus", 3 * n)] * power
-        self.knot = _rows(knot + [("sigma", 1)] * slack)
-        self.interval = _rows(interval + [("sigma", 3)] * slack)
-        self.knot_rows = sum(s.stop - s.start for s in self.knot.values())
-        self.interval_rows = sum(s.stop - s.start for s in self.interval.values())
+        self.knot = _rows([("q", n), ("qd", n), ("qdd", n)])
+        self.point = _rows([("tau", n)] + [("p_plus", n), ("p_minus", n)] * power + [("sigma", 1)] * slack)
+        self.point_rows = sum(s.stop - s.start for s in self.point.values())
 
 
 def parameter_count(n: int) -> int:
@@ -196,202 +173,164 @@ def _stage_cost(n: int, w: ca.SX, tau, qd, qdd, p_plus=None, p_minus=None, sigma
     return cost
 
 
-Rows = list[tuple[str, int, float]]  # residual blocks: (kind, size, interval fraction s of its point)
+def _interval_data(z: ca.SX, n: int, h: ca.SX, right_offset: int, mid_offset: int) -> list[ca.SX]:
+    """[q_k, h q̇_k, h² q̈_k, h² q̈_m, h² q̈_k+1] from a stage's z (left knot column first)."""
+    q, qd, qdd = z[0:n], z[n:2 * n], z[2 * n:3 * n]
+    return [q, h * qd, h**2 * qdd, h**2 * z[mid_offset:mid_offset + n], h**2 * z[right_offset:right_offset + n]]
 
 
-def _knot_function(structure: Structure, layout: Layout) -> tuple[ca.Function, Rows]:
-    """One knot's residuals and its share e·(h/12)·L of the integral (e: its Simpson weight),
-    of z = [knot column; T]; and its residual blocks (s = 0)."""
-    n = structure.robot.n
-    z, w, e = ca.SX.sym("z", layout.knot_rows + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("e")
-    part = {name: z[rows] for name, rows in layout.knot.items()}
-    q, qd, qdd, tau = part["q"], part["qd"], part["qdd"], part["tau"]
-    residual = [("dynamics", structure.robot.dynamics.inverse_function(q, qd, qdd) - tau)]
+Rows = list[tuple[str, int]]  # residual blocks of a stage: (kind, size)
+
+
+def _point_function(structure: Structure, layout: Layout) -> tuple[ca.Function, Rows]:
+    """One check point: residuals and its share weight·(h/12)·L of the integral, of
+    z = [left knot q, q̇, q̈; right knot q̈; midpoint q̈; the point's column; T] and
+    c = [s, Simpson weight, 1/N]."""
+    robot, n = structure.robot, structure.robot.n
+    z, w, c = ca.SX.sym("z", 5 * n + layout.point_rows + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("c", 3)
+    s, weight, inverse_N = c[0], c[1], c[2]
+    h = z[-1] * inverse_N
+    data = _interval_data(z, n, h, right_offset=3 * n, mid_offset=4 * n)
+    motion = [sum(sum(float(a) * s**k for k, a in enumerate(coefficients)) * d
+                  for coefficients, d in zip(spline.basis_polynomials(r), data)) / h**r for r in range(3)]
+    q, qd, qdd = motion
+    point = {name: z[5 * n + rows.start:5 * n + rows.stop] for name, rows in layout.point.items()}
+    tau = point["tau"]
+    residual = [("dynamics", robot.dynamics.inverse_function(q, qd, qdd) - tau)]
     if structure.power:
-        residual.append(("power", tau * qd - (part["p_plus"] - part["p_minus"])))
+        residual.append(("power", tau * qd - (point["p_plus"] - point["p_minus"])))
     if structure.zone is not None:
-        residual.append(("zone", structure.zone_function()(q) + part.get("sigma", 0)))
-    h = z[-1] / structure.intervals
-    cost = e * h / 12 * _stage_cost(n, w, tau, qd, qdd, part.get("p_plus"), part.get("p_minus"), part.get("sigma"))
-    function = ca.Function("zt_knot", [z, w, e], [ca.vertcat(*(r for _, r in residual)), cost])
-    return function, [(kind, r.numel(), 0.0) for kind, r in residual]
+        residual.append(("zone", structure.zone_function()(q) + point.get("sigma", 0)))
+    cost = weight * h / 12 * _stage_cost(n, w, tau, qd, qdd, point.get("p_plus"), point.get("p_minus"),
+                                         point.get("sigma"))
+    function = ca.Function("zt_point", [z, w, c], [ca.vertcat(*(r for _, r in residual)), cost])
+    return function, [(kind, r.numel()) for kind, r in residual]
 
 
-def _interval_function(structure: Structure, layout: Layout) -> tuple[ca.Function, Rows]:
-    """One interval's residuals and its inner points' share of the integral plus w_T·T/N, of
-    z = [left knot column; right knot column; interval column; T]; and its residual blocks with
-    the fraction s of the point each belongs to."""
-    robot, n, k, N = structure.robot, structure.robot.n, layout.knot_rows, structure.intervals
-    z, w, e = ca.SX.sym("z", 2 * k + layout.interval_rows + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("e")
-    a = {name: z[rows] for name, rows in layout.knot.items()}
-    b = {name: z[k + rows.start:k + rows.stop] for name, rows in layout.knot.items()}
-    mid = {name: z[2 * k + rows.start:2 * k + rows.stop] for name, rows in layout.interval.items()}
-    T = z[-1]
-    h = T / N
-    data = [a["q"], h * a["qd"], h**2 * a["qdd"], h**2 * mid["qdd"], h**2 * b["qdd"]]
-
-    def combine(weights: np.ndarray, derivative: int) -> ca.SX:
-        return sum(float(c) * d for c, d in zip(weights, data)) / h**derivative
-
-    residual = [("continuity", b["q"] - combine(spline.basis(1.0, 0), 0), 1.0),
-                ("continuity", b["qd"] - combine(spline.basis(1.0, 1), 1), 1.0)]
-    cost = 0
-    for j, (s, weight) in enumerate(zip(INNER, INNER_WEIGHTS)):
-        q, qd, qdd = (combine(spline.basis(s, r), r) for r in range(3))
-        tau = robot.dynamics.inverse_function(q, qd, qdd)
-        if s == 0.5:
-            residual.append(("dynamics", tau - mid["tau"], s))
-            tau = mid["tau"]
-        else:
-            residual.append(("effort", tau, s))
-        p_plus = p_minus = sigma = None
-        if structure.power:
-            p_plus, p_minus = (mid[name][j * n:(j + 1) * n] for name in ("p_plus", "p_minus"))
-            residual.append(("power", tau * qd - (p_plus - p_minus), s))
-        if structure.slack:
-            sigma = mid["sigma"][j]
-        if structure.zone is not None:
-            residual.append(("zone", structure.zone_function()(q) + (0 if sigma is None else sigma), s))
-        cost += weight * _stage_cost(n, w, tau, qd, qdd, p_plus, p_minus, sigma)
-    # Interior Bernstein coefficients (the end ones are knot values, bounded as variables).
+def _interval_function(structure: Structure) -> tuple[ca.Function, Rows]:
+    """One interval: continuity and interior Bernstein coefficients (the end ones are knot
+    values, bounded as variables), and w_T·h (its share of w_T·T), of
+    z = [left knot column; right knot column; midpoint q̈; T] and c = [1/N]."""
+    n = structure.robot.n
+    z, w, c = ca.SX.sym("z", 7 * n + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("c")
+    h = z[-1] * c
+    data = _interval_data(z, n, h, right_offset=5 * n, mid_offset=6 * n)
+    combine = lambda weights, r: sum(float(a) * d for a, d in zip(weights, data)) / h**r
+    residual = [("continuity", z[3 * n:4 * n] - combine(spline.basis(1.0, 0), 0)),
+                ("continuity", z[4 * n:5 * n] - combine(spline.basis(1.0, 1), 1))]
     for derivative, kind in enumerate(("joint_range", "velocity", "acceleration")):
-        residual += [(kind, combine(row, derivative), 0.5) for row in spline.bernstein(derivative)[1:-1]]
-    cost = e * (h / 12 * cost + w[0] * h)  # Σ over the N intervals of w_T·h is w_T·T
-    function = ca.Function("zt_interval", [z, w, e], [ca.vertcat(*(r for _, r, _ in residual)), cost])
-    return function, [(kind, r.numel(), s) for kind, r, s in residual]
+        residual += [(kind, combine(row, derivative)) for row in spline.bernstein(derivative)[1:-1]]
+    function = ca.Function("zt_interval", [z, w, c], [ca.vertcat(*(r for _, r in residual)), w[0] * h])
+    return function, [(kind, r.numel()) for kind, r in residual]
 
 
-def _residual_bounds(blocks: Rows, fractions: np.ndarray, problem: NLPProblem,
-                     interval_width: float) -> tuple[np.ndarray, np.ndarray]:
-    """(lower, upper) of the residual rows, each (rows, len(fractions)), for columns starting at
-    time fractions ``fractions`` (knots: interval_width = 0)."""
-    limits, lo, hi = problem.limits, *problem.robot.bounds.T
-    columns = len(fractions)
+def _point_places(intervals: int) -> tuple[np.ndarray, np.ndarray]:
+    """For each check point (order of :func:`zonetraj.spline.check_fractions`): its interval
+    and its fraction s in it (the last knot is s = 1 of the last interval)."""
+    N = intervals
+    interval = np.concatenate([np.minimum(np.arange(N + 1), N - 1), np.arange(N), np.arange(N), np.arange(N)])
+    s = np.concatenate([np.zeros(N), [1.0], np.full(N, 0.5), np.full(N, 0.25), np.full(N, 0.75)])
+    return interval, s
+
+
+def _residual_bounds(blocks: Rows, fractions: np.ndarray, problem: NLPProblem) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) of a group's residual rows, each (rows, M), for stages at time fractions
+    ``fractions`` (M,)."""
+    limits, (lo, hi) = problem.limits, problem.robot.bounds.T
     lower, upper = [], []
-    for kind, size, s in blocks:
+    for kind, size in blocks:
         if kind == "zone":
-            low, high = problem.zone_constraint.bounds(fractions + s * interval_width)
-            lower.append(low[None, :])
-            upper.append(high[None, :])
-            continue
-        bound_low, bound_high = {"joint_range": (lo, hi), "velocity": (-limits.velocity, limits.velocity),
-                                 "acceleration": (-limits.acceleration, limits.acceleration),
-                                 "effort": (-limits.effort, limits.effort)}.get(kind, (np.zeros(size), np.zeros(size)))
-        lower.append(np.repeat(bound_low[:, None], columns, axis=1))
-        upper.append(np.repeat(bound_high[:, None], columns, axis=1))
+            low, high = problem.zone_constraint.bounds(fractions)
+        else:
+            low, high = {"joint_range": (lo, hi), "velocity": (-limits.velocity, limits.velocity),
+                         "acceleration": (-limits.acceleration, limits.acceleration)}.get(
+                             kind, (np.zeros(size), np.zeros(size)))
+            low, high = np.repeat(low[:, None], len(fractions), 1), np.repeat(high[:, None], len(fractions), 1)
+        lower.append(np.atleast_2d(low))
+        upper.append(np.atleast_2d(high))
     return np.vstack(lower), np.vstack(upper)
 
 
-class CompiledNLP:
-    """The NLP of one :class:`Structure` as an IPOPT solver, with its symbolic ``nlp`` and
-    derivative ``callbacks`` (:func:`zonetraj.stage_nlp.stage_nlp`)."""
+class PlanningNLP:
+    """The NLP of one :class:`Structure` at N intervals as an IPOPT solver, with its symbolic
+    ``nlp`` and derivative ``callbacks``."""
 
-    # The most recently used solvers of this process, by structure, options and compile mode.
-    _cache: OrderedDict[tuple, CompiledNLP] = OrderedDict()
+    # The most recently used solvers of this process, by structure, N, options and compile mode.
+    _cache: OrderedDict[tuple, PlanningNLP] = OrderedDict()
     CACHE_SIZE = 32
 
     @classmethod
-    def of(cls, structure: Structure, ipopt_options: dict) -> CompiledNLP:
-        digest = structure.key()
-        key = (digest, repr(sorted(ipopt_options.items())), os.environ.get("ZONETRAJ_NO_COMPILE"))
+    def of(cls, structure: Structure, intervals: int, ipopt_options: dict) -> PlanningNLP:
+        key = (structure.key(), intervals, repr(sorted(ipopt_options.items())), os.environ.get("ZONETRAJ_NO_COMPILE"))
         if key not in cls._cache:
-            cls._cache[key] = cls(structure, ipopt_options, digest)
+            cls._cache[key] = cls(structure, intervals, ipopt_options)
             while len(cls._cache) > cls.CACHE_SIZE:
                 cls._cache.popitem(last=False)
         cls._cache.move_to_end(key)
         return cls._cache[key]
 
-    def __init__(self, structure: Structure, ipopt_options: dict, digest: str | None = None) -> None:
-        self.structure = structure
-        n, N = structure.robot.n, structure.intervals
+    def __init__(self, structure: Structure, intervals: int, ipopt_options: dict) -> None:
+        self.structure, self.intervals = structure, N = structure, intervals
+        n = structure.robot.n
         self.layout = layout = Layout(n, structure.power, structure.slack)
-        knot_function, self.knot_blocks = _knot_function(structure, layout)
-        interval_function, self.interval_blocks = _interval_function(structure, layout)
-        k, i = layout.knot_rows, layout.interval_rows
-        n_x = k * (N + 1) + i * N + 1
-        knots = np.arange(k * (N + 1)).reshape(k, N + 1, order="F")
-        intervals = k * (N + 1) + np.arange(i * N).reshape(i, N, order="F")
-        T = np.full((1, N + 1), n_x - 1)
-        end_weights = np.full(N + 1, 2.0)
-        end_weights[[0, -1]] = 1.0
-        groups = [StageGroup(knot_function, np.vstack([knots, T]), end_weights),
-                  StageGroup(interval_function, np.vstack([knots[:, :-1], knots[:, 1:], intervals, T[:, :-1]]),
-                             np.ones(N))]
-        nlp, callbacks, instructions = stage_nlp(groups, n_x, parameter_count(n))
-        self.nlp, self.callbacks = nlp, callbacks
-        options = {"print_time": False, "calc_lam_p": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}
-        x, p = nlp["x"], nlp["p"]
-        functions = [ca.Function("nlp", [x, p], [nlp["f"], nlp["g"]], ["x", "p"], ["f", "g"]),
-                     ca.Function("nlp_f", [x, p], [nlp["f"]], ["x", "p"], ["f"]),
-                     ca.Function("nlp_g", [x, p], [nlp["g"]], ["x", "p"], ["g"]), *callbacks.values()]
-        library = None
-        if instructions <= COMPILE_LIMIT_INSTRUCTIONS:
-            library = cached_library(f"zt_nlp_{digest or structure.key()}", lambda: generated_source(functions, "zt_nlp"))
-        self.compiled = library is not None
-        if self.compiled:
-            self.solver = ca.nlpsol("zt_nlp", "ipopt", str(library), options)
-        else:
-            derivatives = {"grad_f": callbacks["nlp_grad_f"], "jac_g": callbacks["nlp_jac_g"],
-                           "hess_lag": callbacks["nlp_hess_l"]}
-            self.solver = ca.nlpsol("zt_nlp", "ipopt", nlp, {**options, **derivatives})
+        point_function, self.point_blocks = _point_function(structure, layout)
+        interval_function, self.interval_blocks = _interval_function(structure)
+        points = 4 * N + 1
+        knots = np.arange(3 * n * (N + 1)).reshape(3 * n, N + 1, order="F")
+        mids = knots.size + np.arange(n * N).reshape(n, N, order="F")
+        columns = knots.size + mids.size + np.arange(layout.point_rows * points).reshape(layout.point_rows, points,
+                                                                                         order="F")
+        self.n_x = n_x = knots.size + mids.size + columns.size + 1
+        interval, s = _point_places(N)
+        qdd = knots[layout.knot["qdd"]]
+        point_z = np.vstack([knots[:, interval], qdd[:, interval + 1], mids[:, interval], columns,
+                             np.full((1, points), n_x - 1)])
+        weights = spline.check_weights(N)
+        interval_z = np.vstack([knots[:, :-1], knots[:, 1:], mids, np.full((1, N), n_x - 1)])
+        groups = [StageGroup(point_function, point_z, np.vstack([s, weights, np.full(points, 1 / N)])),
+                  StageGroup(interval_function, interval_z, np.full((1, N), 1 / N))]
+        self.nlp, self.callbacks, self.compiled = stage_nlp(groups, n_x, parameter_count(n))
+        options = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}
+        self.solver = ca.nlpsol("zt_nlp", "ipopt", self.nlp, {**options, **self.callbacks})
 
     def bounds(self, problem: NLPProblem) -> dict[str, np.ndarray]:
         """lbx, ubx, lbg, ubg of ``problem`` in the NLP's variable and residual order."""
-        n, N, limits, layout = problem.robot.n, problem.intervals, problem.limits, self.layout
-        knot_fractions, interval_fractions = np.arange(N + 1) / N, np.arange(N) / N
-        x_lower = {"knot": np.full((layout.knot_rows, N + 1), -np.inf), "interval": np.full((layout.interval_rows, N), -np.inf)}
-        x_upper = {key: np.full_like(value, np.inf) for key, value in x_lower.items()}
+        n, N, limits, layout = problem.robot.n, self.intervals, problem.limits, self.layout
         lo, hi = problem.robot.bounds.T
-        for name, low, high in (("q", lo, hi), ("qd", -limits.velocity, limits.velocity),
-                                ("qdd", -limits.acceleration, limits.acceleration),
-                                ("tau", -limits.effort, limits.effort)):
-            x_lower["knot"][layout.knot[name]], x_upper["knot"][layout.knot[name]] = low[:, None], high[:, None]
-        x_lower["interval"][layout.interval["tau"]] = -limits.effort[:, None]
-        x_upper["interval"][layout.interval["tau"]] = limits.effort[:, None]
-        for block in ("knot", "interval"):
-            for name in ("p_plus", "p_minus", "sigma"):
-                rows = getattr(layout, block).get(name)
-                if rows is not None:
-                    x_lower[block][rows] = 0.0
+        knot_low, knot_high = (np.tile(np.concatenate(v)[:, None], N + 1) for v in
+                               ((lo, -limits.velocity, -limits.acceleration), (hi, limits.velocity, limits.acceleration)))
         for column, q in ((0, problem.start), (N, problem.goal)):  # rest to rest between the endpoints
-            for name, value in (("q", q), ("qd", np.zeros(n))):
-                x_lower["knot"][layout.knot[name], column] = x_upper["knot"][layout.knot[name], column] = value
+            knot_low[:2 * n, column] = knot_high[:2 * n, column] = np.concatenate([q, np.zeros(n)])
+        point_low = np.zeros((layout.point_rows, 4 * N + 1))
+        point_high = np.full_like(point_low, np.inf)
+        point_low[layout.point["tau"]], point_high[layout.point["tau"]] = -limits.effort[:, None], limits.effort[:, None]
         T = problem.duration_s
         T_bounds = FREE_TIME_BOUNDS_S if T is None else (T, T)
-        knot_low, knot_high = _residual_bounds(self.knot_blocks, knot_fractions, problem, 0.0)
-        interval_low, interval_high = _residual_bounds(self.interval_blocks, interval_fractions, problem, 1 / N)
         flat = lambda *matrices: np.concatenate([m.ravel(order="F") for m in matrices])
-        return {"lbx": np.concatenate([flat(x_lower["knot"], x_lower["interval"]), [T_bounds[0]]]),
-                "ubx": np.concatenate([flat(x_upper["knot"], x_upper["interval"]), [T_bounds[1]]]),
-                "lbg": flat(knot_low, interval_low), "ubg": flat(knot_high, interval_high)}
+        free_mids = np.full(n * N, np.inf)
+        points_low, points_high = _residual_bounds(self.point_blocks, spline.check_fractions(N), problem)
+        intervals_low, intervals_high = _residual_bounds(self.interval_blocks, np.arange(N) / N, problem)
+        return {"lbx": np.concatenate([flat(knot_low), -free_mids, flat(point_low), [T_bounds[0]]]),
+                "ubx": np.concatenate([flat(knot_high), free_mids, flat(point_high), [T_bounds[1]]]),
+                "lbg": flat(points_low, intervals_low), "ubg": flat(points_high, intervals_high)}
 
     def initial(self, problem: NLPProblem) -> np.ndarray:
         """x₀ from the problem's guess: its motion, τ = inverse along it, the slacks at their
         smallest feasible values."""
-        robot, guess, layout, N = problem.robot, problem.guess, self.layout, problem.intervals
-        n, T = robot.n, guess.duration_s
-        knot = np.zeros((layout.knot_rows, N + 1))
-        interval = np.zeros((layout.interval_rows, N))
+        robot, guess, layout, N = problem.robot, problem.guess, self.layout, self.intervals
+        T = guess.duration_s
         fractions = spline.check_fractions(N)
         _, q, qd, qdd = guess.evaluate(fractions * T)
         tau = robot.dynamics.inverse(q, qd, qdd)  # (4N+1, n) in check-point order
-        power = tau * qd
-        knots, mids, quarters = slice(0, N + 1), slice(N + 1, 2 * N + 1), slice(2 * N + 1, None)
-        for name, values in (("q", guess.q), ("qd", guess.qd), ("qdd", guess.qdd), ("tau", tau[knots])):
-            knot[layout.knot[name]] = values.T
-        interval[layout.interval["qdd"]] = guess.qdd_mid.T
-        interval[layout.interval["tau"]] = tau[mids].T
-        inner = lambda values: np.concatenate([values[quarters][:N], values[mids], values[quarters][N:]], axis=1).T
+        point = np.zeros((layout.point_rows, 4 * N + 1))
+        point[layout.point["tau"]] = tau.T
         if self.structure.power:
-            knot[layout.knot["p_plus"]], knot[layout.knot["p_minus"]] = np.maximum(power[knots], 0).T, np.maximum(-power[knots], 0).T
-            interval[layout.interval["p_plus"]] = inner(np.maximum(power, 0))
-            interval[layout.interval["p_minus"]] = inner(np.maximum(-power, 0))
+            point[layout.point["p_plus"]], point[layout.point["p_minus"]] = np.maximum(tau * qd, 0).T, np.maximum(-tau * qd, 0).T
         if self.structure.slack:
             lower, _ = problem.zone_constraint.bounds(fractions)
-            sigma = np.maximum(lower - problem.zone_constraint.zone.g(q), 0)[:, None]
-            knot[layout.knot["sigma"]] = sigma[knots].T
-            interval[layout.interval["sigma"]] = inner(sigma)
-        return np.concatenate([knot.ravel(order="F"), interval.ravel(order="F"), [T]])
+            point[layout.point["sigma"]] = np.maximum(lower - problem.zone_constraint.zone.g(q), 0)
+        knots = np.hstack([guess.q, guess.qd, guess.qdd])  # (N+1, 3n): row k is knot k's column
+        return np.concatenate([knots.ravel(), guess.qdd_mid.ravel(), point.ravel(order="F"), [T]])
 
     def solve(self, problem: NLPProblem) -> NLPSolution:
         """Run IPOPT on ``problem`` from its guess; the values are the solution, or the last
@@ -405,16 +344,15 @@ class CompiledNLP:
                            wall_time_s=wall, compiled=self.compiled)
 
     def _unpack(self, x: np.ndarray) -> dict:
-        layout, N = self.layout, self.structure.intervals
-        split = layout.knot_rows * (N + 1)
-        knot = x[:split].reshape(layout.knot_rows, N + 1, order="F")
-        interval = x[split:-1].reshape(layout.interval_rows, N, order="F")
-        part = lambda name: knot[layout.knot[name]].T
-        knots = Knots(duration_s=float(x[-1]), q=part("q"), qd=part("qd"), qdd=part("qdd"),
-                      qdd_mid=interval[layout.interval["qdd"]].T)
-        return {"knots": knots, "tau": np.vstack([part("tau"), interval[layout.interval["tau"]].T])}
+        n, N, layout = self.structure.robot.n, self.intervals, self.layout
+        knots = x[:3 * n * (N + 1)].reshape(N + 1, 3 * n)
+        mids = x[knots.size:knots.size + n * N].reshape(N, n)
+        point = x[knots.size + mids.size:-1].reshape(layout.point_rows, 4 * N + 1, order="F")
+        result = Knots(duration_s=float(x[-1]), q=knots[:, :n], qd=knots[:, n:2 * n], qdd=knots[:, 2 * n:],
+                       qdd_mid=mids)
+        return {"knots": result, "tau": point[layout.point["tau"], :2 * N + 1].T}
 
 
 def solve(problem: NLPProblem) -> NLPSolution:
-    """Solve ``problem`` with the (cached) NLP of its structure."""
-    return CompiledNLP.of(Structure.of(problem), problem.ipopt_options).solve(problem)
+    """Solve ``problem`` with the (cached) NLP of its structure and N."""
+    return PlanningNLP.of(Structure.of(problem), problem.intervals, problem.ipopt_options).solve(problem)

@@ -51,11 +51,15 @@ def cache_dir() -> Path:
 
 
 # Generated code is straight-line arithmetic: on a 117 KB element of chain7, -O1 ran as fast as
-# -O2 (0.68 µs per point) and compiled in 64% of the time (-O0 was 4× slower to run).
+# -O2 (0.68 µs per point) and compiled in 64% of the time (-O0 was 4× slower to run). Beyond a
+# few MB, compile time dominates: chain7's 20 MB of planner stages took 150 s at -O1, 34 s at -O0.
 _LARGE_SOURCE_BYTES = 64_000
+_HUGE_SOURCE_BYTES = 8_000_000
 
 
 def _optimization(source: str) -> str:
+    if len(source) > _HUGE_SOURCE_BYTES:
+        return "-O0"
     return "-O1" if len(source) > _LARGE_SOURCE_BYTES else "-O2"
 
 

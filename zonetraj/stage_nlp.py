@@ -35,14 +35,20 @@ from zonetraj.compiled import cached_library, generated_source
 class StageGroup:
     """M stages of one kind.
 
-    ``function``: (z (s, 1), p, c (k, 1)) → (r (m, 1), cost (1, 1)), SX, named uniquely;
-    ``z_index`` (s, M): the decision-vector index of each stage's z entries, increasing down each
-    column (so a stage's upper triangle is the global one); ``constants`` (k, M): each stage's c.
+    A stage's residuals and cost are ``core`` (y (k, 1), p, c) → (r (m, 1), cost (1, 1)) of
+    ``lift`` (z (s, 1), c) → y, both SX: the lift holds the cheap (linear or nearly) part, the
+    core the expensive part, whose Hessian is then taken in the k lifted variables rather than
+    the s stage variables (by the chain rule; a 7-joint arm's inverse dynamics depend on 21
+    lifted values but on 35 stage variables). ``lift`` None means y = z. Names are unique per
+    group. ``z_index`` (s, M): the decision-vector index of each stage's z entries, increasing
+    down each column (so a stage's upper triangle is the global one); ``constants`` (c, M):
+    each stage's c.
     """
 
-    function: ca.Function
+    core: ca.Function
     z_index: np.ndarray
     constants: np.ndarray
+    lift: ca.Function | None = None
 
     @property
     def stages(self) -> int:
@@ -50,27 +56,40 @@ class StageGroup:
 
     @property
     def residuals(self) -> int:
-        return self.function.size1_out(0)
+        return self.core.size1_out(0)
 
 
 @dataclass(frozen=True)
 class StageFunctions:
-    """A stage function and its derivatives: ``first`` (z, p, c) → (∇c, ∂r/∂z) and ``second``
-    (z, p, c, λ_c, λ) → triu ∇²_zz(λ_c c + λᵀ r)."""
+    """A stage's ``function`` (z, p, c) → (r, cost) and its derivatives: ``first`` (z, p, c) →
+    (∇c, ∂r/∂z) and ``second`` (z, p, c, λ_c, λ) → triu ∇²_zz(λ_c c + λᵀ r)."""
 
     function: ca.Function
     first: ca.Function
     second: ca.Function
 
     @classmethod
-    def of(cls, function: ca.Function) -> StageFunctions:
-        z, p, c = function.sx_in()
-        r, cost = function(z, p, c)
-        lam_c, lam = ca.SX.sym("lam_c"), ca.SX.sym("lam", function.size1_out(0))
-        name = function.name()
+    def of(cls, group: StageGroup) -> StageFunctions:
+        core, name = group.core, group.core.name()
+        y, p, c = core.sx_in()
+        z = ca.SX.sym("z", group.z_index.shape[0])
+        y_of_z = group.lift(z, c) if group.lift is not None else z
+        r, cost = core(y_of_z, p, c)
+        lam_c, lam = ca.SX.sym("lam_c"), ca.SX.sym("lam", core.size1_out(0))
+        lift_jacobian = ca.jacobian(y_of_z, z)
         first = ca.Function(f"{name}_d1", [z, p, c], [ca.gradient(cost, z), ca.jacobian(r, z)])
-        hessian, _ = ca.hessian(lam_c * cost + ca.dot(lam, r), z)
-        return cls(function, first, ca.Function(f"{name}_d2", [z, p, c, lam_c, lam], [ca.triu(hessian)]))
+        # Chain rule through the lift, J = ∂y/∂z:
+        # ∇²_zz Φ(y(z)) = Jᵀ ∇²_yy Φ J + Σᵢ ∂Φ/∂yᵢ ∇²_zz yᵢ with Φ = λ_c c + λᵀ r.
+        r_y, cost_y = core(y, p, c)
+        hessian_y, gradient_y = ca.hessian(lam_c * cost_y + ca.dot(lam, r_y), y)
+        core_second = ca.Function(f"{name}_core_d2", [y, p, c, lam_c, lam], [hessian_y, gradient_y])
+        H_y, g_y = core_second(y_of_z, p, c, lam_c, lam)
+        seeds = ca.SX.sym("seeds", y.numel())
+        curvature = ca.Function(f"{name}_lift_d2", [z, c, seeds], [ca.hessian(ca.dot(seeds, y_of_z), z)[0]])
+        hessian = ca.mtimes(lift_jacobian.T, ca.mtimes(H_y, lift_jacobian)) + curvature(z, c, g_y)
+        second = ca.Function(f"{name}_d2", [z, p, c, lam_c, lam], [ca.triu(hessian)])
+        function = ca.Function(name, [z, p, c], [r, cost])
+        return cls(function, first, second)
 
     def all(self) -> list[ca.Function]:
         return [self.function, self.function.reverse(1), self.first, self.second]
@@ -114,7 +133,7 @@ def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int,
     """The NLP {x, p, f, g} of ``groups`` (g: each group's r, stage-major, in group order), its
     derivative callbacks as nlpsol options (``grad_f``, ``jac_g``, ``hess_lag``), and whether
     the stage functions run compiled."""
-    symbolic = [StageFunctions.of(group.function) for group in groups]
+    symbolic = [StageFunctions.of(group) for group in groups]
     stages = compiled_stages(symbolic) if compile_stages else None
     compiled = stages is not None
     stages = stages or symbolic
@@ -126,7 +145,7 @@ def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int,
     gradient_rows, jacobian_rows, jacobian_cols, hessian_rows, hessian_cols = [], [], [], [], []
     g_offset = 0
     for group, stage, pattern in zip(groups, stages, symbolic):
-        M, m, name = group.stages, group.residuals, group.function.name()
+        M, m, name = group.stages, group.residuals, group.core.name()
         z, c = _gather(x, group.z_index), ca.DM(group.constants)
         r, cost = stage.function.map(f"{name}_map", "serial", M, [1], [])(z, p, c)
         costs.append(ca.sum2(cost))

@@ -182,29 +182,34 @@ def _interval_data(z: ca.SX, n: int, h: ca.SX, right_offset: int, mid_offset: in
 Rows = list[tuple[str, int]]  # residual blocks of a stage: (kind, size)
 
 
-def _point_function(structure: Structure, layout: Layout) -> tuple[ca.Function, Rows]:
-    """One check point: residuals and its share weight·(h/12)·L of the integral, of
-    z = [left knot q, q̇, q̈; right knot q̈; midpoint q̈; the point's column; T] and
-    c = [s, Simpson weight, 1/N]."""
-    robot, n = structure.robot, structure.robot.n
-    z, w, c = ca.SX.sym("z", 5 * n + layout.point_rows + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("c", 3)
+def _point_functions(structure: Structure, layout: Layout) -> tuple[ca.Function, ca.Function, Rows]:
+    """One check point, as a lift and a core (:class:`zonetraj.stage_nlp.StageGroup`).
+
+    Stage variables z = [left knot q, q̇, q̈; right knot q̈; midpoint q̈; the point's column; T],
+    constants c = [s, Simpson weight, 1/N]. The lift gives y = [q, q̇, q̈ at the point; the
+    point's column; T]; the core its residuals and its share weight·(h/12)·L of the integral.
+    """
+    robot, n, rows = structure.robot, structure.robot.n, layout.point_rows
+    z, c = ca.SX.sym("z", 5 * n + rows + 1), ca.SX.sym("c", 3)
     s, weight, inverse_N = c[0], c[1], c[2]
     h = z[-1] * inverse_N
     data = _interval_data(z, n, h, right_offset=3 * n, mid_offset=4 * n)
     motion = [sum(sum(float(a) * s**k for k, a in enumerate(coefficients)) * d
                   for coefficients, d in zip(spline.basis_polynomials(r), data)) / h**r for r in range(3)]
-    q, qd, qdd = motion
-    point = {name: z[5 * n + rows.start:5 * n + rows.stop] for name, rows in layout.point.items()}
+    lift = ca.Function("zt_point_lift", [z, c], [ca.vertcat(*motion, z[5 * n:])])
+    y, w = ca.SX.sym("y", 3 * n + rows + 1), ca.SX.sym("w", parameter_count(n))
+    q, qd, qdd = y[0:n], y[n:2 * n], y[2 * n:3 * n]
+    point = {name: y[3 * n + r.start:3 * n + r.stop] for name, r in layout.point.items()}
     tau = point["tau"]
     residual = [("dynamics", robot.dynamics.inverse_function(q, qd, qdd) - tau)]
     if structure.power:
         residual.append(("power", tau * qd - (point["p_plus"] - point["p_minus"])))
     if structure.zone is not None:
         residual.append(("zone", structure.zone_function()(q) + point.get("sigma", 0)))
-    cost = weight * h / 12 * _stage_cost(n, w, tau, qd, qdd, point.get("p_plus"), point.get("p_minus"),
-                                         point.get("sigma"))
-    function = ca.Function("zt_point", [z, w, c], [ca.vertcat(*(r for _, r in residual)), cost])
-    return function, [(kind, r.numel()) for kind, r in residual]
+    cost = weight * y[-1] * inverse_N / 12 * _stage_cost(n, w, tau, qd, qdd, point.get("p_plus"),
+                                                         point.get("p_minus"), point.get("sigma"))
+    core = ca.Function("zt_point", [y, w, c], [ca.vertcat(*(r for _, r in residual)), cost])
+    return lift, core, [(kind, r.numel()) for kind, r in residual]
 
 
 def _interval_function(structure: Structure) -> tuple[ca.Function, Rows]:
@@ -273,7 +278,7 @@ class PlanningNLP:
         self.structure, self.intervals = structure, N = structure, intervals
         n = structure.robot.n
         self.layout = layout = Layout(n, structure.power, structure.slack)
-        point_function, self.point_blocks = _point_function(structure, layout)
+        point_lift, point_core, self.point_blocks = _point_functions(structure, layout)
         interval_function, self.interval_blocks = _interval_function(structure)
         points = 4 * N + 1
         knots = np.arange(3 * n * (N + 1)).reshape(3 * n, N + 1, order="F")
@@ -287,7 +292,7 @@ class PlanningNLP:
                              np.full((1, points), n_x - 1)])
         weights = spline.check_weights(N)
         interval_z = np.vstack([knots[:, :-1], knots[:, 1:], mids, np.full((1, N), n_x - 1)])
-        groups = [StageGroup(point_function, point_z, np.vstack([s, weights, np.full(points, 1 / N)])),
+        groups = [StageGroup(point_core, point_z, np.vstack([s, weights, np.full(points, 1 / N)]), point_lift),
                   StageGroup(interval_function, interval_z, np.full((1, N), 1 / N))]
         self.nlp, self.callbacks, self.compiled = stage_nlp(groups, n_x, parameter_count(n))
         options = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}

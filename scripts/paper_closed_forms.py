@@ -44,7 +44,7 @@ def render(samples: int = 2000) -> str:
         "|---|---|---|---|",
         *rows,
         "",
-        f"All other elements of M (3×3), S (3×3) and K (3×3) are exactly zero in the computed model,",
+        "All other elements of M (3×3), S (3×3) and K (3×3) are exactly zero in the computed model,",
         f"as the paper implies: the nonzero set is exactly {{{', '.join(zero)}}} (m32 = m23 by",
         "symmetry). No element depends on q1 — the arm's inertia is invariant to turning about the",
         "vertical axis.",

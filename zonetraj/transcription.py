@@ -15,7 +15,7 @@ bounds on the Bernstein coefficients of each interval's polynomials
 points; the zone bound at every check point. The objective's integral is composite Simpson
 over the 4N+1 check points (:mod:`zonetraj.objectives`), so the solver sees the energy between
 collocation points too. Start, goal, rest, limits, zone bounds and a fixed T enter as bounds,
-objective weights as parameters: one NLP serves every problem of the same :class:`Structure`.
+objective weights as parameters: one NLP serves every problem of the same :class:`Structure` and N.
 
 Why this form of Hermite–Simpson: q̈ as the control keeps the dynamics an explicit inverse-dynamics
 evaluation (no mass-matrix solve in the NLP), and integrating the quadratic q̈ exactly (rather
@@ -275,7 +275,8 @@ class PlanningNLP:
         return cls._cache[key]
 
     def __init__(self, structure: Structure, intervals: int, ipopt_options: dict) -> None:
-        self.structure, self.intervals = structure, N = structure, intervals
+        self.structure, self.intervals = structure, intervals
+        N = intervals
         n = structure.robot.n
         self.layout = layout = Layout(n, structure.power, structure.slack)
         point_lift, point_core, self.point_blocks = _point_functions(structure, layout)

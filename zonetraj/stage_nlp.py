@@ -70,14 +70,17 @@ class StageFunctions:
 
     @classmethod
     def of(cls, group: StageGroup) -> StageFunctions:
-        core, name = group.core, group.core.name()
-        y, p, c = core.sx_in()
+        name = group.core.name()
+        y, p, c = group.core.sx_in()
+        # CasADi's SX graphs repeat subexpressions (the dynamics' and the zone's elements share
+        # many); eliminating them before differentiating makes the derivatives 2–4× smaller.
+        core = ca.Function(name, [y, p, c], ca.cse(list(group.core(y, p, c))))
         z = ca.SX.sym("z", group.z_index.shape[0])
         y_of_z = group.lift(z, c) if group.lift is not None else z
         r, cost = core(y_of_z, p, c)
         lam_c, lam = ca.SX.sym("lam_c"), ca.SX.sym("lam", core.size1_out(0))
         lift_jacobian = ca.jacobian(y_of_z, z)
-        first = ca.Function(f"{name}_d1", [z, p, c], [ca.gradient(cost, z), ca.jacobian(r, z)])
+        first = ca.Function(f"{name}_d1", [z, p, c], ca.cse([ca.gradient(cost, z), ca.jacobian(r, z)]))
         # Chain rule through the lift, J = ∂y/∂z:
         # ∇²_zz Φ(y(z)) = Jᵀ ∇²_yy Φ J + Σᵢ ∂Φ/∂yᵢ ∇²_zz yᵢ with Φ = λ_c c + λᵀ r.
         r_y, cost_y = core(y, p, c)
@@ -87,8 +90,8 @@ class StageFunctions:
         seeds = ca.SX.sym("seeds", y.numel())
         curvature = ca.Function(f"{name}_lift_d2", [z, c, seeds], [ca.hessian(ca.dot(seeds, y_of_z), z)[0]])
         hessian = ca.mtimes(lift_jacobian.T, ca.mtimes(H_y, lift_jacobian)) + curvature(z, c, g_y)
-        second = ca.Function(f"{name}_d2", [z, p, c, lam_c, lam], [ca.triu(hessian)])
-        function = ca.Function(name, [z, p, c], [r, cost])
+        second = ca.Function(f"{name}_d2", [z, p, c, lam_c, lam], ca.cse([ca.triu(hessian)]))
+        function = ca.Function(name, [z, p, c], ca.cse([r, cost]))
         return cls(function, first, second)
 
     def all(self) -> list[ca.Function]:

@@ -8,7 +8,7 @@ import pytest
 
 from zonetraj.limits import Limits
 from zonetraj.objectives import Objective
-from zonetraj.planning import plan, straight_line_knots
+from zonetraj.planning import objective_value, plan, straight_line_knots
 from zonetraj.transcription import PlanningNLP, NLPProblem, Structure, parameters
 from zonetraj.zone_modes import ZoneConstraint
 from zonetraj.zones import analyze
@@ -63,3 +63,21 @@ def test_compiled_and_virtual_machine_nlps_give_the_same_plan(rpr3, zone, monkey
     assert interpreted.iterations == compiled.iterations
     np.testing.assert_allclose(interpreted.knots.q, compiled.knots.q, atol=1e-7)
     assert interpreted.objective_value == pytest.approx(compiled.objective_value, rel=1e-8)
+
+
+@pytest.mark.parametrize("objective", ["energy", "effort", "time", "time_energy"])
+def test_nlp_cost_is_the_objective_it_claims(rpr3, zone, monkeypatch, objective):
+    """At any motion (here the straight line) with the slacks at |τᵢq̇ᵢ|, the NLP's cost without
+    regularization is the objective's value on the check points — and nothing else (an effort
+    term that leaked into the time objective once moved its optimum from 0.91 s to 1.03 s)."""
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
+    limits = Limits.for_robot(rpr3)
+    measure = Objective.for_limits(objective, limits.effort, regularization=0.0, energy_weight=0.3)
+    guess = straight_line_knots(START, GOAL, 2.0, INTERVALS)
+    duration = None if objective == "time" else 2.0
+    problem = NLPProblem(robot=rpr3, start=START, goal=GOAL, intervals=INTERVALS, duration_s=duration,
+                         limits=limits, objective=measure, zone_constraint=None, guess=guess)
+    nlp = PlanningNLP(Structure.of(problem), INTERVALS, {})
+    cost = ca.Function("f", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"]])
+    assert float(cost(nlp.initial(problem), parameters(problem))) == pytest.approx(
+        objective_value(rpr3, measure, guess), rel=1e-12)

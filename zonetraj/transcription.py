@@ -158,7 +158,8 @@ def parameters(problem: NLPProblem) -> np.ndarray:
     p, objective = problem, problem.objective
     acc = np.where(np.isfinite(p.limits.acceleration), p.limits.acceleration, 1.0)
     penalty = p.zone_constraint.penalty if p.zone_constraint is not None else 0.0
-    return np.concatenate([[objective.time_weight, objective.power_weight], objective.effort_weights,
+    effort = objective.effort_weights if objective.uses_effort else np.zeros_like(objective.effort_weights)
+    return np.concatenate([[objective.time_weight, objective.power_weight], effort,
                            [objective.regularization], 1 / acc, [penalty]])
 
 

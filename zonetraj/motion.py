@@ -30,6 +30,7 @@ LIMIT_RTOL = 1e-6
 RANGE_ATOL = 1e-6
 TAU_RTOL = 1e-8
 CONSISTENCY_RTOL = 2e-2
+VELOCITY_RTOL = 1e-8
 CONSISTENCY_WINDOW = 10
 
 
@@ -204,7 +205,9 @@ class MotionLaw:
           |Δq̈/Δt| ≤ jerk limit·(1 + LIMIT_RTOL).
         - ``zone``: every sample inside ``zone`` (``zone.contains``), when a zone is given.
         - ``q̇ consistent with q``: per step, |Δq/Δt − mean of the two q̇| ≤ Δt·max|q̈|/2 (twice
-          the trapezoid rule's error bound Δt·max|q̈|/4), plus 1e-9·max|q̇| for rounding.
+          the trapezoid rule's error bound Δt·max|q̈|/4), plus VELOCITY_RTOL·max(max|q̇|,
+          velocity limit) for rounding and for a joint creeping at ~1e-7 rad/s at the end of a
+          Ruckig law, whose reported q̈ is then 0.
         - ``q̈ consistent with q̇``: over every window of CONSISTENCY_WINDOW steps, |Δq̇ − the
           trapezoid integral of q̈| ≤ Σ Δt/2·|Δq̈| (the trapezoid rule's bound for q̈ moving
           monotonically within each step, jumps included) + CONSISTENCY_RTOL·max(max|q̈|,
@@ -226,9 +229,11 @@ class MotionLaw:
         if zone is not None:
             findings.append(self._check_zone(zone))
         scale = np.abs(self.qdd).max(axis=0)
+        speed = np.abs(self.qd).max(axis=0)
         if limits is not None:
             scale = np.maximum(scale, np.where(np.isfinite(limits.acceleration), limits.acceleration, 0.0))
-        findings.extend(self._check_consistency(scale))
+            speed = np.maximum(speed, np.where(np.isfinite(limits.velocity), limits.velocity, 0.0))
+        findings.extend(self._check_consistency(scale, speed))
         findings.append(self._check_dynamics(robot))
         return LawCheck(findings)
 
@@ -256,11 +261,11 @@ class MotionLaw:
         return Finding("zone", False, float(distance.max()), 0.0,
                        f"{int((~inside).sum())} samples outside, first at t = {self.t[k]:.4f} s, q = {self.q[k]}")
 
-    def _check_consistency(self, acceleration_scale: np.ndarray) -> list[Finding]:
+    def _check_consistency(self, acceleration_scale: np.ndarray, velocity_scale: np.ndarray) -> list[Finding]:
         steps = np.diff(self.t)[:, None]
         slope_q = np.diff(self.q, axis=0) / steps
         mean_qd = 0.5 * (self.qd[1:] + self.qd[:-1])
-        allowed_v = steps * np.abs(self.qdd).max(axis=0) / 2 + 1e-9 * np.abs(self.qd).max(axis=0) + 1e-12
+        allowed_v = steps * np.abs(self.qdd).max(axis=0) / 2 + VELOCITY_RTOL * velocity_scale + 1e-12
         velocity = _ratio_finding("qd consistent with q", np.abs(slope_q - mean_qd) / allowed_v, self.t,
                                   "(residual / allowance)")
         # q̈ against q̇ over windows of CONSISTENCY_WINDOW steps: Δq̇ must equal the trapezoid

@@ -19,6 +19,7 @@ and K — equal to them up to rounding, as the tests check.
 from __future__ import annotations
 
 import functools
+import hashlib
 import itertools
 
 import casadi as ca
@@ -210,6 +211,11 @@ class Dynamics:
     def forward_expr(self, q: ca.SX | ca.MX, qd: ca.SX | ca.MX, tau: ca.SX | ca.MX) -> ca.SX | ca.MX:
         """q̈ (n, 1) = M⁻¹ (τ − bias) as an expression of the given symbols (SX or MX)."""
         return self.forward_function(q, qd, tau)
+
+    @functools.cached_property
+    def digest(self) -> str:
+        """SHA-256 of the serialized inverse dynamics: identifies the dynamics by content."""
+        return hashlib.sha256(self.inverse_function.serialize().encode()).hexdigest()
 
     @functools.cached_property
     def inverse_function(self) -> ca.Function:

@@ -115,15 +115,11 @@ class Structure:
         """Outside mode's zone bound is soft: one slack σ ≥ 0 per check point."""
         return self.zone_mode == "outside"
 
-    def zone_function(self) -> ca.Function:
-        q = ca.SX.sym("q", self.robot.n)
-        return ca.Function("zt_zone_g", [q], [self.zone.g_expr(q)])
-
     def key(self) -> str:
         """A digest of the structure (of the arm's dynamics and the zone's g, not their names)."""
-        parts = [self.robot.dynamics.inverse_function.serialize(), str(self.zone_mode), str(self.power)]
+        parts = [self.robot.dynamics.digest, str(self.zone_mode), str(self.power)]
         if self.zone is not None:
-            parts.append(self.zone_function().serialize())
+            parts.append(self.zone.digest)
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:20]
 
 
@@ -206,7 +202,7 @@ def _point_functions(structure: Structure, layout: Layout) -> tuple[ca.Function,
     if structure.power:
         residual.append(("power", tau * qd - (point["p_plus"] - point["p_minus"])))
     if structure.zone is not None:
-        residual.append(("zone", structure.zone_function()(q) + point.get("sigma", 0)))
+        residual.append(("zone", structure.zone.g_function(q) + point.get("sigma", 0)))
     cost = weight * y[-1] * inverse_N / 12 * _stage_cost(n, w, tau, qd, qdd, point.get("p_plus"),
                                                          point.get("p_minus"), point.get("sigma"))
     core = ca.Function("zt_point", [y, w, c], [ca.vertcat(*(r for _, r in residual)), cost])

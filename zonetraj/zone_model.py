@@ -25,6 +25,7 @@ membership, for long arms). Both derive from the exact score; g and ``contains``
 from __future__ import annotations
 
 import functools
+import hashlib
 from dataclasses import dataclass
 
 import casadi as ca
@@ -212,9 +213,19 @@ class Zone:
         return combined - self.alpha
 
     @functools.cached_property
-    def _numeric_g(self) -> NumericFunction:
+    def g_function(self) -> ca.Function:
+        """CasADi Function q (n, 1) → g (1, 1), SX."""
         q = ca.SX.sym("q", self.n)
-        return NumericFunction(ca.Function("zt_zone_g", [q], [self.g_expr(q)]))
+        return ca.Function("zt_zone_g", [q], [self.g_expr(q)])
+
+    @functools.cached_property
+    def digest(self) -> str:
+        """SHA-256 of the serialized g: identifies the zone's smooth constraint by content."""
+        return hashlib.sha256(self.g_function.serialize().encode()).hexdigest()
+
+    @functools.cached_property
+    def _numeric_g(self) -> NumericFunction:
+        return NumericFunction(self.g_function)
 
     def g(self, q: np.ndarray) -> float | np.ndarray:
         """Numeric g at q (n,) → float or (N, n) → (N,)."""

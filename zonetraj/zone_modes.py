@@ -28,7 +28,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 
 from zonetraj.errors import InputError
@@ -41,7 +40,7 @@ ZONE_MODES = ("inside", "outside")
 class ZoneConstraint:
     """The bounds on g of :mod:`zonetraj.zone_modes` for one planning problem.
 
-    ``zone`` implements the Zone interface (``g``, ``g_expr``); ``g_start``/``g_goal`` are g at
+    ``zone`` implements the Zone interface (``g``, ``g_function``, ``digest``, ``band``); ``g_start``/``g_goal`` are g at
     the endpoints; ``margin`` and g are in the zone's units of g.
     """
 
@@ -91,8 +90,3 @@ class ZoneConstraint:
         lower, upper = self.bounds(fractions)
         g = np.asarray(self.zone.g(q), dtype=float)
         return np.maximum.reduce([lower - g, g - upper, np.zeros_like(g)])
-
-    def g_function(self, n: int) -> ca.Function:
-        """CasADi Function q (n, 1) → g (1, 1), from the zone's symbolic g."""
-        q = ca.SX.sym("q", n)
-        return ca.Function("zt_zone_g", [q], [self.zone.g_expr(q)])

@@ -40,8 +40,8 @@ ZONE_MODES = ("inside", "outside")
 class ZoneConstraint:
     """The bounds on g of :mod:`zonetraj.zone_modes` for one planning problem.
 
-    ``zone`` implements the Zone interface (``g``, ``g_function``, ``digest``, ``band``); ``g_start``/``g_goal`` are g at
-    the endpoints; ``margin`` and g are in the zone's units of g.
+    ``zone`` implements the Zone interface (``g``, ``g_function``, ``digest``, ``band``);
+    ``g_start``/``g_goal`` are g at the endpoints; ``margin`` and g are in the zone's units of g.
     """
 
     zone: object

@@ -6,14 +6,14 @@ iterations and the time per iteration. "first" is the first solve of the process
 building the NLP and loading — or, on a cold cache, generating and compiling — its C code
 (``--cold`` empties the NLP cache first to measure that). The target is ≤ 0.5 s for rpr3
 inside/energy at N = 100 on one core; the ratio column divides each median by the free-mode
-median of the same arm and N, measured in the same run.
+median of the same arm and N, measured in the same run; "stages" tells whether the stage
+functions ran compiled (C) or in CasADi's virtual machine (VM: no C compiler).
 
     python scripts/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json] [--rpr3-only] [--cold]
 
-The 7-joint arm is ``models/chain7.xml`` at N = 10 and 20, solved once each (one IPOPT solve
-there takes seconds: the Hessian of its inverse dynamics dominates); its zone comes from
-``--zone7`` (a ``zonetraj analyze`` of that model, ~1 min) and its inside row is skipped
-without one.
+The 7-joint arm is ``models/chain7.xml`` at N = 10 and 20 (its stage functions compile in
+13–23 s the first time); its zone comes from ``--zone7`` (a ``zonetraj analyze`` of that
+model, ~1 min) and its inside row is skipped without one.
 """
 
 from __future__ import annotations
@@ -84,14 +84,15 @@ def main() -> int:
     rpr3 = load_robot("rpr3")
     chain7 = load_robot(MODELS_DIR / "chain7.xml")
     # chain7's zone (α = 0.1, union of its 175 varying elements) covers the whole box, so its
-    # outside mode has nothing to avoid and is left out; its inside rows cost minutes (g sums 175
-    # elements), so only N = 10 has one.
+    # outside mode has nothing to avoid and is left out; its inside stages (g sums 175 elements)
+    # are the slowest to evaluate, so only N = 10 has an inside row.
     rpr3_modes = ("free", "inside", "outside")
     cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, {50: rpr3_modes, 100: rpr3_modes}, args.repeats),
-             (chain7, load_zone(args.zone7) if args.zone7 else None, CHAIN7_PAIR, {10: ("free", "inside"), 20: ("free",)}, 1)]
+             (chain7, load_zone(args.zone7) if args.zone7 else None, CHAIN7_PAIR, {10: ("free", "inside"), 20: ("free",)},
+              args.repeats)]
     cases = cases[:1] if args.rpr3_only else cases
     print(f"{'arm':<7}{'N':>5}  {'mode':<8}{'status':<18}{'first s':>9}{'median s':>10}{'iter':>6}"
-          f"{'ms/iter':>9}{'ratio':>7}{'energy J':>10}")
+          f"{'ms/iter':>9}{'ratio':>7}{'energy J':>10}{'stages':>8}")
     for robot, zone, (start, goal), sizes, repeats in cases:
         feasible = shortest_naive_duration(robot, start, goal, Limits.for_robot(robot), 50, 10)
         if feasible > DURATION_S:
@@ -106,7 +107,8 @@ def main() -> int:
                 baseline = baseline or row["median_s"]
                 print(f"{robot.name:<7}{intervals:>5}  {mode:<8}{row['status']:<18}{row['first_s']:>9.3f}"
                       f"{row['median_s']:>10.3f}{row['iterations']:>6}{row['ms_per_iteration']:>9.2f}"
-                      f"{row['median_s'] / baseline:>7.2f}{row['energy']:>10.4f}", flush=True)
+                      f"{row['median_s'] / baseline:>7.2f}{row['energy']:>10.4f}"
+                      f"{'C' if row['compiled'] else 'VM':>8}", flush=True)
     print("naive: not optimized (a straight line evaluated in ~1 ms)")
     return 0
 

@@ -57,8 +57,11 @@ def test_assembled_derivatives_equal_casadi_ad_of_the_whole_nlp(rpr3, zone, monk
 
 
 def test_compiled_and_virtual_machine_nlps_give_the_same_plan(rpr3, zone, monkeypatch):
+    structure = Structure.of(_problem(rpr3, zone, "inside", "energy", 2.0))
+    assert PlanningNLP.of(structure, 30, {}).compiled
     compiled = plan(rpr3, START, GOAL, zone=zone, mode="inside", duration_s=2.0, intervals=30)
     monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
+    assert not PlanningNLP.of(structure, 30, {}).compiled
     interpreted = plan(rpr3, START, GOAL, zone=zone, mode="inside", duration_s=2.0, intervals=30)
     assert interpreted.iterations == compiled.iterations
     np.testing.assert_allclose(interpreted.knots.q, compiled.knots.q, atol=1e-7)

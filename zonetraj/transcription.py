@@ -283,7 +283,7 @@ class PlanningNLP:
         mids = knots.size + np.arange(n * N).reshape(n, N, order="F")
         columns = knots.size + mids.size + np.arange(layout.point_rows * points).reshape(layout.point_rows, points,
                                                                                          order="F")
-        self.n_x = n_x = knots.size + mids.size + columns.size + 1
+        n_x = knots.size + mids.size + columns.size + 1
         interval, s = _point_places(N)
         qdd = knots[layout.knot["qdd"]]
         point_z = np.vstack([knots[:, interval], qdd[:, interval + 1], mids[:, interval], columns,

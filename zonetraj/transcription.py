@@ -278,7 +278,7 @@ class PlanningNLP:
         self.layout = layout = Layout(n, structure.power, structure.slack)
         point_lift, point_core, self.point_blocks = _point_functions(structure, layout)
         interval_function, self.interval_blocks = _interval_function(structure)
-        points = 4 * N + 1
+        self.points = points = len(spline.check_fractions(N))
         knots = np.arange(3 * n * (N + 1)).reshape(3 * n, N + 1, order="F")
         mids = knots.size + np.arange(n * N).reshape(n, N, order="F")
         columns = knots.size + mids.size + np.arange(layout.point_rows * points).reshape(layout.point_rows, points,
@@ -304,7 +304,7 @@ class PlanningNLP:
                                ((lo, -limits.velocity, -limits.acceleration), (hi, limits.velocity, limits.acceleration)))
         for column, q in ((0, problem.start), (N, problem.goal)):  # rest to rest between the endpoints
             knot_low[:2 * n, column] = knot_high[:2 * n, column] = np.concatenate([q, np.zeros(n)])
-        point_low = np.zeros((layout.point_rows, 4 * N + 1))
+        point_low = np.zeros((layout.point_rows, self.points))
         point_high = np.full_like(point_low, np.inf)
         point_low[layout.point["tau"]], point_high[layout.point["tau"]] = -limits.effort[:, None], limits.effort[:, None]
         T = problem.duration_s
@@ -325,7 +325,7 @@ class PlanningNLP:
         fractions = spline.check_fractions(N)
         _, q, qd, qdd = guess.evaluate(fractions * T)
         tau = robot.dynamics.inverse(q, qd, qdd)  # (4N+1, n) in check-point order
-        point = np.zeros((layout.point_rows, 4 * N + 1))
+        point = np.zeros((layout.point_rows, self.points))
         point[layout.point["tau"]] = tau.T
         if self.structure.power:
             point[layout.point["p_plus"]], point[layout.point["p_minus"]] = np.maximum(tau * qd, 0).T, np.maximum(-tau * qd, 0).T
@@ -350,7 +350,7 @@ class PlanningNLP:
         n, N, layout = self.structure.robot.n, self.intervals, self.layout
         knots = x[:3 * n * (N + 1)].reshape(N + 1, 3 * n)
         mids = x[knots.size:knots.size + n * N].reshape(N, n)
-        point = x[knots.size + mids.size:-1].reshape(layout.point_rows, 4 * N + 1, order="F")
+        point = x[knots.size + mids.size:-1].reshape(layout.point_rows, self.points, order="F")
         result = Knots(duration_s=float(x[-1]), q=knots[:, :n], qd=knots[:, n:2 * n], qdd=knots[:, 2 * n:],
                        qdd_mid=mids)
         return {"knots": result, "tau": point[layout.point["tau"], :2 * N + 1].T}

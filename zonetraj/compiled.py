@@ -81,7 +81,9 @@ def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
         return library
     source = make_source()
     library.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory() as tmp:
+    # A private build directory beside the cache: processes and threads compiling the same key
+    # at once never share a partial file, and the rename onto the cache name is atomic.
+    with tempfile.TemporaryDirectory(dir=library.parent, prefix=".build-") as tmp:
         c_file = Path(tmp) / "source.c"
         c_file.write_text(source)
         partial = Path(tmp) / "lib.so"
@@ -89,8 +91,7 @@ def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
                               capture_output=True, text=True)
         if done.returncode != 0:
             return None
-        shutil.move(str(partial), str(library.with_suffix(".tmp")))
-        os.replace(library.with_suffix(".tmp"), library)  # atomic: never a half-written library
+        os.replace(partial, library)  # never a half-written library
     return library
 
 

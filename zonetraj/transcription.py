@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import threading
 import time
 from collections import OrderedDict
 from dataclasses import dataclass, field
@@ -257,19 +258,22 @@ class PlanningNLP:
     """The NLP of one :class:`Structure` at N intervals as an IPOPT solver, with its symbolic
     ``nlp`` and derivative ``callbacks``."""
 
-    # The most recently used solvers of this process, by structure, N, options and compile mode.
-    _cache: OrderedDict[tuple, PlanningNLP] = OrderedDict()
+    # The most recently used solvers of each thread, by structure, N, options and compile mode.
+    # Per thread: a CasADi solver's memory (IPOPT's iterates, its stats) must not be shared by
+    # concurrent calls.
+    _local = threading.local()
     CACHE_SIZE = 32
 
     @classmethod
     def of(cls, structure: Structure, intervals: int, ipopt_options: dict) -> PlanningNLP:
+        cache = cls._local.__dict__.setdefault("cache", OrderedDict())
         key = (structure.key(), intervals, repr(sorted(ipopt_options.items())), os.environ.get("ZONETRAJ_NO_COMPILE"))
-        if key not in cls._cache:
-            cls._cache[key] = cls(structure, intervals, ipopt_options)
-            while len(cls._cache) > cls.CACHE_SIZE:
-                cls._cache.popitem(last=False)
-        cls._cache.move_to_end(key)
-        return cls._cache[key]
+        if key not in cache:
+            cache[key] = cls(structure, intervals, ipopt_options)
+            while len(cache) > cls.CACHE_SIZE:
+                cache.popitem(last=False)
+        cache.move_to_end(key)
+        return cache[key]
 
     def __init__(self, structure: Structure, intervals: int, ipopt_options: dict) -> None:
         self.structure, self.intervals = structure, intervals

@@ -5,7 +5,8 @@ table gives the median wall time of the IPOPT call (IPOPT and its compiled callb
 iterations and the time per iteration. "first" is the first solve of the process including
 building the NLP and loading — or, on a cold cache, generating and compiling — its C code
 (``--cold`` empties the NLP cache first to measure that). The target is ≤ 0.5 s for rpr3
-inside/energy at N = 100 on one core; the ratio column divides each median by the free-mode
+inside/energy at N = 100 on one core (the last line: met or not, and how many iterations it
+allows at the measured time per iteration); the ratio column divides each median by the free-mode
 median of the same arm and N, measured in the same run; "stages" tells whether the stage
 functions ran compiled (C) or in CasADi's virtual machine (VM: no C compiler).
 
@@ -39,6 +40,7 @@ from zonetraj.zones import analyze, load_zone
 RPR3_PAIR = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
 CHAIN7_PAIR = (np.array([0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0]), np.array([1.5, -0.2, 0.5, -1.0, 0.5, 2.0, 0.5]))
 DURATION_S = 2.0
+TARGET_S = 0.5  # rpr3 inside/energy at N = 100, on one core
 
 
 def measure(robot, zone, mode: str, start, goal, intervals: int, repeats: int) -> dict:
@@ -109,7 +111,13 @@ def main() -> int:
                       f"{row['median_s']:>10.3f}{row['iterations']:>6}{row['ms_per_iteration']:>9.2f}"
                       f"{row['median_s'] / baseline:>7.2f}{row['energy']:>10.4f}"
                       f"{'C' if row['compiled'] else 'VM':>8}", flush=True)
+                if robot is rpr3 and intervals == 100 and mode == "inside":
+                    target_row = row
     print("naive: not optimized (a straight line evaluated in ~1 ms)")
+    met = "met" if target_row["median_s"] <= TARGET_S else "NOT met"
+    print(f"target ≤ {TARGET_S} s for rpr3 inside/energy at N = 100: {met} ({target_row['median_s']:.2f} s = "
+          f"{target_row['iterations']} iterations × {target_row['ms_per_iteration']:.1f} ms; at that time per "
+          f"iteration the target allows {int(1e3 * TARGET_S / target_row['ms_per_iteration'])} iterations)")
     return 0
 
 

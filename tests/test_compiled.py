@@ -1,4 +1,4 @@
-"""The compile cache under concurrent builds of one library."""
+"""Compiled functions and their cache, used from concurrent threads."""
 
 from __future__ import annotations
 
@@ -7,7 +7,10 @@ import subprocess
 import threading
 from concurrent.futures import ThreadPoolExecutor
 
-from zonetraj.compiled import cached_library, cache_dir
+import casadi as ca
+import numpy as np
+
+from zonetraj.compiled import NumericFunction, cached_library, cache_dir
 
 SOURCE = "double zt_twice(double x) { return 2 * x; }\n"
 
@@ -32,3 +35,14 @@ def test_concurrent_builds_of_one_key_all_get_the_whole_library(tmp_path, monkey
     twice.restype, twice.argtypes = ctypes.c_double, [ctypes.c_double]
     assert twice(1.25) == 2.5
     assert [path.name for path in cache_dir().iterdir()] == [libraries[0].name]
+
+
+def test_single_point_calls_from_threads_see_only_their_own_inputs():
+    # One-point calls reuse preallocated buffers; threads must not share them.
+    q = ca.SX.sym("q", 6)
+    function = NumericFunction(ca.Function("zt_test_mix", [q], [ca.vertcat(ca.sin(q) * ca.sum1(ca.cos(q)), q)]))
+    inputs = np.random.default_rng(5).normal(size=(8, 400, 6))
+    expected = [[function(x)[0] for x in thread_inputs] for thread_inputs in inputs]
+    with ThreadPoolExecutor(max_workers=len(inputs)) as pool:
+        results = list(pool.map(lambda thread_inputs: [function(x)[0] for x in thread_inputs], inputs))
+    assert all(np.array_equal(a, b) for got, want in zip(results, expected) for a, b in zip(got, want))

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
-
 import casadi as ca
 import numpy as np
 import pytest
@@ -87,19 +85,3 @@ def test_nlp_cost_is_the_objective_it_claims(rpr3, zone, monkeypatch, objective)
     assert float(cost(nlp.initial(problem), parameters(problem))) == pytest.approx(
         objective_value(rpr3, measure, guess), rel=1e-12)
 
-
-def test_concurrent_plans_in_threads_equal_serial_ones(rpr3, zone):
-    # A threaded Dask worker plans several motions at once; a solver shared between threads
-    # corrupted CasADi's work memory (and mixed up IPOPT's stats).
-    pairs = [(START, GOAL), (np.array([0.0, -0.2, -1.0]), np.array([3.0, -0.2, 1.0]))] * 2
-
-    def planned(pair):
-        result = plan(rpr3, *pair, zone=zone, mode="inside", objective="energy", duration_s=2.0, intervals=30)
-        return result.knots.q, result.iterations
-
-    serial = [planned(pair) for pair in pairs]
-    with ThreadPoolExecutor(max_workers=len(pairs)) as pool:
-        threaded = list(pool.map(planned, pairs))
-    for (q_serial, iterations_serial), (q_threaded, iterations_threaded) in zip(serial, threaded):
-        assert np.array_equal(q_serial, q_threaded)
-        assert iterations_serial == iterations_threaded

@@ -19,6 +19,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import threading
 from collections.abc import Callable
 from pathlib import Path
 
@@ -123,6 +124,16 @@ def _compile(function: ca.Function) -> ctypes.CDLL | None:
     return lib
 
 
+class _SingleCallBuffers:
+    """Input and output arrays of one point, with the pointer tables the batch entry takes."""
+
+    def __init__(self, in_sizes: list[int], out_shapes: list[tuple[int, int]]) -> None:
+        self.inputs = [np.zeros(s) for s in in_sizes]
+        self.outputs = [np.zeros(r * c) for r, c in out_shapes]
+        self.input_pointers = (ctypes.c_void_p * len(self.inputs))(*[b.ctypes.data for b in self.inputs])
+        self.output_pointers = (ctypes.c_void_p * len(self.outputs))(*[b.ctypes.data for b in self.outputs])
+
+
 class NumericFunction:
     """A CasADi function of dense vector inputs, evaluated at one point or at a batch.
 
@@ -144,21 +155,23 @@ class NumericFunction:
         self.vector_outputs = vector_outputs or tuple(c == 1 for _, c in self.out_shapes)
         self._all_vectors = all(self.vector_outputs)
         self._lib = _compile(self.function)
-        self._prepare_single_call()
+        self._in_sz = (ctypes.c_longlong * len(self.in_sizes))(*self.in_sizes)
+        self._out_sz = (ctypes.c_longlong * len(self.out_shapes))(*[r * c for r, c in self.out_shapes])
+        self._threads = threading.local()
 
     @property
     def compiled(self) -> bool:
         """True when evaluation runs in compiled C, False on CasADi's virtual machine."""
         return self._lib is not None
 
-    def _prepare_single_call(self) -> None:
-        # Preallocated buffers and pointer tables make a one-point call a few copies and one C call.
-        self._in_buf = [np.zeros(s) for s in self.in_sizes]
-        self._out_buf = [np.zeros(r * c) for r, c in self.out_shapes]
-        self._in_ptrs = (ctypes.c_void_p * len(self._in_buf))(*[b.ctypes.data for b in self._in_buf])
-        self._out_ptrs = (ctypes.c_void_p * len(self._out_buf))(*[b.ctypes.data for b in self._out_buf])
-        self._in_sz = (ctypes.c_longlong * len(self.in_sizes))(*self.in_sizes)
-        self._out_sz = (ctypes.c_longlong * len(self.out_shapes))(*[r * c for r, c in self.out_shapes])
+    def _single_call_buffers(self) -> _SingleCallBuffers:
+        # Preallocated buffers and pointer tables make a one-point call a few copies and one C call;
+        # one set per thread, as the C call runs without the GIL.
+        try:
+            return self._threads.buffers
+        except AttributeError:
+            self._threads.buffers = _SingleCallBuffers(self.in_sizes, self.out_shapes)
+            return self._threads.buffers
 
     def __call__(self, *inputs: np.ndarray) -> tuple[np.ndarray, ...]:
         if len(inputs) != len(self.in_sizes):
@@ -189,11 +202,12 @@ class NumericFunction:
             outs = self.function.call([ca.DM(a) for a in arrays])
             flats = [np.asarray(o.full()).ravel(order="F") for o in outs]
         else:
-            for buf, a in zip(self._in_buf, arrays):
+            buffers = self._single_call_buffers()
+            for buf, a in zip(buffers.inputs, arrays):
                 buf[:] = a
-            if self._lib.zt_batch(1, self._in_ptrs, self._in_sz, self._out_ptrs, self._out_sz):
+            if self._lib.zt_batch(1, buffers.input_pointers, self._in_sz, buffers.output_pointers, self._out_sz):
                 raise FloatingPointError(f"{self.function.name()} failed to evaluate")
-            flats = [b.copy() for b in self._out_buf]
+            flats = [b.copy() for b in buffers.outputs]
         if self._all_vectors:  # the common case (inverse, forward): no reshaping needed
             return tuple(flats)
         return tuple(self._shape(f, s, v, ()) for f, s, v in zip(flats, self.out_shapes, self.vector_outputs))

@@ -21,6 +21,7 @@ import mujoco
 import numpy as np
 
 from zonetraj.errors import ModelError
+from zonetraj.pickling import PicklesWithoutCaches
 
 if TYPE_CHECKING:
     from zonetraj.dynamics import Dynamics
@@ -80,7 +81,7 @@ class Link:
         return h
 
 
-class Robot:
+class Robot(PicklesWithoutCaches):
     """A serial arm of hinge and slide joints, read from MJCF.
 
     Attributes:

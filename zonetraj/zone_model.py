@@ -32,6 +32,7 @@ import casadi as ca
 import numpy as np
 
 from zonetraj.compiled import NumericFunction
+from zonetraj.pickling import PicklesWithoutCaches
 
 COMBINATIONS = ("union", "intersection", "score")
 DEFAULT_SHARPNESS = 100.0  # β of the smooth min/max, per unit of normalized modulus
@@ -72,7 +73,7 @@ class ZoneSamples:
     inside: np.ndarray
 
 
-class Zone:
+class Zone(PicklesWithoutCaches):
     """The zone of a robot (see the module docstring for the definition).
 
     Attributes:

@@ -9,6 +9,7 @@ import pytest
 from zonetraj.limits import Limits
 from zonetraj.objectives import Objective
 from zonetraj.planning import objective_value, plan, straight_line_knots
+from zonetraj.stage_nlp import StageFunctions
 from zonetraj.transcription import PlanningNLP, NLPProblem, Structure, parameters
 from zonetraj.zone_modes import ZoneConstraint
 from zonetraj.zones import analyze
@@ -85,3 +86,15 @@ def test_nlp_cost_is_the_objective_it_claims(rpr3, zone, monkeypatch, objective)
     assert float(cost(nlp.initial(problem), parameters(problem))) == pytest.approx(
         objective_value(rpr3, measure, guess), rel=1e-12)
 
+
+
+def test_a_cached_stage_library_is_loaded_without_deriving_again(rpr3, zone, monkeypatch):
+    # Deriving skew5's inside stages takes ~3 s per NLP; a warm cache must not pay it again.
+    problem = _problem(rpr3, zone, "inside", "energy", 2.0)
+    assert PlanningNLP(Structure.of(problem), INTERVALS, {}).compiled
+
+    def derive(cls, group):
+        raise AssertionError(f"{group.core.name()} was derived again")
+
+    monkeypatch.setattr(StageFunctions, "of", classmethod(derive))
+    assert PlanningNLP(Structure.of(problem), INTERVALS + 1, {}).compiled

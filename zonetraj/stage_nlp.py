@@ -11,9 +11,10 @@ row belongs to one stage), the gradient and the Hessian sparse sums (neighbourin
 variables).
 
 The stage functions and their derivatives do not depend on the number of stages; they are
-compiled once into a cached library (:func:`zonetraj.compiled.cached_library`) and called as
-CasADi externals (with their reverse mode, ``adj1_*``, for the multipliers CasADi computes at
-the end), and the assembly runs in CasADi's virtual machine. Without a compiler the same
+compiled once into a cached library (:func:`zonetraj.compiled.cached_library`), named by a
+digest of the stage cores and of the deriving code so that a warm cache skips the
+differentiation, and called as CasADi externals (with their reverse mode, ``adj1_*``, for the
+multipliers CasADi computes at the end); the assembly runs in CasADi's virtual machine. Without a compiler the same
 stage functions run in the virtual machine too.
 
 Callback signatures follow CasADi's IPOPT interface: ``grad_f`` (x, p) → (f, ∇f), ``jac_g``
@@ -24,11 +25,16 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
+from zonetraj import compiled
 from zonetraj.compiled import cached_library, generated_source
+
+_DERIVATION_CODE = hashlib.sha256(Path(__file__).read_bytes() + Path(compiled.__file__).read_bytes()
+                                  + ca.__version__.encode()).hexdigest()
 
 
 @dataclass(frozen=True)
@@ -98,18 +104,6 @@ class StageFunctions:
         return [self.function, self.function.reverse(1), self.first, self.second]
 
 
-def compiled_stages(stages: list[StageFunctions]) -> list[StageFunctions] | None:
-    """The stage functions as externals of one compiled library (cached by their serialized
-    form), or None when compilation is off or fails."""
-    functions = [f for stage in stages for f in stage.all()]
-    digest = hashlib.sha256("\n".join(f.serialize() for f in functions).encode()).hexdigest()[:20]
-    library = cached_library(f"zt_stages_{digest}", lambda: generated_source(functions, "zt_stages"))
-    if library is None:
-        return None
-    external = lambda f: ca.external(f.name(), str(library))
-    return [StageFunctions(external(s.function), external(s.first), external(s.second)) for s in stages]
-
-
 def _gather(x: ca.MX, index: np.ndarray) -> ca.MX:
     """The (s, M) matrix x[index] (column-major gather)."""
     return ca.reshape(x[index.ravel(order="F").tolist()], index.shape[0], index.shape[1])
@@ -131,15 +125,41 @@ def _pattern(sparsity: ca.Sparsity) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(rows, dtype=np.int64), np.asarray(cols, dtype=np.int64)
 
 
-def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int,
-              compile_stages: bool = True) -> tuple[dict, dict[str, ca.Function], bool]:
-    """The NLP {x, p, f, g} of ``groups`` (g: each group's r, stage-major, in group order), its
-    derivative callbacks as nlpsol options (``grad_f``, ``jac_g``, ``hess_lag``), and whether
-    the stage functions run compiled."""
-    symbolic = [StageFunctions.of(group) for group in groups]
-    stages = compiled_stages(symbolic) if compile_stages else None
-    compiled = stages is not None
-    stages = stages or symbolic
+def stage_functions(groups: list[StageGroup]) -> tuple[list[StageFunctions], bool]:
+    """The stage functions and derivatives of each group — externals of one compiled library,
+    or the symbolic functions when compilation is off or fails — and whether they are compiled.
+    They depend on each group's core, lift and sizes only, not on its number of stages; a
+    library in the cache is loaded without deriving them again."""
+    derived: list[StageFunctions] = []
+
+    def source() -> str:
+        derived.extend(StageFunctions.of(group) for group in groups)
+        return generated_source([f for stage in derived for f in stage.all()], "zt_stages")
+
+    library = cached_library(f"zt_stages_{_derivation_digest(groups)}", source)
+    if library is None:
+        return derived or [StageFunctions.of(group) for group in groups], False
+    external = lambda name: ca.external(name, str(library))  # reverse mode: its adj1_ function
+    names = [group.core.name() for group in groups]
+    return [StageFunctions(external(n), external(f"{n}_d1"), external(f"{n}_d2")) for n in names], True
+
+
+def _derivation_digest(groups: list[StageGroup]) -> str:
+    """What the compiled stages are made from: each group's core, lift and sizes, and the code
+    that derives and generates them (this module, zonetraj.compiled, CasADi's version)."""
+    digest = hashlib.sha256(_DERIVATION_CODE.encode())
+    for group in groups:
+        digest.update(group.core.serialize().encode())
+        digest.update(group.lift.serialize().encode() if group.lift is not None else b"-")
+        digest.update(f"{group.z_index.shape[0]},{group.constants.shape[0]}".encode())
+    return digest.hexdigest()[:20]
+
+
+def stage_nlp(groups: list[StageGroup], stages: list[StageFunctions], n_x: int,
+              n_p: int) -> tuple[dict, dict[str, ca.Function]]:
+    """The NLP {x, p, f, g} of ``groups`` (g: each group's r, stage-major, in group order) with
+    their ``stages`` (:func:`stage_functions`), and its derivative callbacks as nlpsol options
+    (``grad_f``, ``jac_g``, ``hess_lag``)."""
     x, p = ca.MX.sym("x", n_x), ca.MX.sym("p", n_p)
     lam_f = ca.MX.sym("lam_f")
     n_g = sum(g.residuals * g.stages for g in groups)
@@ -147,7 +167,7 @@ def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int,
     costs, residuals, gradients, jacobians, hessians = [], [], [], [], []
     gradient_rows, jacobian_rows, jacobian_cols, hessian_rows, hessian_cols = [], [], [], [], []
     g_offset = 0
-    for group, stage, pattern in zip(groups, stages, symbolic):
+    for group, stage in zip(groups, stages):
         M, m, name = group.stages, group.residuals, group.core.name()
         z, c = _gather(x, group.z_index), ca.DM(group.constants)
         r, cost = stage.function.map(f"{name}_map", "serial", M, [1], [])(z, p, c)
@@ -160,11 +180,11 @@ def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int,
         jacobians.append(jac.nz[:])
         hessians.append(hess.nz[:])
         gradient_rows.append(group.z_index.ravel(order="F"))
-        j_rows, j_cols = _pattern(pattern.first.sparsity_out(1))
+        j_rows, j_cols = _pattern(stage.first.sparsity_out(1))
         index = np.repeat(np.arange(M), len(j_rows))
         jacobian_rows.append(g_offset + index * m + np.tile(j_rows, M))
         jacobian_cols.append(group.z_index[np.tile(j_cols, M), index])
-        h_rows, h_cols = _pattern(pattern.second.sparsity_out(0))
+        h_rows, h_cols = _pattern(stage.second.sparsity_out(0))
         index = np.repeat(np.arange(M), len(h_rows))
         hessian_rows.append(group.z_index[np.tile(h_rows, M), index])
         hessian_cols.append(group.z_index[np.tile(h_cols, M), index])
@@ -184,4 +204,4 @@ def stage_nlp(groups: list[StageGroup], n_x: int, n_p: int,
         "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hessian],
                                 ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]),
     }
-    return {"x": x, "p": p, "f": f, "g": g}, callbacks, compiled
+    return {"x": x, "p": p, "f": f, "g": g}, callbacks

@@ -53,7 +53,7 @@ from zonetraj.limits import Limits
 from zonetraj.objectives import Objective
 from zonetraj.plan_result import Knots
 from zonetraj.robot import Robot
-from zonetraj.stage_nlp import StageGroup, stage_nlp
+from zonetraj.stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.zone_modes import ZoneConstraint
 
 # Range of a free final time, s.
@@ -296,7 +296,8 @@ class PlanningNLP:
         interval_z = np.vstack([knots[:, :-1], knots[:, 1:], mids, np.full((1, N), n_x - 1)])
         groups = [StageGroup(point_core, point_z, np.vstack([s, weights, np.full(points, 1 / N)]), point_lift),
                   StageGroup(interval_function, interval_z, np.full((1, N), 1 / N))]
-        self.nlp, self.callbacks, self.compiled = stage_nlp(groups, n_x, parameter_count(n))
+        stages, self.compiled = stage_functions(groups)
+        self.nlp, self.callbacks = stage_nlp(groups, stages, n_x, parameter_count(n))
         options = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}
         self.solver = ca.nlpsol("zt_nlp", "ipopt", self.nlp, {**options, **self.callbacks})
 

@@ -50,3 +50,10 @@ def test_console_script_exit_status():
     done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "info", "missing.xml"], capture_output=True, text=True)
     assert done.returncode == 2
     assert done.stderr.startswith("zonetraj: error: model 'missing.xml' not found")
+
+
+def test_compiling_on_a_cold_cache_is_announced_on_stderr(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path / "cache"))
+    assert main(["info", str(MODELS_DIR / "planar2r.xml")]) == 0
+    err = capsys.readouterr().err
+    assert "zonetraj: generating and compiling" in err and "zonetraj: compiled" in err

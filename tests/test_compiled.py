@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ctypes
+import logging
 import subprocess
 import threading
 from concurrent.futures import ThreadPoolExecutor
@@ -46,3 +47,16 @@ def test_single_point_calls_from_threads_see_only_their_own_inputs():
     with ThreadPoolExecutor(max_workers=len(inputs)) as pool:
         results = list(pool.map(lambda thread_inputs: [function(x)[0] for x in thread_inputs], inputs))
     assert all(np.array_equal(a, b) for got, want in zip(results, expected) for a, b in zip(got, want))
+
+
+def test_a_build_is_announced_and_a_failed_one_warns_and_falls_back(tmp_path, monkeypatch, caplog):
+    monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path / "cache"))
+    caplog.set_level(logging.INFO, logger="zonetraj")
+    assert cached_library("zt_test_announced", lambda: SOURCE) is not None
+    assert [r.levelno for r in caplog.records] == [logging.INFO, logging.INFO]
+    assert "generating and compiling zt_test_announced" in caplog.records[0].getMessage()
+    caplog.clear()
+    monkeypatch.setenv("CC", "false")  # a compiler that always fails
+    assert cached_library("zt_test_failing", lambda: SOURCE) is None
+    assert caplog.records[-1].levelno == logging.WARNING
+    assert "compiling zt_test_failing failed" in caplog.records[-1].getMessage()

@@ -15,11 +15,13 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import logging
 import os
 import shutil
 import subprocess
 import tempfile
 import threading
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -45,6 +47,10 @@ int zt_batch(long long n_points, const casadi_real** inputs, const long long* in
   return 0;
 }}
 """
+
+
+# Compiling can take a minute for a long arm's planner stages: say so (the CLI shows INFO).
+_log = logging.getLogger(__name__)
 
 
 def cache_dir() -> Path:
@@ -80,6 +86,8 @@ def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
     library = cache_dir() / f"{key}_{hashlib.sha256(compiler.encode()).hexdigest()[:8]}.so"
     if library.exists():
         return library
+    started = time.perf_counter()
+    _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
     source = make_source()
     library.parent.mkdir(parents=True, exist_ok=True)
     # A private build directory beside the cache: processes and threads compiling the same key
@@ -91,8 +99,12 @@ def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
         done = subprocess.run([compiler, _optimization(source), "-shared", "-fPIC", "-o", str(partial), str(c_file)],
                               capture_output=True, text=True)
         if done.returncode != 0:
+            _log.warning("compiling %s failed (%s); evaluating it in CasADi's virtual machine instead",
+                         key, (done.stderr.strip().splitlines() or ["no message"])[-1])
             return None
         os.replace(partial, library)  # never a half-written library
+    _log.info("compiled %s (%d kB of C at %s) in %.1f s", key, len(source) // 1000, _optimization(source),
+              time.perf_counter() - started)
     return library
 
 

@@ -1,10 +1,12 @@
-"""Planning in parallel workers, as a Dask study will: threads sharing a process, and worker
-processes that receive the robot and the zone pickled."""
+"""Planning in parallel workers, as a Dask study will: threads sharing a process, worker
+processes that receive the robot and the zone pickled, and figures drawn without pyplot."""
 
 from __future__ import annotations
 
 import multiprocessing
 import pickle
+import subprocess
+import sys
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
@@ -56,3 +58,12 @@ def test_plans_in_spawned_worker_processes_equal_serial_ones(rpr3, zone):
     for (q_serial, iterations_serial), (q_remote, iterations_remote) in zip(serial, remote):
         assert np.array_equal(q_serial, q_remote)
         assert iterations_serial == iterations_remote
+
+
+def test_figures_leave_pyplot_alone():
+    # pyplot's global figure registry is not thread-safe, and choosing its backend on import
+    # would override the user's: zonetraj draws with matplotlib's object API only.
+    code = ("import sys, zonetraj.figures, zonetraj.law_plot, zonetraj.plan_plots, zonetraj.report_plot, "
+            "zonetraj.zone_plots; print('matplotlib.pyplot' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "False"

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
+import matplotlib
+from matplotlib.figure import Figure
 import numpy as np
 
 from zonetraj.figures import save_png
@@ -23,8 +24,9 @@ def plot_law(law: MotionLaw, robot: Robot, path: str | Path, limits: Limits | No
     units = ["rad" if t == "hinge" else "m" for t in robot.joint_types]
     panels = [("q", law.q, None, ""), ("q̇", law.qd, "velocity", "/s"), ("q̈", law.qdd, "acceleration", "/s²"),
               ("τ", law.tau, "effort", "")]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 10), sharex=True)
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig = Figure(figsize=(9, 10))
+    axes = fig.subplots(len(panels), 1, sharex=True)
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     for ax, (symbol, values, limit_name, suffix) in zip(axes, panels):
         for j in range(law.n):
             colour = colours[j % len(colours)]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 import numpy as np
 
 from zonetraj.figures import save_png
@@ -23,7 +24,7 @@ def map_joints(zone, path: np.ndarray) -> tuple[int, int]:
     return int(min(first, second)), int(max(first, second))
 
 
-def shade_zone(ax: plt.Axes, zone, bounds: np.ndarray, i: int, j: int, reference_q: np.ndarray) -> None:
+def shade_zone(ax: Axes, zone, bounds: np.ndarray, i: int, j: int, reference_q: np.ndarray) -> None:
     """Shade the zone (exact membership) on the (qᵢ, qⱼ) plane through ``reference_q`` (n,), the
     other joints held there; ``bounds`` (n, 2)."""
     axes = [np.linspace(*bounds[k], MAP_RESOLUTION) for k in (i, j)]
@@ -35,10 +36,11 @@ def shade_zone(ax: plt.Axes, zone, bounds: np.ndarray, i: int, j: int, reference
     ax.contour(axes[0], axes[1], inside.T, levels=[0.5], colors=["#4a8a44"], linewidths=0.8)
 
 
-def plan_figure(plan: Plan, bounds: np.ndarray, zone=None) -> plt.Figure:
+def plan_figure(plan: Plan, bounds: np.ndarray, zone=None) -> Figure:
     """The figure: q(t) and τ(t) over the dense samples, and the path on the (qᵢ, qⱼ) map with the
     zone (exact membership, other joints at their mean along the path) shaded; ``bounds`` (n, 2)."""
-    figure, (ax_q, ax_tau, ax_map) = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
+    figure = Figure(figsize=(15, 4.5), layout="constrained")
+    ax_q, ax_tau, ax_map = figure.subplots(1, 3)
     d = plan.dense
     for j, name in enumerate(plan.joint_names):
         ax_q.plot(d.t, d.q[:, j], label=name)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
 import numpy as np
 
 from zonetraj.figures import save_png
@@ -20,7 +20,8 @@ def comparison_figure(comparison: Comparison, path: Path) -> Path:
     the retimed law), and the retimed law's duration per mode. Returns ``path``."""
     robot, zone = comparison.robot, comparison.zone
     done = [r for r in comparison.results if r.plan is not None]
-    figure, (ax_map, ax_energy, ax_time) = plt.subplots(1, 3, figsize=(15, 4.5), constrained_layout=True)
+    figure = Figure(figsize=(15, 4.5), layout="constrained")
+    ax_map, ax_energy, ax_time = figure.subplots(1, 3)
     bounds = robot.bounds
     i, j = map_joints(zone, np.vstack([comparison.start, comparison.goal]))
     if zone is not None and done:

@@ -1,4 +1,4 @@
-"""Figures of a zone analysis (matplotlib, Agg): element surfaces and projections, the extremal
+"""Figures of a zone analysis (matplotlib): element surfaces and projections, the extremal
 lines and the zone — the paper's Figs. 2–13 for rpr3 — drawn from a :class:`ZoneAnalysis` alone
 (so they can be redrawn from a loaded zone.json). Every file is written atomically."""
 
@@ -6,7 +6,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
+import matplotlib
+from matplotlib.cm import ScalarMappable
+from matplotlib.colors import Normalize
+from matplotlib.figure import Figure
 import numpy as np
 
 from zonetraj.figures import save_png
@@ -51,7 +54,7 @@ def surface_figure(analysis: ZoneAnalysis, name: str, path: Path, title: str = "
     (a0, a1), q = _plane(analysis, (j0, j1))
     values = analysis.zone.element_values(q)[:, _term_index(analysis, name)].reshape(len(a0), len(a1))
     report = analysis.element(name)
-    fig = plt.figure(figsize=(6.4, 4.8))
+    fig = Figure(figsize=(6.4, 4.8))
     ax = fig.add_subplot(projection="3d")
     x0, x1 = np.meshgrid(a0, a1, indexing="ij")
     ax.plot_surface(x0, x1, values, cmap="viridis", linewidth=0, antialiased=True)
@@ -69,11 +72,12 @@ def projection_figure(analysis: ZoneAnalysis, name: str, joint: int, path: Path,
     other = j1 if joint == j0 else j0
     (a0, a1), q = _plane(analysis, (joint, other), points=_GRID)
     values = analysis.zone.element_values(q)[:, _term_index(analysis, name)].reshape(len(a0), len(a1))
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    colors = plt.cm.viridis(np.linspace(0, 1, 13))
+    fig = Figure(figsize=(6.4, 4.4))
+    ax = fig.subplots()
+    colors = matplotlib.colormaps["viridis"](np.linspace(0, 1, 13))
     for c, k in zip(colors, np.linspace(0, len(a1) - 1, 13).astype(int)):
         ax.plot(a0, values[:, k], color=c, lw=1)
-    mappable = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(a1[0], a1[-1]))
+    mappable = ScalarMappable(cmap="viridis", norm=Normalize(a1[0], a1[-1]))
     fig.colorbar(mappable, ax=ax, label=_label(analysis, other))
     ax.set_xlabel(_label(analysis, joint))
     ax.set_ylabel(f"{name} ({analysis.element(name).unit})")
@@ -103,8 +107,9 @@ def extremal_lines_figure(analysis: ZoneAnalysis, path: Path, title: str = "") -
     (a0, a1), q = _plane(analysis, (j0, j1))
     values = analysis.zone.element_values(q)
     ranges = np.array([j["range"] for j in analysis.joints], dtype=float)
-    fig, ax = plt.subplots(figsize=(7.2, 5.4))
-    colors = plt.cm.tab10(np.arange(len(analysis.zone.terms)) % 10)
+    fig = Figure(figsize=(7.2, 5.4))
+    ax = fig.subplots()
+    colors = matplotlib.colormaps["tab10"](np.arange(len(analysis.zone.terms)) % 10)
     m = len(analysis.zone.terms)
     for k, (term, color) in enumerate(zip(analysis.zone.terms, colors)):
         report = analysis.element(term.name)
@@ -141,9 +146,10 @@ def zone_figure(analysis: ZoneAnalysis, path: Path, title: str = "") -> Path:
     q[:, zone.joints] = zone.grid.points()
     normalized = zone.normalized(q)
     inside = zone.grid.mask
-    fig, ax = plt.subplots(figsize=(7.2, 5.4))
+    fig = Figure(figsize=(7.2, 5.4))
+    ax = fig.subplots()
     ax.pcolormesh(a0, a1, inside.T, cmap="Greys", vmin=0, vmax=2.5, shading="auto")
-    colors = plt.cm.tab10(np.arange(len(zone.terms)) % 10)
+    colors = matplotlib.colormaps["tab10"](np.arange(len(zone.terms)) % 10)
     for k, (term, color) in enumerate(zip(zone.terms, colors)):
         field = normalized[:, k].reshape(len(a0), len(a1))
         if field.min() <= zone.alpha <= field.max():
@@ -166,7 +172,8 @@ def _line_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Path:
     axis = np.linspace(*ranges[joint], 4 * _GRID)
     q = np.tile(ranges.mean(axis=1), (len(axis), 1))
     q[:, joint] = axis
-    fig, ax = plt.subplots(figsize=(7.2, 4.4))
+    fig = Figure(figsize=(7.2, 4.4))
+    ax = fig.subplots()
     ax.fill_between(axis, 0, 1, where=zone.contains(q), color="0.85", label="zone", step="mid")
     for term, values in zip(zone.terms, zone.normalized(q).T):
         ax.plot(axis, values, lw=1.5, label=f"{term.name}")
@@ -189,7 +196,8 @@ def _projected_zone_figure(analysis: ZoneAnalysis, path: Path, title: str) -> Pa
     pairs = [(a, b) for a in range(len(zone.joints)) for b in range(a + 1, len(zone.joints))][:6]
     columns = min(3, len(pairs))
     rows = -(-len(pairs) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(4.4 * columns, 3.6 * rows), squeeze=False, layout="constrained")
+    fig = Figure(figsize=(4.4 * columns, 3.6 * rows), layout="constrained")
+    axes = fig.subplots(rows, columns, squeeze=False)
     for ax in axes.ravel()[len(pairs):]:
         ax.set_visible(False)
     for ax, (a, b) in zip(axes.ravel(), pairs):

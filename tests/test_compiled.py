@@ -21,7 +21,7 @@ def test_concurrent_builds_of_one_key_all_get_the_whole_library(tmp_path, monkey
     # fail on another's rename, or leave build files behind.
     monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path / "cache"))
     builders = 8
-    all_compiled, run = threading.Barrier(builders), subprocess.run
+    all_compiled, run = threading.Barrier(builders, timeout=120), subprocess.run
 
     def compile_then_wait(*args, **kwargs):  # every builder finishes compiling, then all store at once
         done = run(*args, **kwargs)

@@ -96,14 +96,15 @@ def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
         c_file = Path(tmp) / "source.c"
         c_file.write_text(source)
         partial = Path(tmp) / "lib.so"
-        done = subprocess.run([compiler, _optimization(source), "-shared", "-fPIC", "-o", str(partial), str(c_file)],
+        level = _optimization(source)
+        done = subprocess.run([compiler, level, "-shared", "-fPIC", "-o", str(partial), str(c_file)],
                               capture_output=True, text=True)
         if done.returncode != 0:
             _log.warning("compiling %s failed (%s); evaluating it in CasADi's virtual machine instead",
                          key, (done.stderr.strip().splitlines() or ["no message"])[-1])
             return None
         os.replace(partial, library)  # never a half-written library
-    _log.info("compiled %s (%d kB of C at %s) in %.1f s", key, len(source) // 1000, _optimization(source),
+    _log.info("compiled %s (%d kB of C at %s) in %.1f s", key, len(source) // 1000, level,
               time.perf_counter() - started)
     return library
 

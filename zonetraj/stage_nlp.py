@@ -14,8 +14,8 @@ The stage functions and their derivatives do not depend on the number of stages;
 compiled once into a cached library (:func:`zonetraj.compiled.cached_library`), named by a
 digest of the stage cores and of the deriving code so that a warm cache skips the
 differentiation, and called as CasADi externals (with their reverse mode, ``adj1_*``, for the
-multipliers CasADi computes at the end); the assembly runs in CasADi's virtual machine. Without a compiler the same
-stage functions run in the virtual machine too.
+multipliers CasADi computes at the end); the assembly runs in CasADi's virtual machine.
+Without a compiler the same stage functions run in the virtual machine too.
 
 Callback signatures follow CasADi's IPOPT interface: ``grad_f`` (x, p) → (f, ∇f), ``jac_g``
 (x, p) → (g, ∂g/∂x), ``hess_lag`` (x, p, λ_f, λ_g) → the upper triangle of ∇²ₓₓ(λ_f f + λ_gᵀ g).
@@ -33,6 +33,7 @@ import numpy as np
 from zonetraj import compiled
 from zonetraj.compiled import cached_library, generated_source
 
+# The code that turns a group's core into compiled stages: part of every stage library's name.
 _DERIVATION_CODE = hashlib.sha256(Path(__file__).read_bytes() + Path(compiled.__file__).read_bytes()
                                   + ca.__version__.encode()).hexdigest()
 

@@ -329,7 +329,7 @@ class PlanningNLP:
         T = guess.duration_s
         fractions = spline.check_fractions(N)
         _, q, qd, qdd = guess.evaluate(fractions * T)
-        tau = robot.dynamics.inverse(q, qd, qdd)  # (4N+1, n) in check-point order
+        tau = robot.dynamics.inverse(q, qd, qdd)  # (points, n) in check-point order
         point = np.zeros((layout.point_rows, self.points))
         point[layout.point["tau"]] = tau.T
         if self.structure.power:

@@ -1,4 +1,7 @@
-"""Shared fixtures: the built-in and test arms, loaded once per session."""
+"""Shared fixtures: the test arms and rpr3's default zone, built once per session.
+
+Tests on the long arms (skew5, chain7) and tests that compile on a cold cache are marked
+``slow``; ``python -m pytest -m "not slow"`` leaves them out."""
 
 from __future__ import annotations
 
@@ -8,10 +11,11 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 import pytest
 
-from zonetraj.robot import MODELS_DIR, Robot, load_robot
+from zonetraj.model import Robot, load_robot
+from zonetraj.zones import Zone, analyze
 
-ARMS = {"rpr3": "rpr3", "planar2r": MODELS_DIR / "planar2r.xml", "skew5": MODELS_DIR / "skew5.xml",
-        "chain7": MODELS_DIR / "chain7.xml"}
+SHORT_ARMS = ("planar2r", "rpr3")
+LONG_ARMS = ("chain7", "skew5")
 
 
 @pytest.fixture(scope="session")
@@ -19,7 +23,25 @@ def rpr3() -> Robot:
     return load_robot("rpr3")
 
 
-@pytest.fixture(scope="session", params=sorted(ARMS))
+@pytest.fixture(scope="session")
+def rpr3_zone(rpr3) -> Zone:
+    """rpr3's zone with the analysis defaults (union, α = 0.1, grid 101)."""
+    return analyze(rpr3).zone
+
+
+@pytest.fixture(scope="session")
+def planar2r() -> Robot:
+    return load_robot("planar2r")
+
+
+@pytest.fixture(scope="session")
+def planar2r_zone(planar2r) -> Zone:
+    """planar2r's zone with the analysis defaults: bands in the elbow angle."""
+    return analyze(planar2r).zone
+
+
+@pytest.fixture(scope="session",
+                params=[*SHORT_ARMS, *(pytest.param(name, marks=pytest.mark.slow) for name in LONG_ARMS)])
 def arm(request) -> Robot:
-    """Each test arm in turn: rpr3, a planar 2R, the awkward skew5 and the 7-joint chain7."""
-    return load_robot(ARMS[request.param])
+    """Each test arm in turn: rpr3, a planar 2R, and (slow) the awkward skew5 and the 7-joint chain7."""
+    return load_robot(request.param)

@@ -2,12 +2,46 @@
 
 The method is Krakhmalev & Petreshin (2014): the Lagrange–Euler model built from 4×4 transforms
 and pseudo-inertia matrices, the extrema of the moduli of its nonzero elements, and the zone of
-joint space they mark.
+joint space they mark. One package per pipeline stage, each importing only the ones before it:
+``model`` ← ``zones`` ← ``planning`` ← ``laws`` ← ``study`` ← ``cli``. The names below are the
+public API; each is imported on first use, so ``import zonetraj`` stays fast.
 """
 
-from zonetraj.errors import InputError, ModelError, SolverError, ZonetrajError
-from zonetraj.robot import Robot, load_robot
-from zonetraj.plan_result import Plan
-from zonetraj.planning import plan
+from __future__ import annotations
 
-__all__ = ["InputError", "ModelError", "Plan", "Robot", "SolverError", "ZonetrajError", "load_robot", "plan"]
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from zonetraj.errors import InputError, ModelError, SolverError, ZonetrajError
+    from zonetraj.laws import MotionLaw, load_law, plan_law, ruckig_law, toppra_law
+    from zonetraj.model import Limits, Robot, load_robot
+    from zonetraj.planning import Plan, plan
+    from zonetraj.study import Comparison, compare_modes
+    from zonetraj.zones import Zone, ZoneAnalysis, ZoneLike, analyze, load_zone
+
+_EXPORTS = {
+    "zonetraj.errors": ("InputError", "ModelError", "SolverError", "ZonetrajError"),
+    "zonetraj.model": ("Limits", "Robot", "load_robot"),
+    "zonetraj.zones": ("Zone", "ZoneAnalysis", "ZoneLike", "analyze", "load_zone"),
+    "zonetraj.planning": ("Plan", "plan"),
+    "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law"),
+    "zonetraj.study": ("Comparison", "compare_modes"),
+}
+_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
+
+__all__ = sorted(_MODULE_OF)
+
+
+def __getattr__(name: str) -> Any:
+    # PEP 562: the stage is imported when one of its names is first asked for (the laws pull in
+    # toppra, ~1 s), then the name is cached here.
+    if name not in _MODULE_OF:
+        raise AttributeError(f"module 'zonetraj' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_MODULE_OF[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *__all__])

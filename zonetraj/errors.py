@@ -20,4 +20,23 @@ class InputError(ZonetrajError):
 
 
 class SolverError(ZonetrajError):
-    """A numerical solver (IPOPT, TOPPRA, Ruckig, Newton) failed; the message carries its status."""
+    """A numerical solver (IPOPT, TOPPRA, Ruckig, Newton) failed, or its result broke a check.
+
+    Attributes (None where they do not apply):
+        solver: ``"ipopt"``, ``"toppra"``, ``"ruckig"`` or ``"newton"``.
+        status: the solver's own status (IPOPT's ``return_status``, TOPPRA's return code, …).
+        iterations: how many iterations the solver ran.
+        violated: the constraint group that failed most (``"effort"``, ``"zone"``, …).
+    """
+
+    def __init__(self, message: str, *, solver: str | None = None, status: str | None = None,
+                 iterations: int | None = None, violated: str | None = None) -> None:
+        super().__init__(message)
+        self.solver = solver
+        self.status = status
+        self.iterations = iterations
+        self.violated = violated
+
+    def __reduce__(self):
+        # Exceptions pickle as cls(*args); the fields travel as state (Dask workers raise them).
+        return type(self), self.args, self.__dict__

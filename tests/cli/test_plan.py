@@ -1,0 +1,76 @@
+"""``zonetraj plan``: files written, Cartesian endpoints, user errors without tracebacks."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from zonetraj.cli import main
+from zonetraj.zones import analyze
+
+
+@pytest.fixture(scope="module")
+def zone_file(rpr3, tmp_path_factory):
+    path = tmp_path_factory.mktemp("zone") / "zone.json"
+    analyze(rpr3).to_json(path)
+    return path
+
+
+def test_plan_writes_json_csv_and_figure(zone_file, tmp_path, capsys):
+    out = tmp_path / "out"
+    code = main(["plan", "rpr3", "--zone", str(zone_file), "--start", "0,-0.2,-1", "--goal", "3,-0.2,1",
+                 "--duration", "2", "--intervals", "20", "--out", str(out)])
+    assert code == 0
+    data = json.loads((out / "plan.json").read_text())
+    for field in ("mode", "objective", "objective_value", "energy_J", "solver", "max_violation", "violations",
+                  "time_law", "path", "knots", "duration_s", "zone_time_fraction"):
+        assert field in data
+    assert data["solver"]["status"] == "Solve_Succeeded" and data["solver"]["iterations"] > 0
+    assert len(data["time_law"]["t"]) == 41 and np.shape(data["time_law"]["tau"]) == (41, 3)
+    table = np.loadtxt(out / "path.csv", delimiter=",", skiprows=1)
+    assert table.shape == (201, 1 + 4 * 3)
+    np.testing.assert_allclose(table[-1, 1:4], [3, -0.2, 1], atol=1e-9)
+    assert (out / "plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not list(out.glob(".*"))  # no temporary files left behind
+    assert "inside / energy" in capsys.readouterr().out
+
+
+def test_cartesian_endpoints_are_solved_and_reported(zone_file, tmp_path, capsys):
+    # the tool at q = (0.7, -0.3, 1.2), whose other elbow solution lies in the zone
+    code = main(["plan", "rpr3", "--zone", str(zone_file), "--start-xyz", "0.291542,0.245562,1.466020",
+                 "--site", "tool", "--goal", "3,-0.2,1", "--mode", "free", "--duration", "2",
+                 "--intervals", "20", "--out", str(tmp_path)])
+    assert code == 0
+    err = capsys.readouterr().err
+    assert "2 solution(s); chose the one inside the zone" in err
+    start = json.loads((tmp_path / "plan.json").read_text())["start"]
+    np.testing.assert_allclose(start, [0.7, 0.0624, np.pi - 1.2], atol=1e-3)
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--start", "0,-0.2,-1", "--goal", "3,0.9,1", "--duration", "2"], "outside the joint box"),
+    (["--start", "0,-0.2,-1", "--goal", "3,-0.2,1"], "--duration"),
+    (["--start", "0,-0.2,nan", "--goal", "3,-0.2,1", "--duration", "2"], "finite"),
+    (["--start-xyz", "3,0,1", "--site", "tool", "--goal", "3,-0.2,1", "--duration", "2"], "cannot reach"),
+    (["--goal", "3,-0.2,1", "--duration", "2"], "exactly one of --start"),
+])
+def test_user_errors_exit_2_with_one_line(zone_file, tmp_path, capsys, arguments, message):
+    code = main(["plan", "rpr3", "--zone", str(zone_file), *arguments, "--out", str(tmp_path / "never")])
+    assert code == 2
+    err = capsys.readouterr().err
+    errors = [line for line in err.splitlines() if line.startswith("zonetraj: error:")]
+    assert len(errors) == 1 and message in errors[0] and "Traceback" not in err
+    assert not (tmp_path / "never").exists()
+
+
+def test_zone_of_another_model_is_refused(rpr3, tmp_path, capsys):
+    from zonetraj.model import load_robot
+
+    other = tmp_path / "zone.json"
+    analyze(load_robot("planar2r")).to_json(other)
+    code = main(["plan", "rpr3", "--zone", str(other), "--start", "0,-0.2,-1", "--goal", "3,-0.2,1",
+                 "--duration", "2", "--out", str(tmp_path / "never")])
+    assert code == 2
+    assert "was analyzed for model" in capsys.readouterr().err

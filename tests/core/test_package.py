@@ -1,0 +1,177 @@
+"""The package's shape: stages import only the stages before them, private names stay in their
+module, every package is installed, and drawing never goes through pyplot."""
+
+from __future__ import annotations
+
+import ast
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGE = ROOT / "zonetraj"
+# The pipeline's order: a module may import from its own stage and the ones before it.
+STAGES = ("errors", "_core", "model", "zones", "planning", "laws", "study", "cli")
+
+
+def module_name(path: Path, root: Path = ROOT) -> str:
+    parts = path.relative_to(root).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def stage_of(module: str) -> str:
+    return module.split(".")[1]
+
+
+def imported_modules(path: Path, root: Path = ROOT) -> list[tuple[int, str, list[str]]]:
+    """(line, module, imported names) of every import in ``path``, wherever it stands (module
+    level, functions, TYPE_CHECKING blocks); relative imports resolved."""
+    found = []
+    name = module_name(path, root)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            found += [(node.lineno, alias.name, []) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.split(".")[:len(package.split(".")) - node.level + 1]
+                base = ".".join([*anchor, base] if base else anchor)
+            found.append((node.lineno, base, [alias.name for alias in node.names]))
+    return found
+
+
+def backward_imports(path: Path, root: Path = ROOT) -> list[str]:
+    """Imports of the zonetraj module ``path`` from a later stage than its own."""
+    own = STAGES.index(stage_of(module_name(path, root)))
+    return [f"line {line}: {module}" for line, module, _ in imported_modules(path, root)
+            if module.startswith("zonetraj.") and STAGES.index(stage_of(module)) > own]
+
+
+def private_imports(path: Path, root: Path = ROOT, package_code: bool = True) -> list[str]:
+    """Imports of ``path`` that take a private name from another module: an underscore name
+    defined in a module, or (for package code) a private module outside its own package —
+    zonetraj._core is shared by every stage; scripts may benchmark private modules."""
+    def is_module(name: str) -> bool:
+        relative = root / Path(*name.split("."))
+        return relative.with_suffix(".py").is_file() or (relative / "__init__.py").is_file()
+
+    own_package = module_name(path, root).rpartition(".")[0] if package_code else None
+    wrong = []
+    for line, module, names in imported_modules(path, root):
+        if not module.startswith("zonetraj"):
+            continue
+        wrong += [f"line {line}: {name} from {module}" for name in names
+                  if name.startswith("_") and not is_module(f"{module}.{name}")]
+        if not package_code:
+            continue
+        for target in [module] + [f"{module}.{name}" for name in names if is_module(f"{module}.{name}")]:
+            parts = target.split(".")
+            wrong += [f"line {line}: private module {target}" for depth, part in enumerate(parts)
+                      if part.startswith("_") and part != "_core" and ".".join(parts[:depth]) != own_package]
+    return wrong
+
+
+SOURCES = sorted(p for p in PACKAGE.rglob("*.py") if p != PACKAGE / "__init__.py")
+SCRIPTS = sorted([*(ROOT / "scripts").rglob("*.py"), *(ROOT / "docs").glob("*.py")])
+
+
+def test_the_stage_list_covers_the_package():
+    assert {stage_of(module_name(p)) for p in SOURCES} == set(STAGES)
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_a_stage_imports_only_the_stages_before_it(path):
+    """zonetraj/__init__.py, the curated API, is the one module that names every stage."""
+    assert not backward_imports(path)
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_no_private_names_are_imported_across_modules(path):
+    assert not private_imports(path)
+
+
+@pytest.mark.parametrize("path", SCRIPTS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_scripts_use_no_private_names(path):
+    assert not private_imports(path, package_code=False)
+
+
+def test_the_import_checks_catch_what_they_forbid(tmp_path):
+    """A planning module that imports the study, a private function and another stage's private
+    module is caught three times over; its own package's private module is fine."""
+    for module in ("zones/_newton.py", "planning/_spline.py", "planning/probe.py"):
+        (tmp_path / "zonetraj" / module).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / "zonetraj" / module).touch()
+    probe = tmp_path / "zonetraj" / "planning" / "probe.py"
+    probe.write_text("from zonetraj.study.comparison import compare_modes\n"
+                     "from zonetraj.model.dynamics import _snap\n"
+                     "from zonetraj.zones._newton import classify\n"
+                     "from zonetraj.planning._spline import basis\n")
+    assert backward_imports(probe, tmp_path) == ["line 1: zonetraj.study.comparison"]
+    assert private_imports(probe, tmp_path) == ["line 2: _snap from zonetraj.model.dynamics",
+                                                "line 3: private module zonetraj.zones._newton"]
+
+
+def test_every_package_is_installed():
+    """pyproject.toml lists the packages (models/ as zonetraj.models, the MJCF package data)."""
+    setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    found = {module_name(init) for init in PACKAGE.rglob("__init__.py")}
+    assert set(setuptools["packages"]) == found | {"zonetraj.models"}
+    assert setuptools["package-dir"] == {"zonetraj.models": "models"}
+    assert setuptools["package-data"] == {"zonetraj.models": ["*.xml"]}
+
+
+def test_the_public_api_resolves_and_import_stays_light():
+    """Every name of zonetraj.__all__ and of each stage's __all__ exists; ``import zonetraj``
+    imports no stage until a name is used."""
+    code = """
+import sys, importlib
+import zonetraj
+light = not any(m.startswith(("zonetraj.model", "zonetraj.laws", "casadi", "toppra")) for m in sys.modules)
+for name in zonetraj.__all__:
+    getattr(zonetraj, name)
+for stage in ("model", "zones", "planning", "laws", "study"):
+    module = importlib.import_module("zonetraj." + stage)
+    for name in module.__all__:
+        getattr(module, name)
+print(light, sorted(set(zonetraj.__all__) - set(dir(zonetraj))))
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["True", "[]"], done.stderr
+
+
+def test_figures_leave_pyplot_alone(tmp_path):
+    """pyplot's global figure registry is not thread-safe, and a backend chosen by a library would
+    override the user's: zonetraj never imports pyplot (toppra does, without choosing a backend),
+    and drawing and saving a figure leaves the user's backend and pyplot's registry as they were."""
+    assert not [p for p in SOURCES for _, module, names in imported_modules(p)
+                if module == "matplotlib.pyplot" or (module == "matplotlib" and "pyplot" in names)]
+    code = """
+import sys, pkgutil, importlib
+import matplotlib
+matplotlib.use("svg")  # the user's choice
+import zonetraj
+for module in pkgutil.walk_packages(zonetraj.__path__, "zonetraj."):
+    if not module.name.endswith("__main__"):
+        importlib.import_module(module.name)
+import numpy as np
+from zonetraj._core.files import save_png
+from zonetraj.laws import MotionLaw
+from zonetraj.laws.plots import law_figure
+from zonetraj.model import load_robot
+robot = load_robot("rpr3")
+t = np.linspace(0, 1, 11)[:, None]
+q, qd, qdd = 0.1 + t * [1, 0.1, 0.2], np.tile([1, 0.1, 0.2], (11, 1)), np.zeros((11, 3))
+law = MotionLaw.from_samples(robot, t[:, 0], q, qd, qdd, method="test")
+written = save_png(law_figure(law, robot), sys.argv[1]).stat().st_size > 10_000
+import matplotlib.pyplot as plt
+print(written, matplotlib.get_backend(), plt.get_fignums())
+"""
+    done = subprocess.run([sys.executable, "-c", code, str(tmp_path / "law.png")], capture_output=True, text=True,
+                          env={**os.environ, "MPLBACKEND": ""})
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["True", "svg", "[]"]

@@ -1,0 +1,74 @@
+"""Motion laws on the planner's paths: TOPPRA agrees with the NLP's minimum time on the same
+path, and the laws of ``inside`` plans stay inside the real zone."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from zonetraj.errors import InputError
+from zonetraj.laws import plan_law, ruckig_law, toppra_law
+from zonetraj.model import Limits
+from zonetraj.planning import plan
+
+ENDPOINTS = {"free": ([0.5, -0.3, -1.0], [2.5, 0.3, 1.0]),
+             "inside": ([0.5, -0.45, 0.0], [2.5, 0.45, 0.0])}  # along the rpr3 zone's q3 = 0 band
+
+
+def min_time(robot, rpr3_zone, mode):
+    start, goal = ENDPOINTS[mode]
+    return plan(robot, np.array(start), np.array(goal), zone=rpr3_zone, mode=mode, objective="time",
+                limits=Limits.for_robot(robot))
+
+
+@pytest.fixture(scope="module")
+def inside_plan(rpr3, rpr3_zone):
+    return min_time(rpr3, rpr3_zone, "inside")
+
+
+@pytest.fixture(scope="module", params=sorted(ENDPOINTS))
+def min_time_plan(request, rpr3, rpr3_zone, inside_plan):
+    return inside_plan if request.param == "inside" else min_time(rpr3, rpr3_zone, request.param)
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.01])
+def test_toppra_duration_equals_the_nlp_minimum_time_within_2_percent(rpr3, rpr3_zone, min_time_plan, margin):
+    limits = Limits.for_robot(rpr3)
+    law = toppra_law(rpr3, min_time_plan.path, limits, zone=rpr3_zone if min_time_plan.mode == "inside" else None,
+                     margin=margin)
+    report = law.check(rpr3, limits)
+    assert report.ok, report.summary()
+    assert law.info["unrounded_duration"] == pytest.approx(min_time_plan.duration_s, rel=0.02)
+
+
+def test_laws_of_inside_plans_stay_inside_the_zone(rpr3, rpr3_zone, inside_plan):
+    limits = Limits.for_robot(rpr3)
+    assert not rpr3_zone.contains(np.array([1.0, 0.0, 0.5]))  # the zone is a proper subset: the check can fail
+    for law in (toppra_law(rpr3, inside_plan.path, limits, zone=rpr3_zone),
+                ruckig_law(rpr3, inside_plan.path, limits, zone=rpr3_zone)):
+        report = law.check(rpr3, limits, rpr3_zone)
+        assert report.ok, report.summary()
+        assert report["zone"].ok and rpr3_zone.contains(law.q).all()
+
+
+def test_nlp_law_samples_the_plans_own_motion(rpr3, rpr3_zone, inside_plan):
+    law = plan_law(rpr3, inside_plan, "nlp", zone=rpr3_zone)
+    assert law.duration == pytest.approx(np.ceil(inside_plan.duration_s / 1e-3) * 1e-3, abs=1e-12)
+    _, q, _, _ = inside_plan.knots.evaluate(np.array([0.0, inside_plan.duration_s]))
+    assert np.allclose(law.q[[0, -1]], q, atol=1e-12)
+    report = law.check(rpr3, zone=rpr3_zone)
+    # the NLP holds its limits at the collocation points and within 2 % between them (plan's dense tolerance)
+    assert all(f.ok for f in report.findings if "limits" not in f.name), report.summary()
+    assert max(report[name].worst for name in ("velocity limits", "acceleration limits", "effort limits")) <= 1.02
+
+
+@pytest.mark.parametrize("timing", ["toppra", "ruckig"])
+def test_plan_law_retimes_the_plans_path_inside_its_zone(rpr3, rpr3_zone, inside_plan, timing):
+    law = plan_law(rpr3, inside_plan, timing, zone=rpr3_zone)
+    assert law.method == timing and law.zone["alpha"] == rpr3_zone.alpha
+    assert law.check(rpr3, zone=rpr3_zone).ok
+
+
+def test_plan_law_rejects_unknown_timings(rpr3, inside_plan):
+    with pytest.raises(InputError, match="timing 'fast' is not one of toppra, ruckig, nlp"):
+        plan_law(rpr3, inside_plan, "fast")

@@ -1,0 +1,107 @@
+"""TOPPRA motion laws: limits between gridpoints, time-optimality, infeasible paths named."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import toppra
+
+from tests.laws.ellipse_zone import CURVED, EllipseZone
+from zonetraj.errors import InputError, SolverError
+from zonetraj.laws import MotionLaw, toppra_law, toppra_timing
+from zonetraj.laws.interpolation import interpolate_path
+from zonetraj.laws.time_optimal import BatchedJointTorqueConstraint
+from zonetraj.model import Limits
+
+STRAIGHT = np.linspace([0.5, -0.2, -1.0], [2.5, 0.2, 1.0], 4)
+
+
+def limit_ratios(law, limits):
+    """(N,) the largest of |q̇|/v, |q̈|/a, |τ|/effort over the joints at each sample."""
+    return np.column_stack([np.abs(law.qd) / limits.velocity, np.abs(law.qdd) / limits.acceleration,
+                            np.abs(law.tau) / limits.effort]).max(axis=1)
+
+
+def test_batched_torque_constraint_equals_toppras_per_point_one(rpr3, limits):
+    spline = interpolate_path(rpr3, CURVED).spline
+    grid = np.linspace(0, spline.path_interval[1], 50)
+    tau_lim = np.column_stack([-limits.effort, limits.effort])
+    reference = toppra.constraint.JointTorqueConstraint(
+        rpr3.dynamics.inverse, tau_lim, np.zeros(3),
+        discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
+    ours = BatchedJointTorqueConstraint(rpr3.dynamics.inverse, tau_lim)
+    for a, b in zip(ours.compute_constraint_params(spline, grid), reference.compute_constraint_params(spline, grid)):
+        if a is None:
+            assert b is None
+        else:
+            assert np.allclose(a, b, rtol=1e-12, atol=1e-12)
+
+
+def test_toppra_matches_the_closed_form_trapezoid_on_a_one_joint_move(rpr3):
+    limits = Limits.for_robot(rpr3, effort=np.inf)
+    path = np.array([[0.5, 0.1, 0.3], [2.5, 0.1, 0.3]])
+    law = toppra_law(rpr3, path, limits, gridpoints=1000, margin=0.01)
+    v, a = 0.99 * limits.velocity[0], 0.99 * limits.acceleration[0]
+    distance = 2.0
+    assert distance > v ** 2 / a  # the velocity limit is reached: a trapezoid
+    assert law.info["unrounded_duration"] == pytest.approx(distance / v + v / a, rel=2e-3)
+    assert law.duration == pytest.approx(np.ceil(law.info["unrounded_duration"] / 1e-3) * 1e-3, abs=1e-12)
+
+
+@pytest.mark.parametrize("path", [STRAIGHT, CURVED], ids=["straight", "curved"])
+def test_toppra_law_respects_every_limit_and_rides_one_almost_always(rpr3, limits, path):
+    law = toppra_law(rpr3, path, limits, zone=EllipseZone(), gridpoints=800)
+    report = law.check(rpr3, limits, EllipseZone())
+    assert report.ok, report.summary()
+    ratios = limit_ratios(law, limits)
+    assert ratios.max() <= 1.0
+    assert np.mean(ratios >= 0.97) >= 0.95  # time-optimal: some limit is active at almost every instant
+
+
+def test_toppra_grid_is_doubled_until_the_law_keeps_the_limits(rpr3, limits):
+    swinging = np.array([[0.5, -0.3, -1.0], [1.2, 0.3, 0.8], [1.8, -0.2, -0.5], [2.5, 0.3, 1.0]])
+    coarse = toppra_timing(rpr3, interpolate_path(rpr3, swinging), limits, gridpoints=3, margin=0.0)
+    assert len(coarse.s) == 7  # the grid rule: 2 points per knot interval
+    overshoot = MotionLaw.from_samples(rpr3, *coarse.sample(1e-3), method="toppra").check(rpr3, limits)
+    assert not overshoot["velocity limits"].ok  # between 7 gridpoints TOPPRA overshoots (by ~20 %)
+    law = toppra_law(rpr3, swinging, limits, gridpoints=3, margin=0.0)
+    assert law.info["gridpoints"] in {7 * 2 ** k for k in range(1, 10)}
+    assert law.check(rpr3, limits).ok
+
+
+@pytest.mark.parametrize("path", [CURVED, np.linspace([0.5, -0.45, 0.0], [2.5, 0.45, 0.0], 5)],
+                         ids=["curved", "q3 still"])  # q3 still: toppra's own LP divides by zero here
+def test_toppra_names_the_effort_limit_gravity_breaks(rpr3, path):
+    weak = Limits.for_robot(rpr3, effort=[20.0, 50.0, 1.0])
+    static = rpr3.dynamics.inverse(path[0], np.zeros(3), np.zeros(3))[2]
+    with pytest.raises(SolverError, match=rf"effort limit of joint 3 \(1\) is below the static \(gravity\) "
+                                          rf"effort {abs(static):.4g} at s = 0 of"):
+        toppra_law(rpr3, path, weak)
+
+
+def test_toppra_is_deterministic(rpr3, limits):
+    first, second = (toppra_law(rpr3, CURVED, limits) for _ in range(2))
+    assert np.array_equal(first.q, second.q) and np.array_equal(first.tau, second.tau)
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-3, 0.5, np.nan])
+def test_bad_sample_period_is_rejected(rpr3, limits, dt):
+    with pytest.raises(InputError, match="sample period"):
+        toppra_law(rpr3, CURVED, limits, dt=dt)
+
+
+def test_toppra_failure_reports_its_status_and_where_it_broke(rpr3, limits, monkeypatch):
+    from toppra.algorithm import ParameterizationReturnCode
+
+    def broken(self, sd_start, sd_end, return_data=False):
+        controllable = np.zeros((self._N + 1, 2))
+        controllable[:6] = np.nan  # the backward pass lost every velocity at gridpoint 5
+        self.problem_data.return_code = ParameterizationReturnCode.FailUncontrollable
+        return None, None, None, controllable
+
+    monkeypatch.setattr(toppra.algorithm.TOPPRA, "compute_parameterization", broken)
+    joint_path = interpolate_path(rpr3, CURVED)
+    grid = np.linspace(0, joint_path.length, 100)
+    with pytest.raises(SolverError, match=rf"status FailUncontrollable: no path speed at s = {grid[5]:.4g} of "
+                                          r".* under the velocity \+ acceleration \+ effort limits"):
+        toppra_law(rpr3, CURVED, limits)

@@ -1,0 +1,77 @@
+"""``zonetraj analyze MODEL [--alpha A] [--combine C] [--grid N] [--weights W] --out DIR``:
+the elements' extrema and the zone, written to DIR/zone.json and DIR/figures/*.png."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from zonetraj._core.files import save_png
+from zonetraj.errors import InputError
+from zonetraj.model import load_robot
+from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, ZoneAnalysis, analyze
+
+UNSELECTIVE_FRACTION = 0.95  # a zone this large is worth a note: it hardly constrains a path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser("analyze", help="find the extrema of the elements of M, S, K and the zone they mark")
+    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA,
+                        help=f"zone level in (0, 1]: normalized modulus counted as near the minimum "
+                             f"(default {DEFAULT_ALPHA})")
+    parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
+                        help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
+    parser.add_argument("--grid", type=int, default=DEFAULT_GRID,
+                        help=f"grid points per zone joint (default {DEFAULT_GRID})")
+    parser.add_argument("--weights", help="element weights for --combine score, e.g. m11=2,s21=1 (others 0)")
+    parser.add_argument("--no-figures", action="store_true", help="write zone.json only")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    parser.set_defaults(handler=handle)
+
+
+def parse_weights(text: str) -> dict[str, float]:
+    """'m11=2,s21=1' → {'m11': 2.0, 's21': 1.0}; InputError if malformed."""
+    weights: dict[str, float] = {}
+    for item in filter(None, text.replace(" ", "").split(",")):
+        name, sep, value = item.partition("=")
+        try:
+            weights[name] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not name:
+            raise InputError(f"--weights item {item!r} is not NAME=NUMBER (e.g. m11=2,s21=1)")
+    return weights
+
+
+def summary(analysis: ZoneAnalysis) -> str:
+    """The analysis's extrema table and zone fraction, with a note when the zone hardly selects."""
+    lines = [analysis.summary()]
+    zone = analysis.zone
+    if zone.fraction >= UNSELECTIVE_FRACTION:
+        lines.append(f"note: the zone covers almost the whole workspace, so it will hardly constrain a path; with "
+                     f"{len(zone.terms)} elements try a smaller --alpha or --combine score (e.g. --alpha 0.3)")
+    return "\n".join(lines)
+
+
+def write_figures(analysis: ZoneAnalysis, directory: Path) -> list[Path]:
+    """The analysis's figures (:func:`zonetraj.zones.plots.analysis_figures`) as PNGs in ``directory``."""
+    from zonetraj.zones.plots import analysis_figures  # matplotlib only when drawing
+
+    return [save_png(figure, directory / name) for name, figure in analysis_figures(analysis).items()]
+
+
+def handle(args: argparse.Namespace) -> int:
+    robot = load_robot(args.model)
+    weights = parse_weights(args.weights) if args.weights else None
+    progress = lambda message: print(f"analyze: {message}", file=sys.stderr, flush=True)
+    analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, weights=weights,
+                       progress=progress)
+    analysis.to_json(args.out / "zone.json")
+    if not args.no_figures:
+        progress("figures")
+        write_figures(analysis, args.out / "figures")
+    print(summary(analysis))
+    print(f"wrote {args.out / 'zone.json'}" + ("" if args.no_figures else f" and {args.out / 'figures'}/"))
+    return 0

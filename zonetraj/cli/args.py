@@ -1,0 +1,50 @@
+"""Argument parsing shared by the subcommands."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from zonetraj.errors import InputError
+from zonetraj.model import Robot
+
+
+def parse_vector(text: str, what: str) -> np.ndarray:
+    """'0.1,0.2,0.3' → array; InputError naming ``what`` if it is not a list of finite numbers."""
+    try:
+        values = np.array([float(v) for v in text.replace(" ", "").split(",") if v != ""])
+    except ValueError:
+        raise InputError(f"{what} {text!r} is not a comma-separated list of numbers (e.g. 0.1,0.2,0.3)") from None
+    if values.size == 0 or not np.all(np.isfinite(values)):
+        raise InputError(f"{what} {text!r} must be finite numbers separated by commas")
+    return values
+
+
+def parse_configuration(text: str, robot: Robot, what: str = "configuration") -> np.ndarray:
+    """A configuration of ``robot`` from 'q1,…,qn', checked for length (not for range)."""
+    q = parse_vector(text, what)
+    if q.size != robot.n:
+        raise InputError(f"{what} has {q.size} values but {robot.name} has {robot.n} joints "
+                         f"({', '.join(robot.joint_names)})")
+    return q
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a positive finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text} must be a positive number")
+    return value
+
+
+def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
+    """--ruckig-tolerance: how far (rad or m) a Ruckig law may deviate from the planned path."""
+    from zonetraj.laws import DEFAULT_DEVIATION_TOLERANCE
+
+    parser.add_argument("--ruckig-tolerance", type=positive_float, default=DEFAULT_DEVIATION_TOLERANCE,
+                        help="largest deviation of a ruckig law from the path, rad or m (default "
+                             f"{DEFAULT_DEVIATION_TOLERANCE:g}; paths with sharp turns need more, e.g. 0.01)")

@@ -1,0 +1,48 @@
+"""``zonetraj check MODEL law.csv [--meta law.json] [--zone zone.json] [--plot law.png]``:
+validate a motion law file against the arm, its limits and a zone.
+
+Exit status: 0 when every check passes, 1 when one fails (the report says which, where), 2 for
+unreadable input.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from zonetraj._core.files import save_png
+from zonetraj.laws import load_law
+from zonetraj.model import Limits, load_robot
+from zonetraj.zones import load_zone
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser("check", help="validate a motion law (law.csv + law.json) against the arm, "
+                                                 "its limits and a zone")
+    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    parser.add_argument("law", type=Path, help="the law's CSV (t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun)")
+    parser.add_argument("--meta", type=Path, help="its JSON sidecar (default: the CSV's name with .json)")
+    parser.add_argument("--zone", type=Path, help="zone.json from `zonetraj analyze`: check every sample is inside")
+    parser.add_argument("--plot", type=Path, help="also draw the law (q, q̇, q̈, τ with limits) to this PNG")
+    parser.set_defaults(handler=handle)
+
+
+def handle(args: argparse.Namespace) -> int:
+    robot = load_robot(args.model)
+    law = load_law(args.law, args.meta)
+    zone = None
+    if args.zone is not None:
+        zone = load_zone(args.zone)
+    limits = law.limits if law.limits is not None else Limits.for_robot(robot)
+    report = law.check(robot, limits, zone)
+    print(f"{law.method} law, {law.n} joints, {law.t.size} samples, duration {law.duration:.4f} s, "
+          f"limits from {'the sidecar' if law.limits is not None else 'the model defaults'}")
+    if zone is None and law.zone is not None:
+        print(f"note: the law was made for a zone ({law.zone}); pass --zone zone.json to check membership")
+    print(report.summary())
+    if args.plot is not None:
+        from zonetraj.laws.plots import law_figure  # matplotlib only when drawing
+
+        print(f"wrote {save_png(law_figure(law, robot, limits), args.plot)}")
+    print("all checks passed" if report.ok else f"{len(report.failures())} check(s) failed")
+    return 0 if report.ok else 1

@@ -1,0 +1,115 @@
+"""``zonetraj plan MODEL --zone DIR/zone.json --start Q --goal Q [--mode M] [--objective O]
+[--duration T | --free-time] [--intervals N] --out DIR``: a planned motion, written to
+DIR/plan.json, DIR/path.csv and DIR/plan.png. Endpoints may instead be tool positions:
+``--start-xyz x,y,z`` / ``--goal-xyz x,y,z`` with ``--site NAME`` (a site or body)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from zonetraj.cli.args import add_ruckig_tolerance, parse_configuration, parse_vector
+from zonetraj.errors import InputError
+from zonetraj.laws import TIMINGS, plan_law
+from zonetraj.model import Limits, Robot, load_robot, solve_ik
+from zonetraj.planning import (MODES, OBJECTIVES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions,
+                               plan)
+from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser("plan", help="plan a rest-to-rest motion inside (or outside) the zone")
+    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    parser.add_argument("--zone", type=Path, help="zone.json from `zonetraj analyze` (needed for inside/outside)")
+    parser.add_argument("--start", help="start configuration q1,…,qn (rad or m)")
+    parser.add_argument("--goal", help="goal configuration q1,…,qn (rad or m)")
+    parser.add_argument("--start-xyz", help="start as a position x,y,z (m) of --site")
+    parser.add_argument("--goal-xyz", help="goal as a position x,y,z (m) of --site")
+    parser.add_argument("--site", help="site or body whose position --start-xyz/--goal-xyz give")
+    parser.add_argument("--mode", choices=MODES, default="inside", help="zone mode (default inside)")
+    parser.add_argument("--objective", choices=OBJECTIVES, default="energy", help="objective (default energy)")
+    timing = parser.add_mutually_exclusive_group()
+    timing.add_argument("--duration", type=float, help="final time T, s")
+    timing.add_argument("--free-time", action="store_true", help="optimize the final time")
+    parser.add_argument("--intervals", type=int, default=TranscriptionOptions.intervals,
+                        help=f"collocation intervals N (default {TranscriptionOptions.intervals})")
+    parser.add_argument("--energy-weight", type=float, default=ObjectiveOptions.energy_weight,
+                        help="w of time_energy: T + w·E (s/J)")
+    parser.add_argument("--project-endpoints", action="store_true",
+                        help="inside mode: move endpoints outside the zone to the nearest zone point")
+    for kind in ("velocity", "acceleration", "effort"):
+        parser.add_argument(f"--{kind}-limit", help=f"{kind} limit, one value or one per joint (default: the model's)")
+    parser.add_argument("--out", required=True, type=Path, help="output directory")
+    # The plan's path timed for a controller: DIR/law.csv + law.json + law.png.
+    parser.add_argument("--timing", choices=TIMINGS,
+                        help="also write the motion law at 1 ms: toppra (time-optimal on the path), "
+                             "ruckig (jerk-limited) or nlp (the planner's own time law)")
+    add_ruckig_tolerance(parser)
+    parser.set_defaults(handler=handle)
+
+
+def _endpoint(args: argparse.Namespace, robot: Robot, which: str, zone: Zone | None) -> np.ndarray:
+    joint_text, xyz_text = getattr(args, which), getattr(args, f"{which}_xyz")
+    if (joint_text is None) == (xyz_text is None):
+        raise InputError(f"give exactly one of --{which} (joint values) and --{which}-xyz (a position)")
+    if joint_text is not None:
+        return parse_configuration(joint_text, robot, f"--{which}")
+    if not args.site:
+        raise InputError(f"--{which}-xyz needs --site NAME (a site or body of {robot.name})")
+    result = solve_ik(robot, parse_vector(xyz_text, f"--{which}-xyz"), args.site)
+    if zone is not None:
+        result = prefer_in_zone(result, zone)
+    print(f"plan: {which} {xyz_text} -> q = {np.round(result.q, 6).tolist()} ({result.reason})", file=sys.stderr)
+    return result.q
+
+
+def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
+    values = {}
+    for kind in ("velocity", "acceleration", "effort"):
+        text = getattr(args, f"{kind}_limit")
+        if text is not None:
+            vector = parse_vector(text, f"--{kind}-limit")
+            if vector.size not in (1, robot.n):
+                raise InputError(f"--{kind}-limit needs 1 or {robot.n} values, got {vector.size}")
+            values[kind] = vector
+    return Limits.for_robot(robot, **values)
+
+
+def handle(args: argparse.Namespace) -> int:
+    from zonetraj.study.outputs import write_law, write_plan  # matplotlib only when drawing
+
+    robot = load_robot(args.model)
+    zone = None
+    if args.zone:
+        analysis = load_zone_analysis(args.zone)
+        if analysis.robot_hash != robot.model_hash:
+            raise InputError(f"{args.zone} was analyzed for model {analysis.model_path} (sha256 "
+                             f"{analysis.robot_hash[:12]}), not {robot.path} (sha256 {robot.model_hash[:12]}): "
+                             f"run `zonetraj analyze {args.model} --out DIR` and pass DIR/zone.json")
+        zone = analysis.zone
+    if args.duration is None and not args.free_time:
+        raise InputError("give --duration T (s) or --free-time")
+    start = _endpoint(args, robot, "start", zone)
+    goal = _endpoint(args, robot, "goal", zone)
+    print(f"plan: {args.mode} / {args.objective}, N = {args.intervals} …", file=sys.stderr, flush=True)
+    result = plan(robot, start, goal, zone=zone, mode=args.mode, objective=args.objective,
+                  duration_s=None if args.free_time else args.duration, limits=_limits(args, robot),
+                  objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
+                  zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
+                  transcription=TranscriptionOptions(intervals=args.intervals))
+    written = write_plan(result, robot, zone, args.out)
+    if args.timing:
+        progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)
+        law = plan_law(robot, result, args.timing, zone=zone, progress=progress, ruckig_tolerance=args.ruckig_tolerance)
+        written += write_law(law, robot, args.out)
+        print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
+    for note in result.notes:
+        print(f"plan: {note}", file=sys.stderr)
+    print(f"{result.mode} / {result.objective}: T = {result.duration_s:.4g} s, objective {result.objective_value:.6g}, "
+          f"energy {result.energy_J:.6g} J, {result.solver_status} in {result.iterations} iterations "
+          f"({result.wall_time_s:.3g} s), max violation {result.max_violation:.2g}")
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0

@@ -1,0 +1,65 @@
+"""Motion laws for a planner's :class:`~zonetraj.planning.Plan`: its path retimed by TOPPRA
+or Ruckig, or the NLP's own time law sampled at the controller's period."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Literal, get_args
+
+import numpy as np
+
+from zonetraj.errors import InputError, SolverError
+from zonetraj.laws.jerk_limited import DEFAULT_DEVIATION_TOLERANCE, ruckig_law
+from zonetraj.laws.law import MotionLaw, sample_times
+from zonetraj.laws.time_optimal import toppra_law
+from zonetraj.model.limits import Limits
+from zonetraj.model.robot import Robot
+from zonetraj.planning.result import Plan
+from zonetraj.zones.zone import ZoneLike
+
+Timing = Literal["toppra", "ruckig", "nlp"]
+TIMINGS: tuple[Timing, ...] = get_args(Timing)
+
+
+def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3) -> MotionLaw:
+    """The plan's own motion (its exact spline) sampled at period dt (s), its duration rounded
+    up to whole periods by slowing it uniformly (:func:`~zonetraj.laws.law.sample_times`)."""
+    duration = plan.duration_s
+    t, slow = sample_times(duration, dt)
+    _, q, qd, qdd = plan.knots.evaluate(np.minimum(t * slow, duration))
+    return MotionLaw.from_samples(robot, t, q, qd * slow, qdd * slow ** 2, method="nlp", limits=limits, zone=zone,
+                                  info={"objective": plan.objective, "mode": plan.mode, "unrounded_duration": duration,
+                                        "solver_status": plan.solver_status})
+
+
+def plan_law(robot: Robot, plan: Plan, timing: Timing, limits: Limits | None = None, zone: ZoneLike | None = None,
+             dt: float = 1e-3, progress: Callable[[str], None] | None = None,
+             ruckig_tolerance: float = DEFAULT_DEVIATION_TOLERANCE) -> MotionLaw:
+    """The motion law of ``plan`` by ``timing`` ("toppra", "ruckig" or "nlp"), sampled at dt (s).
+
+    ``ruckig_tolerance`` is the largest deviation (rad or m, joint space) a Ruckig law may keep
+    from the path. ``limits`` default to the plan's own; ``zone`` (the plan's zone) constrains the interpolated
+    path and is recorded in the law only for ``inside`` plans, the only mode that promises it.
+    The law is checked (:meth:`MotionLaw.check`) before it is returned.
+
+    Raises:
+        InputError: unknown ``timing``.
+        SolverError: the method failed, or its law fails its own check (the message names the finding).
+    """
+    if timing not in TIMINGS:
+        raise InputError(f"timing {timing!r} is not one of {', '.join(TIMINGS)}")
+    if limits is None:
+        limits = Limits.from_dict(plan.settings["limits"]) if "limits" in plan.settings else Limits.for_robot(robot)
+    kept = zone if plan.mode == "inside" else None
+    if timing == "toppra":
+        law = toppra_law(robot, plan.path, limits, zone=kept, dt=dt)
+    elif timing == "ruckig":
+        law = ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, tolerance=ruckig_tolerance, progress=progress)
+    else:
+        law = nlp_law(robot, plan, limits, zone=kept, dt=dt)
+    report = law.check(robot, zone=kept)
+    if not report.ok:
+        failure = report.failures()[0]
+        raise SolverError(f"the {timing} law of this plan fails its check: {failure.line()}", solver=timing,
+                          violated=failure.name)
+    return law

@@ -1,0 +1,253 @@
+"""Time-optimal motion laws along a joint-space path, by TOPPRA.
+
+The path is given as waypoints (K, n) and interpolated (:mod:`zonetraj.laws.interpolation`: a
+C² spline that stays in the joint ranges and the zone); the law is a :class:`MotionLaw` sampled
+at dt with τ from the arm's own inverse dynamics.
+
+Constraints: velocity and acceleration limits, and the effort limits through toppra's joint-torque
+constraint evaluated by ``robot.dynamics.inverse`` (batched, compiled). Grid rule: N =
+max(``gridpoints``, 2·(knot intervals) + 1) points uniform in s. TOPPRA enforces its
+constraints at the gridpoints only and overshoots between them (up to ~0.8 % in velocity at
+100 points), so the limits handed to it are shrunk by ``margin`` (1 %), the sampled law is
+checked against the true limits, and if it still exceeds one the grid is doubled (up to
+MAX_GRIDPOINTS). On fine grids TOPPRA's path acceleration chatters between neighbouring
+intervals, so a law can keep a last percent of overshoot however fine the grid: then the margin
+is doubled (up to MAX_MARGIN) and the grid starts again; ``law.info["margin"]`` records the one used.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import toppra
+import toppra.algorithm
+import toppra.constraint
+from toppra.algorithm import ParameterizationReturnCode
+
+from zonetraj.errors import InputError, SolverError
+from zonetraj.laws.checks import LawCheck
+from zonetraj.laws.interpolation import JointPath, interpolate_path
+from zonetraj.laws.law import MotionLaw, check_sample_period, sample_times
+from zonetraj.model.limits import Limits
+from zonetraj.model.robot import Robot
+from zonetraj.zones.zone import ZoneLike
+
+DEFAULT_GRIDPOINTS = 100
+MAX_GRIDPOINTS = 6400
+DEFAULT_MARGIN = 0.01
+MAX_MARGIN = 0.08
+# toppra's LP solver misbehaves with infinite bounds; "unlimited" becomes this.
+_UNLIMITED = 1e9
+
+
+class BatchedJointTorqueConstraint(toppra.constraint.JointTorqueConstraint):
+    """toppra's joint-torque constraint with the inverse dynamics evaluated as one batch per
+    coefficient (a, b, c) instead of one Python call per gridpoint; same equations:
+    c = ID(p, 0, 0), a = ID(p, 0, p') − c, b = ID(p, p', p'') − c."""
+
+    def __init__(self, inverse_batch: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray],
+                 tau_lim: np.ndarray) -> None:
+        super().__init__(inv_dyn=None, tau_lim=tau_lim, fs_coef=np.zeros(len(tau_lim)),
+                         discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
+        self.inverse_batch = inverse_batch
+
+    def compute_constraint_params(self, path, gridpoints):
+        if path.dof != self.get_dof():
+            raise ValueError(f"constraint has {self.get_dof()} joints, the path {path.dof}")
+        p, ps, pss = path(gridpoints), path(gridpoints, 1), path(gridpoints, 2)
+        zero = np.zeros_like(p)
+        c = self.inverse_batch(p, zero, zero)
+        a = self.inverse_batch(p, zero, ps) - c
+        b = self.inverse_batch(p, ps, pss) - c
+        dof = self.get_dof()
+        F = np.vstack([np.eye(dof), -np.eye(dof)])
+        g = np.concatenate([self.tau_lim[:, 1], -self.tau_lim[:, 0]])
+        return toppra.constraint.canlinear_colloc_to_interpolate(a, b, c, F, g, None, None, gridpoints,
+                                                                 identical=True)
+
+
+@dataclass(frozen=True)
+class PathTiming:
+    """A parameterization s(t) of a path: gridpoints s_i with path speeds ṡ_i and constant
+    path acceleration u_i on each grid interval (TOPPRA's solution)."""
+
+    path: JointPath
+    s: np.ndarray          # (N,)
+    sd: np.ndarray         # (N,)
+    t: np.ndarray          # (N,) time at each gridpoint, s
+    u: np.ndarray          # (N-1,)
+
+    @classmethod
+    def from_speeds(cls, path: JointPath, s: np.ndarray, sd: np.ndarray) -> PathTiming:
+        sd = np.maximum(sd, 0.0)
+        ds = np.diff(s)
+        mean_speed = sd[:-1] + sd[1:]
+        if np.any(mean_speed <= 0):
+            i = int(np.argmax(mean_speed <= 0))
+            raise SolverError(f"TOPPRA stopped the motion between s = {s[i]:.4g} and {s[i + 1]:.4g}: the path "
+                              "cannot be traversed there under the limits", solver="toppra")
+        t = np.concatenate([[0.0], np.cumsum(2 * ds / mean_speed)])
+        return cls(path=path, s=s, sd=sd, t=t, u=(sd[1:] ** 2 - sd[:-1] ** 2) / (2 * ds))
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def parameter(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """t, s, ṡ, s̈ (M,) at period dt, the duration rounded up to whole periods by slowing
+        the whole motion uniformly (:func:`~zonetraj.laws.law.sample_times`)."""
+        t, slow = sample_times(self.duration, dt)
+        tau = np.minimum(t * slow, self.duration)  # time in the TOPPRA solution
+        i = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, len(self.u) - 1)
+        h = tau - self.t[i]
+        s = np.clip(self.s[i] + self.sd[i] * h + 0.5 * self.u[i] * h ** 2, self.s[i], self.s[i + 1])
+        sd = np.maximum(self.sd[i] + self.u[i] * h, 0.0) * slow
+        s[-1], sd[-1] = self.s[-1], self.sd[-1] * slow
+        return t, s, sd, self.u[i] * slow ** 2
+
+    def sample(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """t (M,), q, q̇, q̈ (M, n) at period dt (see :meth:`parameter`)."""
+        t, s, sd, sdd = self.parameter(dt)
+        return (t, *joint_motion(self.path, s, sd, sdd))
+
+
+def joint_motion(path: JointPath, s: np.ndarray, sd: np.ndarray,
+                 sdd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, q̇ = p′ṡ, q̈ = p′s̈ + p″ṡ² (M, n) along ``path`` for the path motion s, ṡ, s̈ (M,)."""
+    ps, pss = path(s, 1), path(s, 2)
+    return path(s), ps * sd[:, None], ps * sdd[:, None] + pss * (sd ** 2)[:, None]
+
+
+def symmetric_bounds(values: np.ndarray) -> np.ndarray:
+    """(n, 2) toppra bounds [−v, v] of limits ``values`` (n,), inf replaced by a large number."""
+    finite = np.where(np.isinf(values), _UNLIMITED, values)
+    return np.column_stack([-finite, finite])
+
+
+def _constraints(robot: Robot, limits: Limits, scale: float) -> dict[str, toppra.constraint.Constraint]:
+    constraints = {
+        "velocity": toppra.constraint.JointVelocityConstraint(symmetric_bounds(limits.velocity * scale)),
+        "acceleration": toppra.constraint.JointAccelerationConstraint(symmetric_bounds(limits.acceleration * scale)),
+    }
+    if np.isfinite(limits.effort).any():
+        constraints["effort"] = BatchedJointTorqueConstraint(robot.dynamics.inverse, symmetric_bounds(limits.effort * scale))
+    return constraints
+
+
+def _toppra(path: JointPath, constraints: list, grid: np.ndarray) -> toppra.algorithm.TOPPRA:
+    return toppra.algorithm.TOPPRA(constraints, path.spline, gridpoints=grid, solver_wrapper="seidel",
+                                   parametrizer="ParametrizeConstAccel")
+
+
+def _where(path: JointPath, grid: np.ndarray, i: int) -> str:
+    q = np.array2string(path(grid[i:i + 1])[0], precision=4)
+    return f"at s = {grid[i]:.4g} of {path.length:.4g} (q = {q})"
+
+
+def _static_effort_problem(robot: Robot, path: JointPath, grid: np.ndarray, limits: Limits) -> str | None:
+    """Why no speed can work if gravity alone exceeds an effort limit somewhere, else None."""
+    zeros = np.zeros((len(grid), robot.n))
+    static = np.abs(robot.dynamics.inverse(path(grid), zeros, zeros))
+    over = static > limits.effort
+    if not over.any():
+        return None
+    i, j = np.unravel_index(int(np.argmax(over)), over.shape)
+    return (f"effort limit of joint {j + 1} ({limits.effort[j]:.4g}) is below the static (gravity) effort "
+            f"{static[i, j]:.4g} {_where(path, grid, i)}: no speed can hold it; raise the limit or move the path")
+
+
+def _explain_uncontrollable(path: JointPath, constraints: dict, grid: np.ndarray, controllable: np.ndarray | None,
+                            status: str) -> str:
+    """Where TOPPRA's backward pass lost every controllable velocity. (At rest every limit is
+    met once the static efforts are — checked before — so a failure here is TOPPRA's own
+    reachability pass, and the place it breaks is the useful fact.)"""
+    limits = " + ".join(constraints)
+    if controllable is None or not np.isnan(controllable).any():
+        return f"TOPPRA status {status} with {len(grid)} gridpoints under the {limits} limits; try a smoother path"
+    i = int(np.nonzero(np.isnan(controllable).any(axis=1))[0].max())
+    return (f"TOPPRA status {status}: no path speed {_where(path, grid, i)} can be brought to rest at the end "
+            f"under the {limits} limits; smooth the path there or relax those limits")
+
+
+def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: int = DEFAULT_GRIDPOINTS,
+                  margin: float = DEFAULT_MARGIN) -> PathTiming:
+    """TOPPRA's time-optimal rest-to-rest timing of ``path`` under ``limits`` shrunk by ``margin``.
+
+    Raises:
+        SolverError: the path is infeasible; the message names the constraint and where.
+    """
+    if limits.velocity.shape != (robot.n,):
+        raise InputError(f"limits are for {limits.velocity.size} joints, {robot.name} has {robot.n}")
+    if not 0 <= margin < 1:
+        raise InputError(f"margin {margin} must be in [0, 1): the share the limits given to TOPPRA are shrunk by")
+    n_grid = max(int(gridpoints), 2 * (len(path.s_knots) - 1) + 1)
+    grid = np.linspace(0.0, path.length, n_grid)
+    if np.isfinite(limits.effort).any() and (problem := _static_effort_problem(robot, path, grid, limits)):
+        raise SolverError(f"TOPPRA found no feasible timing: {problem}", solver="toppra", violated="effort")
+    constraints = _constraints(robot, limits, 1.0 - margin)
+    algorithm = _toppra(path, list(constraints.values()), grid)
+    try:
+        _, sd, _, controllable = algorithm.compute_parameterization(0.0, 0.0, return_data=True)
+        status = algorithm.problem_data.return_code.name
+    except ZeroDivisionError:  # toppra's seidel LP on a degenerate empty set
+        sd, controllable, status = None, None, "LP division by zero"
+    if status != ParameterizationReturnCode.Ok.name or sd is None or np.isnan(sd).any():
+        raise SolverError("TOPPRA found no feasible timing: "
+                          + _explain_uncontrollable(path, constraints, grid, controllable, status),
+                          solver="toppra", status=status)
+    return PathTiming.from_speeds(path, grid, sd)
+
+
+KINEMATIC_AND_EFFORT = ("velocity limits", "acceleration limits", "effort limits")
+
+
+def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
+               gridpoints: int = DEFAULT_GRIDPOINTS, margin: float = DEFAULT_MARGIN) -> MotionLaw:
+    """The time-optimal motion law along the waypoints ``path`` (K, n), rest to rest.
+
+    Args:
+        limits: velocity, acceleration and effort limits (jerk is not limited by TOPPRA).
+        zone: if given, the interpolated path is kept inside it (and the law is checked).
+        dt: sample period, s.
+        gridpoints: the smallest TOPPRA grid (see the module docstring for the rule).
+        margin: share by which the limits given to TOPPRA are shrunk.
+
+    Raises:
+        InputError: bad path or options, or the path cannot be interpolated inside the zone.
+        SolverError: TOPPRA infeasible (which limit, where), or the limits still exceeded
+            between gridpoints at MAX_GRIDPOINTS.
+    """
+    check_sample_period(dt)
+    joint_path = interpolate_path(robot, path, zone)
+    n_grid, used_margin = gridpoints, margin
+    while True:
+        timing = toppra_timing(robot, joint_path, limits, gridpoints=n_grid, margin=used_margin)
+        law = MotionLaw.from_samples(robot, *timing.sample(dt), method="toppra", limits=limits, zone=zone,
+                                     info={"gridpoints": len(timing.s), "margin": used_margin,
+                                           "knots_inserted": joint_path.inserted,
+                                           "waypoint_distance": joint_path.waypoint_distance(path),
+                                           "unrounded_duration": timing.duration})
+        report = law.check(robot, limits, zone)
+        over = [f for f in report.findings if f.name in KINEMATIC_AND_EFFORT and not f.ok]
+        if not over:
+            _raise_on_geometry(report)
+            return law
+        if 2 * len(timing.s) <= MAX_GRIDPOINTS:
+            n_grid = 2 * len(timing.s)
+        elif 2 * used_margin <= MAX_MARGIN:
+            # TOPPRA's path acceleration chatters on fine grids, so refining alone may never
+            # clear the last percent between gridpoints: shrink the limits it sees instead.
+            n_grid, used_margin = gridpoints, 2 * used_margin
+        else:
+            raise SolverError(f"TOPPRA's law exceeds a limit between gridpoints even with {len(timing.s)} "
+                              f"gridpoints and a margin of {used_margin:g}: {over[0].line()}", solver="toppra",
+                              violated=over[0].name)
+
+
+def _raise_on_geometry(report: LawCheck) -> None:
+    for name in ("joint ranges", "zone"):
+        if name in [f.name for f in report.findings] and not report[name].ok:
+            raise SolverError(f"the sampled law leaves {name} between the interpolation's check points: "
+                              f"{report[name].line()}; give a denser path", solver="toppra", violated=name)

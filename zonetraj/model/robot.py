@@ -1,0 +1,257 @@
+"""The serial chain read from an MJCF model: joints, body frames and inertias.
+
+MuJoCo compiles the file (so includes, defaults, ``fromto`` geoms and inertia inference all
+behave exactly as in the simulator) and zonetraj reads the compiled ``MjModel``. The chain is
+stored as plain numpy data; the symbolic model is built from it on first use of
+:attr:`Robot.dynamics`.
+
+Conventions: lengths in m, angles in rad, masses in kg, inertias in kg·m², forces in N and
+torques in N·m; the configuration q is the vector of MuJoCo's ``qpos`` for the arm's joints.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Literal
+
+import mujoco
+import numpy as np
+
+from zonetraj._core.pickling import PicklesWithoutCaches
+from zonetraj.errors import ModelError
+from zonetraj.model.builtin import builtin_model_path, builtin_models
+
+if TYPE_CHECKING:
+    from zonetraj.model.dynamics import Dynamics
+
+JointType = Literal["hinge", "slide"]
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One 1-DOF joint.
+
+    ``axis`` (3,) and ``anchor`` (3,) are in the frame of the body that carries the joint;
+    ``ref`` is the value of q at which the joint is in the body's modelled pose (MuJoCo's
+    ``qpos0``): the joint displaces by ``q - ref``.
+    """
+
+    name: str
+    type: JointType
+    body: int
+    axis: np.ndarray
+    anchor: np.ndarray
+    ref: float
+    range: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Link:
+    """One rigid body of the chain.
+
+    ``parent`` indexes :attr:`Robot.links` (-1: the fixed base). ``pos`` (3,) and ``rot`` (3, 3)
+    place the body frame in the parent frame at ``q = ref``; ``joints`` index
+    :attr:`Robot.joints` and act in that order. ``com`` (3,) and ``inertia`` (3, 3, about the
+    centre of mass) are in the body frame.
+    """
+
+    name: str
+    parent: int
+    pos: np.ndarray
+    rot: np.ndarray
+    joints: tuple[int, ...]
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+
+    @property
+    def pseudo_inertia(self) -> np.ndarray:
+        """H = ∫ r rᵀ dm with r = [x y z 1]ᵀ in the body frame, (4, 4) (method.md §1)."""
+        sigma = 0.5 * np.trace(self.inertia) * np.eye(3) - self.inertia
+        sigma += self.mass * np.outer(self.com, self.com)
+        h = np.empty((4, 4))
+        h[:3, :3] = sigma
+        h[:3, 3] = h[3, :3] = self.mass * self.com
+        h[3, 3] = self.mass
+        return h
+
+
+class Robot(PicklesWithoutCaches):
+    """A serial arm of hinge and slide joints, read from MJCF.
+
+    Attributes:
+        name: the model's name.
+        path: the model file.
+        model_hash: SHA-256 of the file's bytes (identifies the model in outputs).
+        links: the bodies from the base outwards (the world body excluded).
+        joints: the joints in chain order; q follows this order.
+        gravity: (3,) gravity acceleration in the world frame, m/s².
+        effort_limits: (n,) largest |τᵢ| the actuators can apply, N or N·m (inf: unlimited).
+    """
+
+    def __init__(self, path: Path, links: tuple[Link, ...], joints: tuple[Joint, ...],
+                 gravity: np.ndarray, effort_limits: np.ndarray, name: str) -> None:
+        self.path = path
+        self.name = name
+        self.links = links
+        self.joints = joints
+        self.gravity = gravity
+        self.effort_limits = effort_limits
+        self.model_hash = hashlib.sha256(path.read_bytes()).hexdigest()
+
+    @property
+    def n(self) -> int:
+        """Number of joints (degrees of freedom)."""
+        return len(self.joints)
+
+    @property
+    def joint_names(self) -> list[str]:
+        return [j.name for j in self.joints]
+
+    @property
+    def joint_types(self) -> list[JointType]:
+        return [j.type for j in self.joints]
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """(n, 2) joint ranges [lower, upper], rad or m."""
+        return np.array([j.range for j in self.joints], dtype=float)
+
+    @functools.cached_property
+    def dynamics(self) -> Dynamics:
+        """The Lagrange–Euler model of this arm (built on first access, a few ms to ~1 s)."""
+        from zonetraj.model.dynamics import Dynamics  # here: the dynamics module needs Robot
+
+        return Dynamics(self)
+
+    def mujoco_model(self) -> mujoco.MjModel:
+        """A fresh compiled MuJoCo model of the same file (for replay and cross-checks)."""
+        return mujoco.MjModel.from_xml_path(str(self.path))
+
+    def summary(self) -> str:
+        """A human-readable table of the joints, limits and link inertias."""
+        lines = [f"robot {self.name!r}: {self.n} joints, model {self.path} (sha256 {self.model_hash[:12]})"]
+        lines.append(f"  {'joint':<12}{'type':<7}{'range':>24}{'effort limit':>15}")
+        for j, limit in zip(self.joints, self.effort_limits):
+            rng = f"[{j.range[0]:+.4f}, {j.range[1]:+.4f}]"
+            lines.append(f"  {j.name:<12}{j.type:<7}{rng:>24}{limit:>15.4g}")
+        lines.append(f"  {'link':<12}{'mass kg':>9}{'com (body frame) m':>30}")
+        for link in self.links:
+            com = np.array2string(link.com, precision=4, suppress_small=True)
+            lines.append(f"  {link.name:<12}{link.mass:>9.4g}{com:>30}")
+        return "\n".join(lines)
+
+
+def resolve_model_path(path_or_name: str | Path) -> Path:
+    """The file behind a built-in model name (``"rpr3"``) or a path; raises ModelError if absent."""
+    if str(path_or_name) in builtin_models():
+        return builtin_model_path(str(path_or_name))
+    path = Path(path_or_name)
+    if not path.is_file():
+        names = ", ".join(builtin_models())
+        raise ModelError(f"model {str(path_or_name)!r} not found: give an MJCF file path or a built-in name ({names})")
+    return path
+
+
+def load_robot(path_or_name: str | Path) -> Robot:
+    """Read a serial arm from an MJCF file (or a built-in name: ``"rpr3"``, ``"chain7"``, …).
+
+    Raises:
+        ModelError: the file does not parse, or the model is not a serial chain of hinge and
+            slide joints (free or ball joints, branching, no joints); the message names the
+            body or joint at fault.
+    """
+    path = resolve_model_path(path_or_name)
+    try:
+        model = mujoco.MjModel.from_xml_path(str(path))
+    except ValueError as exc:
+        detail = " ".join(str(exc).split())
+        raise ModelError(f"cannot read model {path}: {detail}") from exc
+    return robot_from_mjmodel(model, path)
+
+
+def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
+    """Extract the chain from a compiled MuJoCo model (see :func:`load_robot`)."""
+    body_name = lambda b: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or f"body#{b}"
+    joint_name = lambda j: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint#{j}"
+
+    if model.njnt == 0:
+        raise ModelError(f"model {path} has no joints: an arm needs at least one hinge or slide joint")
+    types = {int(mujoco.mjtJoint.mjJNT_HINGE): "hinge", int(mujoco.mjtJoint.mjJNT_SLIDE): "slide"}
+    for j in range(model.njnt):
+        if int(model.jnt_type[j]) not in types:
+            kind = mujoco.mjtJoint(model.jnt_type[j]).name.removeprefix("mjJNT_").lower()
+            raise ModelError(f"joint {joint_name(j)!r} of body {body_name(model.jnt_bodyid[j])!r} is a {kind} joint: "
+                             "zonetraj supports hinge and slide joints only (split it into 1-DOF joints)")
+    _check_serial(model, body_name)
+
+    joints: list[Joint] = []
+    links: list[Link] = []
+    link_of_body = {0: -1}
+    for b in range(1, model.nbody):
+        ids = range(model.body_jntadr[b], model.body_jntadr[b] + model.body_jntnum[b])
+        first = len(joints)
+        for j in ids:
+            lo, hi = (model.jnt_range[j] if model.jnt_limited[j] else (-np.pi, np.pi))
+            if not model.jnt_limited[j] and int(model.jnt_type[j]) == int(mujoco.mjtJoint.mjJNT_SLIDE):
+                raise ModelError(f"slide joint {joint_name(j)!r} has no range: set range=\"lo hi\" (m) on it, "
+                                 "the workspace box needs finite bounds")
+            joints.append(Joint(name=joint_name(j), type=types[int(model.jnt_type[j])], body=len(links),
+                                axis=model.jnt_axis[j].copy(), anchor=model.jnt_pos[j].copy(),
+                                ref=float(model.qpos0[model.jnt_qposadr[j]]), range=(float(lo), float(hi))))
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, model.body_quat[b])
+        irot = np.empty(9)
+        mujoco.mju_quat2Mat(irot, model.body_iquat[b])
+        irot = irot.reshape(3, 3)
+        link_of_body[b] = len(links)
+        links.append(Link(name=body_name(b), parent=link_of_body[int(model.body_parentid[b])],
+                          pos=model.body_pos[b].copy(), rot=rot.reshape(3, 3),
+                          joints=tuple(range(first, len(joints))), mass=float(model.body_mass[b]),
+                          com=model.body_ipos[b].copy(),
+                          inertia=irot @ np.diag(model.body_inertia[b]) @ irot.T))
+    name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_MODEL, 0) or path.stem
+    return Robot(path=path, links=tuple(links), joints=tuple(joints), gravity=model.opt.gravity.copy(),
+                 effort_limits=_effort_limits(model), name=name)
+
+
+def _check_serial(model: mujoco.MjModel, body_name) -> None:
+    """Raise unless the bodies that carry joints form one chain from the base outwards.
+
+    Bodies without joints (welded tools, covers) may hang anywhere: they only add mass.
+    """
+    moving = [b for b in range(1, model.nbody) if model.body_jntnum[b] > 0]
+    for parent_body, child_body in zip(moving, moving[1:]):
+        ancestor = int(model.body_parentid[child_body])
+        while ancestor not in (parent_body, 0):
+            ancestor = int(model.body_parentid[ancestor])
+        if ancestor != parent_body:
+            raise ModelError(f"body {body_name(child_body)!r} branches off the chain (it is not a descendant of "
+                             f"{body_name(parent_body)!r}): zonetraj supports serial arms only; "
+                             "weld or remove the side branch")
+
+
+def _effort_limits(model: mujoco.MjModel) -> np.ndarray:
+    """(njnt,) effort limit per joint from its actuators: |gear|·forcerange, else |gear|·ctrlrange for
+    a motor, capped by the joint's own actuatorfrcrange; inf where nothing limits it."""
+    limits = np.full(model.njnt, np.inf)
+    joint_trn = int(mujoco.mjtTrn.mjTRN_JOINT)
+    for a in range(model.nu):
+        if int(model.actuator_trntype[a]) != joint_trn:
+            continue
+        j = int(model.actuator_trnid[a, 0])
+        gear = abs(float(model.actuator_gear[a, 0]))
+        if model.actuator_forcelimited[a]:
+            bound = np.abs(model.actuator_forcerange[a]).max()
+        elif model.actuator_ctrllimited[a] and int(model.actuator_gaintype[a]) == int(mujoco.mjtGain.mjGAIN_FIXED):
+            bound = np.abs(model.actuator_ctrlrange[a]).max() * abs(float(model.actuator_gainprm[a, 0]))
+        else:
+            continue
+        limits[j] = min(limits[j], gear * bound)
+    for j in range(model.njnt):
+        if model.jnt_actfrclimited[j]:
+            limits[j] = min(limits[j], np.abs(model.jnt_actfrcrange[j]).max())
+    return limits

@@ -1,0 +1,93 @@
+"""The planner's objectives J = w_T·T + ∫ L(τ, q̇) dt.
+
+- ``energy``: mechanical energy of the actuators, ∫ Σᵢ |τᵢ q̇ᵢ| dt (J): motoring and braking both
+  cost (no regeneration). Not smoothed: the NLP writes τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ with slacks pᵢ^± ≥ 0
+  and integrates Σ(pᵢ⁺ + pᵢ⁻), which equals Σ|τᵢq̇ᵢ| at the optimum (the standard exact
+  reformulation of |x|; IPOPT sees only smooth functions).
+- ``effort``: ∫ τᵀ W τ dt with W = diag(``effort_weights``); the default weights are 1/τ_max,i²,
+  so each joint's effort counts relative to its actuator (the value is in s), or 1 where
+  τ_max is inf.
+- ``time``: the final time T (s); needs a free final time.
+- ``time_energy``: T + w·∫ Σ|τᵢ q̇ᵢ| dt with w = ``energy_weight`` (s/J), fixed or free T.
+
+Integrals are composite Simpson over the 4N+1 check points (knots, midpoints and quarter points,
+step h/4, :func:`zonetraj.planning.spline.check_weights`); the NLP integrates on the same points.
+
+The solver minimizes J + ρ ∫ Σᵢ (q̈ᵢ/q̈_max,i)² dt. The energy is flat wherever a joint does no
+work (q̇ᵢ ≈ 0: its q̈ may chatter at no cost), so ``energy`` and ``time_energy`` use ρ = 0.01
+(in J), which smooths τ and, on rpr3, costs under 0.2 % of the energy; ``effort`` and ``time``
+are not flat and use ρ = 1e-4. ρ is left out of the reported objective value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from zonetraj.errors import InputError
+from zonetraj.planning import spline
+from zonetraj.planning.options import OBJECTIVES, ObjectiveName, ObjectiveOptions
+
+DEFAULT_REGULARIZATION: dict[ObjectiveName, float] = {"energy": 1e-2, "time_energy": 1e-2, "effort": 1e-4,
+                                                      "time": 1e-4}
+
+
+@dataclass(frozen=True)
+class Objective:
+    """One objective of the list above, with its parameters (see module docstring)."""
+
+    name: ObjectiveName
+    effort_weights: np.ndarray
+    energy_weight: float = 1.0
+    regularization: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.name not in OBJECTIVES:
+            raise InputError(f"objective {self.name!r} is not one of {', '.join(OBJECTIVES)}")
+        w = np.asarray(self.effort_weights, dtype=float)
+        if w.ndim != 1 or not np.all(np.isfinite(w)) or (w < 0).any():
+            raise InputError(f"effort weights {w} must be finite and ≥ 0, one per joint")
+        if not (np.isfinite(self.energy_weight) and self.energy_weight > 0):
+            raise InputError(f"energy_weight = {self.energy_weight} must be a positive finite number (s/J)")
+        object.__setattr__(self, "effort_weights", w)
+        if self.regularization is None:
+            object.__setattr__(self, "regularization", DEFAULT_REGULARIZATION[self.name])
+        if not (np.isfinite(self.regularization) and self.regularization >= 0):
+            raise InputError(f"regularization = {self.regularization} must be a finite number ≥ 0")
+
+    @classmethod
+    def for_limits(cls, name: ObjectiveName, effort_limits: np.ndarray,
+                   options: ObjectiveOptions = ObjectiveOptions()) -> Objective:
+        """The objective ``name`` with ``options``; effort weights default to 1/τ_max² from the
+        (n,) ``effort_limits`` (1 where unlimited)."""
+        effort_weights = options.effort_weights
+        if effort_weights is None:
+            limits = np.asarray(effort_limits, dtype=float)
+            effort_weights = np.where(np.isfinite(limits), 1 / limits**2, 1.0)
+        return cls(name=name, effort_weights=effort_weights, energy_weight=options.energy_weight,
+                   regularization=options.regularization)
+
+    @property
+    def time_weight(self) -> float:
+        """w_T: 1 for ``time`` and ``time_energy``, else 0."""
+        return 1.0 if self.name in ("time", "time_energy") else 0.0
+
+    @property
+    def power_weight(self) -> float:
+        """The weight of ∫Σ|τᵢq̇ᵢ| dt: 1 for ``energy``, w for ``time_energy``, else 0 (s/J or 1)."""
+        return {"energy": 1.0, "time_energy": self.energy_weight}.get(self.name, 0.0)
+
+    @property
+    def uses_effort(self) -> bool:
+        return self.name == "effort"
+
+    def value(self, duration_s: float, tau: np.ndarray, qd: np.ndarray) -> float:
+        """J of a motion from τ and q̇ (4N+1, n) at the check points (order of
+        :func:`zonetraj.planning.spline.check_fractions`)."""
+        intervals = (len(tau) - 1) // 4
+        stage = self.power_weight * np.abs(tau * qd).sum(axis=1)
+        if self.uses_effort:
+            stage = stage + (self.effort_weights * tau**2).sum(axis=1)
+        h = duration_s / intervals
+        return float(self.time_weight * duration_s + h / 12 * stage @ spline.check_weights(intervals))

@@ -1,0 +1,98 @@
+"""The planner's choices and options, each defined once.
+
+Choices are ``Literal`` types with the tuple of their values beside them (``MODES``,
+``OBJECTIVES``) for argument parsers and loops. Options are frozen dataclasses grouping the
+knobs of one part of the planner, with the defaults documented in docs/planning.md:
+
+- :class:`ObjectiveOptions`: the objective's weights and the solver's regularization;
+- :class:`ZoneModeOptions`: how ``inside`` and ``outside`` use the zone;
+- :class:`TranscriptionOptions`: the number of intervals and of dense check samples;
+- :class:`SolverOptions`: options passed on to IPOPT.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal, get_args
+
+import numpy as np
+
+from zonetraj.errors import InputError
+
+Mode = Literal["inside", "free", "outside", "naive"]
+MODES: tuple[Mode, ...] = get_args(Mode)
+ZONE_MODES: tuple[Mode, ...] = ("inside", "outside")  # the modes that need a zone
+
+ObjectiveName = Literal["energy", "effort", "time", "time_energy"]
+OBJECTIVES: tuple[ObjectiveName, ...] = get_args(ObjectiveName)
+NEEDS_DURATION: tuple[ObjectiveName, ...] = ("energy", "effort")  # they fall towards 0 as T grows
+
+
+@dataclass(frozen=True)
+class ObjectiveOptions:
+    """The objective's parameters (docs/planning.md, "Objectives").
+
+    Attributes:
+        effort_weights: (n,) W of ``effort``'s ∫τᵀWτ dt; None: 1/τ_max,i² (1 where unlimited).
+        energy_weight: w of ``time_energy``'s T + w·∫Σ|τᵢq̇ᵢ|dt, s/J.
+        regularization: ρ of the solver's ρ·∫Σ(q̈ᵢ/q̈_max,i)² dt; None: the objective's default.
+    """
+
+    effort_weights: np.ndarray | None = None
+    energy_weight: float = 1.0
+    regularization: float | None = None
+
+
+@dataclass(frozen=True)
+class ZoneModeOptions:
+    """How the zone modes use the zone (docs/planning.md, "Zone modes").
+
+    Attributes:
+        margin: how far inside (``inside``) or outside (``outside``) the zone the check points
+            must be, in the units of g.
+        exit_fraction: ``outside``'s ramp length φ as a fraction of T, in (0, ½].
+        outside_penalty: ρ of ``outside``'s exact penalty (objective units per unit of g per s).
+        project_endpoints: in ``inside`` mode, replace an endpoint outside the zone by the
+            nearest zone point (range-normalized joint coordinates) instead of refusing it.
+    """
+
+    margin: float = 5e-3
+    exit_fraction: float = 0.25
+    outside_penalty: float = 1000.0
+    project_endpoints: bool = False
+
+    def __post_init__(self) -> None:
+        if not 0 < self.exit_fraction <= 0.5:
+            raise InputError(f"exit_fraction {self.exit_fraction} must be in (0, 0.5]")
+        if not (np.isfinite(self.margin) and self.margin >= 0):
+            raise InputError(f"zone margin {self.margin} must be a finite number ≥ 0")
+        if not (np.isfinite(self.outside_penalty) and self.outside_penalty > 0):
+            raise InputError(f"outside penalty {self.outside_penalty} must be a positive finite number")
+
+
+@dataclass(frozen=True)
+class TranscriptionOptions:
+    """The motion's discretization (docs/planning.md, "Transcription").
+
+    Attributes:
+        intervals: N, the number of uniform spline intervals (2N+1 collocation points).
+        dense_per_interval: samples per interval of the dense check and of ``Plan.dense``.
+    """
+
+    intervals: int = 50
+    dense_per_interval: int = 10
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.intervals, (int, np.integer)) and self.intervals >= 2):
+            raise InputError(f"intervals = {self.intervals!r} must be an integer ≥ 2")
+        if not (isinstance(self.dense_per_interval, (int, np.integer)) and self.dense_per_interval >= 1):
+            raise InputError(f"dense_per_interval = {self.dense_per_interval!r} must be an integer ≥ 1")
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """``ipopt``: IPOPT options over the planner's own (``tol``, ``max_iter``, …; see
+    ``zonetraj.planning._transcription.IPOPT_OPTIONS``)."""
+
+    ipopt: Mapping[str, Any] = field(default_factory=dict)

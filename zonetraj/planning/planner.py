@@ -1,0 +1,260 @@
+"""``plan``: a rest-to-rest motion between two configurations, inside (or outside) the zone.
+
+Modes (:mod:`zonetraj.planning.zone_modes`): ``inside`` keeps g(q) ≤ −margin at every check
+point (and checks it on 10× denser samples); ``free`` ignores the zone; ``outside`` pushes the
+motion through the zone's complement; ``naive`` is the unoptimized baseline — the straight line
+in joint space with the smooth rest-to-rest time law q(t) = q₀ + (q₁ − q₀)(3σ² − 2σ³), σ = t/T,
+of the given duration (or, with a free final time, the shortest duration within the limits);
+its q̈ is linear in t, so the planner's motion representation holds it exactly.
+Objectives: :mod:`zonetraj.planning.objectives`. Transcription:
+:mod:`zonetraj.planning._transcription`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from zonetraj.errors import InputError, SolverError
+from zonetraj.model.energy import mechanical_energy_J
+from zonetraj.model.limits import Limits
+from zonetraj.model.robot import Robot
+from zonetraj.planning._checks import at_limit, continuity, most_violated, violations
+from zonetraj.planning._transcription import FREE_TIME_BOUNDS_S, NLPProblem, solve
+from zonetraj.planning.objectives import Objective
+from zonetraj.planning.options import (MODES, NEEDS_DURATION, ZONE_MODES, Mode, ObjectiveName, ObjectiveOptions,
+                                       SolverOptions, TranscriptionOptions, ZoneModeOptions)
+from zonetraj.planning.result import Knots, Plan, TimeLaw
+from zonetraj.planning.spline import check_fractions, collocation_fractions
+from zonetraj.planning.zone_modes import ZoneConstraint
+from zonetraj.zones.placement import project_into_zone
+from zonetraj.zones.zone import Zone
+
+# Violations (fractions of each constraint's scale, see _checks) accepted at the collocation
+# points, and on the dense samples between them, where the polynomial τ(q(t)) may bulge
+# slightly past a bound that holds at the points.
+POINT_TOLERANCE = 1e-6
+DENSE_TOLERANCE = 0.02
+
+
+def _configuration(robot: Robot, value, what: str) -> np.ndarray:
+    q = np.asarray(value, dtype=float)
+    if q.shape != (robot.n,):
+        raise InputError(f"{what} must have {robot.n} values ({', '.join(robot.joint_names)}), got shape {q.shape}")
+    if not np.all(np.isfinite(q)):
+        raise InputError(f"{what} {q} contains NaN or inf: give finite joint values")
+    lo, hi = robot.bounds.T
+    outside = [f"{name} = {v:.6g} not in [{a:.6g}, {b:.6g}]"
+               for name, v, a, b in zip(robot.joint_names, q, lo, hi) if not a - 1e-9 <= v <= b + 1e-9]
+    if outside:
+        raise InputError(f"{what} is outside the joint box: {'; '.join(outside)}; give a configuration within the ranges")
+    return np.clip(q, lo, hi)
+
+
+def straight_line_knots(start: np.ndarray, goal: np.ndarray, duration_s: float, intervals: int) -> Knots:
+    """The straight line from start to goal (n,) with the cubic rest-to-rest time law, as Knots."""
+    sigma = np.linspace(0.0, 1.0, 2 * intervals + 1)[:, None]
+    delta = (goal - start)[None, :]
+    q = start + delta * (3 * sigma**2 - 2 * sigma**3)
+    qd = delta * (6 * sigma - 6 * sigma**2) / duration_s
+    qdd = delta * (6 - 12 * sigma) / duration_s**2
+    return Knots(duration_s=duration_s, q=q[::2], qd=qd[::2], qdd=qdd[::2], qdd_mid=qdd[1::2])
+
+
+def _limit_excess(robot: Robot, limits: Limits, knots: Knots, per_interval: int) -> float:
+    t, q, qd, qdd = knots.sample(per_interval)
+    tau = robot.dynamics.inverse(q, qd, qdd)
+    groups = violations(robot, limits, t / knots.duration_s, q, qd, qdd, tau, None, q[0], q[-1])
+    return max(groups["velocity"], groups["acceleration"], groups["effort"])
+
+
+def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, limits: Limits,
+                            intervals: int, per_interval: int) -> float:
+    """The shortest T (s) for which the straight line stays within the limits on the
+    dense samples (bisection to 0.1 %); SolverError when no T up to the free-time bound does."""
+    slow, fast = FREE_TIME_BOUNDS_S[1], FREE_TIME_BOUNDS_S[0]
+    excess = lambda T: _limit_excess(robot, limits, straight_line_knots(start, goal, T, intervals), per_interval)
+    if excess(slow) > 0:
+        raise SolverError(f"the straight line stays beyond the limits even at T = {slow:g} s (gravity alone "
+                          "exceeds an effort limit): raise the effort limits or move the endpoints", violated="effort")
+    while slow / fast > 1.001:
+        middle = np.sqrt(slow * fast)
+        slow, fast = (middle, fast) if excess(middle) <= 0 else (slow, middle)
+    return float(slow)
+
+
+def _zone_constraint(robot: Robot, zone: Zone | None, mode: Mode, start: np.ndarray, goal: np.ndarray,
+                     options: ZoneModeOptions,
+                     notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
+    """The zone constraint of ``mode`` (None for free/naive) and the endpoints, projected if asked."""
+    if mode not in ZONE_MODES:
+        return None, start, goal
+    if zone is None:
+        raise InputError(f"mode {mode!r} needs a zone: pass zone= (zonetraj.load_zone('DIR/zone.json')) "
+                         "or use mode 'free' or 'naive'")
+    if mode == "inside":
+        margin = options.margin
+        endpoints = {"start": start, "goal": goal}
+        shallow = {name: q for name, q in endpoints.items() if float(zone.g(q)) > -margin}
+        if shallow and not options.project_endpoints:
+            described = "; ".join(f"{name} {np.round(q, 6).tolist()}: g = {float(zone.g(q)):.4g}, "
+                                  f"{float(zone.distance_outside(q)):.4g} outside it" for name, q in shallow.items())
+            raise InputError(f"not inside the zone (with margin {margin:g}): {described}; move the endpoint(s) into "
+                             "the zone or pass ZoneModeOptions(project_endpoints=True) (--project-endpoints) to use "
+                             "the nearest zone point")
+        for name, q in shallow.items():
+            endpoints[name] = projected = project_into_zone(robot, zone, q, margin)
+            notes.append(f"{name} projected into the zone: {np.round(q, 6).tolist()} -> "
+                         f"{np.round(projected, 6).tolist()}")
+        start, goal = endpoints["start"], endpoints["goal"]
+        if zone.part(start) != zone.part(goal):
+            raise InputError(f"start {np.round(start, 6).tolist()} and goal {np.round(goal, 6).tolist()} lie in "
+                             "different connected parts of the zone, so no motion can stay inside it: choose "
+                             "endpoints in one part (see the zone figure), raise alpha, or use mode 'free'")
+    return ZoneConstraint.of(zone, mode, options, start, goal), start, goal
+
+
+def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = None, mode: Mode = "inside",
+         objective: ObjectiveName = "energy", *, duration_s: float | None = None, limits: Limits | None = None,
+         guess: Plan | None = None, objective_options: ObjectiveOptions = ObjectiveOptions(),
+         zone_options: ZoneModeOptions = ZoneModeOptions(),
+         transcription: TranscriptionOptions = TranscriptionOptions(),
+         solver: SolverOptions = SolverOptions()) -> Plan:
+    """Plan a rest-to-rest motion of ``robot`` from ``start`` to ``goal`` (each (n,), rad or m).
+
+    Args:
+        zone: the zone (:func:`zonetraj.zones.analyze`; needed for modes ``inside`` and ``outside``).
+        mode: ``inside`` | ``free`` | ``outside`` | ``naive`` (module docstring).
+        objective: ``energy`` | ``effort`` | ``time`` | ``time_energy`` (:mod:`zonetraj.planning.objectives`).
+        duration_s: the final time T in s; None for a free final time (objectives ``time``,
+            ``time_energy``, and ``naive``, which then takes the shortest feasible T).
+        limits: velocity/acceleration/effort limits (default ``Limits.for_robot(robot)``).
+        guess: a Plan whose motion warm-starts the solver (default: the naive straight line).
+        objective_options: weights of the objective and the solver's regularization; not part
+            of ``objective_value``.
+        zone_options: the zone modes' margin, ``outside``'s ramps and penalty, and whether
+            ``inside`` projects endpoints outside the zone into it.
+        transcription: N intervals and the dense check's samples per interval.
+        solver: options passed on to IPOPT.
+
+    Raises:
+        InputError: bad configurations (wrong length, NaN, outside the joint box), options, or
+            endpoints outside the zone in ``inside`` mode.
+        SolverError: IPOPT did not converge, the result breaks a constraint beyond tolerance, or
+            the naive motion breaks a limit; with IPOPT's ``status``, its ``iterations`` and the
+            most ``violated`` constraint group (also in the message).
+    """
+    if mode not in MODES:
+        raise InputError(f"mode {mode!r} is not one of {', '.join(MODES)}")
+    if duration_s is not None and not (np.isfinite(duration_s) and duration_s > 0):
+        raise InputError(f"duration {duration_s} s must be a positive finite number (or None for a free final time)")
+    intervals, dense_per_interval = transcription.intervals, transcription.dense_per_interval
+    limits = limits if limits is not None else Limits.for_robot(robot)
+    goal_objective = Objective.for_limits(objective, limits.effort, objective_options)
+    if duration_s is None and objective in NEEDS_DURATION and mode != "naive":
+        raise InputError(f"objective {objective!r} needs a fixed duration (it falls towards 0 as T grows): "
+                         "pass duration_s (--duration), or use objective 'time' or 'time_energy' for a free final time")
+    if duration_s is not None and objective == "time":
+        raise InputError("objective 'time' optimizes the duration: drop duration_s (use --free-time)")
+    start = _configuration(robot, start, "start")
+    goal = _configuration(robot, goal, "goal")
+    if zone is not None and zone.n != robot.n:
+        raise InputError(f"the zone is of an arm with {zone.n} joints, {robot.name} has {robot.n}: "
+                         f"analyze {robot.name} and use its zone")
+    notes: list[str] = []
+    constraint, start, goal = _zone_constraint(robot, zone, mode, start, goal, zone_options, notes)
+    settings = {"intervals": intervals, "free_time": duration_s is None, "limits": limits.to_dict(),
+                "zone_margin": zone_options.margin, "exit_fraction": zone_options.exit_fraction,
+                "outside_penalty": zone_options.outside_penalty,
+                "effort_weights": goal_objective.effort_weights.tolist(), "energy_weight": goal_objective.energy_weight,
+                "regularization": goal_objective.regularization,
+                "transcription": "Hermite-Simpson collocation, piecewise-quadratic qdd integrated exactly (C2)"}
+
+    naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits, intervals, dense_per_interval)
+    line = straight_line_knots(start, goal, naive_T, intervals)
+    if mode == "naive":
+        tau = _points_tau(robot, line)
+        return _finish(robot, mode, goal_objective, start, goal, line, tau, zone, None, limits, dense_per_interval,
+                       "not optimized", 0, 0.0, settings, notes)
+    initial = _resample(guess.knots, intervals, duration_s) if guess is not None else line
+    problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
+                         limits=limits, objective=goal_objective, zone_constraint=constraint, guess=initial,
+                         ipopt_options=dict(solver.ipopt))
+    solution = solve(problem)
+    if not solution.success:
+        q, qd, qdd = _points(solution.knots)
+        groups = violations(robot, limits, collocation_fractions(intervals), q, qd, qdd, solution.tau, constraint,
+                            start, goal)
+        groups["continuity"] = continuity(solution.knots)
+        group, amount = most_violated(groups)
+        active = at_limit(robot, limits, qd, qdd, solution.tau)
+        raise SolverError(f"IPOPT failed ({solution.status}) after {solution.iterations} iterations; most violated "
+                          f"constraint group: {group} ({amount:.3g}); at their limits: {', '.join(active) or 'none'}; "
+                          "relax those limits, lengthen the duration or choose other endpoints",
+                          solver="ipopt", status=solution.status, iterations=solution.iterations, violated=group)
+    return _finish(robot, mode, goal_objective, start, goal, solution.knots, solution.tau, zone, constraint, limits,
+                   dense_per_interval, solution.status, solution.iterations, solution.wall_time_s, settings, notes)
+
+
+def _resample(knots: Knots, intervals: int, duration_s: float | None) -> Knots:
+    """``knots``'s motion at ``intervals`` uniform intervals, stretched in time to ``duration_s`` if given."""
+    T = duration_s or knots.duration_s
+    _, q, qd, qdd = knots.evaluate(np.linspace(0, knots.duration_s, 2 * intervals + 1))
+    ratio = knots.duration_s / T
+    return Knots(duration_s=T, q=q[::2], qd=qd[::2] * ratio, qdd=qdd[::2] * ratio**2, qdd_mid=qdd[1::2] * ratio**2)
+
+
+def _points(knots: Knots) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, q̇, q̈) at the collocation points [knots, midpoints], each (2N+1, n)."""
+    return knots.evaluate(collocation_fractions(knots.intervals) * knots.duration_s)[1:]
+
+
+def _points_tau(robot: Robot, knots: Knots) -> np.ndarray:
+    return robot.dynamics.inverse(*_points(knots))
+
+
+def objective_value(robot: Robot, objective: Objective, knots: Knots) -> float:
+    """The objective of the motion ``knots`` on its 4N+1 check points, τ from inverse dynamics."""
+    _, q, qd, qdd = knots.evaluate(check_fractions(knots.intervals) * knots.duration_s)
+    return objective.value(knots.duration_s, robot.dynamics.inverse(q, qd, qdd), qd)
+
+
+def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, goal: np.ndarray, knots: Knots,
+            tau: np.ndarray, zone: Zone | None, constraint: ZoneConstraint | None, limits: Limits,
+            per_interval: int, status: str, iterations: int, wall_time_s: float, settings: dict,
+            notes: list[str]) -> Plan:
+    """Check the motion at its points and densely, and package it as a Plan (or raise SolverError)."""
+    fractions = collocation_fractions(knots.intervals)
+    q, qd, qdd = _points(knots)
+    groups = violations(robot, limits, fractions, q, qd, qdd, tau, constraint, start, goal)
+    groups["continuity"] = continuity(knots)
+    t, dq, dqd, dqdd = knots.sample(per_interval)
+    dtau = robot.dynamics.inverse(dq, dqd, dqdd)
+    dense_groups = violations(robot, limits, t / knots.duration_s, dq, dqd, dqdd, dtau, constraint, start, goal)
+    # The dense check of a hard zone bound is strict: g ≤ 0 without the margin.
+    if constraint is not None and constraint.hard:
+        strict = dataclasses.replace(constraint, options=dataclasses.replace(constraint.options, margin=0.0))
+        dense_groups["zone"] = float(strict.violation(t / knots.duration_s, dq).max())
+    for label, checked, tolerance in (("collocation points", groups, POINT_TOLERANCE),
+                                      ("dense samples", dense_groups, DENSE_TOLERANCE)):
+        for group, amount in checked.items():
+            allowed = POINT_TOLERANCE if group == "zone" else tolerance
+            if amount > allowed:
+                what = "the naive straight line" if mode == "naive" else f"the {mode} plan ({status})"
+                fix = ("lengthen the duration" if mode == "naive"
+                       else "raise intervals or the zone margin, or relax the limits")
+                raise SolverError(f"{what} violates {group} by {amount:.3g} at the {label} "
+                                  f"(tolerance {allowed:g}): {fix}", solver=None if mode == "naive" else "ipopt",
+                                  status=status, iterations=iterations, violated=group)
+    order = np.argsort(fractions, kind="stable")
+    law = TimeLaw(t=fractions[order] * knots.duration_s, q=q[order], qd=qd[order], qdd=qdd[order], tau=tau[order])
+    energy = mechanical_energy_J(t, dtau, dqd)
+    return Plan(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names, mode=mode,
+                objective=objective.name, start=start, goal=goal, knots=knots, time_law=law,
+                dense=TimeLaw(t=t, q=dq, qd=dqd, qdd=dqdd, tau=dtau), dense_per_interval=per_interval,
+                objective_value=objective_value(robot, objective, knots), energy_J=energy, solver_status=status,
+                iterations=iterations, wall_time_s=wall_time_s, max_violation=max(groups.values()),
+                violations=groups, dense_violations=dense_groups,
+                zone_time_fraction=None if zone is None else float(np.mean(zone.contains(dq))),
+                settings=settings, notes=notes)

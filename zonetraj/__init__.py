@@ -13,6 +13,7 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from zonetraj._core.files import save_png
     from zonetraj.errors import InputError, ModelError, SolverError, ZonetrajError
     from zonetraj.laws import MotionLaw, load_law, plan_law, ruckig_law, toppra_law
     from zonetraj.model import Limits, Robot, load_robot
@@ -27,6 +28,7 @@ _EXPORTS = {
     "zonetraj.planning": ("Plan", "plan"),
     "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law"),
     "zonetraj.study": ("Comparison", "compare_modes"),
+    "zonetraj._core.files": ("save_png",),  # writes the plots modules' figures atomically
 }
 _MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
 

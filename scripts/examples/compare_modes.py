@@ -2,9 +2,12 @@
 
     python scripts/examples/compare_modes.py [--intervals 50] [--duration 2]
 
-For each pair and each of the objectives energy and effort (fixed duration), prints every
-mode's objective value, its energy ∫Σ|τq̇|dt on the dense samples, and the fraction of the
-time spent inside the zone; then the minimum time of each optimized mode.
+Shows the planning stage: one zone, then the same motion planned in every mode of
+zonetraj.planning.MODES (in that order: inside the zone, free of it, outside it, and the naive
+straight line). For each pair and each of the objectives energy and effort (fixed duration),
+prints every mode's objective value, its energy ∫Σ|τq̇|dt on the dense samples, and the fraction
+of the time spent inside the zone; then the minimum time of each mode. About 15 s with a warm
+compile cache, a few minutes without.
 """
 
 from __future__ import annotations
@@ -12,39 +15,45 @@ from __future__ import annotations
 import argparse
 import sys
 
-import numpy as np
-
 from zonetraj import SolverError, analyze, load_robot, plan
-from zonetraj.planning import TranscriptionOptions
+from zonetraj.planning import MODES, NEEDS_DURATION, TranscriptionOptions
 
-PAIRS = {
-    "A: (0.5, 0.3, 0) -> (2.5, -0.22, 1.5)": (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])),
-    "B: (0, -0.2, -1) -> (3, -0.2, 1)": (np.array([0.0, -0.2, -1.0]), np.array([3.0, -0.2, 1.0])),
-}
-MODES = ("naive", "free", "inside", "outside")
+PAIRS = {"A": ([0.5, 0.3, 0.0], [2.5, -0.22, 1.5]), "B": ([0.0, -0.2, -1.0], [3.0, -0.2, 1.0])}  # start, goal
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--intervals", type=int, default=50)
-    parser.add_argument("--duration", type=float, default=2.0)
+    parser.add_argument("--intervals", type=int, default=50, help="N, the planner's spline intervals")
+    parser.add_argument("--duration", type=float, default=2.0, help="T of the energy and effort plans, s")
     args = parser.parse_args()
+
+    # 1. The arm and its zone (zonetraj's default α and combination), shared by every plan.
     robot = load_robot("rpr3")
-    transcription = TranscriptionOptions(intervals=args.intervals)
     zone = analyze(robot).zone
+    transcription = TranscriptionOptions(intervals=args.intervals)
+
     for name, (start, goal) in PAIRS.items():
-        print(f"pair {name}, T = {args.duration:g} s, N = {args.intervals}")
+        route = " -> ".join(f"({', '.join(f'{x:g}' for x in q)})" for q in (start, goal))
+        print(f"pair {name}: {route}, T = {args.duration:g} s, N = {args.intervals}")
         print(f"  {'objective':<12}" + "".join(f"{mode:>24}" for mode in MODES))
-        for objective in ("energy", "effort"):
+
+        # 2. At the fixed duration T, each mode minimizes energy, then effort. The Plan reports the
+        #    objective it reached, the energy and the share of time in the zone on dense samples.
+        for objective in NEEDS_DURATION:  # energy and effort
             cells = []
             for mode in MODES:
-                print(f"compare: {name[0]} {objective} {mode}", file=sys.stderr, flush=True)
+                print(f"compare: {name} {objective} {mode}", file=sys.stderr, flush=True)
                 result = plan(robot, start, goal, zone=zone, mode=mode, objective=objective,
                               duration_s=args.duration, transcription=transcription)
-                cells.append(f"{result.objective_value:9.4f} ({result.energy_J:6.3f} J, {result.zone_time_fraction:4.0%})")
+                cells.append(f"{result.objective_value:9.4f} ({result.energy_J:6.3f} J, "
+                             f"{result.zone_time_fraction:4.0%})")
             print(f"  {objective:<12}" + "".join(f"{c:>24}" for c in cells))
+
+        # 3. With the duration free, each mode's minimum time (naive: the shortest straight line
+        #    within the limits). A plan the solver cannot finish raises SolverError.
         cells = []
         for mode in MODES:
+            print(f"compare: {name} time {mode}", file=sys.stderr, flush=True)
             try:
                 result = plan(robot, start, goal, zone=zone, mode=mode, objective="time", transcription=transcription)
                 cells.append(f"{result.duration_s:9.4f} s")

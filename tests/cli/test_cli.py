@@ -19,8 +19,14 @@ def test_info_prints_model_and_matrices_of_default_arm(capsys):
         assert label in out
 
 
+@pytest.mark.slow
+def test_info_loads_a_long_built_in_arm_by_name(capsys):
+    assert main(["info", "chain7"]) == 0
+    assert "robot 'chain7': 7 joints" in capsys.readouterr().out
+
+
 def test_info_at_given_configuration(capsys):
-    assert main(["info", str("planar2r"), "--q", "0.1,0.2"]) == 0
+    assert main(["info", "planar2r", "--q", "0.1,0.2"]) == 0
     assert "at q = [0.1 0.2]" in capsys.readouterr().out
 
 
@@ -52,8 +58,9 @@ def test_console_script_exit_status():
     assert done.stderr.startswith("zonetraj: error: model 'missing.xml' not found")
 
 
+@pytest.mark.slow
 def test_compiling_on_a_cold_cache_is_announced_on_stderr(tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path / "cache"))
-    assert main(["info", str("planar2r")]) == 0
+    assert main(["info", "planar2r"]) == 0
     err = capsys.readouterr().err
     assert "zonetraj: generating and compiling" in err and "zonetraj: compiled" in err

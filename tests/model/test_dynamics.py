@@ -178,6 +178,7 @@ def skew5():
     return load_robot("skew5")
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.floats(-1, 1), min_size=9, max_size=9))
 def test_forward_inverse_round_trip_property(values):

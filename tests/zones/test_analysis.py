@@ -202,7 +202,7 @@ def test_zone_of_the_planar_arm(planar2r):
 @pytest.mark.slow
 def test_long_arms_get_a_sample_set_with_the_same_interface(tmp_path):
     """skew5's zone depends on four joints: no 61⁴ grid, a Sobol sample instead (three elements,
-    to keep the test fast; the full analysis runs in scripts/bench_zones.py)."""
+    to keep the test fast; the full analysis runs in scripts/benchmarks/bench_zones.py --skew5)."""
     arm = load_robot("skew5")
     elements = [e for e in list_elements(arm.dynamics) if e.name in ("m11", "m23", "m44")]
     batch = ElementDerivatives(arm.dynamics, elements)

@@ -1,7 +1,7 @@
 """Figures of a zone analysis (matplotlib): element surfaces and projections, the extremal
 lines and the zone — the paper's Figs. 2–13 for rpr3 — drawn from a :class:`ZoneAnalysis` alone
 (so they can be redrawn from a loaded zone.json). Each function returns the ``Figure``;
-``zonetraj._core.files.save_png`` writes it."""
+``zonetraj.save_png`` writes it."""
 
 from __future__ import annotations
 

@@ -27,7 +27,7 @@ class ElementReport(ElementExtrema):
 
     ``index`` is 0-based (row, column) in ``matrix`` (the ``name`` is 1-based, as in the paper);
     values are in ``unit`` (kg, kg·m, kg·m², … by the joints involved,
-    :func:`~zonetraj.elements.element_unit`).
+    :func:`~zonetraj.zones.elements.element_unit`).
     """
 
     name: str

@@ -1,6 +1,6 @@
 <mujoco model="planar2r">
   <!-- Planar 2R arm in the vertical x-z plane: the textbook closed form is checked against it
-       (tests/test_dynamics.py). Rods along x; q > 0 raises the arm. -->
+       (tests/model/test_dynamics.py). Rods along x; q > 0 raises the arm. -->
   <compiler angle="radian" autolimits="true"/>
   <option gravity="0 0 -9.81" integrator="implicitfast" timestep="0.001"/>
   <default>

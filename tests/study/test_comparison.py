@@ -58,7 +58,7 @@ def test_report_rows_match_plans_and_laws(comparison):
         assert row["energy_J"] == result.plan.energy_J
         assert row["law_duration_s"] == result.law.duration
         assert row["peak_effort_fraction"] == pytest.approx(
-            np.max(np.abs(result.plan.dense.tau) / comparison.robot.effort_limits))
+            np.max(np.abs(result.plan.dense.tau) / comparison.limits.effort))
 
 
 def test_a_failed_law_is_reported_with_its_reason(comparison):

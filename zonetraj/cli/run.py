@@ -69,6 +69,6 @@ def handle(args: argparse.Namespace) -> int:
                                transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance)
     write_comparison(comparison, args.out, progress)
     print(comparison.table())
-    print(f"wrote {args.out}/: zone.json, figures/, {', '.join(r.mode + '/' for r in comparison.results if r.plan)} "
-          "comparison.json, comparison.png")
+    planned = [f"{r.mode}/" for r in comparison.results if r.plan is not None]
+    print(f"wrote {args.out}/: " + ", ".join(["zone.json", "figures/", *planned]) + " comparison.json, comparison.png")
     return 1 if comparison.failures else 0

@@ -75,12 +75,13 @@ class ModeResult:
         """The failure's message, None when the mode succeeded."""
         return None if self.failure is None else self.failure.message
 
-    def row(self, robot: Robot) -> dict:
-        """The figures compared across modes (None where the mode failed)."""
+    def row(self, limits: Limits) -> dict:
+        """The figures compared across modes (None where the mode failed); the peak effort as a
+        fraction of ``limits``' effort limits."""
         if self.plan is None:
             return {"mode": self.mode, "error": self.error, "failure": self.failure.to_dict()}
         plan, law = self.plan, self.law
-        peak = np.abs(plan.dense.tau).max(axis=0) / robot.effort_limits
+        peak = np.abs(plan.dense.tau).max(axis=0) / limits.effort
         row = {
             "mode": self.mode, "error": self.error,
             "energy_J": plan.energy_J, "duration_s": plan.duration_s,
@@ -98,7 +99,7 @@ class ModeResult:
 
 @dataclass
 class Comparison:
-    """The study's inputs and one :class:`ModeResult` per mode."""
+    """The study's inputs (the limits every plan and law kept) and one :class:`ModeResult` per mode."""
 
     robot: Robot
     zone: Zone
@@ -106,10 +107,11 @@ class Comparison:
     goal: np.ndarray
     duration_s: float
     timing: Timing
+    limits: Limits
     results: list[ModeResult]
 
     def rows(self) -> list[dict]:
-        return [r.row(self.robot) for r in self.results]
+        return [r.row(self.limits) for r in self.results]
 
     def to_dict(self) -> dict:
         """The JSON-ready form (``comparison.json``)."""
@@ -211,4 +213,4 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
             say(f"{mode}: failed: {exc}")
         results.append(result)
     return Comparison(robot=robot, zone=zone, start=np.asarray(start, float), goal=np.asarray(goal, float),
-                      duration_s=float(duration_s), timing=timing, results=results)
+                      duration_s=float(duration_s), timing=timing, limits=limits, results=results)

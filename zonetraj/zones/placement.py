@@ -45,6 +45,6 @@ def prefer_in_zone(found: IKResult, zone: Zone) -> IKResult:
     score = np.atleast_1d(zone.score(found.solutions))
     pool = np.flatnonzero(inside) if inside.any() else np.arange(len(found.solutions))
     best = pool[np.argmin(score[pool])]
-    where = "the one inside the zone" if inside.any() else "none is inside the zone: the one"
-    reason = f"{len(found.solutions)} solution(s); chose {where} with the lowest zone score ({score[best]:.4g})"
+    chosen = "chose the one inside the zone" if inside.any() else "none is inside the zone; chose the one"
+    reason = f"{len(found.solutions)} solution(s); {chosen} with the lowest zone score ({score[best]:.4g})"
     return dataclasses.replace(found, q=found.solutions[best], reason=reason)

@@ -25,9 +25,11 @@ def test_plan_writes_json_csv_and_figure(zone_file, tmp_path, capsys):
     assert code == 0
     data = json.loads((out / "plan.json").read_text())
     for field in ("mode", "objective", "objective_value", "energy_J", "solver", "max_violation", "violations",
-                  "time_law", "path", "knots", "duration_s", "zone_time_fraction"):
+                  "time_law", "path", "motion", "duration_s", "zone_time_fraction"):
         assert field in data
     assert data["solver"]["status"] == "Solve_Succeeded" and data["solver"]["iterations"] > 0
+    assert data["solver"]["representation"] == data["motion"]["representation"] == "bspline"
+    assert len(data["motion"]["control_points"]) == 20 + 3  # 20 knot spans of a cubic
     assert len(data["time_law"]["t"]) == 41 and np.shape(data["time_law"]["tau"]) == (41, 3)
     table = np.loadtxt(out / "path.csv", delimiter=",", skiprows=1)
     assert table.shape == (201, 1 + 4 * 3)

@@ -54,7 +54,7 @@ def test_laws_of_inside_plans_stay_inside_the_zone(rpr3, rpr3_zone, inside_plan)
 def test_nlp_law_samples_the_plans_own_motion(rpr3, rpr3_zone, inside_plan):
     law = plan_law(rpr3, inside_plan, "nlp", zone=rpr3_zone)
     assert law.duration == pytest.approx(np.ceil(inside_plan.duration_s / 1e-3) * 1e-3, abs=1e-12)
-    _, q, _, _ = inside_plan.knots.evaluate(np.array([0.0, inside_plan.duration_s]))
+    _, q, _, _ = inside_plan.motion.evaluate(np.array([0.0, inside_plan.duration_s]))
     assert np.allclose(law.q[[0, -1]], q, atol=1e-12)
     report = law.check(rpr3, zone=rpr3_zone)
     # the NLP holds its limits at the collocation points and within 2 % between them (plan's dense tolerance)

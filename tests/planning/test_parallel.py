@@ -18,7 +18,7 @@ PAIRS = [(np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])),
 def planned(robot, zone, pair) -> tuple[np.ndarray, int]:
     result = plan(robot, *pair, zone=zone, mode="inside", objective="energy", duration_s=2.0,
                   transcription=TranscriptionOptions(intervals=30))
-    return result.knots.q, result.iterations
+    return result.dense.q, result.iterations
 
 
 def test_concurrent_plans_in_threads_equal_serial_ones(rpr3, rpr3_zone):

@@ -52,7 +52,7 @@ def test_every_mode_solves_rest_to_rest(plans, pair, mode):
 @pytest.mark.parametrize("pair", sorted(PAIRS))
 def test_inside_plan_stays_in_the_zone_at_ten_times_the_knot_density(plans, rpr3_zone, pair):
     result = plans[pair, "inside"]
-    _, q, _, _ = result.knots.sample(10)
+    _, q, _, _ = result.motion.sample(10)
     assert len(q) == 10 * INTERVALS + 1
     assert np.all(rpr3_zone.contains(q))
     assert np.all(rpr3_zone.g(q) <= 0)
@@ -83,7 +83,7 @@ def test_limits_hold_at_the_points_and_in_between(rpr3, plans, key):
     effort within DENSE_TOLERANCE of the limit between points, and 1e-6 at the points."""
     result = plans[key]
     limits = Limits.for_robot(rpr3)
-    _, q, qd, qdd = result.knots.sample(40)
+    _, q, qd, qdd = result.motion.sample(40)
     tau = rpr3.dynamics.inverse(q, qd, qdd)
     lo, hi = rpr3.bounds.T
     assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9)
@@ -164,7 +164,7 @@ def test_same_inputs_give_the_same_plan(rpr3, rpr3_zone, plans):
     again = plan(rpr3, *PAIR_A, zone=rpr3_zone, mode="inside", objective="energy", duration_s=DURATION_S,
                  transcription=TRANSCRIPTION)
     first = plans["A", "inside"]
-    np.testing.assert_array_equal(again.knots.q, first.knots.q)
+    np.testing.assert_array_equal(again.dense.q, first.dense.q)
     np.testing.assert_array_equal(again.time_law.tau, first.time_law.tau)
     assert again.iterations == first.iterations
 

@@ -8,6 +8,7 @@ import numpy as np
 
 from zonetraj.errors import InputError
 from zonetraj.model import Robot
+from zonetraj.planning import TranscriptionOptions
 
 
 def parse_vector(text: str, what: str) -> np.ndarray:
@@ -48,3 +49,19 @@ def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ruckig-tolerance", type=positive_float, default=DEFAULT_DEVIATION_TOLERANCE,
                         help="largest deviation of a ruckig law from the path, rad or m (default "
                              f"{DEFAULT_DEVIATION_TOLERANCE:g}; paths with sharp turns need more, e.g. 0.01)")
+
+
+def add_transcription(parser: argparse.ArgumentParser) -> None:
+    """--representation and --intervals: the planner's motion (TranscriptionOptions)."""
+    from zonetraj.planning import REPRESENTATIONS
+
+    parser.add_argument("--representation", choices=REPRESENTATIONS, default="bspline",
+                        help="the planner's motion: bspline (default) or hermite_simpson")
+    parser.add_argument("--intervals", type=int,
+                        help="the motion's intervals: B-spline knot spans (default 25 per joint + 2) or "
+                             "Hermite-Simpson intervals N (default 50)")
+
+
+def transcription_of(args: argparse.Namespace) -> TranscriptionOptions:
+    """The TranscriptionOptions of --representation and --intervals."""
+    return TranscriptionOptions(representation=args.representation, intervals=args.intervals)

@@ -11,12 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
-from zonetraj.cli.args import add_ruckig_tolerance, parse_configuration, parse_vector
+from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, parse_configuration, parse_vector,
+                               transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS, plan_law
 from zonetraj.model import Limits, Robot, load_robot, solve_ik
-from zonetraj.planning import (MODES, OBJECTIVES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions,
-                               plan)
+from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, ZoneModeOptions, plan
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 
 
@@ -34,8 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     timing = parser.add_mutually_exclusive_group()
     timing.add_argument("--duration", type=float, help="final time T, s")
     timing.add_argument("--free-time", action="store_true", help="optimize the final time")
-    parser.add_argument("--intervals", type=int, default=TranscriptionOptions.intervals,
-                        help=f"collocation intervals N (default {TranscriptionOptions.intervals})")
+    add_transcription(parser)
     parser.add_argument("--energy-weight", type=float, default=ObjectiveOptions.energy_weight,
                         help="w of time_energy: T + w·E (s/J)")
     parser.add_argument("--project-endpoints", action="store_true",
@@ -94,12 +93,13 @@ def handle(args: argparse.Namespace) -> int:
         raise InputError("give --duration T (s) or --free-time")
     start = _endpoint(args, robot, "start", zone)
     goal = _endpoint(args, robot, "goal", zone)
-    print(f"plan: {args.mode} / {args.objective}, N = {args.intervals} …", file=sys.stderr, flush=True)
+    transcription = transcription_of(args)
+    print(f"plan: {args.mode} / {args.objective}, {transcription.representation} …", file=sys.stderr, flush=True)
     result = plan(robot, start, goal, zone=zone, mode=args.mode, objective=args.objective,
                   duration_s=None if args.free_time else args.duration, limits=_limits(args, robot),
                   objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
                   zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
-                  transcription=TranscriptionOptions(intervals=args.intervals))
+                  transcription=transcription)
     written = write_plan(result, robot, zone, args.out)
     if args.timing:
         progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)

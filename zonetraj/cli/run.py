@@ -16,10 +16,9 @@ import sys
 from pathlib import Path
 
 from zonetraj.cli.analyze import summary, write_figures
-from zonetraj.cli.args import add_ruckig_tolerance, parse_configuration
+from zonetraj.cli.args import add_ruckig_tolerance, add_transcription, parse_configuration, transcription_of
 from zonetraj.laws import TIMINGS
 from zonetraj.model import load_robot
-from zonetraj.planning import TranscriptionOptions
 from zonetraj.study import compare_modes, default_endpoints
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, analyze
 
@@ -37,8 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--goal", help="goal configuration q1,…,qn (default: 75%% of each range, moved into the zone)")
     parser.add_argument("--duration", type=float, help="the plans' common duration T, s (default: 2× the straight "
                                                        "line's shortest feasible T)")
-    parser.add_argument("--intervals", type=int, default=TranscriptionOptions.intervals,
-                        help=f"collocation intervals N (default {TranscriptionOptions.intervals})")
+    add_transcription(parser)
     parser.add_argument("--timing", choices=TIMINGS, default="toppra", help="motion-law method (default toppra)")
     add_ruckig_tolerance(parser)
     parser.set_defaults(handler=handle)
@@ -53,7 +51,7 @@ def handle(args: argparse.Namespace) -> int:
     robot = load_robot(args.model)
     start = parse_configuration(args.start, robot, "--start") if args.start else None
     goal = parse_configuration(args.goal, robot, "--goal") if args.goal else None
-    transcription = TranscriptionOptions(intervals=args.intervals)
+    transcription = transcription_of(args)
     analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, progress=progress)
     analysis.to_json(args.out / "zone.json")
     progress("zone figures")

@@ -26,7 +26,7 @@ def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = No
     up to whole periods by slowing it uniformly (:func:`~zonetraj.laws.law.sample_times`)."""
     duration = plan.duration_s
     t, slow = sample_times(duration, dt)
-    _, q, qd, qdd = plan.knots.evaluate(np.minimum(t * slow, duration))
+    _, q, qd, qdd = plan.motion.evaluate(np.minimum(t * slow, duration))
     return MotionLaw.from_samples(robot, t, q, qd * slow, qdd * slow ** 2, method="nlp", limits=limits, zone=zone,
                                   info={"objective": plan.objective, "mode": plan.mode, "unrounded_duration": duration,
                                         "solver_status": plan.solver_status})

@@ -2,13 +2,18 @@
 outside the zone, optimal for energy, effort or time under the arm's limits; its result, the
 :class:`Plan`. Figures: :mod:`zonetraj.planning.plots` (imports matplotlib)."""
 
+from zonetraj.planning.bspline import BSplineMotion
+from zonetraj.planning.hermite_simpson import Knots
 from zonetraj.planning.objectives import Objective
-from zonetraj.planning.options import (MODES, NEEDS_DURATION, OBJECTIVES, ZONE_MODES, Mode, ObjectiveName,
-                                       ObjectiveOptions, SolverOptions, TranscriptionOptions, ZoneModeOptions)
-from zonetraj.planning.planner import objective_value, plan, shortest_naive_duration, straight_line_knots
-from zonetraj.planning.result import Knots, Plan, TimeLaw
+from zonetraj.planning.options import (MODES, NEEDS_DURATION, OBJECTIVES, REPRESENTATIONS, ZONE_MODES, Mode,
+                                       ObjectiveName, ObjectiveOptions, Representation, SolverOptions,
+                                       TranscriptionOptions, ZoneModeOptions)
+from zonetraj.planning.planner import (default_intervals, objective_value, plan, shortest_naive_duration,
+                                       straight_line, straight_line_knots)
+from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint
 
-__all__ = ["MODES", "NEEDS_DURATION", "OBJECTIVES", "ZONE_MODES", "Knots", "Mode", "Objective", "ObjectiveName",
-           "ObjectiveOptions", "Plan", "SolverOptions", "TimeLaw", "TranscriptionOptions", "ZoneConstraint",
-           "ZoneModeOptions", "objective_value", "plan", "shortest_naive_duration", "straight_line_knots"]
+__all__ = ["MODES", "NEEDS_DURATION", "OBJECTIVES", "REPRESENTATIONS", "ZONE_MODES", "BSplineMotion", "Knots", "Mode",
+           "Motion", "Objective", "ObjectiveName", "ObjectiveOptions", "Plan", "Representation", "SolverOptions",
+           "TimeLaw", "TranscriptionOptions", "ZoneConstraint", "ZoneModeOptions", "default_intervals",
+           "objective_value", "plan", "shortest_naive_duration", "straight_line", "straight_line_knots"]

@@ -3,8 +3,8 @@
 Groups: ``joint_range`` (fraction of the joint's range), ``velocity``, ``acceleration``,
 ``effort`` (fractions of the limit), ``dynamics`` (|τ − inverse(q, q̇, q̈)| as a fraction of
 the effort limit, or in N·m/N where unlimited), ``boundary`` (rest-to-rest and endpoint
-mismatch, in rad/m and rad/s, m/s), ``continuity`` (q and q̇ of each interval's end against the
-next knot, same units) and ``zone`` (in the units of g; only for a hard zone bound,
+mismatch, in rad/m and rad/s, m/s), ``continuity`` (the motion's own, ``Motion.continuity()``:
+Hermite–Simpson's q and q̇ of each interval's end against the next knot, 0 for a B-spline) and ``zone`` (in the units of g; only for a hard zone bound,
 ``inside`` mode). 0 means satisfied.
 """
 
@@ -14,8 +14,6 @@ import numpy as np
 
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning import spline
-from zonetraj.planning.result import Knots
 from zonetraj.planning.zone_modes import ZoneConstraint
 
 
@@ -54,14 +52,6 @@ def most_violated(groups: dict[str, float]) -> tuple[str, float]:
     """The group with the largest violation and its value."""
     name = max(groups, key=groups.get)
     return name, groups[name]
-
-
-def continuity(knots: Knots) -> float:
-    """Largest mismatch of q (rad or m) or q̇ (rad/s or m/s) between each interval's end and the next knot."""
-    h = knots.duration_s / knots.intervals
-    data = spline.interval_data(knots.q, knots.qd, knots.qdd, knots.qdd_mid, h)
-    ends = [np.einsum("d,kdn->kn", spline.basis(1.0, r), data) / h**r for r in range(2)]
-    return float(max(np.abs(ends[0] - knots.q[1:]).max(), np.abs(ends[1] - knots.qd[1:]).max()))
 
 
 def at_limit(robot: Robot, limits: Limits, qd: np.ndarray, qdd: np.ndarray, tau: np.ndarray) -> list[str]:

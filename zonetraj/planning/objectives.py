@@ -10,8 +10,9 @@
 - ``time``: the final time T (s); needs a free final time.
 - ``time_energy``: T + w·∫ Σ|τᵢ q̇ᵢ| dt with w = ``energy_weight`` (s/J), fixed or free T.
 
-Integrals are composite Simpson over the 4N+1 check points (knots, midpoints and quarter points,
-step h/4, :func:`zonetraj.planning.spline.check_weights`); the NLP integrates on the same points.
+Integrals are composite Simpson over the NLP's check points (the motion's ``quadrature()``:
+4N+1 points for Hermite–Simpson, two steps a knot span for the B-spline); the NLP integrates on
+the same points.
 
 The solver minimizes J + ρ ∫ Σᵢ (q̈ᵢ/q̈_max,i)² dt. The energy is flat wherever a joint does no
 work (q̇ᵢ ≈ 0: its q̈ may chatter at no cost), so ``energy`` and ``time_energy`` use ρ = 0.01
@@ -26,7 +27,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from zonetraj.errors import InputError
-from zonetraj.planning import spline
 from zonetraj.planning.options import OBJECTIVES, ObjectiveName, ObjectiveOptions
 
 DEFAULT_REGULARIZATION: dict[ObjectiveName, float] = {"energy": 1e-2, "time_energy": 1e-2, "effort": 1e-4,
@@ -82,12 +82,10 @@ class Objective:
     def uses_effort(self) -> bool:
         return self.name == "effort"
 
-    def value(self, duration_s: float, tau: np.ndarray, qd: np.ndarray) -> float:
-        """J of a motion from τ and q̇ (4N+1, n) at the check points (order of
-        :func:`zonetraj.planning.spline.check_fractions`)."""
-        intervals = (len(tau) - 1) // 4
+    def value(self, duration_s: float, tau: np.ndarray, qd: np.ndarray, weights: np.ndarray) -> float:
+        """J of a motion of ``duration_s`` (s) from τ and q̇ (P, n) at P points with quadrature
+        ``weights`` (P,): ∫₀ᵀ f dt ≈ T Σ wⱼ f(tⱼ) (the motion's ``quadrature()``)."""
         stage = self.power_weight * np.abs(tau * qd).sum(axis=1)
         if self.uses_effort:
             stage = stage + (self.effort_weights * tau**2).sum(axis=1)
-        h = duration_s / intervals
-        return float(self.time_weight * duration_s + h / 12 * stage @ spline.check_weights(intervals))
+        return float(self.time_weight * duration_s + duration_s * stage @ weights)

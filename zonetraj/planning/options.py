@@ -71,21 +71,33 @@ class ZoneModeOptions:
             raise InputError(f"outside penalty {self.outside_penalty} must be a positive finite number")
 
 
+Representation = Literal["bspline", "hermite_simpson"]
+REPRESENTATIONS: tuple[Representation, ...] = get_args(Representation)
+
+
 @dataclass(frozen=True)
 class TranscriptionOptions:
-    """The motion's discretization (docs/planning.md, "Transcription").
+    """The motion's representation and discretization (docs/planning.md, "Transcription").
 
     Attributes:
-        intervals: N, the number of uniform spline intervals (2N+1 collocation points).
+        representation: ``bspline`` (a clamped cubic B-spline with inline inverse dynamics, the
+            default) or ``hermite_simpson`` (collocation with τ variables).
+        intervals: the representation's intervals — B-spline knot spans (K − 3 control points
+            per joint beyond the 3), Hermite–Simpson intervals N (2N+1 collocation points); None:
+            chosen for the arm (B-spline: :func:`zonetraj.planning.planner.default_intervals`;
+            Hermite–Simpson: 50).
         dense_per_interval: samples per interval of the dense check and of ``Plan.dense``.
     """
 
-    intervals: int = 50
+    representation: Representation = "bspline"
+    intervals: int | None = None
     dense_per_interval: int = 10
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.intervals, (int, np.integer)) and self.intervals >= 2):
-            raise InputError(f"intervals = {self.intervals!r} must be an integer ≥ 2")
+        if self.representation not in REPRESENTATIONS:
+            raise InputError(f"representation {self.representation!r} is not one of {', '.join(REPRESENTATIONS)}")
+        if self.intervals is not None and not (isinstance(self.intervals, (int, np.integer)) and self.intervals >= 2):
+            raise InputError(f"intervals = {self.intervals!r} must be an integer ≥ 2 (or None: chosen for the arm)")
         if not (isinstance(self.dense_per_interval, (int, np.integer)) and self.dense_per_interval >= 1):
             raise InputError(f"dense_per_interval = {self.dense_per_interval!r} must be an integer ≥ 1")
 

@@ -1,18 +1,28 @@
 """``plan``: a rest-to-rest motion between two configurations, inside (or outside) the zone.
 
 Modes (:mod:`zonetraj.planning.zone_modes`): ``inside`` keeps g(q) ≤ −margin at every check
-point (and checks it on 10× denser samples); ``free`` ignores the zone; ``outside`` pushes the
+point (and checks it on denser samples); ``free`` ignores the zone; ``outside`` pushes the
 motion through the zone's complement; ``naive`` is the unoptimized baseline — the straight line
 in joint space with the smooth rest-to-rest time law q(t) = q₀ + (q₁ − q₀)(3σ² − 2σ³), σ = t/T,
 of the given duration (or, with a free final time, the shortest duration within the limits);
-its q̈ is linear in t, so the planner's motion representation holds it exactly.
-Objectives: :mod:`zonetraj.planning.objectives`. Transcription:
-:mod:`zonetraj.planning._transcription`.
+it is a cubic in t, so both motion representations hold it exactly.
+Objectives: :mod:`zonetraj.planning.objectives`. Transcriptions: the B-spline
+(:mod:`zonetraj.planning._bspline_nlp`, the default) and Hermite–Simpson
+(:mod:`zonetraj.planning._hermite_simpson_nlp`).
+
+The B-spline planner solves an energy objective in two stages: first with the energy smoothed,
+Σ(√((τᵢq̇ᵢ)² + ε²) − ε) with ε = SMOOTHING_FRACTION of the largest τ_max,i·q̇_max,i (no slacks,
+a smaller and smooth NLP), from the straight line or the guess; then exactly, from the first
+stage's motion. The first stage leads the second into the basin of a lower optimum and the
+second needs fewer iterations from there (measured in docs/planning.md). A guess plan is
+solved exactly from the start. A B-spline solve that fails is retried with Hermite–Simpson;
+``Plan.start_from`` says what ran.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -20,13 +30,16 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import mechanical_energy_J
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning._checks import at_limit, continuity, most_violated, violations
-from zonetraj.planning._transcription import FREE_TIME_BOUNDS_S, NLPProblem, solve
+from zonetraj.planning._bspline_nlp import DEGREE, BSplineNLP
+from zonetraj.planning._checks import at_limit, most_violated, violations
+from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
+from zonetraj.planning._nlp import FREE_TIME_BOUNDS_S, NLPProblem, NLPSolution, Structure
+from zonetraj.planning.bspline import BSplineMotion
+from zonetraj.planning.hermite_simpson import Knots
 from zonetraj.planning.objectives import Objective
 from zonetraj.planning.options import (MODES, NEEDS_DURATION, ZONE_MODES, Mode, ObjectiveName, ObjectiveOptions,
-                                       SolverOptions, TranscriptionOptions, ZoneModeOptions)
-from zonetraj.planning.result import Knots, Plan, TimeLaw
-from zonetraj.planning.spline import check_fractions, collocation_fractions
+                                       Representation, SolverOptions, TranscriptionOptions, ZoneModeOptions)
+from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint
 from zonetraj.zones.placement import project_into_zone
 from zonetraj.zones.zone import Zone
@@ -36,6 +49,15 @@ from zonetraj.zones.zone import Zone
 # slightly past a bound that holds at the points.
 POINT_TOLERANCE = 1e-6
 DENSE_TOLERANCE = 0.02
+# Hermite–Simpson's intervals when none are given.
+HERMITE_SIMPSON_INTERVALS = 50
+# B-spline knot spans per joint (docs/planning.md: on rpr3, 77 spans matched Hermite–Simpson's energies).
+BSPLINE_SPANS_PER_JOINT = 25
+# ε of the first, smoothed stage, as a fraction of the largest τ_max,i·q̇_max,i (W).
+SMOOTHING_FRACTION = 5e-3
+# The straight line is checked on this many dense samples (Hermite–Simpson's 50 intervals × 10).
+LINE_SAMPLES = 501
+STRAIGHT_LINE = "the straight line"
 
 
 def _configuration(robot: Robot, value, what: str) -> np.ndarray:
@@ -62,19 +84,32 @@ def straight_line_knots(start: np.ndarray, goal: np.ndarray, duration_s: float, 
     return Knots(duration_s=duration_s, q=q[::2], qd=qd[::2], qdd=qdd[::2], qdd_mid=qdd[1::2])
 
 
-def _limit_excess(robot: Robot, limits: Limits, knots: Knots, per_interval: int) -> float:
-    t, q, qd, qdd = knots.sample(per_interval)
+def straight_line(start: np.ndarray, goal: np.ndarray, duration_s: float, representation: Representation,
+                  intervals: int) -> Motion:
+    """The straight line with the cubic rest-to-rest time law in ``representation`` (exact in
+    both: the law is a cubic in t)."""
+    line = straight_line_knots(start, goal, duration_s, intervals)
+    if representation == "hermite_simpson":
+        return line
+    t = np.linspace(0.0, duration_s, 4 * (intervals + DEGREE))
+    q = line.evaluate(t)[1]
+    q[0], q[-1] = start, goal  # the fit keeps its ends, exactly
+    return BSplineMotion.fit(t, q, duration_s, intervals + DEGREE, DEGREE)
+
+
+def _limit_excess(robot: Robot, limits: Limits, knots: Knots, samples: int) -> float:
+    t, q, qd, qdd = knots.evaluate(np.linspace(0.0, knots.duration_s, samples))
     tau = robot.dynamics.inverse(q, qd, qdd)
     groups = violations(robot, limits, t / knots.duration_s, q, qd, qdd, tau, None, q[0], q[-1])
     return max(groups["velocity"], groups["acceleration"], groups["effort"])
 
 
 def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, limits: Limits,
-                            intervals: int, per_interval: int) -> float:
-    """The shortest T (s) for which the straight line stays within the limits on the
-    dense samples (bisection to 0.1 %); SolverError when no T up to the free-time bound does."""
+                            samples: int = LINE_SAMPLES) -> float:
+    """The shortest T (s) for which the straight line stays within the limits on ``samples``
+    uniform samples (bisection to 0.1 %); SolverError when no T up to the free-time bound does."""
     slow, fast = FREE_TIME_BOUNDS_S[1], FREE_TIME_BOUNDS_S[0]
-    excess = lambda T: _limit_excess(robot, limits, straight_line_knots(start, goal, T, intervals), per_interval)
+    excess = lambda T: _limit_excess(robot, limits, straight_line_knots(start, goal, T, 1), samples)  # noqa: E731
     if excess(slow) > 0:
         raise SolverError(f"the straight line stays beyond the limits even at T = {slow:g} s (gravity alone "
                           "exceeds an effort limit): raise the effort limits or move the endpoints", violated="effort")
@@ -82,6 +117,22 @@ def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, l
         middle = np.sqrt(slow * fast)
         slow, fast = (middle, fast) if excess(middle) <= 0 else (slow, middle)
     return float(slow)
+
+
+def default_intervals(robot: Robot, representation: Representation) -> int:
+    """The intervals used when none are given: BSPLINE_SPANS_PER_JOINT·n + 2 knot spans for the
+    B-spline (K = 25n + 5 control points per joint: 80 for a 3-joint arm), 50 Hermite–Simpson
+    intervals."""
+    if representation == "hermite_simpson":
+        return HERMITE_SIMPSON_INTERVALS
+    return BSPLINE_SPANS_PER_JOINT * robot.n + 2
+
+
+def max_power_W(limits: Limits) -> float:
+    """The largest finite τ_max,i·q̇_max,i, W (100 W when every such product is unlimited)."""
+    power = limits.effort * limits.velocity
+    finite = power[np.isfinite(power)]
+    return float(finite.max()) if finite.size else 100.0
 
 
 def _zone_constraint(robot: Robot, zone: Zone | None, mode: Mode, start: np.ndarray, goal: np.ndarray,
@@ -149,7 +200,8 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
         raise InputError(f"mode {mode!r} is not one of {', '.join(MODES)}")
     if duration_s is not None and not (np.isfinite(duration_s) and duration_s > 0):
         raise InputError(f"duration {duration_s} s must be a positive finite number (or None for a free final time)")
-    intervals, dense_per_interval = transcription.intervals, transcription.dense_per_interval
+    representation, dense_per_interval = transcription.representation, transcription.dense_per_interval
+    intervals = transcription.intervals or default_intervals(robot, representation)
     limits = limits if limits is not None else Limits.for_robot(robot)
     goal_objective = Objective.for_limits(objective, limits.effort, objective_options)
     if duration_s is None and objective in NEEDS_DURATION and mode != "naive":
@@ -168,75 +220,108 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
                 "zone_margin": zone_options.margin, "exit_fraction": zone_options.exit_fraction,
                 "outside_penalty": zone_options.outside_penalty,
                 "effort_weights": goal_objective.effort_weights.tolist(), "energy_weight": goal_objective.energy_weight,
-                "regularization": goal_objective.regularization,
-                "transcription": "Hermite-Simpson collocation, piecewise-quadratic qdd integrated exactly (C2)"}
+                "regularization": goal_objective.regularization, "representation": representation,
+                "transcription": _TRANSCRIPTIONS[representation]}
 
-    naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits, intervals, dense_per_interval)
-    line = straight_line_knots(start, goal, naive_T, intervals)
+    naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits)
+    line = straight_line(start, goal, naive_T, representation, intervals)
     if mode == "naive":
-        tau = _points_tau(robot, line)
-        return _finish(robot, mode, goal_objective, start, goal, line, tau, zone, None, limits, dense_per_interval,
-                       "not optimized", 0, 0.0, settings, notes)
-    initial = _resample(guess.knots, intervals, duration_s) if guess is not None else line
+        naive = NLPSolution(motion=line, tau=robot.dynamics.inverse(*_law_points(line)), status="not optimized",
+                            success=True, iterations=0, wall_time_s=0.0, compiled=False)
+        return _finish(robot, mode, goal_objective, start, goal, naive, "the straight line, not optimized", zone=zone,
+                       constraint=None, limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
-                         limits=limits, objective=goal_objective, zone_constraint=constraint, guess=initial,
-                         ipopt_options=dict(solver.ipopt))
-    solution = solve(problem)
+                         limits=limits, objective=goal_objective, zone_constraint=constraint,
+                         guess=guess.motion if guess is not None else line, ipopt_options=dict(solver.ipopt))
+    started_from = "a guess plan" if guess is not None else STRAIGHT_LINE
+    finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
+                               limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
+    if representation == "bspline":
+        solution, start_from = _solve_bspline(problem, started_from)
+        if solution.success:
+            try:
+                return finish(solution, start_from)
+            except SolverError as exc:  # a check between the B-spline's check points: finer points may pass
+                failure = f"failed its check ({exc.violated})"
+        else:
+            failure = f"failed ({solution.status})"
+        settings.update(representation="hermite_simpson", transcription=_TRANSCRIPTIONS["hermite_simpson"])
+        notes.append(f"the B-spline solve {failure}; solved with Hermite–Simpson (N = {intervals}) instead")
+        started_from = f"{started_from} with Hermite–Simpson, after the B-spline {failure}"
+    solution = HermiteSimpsonNLP.of(Structure.of(problem), intervals, problem.ipopt_options).solve(problem)
     if not solution.success:
-        q, qd, qdd = _points(solution.knots)
-        groups = violations(robot, limits, collocation_fractions(intervals), q, qd, qdd, solution.tau, constraint,
-                            start, goal)
-        groups["continuity"] = continuity(solution.knots)
-        group, amount = most_violated(groups)
-        active = at_limit(robot, limits, qd, qdd, solution.tau)
-        raise SolverError(f"IPOPT failed ({solution.status}) after {solution.iterations} iterations; most violated "
-                          f"constraint group: {group} ({amount:.3g}); at their limits: {', '.join(active) or 'none'}; "
-                          "relax those limits, lengthen the duration or choose other endpoints",
-                          solver="ipopt", status=solution.status, iterations=solution.iterations, violated=group)
-    return _finish(robot, mode, goal_objective, start, goal, solution.knots, solution.tau, zone, constraint, limits,
-                   dense_per_interval, solution.status, solution.iterations, solution.wall_time_s, settings, notes)
+        _raise_failure(robot, limits, constraint, start, goal, solution)
+    return finish(solution, started_from)
 
 
-def _resample(knots: Knots, intervals: int, duration_s: float | None) -> Knots:
-    """``knots``'s motion at ``intervals`` uniform intervals, stretched in time to ``duration_s`` if given."""
-    T = duration_s or knots.duration_s
-    _, q, qd, qdd = knots.evaluate(np.linspace(0, knots.duration_s, 2 * intervals + 1))
-    ratio = knots.duration_s / T
-    return Knots(duration_s=T, q=q[::2], qd=qd[::2] * ratio, qdd=qdd[::2] * ratio**2, qdd_mid=qdd[1::2] * ratio**2)
+_TRANSCRIPTIONS = {
+    "bspline": "clamped cubic B-spline, control points as variables, inverse dynamics inline at the check points",
+    "hermite_simpson": "Hermite-Simpson collocation, piecewise-quadratic qdd integrated exactly (C2)",
+}
 
 
-def _points(knots: Knots) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, q̇, q̈) at the collocation points [knots, midpoints], each (2N+1, n)."""
-    return knots.evaluate(collocation_fractions(knots.intervals) * knots.duration_s)[1:]
+def _solve_bspline(problem: NLPProblem, started_from: str) -> tuple[NLPSolution, str]:
+    """The B-spline solve, in two stages for an energy objective (module docstring); the
+    solution (iterations and time of both stages) and how it was started."""
+    exact = BSplineNLP.of(Structure.of(problem), problem.intervals, problem.ipopt_options)
+    if problem.objective.power_weight == 0 or started_from != STRAIGHT_LINE:
+        return exact.solve(problem), started_from
+    smoothed = dataclasses.replace(problem, smoothing_W=SMOOTHING_FRACTION * max_power_W(problem.limits))
+    first = BSplineNLP.of(Structure.of(smoothed), problem.intervals, problem.ipopt_options).solve(smoothed)
+    if not first.success:
+        return exact.solve(problem), f"{started_from} (the smoothed first stage failed: {first.status})"
+    second = exact.solve(dataclasses.replace(problem, guess=first.motion))
+    return (dataclasses.replace(second, iterations=first.iterations + second.iterations,
+                                wall_time_s=first.wall_time_s + second.wall_time_s),
+            f"a smoothed energy (ε = {smoothed.smoothing_W:.3g} W, {first.iterations} iterations) from {started_from}")
 
 
-def _points_tau(robot: Robot, knots: Knots) -> np.ndarray:
-    return robot.dynamics.inverse(*_points(knots))
+def _raise_failure(robot: Robot, limits: Limits, constraint: ZoneConstraint | None, start: np.ndarray,
+                   goal: np.ndarray, solution: NLPSolution) -> None:
+    """SolverError for a failed solve: IPOPT's status, iterations, the most violated group at
+    the NLP's own points and the limits that are active there."""
+    q, qd, qdd = _law_points(solution.motion)
+    groups = violations(robot, limits, solution.motion.law_fractions(), q, qd, qdd, solution.tau, constraint,
+                        start, goal)
+    groups["continuity"] = solution.motion.continuity()
+    group, amount = most_violated(groups)
+    active = at_limit(robot, limits, qd, qdd, solution.tau)
+    raise SolverError(f"IPOPT failed ({solution.status}) after {solution.iterations} iterations; most violated "
+                      f"constraint group: {group} ({amount:.3g}); at their limits: {', '.join(active) or 'none'}; "
+                      "relax those limits, lengthen the duration or choose other endpoints",
+                      solver="ipopt", status=solution.status, iterations=solution.iterations, violated=group)
 
 
-def objective_value(robot: Robot, objective: Objective, knots: Knots) -> float:
-    """The objective of the motion ``knots`` on its 4N+1 check points, τ from inverse dynamics."""
-    _, q, qd, qdd = knots.evaluate(check_fractions(knots.intervals) * knots.duration_s)
-    return objective.value(knots.duration_s, robot.dynamics.inverse(q, qd, qdd), qd)
+def _law_points(motion: Motion) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, q̇, q̈) at the NLP's own points (``motion.law_fractions()``), each (P, n)."""
+    return motion.evaluate(motion.law_fractions() * motion.duration_s)[1:]
 
 
-def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, goal: np.ndarray, knots: Knots,
-            tau: np.ndarray, zone: Zone | None, constraint: ZoneConstraint | None, limits: Limits,
-            per_interval: int, status: str, iterations: int, wall_time_s: float, settings: dict,
-            notes: list[str]) -> Plan:
+def objective_value(robot: Robot, objective: Objective, motion: Motion) -> float:
+    """The objective of ``motion`` on its NLP's check points (``motion.quadrature()``), τ from
+    inverse dynamics."""
+    fractions, weights = motion.quadrature()
+    _, q, qd, qdd = motion.evaluate(fractions * motion.duration_s)
+    return objective.value(motion.duration_s, robot.dynamics.inverse(q, qd, qdd), qd, weights)
+
+
+def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, goal: np.ndarray,
+            solution: NLPSolution, start_from: str, *, zone: Zone | None, constraint: ZoneConstraint | None,
+            limits: Limits, per_interval: int, settings: dict, notes: list[str]) -> Plan:
     """Check the motion at its points and densely, and package it as a Plan (or raise SolverError)."""
-    fractions = collocation_fractions(knots.intervals)
-    q, qd, qdd = _points(knots)
+    motion, tau, status, iterations = solution.motion, solution.tau, solution.status, solution.iterations
+    fractions = motion.law_fractions()
+    q, qd, qdd = _law_points(motion)
     groups = violations(robot, limits, fractions, q, qd, qdd, tau, constraint, start, goal)
-    groups["continuity"] = continuity(knots)
-    t, dq, dqd, dqdd = knots.sample(per_interval)
+    groups["continuity"] = motion.continuity()
+    t, dq, dqd, dqdd = motion.sample(per_interval)
     dtau = robot.dynamics.inverse(dq, dqd, dqdd)
-    dense_groups = violations(robot, limits, t / knots.duration_s, dq, dqd, dqdd, dtau, constraint, start, goal)
+    dense_groups = violations(robot, limits, t / motion.duration_s, dq, dqd, dqdd, dtau, constraint, start, goal)
     # The dense check of a hard zone bound is strict: g ≤ 0 without the margin.
     if constraint is not None and constraint.hard:
         strict = dataclasses.replace(constraint, options=dataclasses.replace(constraint.options, margin=0.0))
-        dense_groups["zone"] = float(strict.violation(t / knots.duration_s, dq).max())
-    for label, checked, tolerance in (("collocation points", groups, POINT_TOLERANCE),
+        dense_groups["zone"] = float(strict.violation(t / motion.duration_s, dq).max())
+    for label, checked, tolerance in (("NLP's points", groups, POINT_TOLERANCE),
                                       ("dense samples", dense_groups, DENSE_TOLERANCE)):
         for group, amount in checked.items():
             allowed = POINT_TOLERANCE if group == "zone" else tolerance
@@ -248,13 +333,15 @@ def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, g
                                   f"(tolerance {allowed:g}): {fix}", solver=None if mode == "naive" else "ipopt",
                                   status=status, iterations=iterations, violated=group)
     order = np.argsort(fractions, kind="stable")
-    law = TimeLaw(t=fractions[order] * knots.duration_s, q=q[order], qd=qd[order], qdd=qdd[order], tau=tau[order])
+    law = TimeLaw(t=fractions[order] * motion.duration_s, q=q[order], qd=qd[order], qdd=qdd[order], tau=tau[order])
     energy = mechanical_energy_J(t, dtau, dqd)
     return Plan(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names, mode=mode,
-                objective=objective.name, start=start, goal=goal, knots=knots, time_law=law,
+                objective=objective.name, start=start, goal=goal, motion=motion,
+                representation="bspline" if isinstance(motion, BSplineMotion) else "hermite_simpson",
+                start_from=start_from, time_law=law,
                 dense=TimeLaw(t=t, q=dq, qd=dqd, qdd=dqdd, tau=dtau), dense_per_interval=per_interval,
-                objective_value=objective_value(robot, objective, knots), energy_J=energy, solver_status=status,
-                iterations=iterations, wall_time_s=wall_time_s, max_violation=max(groups.values()),
+                objective_value=objective_value(robot, objective, motion), energy_J=energy, solver_status=status,
+                iterations=iterations, wall_time_s=solution.wall_time_s, max_violation=max(groups.values()),
                 violations=groups, dense_violations=dense_groups,
                 zone_time_fraction=None if zone is None else float(np.mean(zone.contains(dq))),
                 settings=settings, notes=notes)

@@ -1,4 +1,4 @@
-"""The planner's result: a :class:`Plan` with its time law, solver report and checks.
+"""The planner's result: a :class:`Plan` with its motion, time law, solver report and checks.
 
 Units: t in s; q in rad (hinge) or m (slide), q̇ in rad/s or m/s, q̈ in rad/s² or m/s²,
 τ in N·m or N; energy in J.
@@ -13,8 +13,11 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj._core.files import write_atomically
-from zonetraj.planning import spline
-from zonetraj.planning.options import Mode, ObjectiveName
+from zonetraj.planning.bspline import BSplineMotion
+from zonetraj.planning.hermite_simpson import Knots
+from zonetraj.planning.options import Mode, ObjectiveName, Representation
+
+Motion = BSplineMotion | Knots  # what the planner optimizes: q, q̇, q̈ anywhere by ``evaluate``
 
 
 @dataclass(frozen=True)
@@ -32,30 +35,6 @@ class TimeLaw:
 
 
 @dataclass(frozen=True)
-class Knots:
-    """The motion's knot values (:mod:`zonetraj.planning.spline`): uniform knots over [0, duration_s];
-    q/qd/qdd (N+1, n) at the knots, qdd_mid (N, n) at the interval midpoints."""
-
-    duration_s: float
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    qdd_mid: np.ndarray
-
-    def evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(t (K,), q, q̇, q̈ (K, n)) at times t (K,) in s."""
-        return spline.evaluate(self.q, self.qd, self.qdd, self.qdd_mid, self.duration_s, t)
-
-    def sample(self, per_interval: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(t, q, q̇, q̈) at ``per_interval`` uniform samples per interval plus the final knot."""
-        return spline.sample(self.q, self.qd, self.qdd, self.qdd_mid, self.duration_s, per_interval)
-
-    @property
-    def intervals(self) -> int:
-        return len(self.q) - 1
-
-
-@dataclass(frozen=True)
 class Plan:
     """A planned rest-to-rest motion.
 
@@ -63,11 +42,17 @@ class Plan:
         robot_name, model_hash, joint_names: the arm it was planned for.
         mode: "inside" | "free" | "outside" | "naive"; objective: the objective's name.
         start, goal: (n,) endpoint configurations (after any projection into the zone).
-        knots: the motion the NLP optimized (exact q, q̇, q̈ anywhere through ``knots.evaluate``).
-        time_law: the NLP's own collocation points in time order (knots and interval
-            midpoints, K = 2N+1), with the NLP's τ.
-        dense: the spline sampled ``dense_per_interval`` times per interval (10× the knots by
-            default), τ from ``robot.dynamics.inverse``; ``path`` is its q, (K_dense, n).
+        motion: the motion the NLP optimized (exact q, q̇, q̈ anywhere through
+            ``motion.evaluate``): a :class:`~zonetraj.planning.bspline.BSplineMotion` or
+            Hermite–Simpson :class:`~zonetraj.planning.hermite_simpson.Knots`.
+        representation: ``bspline`` or ``hermite_simpson``, the motion's.
+        start_from: how the solver was started (the straight line, a guess plan, a smoothed
+            energy solve first), and any fallback.
+        time_law: the NLP's own points in time order (B-spline: its check points, τ by inverse
+            dynamics; Hermite–Simpson: knots and interval midpoints, 2N+1, the NLP's τ).
+        dense: the motion sampled ``dense_per_interval`` times per interval (per knot span or
+            Hermite–Simpson interval), τ from ``robot.dynamics.inverse``; ``path`` is its q,
+            (K_dense, n).
         objective_value: the objective as documented (without the solver's regularization).
         energy_J: ∫ Σ|τᵢ q̇ᵢ| dt evaluated exactly on the dense samples (trapezoid rule).
         solver_status, iterations, wall_time_s: IPOPT's report ("not optimized" for naive).
@@ -86,7 +71,9 @@ class Plan:
     objective: ObjectiveName
     start: np.ndarray
     goal: np.ndarray
-    knots: Knots
+    motion: Motion
+    representation: Representation
+    start_from: str
     time_law: TimeLaw
     dense: TimeLaw
     dense_per_interval: int
@@ -104,7 +91,7 @@ class Plan:
 
     @property
     def duration_s(self) -> float:
-        return self.knots.duration_s
+        return self.motion.duration_s
 
     @property
     def path(self) -> np.ndarray:
@@ -117,14 +104,14 @@ class Plan:
             "robot": self.robot_name, "model_hash": self.model_hash, "joint_names": self.joint_names,
             "mode": self.mode, "objective": self.objective,
             "start": self.start.tolist(), "goal": self.goal.tolist(),
-            "duration_s": self.duration_s, "intervals": self.knots.intervals,
+            "duration_s": self.duration_s, "intervals": self.motion.intervals,
             "objective_value": self.objective_value, "energy_J": self.energy_J,
-            "solver": {"status": self.solver_status, "iterations": self.iterations, "wall_time_s": self.wall_time_s},
+            "solver": {"status": self.solver_status, "iterations": self.iterations, "wall_time_s": self.wall_time_s,
+                       "representation": self.representation, "start_from": self.start_from},
             "max_violation": self.max_violation, "violations": self.violations,
             "dense_violations": self.dense_violations, "zone_time_fraction": self.zone_time_fraction,
             "settings": self.settings, "notes": self.notes,
-            "knots": {"q": self.knots.q.tolist(), "qd": self.knots.qd.tolist(), "qdd": self.knots.qdd.tolist(),
-                      "qdd_mid": self.knots.qdd_mid.tolist()},
+            "motion": self.motion.to_dict(),
             "time_law": self.time_law.to_dict(),
             "path": {"dense_per_interval": self.dense_per_interval, "t": self.dense.t.tolist(), "q": self.path.tolist()},
         }

@@ -22,7 +22,7 @@ from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.options import MODES, Mode, TranscriptionOptions
-from zonetraj.planning.planner import plan, shortest_naive_duration
+from zonetraj.planning.planner import default_intervals, plan, shortest_naive_duration
 from zonetraj.planning.result import Plan
 from zonetraj.zones.placement import project_into_zone
 from zonetraj.zones.zone import Zone
@@ -191,14 +191,13 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
     say = progress or (lambda message: None)
     law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
     limits = limits or Limits.for_robot(robot)
-    intervals = transcription.intervals
+    intervals = transcription.intervals or default_intervals(robot, transcription.representation)
     if duration_s is None:
-        duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits, intervals,
-                                                               transcription.dense_per_interval)
+        duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits)
         say(f"duration T = {duration_s:.3f} s ({DURATION_FACTOR:g}× the straight line's shortest)")
     results = []
     for mode in MODES:
-        say(f"{mode}: planning (energy, T = {duration_s:.3f} s, N = {intervals})")
+        say(f"{mode}: planning (energy, T = {duration_s:.3f} s, {transcription.representation}, {intervals} intervals)")
         result = ModeResult(mode)
         try:
             result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",

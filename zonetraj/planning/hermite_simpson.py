@@ -1,4 +1,4 @@
-"""The planner's motion representation: q̈ piecewise quadratic, q̇ and q its exact integrals.
+"""The planner's Hermite–Simpson motion: q̈ piecewise quadratic, q̇ and q its exact integrals.
 
 On each interval [t_k, t_k + h] the acceleration is the quadratic through its values at the
 left knot, the midpoint and the right knot (q̈_k, q̈_m,k, q̈_{k+1}); q̇ and q are its exact first
@@ -12,7 +12,9 @@ h² q̈_{k+1}], the r-th time derivative is q⁽ʳ⁾(t) = h⁻ʳ · basis(s, r)
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from math import comb
+from typing import Any
 
 import numpy as np
 from numpy.polynomial import Polynomial
@@ -104,3 +106,59 @@ def sample(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, qdd_mid: np.ndarray, 
     (K = N·per_interval + 1)."""
     times = np.linspace(0.0, duration, (len(q) - 1) * per_interval + 1)
     return evaluate(q, qd, qdd, qdd_mid, duration, times)
+
+
+@dataclass(frozen=True)
+class Knots:
+    """A Hermite–Simpson motion by its knot values: uniform knots over [0, duration_s] s;
+    q/qd/qdd (N+1, n) at the knots, qdd_mid (N, n) at the interval midpoints."""
+
+    duration_s: float
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    qdd_mid: np.ndarray
+
+    @property
+    def intervals(self) -> int:
+        return len(self.q) - 1
+
+    def evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(t (K,), q, q̇, q̈ (K, n)) at times t (K,) in s."""
+        return evaluate(self.q, self.qd, self.qdd, self.qdd_mid, self.duration_s, t)
+
+    def sample(self, per_interval: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(t, q, q̇, q̈) at ``per_interval`` uniform samples per interval plus the final knot."""
+        return sample(self.q, self.qd, self.qdd, self.qdd_mid, self.duration_s, per_interval)
+
+    def law_fractions(self) -> np.ndarray:
+        """(2N+1,) time fractions of the NLP's own points, the collocation points."""
+        return collocation_fractions(self.intervals)
+
+    def quadrature(self) -> tuple[np.ndarray, np.ndarray]:
+        """(fractions, weights) of the NLP's integral: ∫₀ᵀ f dt ≈ T Σ wⱼ f(fⱼ T) over the 4N+1
+        check points (composite Simpson, step h/4)."""
+        return check_fractions(self.intervals), check_weights(self.intervals) / (12 * self.intervals)
+
+    def continuity(self) -> float:
+        """Largest mismatch of q (rad or m) or q̇ (rad/s or m/s) between each interval's end and the next knot."""
+        h = self.duration_s / self.intervals
+        data = interval_data(self.q, self.qd, self.qdd, self.qdd_mid, h)
+        ends = [np.einsum("d,kdn->kn", basis(1.0, r), data) / h**r for r in range(2)]
+        return float(max(np.abs(ends[0] - self.q[1:]).max(), np.abs(ends[1] - self.qd[1:]).max()))
+
+    def to_dict(self) -> dict:
+        return {"representation": "hermite_simpson", "q": self.q.tolist(), "qd": self.qd.tolist(),
+                "qdd": self.qdd.tolist(), "qdd_mid": self.qdd_mid.tolist()}
+
+    @classmethod
+    def resampled(cls, motion: Any, intervals: int, duration_s: float | None = None) -> Knots:
+        """``motion`` (any with ``duration_s`` and ``evaluate``) at ``intervals`` uniform
+        intervals, stretched in time to ``duration_s`` if given."""
+        T = duration_s or motion.duration_s
+        if isinstance(motion, Knots) and motion.intervals == intervals and T == motion.duration_s:
+            return motion
+        _, q, qd, qdd = motion.evaluate(np.linspace(0, motion.duration_s, 2 * intervals + 1))
+        ratio = motion.duration_s / T
+        return cls(duration_s=T, q=q[::2], qd=qd[::2] * ratio, qdd=qdd[::2] * ratio**2,
+                   qdd_mid=qdd[1::2] * ratio**2)

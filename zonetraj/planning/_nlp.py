@@ -1,0 +1,236 @@
+"""What the planner's two transcriptions share: the problem, its structure, its parameters, the
+integrand of the objective, the bounds of residual groups, and a per-thread solver cache.
+
+A transcription (:mod:`._hermite_simpson_nlp`, :mod:`._bspline_nlp`) is a :class:`PlanningNLP`
+subclass that builds its stage groups (:mod:`._stage_nlp`) for one :class:`Structure` and size,
+and maps a problem to IPOPT's bounds and initial point and IPOPT's solution back to a motion.
+
+The parameter vector w (:func:`parameters`): [w_T, w_power, w_effort (n), ρ_reg, 1/q̈_scale (n),
+ρ_out, ε]. The integrand (:func:`stage_cost`): w_power Σ(p⁺ + p⁻) with exact energy slacks, or
+w_power Σ(√((τᵢq̇ᵢ)² + ε²) − ε) for a smoothed energy without slacks; + Σ w_effort τ²
++ ρ_reg Σ(q̈/q̈_scale)² + ρ_out σ.
+"""
+
+from __future__ import annotations
+
+import abc
+import hashlib
+import os
+import threading
+import time
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from zonetraj.model.limits import Limits
+from zonetraj.model.robot import Robot
+from zonetraj.planning.objectives import Objective
+from zonetraj.planning.options import Mode
+from zonetraj.planning.zone_modes import ZoneConstraint
+from zonetraj.zones.zone import Zone
+
+# Range of a free final time, s.
+FREE_TIME_BOUNDS_S = (1e-2, 1e3)
+
+IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "max_iter": 1000,
+                 "mu_strategy": "adaptive"}
+ACCEPTED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+@dataclass(frozen=True)
+class NLPProblem:
+    """One planning NLP. Arrays: start, goal (n,); ``duration_s`` None for a free final time;
+    ``intervals`` the transcription's size (Hermite–Simpson intervals, B-spline knot spans);
+    ``guess`` any motion with ``duration_s`` and ``evaluate(t)``; ``smoothing_W`` ε (W) of a
+    smoothed energy without slacks, None for the exact energy."""
+
+    robot: Robot
+    start: np.ndarray
+    goal: np.ndarray
+    intervals: int
+    duration_s: float | None
+    limits: Limits
+    objective: Objective
+    zone_constraint: ZoneConstraint | None
+    guess: Any
+    ipopt_options: dict = field(default_factory=dict)
+    smoothing_W: float | None = None
+
+
+@dataclass(frozen=True)
+class NLPSolution:
+    """The solver's values: the ``motion``, ``tau`` (P, n) at the NLP's own points (the
+    transcription's ``law_fractions``), and its report. ``compiled`` tells whether the stage
+    functions ran as compiled C (else CasADi's VM)."""
+
+    motion: Any
+    tau: np.ndarray
+    status: str
+    success: bool
+    iterations: int
+    wall_time_s: float
+    compiled: bool
+
+
+@dataclass(frozen=True)
+class Structure:
+    """What fixes the stage functions; everything else is the size, a bound or a parameter."""
+
+    robot: Robot
+    zone_mode: Mode | None  # "inside", "outside", or None without a zone bound
+    zone: Zone | None
+    power: bool  # the objective integrates |τᵢq̇ᵢ| exactly (slack variables p⁺, p⁻)
+    smooth: bool  # the objective integrates the smoothed |τᵢq̇ᵢ| (no slacks)
+
+    @classmethod
+    def of(cls, problem: NLPProblem) -> Structure:
+        constraint = problem.zone_constraint
+        energy = problem.objective.power_weight > 0
+        return cls(robot=problem.robot, zone_mode=None if constraint is None else constraint.mode,
+                   zone=None if constraint is None else constraint.zone,
+                   power=energy and problem.smoothing_W is None, smooth=energy and problem.smoothing_W is not None)
+
+    @property
+    def slack(self) -> bool:
+        """Outside mode's zone bound is soft: one slack σ ≥ 0 per check point."""
+        return self.zone_mode == "outside"
+
+    def key(self) -> str:
+        """A digest of the structure (of the arm's dynamics and the zone's g, not their names)."""
+        parts = [self.robot.dynamics.digest, str(self.zone_mode), str(self.power), str(self.smooth)]
+        if self.zone is not None:
+            parts.append(self.zone.digest)
+        return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:20]
+
+
+def rows(sizes: list[tuple[str, int]]) -> dict[str, slice]:
+    """Consecutive row slices of the named blocks, in order."""
+    slices, start = {}, 0
+    for name, size in sizes:
+        slices[name] = slice(start, start + size)
+        start += size
+    return slices
+
+
+def parameter_count(n: int) -> int:
+    """Size of the parameter vector (module docstring)."""
+    return 2 * n + 5
+
+
+def parameters(problem: NLPProblem) -> np.ndarray:
+    """The parameter vector (module docstring) of ``problem``."""
+    p, objective = problem, problem.objective
+    acc = np.where(np.isfinite(p.limits.acceleration), p.limits.acceleration, 1.0)
+    penalty = p.zone_constraint.penalty if p.zone_constraint is not None else 0.0
+    effort = objective.effort_weights if objective.uses_effort else np.zeros_like(objective.effort_weights)
+    smoothing = p.smoothing_W if p.smoothing_W is not None else 0.0
+    return np.concatenate([[objective.time_weight, objective.power_weight], effort,
+                           [objective.regularization], 1 / acc, [penalty, smoothing]])
+
+
+def stage_cost(n: int, w: ca.SX, tau: ca.SX, qd: ca.SX, qdd: ca.SX, p_plus: ca.SX | None = None,
+               p_minus: ca.SX | None = None, sigma: ca.SX | None = None, smooth: bool = False) -> ca.SX:
+    """The integrand of the objective at one point (module docstring), in objective units per s."""
+    effort, regularization, inverse_scale = w[2:2 + n], w[2 + n], w[3 + n:3 + 2 * n]
+    penalty, smoothing = w[3 + 2 * n], w[4 + 2 * n]
+    cost = ca.dot(effort, tau**2) + regularization * ca.sumsqr(qdd * inverse_scale)
+    if p_plus is not None:
+        cost += w[1] * ca.sum1(p_plus + p_minus)
+    if smooth:
+        cost += w[1] * ca.sum1(ca.sqrt((tau * qd) ** 2 + smoothing**2) - smoothing)
+    if sigma is not None:
+        cost += penalty * sigma
+    return cost
+
+
+Blocks = list[tuple[str, int]]  # residual blocks of a stage: (kind, size)
+
+
+def duration_bounds(problem: NLPProblem) -> tuple[float, float]:
+    """Bounds of the variable T, s: the fixed duration, or FREE_TIME_BOUNDS_S."""
+    T = problem.duration_s
+    return FREE_TIME_BOUNDS_S if T is None else (T, T)
+
+
+def outside_slack(constraint: ZoneConstraint, fractions: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """(M,) the smallest feasible slack σ of ``outside`` mode at time fractions (M,), q (M, n)."""
+    lower, _ = constraint.bounds(fractions)
+    return np.maximum(lower - constraint.zone.g(q), 0)
+
+
+def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) of a group's residual rows, each (rows, M), for stages at time fractions
+    ``fractions`` (M,). Kinds: zone (the zone constraint's bounds), joint_range, velocity,
+    acceleration, effort (the limits), anything else 0 (an equality)."""
+    limits, (lo, hi) = problem.limits, problem.robot.bounds.T
+    lower, upper = [], []
+    for kind, size in blocks:
+        if kind == "zone":
+            low, high = problem.zone_constraint.bounds(fractions)
+        else:
+            low, high = {"joint_range": (lo, hi), "velocity": (-limits.velocity, limits.velocity),
+                         "acceleration": (-limits.acceleration, limits.acceleration),
+                         "effort": (-limits.effort, limits.effort)}.get(kind, (np.zeros(size), np.zeros(size)))
+            low, high = np.repeat(low[:, None], len(fractions), 1), np.repeat(high[:, None], len(fractions), 1)
+        lower.append(np.atleast_2d(low))
+        upper.append(np.atleast_2d(high))
+    return np.vstack(lower), np.vstack(upper)
+
+
+def ipopt_solver(nlp: dict, callbacks: dict, ipopt_options: dict) -> ca.Function:
+    """IPOPT on ``nlp`` with the assembled derivative ``callbacks`` and the planner's options."""
+    options = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}
+    return ca.nlpsol("zt_nlp", "ipopt", nlp, {**options, **callbacks})
+
+
+class PlanningNLP(abc.ABC):
+    """The NLP of one :class:`Structure` at one size as an IPOPT solver: a subclass's
+    ``__init__(structure, size, ipopt_options)`` sets ``solver`` and ``compiled``, and it maps
+    problems and solutions with ``bounds``, ``initial`` and ``unpack``."""
+
+    # The most recently used solvers of each thread, by transcription, structure, size, options
+    # and compile mode. Per thread: a CasADi solver's memory (IPOPT's iterates, its stats) must
+    # not be shared by concurrent calls.
+    _local = threading.local()
+    CACHE_SIZE = 32
+    solver: ca.Function
+    compiled: bool
+
+    @classmethod
+    def of(cls, structure: Structure, size: int, ipopt_options: dict) -> PlanningNLP:
+        cache = PlanningNLP._local.__dict__.setdefault("cache", OrderedDict())
+        key = (cls.__name__, structure.key(), size, repr(sorted(ipopt_options.items())),
+               os.environ.get("ZONETRAJ_NO_COMPILE"))
+        if key not in cache:
+            cache[key] = cls(structure, size, ipopt_options)
+            while len(cache) > cls.CACHE_SIZE:
+                cache.popitem(last=False)
+        cache.move_to_end(key)
+        return cache[key]
+
+    @abc.abstractmethod
+    def bounds(self, problem: NLPProblem) -> dict[str, np.ndarray]:
+        """lbx, ubx, lbg, ubg of ``problem`` in the NLP's variable and residual order."""
+
+    @abc.abstractmethod
+    def initial(self, problem: NLPProblem) -> np.ndarray:
+        """x₀ from the problem's guess."""
+
+    @abc.abstractmethod
+    def unpack(self, x: np.ndarray) -> tuple[Any, np.ndarray]:
+        """The motion of the NLP's variables x, and τ (P, n) at the NLP's own points."""
+
+    def solve(self, problem: NLPProblem) -> NLPSolution:
+        """Run IPOPT on ``problem`` from its guess; the values are the solution, or the last
+        iterate on failure (``success`` tells)."""
+        started = time.perf_counter()
+        result = self.solver(x0=self.initial(problem), p=parameters(problem), **self.bounds(problem))
+        wall = time.perf_counter() - started
+        stats = self.solver.stats()
+        motion, tau = self.unpack(np.asarray(result["x"]).ravel())
+        return NLPSolution(motion=motion, tau=tau, status=str(stats["return_status"]),
+                           success=stats["return_status"] in ACCEPTED_STATUSES, iterations=int(stats["iter_count"]),
+                           wall_time_s=wall, compiled=self.compiled)

@@ -105,3 +105,50 @@ def test_toppra_failure_reports_its_status_and_where_it_broke(rpr3, limits, monk
     with pytest.raises(SolverError, match=rf"status FailUncontrollable: no path speed at s = {grid[5]:.4g} of "
                                           r".* under the velocity \+ acceleration \+ effort limits"):
         toppra_law(rpr3, CURVED, limits)
+
+
+@pytest.fixture(scope="module")
+def tight_shoulder(rpr3):
+    """rpr3's limits with joint 1's effort cut from 20 to 7 N·m."""
+    return Limits.for_robot(rpr3, effort=[7.0, 50.0, 15.0])
+
+
+def test_toppra_rides_a_tightened_effort_limit(rpr3, limits, tight_shoulder):
+    """On CURVED the default limits leave joint 1 at 13.5 of its 20 N·m; at 7 N·m the effort
+    limit binds: the law slows down, rides it (≥ 97 %) and never exceeds it."""
+    fast = toppra_law(rpr3, CURVED, limits)
+    assert np.abs(fast.tau[:, 0]).max() > 1.5 * tight_shoulder.effort[0]  # the problem is real
+    law = toppra_law(rpr3, CURVED, tight_shoulder)
+    assert law.check(rpr3, tight_shoulder).ok
+    ratio = np.abs(law.tau[:, 0]) / tight_shoulder.effort[0]
+    assert 0.97 <= ratio.max() <= 1.0
+    assert law.duration > 1.1 * fast.duration
+    assert law.info["attempts"] <= 2  # no refinement is needed: seconds, not minutes
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.01])
+def test_a_limit_toppra_does_not_see_fails_after_bounded_work(rpr3, tight_shoulder, margin, monkeypatch):
+    """With the effort constraint lost, refining the grid and the margin cannot help: the law
+    fails with a SolverError after a bounded number of TOPPRA solves instead of hanging
+    (at margin 0 the margin once never grew and the loop never ended)."""
+    import zonetraj.laws.time_optimal as time_optimal
+
+    def without_effort(robot, limits, scale):
+        kept = real_constraints(robot, limits, scale)
+        kept.pop("effort")
+        return kept
+
+    def counted(*args, **kwargs):
+        grids.append(kwargs["gridpoints"])
+        assert len(grids) <= 35, "the refinement does not end"  # 5 margins × 7 grids of 100 … 6400
+        return real_timing(*args, **kwargs)
+
+    real_constraints, real_timing, grids = time_optimal._constraints, time_optimal.toppra_timing, []
+    monkeypatch.setattr(time_optimal, "_constraints", without_effort)
+    monkeypatch.setattr(time_optimal, "toppra_timing", counted)
+    with pytest.raises(SolverError, match=r"still exceeds a limit between gridpoints after \d+ solves .* effort "
+                                          r"limits.*relax that limit") as failure:
+        toppra_law(rpr3, CURVED, tight_shoulder, margin=margin)
+    assert failure.value.solver == "toppra" and failure.value.violated == "effort limits"
+    assert failure.value.iterations == len(grids)
+    assert max(grids) <= 6400 and sum(grids) <= 5 * 2 * 6400

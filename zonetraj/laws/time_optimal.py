@@ -12,7 +12,11 @@ constraints at the gridpoints only and overshoots between them (up to ~0.8 % in 
 checked against the true limits, and if it still exceeds one the grid is doubled (up to
 MAX_GRIDPOINTS). On fine grids TOPPRA's path acceleration chatters between neighbouring
 intervals, so a law can keep a last percent of overshoot however fine the grid: then the margin
-is doubled (up to MAX_MARGIN) and the grid starts again; ``law.info["margin"]`` records the one used.
+is doubled (from at least DEFAULT_MARGIN, up to MAX_MARGIN) and the grid starts again;
+``law.info["margin"]`` records the one used. The refinement is finite — at most 5 margins, each
+with the grid doubled until it would pass MAX_GRIDPOINTS (from the default grid and margin: 28
+TOPPRA solves, 50,800 gridpoints in all) — and a law that still exceeds a limit after it is a
+SolverError.
 """
 
 from __future__ import annotations
@@ -216,34 +220,46 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
 
     Raises:
         InputError: bad path or options, or the path cannot be interpolated inside the zone.
-        SolverError: TOPPRA infeasible (which limit, where), or the limits still exceeded
-            between gridpoints at MAX_GRIDPOINTS.
+        SolverError: TOPPRA infeasible (which limit, where), or a limit still exceeded between
+            gridpoints when the refinement (module docstring) is used up.
     """
     check_sample_period(dt)
     joint_path = interpolate_path(robot, path, zone)
-    n_grid, used_margin = gridpoints, margin
-    while True:
-        timing = toppra_timing(robot, joint_path, limits, gridpoints=n_grid, margin=used_margin)
-        law = MotionLaw.from_samples(robot, *timing.sample(dt), method="toppra", limits=limits, zone=zone,
-                                     info={"gridpoints": len(timing.s), "margin": used_margin,
-                                           "knots_inserted": joint_path.inserted,
-                                           "waypoint_distance": joint_path.waypoint_distance(path),
-                                           "unrounded_duration": timing.duration})
-        report = law.check(robot, limits, zone)
-        over = [f for f in report.findings if f.name in KINEMATIC_AND_EFFORT and not f.ok]
-        if not over:
-            _raise_on_geometry(report)
-            return law
-        if 2 * len(timing.s) <= MAX_GRIDPOINTS:
+    solves = total_gridpoints = 0
+    for used_margin in refinement_margins(margin):
+        n_grid = gridpoints
+        while True:
+            timing = toppra_timing(robot, joint_path, limits, gridpoints=n_grid, margin=used_margin)
+            solves, total_gridpoints = solves + 1, total_gridpoints + len(timing.s)
+            law = MotionLaw.from_samples(robot, *timing.sample(dt), method="toppra", limits=limits, zone=zone,
+                                         info={"gridpoints": len(timing.s), "margin": used_margin,
+                                               "attempts": solves, "knots_inserted": joint_path.inserted,
+                                               "waypoint_distance": joint_path.waypoint_distance(path),
+                                               "unrounded_duration": timing.duration})
+            report = law.check(robot, limits, zone)
+            over = [f for f in report.findings if f.name in KINEMATIC_AND_EFFORT and not f.ok]
+            if not over:
+                _raise_on_geometry(report)
+                return law
             n_grid = 2 * len(timing.s)
-        elif 2 * used_margin <= MAX_MARGIN:
-            # TOPPRA's path acceleration chatters on fine grids, so refining alone may never
-            # clear the last percent between gridpoints: shrink the limits it sees instead.
-            n_grid, used_margin = gridpoints, 2 * used_margin
-        else:
-            raise SolverError(f"TOPPRA's law exceeds a limit between gridpoints even with {len(timing.s)} "
-                              f"gridpoints and a margin of {used_margin:g}: {over[0].line()}", solver="toppra",
-                              violated=over[0].name)
+            if n_grid > MAX_GRIDPOINTS:
+                break
+    raise SolverError(f"TOPPRA's law still exceeds a limit between gridpoints after {solves} solves "
+                      f"({total_gridpoints} gridpoints in all, up to {len(timing.s)} per solve, margins up to "
+                      f"{used_margin:g}): {over[0].line()}; smooth the path or relax that limit", solver="toppra",
+                      iterations=solves, violated=over[0].name)
+
+
+def refinement_margins(margin: float) -> list[float]:
+    """The margins :func:`toppra_law` tries in turn: ``margin``, then doubled, from at least
+    DEFAULT_MARGIN (so that a margin of 0 also grows), while ≤ MAX_MARGIN. TOPPRA's path
+    acceleration chatters on fine grids, so refining alone may never clear the last percent of
+    overshoot between gridpoints: shrinking the limits it sees does."""
+    margins, larger = [margin], max(2 * margin, DEFAULT_MARGIN)
+    while larger <= MAX_MARGIN:
+        margins.append(larger)
+        larger *= 2
+    return margins
 
 
 def _raise_on_geometry(report: LawCheck) -> None:

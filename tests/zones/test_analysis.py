@@ -11,7 +11,7 @@ import pytest
 from zonetraj._core.files import save_png
 from zonetraj.errors import InputError, ModelError
 from zonetraj.model import load_robot
-from zonetraj.zones import (COMBINATIONS, DEFAULT_ALPHA, ElementReport, ZoneAnalysis, analyze, build_zone,
+from zonetraj.zones import (COMBINATIONS, ElementReport, Zone, ZoneAnalysis, ZoneTerm, analyze, build_zone,
                             element_extrema, element_unit, list_elements, load_zone, load_zone_analysis)
 from zonetraj.zones._derivatives import ElementDerivatives
 import zonetraj.zones.analysis as analysis_module
@@ -22,7 +22,7 @@ GRID = 61
 
 @pytest.fixture(scope="module")
 def rpr3_analyses(rpr3):
-    alphas = {"union": DEFAULT_ALPHA, "score": 0.3, "intersection": 0.9}  # nonempty on rpr3
+    alphas = {"union": 0.1, "score": 0.3, "intersection": 0.9}  # nonempty on rpr3
     return {c: analyze(rpr3, combine=c, alpha=alphas[c], grid=GRID) for c in COMBINATIONS}
 
 
@@ -62,6 +62,31 @@ def test_zones_nest_intersection_in_score_in_union(rpr3):
     assert masks["intersection"].any()
     assert not (masks["intersection"] & ~masks["score"]).any()
     assert not (masks["score"] & ~masks["union"]).any()
+
+
+@pytest.mark.parametrize("combine", COMBINATIONS)
+def test_a_point_whose_score_is_alpha_is_inside(combine):
+    """The zone is score ≤ α, boundary included. Elements e = (q1, q2) with moduli ranges [0, 2]
+    and [0, 4] have n = (|q1|/2, |q2|/4), exactly (0.5, 0.5) at q = (1, 2) for every combination."""
+    q = ca.SX.sym("q", 2)
+    zone = Zone(alpha=0.5, combine=combine, joints=[0, 1], fraction=1.0, n=2,
+                terms=[ZoneTerm("e1", 0.0, 2.0), ZoneTerm("e2", 0.0, 4.0)],
+                elements_function=ca.Function("elements", [q], [q]))
+    boundary = np.array([[1.0, 2.0], [-1.0, -2.0]])
+    assert np.array_equal(zone.score(boundary), [0.5, 0.5])
+    assert zone.contains(boundary).all()
+    beyond = np.nextafter(boundary, 2 * boundary)  # one unit in the last place further out
+    assert (zone.score(beyond) > 0.5).all() and not zone.contains(beyond).any()
+
+
+def test_at_alpha_1_the_zone_is_the_whole_box(rpr3):
+    """Every normalized modulus lies in [0, 1] on the box, so at α = 1 every grid point is inside;
+    with ``intersection`` a grid line (an element at its maximum on the box edge) scores exactly 1."""
+    for combine in COMBINATIONS:
+        zone = analyze(rpr3, alpha=1.0, combine=combine, grid=GRID).zone
+        assert zone.grid.mask.all() and zone.fraction == 1.0, combine
+        if combine == "intersection":
+            assert (zone.score(_grid_configurations(rpr3, zone)) == 1.0).any()  # the boundary is on the grid
 
 
 def test_q1_does_not_change_membership(rpr3, rpr3_analyses):

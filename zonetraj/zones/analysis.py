@@ -82,10 +82,9 @@ def build_zone(robot: Robot, elements: list[Element], reports: list[ElementRepor
     zone = Zone(alpha=alpha, combine=combine, joints=joints, fraction=0.0, terms=terms, n=robot.n,
                 elements_function=function)
     q, zone_grid, local = _zone_points(robot, joints, grid)
-    score = zone.score(q)
-    inside = score <= alpha
+    inside = zone.contains(q)
     if not inside.any():
-        smallest = float(score.min())
+        smallest = float(zone.score(q).min())
         other = "" if combine == "union" else ", or --combine union"
         raise InputError(f"the zone is empty: with combine={combine!r} the smallest combined normalized modulus "
                          f"is {smallest:.3g} > alpha = {alpha:g}; use --alpha {math.ceil(smallest * 100) / 100:g} "

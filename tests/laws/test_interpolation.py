@@ -9,8 +9,7 @@ from scipy.interpolate import CubicSpline
 
 from tests.laws.ellipse_zone import CURVED, EllipseZone
 from zonetraj.errors import InputError
-from zonetraj.laws.checks import RANGE_ATOL
-from zonetraj.laws.interpolation import MIN_SPACING_FRACTION, interpolate_path
+from zonetraj.laws.interpolation import interpolate_path
 
 
 def edge_path():
@@ -28,7 +27,7 @@ def test_plain_spline_overshoots_but_refined_path_stays_in_the_ranges(rpr3):
     joint_path = interpolate_path(rpr3, path)
     assert joint_path.inserted > 0
     q = joint_path(np.linspace(0, joint_path.length, 200001))
-    assert q[:, 1].max() <= 0.5 + RANGE_ATOL
+    assert q[:, 1].max() <= 0.5 + 1e-6  # the joint-range tolerance of the law check (laws.md)
     assert np.allclose(joint_path(joint_path.s_knots[[0, -1]]), path[[0, -1]])
 
 
@@ -65,8 +64,8 @@ def test_dense_waypoints_are_thinned_and_the_path_still_passes_near_them(rpr3):
     s = np.linspace(0, 1, 5001) ** 3  # clustered at the start, like a planner's rest-to-rest samples
     dense = np.column_stack([0.5 + 2 * s, 0.2 * np.sin(np.pi * s), np.cos(np.pi * s)])
     joint_path = interpolate_path(rpr3, dense)
-    assert len(joint_path.knots) <= 1 / MIN_SPACING_FRACTION + 2
-    assert np.min(np.diff(joint_path.s_knots)) >= MIN_SPACING_FRACTION * joint_path.length * 0.999
+    assert len(joint_path.knots) <= 1 / 0.01 + 2  # kept waypoints are ≥ 1 % of the length apart (laws.md)
+    assert np.min(np.diff(joint_path.s_knots)) >= 0.01 * joint_path.length * 0.999
     assert np.array_equal(joint_path.knots[[0, -1]], dense[[0, -1]])
     assert 0 < joint_path.waypoint_distance(dense) < 1e-3
     assert interpolate_path(rpr3, CURVED).waypoint_distance(CURVED) < 1e-12  # nothing dropped: through every one

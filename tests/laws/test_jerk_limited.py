@@ -7,7 +7,7 @@ import pytest
 
 from tests.laws.ellipse_zone import CURVED, EllipseZone
 from zonetraj.errors import InputError, SolverError
-from zonetraj.laws import DEFAULT_DEVIATION_TOLERANCE, ruckig_law, toppra_law
+from zonetraj.laws import ruckig_law, toppra_law
 from zonetraj.laws.interpolation import interpolate_path
 from zonetraj.laws.jerk_limited import reference_limits, smoothest_path
 from zonetraj.model import Limits
@@ -34,7 +34,7 @@ def test_ruckig_law_starts_and_ends_at_rest_on_the_path_ends(ruckig_curved):
 def test_ruckig_reports_its_true_deviation_and_is_slower_than_toppra(rpr3, limits, ruckig_curved):
     joint_path = interpolate_path(rpr3, CURVED, EllipseZone())
     assert ruckig_curved.info["max_deviation"] == pytest.approx(joint_path.deviation(ruckig_curved.q).max())
-    assert ruckig_curved.info["max_deviation"] <= DEFAULT_DEVIATION_TOLERANCE
+    assert ruckig_curved.info["max_deviation"] <= 1e-3  # the default tolerance (laws.md)
     assert ruckig_curved.duration > toppra_law(rpr3, CURVED, limits).duration
 
 

@@ -16,7 +16,6 @@ import pytest
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model import Limits
 from zonetraj.planning import MODES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions, plan
-from zonetraj.planning.planner import DENSE_TOLERANCE
 
 PAIR_A = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
 PAIR_B = (np.array([0.0, -0.2, -1.0]), np.array([3.0, -0.2, 1.0]))
@@ -80,7 +79,8 @@ def test_outside_plan_crosses_a_separating_band_only_briefly(plans):
 @pytest.mark.parametrize("key", [(p, m) for p in PAIRS for m in MODES])
 def test_limits_hold_at_the_points_and_in_between(rpr3, plans, key):
     """Joint range, velocity, acceleration exactly (Bernstein bounds) at 40 samples per interval;
-    effort within DENSE_TOLERANCE of the limit between points, and 1e-6 at the points."""
+    effort within 2 % of the limit between points (the planner's promise, planning.md), and
+    1e-6 at the points."""
     result = plans[key]
     limits = Limits.for_robot(rpr3)
     _, q, qd, qdd = result.knots.sample(40)
@@ -90,7 +90,7 @@ def test_limits_hold_at_the_points_and_in_between(rpr3, plans, key):
     assert np.all(np.abs(qd) <= limits.velocity * (1 + 1e-7))
     assert np.all(np.abs(qdd) <= limits.acceleration * (1 + 1e-7))
     assert np.all(np.abs(result.time_law.tau) <= limits.effort * (1 + 1e-6))
-    assert np.all(np.abs(tau) <= limits.effort * (1 + DENSE_TOLERANCE))
+    assert np.all(np.abs(tau) <= limits.effort * 1.02)
 
 
 @pytest.mark.parametrize("pair", sorted(PAIRS))

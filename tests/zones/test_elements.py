@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from zonetraj.model import RPR3Parameters
-from zonetraj.model.paper import AGREEMENT_TOLERANCE, PRINTED_ELEMENTS
+from zonetraj.model.paper import PRINTED_ELEMENTS
 from zonetraj.zones import element_unit, find_element, list_elements
 from zonetraj.zones._derivatives import ElementDerivatives, TraceDerivatives
 
@@ -44,7 +44,7 @@ def test_rpr3_elements_are_the_papers_closed_forms(rpr3):
     for printed in PRINTED_ELEMENTS:
         closed = printed.corrected or printed.printed
         np.testing.assert_allclose(_values(find_element(elements, printed.name), dyn, q),
-                                   closed(q[:, 1], q[:, 2], RPR3Parameters()), atol=AGREEMENT_TOLERANCE,
+                                   closed(q[:, 1], q[:, 2], RPR3Parameters()), atol=1e-7,  # ≫ the 1e-9 stand-in inertia
                                    err_msg=printed.name)
 
 

@@ -8,6 +8,8 @@ import pytest
 from scipy.optimize import minimize
 
 from zonetraj._core.compiled import NumericFunction
+from zonetraj.model import RPR3Parameters
+from zonetraj.model.arms import POINT_MASS_INERTIA
 from zonetraj.zones import element_extrema, list_elements, moduli
 from zonetraj.zones._derivatives import ElementDerivatives
 from zonetraj.zones._newton import MAXIMUM, MINIMUM
@@ -156,9 +158,13 @@ def test_rpr3_extremal_sets_are_lines_and_curves(rpr3):
     points = s21.abs_argmin_points
     assert len(points) >= 10
     np.testing.assert_allclose(points[:, 1], -(0.5 + 0.5 * np.cos(points[:, 2])) / 4, atol=1e-9)
-    m11 = found["m11"]
-    assert m11.max == pytest.approx(3.2503 + 1e-9, abs=1e-8)  # at q2 = l2, q3 = 0 (a box edge)
-    np.testing.assert_allclose(m11.argmax_points[0, 1:], [0.5, 0.0], atol=1e-9)
+    m11 = found["m11"]  # the inertia about the vertical axis: largest with the slide out, q3 = 0 (a box edge)
+    p = RPR3Parameters()
+    q2 = p.l2  # the slide fully out (its range is ±l2)
+    rho = q2 + p.l2 + p.l3  # the point mass's distance from the axis
+    thin_cylinder, rod, point_mass = p.m1 * p.r1 ** 2, p.m2 * ((2 * p.l2) ** 2 / 12 + q2 ** 2), p.m3 * rho ** 2
+    assert m11.max == pytest.approx(thin_cylinder + rod + point_mass + POINT_MASS_INERTIA, rel=1e-12)
+    np.testing.assert_allclose(m11.argmax_points[0, 1:], [q2, 0.0], atol=1e-9)
 
 
 def test_zero_set_found_even_when_no_start_sees_the_sign_change():

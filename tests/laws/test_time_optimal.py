@@ -141,6 +141,7 @@ def test_a_limit_toppra_does_not_see_fails_after_bounded_work(rpr3, tight_should
     def counted(*args, **kwargs):
         grids.append(kwargs["gridpoints"])
         assert len(grids) <= 35, "the refinement does not end"  # 5 margins × 7 grids of 100 … 6400
+        assert grids[-1] <= 6400, "the grid grows past MAX_GRIDPOINTS"
         return real_timing(*args, **kwargs)
 
     real_constraints, real_timing, grids = time_optimal._constraints, time_optimal.toppra_timing, []
@@ -151,4 +152,4 @@ def test_a_limit_toppra_does_not_see_fails_after_bounded_work(rpr3, tight_should
         toppra_law(rpr3, CURVED, tight_shoulder, margin=margin)
     assert failure.value.solver == "toppra" and failure.value.violated == "effort limits"
     assert failure.value.iterations == len(grids)
-    assert max(grids) <= 6400 and sum(grids) <= 5 * 2 * 6400
+    assert sum(grids) <= 5 * 2 * 6400

@@ -111,6 +111,21 @@ def test_unparseable_file_and_missing_file(tmp_path):
         load_robot(tmp_path / "nothing.xml")
 
 
+def test_summary_columns_fit_long_names(tmp_path):
+    body = ('<body name="upper_arm_link_of_the_robot"><joint name="shoulder_pan_joint" range="-1 1"/><geom size="0.1"/>'
+            '<body name="b"><joint name="j" type="slide" range="-1 1"/><geom size="0.1"/></body></body>')
+    lines = load_robot(write(tmp_path, body)).summary().splitlines()
+    joint_header, link_header = (next(line for line in lines if line.split()[0] == word) for word in ("joint", "link"))
+    rows = {line.split()[0]: line for line in lines[1:]}
+    for name, kind in (("shoulder_pan_joint", "hinge"), ("j", "slide")):
+        assert rows[name].index(kind) == joint_header.index("type")  # one column, whatever the name's length
+    assert rows["shoulder_pan_joint"].split()[:2] == ["shoulder_pan_joint", "hinge"]
+    mass_end = link_header.index("mass kg") + len("mass kg")
+    for name in ("upper_arm_link_of_the_robot", "b"):
+        mass = rows[name].split()[1]
+        assert rows[name].index(mass, 2 + len(name)) + len(mass) == mass_end  # right-aligned under its header
+
+
 def test_pseudo_inertia_of_point_mass_is_m_r_rt(rpr3):
     """H = ∫ r rᵀ dm; for the (almost) point mass of link 3 that is m [c;1][c;1]ᵀ."""
     link = rpr3.links[2]

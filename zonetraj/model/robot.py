@@ -134,14 +134,16 @@ class Robot(PicklesWithoutCaches):
     def summary(self) -> str:
         """A human-readable table of the joints, limits and link inertias."""
         lines = [f"robot {self.name!r}: {self.n} joints, model {self.path} (sha256 {self.model_hash[:12]})"]
-        lines.append(f"  {'joint':<12}{'type':<7}{'range':>24}{'effort limit':>15}")
+        # Name columns as wide as the longest name, plus a gap: long MJCF names stay readable.
+        width = max(len(name) for name in ["joint", "link", *self.joint_names, *(link.name for link in self.links)]) + 2
+        lines.append(f"  {'joint':<{width}}{'type':<7}{'range':>24}{'effort limit':>15}")
         for j, limit in zip(self.joints, self.effort_limits):
             rng = f"[{j.range[0]:+.4f}, {j.range[1]:+.4f}]"
-            lines.append(f"  {j.name:<12}{j.type:<7}{rng:>24}{limit:>15.4g}")
-        lines.append(f"  {'link':<12}{'mass kg':>9}{'com (body frame) m':>30}")
+            lines.append(f"  {j.name:<{width}}{j.type:<7}{rng:>24}{limit:>15.4g}")
+        lines.append(f"  {'link':<{width}}{'mass kg':>9}{'com (body frame) m':>30}")
         for link in self.links:
             com = np.array2string(link.com, precision=4, suppress_small=True)
-            lines.append(f"  {link.name:<12}{link.mass:>9.4g}{com:>30}")
+            lines.append(f"  {link.name:<{width}}{link.mass:>9.4g}{com:>30}")
         return "\n".join(lines)
 
 

@@ -13,6 +13,10 @@ from zonetraj.model import load_robot
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, ZoneAnalysis, analyze
 
 UNSELECTIVE_FRACTION = 0.95  # a zone this large is worth a note: it hardly constrains a path
+# The note's examples, as measured on skew5 (docs/zones.md): its union covers 99.65 % at α = 0.1
+# and 50 % at a tenth of it; the mean score at α = 0.3 covers 20 %.
+SMALLER_ALPHA_FACTOR = 0.1
+SCORE_EXAMPLE_ALPHA = 0.3
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -50,8 +54,11 @@ def summary(analysis: ZoneAnalysis) -> str:
     lines = [analysis.summary()]
     zone = analysis.zone
     if zone.fraction >= UNSELECTIVE_FRACTION:
+        tries = [f"a smaller level (e.g. --alpha {zone.alpha * SMALLER_ALPHA_FACTOR:g}, a tenth of {zone.alpha:g})"]
+        if zone.combine != "score":
+            tries.append(f"the elements' mean score (e.g. --combine score --alpha {SCORE_EXAMPLE_ALPHA:g})")
         lines.append(f"note: the zone covers almost the whole workspace, so it will hardly constrain a path; with "
-                     f"{len(zone.terms)} elements try a smaller --alpha or --combine score (e.g. --alpha 0.3)")
+                     f"{len(zone.terms)} elements try {' or '.join(tries)}")
     return "\n".join(lines)
 
 

@@ -4,9 +4,9 @@
 
 Shows the last stages of the pipeline: a plan's path retimed into motion laws a controller can
 run. For two minimum-time plans of the planner (``free`` and ``inside`` the zone), the NLP's own
-duration is compared with TOPPRA (time-optimal on the plan's path, margin 0 and the default 1 %)
-and Ruckig (jerk-limited, following the path) under the default limits; each law is checked
-and drawn to DIR/<plan>_<method>.png (default DIR: out/compare_timing). About 10 s.
+duration is compared with TOPPRA (time-optimal on the plan's smoothed path, margin 0 and the
+default 1 %) and Ruckig (jerk-limited, following the path) under the default limits; each law
+is checked and drawn to DIR/<plan>_<method>.png (default DIR: out/compare_timing). About 10 s.
 """
 
 from __future__ import annotations

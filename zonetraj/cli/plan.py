@@ -45,7 +45,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", required=True, type=Path, help="output directory")
     # The plan's path timed for a controller: DIR/law.csv + law.json + law.png.
     parser.add_argument("--timing", choices=TIMINGS,
-                        help="also write the motion law at 1 ms: toppra (time-optimal on the path), "
+                        help="also write the motion law at 1 ms: toppra (time-optimal on the smoothed path), "
                              "ruckig (jerk-limited) or nlp (the planner's own time law)")
     add_ruckig_tolerance(parser)
     parser.set_defaults(handler=handle)

@@ -209,7 +209,9 @@ KINEMATIC_AND_EFFORT = ("velocity limits", "acceleration limits", "effort limits
 
 def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
                gridpoints: int = DEFAULT_GRIDPOINTS, margin: float = DEFAULT_MARGIN) -> MotionLaw:
-    """The time-optimal motion law along the waypoints ``path`` (K, n), rest to rest.
+    """The time-optimal motion law along the waypoints ``path`` (K, n), rest to rest: optimal on the
+    interpolated path, which drops waypoints closer than 1 % of its length (docs/laws.md), so it
+    may pass a dropped waypoint at ``law.info["waypoint_distance"]`` (rad and m mixed).
 
     Args:
         limits: velocity, acceleration and effort limits (jerk is not limited by TOPPRA).

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj.errors import InputError
 from zonetraj.laws import plan_law, ruckig_law, toppra_law
 from zonetraj.model import Limits
@@ -39,6 +40,22 @@ def test_toppra_duration_equals_the_nlp_minimum_time_within_2_percent(rpr3, rpr3
     report = law.check(rpr3, limits)
     assert report.ok, report.summary()
     assert law.info["unrounded_duration"] == pytest.approx(min_time_plan.duration_s, rel=0.02)
+
+
+def test_the_timing_table_of_laws_md_is_what_these_plans_give(rpr3, rpr3_zone, min_time_plan):
+    """The plans and laws of scripts/examples/compare_timing.py: its endpoints are ENDPOINTS."""
+    limits, mode = Limits.for_robot(rpr3), min_time_plan.mode
+    zone = rpr3_zone if mode == "inside" else None
+    line = next(row for row in markdown_table("docs/laws.md", "| plan | NLP s |") if row["plan"].startswith(mode))
+    start, goal = (np.array([float(x.replace("−", "-")) for x in numbers(end)]) for end in line["plan"].split("→"))
+    assert np.array_equal(start, ENDPOINTS[mode][0]) and np.array_equal(goal, ENDPOINTS[mode][1])
+    exact, default = (toppra_law(rpr3, min_time_plan.path, limits, zone=zone, margin=m) for m in (0.0, 0.01))
+    jerk_limited = ruckig_law(rpr3, min_time_plan.path, limits, zone=zone)
+    for title, value in (("NLP s", min_time_plan.duration_s), ("TOPPRA margin 0, s", exact.info["unrounded_duration"]),
+                         ("TOPPRA margin 1 %, s", default.info["unrounded_duration"]),
+                         ("Ruckig s", jerk_limited.duration),
+                         ("Ruckig max deviation", jerk_limited.info["max_deviation"])):
+        assert_as_printed(value, numbers(line[title])[0], f"{mode} {title}")
 
 
 def test_laws_of_inside_plans_stay_inside_the_zone(rpr3, rpr3_zone, inside_plan):

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import re
 
 import casadi as ca
 import numpy as np
 import pytest
 
+from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj._core.files import save_png
 from zonetraj.errors import InputError, ModelError
 from zonetraj.model import load_robot
@@ -213,6 +215,22 @@ def test_empty_zone_suggests_a_larger_alpha(rpr3):
         analyze(rpr3, combine="intersection", alpha=0.05, grid=GRID)
     suggested = float(error.value.args[0].split("--alpha ")[1].split()[0])
     assert analyze(rpr3, combine="intersection", alpha=suggested, grid=GRID).zone.fraction > 0
+
+
+def test_the_rpr3_table_of_zones_md_is_what_analyze_gives(rpr3):
+    for line in markdown_table("docs/zones.md", "| zone | fraction of the workspace |"):
+        combine, alpha = line["zone"].split(",")[0], float(numbers(line["zone"])[0])
+        measured = line["fraction of the workspace"]
+        if measured.startswith("empty"):  # "empty: the smallest … is 0.707, "use --alpha 0.71 or larger""
+            smallest, suggested = numbers(measured)
+            with pytest.raises(InputError, match=rf"is (\S+) > alpha = {alpha:g}; use --alpha {suggested} or") as error:
+                analyze(rpr3, alpha=alpha, combine=combine)
+            assert_as_printed(float(re.search(r"is (\S+) >", str(error.value))[1]), smallest, line["zone"])
+            continue
+        printed = numbers(measured)  # "40.01 % (grid 101), 39.87 % (grid 201)" or "23.42 %" (the default grid)
+        for fraction, grid in zip(printed[::2], [int(g) for g in printed[1::2]] or [101]):
+            zone = analyze(rpr3, alpha=alpha, combine=combine, grid=grid).zone
+            assert_as_printed(100 * zone.fraction, fraction, f"{line['zone']}, grid {grid}")
 
 
 def test_zone_of_the_planar_arm(planar2r):

@@ -10,6 +10,7 @@ from tests.laws.ellipse_zone import CURVED, EllipseZone
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import MotionLaw, toppra_law, toppra_timing
 from zonetraj.laws.interpolation import interpolate_path
+import zonetraj.laws.time_optimal as time_optimal
 from zonetraj.laws.time_optimal import BatchedJointTorqueConstraint
 from zonetraj.model import Limits
 
@@ -131,8 +132,6 @@ def test_a_limit_toppra_does_not_see_fails_after_bounded_work(rpr3, tight_should
     """With the effort constraint lost, refining the grid and the margin cannot help: the law
     fails with a SolverError after a bounded number of TOPPRA solves instead of hanging
     (at margin 0 the margin once never grew and the loop never ended)."""
-    import zonetraj.laws.time_optimal as time_optimal
-
     def without_effort(robot, limits, scale):
         kept = real_constraints(robot, limits, scale)
         kept.pop("effort")

@@ -8,8 +8,7 @@ import toppra
 
 from tests.laws.ellipse_zone import CURVED, EllipseZone
 from zonetraj.errors import InputError, SolverError
-from zonetraj.laws import MotionLaw, toppra_law, toppra_timing
-from zonetraj.laws import time_optimal
+from zonetraj.laws import MotionLaw, time_optimal, toppra_law, toppra_timing
 from zonetraj.laws.interpolation import interpolate_path
 from zonetraj.laws.time_optimal import BatchedJointTorqueConstraint
 from zonetraj.model import Limits

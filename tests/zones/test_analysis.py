@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import json
+import re
 
 import casadi as ca
 import numpy as np
 import pytest
 
+from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj._core.files import save_png
 from zonetraj.errors import InputError, ModelError
 from zonetraj.model import load_robot
-from zonetraj.zones import (COMBINATIONS, DEFAULT_ALPHA, ElementReport, ZoneAnalysis, analyze, build_zone,
+from zonetraj.zones import (COMBINATIONS, ElementReport, Zone, ZoneAnalysis, ZoneTerm, analyze, build_zone,
                             element_extrema, element_unit, list_elements, load_zone, load_zone_analysis)
 from zonetraj.zones._derivatives import ElementDerivatives
 import zonetraj.zones.analysis as analysis_module
@@ -22,7 +24,7 @@ GRID = 61
 
 @pytest.fixture(scope="module")
 def rpr3_analyses(rpr3):
-    alphas = {"union": DEFAULT_ALPHA, "score": 0.3, "intersection": 0.9}  # nonempty on rpr3
+    alphas = {"union": 0.1, "score": 0.3, "intersection": 0.9}  # nonempty on rpr3
     return {c: analyze(rpr3, combine=c, alpha=alphas[c], grid=GRID) for c in COMBINATIONS}
 
 
@@ -62,6 +64,31 @@ def test_zones_nest_intersection_in_score_in_union(rpr3):
     assert masks["intersection"].any()
     assert not (masks["intersection"] & ~masks["score"]).any()
     assert not (masks["score"] & ~masks["union"]).any()
+
+
+@pytest.mark.parametrize("combine", COMBINATIONS)
+def test_a_point_whose_score_is_alpha_is_inside(combine):
+    """The zone is score ≤ α, boundary included. Elements e = (q1, q2) with moduli ranges [0, 2]
+    and [0, 4] have n = (|q1|/2, |q2|/4), exactly (0.5, 0.5) at q = (1, 2) for every combination."""
+    q = ca.SX.sym("q", 2)
+    zone = Zone(alpha=0.5, combine=combine, joints=[0, 1], fraction=1.0, n=2,
+                terms=[ZoneTerm("e1", 0.0, 2.0), ZoneTerm("e2", 0.0, 4.0)],
+                elements_function=ca.Function("elements", [q], [q]))
+    boundary = np.array([[1.0, 2.0], [-1.0, -2.0]])
+    assert np.array_equal(zone.score(boundary), [0.5, 0.5])
+    assert zone.contains(boundary).all()
+    beyond = np.nextafter(boundary, 2 * boundary)  # one unit in the last place further out
+    assert (zone.score(beyond) > 0.5).all() and not zone.contains(beyond).any()
+
+
+def test_at_alpha_1_the_zone_is_the_whole_box(rpr3):
+    """Every normalized modulus lies in [0, 1] on the box, so at α = 1 every grid point is inside;
+    with ``intersection`` a grid line (an element at its maximum on the box edge) scores exactly 1."""
+    for combine in COMBINATIONS:
+        zone = analyze(rpr3, alpha=1.0, combine=combine, grid=GRID).zone
+        assert zone.grid.mask.all() and zone.fraction == 1.0, combine
+        if combine == "intersection":
+            assert (zone.score(_grid_configurations(rpr3, zone)) == 1.0).any()  # the boundary is on the grid
 
 
 def test_q1_does_not_change_membership(rpr3, rpr3_analyses):
@@ -188,6 +215,22 @@ def test_empty_zone_suggests_a_larger_alpha(rpr3):
         analyze(rpr3, combine="intersection", alpha=0.05, grid=GRID)
     suggested = float(error.value.args[0].split("--alpha ")[1].split()[0])
     assert analyze(rpr3, combine="intersection", alpha=suggested, grid=GRID).zone.fraction > 0
+
+
+def test_the_rpr3_table_of_zones_md_is_what_analyze_gives(rpr3):
+    for line in markdown_table("docs/zones.md", "| zone | fraction of the workspace |"):
+        combine, alpha = line["zone"].split(",")[0], float(numbers(line["zone"])[0])
+        measured = line["fraction of the workspace"]
+        if measured.startswith("empty"):  # "empty: the smallest … is 0.707, "use --alpha 0.71 or larger""
+            smallest, suggested = numbers(measured)
+            with pytest.raises(InputError, match=rf"is (\S+) > alpha = {alpha:g}; use --alpha {suggested} or") as error:
+                analyze(rpr3, alpha=alpha, combine=combine)
+            assert_as_printed(float(re.search(r"is (\S+) >", str(error.value))[1]), smallest, line["zone"])
+            continue
+        printed = numbers(measured)  # "40.01 % (grid 101), 39.87 % (grid 201)" or "23.42 %" (the default grid)
+        for fraction, grid in zip(printed[::2], [int(g) for g in printed[1::2]] or [101]):
+            zone = analyze(rpr3, alpha=alpha, combine=combine, grid=grid).zone
+            assert_as_printed(100 * zone.fraction, fraction, f"{line['zone']}, grid {grid}")
 
 
 def test_zone_of_the_planar_arm(planar2r):

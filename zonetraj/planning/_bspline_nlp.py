@@ -1,17 +1,21 @@
-"""The planner's NLP on a B-spline motion with inline inverse dynamics, solved by IPOPT.
+"""The planner's NLP on a B-spline motion, solved by IPOPT.
 
 The motion is a clamped B-spline (:mod:`zonetraj.planning.bspline`) of degree p with K control
-points per joint. Decision variables: the control points; per check point the energy slacks
-p⁺, p⁻ (exact energy) and outside mode's zone slack σ; and T. There are no τ variables and no
-dynamics constraints: at every check point τ = inverse(q, q̇, q̈) is evaluated inside the
-constraints and the objective.
+points per joint. Decision variables: the control points; per check point τ, the energy slacks
+p⁺, p⁻ (exact energy) and outside mode's zone slack σ; and T.
 
 Constraints: rest to rest between the endpoints by fixing c₀ = c₁ = start and
 c_{K−2} = c_{K−1} = goal; the joint ranges on the control points and the velocity and
 acceleration limits on the control points of q̇ and q̈ (the convex-hull property makes them
-hold over the whole motion); at the 2(K−p)+1 check points (span ends and midpoints) the effort
-limits on τ, τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ for the exact energy, and the zone bound. The objective is
-w_T·T + ∫ L dt by composite Simpson over the check points, span by span.
+hold over the whole motion); at the 2(K−p)+1 check points (span ends and midpoints)
+τ = inverse(q, q̇, q̈), the effort limits on τ (variable bounds), τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ for the exact
+energy, and the zone bound. The objective is w_T·T + ∫ L dt by composite Simpson over the
+check points, span by span.
+
+Why τ variables: with τ evaluated inline instead, in the effort bounds, the energy residuals
+and the objective, the inverse dynamics' derivatives enter each use: chain7's point Hessian
+took 176 k instructions against 77 k, and a chain7 energy plan (40 spans) 3.4 s against 1.0 s;
+on rpr3 the two forms cost the same time (docs/planning.md).
 
 As for Hermite–Simpson (:mod:`._hermite_simpson_nlp`), the NLP is small stage functions mapped
 over the motion with exact stage derivatives (:mod:`._stage_nlp`): one check point (a lift
@@ -40,7 +44,7 @@ def _point_functions(structure: Structure, point: dict[str, slice], point_rows: 
     Stage variables z = [the span's p+1 control points (n each, in order); the point's column;
     T], constants c = [the p+1 basis values of q, of dq/du and of d²q/du² at the point; its
     quadrature weight]. The lift gives y = [q, q̇, q̈ at the point; the point's column; T]; the
-    core its residuals (effort, power, zone) and its share weight·T·(w_T + L) of the objective.
+    core its residuals (dynamics, power, zone) and its share weight·T·(w_T + L) of the objective.
     """
     robot, n, width = structure.robot, structure.robot.n, degree + 1
     z, c = ca.SX.sym("z", width * n + point_rows + 1), ca.SX.sym("c", 3 * width + 1)
@@ -51,15 +55,16 @@ def _point_functions(structure: Structure, point: dict[str, slice], point_rows: 
     y, w = ca.SX.sym("y", 3 * n + point_rows + 1), ca.SX.sym("w", parameter_count(n))
     q, qd, qdd = y[0:n], y[n:2 * n], y[2 * n:3 * n]
     column = {name: y[3 * n + r.start:3 * n + r.stop] for name, r in point.items()}
-    tau = robot.dynamics.inverse_function(q, qd, qdd)
-    residual = [("effort", tau)]
+    tau = column["tau"]
+    residual = [("dynamics", robot.dynamics.inverse_function(q, qd, qdd) - tau)]
     if structure.power:
         residual.append(("power", tau * qd - (column["p_plus"] - column["p_minus"])))
     if structure.zone is not None:
         residual.append(("zone", structure.zone.g_function(q) + column.get("sigma", 0)))
     integrand = w[0] + stage_cost(n, w, tau, qd, qdd, column.get("p_plus"), column.get("p_minus"),
                                   column.get("sigma"), structure.smooth)
-    core = ca.Function("zt_bspline_point", [y, w, c], [ca.vertcat(*(r for _, r in residual)), c[-1] * y[-1] * integrand])
+    core = ca.Function("zt_bspline_point", [y, w, c],
+                       [ca.vertcat(*(r for _, r in residual)), c[-1] * y[-1] * integrand])
     return lift, core, [(kind, r.numel()) for kind, r in residual]
 
 
@@ -83,7 +88,8 @@ class BSplineNLP(PlanningNLP):
         self.structure, self.intervals, self.degree = structure, intervals, DEGREE
         n, p = structure.robot.n, DEGREE
         self.control_points = K = intervals + p
-        self.point = rows([("p_plus", n), ("p_minus", n)] * structure.power + [("sigma", 1)] * structure.slack)
+        self.point = rows([("tau", n)] + [("p_plus", n), ("p_minus", n)] * structure.power
+                          + [("sigma", 1)] * structure.slack)
         self.point_rows = sum(s.stop - s.start for s in self.point.values())
         template = BSplineMotion(1.0, p, np.zeros((K, n)))
         self.fractions, weights = template.quadrature()
@@ -118,6 +124,8 @@ class BSplineNLP(PlanningNLP):
         control_low[-2:] = control_high[-2:] = problem.goal
         column_low = np.zeros((self.point_rows, self.points))
         column_high = np.full_like(column_low, np.inf)
+        effort = problem.limits.effort[:, None]
+        column_low[self.point["tau"]], column_high[self.point["tau"]] = -effort, effort
         T_bounds = duration_bounds(problem)
         points_low, points_high = residual_bounds(self.point_blocks, self.fractions, problem)
         segments_low, segments_high = residual_bounds(self.segment_blocks, np.zeros(K - 2), problem)
@@ -137,6 +145,7 @@ class BSplineNLP(PlanningNLP):
         _, q, qd, qdd = motion.evaluate(self.fractions * T)
         tau = problem.robot.dynamics.inverse(q, qd, qdd)
         column = np.zeros((self.point_rows, self.points))
+        column[self.point["tau"]] = tau.T
         if self.structure.power:
             column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(tau * qd, 0).T, np.maximum(-tau * qd, 0).T
         if self.structure.slack:
@@ -144,8 +153,8 @@ class BSplineNLP(PlanningNLP):
         return np.concatenate([motion.control_points.ravel(), column.ravel(order="F"), [T]])
 
     def unpack(self, x: np.ndarray) -> tuple[BSplineMotion, np.ndarray]:
-        """The motion and τ (P, n) = inverse dynamics at the check points."""
+        """The motion and τ (P, n) at the check points, the NLP's own τ variables."""
         n, K = self.structure.robot.n, self.control_points
         motion = BSplineMotion(float(x[-1]), self.degree, x[:K * n].reshape(K, n).copy())
-        _, q, qd, qdd = motion.evaluate(self.fractions * motion.duration_s)
-        return motion, self.structure.robot.dynamics.inverse(q, qd, qdd)
+        column = x[K * n:-1].reshape(self.point_rows, self.points, order="F")
+        return motion, column[self.point["tau"]].T

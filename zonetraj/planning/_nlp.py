@@ -164,7 +164,7 @@ def outside_slack(constraint: ZoneConstraint, fractions: np.ndarray, q: np.ndarr
 def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) -> tuple[np.ndarray, np.ndarray]:
     """(lower, upper) of a group's residual rows, each (rows, M), for stages at time fractions
     ``fractions`` (M,). Kinds: zone (the zone constraint's bounds), joint_range, velocity,
-    acceleration, effort (the limits), anything else 0 (an equality)."""
+    acceleration (the limits), anything else 0 (an equality)."""
     limits, (lo, hi) = problem.limits, problem.robot.bounds.T
     lower, upper = [], []
     for kind, size in blocks:
@@ -172,8 +172,8 @@ def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) 
             low, high = problem.zone_constraint.bounds(fractions)
         else:
             low, high = {"joint_range": (lo, hi), "velocity": (-limits.velocity, limits.velocity),
-                         "acceleration": (-limits.acceleration, limits.acceleration),
-                         "effort": (-limits.effort, limits.effort)}.get(kind, (np.zeros(size), np.zeros(size)))
+                         "acceleration": (-limits.acceleration, limits.acceleration)}.get(
+                             kind, (np.zeros(size), np.zeros(size)))
             low, high = np.repeat(low[:, None], len(fractions), 1), np.repeat(high[:, None], len(fractions), 1)
         lower.append(np.atleast_2d(low))
         upper.append(np.atleast_2d(high))

@@ -48,8 +48,8 @@ class Plan:
         representation: ``bspline`` or ``hermite_simpson``, the motion's.
         start_from: how the solver was started (the straight line, a guess plan, a smoothed
             energy solve first), and any fallback.
-        time_law: the NLP's own points in time order (B-spline: its check points, τ by inverse
-            dynamics; Hermite–Simpson: knots and interval midpoints, 2N+1, the NLP's τ).
+        time_law: the NLP's own points in time order, with the NLP's τ (B-spline: its check
+            points, 2(K−3)+1; Hermite–Simpson: knots and interval midpoints, 2N+1).
         dense: the motion sampled ``dense_per_interval`` times per interval (per knot span or
             Hermite–Simpson interval), τ from ``robot.dynamics.inverse``; ``path`` is its q,
             (K_dense, n).

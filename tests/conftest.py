@@ -6,6 +6,7 @@ Tests on the long arms (skew5, chain7) and tests that compile on a cold cache ar
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
@@ -16,6 +17,8 @@ from zonetraj.zones import Zone, analyze
 
 SHORT_ARMS = ("planar2r", "rpr3")
 LONG_ARMS = ("chain7", "skew5")
+# rpr3's links with armature, damping, springs and friction loss on every joint.
+PASSIVE3 = Path(__file__).parent / "data" / "passive3.xml"
 
 
 @pytest.fixture(scope="session")
@@ -27,6 +30,11 @@ def rpr3() -> Robot:
 def rpr3_zone(rpr3) -> Zone:
     """rpr3's zone with the analysis defaults (union, α = 0.1, grid 101)."""
     return analyze(rpr3).zone
+
+
+@pytest.fixture(scope="session")
+def passive3() -> Robot:
+    return load_robot(PASSIVE3)
 
 
 @pytest.fixture(scope="session")

@@ -29,12 +29,13 @@ def test_batched_torque_constraint_equals_toppras_per_point_one(rpr3, limits):
     reference = toppra.constraint.JointTorqueConstraint(
         rpr3.dynamics.inverse, tau_lim, np.zeros(3),
         discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
-    ours = BatchedJointTorqueConstraint(rpr3.dynamics.inverse, tau_lim)
-    for a, b in zip(ours.compute_constraint_params(spline, grid), reference.compute_constraint_params(spline, grid)):
-        if a is None:
-            assert b is None
-        else:
-            assert np.allclose(a, b, rtol=1e-12, atol=1e-12)
+    ours = BatchedJointTorqueConstraint(rpr3.dynamics.inverse, tau_lim, passive_batch=rpr3.dynamics.passive)
+    rng = np.random.default_rng(0)
+    u, x = rng.normal(size=(len(grid), 1)) * 3, rng.random((len(grid), 1)) * 4
+    rows = [F @ (a * u + b * x + c).T - g[:, None]
+            for a, b, c, F, g, *_ in (ours.compute_constraint_params(spline, grid),
+                                      reference.compute_constraint_params(spline, grid))]
+    np.testing.assert_allclose(rows[0], rows[1], rtol=1e-12, atol=1e-12)  # the same rows F(a u + b x + c) ≤ g
 
 
 def test_toppra_matches_the_closed_form_trapezoid_on_a_one_joint_move(rpr3):
@@ -105,3 +106,42 @@ def test_toppra_failure_reports_its_status_and_where_it_broke(rpr3, limits, monk
     with pytest.raises(SolverError, match=rf"status FailUncontrollable: no path speed at s = {grid[5]:.4g} of "
                                           r".* under the velocity \+ acceleration \+ effort limits"):
         toppra_law(rpr3, CURVED, limits)
+
+
+def test_passive_effort_bounds_hold_the_exact_effort_and_touch_it_at_their_speed(passive3):
+    """On passive3 (damping, springs, friction): at every interior gridpoint and random (u, x)
+    below the velocity limit, the upper rows are never below the exact τ = ID(p, p′√x, p′u + p″x)
+    and the lower rows never above it; at the tangent's x₀ the side the damping loads is exact."""
+    dyn, limits = passive3.dynamics, Limits.for_robot(passive3)
+    spline = interpolate_path(passive3, CURVED).spline
+    grid = np.linspace(0, spline.path_interval[1], 40)
+    x0 = np.linspace(0.2, 1.0, len(grid))
+    constraint = BatchedJointTorqueConstraint(
+        dyn.inverse, np.column_stack([-limits.effort, limits.effort]), passive_batch=dyn.passive,
+        frictionloss=dyn.frictionloss, damping=dyn.damping, velocity_limit=limits.velocity,
+        tangent_x=lambda s: np.interp(s, grid, x0))
+    a, b, c, *_ = constraint.compute_constraint_params(spline, grid)
+    n = passive3.n
+    p, ps, pss = spline(grid), spline(grid, 1), spline(grid, 2)
+    x_max = np.min((limits.velocity / np.abs(ps)) ** 2, axis=1)
+    rng = np.random.default_rng(1)
+    for x in [x0, *(rng.random((6, len(grid))) * x_max)]:
+        u = rng.normal(size=len(grid)) * 2
+        exact = dyn.inverse(p, ps * np.sqrt(x)[:, None], ps * u[:, None] + pss * x[:, None])[:-1]
+        rows = (a[:, :2 * n] * u[:, None] + b[:, :2 * n] * x[:, None] + c[:, :2 * n])[:-1]
+        upper, lower = rows[:, :n], -rows[:, n:]
+        assert (upper >= exact - 1e-9).all() and (lower <= exact + 1e-9).all()
+    exact = dyn.inverse(p, ps * np.sqrt(x0)[:, None], ps + pss * x0[:, None])[:-1]
+    rows = (a[:, :2 * n] + b[:, :2 * n] * x0[:, None] + c[:, :2 * n])[:-1]
+    loaded = np.where(dyn.damping * ps[:-1] > 0, rows[:, :n], -rows[:, n:])
+    np.testing.assert_allclose(loaded, exact, atol=1e-9)
+
+
+def test_toppra_law_on_a_damped_arm_with_friction_rides_its_effort_limits(passive3):
+    """Tight effort limits on passive3: the law keeps every limit with the exact passive forces
+    (τ from inverse dynamics, Coulomb friction), and the effort limits bind."""
+    limits = Limits.for_robot(passive3, effort=np.array([8.0, 20.0, 10.0]))
+    law = toppra_law(passive3, CURVED, limits, gridpoints=400)
+    report = law.check(passive3, limits)
+    assert report.ok, report.summary()
+    assert (np.abs(law.tau) / limits.effort).max(axis=0)[:2].min() >= 0.97

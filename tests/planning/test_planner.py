@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from zonetraj.errors import InputError, SolverError
+from zonetraj.laws import plan_law
 from zonetraj.model import Limits
 from zonetraj.planning import MODES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions, plan
 from zonetraj.planning.planner import DENSE_TOLERANCE
@@ -257,3 +258,20 @@ def test_disconnected_zone_parts_are_told_apart_and_refused_for_inside_plans(pla
     with pytest.raises(InputError, match="different connected parts of the zone"):
         plan(planar2r, low_band, high_band, zone=zone, mode="inside", duration_s=2.0,
              transcription=TranscriptionOptions(intervals=10))
+
+
+def test_an_arm_with_friction_plans_within_the_exact_effort_limits(passive3):
+    """passive3 (rpr3 with armature, damping, springs, friction loss): the NLP models friction
+    smoothly and keeps each effort a friction loss below its limit, so its own checks pass and
+    its motion keeps the limits with the exact Coulomb friction too (near rest, where
+    energy-optimal motions put their largest efforts, the two differ by up to F)."""
+    start, goal = np.array([0.5, -0.3, -1.0]), np.array([2.5, 0.3, 1.0])
+    result = plan(passive3, start, goal, mode="free", objective="energy", duration_s=DURATION_S,
+                  transcription=TRANSCRIPTION)
+    assert result.solver_status == "Solve_Succeeded" and result.violations["dynamics"] <= 1e-6
+    limit, friction = Limits.for_robot(passive3).effort[0], passive3.dynamics.frictionloss[0]
+    assert np.abs(result.time_law.tau[:, 0]).max() == pytest.approx(limit - friction, rel=1e-6)
+    np.testing.assert_array_equal(result.dense.tau, passive3.dynamics.inverse(result.dense.q, result.dense.qd,
+                                                                              result.dense.qdd))
+    law = plan_law(passive3, result, "nlp")  # checked as it is made: the limits hold with the exact τ
+    assert np.abs(law.tau[:, 0]).max() <= limit * (1 + 1e-6)

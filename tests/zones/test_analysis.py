@@ -242,3 +242,18 @@ def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
 def test_analysis_is_deterministic(rpr3):
     first, second = (analyze(rpr3, grid=21).to_dict() for _ in range(2))
     assert json.dumps(first) == json.dumps(second)
+
+
+def test_armature_shifts_the_diagonal_moduli_and_leaves_the_zone(rpr3, passive3):
+    """passive3 is rpr3 with armature (and damping, springs, friction) on every joint: the
+    armature enters M's diagonal elements, whose extrema shift by exactly it; the normalized
+    moduli (|e| − min|e|)/(max|e| − min|e|) do not change, so neither does the zone."""
+    plain, loaded = analyze(rpr3, grid=GRID), analyze(passive3, grid=GRID)
+    assert [e.name for e in plain.elements] == [e.name for e in loaded.elements]
+    for before, after in zip(plain.elements, loaded.elements):
+        i, j = before.index
+        shift = passive3.dynamics.armature[i] if before.matrix == "M" and i == j else 0.0
+        np.testing.assert_allclose([after.min, after.max, after.abs_min, after.abs_max],
+                                   np.array([before.min, before.max, before.abs_min, before.abs_max]) + shift,
+                                   rtol=1e-9, atol=1e-12, err_msg=before.name)
+    np.testing.assert_array_equal(loaded.zone.grid.mask, plain.zone.grid.mask)

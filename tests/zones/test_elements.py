@@ -119,3 +119,7 @@ def test_batch_evaluator_matches_casadi(arm):
             assert abs(value[k] - v.item()) <= 1e-11 * scale
             np.testing.assert_allclose(grad[k], g.ravel(), atol=1e-11 * scale)
             np.testing.assert_allclose(hess[k], h, atol=1e-11 * scale)
+
+
+def test_trace_forms_carry_the_armature_of_diagonal_elements(passive3):
+    _check_trace_forms(passive3, [e for e in list_elements(passive3.dynamics) if not e.constant])

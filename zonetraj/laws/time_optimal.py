@@ -17,6 +17,7 @@ is doubled (up to MAX_MARGIN) and the grid starts again; ``law.info["margin"]`` 
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -31,6 +32,7 @@ from zonetraj.laws.checks import LawCheck
 from zonetraj.laws.interpolation import JointPath, interpolate_path
 from zonetraj.laws.law import MotionLaw, check_sample_period, sample_times
 from zonetraj.model.limits import Limits
+from zonetraj.model.passive import coulomb_friction
 from zonetraj.model.robot import Robot
 from zonetraj.zones.zone import ZoneLike
 
@@ -44,14 +46,34 @@ _UNLIMITED = 1e9
 
 class BatchedJointTorqueConstraint(toppra.constraint.JointTorqueConstraint):
     """toppra's joint-torque constraint with the inverse dynamics evaluated as one batch per
-    coefficient (a, b, c) instead of one Python call per gridpoint; same equations:
-    c = ID(p, 0, 0), a = ID(p, 0, p') − c, b = ID(p, p', p'') − c."""
+    coefficient (a, b, c) instead of one Python call per gridpoint, and the joints' passive forces.
+
+    Rigid arm and springs, as toppra's: τ = a u + b x + c with u = s̈, x = ṡ², c = ID(p, 0, 0),
+    a = ID(p, 0, p′) − c, b = ID(p, p′, p″) − c, the velocity-dependent passive efforts taken out.
+    Dry friction F sgn(q̇) is F sgn(p′) while the path moves (ṡ > 0), a constant in c; at the last
+    gridpoint, where the arm comes to rest decelerating, it is F sgn(q̈) = −F sgn(p′)
+    (:func:`zonetraj.model.passive.coulomb_friction`). Damping D q̇ = e √x with e = D p′ is not
+    linear in x, so each side of |τ| ≤ τ_lim gets a linear bound that is never below what it
+    bounds: the tangent of √x at ``tangent_x`` (x₀ per gridpoint, √x ≤ (x + x₀)/(2√x₀)) where the
+    damping adds to |τ|, and the chord from 0 to the velocity limit's x_max (√x ≥ x/√x_max) where
+    it subtracts. The constraint is then exact at x = x₀ and conservative elsewhere;
+    ``toppra_timing`` takes x₀ from a previous solve.
+    """
 
     def __init__(self, inverse_batch: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray],
-                 tau_lim: np.ndarray) -> None:
+                 tau_lim: np.ndarray, *, passive_batch: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+                 | None = None, frictionloss: np.ndarray | None = None, damping: np.ndarray | None = None,
+                 velocity_limit: np.ndarray | None = None,
+                 tangent_x: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
         super().__init__(inv_dyn=None, tau_lim=tau_lim, fs_coef=np.zeros(len(tau_lim)),
                          discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
+        n = len(tau_lim)
         self.inverse_batch = inverse_batch
+        self.passive_batch = passive_batch
+        self.frictionloss = np.zeros(n) if frictionloss is None else np.asarray(frictionloss, dtype=float)
+        self.damping = np.zeros(n) if damping is None or tangent_x is None else np.asarray(damping, dtype=float)
+        self.velocity_limit = np.full(n, np.inf) if velocity_limit is None else np.asarray(velocity_limit, dtype=float)
+        self.tangent_x = tangent_x
 
     def compute_constraint_params(self, path, gridpoints):
         if path.dof != self.get_dof():
@@ -61,11 +83,30 @@ class BatchedJointTorqueConstraint(toppra.constraint.JointTorqueConstraint):
         c = self.inverse_batch(p, zero, zero)
         a = self.inverse_batch(p, zero, ps) - c
         b = self.inverse_batch(p, ps, pss) - c
+        if self.passive_batch is not None:  # keep the rigid-arm terms only; friction and damping follow
+            rest = self.passive_batch(p, zero, zero)
+            a -= self.passive_batch(p, zero, ps) - rest
+            b -= self.passive_batch(p, ps, pss) - rest
+        friction = coulomb_friction(self.frictionloss, ps, pss)
+        friction[-1] = -self.frictionloss * np.sign(ps[-1])
+        c = c + friction
+        e = self.damping * ps  # damping effort D q̇ = e ṡ
+        upper_b, upper_c, lower_b, lower_c = b.copy(), c.copy(), b.copy(), c.copy()
+        if e.any():
+            x0 = np.maximum(self.tangent_x(gridpoints), 1e-12)[:, None]
+            with np.errstate(divide="ignore"):
+                x_max = np.min((self.velocity_limit / np.abs(ps)) ** 2, axis=1, keepdims=True)
+            tangent_b, tangent_c, chord_b = e / (2 * np.sqrt(x0)), e * np.sqrt(x0) / 2, e / np.sqrt(x_max)
+            adds = e > 0  # damping raises τ: the upper side takes the tangent, the lower the chord
+            upper_b += np.where(adds, tangent_b, chord_b)
+            upper_c += np.where(adds, tangent_c, 0.0)
+            lower_b += np.where(adds, chord_b, tangent_b)
+            lower_c += np.where(adds, 0.0, tangent_c)
         dof = self.get_dof()
-        F = np.vstack([np.eye(dof), -np.eye(dof)])
         g = np.concatenate([self.tau_lim[:, 1], -self.tau_lim[:, 0]])
-        return toppra.constraint.canlinear_colloc_to_interpolate(a, b, c, F, g, None, None, gridpoints,
-                                                                 identical=True)
+        return toppra.constraint.canlinear_colloc_to_interpolate(
+            np.hstack([a, -a]), np.hstack([upper_b, -lower_b]), np.hstack([upper_c, -lower_c]), np.eye(2 * dof), g,
+            None, None, gridpoints, identical=True)
 
 
 @dataclass(frozen=True)
@@ -126,13 +167,20 @@ def symmetric_bounds(values: np.ndarray) -> np.ndarray:
     return np.column_stack([-finite, finite])
 
 
-def _constraints(robot: Robot, limits: Limits, scale: float) -> dict[str, toppra.constraint.Constraint]:
+def _constraints(robot: Robot, limits: Limits, scale: float,
+                 tangent_x: Callable[[np.ndarray], np.ndarray] | None = None) -> dict[str, toppra.constraint.Constraint]:
+    """The limits (shrunk by ``scale``) as toppra constraints; damping enters the effort constraint
+    only with ``tangent_x`` (see :class:`BatchedJointTorqueConstraint`)."""
     constraints = {
         "velocity": toppra.constraint.JointVelocityConstraint(symmetric_bounds(limits.velocity * scale)),
         "acceleration": toppra.constraint.JointAccelerationConstraint(symmetric_bounds(limits.acceleration * scale)),
     }
     if np.isfinite(limits.effort).any():
-        constraints["effort"] = BatchedJointTorqueConstraint(robot.dynamics.inverse, symmetric_bounds(limits.effort * scale))
+        dyn = robot.dynamics
+        constraints["effort"] = BatchedJointTorqueConstraint(
+            dyn.inverse, symmetric_bounds(limits.effort * scale), passive_batch=dyn.passive,
+            frictionloss=dyn.frictionloss, damping=dyn.damping, velocity_limit=limits.velocity * scale,
+            tangent_x=tangent_x)
     return constraints
 
 
@@ -186,7 +234,18 @@ def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: 
     grid = np.linspace(0.0, path.length, n_grid)
     if np.isfinite(limits.effort).any() and (problem := _static_effort_problem(robot, path, grid, limits)):
         raise SolverError(f"TOPPRA found no feasible timing: {problem}", solver="toppra", violated="effort")
-    constraints = _constraints(robot, limits, 1.0 - margin)
+    # Damping bounds need the path speeds they are tangent at: a first solve without them
+    # (a guess only), then two with the bounds at the speeds of the solve before.
+    damped = np.isfinite(limits.effort).any() and robot.dynamics.damping.any()
+    tangent_x = None
+    for _ in range(3 if damped else 1):
+        constraints = _constraints(robot, limits, 1.0 - margin, tangent_x)
+        timing = _solve(path, constraints, grid)
+        tangent_x = functools.partial(np.interp, xp=timing.s, fp=timing.sd**2)
+    return timing
+
+
+def _solve(path: JointPath, constraints: dict, grid: np.ndarray) -> PathTiming:
     algorithm = _toppra(path, list(constraints.values()), grid)
     try:
         _, sd, _, controllable = algorithm.compute_parameterization(0.0, 0.0, return_data=True)

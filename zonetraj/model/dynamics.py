@@ -9,6 +9,12 @@ with, summed over the links k (A = A_{0,k}(q), H = H_k, method.md eqs. 2–4):
     k_ih = Σ_k tr(∂A/∂q_i · H · ∂²Aᵀ/∂q_j∂q_l),   h ↔ (j, l), j < l, in the order (1,2), (1,3), …
     G_i  = −Σ_k m_k gᵀ ∂A/∂q_i c̄_k                   (minus the generalized gravity force Q_G)
 
+M also holds the joints' armature on its diagonal, as MuJoCo's ``mj_fullM`` does (the armature
+is the inertia of what the joint drives besides the links: rotors seen through their gears).
+The actuators must also overcome the passive forces P(q, q̇, q̈) (:mod:`zonetraj.model.passive`):
+
+    τ = M q̈ + S {q̇²} + 2K {q̇ᵢq̇ⱼ} + G + B q̇ + Kₛ (q − q_s) + F sgn(q̇, q̈)
+
 Everything is a CasADi SX expression in q, so structurally zero elements are exact zeros and
 the same expressions serve the zone analysis and the planner's NLP. ``inverse`` contracts the
 same traces with the accelerations first, τ_i = Σ_k tr(∂A/∂q_i · H · Äᵀ) + G_i with
@@ -21,11 +27,14 @@ from __future__ import annotations
 import functools
 import hashlib
 import itertools
+from typing import Literal
 
 import casadi as ca
 import numpy as np
 
 from zonetraj._core.compiled import NumericFunction
+from zonetraj.model.passive import (coulomb_friction, linear_passive_expr, smooth_friction_expr,
+                                    sticking_accelerations)
 from zonetraj.model.robot import Joint, Robot
 
 # Identity testing: an element is taken not to depend on q_s when |∂e/∂q_s|·(range of q_s) stays
@@ -99,8 +108,10 @@ class Dynamics:
     Numeric methods accept one configuration, shape (n,), or a batch, shape (N, n), and return
     arrays with a leading N axis for a batch. Units: q in rad (hinge) or m (slide); τ in N·m or N.
 
-    Symbolic attributes (CasADi SX in the symbol ``q``): ``M_expr`` (n, n), ``S_expr`` (n, n),
-    ``K_expr`` (n, n(n−1)/2), ``G_expr`` (n, 1), and ``transforms`` — the A_{0,k}(q), one per link.
+    Symbolic attributes (CasADi SX in the symbol ``q``): ``M_expr`` (n, n, with the armature),
+    ``S_expr`` (n, n), ``K_expr`` (n, n(n−1)/2), ``G_expr`` (n, 1), and ``transforms`` — the
+    A_{0,k}(q), one per link. The joints' passive parameters, each (n,): ``armature``,
+    ``damping``, ``stiffness``, ``springref``, ``frictionloss`` (:class:`Joint`).
     """
 
     def __init__(self, robot: Robot) -> None:
@@ -108,11 +119,14 @@ class Dynamics:
         self.n = n = robot.n
         self.q = ca.SX.sym("q", n)
         self.pairs = pair_index(n)
+        for name in ("armature", "damping", "stiffness", "springref", "frictionloss"):
+            setattr(self, name, np.array([getattr(j, name) for j in robot.joints], dtype=float))
         self.transforms = self._link_transforms()
         self._masses = [(k, link) for k, link in enumerate(robot.links) if link.mass > 0]
         self._first = {k: self._jacobian_blocks(self.transforms[k]) for k, _ in self._masses}
         raw = (*self._inertia_matrices(), self._gravity())
-        self.M_expr, self.S_expr, self.K_expr, self.G_expr = self._fold_identities(raw)
+        self._rigid_M, self.S_expr, self.K_expr, self.G_expr = self._fold_identities(raw)
+        self.M_expr = self._rigid_M + ca.diag(ca.SX(self.armature)) if self.armature.any() else self._rigid_M
 
     # --- symbolic construction -------------------------------------------------------------
 
@@ -219,16 +233,32 @@ class Dynamics:
 
     @functools.cached_property
     def inverse_function(self) -> ca.Function:
-        """CasADi Function (q, qd, qdd) → τ, all (n, 1).
-
-        Two equal forms are built and the one with fewer instructions is kept: τ assembled from
-        the folded M, S, K, G (small when the folding removed much, as for rpr3), or the traces
-        contracted with Ä first (O(n²) per link, smaller for long chains).
-        """
+        """CasADi Function (q, qd, qdd) → τ, all (n, 1), with the NLP's smoothed friction
+        (:func:`zonetraj.model.passive.smooth_friction_expr`; equal to ``inverse`` on arms
+        without friction loss)."""
         qd, qdd = ca.SX.sym("qd", self.n), ca.SX.sym("qdd", self.n)
+        tau = self._frictionless_inverse(qd, qdd)
+        if self.frictionloss.any():
+            tau += smooth_friction_expr(self.frictionloss, qd)
+        return ca.Function("zt_inverse", [self.q, qd, qdd], [tau], ["q", "qd", "qdd"], ["tau"])
+
+    @functools.cached_property
+    def _frictionless_function(self) -> ca.Function:
+        """(q, qd, qdd) → τ without dry friction, (n, 1): what ``inverse`` compiles."""
+        qd, qdd = ca.SX.sym("qd", self.n), ca.SX.sym("qdd", self.n)
+        return ca.Function("zt_inverse", [self.q, qd, qdd], [self._frictionless_inverse(qd, qdd)],
+                           ["q", "qd", "qdd"], ["tau"])
+
+    def _frictionless_inverse(self, qd: ca.SX, qdd: ca.SX) -> ca.SX:
+        """M q̈ + S q̇² + 2K{q̇ᵢq̇ⱼ} + G + B q̇ + Kₛ(q − q_s) in the symbols qd, qdd.
+
+        Two equal forms of the rigid-body part are built and the one with fewer instructions is
+        kept: τ assembled from the folded M, S, K, G (small when the folding removed much, as
+        for rpr3), or the traces contracted with Ä first (O(n²) per link, smaller for long chains).
+        """
         squares = qd**2
         products = ca.vertcat(*[qd[j] * qd[l] for j, l in self.pairs]) if self.pairs else ca.SX(0, 1)
-        assembled = self.M_expr @ qdd + self.S_expr @ squares + self.G_expr
+        assembled = self._rigid_M @ qdd + self.S_expr @ squares + self.G_expr
         if self.pairs:
             assembled += 2 * (self.K_expr @ products)
         contracted = ca.SX(self.G_expr)
@@ -239,9 +269,13 @@ class Dynamics:
             for i, d in enumerate(self._first[k]):
                 if d.nnz():
                     contracted[i] += trace_product(d, link.pseudo_inertia, a_ddot)
-        forms = [ca.Function("zt_inverse", [self.q, qd, qdd], [tau], ["q", "qd", "qdd"], ["tau"])
-                 for tau in (assembled, contracted)]
-        return min(forms, key=lambda f: f.n_instructions())
+        rigid = min((assembled, contracted),
+                    key=lambda tau: ca.Function("zt_size", [self.q, qd, qdd], [tau]).n_instructions())
+        if self.armature.any():
+            rigid += self.armature * qdd
+        if self.damping.any() or self.stiffness.any():
+            rigid += linear_passive_expr(self.damping, self.stiffness, self.springref, self.q, qd)
+        return rigid
 
     @functools.cached_property
     def bias_function(self) -> ca.Function:
@@ -271,13 +305,17 @@ class Dynamics:
 
     @functools.cached_property
     def _numeric_inverse(self) -> NumericFunction:
-        return NumericFunction(self.inverse_function)
+        return NumericFunction(self._frictionless_function)
+
+    @functools.cached_property
+    def _numeric_smooth_inverse(self) -> NumericFunction:
+        return NumericFunction(self.inverse_function) if self.frictionloss.any() else self._numeric_inverse
 
     @functools.cached_property
     def _numeric_mass_bias(self) -> NumericFunction:
         qd = ca.SX.sym("qd", self.n)
-        return NumericFunction(ca.Function("zt_mass_bias", [self.q, qd],
-                                           [self.M_expr, self.bias_function(self.q, qd)]),
+        bias = self._frictionless_function(self.q, qd, ca.SX.zeros(self.n))
+        return NumericFunction(ca.Function("zt_mass_bias", [self.q, qd], [self.M_expr, bias]),
                                vector_outputs=(False, True))
 
     def matrices(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -285,7 +323,7 @@ class Dynamics:
         return self._numeric_matrices(q)
 
     def M(self, q: np.ndarray) -> np.ndarray:
-        """Mass matrix (n, n) or (N, n, n)."""
+        """Mass matrix (n, n) or (N, n, n), with the armature on its diagonal."""
         return self.matrices(q)[0]
 
     def S(self, q: np.ndarray) -> np.ndarray:
@@ -300,15 +338,44 @@ class Dynamics:
         """Gravity-holding generalized force (n,) or (N, n)."""
         return self.matrices(q)[3]
 
-    def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        """Joint efforts τ (n,) or (N, n) that produce accelerations qdd at state (q, qd)."""
-        return self._numeric_inverse(q, qd, qdd)[0]
+    def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, *,
+                friction: Literal["coulomb", "smooth"] = "coulomb") -> np.ndarray:
+        """Joint efforts τ (n,) or (N, n) that produce accelerations qdd at state (q, qd),
+        passive forces included; dry friction exact (Coulomb, the default) or as the NLP's
+        smoothed form (``friction="smooth"``, what ``inverse_function`` computes)."""
+        if friction == "smooth":
+            return self._numeric_smooth_inverse(q, qd, qdd)[0]
+        tau = self._numeric_inverse(q, qd, qdd)[0]
+        if self.frictionloss.any():
+            tau = tau + coulomb_friction(self.frictionloss, qd, qdd)
+        return tau
+
+    def passive(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+        """The passive part of ``inverse``, B q̇ + Kₛ(q − q_s) + F sgn(q̇, q̈), (n,) or (N, n)
+        (:mod:`zonetraj.model.passive`): the effort against the dampers, springs and dry friction."""
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        return (self.damping * qd + self.stiffness * (q - self.springref)
+                + coulomb_friction(self.frictionloss, qd, qdd))
 
     def forward(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """Joint accelerations q̈ (n,) or (N, n) under efforts tau at state (q, qd)."""
+        """Joint accelerations q̈ (n,) or (N, n) under efforts tau at state (q, qd).
+
+        Dry friction opposes q̇; a joint at rest with friction loss sticks (q̈ = 0) while the
+        friction can hold it and otherwise slides against it
+        (:func:`zonetraj.model.passive.sticking_accelerations`), so forward inverts ``inverse``."""
         mass, bias = self._numeric_mass_bias(q, qd)
         rhs = np.asarray(tau, dtype=float) - bias
-        return np.linalg.solve(mass, rhs[..., None])[..., 0]
+        if not self.frictionloss.any():
+            return np.linalg.solve(mass, rhs[..., None])[..., 0]
+        qd = np.broadcast_to(np.asarray(qd, dtype=float), rhs.shape)
+        rhs = rhs - self.frictionloss * np.sign(qd)
+        qdd = np.linalg.solve(mass, rhs[..., None])[..., 0]
+        resting = ((qd == 0) & (self.frictionloss > 0)).reshape(-1, self.n)
+        masses = np.broadcast_to(mass, rhs.shape + (self.n,)).reshape(-1, self.n, self.n)
+        flat_qdd, flat_rhs = qdd.reshape(-1, self.n), rhs.reshape(-1, self.n)  # flat_qdd is a view of qdd
+        for k in np.flatnonzero(resting.any(axis=1)):
+            flat_qdd[k] = sticking_accelerations(masses[k], flat_rhs[k], self.frictionloss * resting[k])
+        return qdd
 
     def velocity_products(self, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """({q̇²}, {q̇_j q̇_l}_{j<l}) of shapes (…, n) and (…, n(n−1)/2), the vectors of eq. (1)."""

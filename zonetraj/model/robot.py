@@ -23,6 +23,7 @@ import numpy as np
 from zonetraj._core.pickling import PicklesWithoutCaches
 from zonetraj.errors import ModelError
 from zonetraj.model.builtin import builtin_model_path, builtin_models
+from zonetraj.model.unmodelled import check_modelled
 
 if TYPE_CHECKING:
     from zonetraj.model.dynamics import Dynamics
@@ -37,6 +38,12 @@ class Joint:
     ``axis`` (3,) and ``anchor`` (3,) are in the frame of the body that carries the joint;
     ``ref`` is the value of q at which the joint is in the body's modelled pose (MuJoCo's
     ``qpos0``): the joint displaces by ``q - ref``.
+
+    Passive terms, as MuJoCo applies them (units of the joint: kg·m² or kg, N·m·s/rad or N·s/m,
+    N·m/rad or N/m, rad or m, N·m or N): ``armature`` adds to M's diagonal; the actuators must
+    supply ``damping``·q̇ + ``stiffness``·(q − ``springref``) against the damper and the spring,
+    and ``frictionloss``·sgn(q̇) against dry friction (:mod:`zonetraj.model.passive`). The
+    armature and damping of the joint's actuators (times gear²) are included.
     """
 
     name: str
@@ -46,6 +53,11 @@ class Joint:
     anchor: np.ndarray
     ref: float
     range: tuple[float, float]
+    armature: float = 0.0
+    damping: float = 0.0
+    stiffness: float = 0.0
+    springref: float = 0.0
+    frictionloss: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -187,6 +199,8 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
             raise ModelError(f"joint {joint_name(j)!r} of body {body_name(model.jnt_bodyid[j])!r} is a {kind} joint: "
                              "zonetraj supports hinge and slide joints only (split it into 1-DOF joints)")
     _check_serial(model, body_name)
+    check_modelled(model, path)
+    passive = _passive_parameters(model)
 
     joints: list[Joint] = []
     links: list[Link] = []
@@ -201,7 +215,8 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
                                  "the workspace box needs finite bounds")
             joints.append(Joint(name=joint_name(j), type=types[int(model.jnt_type[j])], body=len(links),
                                 axis=model.jnt_axis[j].copy(), anchor=model.jnt_pos[j].copy(),
-                                ref=float(model.qpos0[model.jnt_qposadr[j]]), range=(float(lo), float(hi))))
+                                ref=float(model.qpos0[model.jnt_qposadr[j]]), range=(float(lo), float(hi)),
+                                **{key: float(values[j]) for key, values in passive.items()}))
         rot = np.empty(9)
         mujoco.mju_quat2Mat(rot, model.body_quat[b])
         irot = np.empty(9)
@@ -214,8 +229,33 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
                           com=model.body_ipos[b].copy(),
                           inertia=irot @ np.diag(model.body_inertia[b]) @ irot.T))
     name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_MODEL, 0) or path.stem
-    return Robot(path=path, links=tuple(links), joints=tuple(joints), gravity=model.opt.gravity.copy(),
+    gravity = np.zeros(3) if _disabled(model, mujoco.mjtDisableBit.mjDSBL_GRAVITY) else model.opt.gravity.copy()
+    return Robot(path=path, links=tuple(links), joints=tuple(joints), gravity=gravity,
                  effort_limits=_effort_limits(model), name=name)
+
+
+def _disabled(model: mujoco.MjModel, flag: mujoco.mjtDisableBit) -> bool:
+    return bool(model.opt.disableflags & int(flag))
+
+
+def _passive_parameters(model: mujoco.MjModel) -> dict[str, np.ndarray]:
+    """Per joint (njnt,): armature, damping, stiffness, springref and frictionloss as MuJoCo
+    applies them — the joint's own plus its actuators' armature and damping times gear², and 0
+    where the model's option flags disable springs, dampers, friction loss or all constraints."""
+    dof, qpos = model.jnt_dofadr, model.jnt_qposadr
+    armature, damping = model.dof_armature[dof].copy(), model.dof_damping[dof].copy()
+    for a in range(model.nu):
+        if int(model.actuator_trntype[a]) == int(mujoco.mjtTrn.mjTRN_JOINT):
+            j, gear = int(model.actuator_trnid[a, 0]), float(model.actuator_gear[a, 0])
+            armature[j] += model.actuator_armature[a] * gear**2
+            damping[j] += model.actuator_damping[a] * gear**2
+    flags = mujoco.mjtDisableBit
+    friction_off = _disabled(model, flags.mjDSBL_FRICTIONLOSS) or _disabled(model, flags.mjDSBL_CONSTRAINT)
+    return {"armature": armature,
+            "damping": damping * (not _disabled(model, flags.mjDSBL_DAMPER)),
+            "stiffness": model.jnt_stiffness * (not _disabled(model, flags.mjDSBL_SPRING)),
+            "springref": model.qpos_spring[qpos].copy(),
+            "frictionloss": model.dof_frictionloss[dof] * (not friction_off)}
 
 
 def _check_serial(model: mujoco.MjModel, body_name) -> None:
@@ -246,7 +286,8 @@ def _effort_limits(model: mujoco.MjModel) -> np.ndarray:
         gear = abs(float(model.actuator_gear[a, 0]))
         if model.actuator_forcelimited[a]:
             bound = np.abs(model.actuator_forcerange[a]).max()
-        elif model.actuator_ctrllimited[a] and int(model.actuator_gaintype[a]) == int(mujoco.mjtGain.mjGAIN_FIXED):
+        elif (model.actuator_ctrllimited[a] and int(model.actuator_gaintype[a]) == int(mujoco.mjtGain.mjGAIN_FIXED)
+              and int(model.actuator_biastype[a]) == int(mujoco.mjtBias.mjBIAS_NONE)):  # a motor, not a servo
             bound = np.abs(model.actuator_ctrlrange[a]).max() * abs(float(model.actuator_gainprm[a, 0]))
         else:
             continue

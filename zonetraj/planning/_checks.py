@@ -2,13 +2,16 @@
 
 Groups: ``joint_range`` (fraction of the joint's range), ``velocity``, ``acceleration``,
 ``effort`` (fractions of the limit), ``dynamics`` (|τ − inverse(q, q̇, q̈)| as a fraction of
-the effort limit, or in N·m/N where unlimited), ``boundary`` (rest-to-rest and endpoint
+the effort limit, or in N·m/N where unlimited; against the dynamics τ was made with: the NLP's
+smoothed friction at its points, the exact Coulomb friction on dense samples), ``boundary`` (rest-to-rest and endpoint
 mismatch, in rad/m and rad/s, m/s), ``continuity`` (q and q̇ of each interval's end against the
 next knot, same units) and ``zone`` (in the units of g; only for a hard zone bound,
 ``inside`` mode). 0 means satisfied.
 """
 
 from __future__ import annotations
+
+from typing import Literal
 
 import numpy as np
 
@@ -29,9 +32,11 @@ def _excess(values: np.ndarray, limit: np.ndarray) -> float:
 
 def violations(robot: Robot, limits: Limits, fractions: np.ndarray, q: np.ndarray, qd: np.ndarray,
                qdd: np.ndarray, tau: np.ndarray, zone_constraint: ZoneConstraint | None,
-               start: np.ndarray, goal: np.ndarray) -> dict[str, float]:
+               start: np.ndarray, goal: np.ndarray,
+               friction: Literal["coulomb", "smooth"] = "coulomb") -> dict[str, float]:
     """Violations by group (see module docstring) of samples at time fractions (K,) with q, qd,
-    qdd, tau (K, n). Boundary conditions are checked at the samples with fraction 0 and 1."""
+    qdd, tau (K, n), τ made with ``friction`` (``Dynamics.inverse``). Boundary conditions are
+    checked at the samples with fraction 0 and 1."""
     lo, hi = robot.bounds.T
     width = hi - lo
     result = {
@@ -41,7 +46,7 @@ def violations(robot: Robot, limits: Limits, fractions: np.ndarray, q: np.ndarra
         "effort": _excess(tau, limits.effort),
     }
     scale = np.where(np.isfinite(limits.effort), limits.effort, 1.0)
-    result["dynamics"] = float((np.abs(tau - robot.dynamics.inverse(q, qd, qdd)) / scale).max())
+    result["dynamics"] = float((np.abs(tau - robot.dynamics.inverse(q, qd, qdd, friction=friction)) / scale).max())
     first, last = np.argmin(fractions), np.argmax(fractions)
     result["boundary"] = float(max(np.abs(q[first] - start).max(), np.abs(q[last] - goal).max(),
                                    np.abs(qd[first]).max(), np.abs(qd[last]).max()))

@@ -179,13 +179,14 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
                        "not optimized", 0, 0.0, settings, notes)
     initial = _resample(guess.knots, intervals, duration_s) if guess is not None else line
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
-                         limits=limits, objective=goal_objective, zone_constraint=constraint, guess=initial,
+                         limits=_nlp_limits(robot, limits), objective=goal_objective, zone_constraint=constraint,
+                         guess=initial,
                          ipopt_options=dict(solver.ipopt))
     solution = solve(problem)
     if not solution.success:
         q, qd, qdd = _points(solution.knots)
         groups = violations(robot, limits, collocation_fractions(intervals), q, qd, qdd, solution.tau, constraint,
-                            start, goal)
+                            start, goal, friction="smooth")
         groups["continuity"] = continuity(solution.knots)
         group, amount = most_violated(groups)
         active = at_limit(robot, limits, qd, qdd, solution.tau)
@@ -195,6 +196,21 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
                           solver="ipopt", status=solution.status, iterations=solution.iterations, violated=group)
     return _finish(robot, mode, goal_objective, start, goal, solution.knots, solution.tau, zone, constraint, limits,
                    dense_per_interval, solution.status, solution.iterations, solution.wall_time_s, settings, notes)
+
+
+def _nlp_limits(robot: Robot, limits: Limits) -> Limits:
+    """The limits the NLP enforces: each effort limit lowered by the joint's friction loss F, the
+    most the exact friction F·sgn(q̇) can exceed the NLP's smoothed F·tanh(q̇/v_s) (near rest,
+    where energy-optimal motions put their largest efforts), so the exact efforts keep the limits."""
+    friction = robot.dynamics.frictionloss
+    if not friction.any():
+        return limits
+    stuck = [f"{name} ({limit:g} ≤ {f:g})" for name, limit, f in zip(robot.joint_names, limits.effort, friction)
+             if limit <= f]
+    if stuck:
+        raise InputError(f"effort limits do not exceed the friction loss of {', '.join(stuck)}: those joints "
+                         "cannot move; raise their effort limits")
+    return dataclasses.replace(limits, effort=limits.effort - friction)
 
 
 def _resample(knots: Knots, intervals: int, duration_s: float | None) -> Knots:
@@ -211,7 +227,8 @@ def _points(knots: Knots) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _points_tau(robot: Robot, knots: Knots) -> np.ndarray:
-    return robot.dynamics.inverse(*_points(knots))
+    """τ at the collocation points as the NLP models it (smoothed friction, see _finish)."""
+    return robot.dynamics.inverse(*_points(knots), friction="smooth")
 
 
 def objective_value(robot: Robot, objective: Objective, knots: Knots) -> float:
@@ -227,7 +244,9 @@ def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, g
     """Check the motion at its points and densely, and package it as a Plan (or raise SolverError)."""
     fractions = collocation_fractions(knots.intervals)
     q, qd, qdd = _points(knots)
-    groups = violations(robot, limits, fractions, q, qd, qdd, tau, constraint, start, goal)
+    # The points hold the NLP's τ, made with its smoothed friction; the dense samples, every
+    # reported effort and the energy use the exact (Coulomb) friction.
+    groups = violations(robot, limits, fractions, q, qd, qdd, tau, constraint, start, goal, friction="smooth")
     groups["continuity"] = continuity(knots)
     t, dq, dqd, dqdd = knots.sample(per_interval)
     dtau = robot.dynamics.inverse(dq, dqd, dqdd)

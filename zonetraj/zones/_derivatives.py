@@ -74,8 +74,11 @@ class TraceDerivatives:
         return total
 
     def value(self, element: Element) -> ca.SX:
-        """The element by its trace formula (2)–(4), unfolded."""
-        return self._term(*_multi_indices(element, self.dynamics))
+        """The element by its trace formula (2)–(4), unfolded; a diagonal element of M gets its
+        joint's armature (a constant, so the derivatives need none)."""
+        row, column = element.index
+        armature = self.dynamics.armature[row] if element.matrix == "M" and row == column else 0.0
+        return self._term(*_multi_indices(element, self.dynamics)) + armature
 
     def gradient(self, element: Element) -> ca.SX:
         """(n, 1) gradient of the element by the trace formulas (6)–(8)."""

@@ -6,15 +6,17 @@
 
        Friction loss is a soft constraint in MuJoCo: its force is F·clamp((q̈ + b q̇)/(R F), −1, 1).
        The default solreffriction (0.02 s, so b ≈ 105 /s) turns the force round about 1/b ≈ 9.5 ms
-       before a joint stops or reverses; here solreffriction gives b = 1e5 /s directly and
+       before a joint stops or reverses; here solreffriction gives b = 1e6 /s directly and
        solimpfriction a near-hard impedance (R ≈ 1e-4 of the joint's inverse inertia), so
-       MuJoCo's friction equals the Coulomb term F·sgn(q̇) at the 1 ms samples of a motion law
-       (and F·sgn(q̈) where q̇ = 0). -->
+       MuJoCo's friction is zonetraj's Coulomb term F·sgn(q̇ + q̈/b) with its b = 1e6 /s
+       (F·sgn(q̇) unless the joint stops within a microsecond). MuJoCo recommends timeconst ≥
+       2 timesteps, which this violates: in a forward simulation a joint that sticks chatters
+       (about ±3 mm/s here), so track replays on this arm are judged at rest more loosely. -->
   <compiler angle="radian" autolimits="true"/>
   <option gravity="0 0 -9.81" integrator="implicitfast" timestep="0.001"/>
   <default>
     <geom contype="0" conaffinity="0" density="0"/>
-    <joint solreffriction="-1 -100000" solimpfriction="0.9999 0.9999 0.001 0.5 2"/>
+    <joint solreffriction="-1 -1000000" solimpfriction="0.9999 0.9999 0.001 0.5 2"/>
   </default>
   <worldbody>
     <body name="link1">

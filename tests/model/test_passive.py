@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from zonetraj.model import load_robot
-from zonetraj.model.passive import FRICTION_SMOOTHING_VELOCITY
+from zonetraj.model.passive import FRICTION_SMOOTHING_VELOCITY, coulomb_friction
 
 from tests.conftest import PASSIVE3
 from tests.reference import mujoco_reference, random_states
@@ -50,7 +50,7 @@ def test_mujoco_default_friction_is_soft_and_differs_only_near_stops(tmp_path):
     q̇'s sign, and different (by up to 2F) within about 1/b ≈ 9.5 ms before a joint stops."""
     default = tmp_path / "passive3_default_friction.xml"
     default.write_text(PASSIVE3.read_text().replace(
-        '<joint solreffriction="-1 -100000" solimpfriction="0.9999 0.9999 0.001 0.5 2"/>', ""))
+        '<joint solreffriction="-1 -1000000" solimpfriction="0.9999 0.9999 0.001 0.5 2"/>', ""))
     robot = load_robot(default)
     model = robot.mujoco_model()
     timeconst, d0, d_max = model.dof_solref[0, 0], model.dof_solimp[:, 0], model.dof_solimp[:, 1]
@@ -61,7 +61,7 @@ def test_mujoco_default_friction_is_soft_and_differs_only_near_stops(tmp_path):
     soft = friction * np.clip((qdd + b * qd) / (resistance * friction), -1, 1)
     _, tau_ref = mujoco_reference(robot, q, qd, qdd)
     tau = robot.dynamics.inverse(q, qd, qdd)
-    np.testing.assert_allclose(tau_ref - tau, soft - friction * np.sign(qd), atol=1e-11)
+    np.testing.assert_allclose(tau_ref - tau, soft - coulomb_friction(friction, qd, qdd), atol=1e-11)
     agrees = np.isclose(tau_ref, tau, rtol=0, atol=1e-11)
     fast = np.abs(qd) > (np.abs(qdd) + resistance * friction) / b  # |q̇| beyond q̈'s 1/b ≈ 9.5 ms
     assert agrees[fast].all() and (np.abs(tau_ref - tau) > 1.9 * friction).any()  # turned round near rest
@@ -102,6 +102,21 @@ def test_smoothed_friction_is_the_nlp_function_and_exact_away_from_rest(passive3
                                dyn.inverse(q, resting, qdd) - dyn.frictionloss * np.sign(qdd), atol=1e-12)
 
 
+def test_friction_opposes_the_motion_after_the_instant(passive3):
+    """A sample on a reversal (q̇ of rounding size, q̈ turning the joint round) takes the friction
+    of the motion that follows, as MuJoCo does; a joint stopping more than a microsecond later
+    keeps sgn(q̇)."""
+    dyn, q = passive3.dynamics, np.array([1.0, 0.1, 0.2])
+    turning = dyn.passive(q, np.array([0.0, 2.4e-9, 0.0]), np.array([0.0, -1.9, 0.0]))
+    moving = dyn.passive(q, np.array([0.0, 2.4e-5, 0.0]), np.array([0.0, -1.9, 0.0]))
+    spring = dyn.stiffness[1] * (q[1] - dyn.springref[1])
+    assert turning[1] == pytest.approx(spring - dyn.frictionloss[1], abs=1e-6)
+    assert moving[1] == pytest.approx(spring + dyn.frictionloss[1], abs=1e-4)
+    _, tau_ref = mujoco_reference(passive3, q[None], np.array([[0.0, 2.4e-9, 0.0]]), np.array([[0.0, -1.9, 0.0]]))
+    np.testing.assert_allclose(dyn.inverse(q, np.array([0.0, 2.4e-9, 0.0]), np.array([0.0, -1.9, 0.0])), tau_ref[0],
+                               atol=1e-11)
+
+
 def test_arms_without_passive_terms_keep_their_dynamics(rpr3):
     """No passive term: the NLP's function is the exact one, and the passive part vanishes."""
     q, qd, qdd = random_states(rpr3, 20, seed=27)
@@ -117,7 +132,7 @@ def test_option_flags_and_actuator_armature_as_mujoco_applies_them(tmp_path, opt
     actuator's armature and damping reach its joint times gear² — M and τ still equal MuJoCo's."""
     path = tmp_path / "flags.xml"
     path.write_text(f'<mujoco>{option}<worldbody><body><joint name="a" axis="0 1 0" damping="0.4" stiffness="2" '
-                    'frictionloss="0.3" solreffriction="-1 -100000" solimpfriction="0.9999 0.9999 0.001 0.5 2"/>'
+                    'frictionloss="0.3" solreffriction="-1 -1000000" solimpfriction="0.9999 0.9999 0.001 0.5 2"/>'
                     '<inertial pos="0.3 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>'
                     '<body pos="0.5 0 0"><joint name="b" axis="0 1 0"/>'
                     '<inertial pos="0.2 0 0" mass="0.5" diaginertia="0.01 0.01 0.01"/></body></body></worldbody>'

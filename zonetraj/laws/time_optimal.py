@@ -167,8 +167,8 @@ def symmetric_bounds(values: np.ndarray) -> np.ndarray:
     return np.column_stack([-finite, finite])
 
 
-def _constraints(robot: Robot, limits: Limits, scale: float,
-                 tangent_x: Callable[[np.ndarray], np.ndarray] | None = None) -> dict[str, toppra.constraint.Constraint]:
+def _constraints(robot: Robot, limits: Limits, scale: float, tangent_x: Callable[[np.ndarray], np.ndarray] | None = None
+                 ) -> dict[str, toppra.constraint.Constraint]:
     """The limits (shrunk by ``scale``) as toppra constraints; damping enters the effort constraint
     only with ``tangent_x`` (see :class:`BatchedJointTorqueConstraint`)."""
     constraints = {

@@ -13,7 +13,7 @@ M also holds the joints' armature on its diagonal, as MuJoCo's ``mj_fullM`` does
 is the inertia of what the joint drives besides the links: rotors seen through their gears).
 The actuators must also overcome the passive forces P(q, q̇, q̈) (:mod:`zonetraj.model.passive`):
 
-    τ = M q̈ + S {q̇²} + 2K {q̇ᵢq̇ⱼ} + G + B q̇ + Kₛ (q − q_s) + F sgn(q̇, q̈)
+    τ = M q̈ + S {q̇²} + 2K {q̇ᵢq̇ⱼ} + G + B q̇ + Kₛ (q − q_s) + F sgn(q̇ + ε q̈)
 
 Everything is a CasADi SX expression in q, so structurally zero elements are exact zeros and
 the same expressions serve the zone analysis and the planner's NLP. ``inverse`` contracts the
@@ -351,7 +351,7 @@ class Dynamics:
         return tau
 
     def passive(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        """The passive part of ``inverse``, B q̇ + Kₛ(q − q_s) + F sgn(q̇, q̈), (n,) or (N, n)
+        """The passive part of ``inverse``, B q̇ + Kₛ(q − q_s) + F sgn(q̇ + ε q̈), (n,) or (N, n)
         (:mod:`zonetraj.model.passive`): the effort against the dampers, springs and dry friction."""
         q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
         return (self.damping * qd + self.stiffness * (q - self.springref)
@@ -362,7 +362,8 @@ class Dynamics:
 
         Dry friction opposes q̇; a joint at rest with friction loss sticks (q̈ = 0) while the
         friction can hold it and otherwise slides against it
-        (:func:`zonetraj.model.passive.sticking_accelerations`), so forward inverts ``inverse``."""
+        (:func:`zonetraj.model.passive.sticking_accelerations`), so forward inverts ``inverse``
+        (except at states where a moving joint would stop within ε = 1 µs)."""
         mass, bias = self._numeric_mass_bias(q, qd)
         rhs = np.asarray(tau, dtype=float) - bias
         if not self.frictionloss.any():

@@ -6,12 +6,16 @@ with B the damping, Kₛ the stiffness, q_s the spring reference and F the frict
 joint (:class:`zonetraj.model.robot.Joint`): MuJoCo's ``qfrc_passive`` (damper and spring) with
 its sign turned, and dry friction as a Coulomb term.
 
-**Coulomb friction** is F·sgn(q̇); where a joint is at rest (q̇ = 0 exactly) it is F·sgn(q̈), the
-friction that opposes the motion the joint is starting (0 when q̈ = 0 too: a joint held at rest
-needs no friction effort). Every reported number uses this exact form: ``Dynamics.inverse``,
-energies, checks and replay. MuJoCo's friction loss is a soft constraint that reproduces it
-wherever |q̈ + b q̇| > R·F (b and R from the joint's ``solreffriction`` and ``solimpfriction``);
-see docs/replay.md for where the two differ.
+**Coulomb friction** opposes the motion that follows the instant: F·sgn(q̇ + ε q̈) with
+ε = ``FRICTION_LOOKAHEAD_S`` (1 µs). That is F·sgn(q̇) except where a joint stops or turns round
+within a microsecond: at rest (q̇ = 0) it is F·sgn(q̈), the friction against the motion the joint
+starts (0 when q̈ = 0 too: a joint held at rest needs no friction effort), and a sample that
+falls on a reversal (q̇ = 2e-9 m/s, q̈ = −1.9 m/s² in a TOPPRA law) takes the friction of the
+motion after it, not the sign of a rounding residue. Every reported number uses this form:
+``Dynamics.inverse``, energies, checks and replay. MuJoCo's friction loss is a soft constraint,
+F·clamp((q̈ + b q̇)/(R F), −1, 1) (b and R from the joint's ``solreffriction`` and
+``solimpfriction``), which is this form with ε = 1/b wherever it saturates; docs/replay.md says
+where the two differ.
 
 **Smoothed friction**, only for the planner's NLP, which needs derivatives: F·tanh(q̇ / v_s) with
 v_s = ``FRICTION_SMOOTHING_VELOCITY`` (0.01 rad/s or m/s). It is within 1 % of F·sgn(q̇) once
@@ -26,12 +30,13 @@ import casadi as ca
 import numpy as np
 
 FRICTION_SMOOTHING_VELOCITY = 0.01
+FRICTION_LOOKAHEAD_S = 1e-6
 
 
 def coulomb_friction(frictionloss: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-    """F·sgn(q̇), or F·sgn(q̈) where q̇ = 0: frictionloss (n,), qd and qdd (n,) or (N, n) → (…, n)."""
-    qd, qdd = np.asarray(qd, dtype=float), np.asarray(qdd, dtype=float)
-    return frictionloss * np.where(qd != 0, np.sign(qd), np.sign(qdd))
+    """F·sgn(q̇ + ε q̈), ε = 1 µs (module docstring): frictionloss (n,), qd and qdd (n,) or (N, n)
+    → (…, n), N·m or N."""
+    return frictionloss * np.sign(np.asarray(qd, dtype=float) + FRICTION_LOOKAHEAD_S * np.asarray(qdd, dtype=float))
 
 
 def smooth_friction_expr(frictionloss: np.ndarray, qd: ca.SX) -> ca.SX:

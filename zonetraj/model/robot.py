@@ -42,7 +42,7 @@ class Joint:
     Passive terms, as MuJoCo applies them (units of the joint: kg·m² or kg, N·m·s/rad or N·s/m,
     N·m/rad or N/m, rad or m, N·m or N): ``armature`` adds to M's diagonal; the actuators must
     supply ``damping``·q̇ + ``stiffness``·(q − ``springref``) against the damper and the spring,
-    and ``frictionloss``·sgn(q̇) against dry friction (:mod:`zonetraj.model.passive`). The
+    and ``frictionloss``·sgn(q̇) against dry friction (:mod:`zonetraj.model.passive` for q̇ = 0). The
     armature and damping of the joint's actuators (times gear²) are included.
     """
 

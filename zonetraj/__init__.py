@@ -3,7 +3,7 @@
 The method is Krakhmalev & Petreshin (2014): the Lagrange–Euler model built from 4×4 transforms
 and pseudo-inertia matrices, the extrema of the moduli of its nonzero elements, and the zone of
 joint space they mark. One package per pipeline stage, each importing only the ones before it:
-``model`` ← ``zones`` ← ``planning`` ← ``laws`` ← ``study`` ← ``cli``. The names below are the
+``model`` ← ``zones`` ← ``planning`` ← ``laws`` ← ``replay`` ← ``study`` ← ``cli``. The names below are the
 public API; each is imported on first use, so ``import zonetraj`` stays fast.
 """
 
@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from zonetraj.laws import MotionLaw, load_law, plan_law, ruckig_law, toppra_law
     from zonetraj.model import Limits, Robot, load_robot
     from zonetraj.planning import Plan, plan
+    from zonetraj.replay import InverseReplay, TrackingGains, TrackReplay, assert_replays, inverse_replay, track_replay
     from zonetraj.study import Comparison, compare_modes
     from zonetraj.zones import Zone, ZoneAnalysis, ZoneLike, analyze, load_zone
 
@@ -27,6 +28,8 @@ _EXPORTS = {
     "zonetraj.zones": ("Zone", "ZoneAnalysis", "ZoneLike", "analyze", "load_zone"),
     "zonetraj.planning": ("Plan", "plan"),
     "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law"),
+    "zonetraj.replay": ("InverseReplay", "TrackReplay", "TrackingGains", "assert_replays", "inverse_replay",
+                        "track_replay"),
     "zonetraj.study": ("Comparison", "compare_modes"),
     "zonetraj._core.files": ("save_png",),  # writes the plots modules' figures atomically
 }

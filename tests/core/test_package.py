@@ -15,7 +15,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "zonetraj"
 # The pipeline's order: a module may import from its own stage and the ones before it.
-STAGES = ("errors", "_core", "model", "zones", "planning", "laws", "study", "cli")
+STAGES = ("errors", "_core", "model", "zones", "planning", "laws", "replay", "study", "cli")
 
 
 def module_name(path: Path, root: Path = ROOT) -> str:
@@ -134,7 +134,7 @@ import zonetraj
 light = not any(m.startswith(("zonetraj.model", "zonetraj.laws", "casadi", "toppra")) for m in sys.modules)
 for name in zonetraj.__all__:
     getattr(zonetraj, name)
-for stage in ("model", "zones", "planning", "laws", "study"):
+for stage in ("model", "zones", "planning", "laws", "replay", "study"):
     module = importlib.import_module("zonetraj." + stage)
     for name in module.__all__:
         getattr(module, name)

@@ -1,5 +1,5 @@
 """The ``zonetraj`` command: one subcommand per module of this package (``run``, ``info``,
-``make-model``, ``analyze``, ``plan``, ``check``), each with ``register(subparsers)`` that adds
+``make-model``, ``analyze``, ``plan``, ``check``, ``replay``), each with ``register(subparsers)`` that adds
 its parser and sets ``handler`` to a function ``(args) -> int``.
 
 User errors (:class:`ZonetrajError`) print one line and exit with status 2; nothing else is
@@ -14,10 +14,10 @@ import logging
 import sys
 from collections.abc import Iterator
 
-from zonetraj.cli import analyze, check, info, make_model, plan, run
+from zonetraj.cli import analyze, check, info, make_model, plan, replay, run
 from zonetraj.errors import ZonetrajError
 
-COMMANDS = [run, info, make_model, analyze, plan, check]
+COMMANDS = [run, info, make_model, analyze, plan, check, replay]
 
 
 def build_parser() -> argparse.ArgumentParser:

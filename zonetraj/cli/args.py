@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
@@ -48,3 +49,10 @@ def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ruckig-tolerance", type=positive_float, default=DEFAULT_DEVIATION_TOLERANCE,
                         help="largest deviation of a ruckig law from the path, rad or m (default "
                              f"{DEFAULT_DEVIATION_TOLERANCE:g}; paths with sharp turns need more, e.g. 0.01)")
+
+
+def add_law_arguments(parser: argparse.ArgumentParser) -> None:
+    """MODEL, law.csv and --meta: a motion law file and the arm it is for."""
+    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    parser.add_argument("law", type=Path, help="the law's CSV (t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun)")
+    parser.add_argument("--meta", type=Path, help="its JSON sidecar (default: the CSV's name with .json)")

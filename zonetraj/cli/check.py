@@ -11,6 +11,7 @@ import argparse
 from pathlib import Path
 
 from zonetraj._core.files import save_png
+from zonetraj.cli.args import add_law_arguments
 from zonetraj.laws import load_law
 from zonetraj.model import Limits, load_robot
 from zonetraj.zones import load_zone
@@ -19,9 +20,7 @@ from zonetraj.zones import load_zone
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("check", help="validate a motion law (law.csv + law.json) against the arm, "
                                                  "its limits and a zone")
-    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
-    parser.add_argument("law", type=Path, help="the law's CSV (t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun)")
-    parser.add_argument("--meta", type=Path, help="its JSON sidecar (default: the CSV's name with .json)")
+    add_law_arguments(parser)
     parser.add_argument("--zone", type=Path, help="zone.json from `zonetraj analyze`: check every sample is inside")
     parser.add_argument("--plot", type=Path, help="also draw the law (q, q̇, q̈, τ with limits) to this PNG")
     parser.set_defaults(handler=handle)

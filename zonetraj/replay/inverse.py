@@ -1,0 +1,57 @@
+"""Inverse replay: MuJoCo's ``mj_inverse`` at every sample of a motion law."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from zonetraj.errors import InputError
+from zonetraj.laws.law import MotionLaw
+from zonetraj.model.robot import Robot
+from zonetraj.replay.engine import replay_model
+from zonetraj.replay.metrics import ReplayMetrics
+from zonetraj.replay.results import InverseReplay
+from zonetraj.zones.zone import ZoneLike
+
+
+def check_law_fits(robot: Robot, law: MotionLaw) -> None:
+    """InputError unless ``law`` has one column per joint of ``robot``."""
+    if law.n != robot.n:
+        raise InputError(f"the law has {law.n} joints but {robot.name} has {robot.n} ({', '.join(robot.joint_names)}): "
+                         "replay it on the model it was made for")
+
+
+def mujoco_inverse(model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """``qfrc_inverse`` (K, n) of ``mj_inverse`` at each state q, qd, qdd (K, n) of ``model``
+    (whose qpos and qvel are the arm's joints, as :func:`~zonetraj.replay.engine.replay_model` checks).
+
+    mj_inverse computes the position- and velocity-dependent terms itself, so no mj_forward is
+    needed (it would overwrite qacc)."""
+    data = mujoco.MjData(model)
+    qpos, qvel, qacc, result = data.qpos, data.qvel, data.qacc, data.qfrc_inverse
+    inverse = mujoco.mj_inverse
+    out = np.empty_like(q)
+    for k in range(len(q)):
+        qpos[:] = q[k]
+        qvel[:] = qd[k]
+        qacc[:] = qdd[k]
+        inverse(model, data)
+        out[k] = result
+    return out
+
+
+def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None) -> InverseReplay:
+    """MuJoCo's effort for every sample of ``law`` on the robot's own MJCF (contacts off), and
+    its metrics (:class:`~zonetraj.replay.metrics.ReplayMetrics`, with the law's q̇ and
+    MuJoCo's τ; ``zone`` for the time spent in it).
+
+    Raises:
+        InputError: the law does not have the robot's joint count.
+    """
+    check_law_fits(robot, law)
+    tau = mujoco_inverse(replay_model(robot), law.q, law.qd, law.qdd)
+    metrics = ReplayMetrics.of(law.t, law.q, law.qd, tau, robot.effort_limits, np.zeros_like(law.q), zone)
+    return InverseReplay(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names,
+                         joint_types=list(robot.joint_types), law_method=law.method,
+                         effort_limits=robot.effort_limits.copy(), t=law.t, q_ref=law.q, qd_ref=law.qd,
+                         tau_ref=law.tau, q=law.q, qd=law.qd, tau=tau, metrics=metrics)

@@ -29,12 +29,13 @@ def test_batched_torque_constraint_equals_toppras_per_point_one(rpr3, limits):
     reference = toppra.constraint.JointTorqueConstraint(
         rpr3.dynamics.inverse, tau_lim, np.zeros(3),
         discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
-    ours = BatchedJointTorqueConstraint(rpr3.dynamics.inverse, tau_lim)
-    for a, b in zip(ours.compute_constraint_params(spline, grid), reference.compute_constraint_params(spline, grid)):
-        if a is None:
-            assert b is None
-        else:
-            assert np.allclose(a, b, rtol=1e-12, atol=1e-12)
+    ours = BatchedJointTorqueConstraint(rpr3.dynamics.inverse, tau_lim, passive_batch=rpr3.dynamics.passive)
+    rng = np.random.default_rng(0)
+    u, x = rng.normal(size=(len(grid), 1)) * 3, rng.random((len(grid), 1)) * 4
+    rows = [F @ (a * u + b * x + c).T - g[:, None]
+            for a, b, c, F, g, *_ in (ours.compute_constraint_params(spline, grid),
+                                      reference.compute_constraint_params(spline, grid))]
+    np.testing.assert_allclose(rows[0], rows[1], rtol=1e-12, atol=1e-12)  # the same rows F(a u + b x + c) ≤ g
 
 
 def test_toppra_matches_the_closed_form_trapezoid_on_a_one_joint_move(rpr3):
@@ -131,8 +132,8 @@ def test_a_limit_toppra_does_not_see_fails_after_bounded_work(rpr3, tight_should
     """With the effort constraint lost, refining the grid and the margin cannot help: the law
     fails with a SolverError after a bounded number of TOPPRA solves instead of hanging
     (at margin 0 the margin once never grew and the loop never ended)."""
-    def without_effort(robot, limits, scale):
-        kept = real_constraints(robot, limits, scale)
+    def without_effort(*args, **kwargs):
+        kept = real_constraints(*args, **kwargs)
         kept.pop("effort")
         return kept
 
@@ -151,3 +152,42 @@ def test_a_limit_toppra_does_not_see_fails_after_bounded_work(rpr3, tight_should
     assert failure.value.solver == "toppra" and failure.value.violated == "effort limits"
     assert failure.value.iterations == len(grids)
     assert sum(grids) <= 5 * 2 * 6400
+
+
+def test_passive_effort_bounds_hold_the_exact_effort_and_touch_it_at_their_speed(passive3):
+    """On passive3 (damping, springs, friction): at every interior gridpoint and random (u, x)
+    below the velocity limit, the upper rows are never below the exact τ = ID(p, p′√x, p′u + p″x)
+    and the lower rows never above it; at the tangent's x₀ the side the damping loads is exact."""
+    dyn, limits = passive3.dynamics, Limits.for_robot(passive3)
+    spline = interpolate_path(passive3, CURVED).spline
+    grid = np.linspace(0, spline.path_interval[1], 40)
+    x0 = np.linspace(0.2, 1.0, len(grid))
+    constraint = BatchedJointTorqueConstraint(
+        dyn.inverse, np.column_stack([-limits.effort, limits.effort]), passive_batch=dyn.passive,
+        frictionloss=dyn.frictionloss, damping=dyn.damping, velocity_limit=limits.velocity,
+        tangent_x=lambda s: np.interp(s, grid, x0))
+    a, b, c, *_ = constraint.compute_constraint_params(spline, grid)
+    n = passive3.n
+    p, ps, pss = spline(grid), spline(grid, 1), spline(grid, 2)
+    x_max = np.min((limits.velocity / np.abs(ps)) ** 2, axis=1)
+    rng = np.random.default_rng(1)
+    for x in [x0, *(rng.random((6, len(grid))) * x_max)]:
+        u = rng.normal(size=len(grid)) * 2
+        exact = dyn.inverse(p, ps * np.sqrt(x)[:, None], ps * u[:, None] + pss * x[:, None])[:-1]
+        rows = (a[:, :2 * n] * u[:, None] + b[:, :2 * n] * x[:, None] + c[:, :2 * n])[:-1]
+        upper, lower = rows[:, :n], -rows[:, n:]
+        assert (upper >= exact - 1e-9).all() and (lower <= exact + 1e-9).all()
+    exact = dyn.inverse(p, ps * np.sqrt(x0)[:, None], ps + pss * x0[:, None])[:-1]
+    rows = (a[:, :2 * n] + b[:, :2 * n] * x0[:, None] + c[:, :2 * n])[:-1]
+    loaded = np.where(dyn.damping * ps[:-1] > 0, rows[:, :n], -rows[:, n:])
+    np.testing.assert_allclose(loaded, exact, atol=1e-9)
+
+
+def test_toppra_law_on_a_damped_arm_with_friction_rides_its_effort_limits(passive3):
+    """Tight effort limits on passive3: the law keeps every limit with the exact passive forces
+    (τ from inverse dynamics, Coulomb friction), and the effort limits bind."""
+    limits = Limits.for_robot(passive3, effort=np.array([8.0, 20.0, 10.0]))
+    law = toppra_law(passive3, CURVED, limits, gridpoints=400)
+    report = law.check(passive3, limits)
+    assert report.ok, report.summary()
+    assert (np.abs(law.tau) / limits.effort).max(axis=0)[:2].min() >= 0.97

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
@@ -65,3 +66,10 @@ def add_transcription(parser: argparse.ArgumentParser) -> None:
 def transcription_of(args: argparse.Namespace) -> TranscriptionOptions:
     """The TranscriptionOptions of --representation and --intervals."""
     return TranscriptionOptions(representation=args.representation, intervals=args.intervals)
+
+
+def add_law_arguments(parser: argparse.ArgumentParser) -> None:
+    """MODEL, law.csv and --meta: a motion law file and the arm it is for."""
+    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    parser.add_argument("law", type=Path, help="the law's CSV (t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun)")
+    parser.add_argument("--meta", type=Path, help="its JSON sidecar (default: the CSV's name with .json)")

@@ -226,12 +226,13 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits)
     line = straight_line(start, goal, naive_T, representation, intervals)
     if mode == "naive":
-        naive = NLPSolution(motion=line, tau=robot.dynamics.inverse(*_law_points(line)), status="not optimized",
+        tau = robot.dynamics.inverse(*_law_points(line), friction="smooth")  # as the points are checked
+        naive = NLPSolution(motion=line, tau=tau, status="not optimized",
                             success=True, iterations=0, wall_time_s=0.0, compiled=False)
         return _finish(robot, mode, goal_objective, start, goal, naive, "the straight line, not optimized", zone=zone,
                        constraint=None, limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
-                         limits=limits, objective=goal_objective, zone_constraint=constraint,
+                         limits=_nlp_limits(robot, limits), objective=goal_objective, zone_constraint=constraint,
                          guess=guess.motion if guess is not None else line, ipopt_options=dict(solver.ipopt))
     started_from = "a guess plan" if guess is not None else STRAIGHT_LINE
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
@@ -260,6 +261,21 @@ _TRANSCRIPTIONS = {
 }
 
 
+def _nlp_limits(robot: Robot, limits: Limits) -> Limits:
+    """The limits the NLP enforces: each effort limit lowered by the joint's friction loss F, the
+    most the exact friction F·sgn(q̇) can exceed the NLP's smoothed F·tanh(q̇/v_s) (near rest,
+    where energy-optimal motions put their largest efforts), so the exact efforts keep the limits."""
+    friction = robot.dynamics.frictionloss
+    if not friction.any():
+        return limits
+    stuck = [f"{name} ({limit:g} ≤ {f:g})" for name, limit, f in zip(robot.joint_names, limits.effort, friction)
+             if limit <= f]
+    if stuck:
+        raise InputError(f"effort limits do not exceed the friction loss of {', '.join(stuck)}: those joints "
+                         "cannot move; raise their effort limits")
+    return dataclasses.replace(limits, effort=limits.effort - friction)
+
+
 def _solve_bspline(problem: NLPProblem, started_from: str) -> tuple[NLPSolution, str]:
     """The B-spline solve, in two stages for an energy objective (module docstring); the
     solution (iterations and time of both stages) and how it was started."""
@@ -282,7 +298,7 @@ def _raise_failure(robot: Robot, limits: Limits, constraint: ZoneConstraint | No
     the NLP's own points and the limits that are active there."""
     q, qd, qdd = _law_points(solution.motion)
     groups = violations(robot, limits, solution.motion.law_fractions(), q, qd, qdd, solution.tau, constraint,
-                        start, goal)
+                        start, goal, friction="smooth")
     groups["continuity"] = solution.motion.continuity()
     group, amount = most_violated(groups)
     active = at_limit(robot, limits, qd, qdd, solution.tau)
@@ -312,7 +328,9 @@ def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, g
     motion, tau, status, iterations = solution.motion, solution.tau, solution.status, solution.iterations
     fractions = motion.law_fractions()
     q, qd, qdd = _law_points(motion)
-    groups = violations(robot, limits, fractions, q, qd, qdd, tau, constraint, start, goal)
+    # The points hold the NLP's τ, made with its smoothed friction; the dense samples, every
+    # reported effort and the energy use the exact (Coulomb) friction.
+    groups = violations(robot, limits, fractions, q, qd, qdd, tau, constraint, start, goal, friction="smooth")
     groups["continuity"] = motion.continuity()
     t, dq, dqd, dqdd = motion.sample(per_interval)
     dtau = robot.dynamics.inverse(dq, dqd, dqdd)

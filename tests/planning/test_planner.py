@@ -101,11 +101,34 @@ def test_energy_optimal_costs_no_more_than_naive(plans, pair, mode):
     assert plans[pair, mode].objective_value <= plans[pair, "naive"].objective_value
 
 
+@pytest.mark.parametrize("pair", sorted(PAIRS))
+def test_line_keeps_the_straight_path_and_times_it_no_worse_than_naive(plans, pair):
+    """Mode line optimizes only the timing: every dense sample lies on the segment start → goal,
+    moving forward from 0 to 1 along it, and its energy is at most naive's (the naive timing is
+    one of line's feasible timings)."""
+    start, goal = PAIRS[pair]
+    line, naive = plans[pair, "line"], plans[pair, "naive"]
+    delta = goal - start
+    along = (line.dense.q - start) @ delta / (delta @ delta)
+    np.testing.assert_allclose(line.dense.q, start + along[:, None] * delta, atol=1e-9)
+    assert along.min() >= -1e-9 and along.max() <= 1 + 1e-9
+    assert line.energy_J <= naive.energy_J
+    assert line.objective_value <= naive.objective_value
+
+
+def test_line_mode_needs_the_bspline(rpr3):
+    with pytest.raises(InputError, match="mode 'line' holds the B-spline's control points .* use representation "
+                                         "'bspline'"):
+        plan(rpr3, *PAIR_A, mode="line", duration_s=DURATION_S,
+             transcription=TranscriptionOptions(representation="hermite_simpson"))
+
+
 def test_free_mode_is_no_worse_than_inside_or_outside(plans):
     for pair in PAIRS:
         free = plans[pair, "free"].objective_value
         assert free <= plans[pair, "inside"].objective_value * (1 + 1e-3)
         assert free <= plans[pair, "outside"].objective_value * (1 + 1e-3)
+        assert free <= plans[pair, "line"].objective_value * (1 + 1e-3)
 
 
 @pytest.mark.parametrize("key", [("A", "inside"), ("B", "outside"), ("A", "naive")])

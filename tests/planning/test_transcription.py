@@ -22,17 +22,20 @@ TRANSCRIPTIONS = {"hermite_simpson": HermiteSimpsonNLP, "bspline": BSplineNLP}
 
 def _problem(robot, zone, representation: str, mode: str | None, objective: str, duration_s: float | None,
              smoothing_W: float | None = None, options: ObjectiveOptions = ObjectiveOptions()) -> NLPProblem:
+    """``mode`` a zone mode, "line" (the B-spline held on the segment) or None (free)."""
     limits = Limits.for_robot(robot)
-    constraint = None if mode is None else ZoneConstraint.of(zone, mode, ZoneModeOptions(), START, GOAL)
+    zone_mode = mode if mode in ("inside", "outside") else None
+    constraint = None if zone_mode is None else ZoneConstraint.of(zone, zone_mode, ZoneModeOptions(), START, GOAL)
     return NLPProblem(robot=robot, start=START, goal=GOAL, intervals=INTERVALS, duration_s=duration_s, limits=limits,
                       objective=Objective.for_limits(objective, limits.effort, options), zone_constraint=constraint,
-                      guess=straight_line(START, GOAL, 2.0, representation, INTERVALS), smoothing_W=smoothing_W)
+                      guess=straight_line(START, GOAL, 2.0, representation, INTERVALS), smoothing_W=smoothing_W,
+                      on_line=mode == "line")
 
 
-@pytest.mark.parametrize("representation", sorted(TRANSCRIPTIONS))
-@pytest.mark.parametrize("mode, objective, duration_s, smoothing_W", [
-    ("inside", "energy", 2.0, None), ("outside", "time_energy", None, None), (None, "effort", 2.0, None),
-    ("inside", "energy", 2.0, 0.3)])
+@pytest.mark.parametrize("representation, mode, objective, duration_s, smoothing_W", [
+    (representation, *case) for representation in sorted(TRANSCRIPTIONS) for case in [
+        ("inside", "energy", 2.0, None), ("outside", "time_energy", None, None), (None, "effort", 2.0, None),
+        ("inside", "energy", 2.0, 0.3)]] + [("bspline", "line", "energy", 2.0, None)])
 def test_assembled_derivatives_equal_casadi_ad_of_the_whole_nlp(rpr3, rpr3_zone, monkeypatch, representation, mode,
                                                                 objective, duration_s, smoothing_W):
     monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")  # CasADi's AD needs the symbolic stage functions

@@ -5,7 +5,9 @@ points per joint. Decision variables: the control points; per check point τ, th
 p⁺, p⁻ (exact energy) and outside mode's zone slack σ; and T.
 
 Constraints: rest to rest between the endpoints by fixing c₀ = c₁ = start and
-c_{K−2} = c_{K−1} = goal; the joint ranges on the control points and the velocity and
+c_{K−2} = c_{K−1} = goal; in mode ``line``, every control point on the segment,
+c_k = c₀ + α_k (c_{K−1} − c₀) with α_k ∈ [0, 1] a variable (the convex-hull property keeps the
+whole path on the segment, so only its timing is optimized); the joint ranges on the control points and the velocity and
 acceleration limits on the control points of q̇ and q̈ (the convex-hull property makes them
 hold over the whole motion); at the 2(K−p)+1 check points (span ends and midpoints)
 τ = inverse(q, q̇, q̈), the effort limits on τ (variable bounds), τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ for the exact
@@ -20,8 +22,9 @@ on rpr3 the two forms cost the same time (docs/planning.md).
 As for Hermite–Simpson (:mod:`._hermite_simpson_nlp`), the NLP is small stage functions mapped
 over the motion with exact stage derivatives (:mod:`._stage_nlp`): one check point (a lift
 from its span's p+1 control points and T to q, q̇, q̈, and a core with the dynamics, energy
-and zone), and one segment (three consecutive control points: one velocity and one
-acceleration control point). They depend on the structure and p, not on K.
+and zone), one segment (three consecutive control points: one velocity and one
+acceleration control point) and, in mode ``line``, one control point's place on the segment.
+They depend on the structure and p, not on K.
 """
 
 from __future__ import annotations
@@ -81,6 +84,17 @@ def _segment_function(structure: Structure) -> tuple[ca.Function, Blocks]:
     return function, [("velocity", n), ("acceleration", n)]
 
 
+def _line_function(structure: Structure) -> tuple[ca.Function, Blocks]:
+    """One interior control point c_k on the segment: z = [c₀, c_k, c_{K−1}, α_k] → the residual
+    c_k − c₀ − α_k (c_{K−1} − c₀) (zero). The ends c₀, c_{K−1} are variables fixed by their
+    bounds, so the residual is linear in the free variables and needs no parameters."""
+    n = structure.robot.n
+    z, w, c = ca.SX.sym("z", 3 * n + 1), ca.SX.sym("w", parameter_count(n)), ca.SX.sym("c", 0)
+    first, point, last, alpha = z[:n], z[n:2 * n], z[2 * n:3 * n], z[-1]
+    function = ca.Function("zt_bspline_line", [z, w, c], [point - first - alpha * (last - first), ca.SX(0)])
+    return function, [("line", n)]
+
+
 class BSplineNLP(PlanningNLP):
     """The B-spline NLP of one :class:`Structure` with K − p knot spans (``intervals``)."""
 
@@ -96,7 +110,10 @@ class BSplineNLP(PlanningNLP):
         self.points = points = len(self.fractions)
         control = np.arange(K * n).reshape(K, n)
         columns = K * n + np.arange(self.point_rows * points).reshape(self.point_rows, points, order="F")
-        n_x = control.size + columns.size + 1
+        # Mode line: α_k of the interior control points 2 … K−3 (the two at each end are fixed).
+        interior = np.arange(2, K - 2) if structure.on_line else np.arange(0)
+        alphas = control.size + columns.size + np.arange(interior.size)
+        n_x = control.size + columns.size + alphas.size + 1
         knots = clamped_knots(K, p)
         first = span_of(knots, p, self.fractions) - p  # each point's first control point
         span = first[:, None] + np.arange(p + 1)
@@ -111,6 +128,13 @@ class BSplineNLP(PlanningNLP):
         segment_z = np.vstack([control[i].T, control[i + 1].T, control[i + 2].T, np.full((1, K - 2), n_x - 1)])
         segment_c = np.vstack([D1[i, i], D1[i, i + 1], D2[i, i], D2[i, i + 1], D2[i, i + 2]])
         groups = [StageGroup(point_core, point_z, point_c, point_lift), StageGroup(segment, segment_z, segment_c)]
+        self.line_blocks: Blocks = []
+        if structure.on_line:
+            line, self.line_blocks = _line_function(structure)
+            line_z = np.vstack([np.repeat(control[:1].T, interior.size, 1), control[interior].T,
+                                np.repeat(control[-1:].T, interior.size, 1), alphas[None, :]])
+            groups.append(StageGroup(line, line_z, np.zeros((0, interior.size))))
+        self.alphas = alphas.size
         stages, self.compiled = stage_functions(groups)
         self.nlp, self.callbacks = stage_nlp(groups, stages, n_x, parameter_count(n))
         self.solver = ipopt_solver(self.nlp, self.callbacks, ipopt_options)
@@ -129,10 +153,15 @@ class BSplineNLP(PlanningNLP):
         T_bounds = duration_bounds(problem)
         points_low, points_high = residual_bounds(self.point_blocks, self.fractions, problem)
         segments_low, segments_high = residual_bounds(self.segment_blocks, np.zeros(K - 2), problem)
-        flat = lambda *matrices: np.concatenate([m.ravel(order="F") for m in matrices])  # noqa: E731
-        return {"lbx": np.concatenate([control_low.ravel(), column_low.ravel(order="F"), [T_bounds[0]]]),
-                "ubx": np.concatenate([control_high.ravel(), column_high.ravel(order="F"), [T_bounds[1]]]),
-                "lbg": flat(points_low, segments_low), "ubg": flat(points_high, segments_high)}
+        residuals = [(points_low, points_high), (segments_low, segments_high)]
+        if self.line_blocks:
+            residuals.append(residual_bounds(self.line_blocks, np.zeros(self.alphas), problem))
+        flat = lambda matrices: np.concatenate([m.ravel(order="F") for m in matrices])  # noqa: E731
+        return {"lbx": np.concatenate([control_low.ravel(), column_low.ravel(order="F"), np.zeros(self.alphas),
+                                       [T_bounds[0]]]),
+                "ubx": np.concatenate([control_high.ravel(), column_high.ravel(order="F"), np.ones(self.alphas),
+                                       [T_bounds[1]]]),
+                "lbg": flat(low for low, _ in residuals), "ubg": flat(high for _, high in residuals)}
 
     def initial(self, problem: NLPProblem) -> np.ndarray:
         """x₀ from the problem's guess (fitted to K control points, stretched to a fixed T): the
@@ -142,6 +171,9 @@ class BSplineNLP(PlanningNLP):
         times = np.linspace(0.0, guess.duration_s, 8 * self.control_points)
         motion = BSplineMotion.fit(times * T / guess.duration_s, guess.evaluate(times)[1], T, self.control_points,
                                    self.degree)
+        alpha = np.zeros(0)
+        if self.structure.on_line:  # the guess's control points projected onto the segment
+            motion, alpha = _onto_line(motion, problem.start, problem.goal)
         _, q, qd, qdd = motion.evaluate(self.fractions * T)
         tau = problem.robot.dynamics.inverse(q, qd, qdd)
         column = np.zeros((self.point_rows, self.points))
@@ -150,11 +182,22 @@ class BSplineNLP(PlanningNLP):
             column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(tau * qd, 0).T, np.maximum(-tau * qd, 0).T
         if self.structure.slack:
             column[self.point["sigma"]] = outside_slack(problem.zone_constraint, self.fractions, q)
-        return np.concatenate([motion.control_points.ravel(), column.ravel(order="F"), [T]])
+        return np.concatenate([motion.control_points.ravel(), column.ravel(order="F"), alpha, [T]])
 
     def unpack(self, x: np.ndarray) -> tuple[BSplineMotion, np.ndarray]:
         """The motion and τ (P, n) at the check points, the NLP's own τ variables."""
         n, K = self.structure.robot.n, self.control_points
         motion = BSplineMotion(float(x[-1]), self.degree, x[:K * n].reshape(K, n).copy())
-        column = x[K * n:-1].reshape(self.point_rows, self.points, order="F")
+        column = x[K * n:K * n + self.point_rows * self.points].reshape(self.point_rows, self.points, order="F")
         return motion, column[self.point["tau"]].T
+
+
+def _onto_line(motion: BSplineMotion, start: np.ndarray, goal: np.ndarray) -> tuple[BSplineMotion, np.ndarray]:
+    """``motion`` with its control points moved to their nearest points on the segment from
+    ``start`` to ``goal``, and the interior α_k (K − 4,) of those points."""
+    delta = goal - start
+    length2 = max(float(delta @ delta), np.finfo(float).tiny)  # start = goal: every α is 0
+    alpha = np.clip((motion.control_points - start) @ delta / length2, 0.0, 1.0)
+    alpha[:2], alpha[-2:] = 0.0, 1.0
+    control = start + alpha[:, None] * delta
+    return BSplineMotion(motion.duration_s, motion.degree, control), alpha[2:-2]

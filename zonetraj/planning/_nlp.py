@@ -45,7 +45,8 @@ class NLPProblem:
     """One planning NLP. Arrays: start, goal (n,); ``duration_s`` None for a free final time;
     ``intervals`` the transcription's size (Hermite–Simpson intervals, B-spline knot spans);
     ``guess`` any motion with ``duration_s`` and ``evaluate(t)``; ``smoothing_W`` ε (W) of a
-    smoothed energy without slacks, None for the exact energy."""
+    smoothed energy without slacks, None for the exact energy; ``on_line`` holds the path on the
+    straight segment from start to goal (mode ``line``: only the timing is optimized)."""
 
     robot: Robot
     start: np.ndarray
@@ -58,6 +59,7 @@ class NLPProblem:
     guess: Any
     ipopt_options: dict = field(default_factory=dict)
     smoothing_W: float | None = None
+    on_line: bool = False
 
 
 @dataclass(frozen=True)
@@ -84,6 +86,7 @@ class Structure:
     zone: Zone | None
     power: bool  # the objective integrates |τᵢq̇ᵢ| exactly (slack variables p⁺, p⁻)
     smooth: bool  # the objective integrates the smoothed |τᵢq̇ᵢ| (no slacks)
+    on_line: bool = False  # the path is held on the straight segment from start to goal
 
     @classmethod
     def of(cls, problem: NLPProblem) -> Structure:
@@ -91,7 +94,8 @@ class Structure:
         energy = problem.objective.power_weight > 0
         return cls(robot=problem.robot, zone_mode=None if constraint is None else constraint.mode,
                    zone=None if constraint is None else constraint.zone,
-                   power=energy and problem.smoothing_W is None, smooth=energy and problem.smoothing_W is not None)
+                   power=energy and problem.smoothing_W is None, smooth=energy and problem.smoothing_W is not None,
+                   on_line=problem.on_line)
 
     @property
     def slack(self) -> bool:
@@ -100,7 +104,7 @@ class Structure:
 
     def key(self) -> str:
         """A digest of the structure (of the arm's dynamics and the zone's g, not their names)."""
-        parts = [self.robot.dynamics.digest, str(self.zone_mode), str(self.power), str(self.smooth)]
+        parts = [self.robot.dynamics.digest, str(self.zone_mode), str(self.power), str(self.smooth), str(self.on_line)]
         if self.zone is not None:
             parts.append(self.zone.digest)
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:20]

@@ -20,7 +20,7 @@ import numpy as np
 
 from zonetraj.errors import InputError
 
-Mode = Literal["inside", "free", "outside", "naive"]
+Mode = Literal["inside", "free", "outside", "naive", "line"]
 MODES: tuple[Mode, ...] = get_args(Mode)
 ZONE_MODES: tuple[Mode, ...] = ("inside", "outside")  # the modes that need a zone
 
@@ -84,8 +84,8 @@ class TranscriptionOptions:
             default) or ``hermite_simpson`` (collocation with τ variables).
         intervals: the representation's intervals — B-spline knot spans (K − 3 control points
             per joint beyond the 3), Hermite–Simpson intervals N (2N+1 collocation points); None:
-            chosen for the arm (B-spline: :func:`zonetraj.planning.planner.default_intervals`;
-            Hermite–Simpson: 50).
+            the representation's default (:func:`zonetraj.planning.planner.default_intervals`:
+            77 spans, 50 Hermite–Simpson intervals).
         dense_per_interval: samples per interval of the dense check and of ``Plan.dense``.
     """
 

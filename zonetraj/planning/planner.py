@@ -5,7 +5,10 @@ point (and checks it on denser samples); ``free`` ignores the zone; ``outside`` 
 motion through the zone's complement; ``naive`` is the unoptimized baseline — the straight line
 in joint space with the smooth rest-to-rest time law q(t) = q₀ + (q₁ − q₀)(3σ² − 2σ³), σ = t/T,
 of the given duration (or, with a free final time, the shortest duration within the limits);
-it is a cubic in t, so both motion representations hold it exactly.
+it is a cubic in t, so both motion representations hold it exactly. ``line`` is the strongest
+simple baseline: the same straight path with its timing optimized for the objective at the same
+duration (the B-spline's control points held on the segment; B-spline only), so a comparison can
+split a saving into what the path buys and what the timing buys.
 Objectives: :mod:`zonetraj.planning.objectives`. Transcriptions: the B-spline
 (:mod:`zonetraj.planning._bspline_nlp`, the default) and Hermite–Simpson
 (:mod:`zonetraj.planning._hermite_simpson_nlp`).
@@ -51,8 +54,10 @@ POINT_TOLERANCE = 1e-6
 DENSE_TOLERANCE = 0.02
 # Hermite–Simpson's intervals when none are given.
 HERMITE_SIMPSON_INTERVALS = 50
-# B-spline knot spans per joint (docs/planning.md: on rpr3, 77 spans matched Hermite–Simpson's energies).
-BSPLINE_SPANS_PER_JOINT = 25
+# B-spline knot spans (K = 80 control points per joint) for every arm and duration: on rpr3, from
+# 1.3 to 4 times the shortest straight-line duration, 77 spans stayed within +0.6 % of
+# Hermite–Simpson's energies where 40 lost up to 12 %; chain7 did as well (docs/planning.md).
+BSPLINE_INTERVALS = 77
 # ε of the first, smoothed stage, as a fraction of the largest τ_max,i·q̇_max,i (W).
 SMOOTHING_FRACTION = 5e-3
 # The straight line is checked on this many dense samples (Hermite–Simpson's 50 intervals × 10).
@@ -119,13 +124,10 @@ def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, l
     return float(slow)
 
 
-def default_intervals(robot: Robot, representation: Representation) -> int:
-    """The intervals used when none are given: BSPLINE_SPANS_PER_JOINT·n + 2 knot spans for the
-    B-spline (K = 25n + 5 control points per joint: 80 for a 3-joint arm), 50 Hermite–Simpson
-    intervals."""
-    if representation == "hermite_simpson":
-        return HERMITE_SIMPSON_INTERVALS
-    return BSPLINE_SPANS_PER_JOINT * robot.n + 2
+def default_intervals(representation: Representation) -> int:
+    """The intervals used when none are given: BSPLINE_INTERVALS knot spans for the B-spline,
+    HERMITE_SIMPSON_INTERVALS for Hermite–Simpson."""
+    return HERMITE_SIMPSON_INTERVALS if representation == "hermite_simpson" else BSPLINE_INTERVALS
 
 
 def max_power_W(limits: Limits) -> float:
@@ -176,7 +178,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
 
     Args:
         zone: the zone (:func:`zonetraj.zones.analyze`; needed for modes ``inside`` and ``outside``).
-        mode: ``inside`` | ``free`` | ``outside`` | ``naive`` (module docstring).
+        mode: ``inside`` | ``free`` | ``outside`` | ``naive`` | ``line`` (module docstring).
         objective: ``energy`` | ``effort`` | ``time`` | ``time_energy`` (:mod:`zonetraj.planning.objectives`).
         duration_s: the final time T in s; None for a free final time (objectives ``time``,
             ``time_energy``, and ``naive``, which then takes the shortest feasible T).
@@ -198,10 +200,13 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     """
     if mode not in MODES:
         raise InputError(f"mode {mode!r} is not one of {', '.join(MODES)}")
+    if mode == "line" and transcription.representation != "bspline":
+        raise InputError("mode 'line' holds the B-spline's control points on the straight segment: use "
+                         "representation 'bspline' (the default)")
     if duration_s is not None and not (np.isfinite(duration_s) and duration_s > 0):
         raise InputError(f"duration {duration_s} s must be a positive finite number (or None for a free final time)")
     representation, dense_per_interval = transcription.representation, transcription.dense_per_interval
-    intervals = transcription.intervals or default_intervals(robot, representation)
+    intervals = transcription.intervals or default_intervals(representation)
     limits = limits if limits is not None else Limits.for_robot(robot)
     goal_objective = Objective.for_limits(objective, limits.effort, objective_options)
     if duration_s is None and objective in NEEDS_DURATION and mode != "naive":
@@ -233,12 +238,17 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
                        constraint=None, limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
                          limits=_nlp_limits(robot, limits), objective=goal_objective, zone_constraint=constraint,
-                         guess=guess.motion if guess is not None else line, ipopt_options=dict(solver.ipopt))
+                         guess=guess.motion if guess is not None else line, ipopt_options=dict(solver.ipopt),
+                         on_line=mode == "line")
     started_from = "a guess plan" if guess is not None else STRAIGHT_LINE
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
                                limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     if representation == "bspline":
         solution, start_from = _solve_bspline(problem, started_from)
+        if mode == "line":  # Hermite–Simpson cannot hold the path on the segment: no fallback
+            if not solution.success:
+                _raise_failure(robot, limits, constraint, start, goal, solution)
+            return finish(solution, start_from)
         if solution.success:
             try:
                 return finish(solution, start_from)

@@ -40,7 +40,7 @@ class Plan:
 
     Attributes:
         robot_name, model_hash, joint_names: the arm it was planned for.
-        mode: "inside" | "free" | "outside" | "naive"; objective: the objective's name.
+        mode: "inside" | "free" | "outside" | "naive" | "line"; objective: the objective's name.
         start, goal: (n,) endpoint configurations (after any projection into the zone).
         motion: the motion the NLP optimized (exact q, q̇, q̈ anywhere through
             ``motion.evaluate``): a :class:`~zonetraj.planning.bspline.BSplineMotion` or

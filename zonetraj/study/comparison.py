@@ -191,7 +191,7 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
     say = progress or (lambda message: None)
     law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
     limits = limits or Limits.for_robot(robot)
-    intervals = transcription.intervals or default_intervals(robot, transcription.representation)
+    intervals = transcription.intervals or default_intervals(transcription.representation)
     if duration_s is None:
         duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits)
         say(f"duration T = {duration_s:.3f} s ({DURATION_FACTOR:g}× the straight line's shortest)")

@@ -1,25 +1,30 @@
-"""Benchmark of the planner's NLP: IPOPT solve time per mode, rpr3 at N = 50 and 100, and a 7-joint arm.
+"""Benchmark of the planner: the B-spline motion against Hermite–Simpson collocation, in one run.
 
-Each problem is solved ``--repeats`` times from the same warm start (the straight line); the
-table gives the median wall time of the IPOPT call (IPOPT and its compiled callbacks), IPOPT's
-iterations and the time per iteration. "first" is the first solve of the process including
-building the NLP and loading — or, on a cold cache, generating and compiling — its C code
-(``--cold`` empties the NLP cache first to measure that). The target is ≤ 0.5 s for rpr3
-inside/energy at N = 100 on one core (the last line: met or not, and how many iterations it
-allows at the measured time per iteration); the ratio column divides each median by the free-mode
-median of the same arm and N, measured in the same run; "stages" tells whether the stage
-functions ran compiled (C) or in CasADi's virtual machine (VM: no C compiler).
+    python scripts/benchmarks/bench_planning.py [--repeats 3] [--zone7 DIR/zone.json] [--rpr3-only]
 
-    python scripts/benchmarks/bench_planning.py [--repeats 5] [--zone7 DIR/zone.json] [--rpr3-only] [--cold]
+Every row is ``zonetraj.planning.plan`` on the benchmark pair at T = 2 s (the straight-line
+start, the B-spline's smoothed first stage and any fallback included), repeated ``--repeats``
+times: IPOPT's iterations, the median IPOPT wall time (``Plan.wall_time_s``: all solves of the
+plan) and per iteration, the median wall time of the whole ``plan`` call (checks included), the
+objective and the dense energy, and which representation produced the plan. Beside each
+B-spline row its ratios to Hermite–Simpson at N = 50 (its default before the B-spline) and,
+for energy plans, N = 100 (the planner the issue measured against), solved in the same run.
 
-The 7-joint arm is the built-in ``chain7`` at N = 10 and 20 (its stage functions compile in
-13–23 s the first time); its zone comes from ``--zone7`` (a ``zonetraj analyze`` of that
-model, ~1 min) and its inside row is skipped without one.
+Tables:
+1. rpr3, the modes inside, free, outside (and line, B-spline only) × the objectives energy,
+   effort, time (free final time) and time_energy (free final time).
+2. chain7 (7 joints) free and inside for energy; its zone from ``--zone7`` (``zonetraj analyze
+   chain7``) or analyzed here (about a minute).
+3. How the time grows with the joints n and the knot spans: rpr3, skew5 and chain7 free/energy
+   at 40, 80 and 120 spans.
+Then the targets: rpr3 inside/energy ≤ 0.2× Hermite–Simpson N = 100 and ≤ 0.5 s; chain7
+inside/energy ≤ 1 s. Times depend on the machine's load (printed); the ratios are of one run.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -27,92 +32,141 @@ from pathlib import Path
 
 import numpy as np
 
-from zonetraj._core.compiled import cache_dir
-from zonetraj.model import Limits, load_robot, mechanical_energy_J
-from zonetraj.planning import Objective, ZoneConstraint, ZoneModeOptions, shortest_naive_duration, straight_line_knots
-from zonetraj.planning._transcription import NLPProblem, PlanningNLP, Structure
+from zonetraj.errors import ZonetrajError
+from zonetraj.model import load_robot
+from zonetraj.planning import TranscriptionOptions, plan
 from zonetraj.zones import analyze, load_zone
 
 RPR3_PAIR = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
 CHAIN7_PAIR = (np.array([0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0]), np.array([1.5, -0.2, 0.5, -1.0, 0.5, 2.0, 0.5]))
+SKEW5_PAIR = (np.array([0.3, -0.4, 0.0, -0.6, 0.2]), np.array([1.5, 0.5, 0.2, 0.6, 1.2]))
 DURATION_S = 2.0
-TARGET_S = 0.5  # rpr3 inside/energy at N = 100, on one core
+FREE_TIME = ("time", "time_energy")  # objectives solved with a free final time
+BSPLINE = TranscriptionOptions()
+HERMITE_SIMPSON = {N: TranscriptionOptions(representation="hermite_simpson", intervals=N) for N in (50, 100)}
+RATIO_TARGET, TIME_TARGET_S, CHAIN7_TARGET_S = 0.2, 0.5, 1.0
+
+HEADER = (f"{'arm':<7}{'mode':<8}{'objective':<12}{'motion':<9}{'won':<5}{'iter':>6}{'IPOPT s':>9}{'ms/it':>7}"
+          f"{'plan s':>8}{'objective':>11}{'energy J':>10}{'÷HS50':>7}{'÷HS100':>8}{'ΔE HS50':>9}")
 
 
-def measure(robot, zone, mode: str, start, goal, intervals: int, repeats: int) -> dict:
-    limits = Limits.for_robot(robot)
-    constraint = None
-    if mode in ("inside", "outside"):
-        constraint = ZoneConstraint.of(zone, mode, ZoneModeOptions(), start, goal)
-    problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=DURATION_S,
-                         limits=limits, objective=Objective.for_limits("energy", limits.effort),
-                         zone_constraint=constraint, guess=straight_line_knots(start, goal, DURATION_S, intervals))
-    started = time.perf_counter()
-    nlp = PlanningNLP.of(Structure.of(problem), intervals, {})
-    first = nlp.solve(problem)
-    first_s = time.perf_counter() - started
-    times, iterations = [], first.iterations
+def measure(robot, zone, pair, mode: str, objective: str, transcription: TranscriptionOptions,
+            repeats: int) -> dict | None:
+    """The medians of ``repeats`` plans (None if the plan fails: the error is printed)."""
+    duration_s = None if objective in FREE_TIME else DURATION_S
+    ipopt, total, result = [], [], None
     for _ in range(repeats):
-        solution = nlp.solve(problem)
-        times.append(solution.wall_time_s)
-        iterations = solution.iterations
-    median = statistics.median(times)
-    energy = energy_J(robot, solution.knots)
-    return {"status": solution.status, "first_s": first_s, "median_s": median, "iterations": iterations,
-            "ms_per_iteration": 1e3 * median / max(iterations, 1), "energy": energy, "compiled": solution.compiled}
+        started = time.perf_counter()
+        try:
+            result = plan(robot, *pair, zone=zone, mode=mode, objective=objective, duration_s=duration_s,
+                          transcription=transcription)
+        except ZonetrajError as error:  # a failed row is reported, and the benchmark goes on
+            print(f"{robot.name} {mode} {objective} {label(transcription)}: {error}", file=sys.stderr)
+            return None
+        total.append(time.perf_counter() - started)
+        ipopt.append(result.wall_time_s)
+    median = statistics.median(ipopt)
+    return {"iterations": result.iterations, "ipopt_s": median, "ms_per_iteration": 1e3 * median / result.iterations,
+            "plan_s": statistics.median(total), "objective": result.objective_value, "energy": result.energy_J,
+            "won": "BS" if result.representation == "bspline" else "HS"}
 
 
-def energy_J(robot, knots) -> float:
-    """∫Σ|τᵢq̇ᵢ| dt of the motion on 10 samples per interval."""
-    t, q, qd, qdd = knots.sample(10)
-    return mechanical_energy_J(t, robot.dynamics.inverse(q, qd, qdd), qd)
+def label(transcription: TranscriptionOptions) -> str:
+    name = "BS" if transcription.representation == "bspline" else "HS"
+    return f"{name}{transcription.intervals or ''}"
+
+
+def row_line(robot, mode: str, objective: str, transcription, row: dict, references: dict) -> str:
+    def ratio(N: int) -> str:
+        reference = references.get(N)
+        return f"{row['ipopt_s'] / reference['ipopt_s']:.2f}" if reference and transcription is BSPLINE else "—"
+
+    reference = references.get(50)
+    change = (f"{100 * (row['energy'] / reference['energy'] - 1):+.2f}%"
+              if reference and transcription is BSPLINE else "—")
+    return (f"{robot.name:<7}{mode:<8}{objective:<12}{label(transcription):<9}{row['won']:<5}{row['iterations']:>6}"
+            f"{row['ipopt_s']:>9.3f}{row['ms_per_iteration']:>7.2f}{row['plan_s']:>8.3f}{row['objective']:>11.4g}"
+            f"{row['energy']:>10.4f}{ratio(50):>7}{ratio(100):>8}{change:>9}")
+
+
+def compare(robot, zone, pair, mode: str, objective: str, repeats: int, with_hs100: bool) -> dict:
+    """Hermite–Simpson (N = 50, and 100 if asked) then the B-spline, printed; the rows by label."""
+    print(f"bench: {robot.name} {mode} {objective}", file=sys.stderr, flush=True)
+    rows, references = {}, {}
+    schemes = [] if mode == "line" else [HERMITE_SIMPSON[50], *([HERMITE_SIMPSON[100]] if with_hs100 else [])]
+    for transcription in [*schemes, BSPLINE]:
+        row = measure(robot, zone, pair, mode, objective, transcription, repeats)
+        if row is None:
+            continue
+        if transcription is not BSPLINE:
+            references[transcription.intervals] = row
+        rows[label(transcription)] = row
+        print(row_line(robot, mode, objective, transcription, row, references), flush=True)
+    return rows
+
+
+def chain7_zone(path: Path | None):
+    if path is not None:
+        return load_zone(path)
+    print("bench: analyzing chain7 (about a minute; pass --zone7 to reuse a zone)", file=sys.stderr, flush=True)
+    return analyze(load_robot("chain7")).zone
+
+
+def scaling(repeats: int) -> None:
+    """free/energy time against n (rpr3, skew5, chain7) and the knot spans."""
+    print("\nfree/energy, B-spline: IPOPT s (iterations, ms/iteration) by knot spans")
+    spans = (40, 80, 120)
+    print(f"{'arm':<7}{'n':>3}" + "".join(f"{k:>24}" for k in spans))
+    for name, pair in (("rpr3", RPR3_PAIR), ("skew5", SKEW5_PAIR), ("chain7", CHAIN7_PAIR)):
+        robot = load_robot(name)
+        cells = []
+        for k in spans:
+            print(f"bench: {name} free energy {k} spans", file=sys.stderr, flush=True)
+            row = measure(robot, None, pair, "free", "energy", TranscriptionOptions(intervals=k), repeats)
+            cells.append("failed" if row is None else
+                         f"{row['ipopt_s']:.2f} ({row['iterations']}, {row['ms_per_iteration']:.1f})")
+        print(f"{name:<7}{robot.n:>3}" + "".join(f"{c:>24}" for c in cells), flush=True)
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--zone7", type=Path, help="zone.json of models/chain7.xml (its inside row needs it)")
-    parser.add_argument("--rpr3-only", action="store_true", help="skip the 7-joint arm (minutes)")
-    parser.add_argument("--cold", action="store_true", help="delete the compiled NLPs first (first = cold build)")
+    parser.add_argument("--repeats", type=int, default=3, help="plans per row; the medians are shown (default 3)")
+    parser.add_argument("--zone7", type=Path, help="zone.json of chain7 (else it is analyzed here)")
+    parser.add_argument("--rpr3-only", action="store_true", help="only table 1")
     args = parser.parse_args()
-    if args.cold:
-        for library in cache_dir().glob("zt_stages_*.so"):
-            library.unlink()
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; pair A at T = {DURATION_S} s "
+          "(free final time for time and time_energy)")
     rpr3 = load_robot("rpr3")
-    chain7 = load_robot("chain7")
-    # chain7's zone (α = 0.1, union of its 175 varying elements) covers the whole box, so its
-    # outside mode has nothing to avoid and is left out; its inside stages (g sums 175 elements)
-    # are the slowest to evaluate, so only N = 10 has an inside row.
-    rpr3_modes = ("free", "inside", "outside")
-    cases = [(rpr3, analyze(rpr3).zone, RPR3_PAIR, {50: rpr3_modes, 100: rpr3_modes}, args.repeats),
-             (chain7, load_zone(args.zone7) if args.zone7 else None, CHAIN7_PAIR, {10: ("free", "inside"), 20: ("free",)},
-              args.repeats)]
-    cases = cases[:1] if args.rpr3_only else cases
-    print(f"{'arm':<7}{'N':>5}  {'mode':<8}{'status':<18}{'first s':>9}{'median s':>10}{'iter':>6}"
-          f"{'ms/iter':>9}{'ratio':>7}{'energy J':>10}{'stages':>8}")
-    for robot, zone, (start, goal), sizes, repeats in cases:
-        feasible = shortest_naive_duration(robot, start, goal, Limits.for_robot(robot), 50, 10)
-        if feasible > DURATION_S:
-            print(f"{robot.name}: the straight line needs {feasible:.3g} s > {DURATION_S} s", file=sys.stderr)
-        for intervals, modes in sizes.items():
-            baseline = None
-            for mode in modes:
-                if mode != "free" and zone is None:
-                    continue
-                print(f"bench: {robot.name} N={intervals} {mode}", file=sys.stderr, flush=True)
-                row = measure(robot, zone, mode, start, goal, intervals, repeats)
-                baseline = baseline or row["median_s"]
-                print(f"{robot.name:<7}{intervals:>5}  {mode:<8}{row['status']:<18}{row['first_s']:>9.3f}"
-                      f"{row['median_s']:>10.3f}{row['iterations']:>6}{row['ms_per_iteration']:>9.2f}"
-                      f"{row['median_s'] / baseline:>7.2f}{row['energy']:>10.4f}"
-                      f"{'C' if row['compiled'] else 'VM':>8}", flush=True)
-                if robot is rpr3 and intervals == 100 and mode == "inside":
-                    target_row = row
-    print("naive: not optimized (a straight line evaluated in ~1 ms)")
-    met = "met" if target_row["median_s"] <= TARGET_S else "NOT met"
-    print(f"target ≤ {TARGET_S} s for rpr3 inside/energy at N = 100: {met} ({target_row['median_s']:.2f} s = "
-          f"{target_row['iterations']} iterations × {target_row['ms_per_iteration']:.1f} ms; at that time per "
-          f"iteration the target allows {int(1e3 * TARGET_S / target_row['ms_per_iteration'])} iterations)")
+    rpr3_zone = analyze(rpr3).zone
+    print(HEADER)
+    target = None
+    for mode in ("inside", "free", "outside", "line"):
+        for objective in ("energy", "effort", "time", "time_energy"):
+            rows = compare(rpr3, rpr3_zone, RPR3_PAIR, mode, objective, args.repeats,
+                           with_hs100=objective == "energy")
+            if (mode, objective) == ("inside", "energy"):
+                target = rows
+    chain7_row = None
+    if not args.rpr3_only:
+        chain7, zone7 = load_robot("chain7"), chain7_zone(args.zone7)
+        print()
+        print(HEADER)
+        for mode in ("free", "inside"):
+            rows = compare(chain7, zone7, CHAIN7_PAIR, mode, "energy", 1, with_hs100=False)
+            chain7_row = rows.get("BS") if mode == "inside" else chain7_row
+        scaling(1)
+    print()
+    bspline, reference = target.get("BS"), target.get("HS100")
+    if bspline and reference:
+        ratio = bspline["ipopt_s"] / reference["ipopt_s"]
+        print(f"target rpr3 inside/energy ≤ {RATIO_TARGET}× Hermite–Simpson N = 100: "
+              f"{'met' if ratio <= RATIO_TARGET else 'NOT met'} ({ratio:.2f}×); ≤ {TIME_TARGET_S} s: "
+              f"{'met' if bspline['ipopt_s'] <= TIME_TARGET_S else 'NOT met'} ({bspline['ipopt_s']:.2f} s, "
+              f"{bspline['iterations']} iterations)")
+    if chain7_row:
+        print(f"target chain7 inside/energy ≤ {CHAIN7_TARGET_S} s: "
+              f"{'met' if chain7_row['ipopt_s'] <= CHAIN7_TARGET_S else 'NOT met'} ({chain7_row['ipopt_s']:.1f} s, "
+              f"{chain7_row['iterations']} iterations × {chain7_row['ms_per_iteration']:.0f} ms)")
     return 0
 
 

@@ -1,10 +1,11 @@
 """The objective of each planning mode side by side, for two representative rpr3 start/goal pairs.
 
-    python scripts/examples/compare_modes.py [--intervals 50] [--duration 2]
+    python scripts/examples/compare_modes.py [--representation bspline|hermite_simpson] [--intervals K]
+                                             [--duration 2]
 
 Shows the planning stage: one zone, then the same motion planned in every mode of
-zonetraj.planning.MODES (in that order: inside the zone, free of it, outside it, and the naive
-straight line). For each pair and each of the objectives energy and effort (fixed duration),
+zonetraj.planning.MODES (in that order: inside the zone, free of it, outside it, the naive
+straight line, and the straight line with optimized timing). For each pair and each of the objectives energy and effort (fixed duration),
 prints every mode's objective value, its energy ∫Σ|τq̇|dt on the dense samples, and the fraction
 of the time spent inside the zone; then the minimum time of each mode. About 15 s with a warm
 compile cache, a few minutes without.
@@ -16,25 +17,27 @@ import argparse
 import sys
 
 from zonetraj import SolverError, analyze, load_robot, plan
-from zonetraj.planning import MODES, NEEDS_DURATION, TranscriptionOptions
+from zonetraj.planning import MODES, NEEDS_DURATION, REPRESENTATIONS, TranscriptionOptions, default_intervals
 
 PAIRS = {"A": ([0.5, 0.3, 0.0], [2.5, -0.22, 1.5]), "B": ([0.0, -0.2, -1.0], [3.0, -0.2, 1.0])}  # start, goal
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--intervals", type=int, default=50, help="N, the planner's spline intervals")
+    parser.add_argument("--representation", choices=REPRESENTATIONS, default="bspline", help="the planner's motion")
+    parser.add_argument("--intervals", type=int, help="its knot spans or intervals (default: the representation's)")
     parser.add_argument("--duration", type=float, default=2.0, help="T of the energy and effort plans, s")
     args = parser.parse_args()
 
     # 1. The arm and its zone (zonetraj's default α and combination), shared by every plan.
     robot = load_robot("rpr3")
     zone = analyze(robot).zone
-    transcription = TranscriptionOptions(intervals=args.intervals)
+    transcription = TranscriptionOptions(representation=args.representation, intervals=args.intervals)
+    intervals = args.intervals or default_intervals(args.representation)
 
     for name, (start, goal) in PAIRS.items():
         route = " -> ".join(f"({', '.join(f'{x:g}' for x in q)})" for q in (start, goal))
-        print(f"pair {name}: {route}, T = {args.duration:g} s, N = {args.intervals}")
+        print(f"pair {name}: {route}, T = {args.duration:g} s, {args.representation} with {intervals} intervals")
         print(f"  {'objective':<12}" + "".join(f"{mode:>24}" for mode in MODES))
 
         # 2. At the fixed duration T, each mode minimizes energy, then effort. The Plan reports the

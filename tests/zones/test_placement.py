@@ -1,4 +1,5 @@
-"""Placing configurations by the zone: the zone's pick among inverse-kinematics solutions."""
+"""Placing configurations by the zone: seeded pairs inside it, and the zone's pick among
+inverse-kinematics solutions."""
 
 from __future__ import annotations
 
@@ -7,7 +8,8 @@ import pytest
 
 from zonetraj._core.compiled import NumericFunction
 from zonetraj.model import point_function, solve_ik
-from zonetraj.zones import prefer_in_zone
+from zonetraj.errors import InputError
+from zonetraj.zones import pairs_in_zone, prefer_in_zone
 
 
 def test_ik_finds_both_elbows_and_the_zone_picks_the_one_inside(rpr3, rpr3_zone):
@@ -24,3 +26,22 @@ def test_ik_finds_both_elbows_and_the_zone_picks_the_one_inside(rpr3, rpr3_zone)
     assert zone.contains(result.q)
     assert zone.score(result.q) == pytest.approx(scores[inside].min())
     assert "inside the zone" in result.reason
+
+
+def test_seeded_pairs_lie_inside_one_part_of_the_zone_far_apart_and_repeat(rpr3, rpr3_zone):
+    pairs = pairs_in_zone(rpr3, rpr3_zone, 6, seed=3, min_separation=0.4)
+    low, high = rpr3.bounds.T
+    assert len(pairs) == 6
+    for start, goal in pairs:
+        assert np.all(rpr3_zone.g(np.array([start, goal])) <= -2e-2 + 1e-6)  # IPOPT's tolerance
+        assert rpr3_zone.part(start) == rpr3_zone.part(goal)
+        assert np.linalg.norm((goal - start) / (high - low)) >= 0.4
+    again = pairs_in_zone(rpr3, rpr3_zone, 6, seed=3, min_separation=0.4)
+    np.testing.assert_array_equal(np.array(pairs), np.array(again))
+    other = pairs_in_zone(rpr3, rpr3_zone, 6, seed=4, min_separation=0.4)
+    assert not np.array_equal(np.array(pairs), np.array(other))
+
+
+def test_pairs_farther_apart_than_the_box_allows_are_refused(rpr3, rpr3_zone):
+    with pytest.raises(InputError, match=r"drew only 0 of 2 start/goal pairs .* lower min_separation"):
+        pairs_in_zone(rpr3, rpr3_zone, 2, seed=0, min_separation=2.0)  # the box's normalized diagonal is √3

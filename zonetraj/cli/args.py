@@ -59,7 +59,7 @@ def add_transcription(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--representation", choices=REPRESENTATIONS, default="bspline",
                         help="the planner's motion: bspline (default) or hermite_simpson")
     parser.add_argument("--intervals", type=int,
-                        help="the motion's intervals: B-spline knot spans (default 77) or "
+                        help="the motion's intervals: B-spline knot spans (default 80) or "
                              "Hermite-Simpson intervals N (default 50)")
 
 

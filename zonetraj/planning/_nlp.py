@@ -65,11 +65,12 @@ class NLPProblem:
 @dataclass(frozen=True)
 class NLPSolution:
     """The solver's values: the ``motion``, ``tau`` (P, n) at the NLP's own points (the
-    transcription's ``law_fractions``), and its report. ``compiled`` tells whether the stage
-    functions ran as compiled C (else CasADi's VM)."""
+    transcription's ``law_fractions``), the NLP's ``objective`` (with its regularization), and
+    its report. ``compiled`` tells whether the stage functions ran as compiled C (else CasADi's VM)."""
 
     motion: Any
     tau: np.ndarray
+    objective: float
     status: str
     success: bool
     iterations: int
@@ -235,6 +236,6 @@ class PlanningNLP(abc.ABC):
         wall = time.perf_counter() - started
         stats = self.solver.stats()
         motion, tau = self.unpack(np.asarray(result["x"]).ravel())
-        return NLPSolution(motion=motion, tau=tau, status=str(stats["return_status"]),
+        return NLPSolution(motion=motion, tau=tau, objective=float(result["f"]), status=str(stats["return_status"]),
                            success=stats["return_status"] in ACCEPTED_STATUSES, iterations=int(stats["iter_count"]),
                            wall_time_s=wall, compiled=self.compiled)

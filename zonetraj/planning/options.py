@@ -85,7 +85,7 @@ class TranscriptionOptions:
         intervals: the representation's intervals — B-spline knot spans (K − 3 control points
             per joint beyond the 3), Hermite–Simpson intervals N (2N+1 collocation points); None:
             the representation's default (:func:`zonetraj.planning.planner.default_intervals`:
-            77 spans, 50 Hermite–Simpson intervals).
+            80 spans, 50 Hermite–Simpson intervals).
         dense_per_interval: samples per interval of the dense check and of ``Plan.dense``.
     """
 

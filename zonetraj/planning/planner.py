@@ -13,13 +13,9 @@ Objectives: :mod:`zonetraj.planning.objectives`. Transcriptions: the B-spline
 (:mod:`zonetraj.planning._bspline_nlp`, the default) and Hermite–Simpson
 (:mod:`zonetraj.planning._hermite_simpson_nlp`).
 
-The B-spline planner solves an energy objective in two stages: first with the energy smoothed,
-Σ(√((τᵢq̇ᵢ)² + ε²) − ε) with ε = SMOOTHING_FRACTION of the largest τ_max,i·q̇_max,i (no slacks,
-a smaller and smooth NLP), from the straight line or the guess; then exactly, from the first
-stage's motion. The first stage leads the second into the basin of a lower optimum and the
-second needs fewer iterations from there (measured in docs/planning.md). A guess plan is
-solved exactly from the start. A B-spline solve that fails is retried with Hermite–Simpson;
-``Plan.start_from`` says what ran.
+From the straight line the B-spline planner runs two starts and keeps the better
+(:mod:`zonetraj.planning._bspline_starts`). A B-spline solve that fails, or whose motion fails a
+check, is retried with Hermite–Simpson (not in mode ``line``); ``Plan.start_from`` says what ran.
 """
 
 from __future__ import annotations
@@ -33,7 +29,8 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import mechanical_energy_J
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning._bspline_nlp import DEGREE, BSplineNLP
+from zonetraj.planning._bspline_nlp import DEGREE
+from zonetraj.planning._bspline_starts import STRAIGHT_LINE, solve_bspline
 from zonetraj.planning._checks import at_limit, most_violated, violations
 from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
 from zonetraj.planning._nlp import FREE_TIME_BOUNDS_S, NLPProblem, NLPSolution, Structure
@@ -54,15 +51,12 @@ POINT_TOLERANCE = 1e-6
 DENSE_TOLERANCE = 0.02
 # Hermite–Simpson's intervals when none are given.
 HERMITE_SIMPSON_INTERVALS = 50
-# B-spline knot spans (K = 80 control points per joint) for every arm and duration: on rpr3, from
-# 1.3 to 4 times the shortest straight-line duration, 77 spans stayed within +0.6 % of
-# Hermite–Simpson's energies where 40 lost up to 12 %; chain7 did as well (docs/planning.md).
-BSPLINE_INTERVALS = 77
-# ε of the first, smoothed stage, as a fraction of the largest τ_max,i·q̇_max,i (W).
-SMOOTHING_FRACTION = 5e-3
+# B-spline knot spans (K = 83 control points per joint) for every arm and duration: on rpr3
+# pairs from 1.3 to 4 times the shortest straight-line duration they stayed within +1.1 % of
+# Hermite–Simpson's energies where 40 spans lost up to 12 % (docs/planning.md, "The guard").
+BSPLINE_INTERVALS = 80
 # The straight line is checked on this many dense samples (Hermite–Simpson's 50 intervals × 10).
 LINE_SAMPLES = 501
-STRAIGHT_LINE = "the straight line"
 
 
 def _configuration(robot: Robot, value, what: str) -> np.ndarray:
@@ -128,13 +122,6 @@ def default_intervals(representation: Representation) -> int:
     """The intervals used when none are given: BSPLINE_INTERVALS knot spans for the B-spline,
     HERMITE_SIMPSON_INTERVALS for Hermite–Simpson."""
     return HERMITE_SIMPSON_INTERVALS if representation == "hermite_simpson" else BSPLINE_INTERVALS
-
-
-def max_power_W(limits: Limits) -> float:
-    """The largest finite τ_max,i·q̇_max,i, W (100 W when every such product is unlimited)."""
-    power = limits.effort * limits.velocity
-    finite = power[np.isfinite(power)]
-    return float(finite.max()) if finite.size else 100.0
 
 
 def _zone_constraint(robot: Robot, zone: Zone | None, mode: Mode, start: np.ndarray, goal: np.ndarray,
@@ -232,7 +219,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     line = straight_line(start, goal, naive_T, representation, intervals)
     if mode == "naive":
         tau = robot.dynamics.inverse(*_law_points(line), friction="smooth")  # as the points are checked
-        naive = NLPSolution(motion=line, tau=tau, status="not optimized",
+        naive = NLPSolution(motion=line, tau=tau, objective=np.nan, status="not optimized",
                             success=True, iterations=0, wall_time_s=0.0, compiled=False)
         return _finish(robot, mode, goal_objective, start, goal, naive, "the straight line, not optimized", zone=zone,
                        constraint=None, limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
@@ -244,7 +231,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
                                limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     if representation == "bspline":
-        solution, start_from = _solve_bspline(problem, started_from)
+        solution, start_from = solve_bspline(problem, started_from)
         if mode == "line":  # Hermite–Simpson cannot hold the path on the segment: no fallback
             if not solution.success:
                 _raise_failure(robot, limits, constraint, start, goal, solution)
@@ -284,22 +271,6 @@ def _nlp_limits(robot: Robot, limits: Limits) -> Limits:
         raise InputError(f"effort limits do not exceed the friction loss of {', '.join(stuck)}: those joints "
                          "cannot move; raise their effort limits")
     return dataclasses.replace(limits, effort=limits.effort - friction)
-
-
-def _solve_bspline(problem: NLPProblem, started_from: str) -> tuple[NLPSolution, str]:
-    """The B-spline solve, in two stages for an energy objective (module docstring); the
-    solution (iterations and time of both stages) and how it was started."""
-    exact = BSplineNLP.of(Structure.of(problem), problem.intervals, problem.ipopt_options)
-    if problem.objective.power_weight == 0 or started_from != STRAIGHT_LINE:
-        return exact.solve(problem), started_from
-    smoothed = dataclasses.replace(problem, smoothing_W=SMOOTHING_FRACTION * max_power_W(problem.limits))
-    first = BSplineNLP.of(Structure.of(smoothed), problem.intervals, problem.ipopt_options).solve(smoothed)
-    if not first.success:
-        return exact.solve(problem), f"{started_from} (the smoothed first stage failed: {first.status})"
-    second = exact.solve(dataclasses.replace(problem, guess=first.motion))
-    return (dataclasses.replace(second, iterations=first.iterations + second.iterations,
-                                wall_time_s=first.wall_time_s + second.wall_time_s),
-            f"a smoothed energy (ε = {smoothed.smoothing_W:.3g} W, {first.iterations} iterations) from {started_from}")
 
 
 def _raise_failure(robot: Robot, limits: Limits, constraint: ZoneConstraint | None, start: np.ndarray,

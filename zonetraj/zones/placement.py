@@ -1,5 +1,6 @@
 """Configurations placed by the zone: the nearest zone point to a configuration (for endpoints
-that lie outside it), and the zone's choice among inverse-kinematics solutions."""
+that lie outside it), seeded start/goal pairs inside it, and the zone's choice among
+inverse-kinematics solutions."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import dataclasses
 import casadi as ca
 import numpy as np
 
-from zonetraj.errors import SolverError
+from zonetraj.errors import InputError, SolverError
 from zonetraj.model.kinematics import IKResult
 from zonetraj.model.robot import Robot
 from zonetraj.zones.zone import Zone
@@ -36,6 +37,37 @@ def project_into_zone(robot: Robot, zone: Zone, q: np.ndarray, margin: float) ->
                           "give an endpoint inside the zone", solver="ipopt", status=str(stats["return_status"]),
                           iterations=int(stats["iter_count"]), violated="zone")
     return np.clip(np.asarray(result["x"]).ravel(), lo, hi)
+
+
+def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separation: float = 0.3,
+                  margin: float = 1e-2) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``count`` (start, goal) pairs, each (n,), inside one connected part of the zone and at
+    least ``min_separation`` apart in range-normalized distance (so they are real motions).
+
+    Each endpoint is drawn uniformly in the joint box from ``numpy.random.default_rng(seed)`` and
+    moved to the nearest point with g ≤ −2·margin (:func:`project_into_zone`); pairs that fail
+    are drawn again, so the same seed gives the same pairs.
+
+    Raises:
+        InputError: 100·count draws gave fewer pairs (the zone is too small or fragmented).
+    """
+    rng = np.random.default_rng(seed)
+    low, high = robot.bounds.T
+    pairs: list[tuple[np.ndarray, np.ndarray]] = []
+    for _ in range(100 * count):
+        if len(pairs) == count:
+            break
+        try:
+            start, goal = (project_into_zone(robot, zone, low + rng.random(robot.n) * (high - low), margin)
+                           for _ in range(2))
+        except SolverError:
+            continue
+        if zone.part(start) == zone.part(goal) and np.linalg.norm((goal - start) / (high - low)) >= min_separation:
+            pairs.append((start, goal))
+    if len(pairs) < count:
+        raise InputError(f"drew only {len(pairs)} of {count} start/goal pairs inside the zone at least "
+                         f"{min_separation:g} apart in {100 * count} tries: lower min_separation or raise alpha")
+    return pairs
 
 
 def prefer_in_zone(found: IKResult, zone: Zone) -> IKResult:

@@ -7,8 +7,10 @@ start, the B-spline's smoothed first stage and any fallback included), repeated 
 times: IPOPT's iterations, the median IPOPT wall time (``Plan.wall_time_s``: all solves of the
 plan) and per iteration, the median wall time of the whole ``plan`` call (checks included), the
 objective and the dense energy, and which representation produced the plan. Beside each
-B-spline row its ratios to Hermite–Simpson at N = 50 (its default before the B-spline) and,
-for energy plans, N = 100 (the planner the issue measured against), solved in the same run.
+B-spline row its IPOPT time as a multiple of Hermite–Simpson's at N = 50 (the default before the
+B-spline) and, for energy plans, N = 100 (the planner the issue measured against), solved in
+the same run, and its change against N = 50: of the dense energy for energy plans, of the
+objective for the others.
 
 Tables:
 1. rpr3, the modes inside, free, outside (and line, B-spline only) × the objectives energy,
@@ -47,7 +49,7 @@ HERMITE_SIMPSON = {N: TranscriptionOptions(representation="hermite_simpson", int
 RATIO_TARGET, TIME_TARGET_S, CHAIN7_TARGET_S = 0.2, 0.5, 1.0
 
 HEADER = (f"{'arm':<7}{'mode':<8}{'objective':<12}{'motion':<9}{'won':<5}{'iter':>6}{'IPOPT s':>9}{'ms/it':>7}"
-          f"{'plan s':>8}{'objective':>11}{'energy J':>10}{'÷HS50':>7}{'÷HS100':>8}{'ΔE HS50':>9}")
+          f"{'plan s':>8}{'objective':>11}{'energy J':>10}{'÷HS50':>7}{'÷HS100':>8}{'Δ HS50':>9}")
 
 
 def measure(robot, zone, pair, mode: str, objective: str, transcription: TranscriptionOptions,
@@ -81,9 +83,8 @@ def row_line(robot, mode: str, objective: str, transcription, row: dict, referen
         reference = references.get(N)
         return f"{row['ipopt_s'] / reference['ipopt_s']:.2f}" if reference and transcription is BSPLINE else "—"
 
-    reference = references.get(50)
-    change = (f"{100 * (row['energy'] / reference['energy'] - 1):+.2f}%"
-              if reference and transcription is BSPLINE else "—")
+    reference, key = references.get(50), "energy" if objective == "energy" else "objective"
+    change = (f"{100 * (row[key] / reference[key] - 1):+.2f}%" if reference and transcription is BSPLINE else "—")
     return (f"{robot.name:<7}{mode:<8}{objective:<12}{label(transcription):<9}{row['won']:<5}{row['iterations']:>6}"
             f"{row['ipopt_s']:>9.3f}{row['ms_per_iteration']:>7.2f}{row['plan_s']:>8.3f}{row['objective']:>11.4g}"
             f"{row['energy']:>10.4f}{ratio(50):>7}{ratio(100):>8}{change:>9}")

@@ -2,11 +2,13 @@
 
     python scripts/benchmarks/bench_planning_guard.py [--pairs 20] [--seed 7] [--factors 2]
                                                       [--modes inside,free] [--spans 80]
+                                                      [--starts direct,coarse]
 
 rpr3 with its default zone; ``--pairs`` start/goal pairs inside it from ``--seed``
 (``zonetraj.zones.pairs_in_zone``), each planned for minimum energy at T = factor × its
 shortest straight-line duration, by Hermite–Simpson at N = 50 (the planner before the B-spline)
-and by the B-spline at each of ``--spans`` knot spans (80 is the default). Prints, per pair,
+and by the B-spline at each of ``--spans`` knot spans (80 is the default) with ``--starts``
+(``SolverOptions.starts``: both by default, or one of them). Prints, per pair,
 each B-spline plan's dense energy relative to Hermite–Simpson's (and ``HS`` where its solve fell
 back to Hermite–Simpson) and IPOPT seconds, then per factor, mode and spans: the median and worst relative
 energy — the guard is +0.5 % and +2 % (tests/planning/test_guard.py asserts it at the
@@ -22,7 +24,7 @@ import sys
 
 from zonetraj.errors import ZonetrajError
 from zonetraj.model import Limits, load_robot
-from zonetraj.planning import TranscriptionOptions, plan, shortest_naive_duration
+from zonetraj.planning import STARTS, SolverOptions, TranscriptionOptions, plan, shortest_naive_duration
 from zonetraj.zones import analyze, pairs_in_zone
 
 HERMITE_SIMPSON = TranscriptionOptions(representation="hermite_simpson", intervals=50)
@@ -32,10 +34,12 @@ def csv_of(kind):
     return lambda text: [kind(part) for part in text.split(",")]
 
 
-def solve(robot, zone, pair, mode: str, duration_s: float, transcription: TranscriptionOptions):
+def solve(robot, zone, pair, mode: str, duration_s: float, transcription: TranscriptionOptions,
+          solver: SolverOptions = SolverOptions()):
     """(dense energy J, IPOPT s, "BS" or "HS"), or None with the error printed."""
     try:
-        result = plan(robot, *pair, zone=zone, mode=mode, duration_s=duration_s, transcription=transcription)
+        result = plan(robot, *pair, zone=zone, mode=mode, duration_s=duration_s, transcription=transcription,
+                      solver=solver)
     except ZonetrajError as error:
         print(f"  {mode} {transcription.representation} {transcription.intervals}: {error}", file=sys.stderr)
         return None
@@ -49,7 +53,9 @@ def main() -> int:
     parser.add_argument("--factors", type=csv_of(float), default=[2.0], help="T ÷ the shortest straight line")
     parser.add_argument("--modes", type=csv_of(str), default=["inside", "free"])
     parser.add_argument("--spans", type=csv_of(int), default=[80], help="B-spline knot spans to compare")
+    parser.add_argument("--starts", type=csv_of(str), default=list(STARTS), help="the B-spline's starts")
     args = parser.parse_args()
+    solver = SolverOptions(starts=tuple(args.starts))
     robot = load_robot("rpr3")
     zone = analyze(robot).zone
     limits = Limits.for_robot(robot)
@@ -57,7 +63,8 @@ def main() -> int:
     summary = []
     for factor in args.factors:
         for mode in args.modes:
-            print(f"T = {factor:g} × shortest, {mode}: B-spline energy vs Hermite–Simpson N = 50 per pair")
+            print(f"T = {factor:g} × shortest, {mode}: B-spline ({' and '.join(solver.starts)}) energy vs "
+                  "Hermite–Simpson N = 50 per pair")
             changes = {k: [] for k in args.spans}
             times = {k: 0.0 for k in args.spans}
             reference_time = 0.0
@@ -71,7 +78,7 @@ def main() -> int:
                 reference_time += reference[1]
                 cells = []
                 for k in args.spans:
-                    result = solve(robot, zone, pair, mode, duration_s, TranscriptionOptions(intervals=k))
+                    result = solve(robot, zone, pair, mode, duration_s, TranscriptionOptions(intervals=k), solver)
                     if result is None:
                         cells.append(f"{k} spans: failed")
                         continue
@@ -83,7 +90,8 @@ def main() -> int:
             for k in args.spans:
                 if changes[k]:
                     summary.append(f"T = {factor:g} × shortest, {mode:<7} {k:>4} spans: median "
-                                   f"{100 * statistics.median(changes[k]):+.2f} %, worst {100 * max(changes[k]):+.2f} % "
+                                   f"{100 * statistics.median(changes[k]):+.2f} %, "
+                                   f"worst {100 * max(changes[k]):+.2f} % "
                                    f"over {len(changes[k])} pairs; IPOPT time {times[k] / reference_time:.2f}× "
                                    "Hermite–Simpson's")
     print("\n".join(["", "guard: median ≤ +0.5 %, worst ≤ +2 %", *summary]))

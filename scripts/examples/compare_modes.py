@@ -5,8 +5,8 @@
 
 Shows the planning stage: one zone, then the same motion planned in every mode of
 zonetraj.planning.MODES (in that order: inside the zone, free of it, outside it, the naive
-straight line, and the straight line with optimized timing). For each pair and each of the objectives energy and effort (fixed duration),
-prints every mode's objective value, its energy ∫Σ|τq̇|dt on the dense samples, and the fraction
+straight line, and the straight line with optimized timing). For each pair and each of the
+objectives energy and effort (fixed duration), prints every mode's objective value, its energy ∫Σ|τq̇|dt on the dense samples, and the fraction
 of the time spent inside the zone; then the minimum time of each mode. About 15 s with a warm
 compile cache, a few minutes without.
 """
@@ -16,7 +16,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from zonetraj import SolverError, analyze, load_robot, plan
+from zonetraj import analyze, load_robot, plan
+from zonetraj.errors import ZonetrajError
 from zonetraj.planning import MODES, NEEDS_DURATION, REPRESENTATIONS, TranscriptionOptions, default_intervals
 
 PAIRS = {"A": ([0.5, 0.3, 0.0], [2.5, -0.22, 1.5]), "B": ([0.0, -0.2, -1.0], [3.0, -0.2, 1.0])}  # start, goal
@@ -46,21 +47,25 @@ def main() -> int:
             cells = []
             for mode in MODES:
                 print(f"compare: {name} {objective} {mode}", file=sys.stderr, flush=True)
-                result = plan(robot, start, goal, zone=zone, mode=mode, objective=objective,
-                              duration_s=args.duration, transcription=transcription)
+                try:
+                    result = plan(robot, start, goal, zone=zone, mode=mode, objective=objective,
+                                  duration_s=args.duration, transcription=transcription)
+                except ZonetrajError as exc:  # e.g. mode line with Hermite–Simpson
+                    cells.append(f"failed: {str(exc)[:14]}")
+                    continue
                 cells.append(f"{result.objective_value:9.4f} ({result.energy_J:6.3f} J, "
                              f"{result.zone_time_fraction:4.0%})")
             print(f"  {objective:<12}" + "".join(f"{c:>24}" for c in cells))
 
         # 3. With the duration free, each mode's minimum time (naive: the shortest straight line
-        #    within the limits). A plan the solver cannot finish raises SolverError.
+        #    within the limits). A plan the solver cannot finish raises SolverError (a ZonetrajError).
         cells = []
         for mode in MODES:
             print(f"compare: {name} time {mode}", file=sys.stderr, flush=True)
             try:
                 result = plan(robot, start, goal, zone=zone, mode=mode, objective="time", transcription=transcription)
                 cells.append(f"{result.duration_s:9.4f} s")
-            except SolverError as exc:
+            except ZonetrajError as exc:
                 cells.append(f"failed: {str(exc)[:14]}")
         print(f"  {'time':<12}" + "".join(f"{c:>24}" for c in cells))
     print("cells: objective value (energy on the dense samples, share of time inside the zone); "

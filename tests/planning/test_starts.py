@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
+from zonetraj.errors import InputError
 from zonetraj.model import Limits
-from zonetraj.planning import Objective, ZoneConstraint, ZoneModeOptions, plan, straight_line
+from zonetraj.planning import Objective, SolverOptions, ZoneConstraint, ZoneModeOptions, plan, straight_line
 from zonetraj.planning import _bspline_starts as starts
 from zonetraj.planning._nlp import NLPProblem
 
@@ -38,6 +40,24 @@ def test_the_lower_objective_of_the_two_starts_is_kept_with_every_solve_counted(
     assert kept.iterations == sum(s.iterations for _, s in solves)
     assert kept.wall_time_s == sum(s.wall_time_s for _, s in solves)
     assert "the lower objective" in how and "two starts" in how
+
+
+@pytest.mark.parametrize("chosen, spans", [(("direct",), [SPANS]), (("coarse",), [SPANS // 2, SPANS])])
+def test_one_start_runs_its_solves_only(rpr3, rpr3_zone, monkeypatch, chosen, spans):
+    problem = _problem(rpr3, rpr3_zone)
+    solves = []
+    real_solve = starts._solve
+    monkeypatch.setattr(starts, "_solve", lambda p: solves.append(p) or real_solve(p))
+    kept, how = starts.solve_bspline(problem, starts.STRAIGHT_LINE, chosen)
+    assert [p.intervals for p in solves] == spans and "two starts" not in how
+    assert kept.success and how == (starts.STRAIGHT_LINE if chosen == ("direct",) else f"a {SPANS // 2}-span plan "
+                                    "from the straight line")
+
+
+@pytest.mark.parametrize("chosen", [(), ("direct", "direct"), ("sideways",)])
+def test_bad_starts_are_refused(chosen):
+    with pytest.raises(InputError, match="must be distinct values of direct, coarse"):
+        SolverOptions(starts=chosen)
 
 
 def test_a_guess_is_solved_once_from_the_guess(rpr3, rpr3_zone, monkeypatch):

@@ -179,7 +179,8 @@ class BSplineNLP(PlanningNLP):
         column = np.zeros((self.point_rows, self.points))
         column[self.point["tau"]] = tau.T
         if self.structure.power:
-            column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(tau * qd, 0).T, np.maximum(-tau * qd, 0).T
+            power = tau * qd
+            column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(power, 0).T, np.maximum(-power, 0).T
         if self.structure.slack:
             column[self.point["sigma"]] = outside_slack(problem.zone_constraint, self.fractions, q)
         return np.concatenate([motion.control_points.ravel(), column.ravel(order="F"), alpha, [T]])

@@ -9,7 +9,8 @@ runs two starts at its K spans and keeps the lower objective:
    objective with the energy smoothed (ε = SMOOTHING_FRACTION of the straight line's mean
    mechanical power, no slacks) — whose motion then starts the exact NLP at K spans.
 
-A guess plan (``started_from`` not the straight line) is solved once, exactly, from the guess.
+``SolverOptions.starts`` may run one of them only. A guess plan (``started_from`` not the
+straight line) is solved once, exactly, from the guess.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from zonetraj.model.energy import mechanical_energy_J
 from zonetraj.model.robot import Robot
 from zonetraj.planning._bspline_nlp import BSplineNLP
 from zonetraj.planning._nlp import NLPProblem, NLPSolution, Structure
+from zonetraj.planning.options import STARTS, Start
 from zonetraj.planning.result import Motion
 
 STRAIGHT_LINE = "the straight line"
@@ -62,19 +64,28 @@ def _coarse_start(problem: NLPProblem) -> tuple[list[NLPSolution], NLPSolution |
     return [first, refined], refined
 
 
-def solve_bspline(problem: NLPProblem, started_from: str) -> tuple[NLPSolution, str]:
+def solve_bspline(problem: NLPProblem, started_from: str,
+                  starts: tuple[Start, ...] = STARTS) -> tuple[NLPSolution, str]:
     """The kept solution (with the iterations and IPOPT time of every solve) and how it was
-    started; a failed solution only if no start succeeded."""
-    direct = _solve(problem)
-    if started_from != STRAIGHT_LINE or coarse_spans(problem.intervals) < 2:
-        return direct, started_from
-    solves, refined = _coarse_start(problem)
-    starts = [(direct, STRAIGHT_LINE),
-              (refined, f"a {coarse_spans(problem.intervals)}-span plan from the straight line")]
-    succeeded = [(s, how) for s, how in starts if s is not None and s.success]
-    kept, how = min(succeeded, key=lambda start: start[0].objective) if succeeded else starts[0]
-    others = [f"{other}: {s.objective:.6g}" if s is not None and s.success else f"{other}: failed"
-              for s, other in starts if s is not kept]
-    total = dataclasses.replace(kept, iterations=direct.iterations + sum(s.iterations for s in solves),
-                                wall_time_s=direct.wall_time_s + sum(s.wall_time_s for s in solves))
+    started; a failed solution only if no start succeeded. ``starts``: which of the two run
+    from the straight line (the coarse one only with at least 4 spans)."""
+    if started_from != STRAIGHT_LINE:
+        return _solve(problem), started_from
+    runs: list[tuple[NLPSolution, str]] = []  # each start's last solve, and how it started
+    solves: list[NLPSolution] = []
+    coarse = coarse_spans(problem.intervals)
+    if "direct" in starts or coarse < 2:
+        solves.append(_solve(problem))
+        runs.append((solves[-1], STRAIGHT_LINE))
+    if "coarse" in starts and coarse >= 2:
+        coarse_solves, refined = _coarse_start(problem)
+        solves += coarse_solves
+        runs.append((refined or coarse_solves[-1], f"a {coarse}-span plan from the straight line"))
+    succeeded = [run for run in runs if run[0].success]
+    kept, how = min(succeeded, key=lambda run: run[0].objective) if succeeded else runs[0]
+    total = dataclasses.replace(kept, iterations=sum(s.iterations for s in solves),
+                                wall_time_s=sum(s.wall_time_s for s in solves))
+    if len(runs) == 1:
+        return total, how
+    others = [f"{other}: {s.objective:.6g}" if s.success else f"{other}: failed" for s, other in runs if s is not kept]
     return total, f"{how}, the lower objective ({kept.objective:.6g}) of two starts ({'; '.join(others)})"

@@ -7,7 +7,7 @@ knobs of one part of the planner, with the defaults documented in docs/planning.
 - :class:`ObjectiveOptions`: the objective's weights and the solver's regularization;
 - :class:`ZoneModeOptions`: how ``inside`` and ``outside`` use the zone;
 - :class:`TranscriptionOptions`: the number of intervals and of dense check samples;
-- :class:`SolverOptions`: options passed on to IPOPT.
+- :class:`SolverOptions`: options passed on to IPOPT and the B-spline's starts.
 """
 
 from __future__ import annotations
@@ -102,9 +102,27 @@ class TranscriptionOptions:
             raise InputError(f"dense_per_interval = {self.dense_per_interval!r} must be an integer ≥ 1")
 
 
+Start = Literal["direct", "coarse"]
+STARTS: tuple[Start, ...] = get_args(Start)
+
+
 @dataclass(frozen=True)
 class SolverOptions:
-    """``ipopt``: IPOPT options over the planner's own (``tol``, ``max_iter``, …; see
-    ``zonetraj.planning._transcription.IPOPT_OPTIONS``)."""
+    """How the NLP is solved.
+
+    Attributes:
+        ipopt: IPOPT options over the planner's own (``tol``, ``max_iter``, …; see
+            ``zonetraj.planning._nlp.IPOPT_OPTIONS``).
+        starts: the B-spline's starts from the straight line, the lowest objective kept
+            (docs/planning.md, "Two starts"): ``direct`` (the exact NLP) and ``coarse`` (half
+            the spans, the energy smoothed, then refined). One start takes about half the time.
+    """
 
     ipopt: Mapping[str, Any] = field(default_factory=dict)
+    starts: tuple[Start, ...] = STARTS
+
+    def __post_init__(self) -> None:
+        starts = tuple(self.starts)
+        if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):
+            raise InputError(f"starts {starts!r} must be distinct values of {', '.join(STARTS)} (at least one)")
+        object.__setattr__(self, "starts", starts)

@@ -176,7 +176,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
         zone_options: the zone modes' margin, ``outside``'s ramps and penalty, and whether
             ``inside`` projects endpoints outside the zone into it.
         transcription: N intervals and the dense check's samples per interval.
-        solver: options passed on to IPOPT.
+        solver: options passed on to IPOPT, and the B-spline's starts.
 
     Raises:
         InputError: bad configurations (wrong length, NaN, outside the joint box), options, or
@@ -231,7 +231,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
                                limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     if representation == "bspline":
-        solution, start_from = solve_bspline(problem, started_from)
+        solution, start_from = solve_bspline(problem, started_from, solver.starts)
         if mode == "line":  # Hermite–Simpson cannot hold the path on the segment: no fallback
             if not solution.success:
                 _raise_failure(robot, limits, constraint, start, goal, solution)

@@ -12,5 +12,5 @@ from zonetraj.zones.zone import COMBINATIONS, Combination, Zone, ZoneGrid, ZoneL
 __all__ = ["COMBINATIONS", "Combination", "DEFAULT_ALPHA", "DEFAULT_COMBINE", "DEFAULT_GRID", "Element",
            "ElementExtrema", "ElementReport", "StationaryPoint", "Zone", "ZoneAnalysis", "ZoneGrid", "ZoneLike",
            "ZoneSamples", "ZoneTerm", "analyze", "build_zone", "element_extrema", "element_name", "element_unit",
-           "find_element", "list_elements", "load_zone", "load_zone_analysis", "moduli", "pairs_in_zone", "prefer_in_zone",
-           "project_into_zone"]
+           "find_element", "list_elements", "load_zone", "load_zone_analysis", "moduli", "pairs_in_zone",
+           "prefer_in_zone", "project_into_zone"]

@@ -1,6 +1,7 @@
 """The B-spline planner on the 7-joint chain7, with a zone constraint: endpoints, rest to rest,
 the limits on samples at 10× the check-point density, zone membership there, τ = inverse
-dynamics along the spline, and minimum time no slower than the fixed-duration plan.
+dynamics along the spline, minimum time no slower than the fixed-duration plan, and other
+modes and objectives (outside/effort, line/time_energy).
 
 The zone is of two elements (m11, m22; α = 0.3), to keep the test fast: the full analysis of
 chain7 sums 175 elements in g (scripts/benchmarks/bench_planning.py plans with that one)."""
@@ -74,3 +75,16 @@ def test_minimum_time_is_no_slower_than_the_fixed_duration_plan(chain7, chain7_z
     assert fastest.representation == "bspline"
     assert fastest.duration_s <= inside.duration_s
     np.testing.assert_allclose(fastest.dense.q[[0, -1]], np.array(pair), atol=1e-12)
+
+
+@pytest.mark.parametrize("mode, objective", [("outside", "effort"), ("line", "time_energy")])
+def test_other_modes_and_objectives_keep_endpoints_and_limits(chain7, chain7_zone, pair, mode, objective):
+    duration_s = None if objective == "time_energy" else DURATION_S
+    result = plan(chain7, *pair, zone=chain7_zone, mode=mode, objective=objective, duration_s=duration_s)
+    _, q, qd, qdd = result.motion.sample(20)
+    np.testing.assert_allclose(q[[0, -1]], np.array(pair), atol=1e-12)
+    np.testing.assert_allclose(qd[[0, -1]], 0, atol=1e-12)
+    groups = violations(chain7, Limits.for_robot(chain7), np.linspace(0, 1, len(q)), q, qd, qdd,
+                        chain7.dynamics.inverse(q, qd, qdd), None, *q[[0, -1]])
+    assert max(groups[g] for g in ("joint_range", "velocity", "acceleration")) <= 1e-8
+    assert groups["effort"] <= 0.02

@@ -16,7 +16,7 @@ import pytest
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import plan_law
 from zonetraj.model import Limits
-from zonetraj.planning import MODES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions, plan
+from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions, plan
 
 PAIR_A = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
 PAIR_B = (np.array([0.0, -0.2, -1.0]), np.array([3.0, -0.2, 1.0]))
@@ -92,6 +92,28 @@ def test_limits_hold_at_the_points_and_in_between(rpr3, plans, key):
     assert np.all(np.abs(qdd) <= limits.acceleration * (1 + 1e-7))
     assert np.all(np.abs(result.time_law.tau) <= limits.effort * (1 + 1e-6))
     assert np.all(np.abs(tau) <= limits.effort * 1.02)
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("objective", OBJECTIVES)
+def test_every_mode_and_objective_keeps_endpoints_limits_and_zone_densely(rpr3, rpr3_zone, mode, objective):
+    """Pair A with INTERVALS spans: at rest on the endpoints; joint range, velocity and
+    acceleration on 20 samples a span (10× the check points), effort within the dense tolerance;
+    inside the zone there for mode inside."""
+    duration_s = None if objective in ("time", "time_energy") else DURATION_S
+    result = plan(rpr3, *PAIR_A, zone=rpr3_zone, mode=mode, objective=objective, duration_s=duration_s,
+                  transcription=TRANSCRIPTION)
+    limits = Limits.for_robot(rpr3)
+    _, q, qd, qdd = result.motion.sample(20)
+    np.testing.assert_allclose(q[[0, -1]], np.array(PAIR_A), atol=1e-9)
+    np.testing.assert_allclose(qd[[0, -1]], 0, atol=1e-9)
+    lo, hi = rpr3.bounds.T
+    assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9)
+    assert np.all(np.abs(qd) <= limits.velocity * (1 + 1e-7))
+    assert np.all(np.abs(qdd) <= limits.acceleration * (1 + 1e-7))
+    assert np.all(np.abs(rpr3.dynamics.inverse(q, qd, qdd)) <= limits.effort * 1.02)
+    if mode == "inside":
+        assert np.all(rpr3_zone.g(q) <= 0)
 
 
 @pytest.mark.parametrize("pair", sorted(PAIRS))

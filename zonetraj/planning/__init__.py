@@ -15,5 +15,5 @@ from zonetraj.planning.zone_modes import ZoneConstraint
 
 __all__ = ["MODES", "NEEDS_DURATION", "OBJECTIVES", "REPRESENTATIONS", "STARTS", "ZONE_MODES", "BSplineMotion",
            "Knots", "Mode", "Motion", "Objective", "ObjectiveName", "ObjectiveOptions", "Plan", "Representation",
-           "SolverOptions", "Start", "TimeLaw", "TranscriptionOptions", "ZoneConstraint", "ZoneModeOptions", "default_intervals",
-           "objective_value", "plan", "shortest_naive_duration", "straight_line", "straight_line_knots"]
+           "SolverOptions", "Start", "TimeLaw", "TranscriptionOptions", "ZoneConstraint", "ZoneModeOptions",
+           "default_intervals", "objective_value", "plan", "shortest_naive_duration", "straight_line", "straight_line_knots"]

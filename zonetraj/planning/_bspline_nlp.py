@@ -33,7 +33,7 @@ import casadi as ca
 import numpy as np
 
 from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    outside_slack, parameter_count, residual_bounds, rows, stage_cost)
+                                    outside_slack, parameter_count, point_terms, residual_bounds, rows)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.bspline import BSplineMotion, basis_matrix, clamped_knots, derivative_matrix, span_of
 
@@ -49,25 +49,16 @@ def _point_functions(structure: Structure, point: dict[str, slice], point_rows: 
     quadrature weight]. The lift gives y = [q, q̇, q̈ at the point; the point's column; T]; the
     core its residuals (dynamics, power, zone) and its share weight·T·(w_T + L) of the objective.
     """
-    robot, n, width = structure.robot, structure.robot.n, degree + 1
+    n, width = structure.robot.n, degree + 1
     z, c = ca.SX.sym("z", width * n + point_rows + 1), ca.SX.sym("c", 3 * width + 1)
     control = ca.reshape(z[:width * n], n, width)  # column k: control point k of the span
     T = z[-1]
     motion = [control @ c[r * width:(r + 1) * width] / T**r for r in range(3)]
     lift = ca.Function("zt_bspline_point_lift", [z, c], [ca.vertcat(*motion, z[width * n:])])
     y, w = ca.SX.sym("y", 3 * n + point_rows + 1), ca.SX.sym("w", parameter_count(n))
-    q, qd, qdd = y[0:n], y[n:2 * n], y[2 * n:3 * n]
-    column = {name: y[3 * n + r.start:3 * n + r.stop] for name, r in point.items()}
-    tau = column["tau"]
-    residual = [("dynamics", robot.dynamics.inverse_function(q, qd, qdd) - tau)]
-    if structure.power:
-        residual.append(("power", tau * qd - (column["p_plus"] - column["p_minus"])))
-    if structure.zone is not None:
-        residual.append(("zone", structure.zone.g_function(q) + column.get("sigma", 0)))
-    integrand = w[0] + stage_cost(n, w, tau, qd, qdd, column.get("p_plus"), column.get("p_minus"),
-                                  column.get("sigma"), structure.smooth)
+    residual, integrand = point_terms(structure, y, point, w)
     core = ca.Function("zt_bspline_point", [y, w, c],
-                       [ca.vertcat(*(r for _, r in residual)), c[-1] * y[-1] * integrand])
+                       [ca.vertcat(*(r for _, r in residual)), c[-1] * y[-1] * (w[0] + integrand)])
     return lift, core, [(kind, r.numel()) for kind, r in residual]
 
 
@@ -179,8 +170,8 @@ class BSplineNLP(PlanningNLP):
         column = np.zeros((self.point_rows, self.points))
         column[self.point["tau"]] = tau.T
         if self.structure.power:
-            power = tau * qd
-            column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(power, 0).T, np.maximum(-power, 0).T
+            power = (tau * qd).T
+            column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
         if self.structure.slack:
             column[self.point["sigma"]] = outside_slack(problem.zone_constraint, self.fractions, q)
         return np.concatenate([motion.control_points.ravel(), column.ravel(order="F"), alpha, [T]])

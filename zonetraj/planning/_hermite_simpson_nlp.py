@@ -42,7 +42,7 @@ import numpy as np
 
 from zonetraj.planning import hermite_simpson as hs
 from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    outside_slack, parameter_count, residual_bounds, rows, stage_cost)
+                                    outside_slack, parameter_count, point_terms, residual_bounds, rows)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.hermite_simpson import Knots
 
@@ -72,7 +72,7 @@ def _point_functions(structure: Structure, layout: Layout) -> tuple[ca.Function,
     constants c = [s, Simpson weight, 1/N]. The lift gives y = [q, q̇, q̈ at the point; the
     point's column; T]; the core its residuals and its share weight·(h/12)·L of the integral.
     """
-    robot, n, point_rows = structure.robot, structure.robot.n, layout.point_rows
+    n, point_rows = structure.robot.n, layout.point_rows
     z, c = ca.SX.sym("z", 5 * n + point_rows + 1), ca.SX.sym("c", 3)
     s, weight, inverse_N = c[0], c[1], c[2]
     h = z[-1] * inverse_N
@@ -81,16 +81,8 @@ def _point_functions(structure: Structure, layout: Layout) -> tuple[ca.Function,
                   for coefficients, d in zip(hs.basis_polynomials(r), data)) / h**r for r in range(3)]
     lift = ca.Function("zt_point_lift", [z, c], [ca.vertcat(*motion, z[5 * n:])])
     y, w = ca.SX.sym("y", 3 * n + point_rows + 1), ca.SX.sym("w", parameter_count(n))
-    q, qd, qdd = y[0:n], y[n:2 * n], y[2 * n:3 * n]
-    point = {name: y[3 * n + r.start:3 * n + r.stop] for name, r in layout.point.items()}
-    tau = point["tau"]
-    residual = [("dynamics", robot.dynamics.inverse_function(q, qd, qdd) - tau)]
-    if structure.power:
-        residual.append(("power", tau * qd - (point["p_plus"] - point["p_minus"])))
-    if structure.zone is not None:
-        residual.append(("zone", structure.zone.g_function(q) + point.get("sigma", 0)))
-    cost = weight * y[-1] * inverse_N / 12 * stage_cost(n, w, tau, qd, qdd, point.get("p_plus"), point.get("p_minus"),
-                                                        point.get("sigma"), structure.smooth)
+    residual, integrand = point_terms(structure, y, layout.point, w)
+    cost = weight * y[-1] * inverse_N / 12 * integrand
     core = ca.Function("zt_point", [y, w, c], [ca.vertcat(*(r for _, r in residual)), cost])
     return lift, core, [(kind, r.numel()) for kind, r in residual]
 

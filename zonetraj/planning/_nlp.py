@@ -154,6 +154,25 @@ def stage_cost(n: int, w: ca.SX, tau: ca.SX, qd: ca.SX, qdd: ca.SX, p_plus: ca.S
 Blocks = list[tuple[str, int]]  # residual blocks of a stage: (kind, size)
 
 
+def point_terms(structure: Structure, y: ca.SX, point: dict[str, slice],
+                w: ca.SX) -> tuple[list[tuple[str, ca.SX]], ca.SX]:
+    """A check point's residuals, named in order — dynamics τ = inverse(q, q̇, q̈), the energy
+    slacks' power τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻, the zone's g(q) (+ σ) — and its integrand (:func:`stage_cost`),
+    from the lifted y = [q, q̇, q̈; the point's column (rows ``point``); T]."""
+    n = structure.robot.n
+    q, qd, qdd = y[0:n], y[n:2 * n], y[2 * n:3 * n]
+    column = {name: y[3 * n + r.start:3 * n + r.stop] for name, r in point.items()}
+    tau = column["tau"]
+    residual = [("dynamics", structure.robot.dynamics.inverse_function(q, qd, qdd) - tau)]
+    if structure.power:
+        residual.append(("power", tau * qd - (column["p_plus"] - column["p_minus"])))
+    if structure.zone is not None:
+        residual.append(("zone", structure.zone.g_function(q) + column.get("sigma", 0)))
+    integrand = stage_cost(n, w, tau, qd, qdd, column.get("p_plus"), column.get("p_minus"), column.get("sigma"),
+                           structure.smooth)
+    return residual, integrand
+
+
 def duration_bounds(problem: NLPProblem) -> tuple[float, float]:
     """Bounds of the variable T, s: the fixed duration, or FREE_TIME_BOUNDS_S."""
     T = problem.duration_s

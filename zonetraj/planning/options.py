@@ -80,8 +80,8 @@ class TranscriptionOptions:
     """The motion's representation and discretization (docs/planning.md, "Transcription").
 
     Attributes:
-        representation: ``bspline`` (a clamped cubic B-spline with inline inverse dynamics, the
-            default) or ``hermite_simpson`` (collocation with τ variables).
+        representation: ``bspline`` (a clamped cubic B-spline, the default) or
+            ``hermite_simpson`` (collocation).
         intervals: the representation's intervals — B-spline knot spans (K − 3 control points
             per joint beyond the 3), Hermite–Simpson intervals N (2N+1 collocation points); None:
             the representation's default (:func:`zonetraj.planning.planner.default_intervals`:
@@ -97,7 +97,8 @@ class TranscriptionOptions:
         if self.representation not in REPRESENTATIONS:
             raise InputError(f"representation {self.representation!r} is not one of {', '.join(REPRESENTATIONS)}")
         if self.intervals is not None and not (isinstance(self.intervals, (int, np.integer)) and self.intervals >= 2):
-            raise InputError(f"intervals = {self.intervals!r} must be an integer ≥ 2 (or None: chosen for the arm)")
+            raise InputError(f"intervals = {self.intervals!r} must be an integer ≥ 2 "
+                             "(or None: the representation's default)")
         if not (isinstance(self.dense_per_interval, (int, np.integer)) and self.dense_per_interval >= 1):
             raise InputError(f"dense_per_interval = {self.dense_per_interval!r} must be an integer ≥ 1")
 

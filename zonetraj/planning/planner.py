@@ -253,7 +253,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
 
 
 _TRANSCRIPTIONS = {
-    "bspline": "clamped cubic B-spline, control points as variables, inverse dynamics inline at the check points",
+    "bspline": "clamped cubic B-spline, control points as variables, tau variables at the check points",
     "hermite_simpson": "Hermite-Simpson collocation, piecewise-quadratic qdd integrated exactly (C2)",
 }
 

@@ -19,7 +19,7 @@ if TYPE_CHECKING:
     from zonetraj.model import Limits, Robot, load_robot
     from zonetraj.planning import Plan, plan
     from zonetraj.replay import InverseReplay, TrackingGains, TrackReplay, assert_replays, inverse_replay, track_replay
-    from zonetraj.study import Comparison, compare_modes
+    from zonetraj.study import Comparison, Study, compare_modes, run_study
     from zonetraj.zones import Zone, ZoneAnalysis, ZoneLike, analyze, load_zone
 
 _EXPORTS = {
@@ -30,7 +30,7 @@ _EXPORTS = {
     "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law"),
     "zonetraj.replay": ("InverseReplay", "TrackReplay", "TrackingGains", "assert_replays", "inverse_replay",
                         "track_replay"),
-    "zonetraj.study": ("Comparison", "compare_modes"),
+    "zonetraj.study": ("Comparison", "Study", "compare_modes", "run_study"),
     "zonetraj._core.files": ("save_png",),  # writes the plots modules' figures atomically
 }
 _MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}

@@ -1,26 +1,173 @@
-"""``zonetraj run``: the main job on the paper's arm, and its user errors."""
+"""``zonetraj run``: the study on the paper's arm — its files, the report's numbers against
+metrics.csv, the same seed giving the same file, pairs files, --render — and its user errors."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
+import numpy as np
+import pytest
+
+from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj.cli import main
+from zonetraj.laws import load_law
 from zonetraj.planning import MODES
+from zonetraj.study import COLUMNS, read_metrics
+from zonetraj.study.summary import DESCRIPTIONS
+
+# The smallest study that still has every mode, both timings and a spread: 3 pairs on a coarse
+# zone grid with 20 B-spline spans.
+SMALL = ["--pairs", "3", "--seed", "7", "--grid", "41", "--intervals", "20"]
+REQUIRED = ["pair", "mode", "timing", "law", "duration_s", "energy_J", "positive_work_J", "effort_integral",
+            "peak_effort_fraction", "max_tracking_error", "saturation_fraction", "zone_time_fraction",
+            "model_torque_error", "solver_status", "error"]
 
 
-def test_run_writes_the_whole_pipeline(tmp_path, capsys):
-    out = tmp_path / "run"
-    assert main(["run", "--grid", "41", "--intervals", "20", "--out", str(out)]) == 0
-    printed = capsys.readouterr().out
-    for mode in MODES:
-        assert (out / mode / "plan.json").is_file() and (out / mode / "law.csv").is_file()
-        assert mode in printed
-    report = json.loads((out / "comparison.json").read_text())
-    assert [m["mode"] for m in report["modes"]] == list(MODES)
-    assert (out / "zone.json").is_file() and (out / "comparison.png").stat().st_size > 10_000
-    assert any((out / "figures").glob("*.png"))
+def run_captured(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = main(argv)
+    return status, out.getvalue(), err.getvalue()
 
 
-def test_run_rejects_a_bad_start(tmp_path, capsys):
-    assert main(["run", "--start", "1,2", "--out", str(tmp_path / "x")]) == 2
-    assert "--start has 2 values but rpr3 has 3 joints" in capsys.readouterr().err
+def run_process(argv: list[str], **env: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "zonetraj.cli", *argv], capture_output=True, text=True,
+                          env={**os.environ, **env})
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study")
+    status, stdout, stderr = run_captured(["run", *SMALL, "--render", "--out", str(out)])
+    return out, status, stdout, stderr
+
+
+@pytest.fixture(scope="module")
+def rows(study):
+    return read_metrics(study[0] / "metrics.csv")
+
+
+def values(rows, mode, timing, column):
+    return [r[column] for r in rows if r["mode"] == mode and r["timing"] == timing and r[column] is not None]
+
+
+def test_run_writes_every_file_with_consistent_rows(study, rows):
+    out, status, stdout, _ = study
+    assert status == (1 if any(r["error"] for r in rows) else 0)
+    for name in ("report.html", "report.md", "metrics.csv", "pairs.csv", "study.json", "timings.json", "zone.json",
+                 "figures/zone.png", "figures/paths.png", "figures/motion.png", "figures/distributions.png",
+                 "figures/ratios.png"):
+        assert (out / name).is_file(), name
+    header = (out / "metrics.csv").read_text().splitlines()[0].split(",")
+    assert header == list(COLUMNS) and set(REQUIRED) <= set(header)
+    assert [(r["pair"], r["mode"], r["timing"]) for r in rows] == [
+        (p, m, t) for p in ("p01", "p02", "p03") for m in MODES for t in ("nlp", "toppra")]
+    for row in rows:
+        if row["law"] is None:
+            assert row["error"], row
+            continue
+        law_csv = out / row["law"]
+        assert law_csv.is_file() and law_csv.with_name("law.json").is_file()
+        assert law_csv.with_name("replay.json").is_file()
+        assert (law_csv.parents[1] / "plan.json").is_file() and (law_csv.parents[1] / "path.csv").is_file()
+        law = load_law(law_csv)
+        assert law.method == row["timing"] and law.duration == row["duration_s"]
+        assert law.energy_J == row["model_energy_J"]  # the file holds the law the row describes
+    assert "wrote" in stdout and "report.html" in stdout
+
+
+def test_the_reports_numbers_are_the_ones_in_metrics_csv(study, rows):
+    out, _, stdout, _ = study
+    report = str(out / "report.md")
+    spread = lambda v: np.percentile(v, [50, 25, 75])  # noqa: E731
+    table = markdown_table(report, "| mode | pairs |")
+    assert [line["mode"] for line in table] == list(MODES)
+    for line in table:
+        mode = line["mode"]
+        energy = values(rows, mode, "nlp", "energy_J")
+        assert int(line["pairs"]) == len(energy)
+        for printed, value in zip(numbers(line["energy at T, J: median (IQR)"]), spread(energy)):
+            assert_as_printed(value, printed, f"{mode} energy")
+        for printed, value in zip(numbers(line["toppra duration, s: median (IQR)"]),
+                                  spread(values(rows, mode, "toppra", "duration_s"))):
+            assert_as_printed(value, printed, f"{mode} toppra duration")
+    energy = {m: {r["pair"]: r["energy_J"] for r in rows if r["mode"] == m and r["timing"] == "nlp"} for m in MODES}
+    for line in markdown_table(report, "| against |"):
+        mode = line["against"]
+        ratios = [energy["inside"][p] / energy[mode][p] for p in energy["inside"]
+                  if energy["inside"][p] is not None and energy[mode].get(p) is not None]
+        assert int(line["pairs"]) == len(ratios)
+        assert int(line["inside used less energy"]) == sum(r < 1 - 1e-9 for r in ratios)
+        for printed, value in zip(numbers(line["energy ratio inside/mode: median (IQR)"]), spread(ratios)):
+            assert_as_printed(value, printed, f"inside/{mode}")
+        sentence = next(s for s in stdout.splitlines() if f"less energy than {DESCRIPTIONS[mode]} in" in s)
+        assert f"in {int(line['inside used less energy'])} of {len(ratios)} pairs" in sentence
+    verdict = [line for line in Path(report).read_text().split("## Verdict")[1].split("##")[0].splitlines()
+               if line.startswith("- ")]
+    assert verdict == [s for s in stdout.splitlines() if s.startswith("- ")]  # the same sentences everywhere
+    page = (out / "report.html").read_text()
+    assert all(cell in page for line in table for cell in line.values())  # the HTML carries the same table
+    assert page.count("data:image/png;base64,") >= 4 and "<link" not in page
+    assert json.loads((out / "study.json").read_text())["verdicts"] == [s[2:] for s in verdict]
+
+
+def test_render_embeds_a_video_of_inside_and_outside_or_says_why_not(study):
+    out, _, _, stderr = study
+    video = out / "figures" / "inside_outside.gif"
+    if not video.exists():
+        reason = next(line for line in stderr.splitlines() if "--render: no video" in line)
+        pytest.skip(f"no OpenGL backend renders here: {reason}")
+    import imageio.v3 as iio
+
+    frames = iio.imread(video, index=None)
+    assert frames.shape[0] > 10 and frames.shape[2] == 2 * 320  # inside and outside side by side
+    assert frames[0].std() > 0 and not np.array_equal(frames[0], frames[-1])  # a picture, and it moves
+    assert "data:image/gif;base64," in (out / "report.html").read_text()
+    assert "](figures/inside_outside.gif)" in (out / "report.md").read_text()
+
+
+@pytest.mark.slow
+def test_the_same_seed_gives_the_same_metrics_csv(study, tmp_path):
+    """In a fresh process: the same options give the same file, byte for byte."""
+    out = study[0]
+    again = run_process(["run", *SMALL, "--out", str(tmp_path)])
+    assert again.returncode == study[1], again.stderr
+    assert (tmp_path / "metrics.csv").read_bytes() == (out / "metrics.csv").read_bytes()
+    assert (tmp_path / "pairs.csv").read_bytes() == (out / "pairs.csv").read_bytes()
+
+
+def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(study, rows, tmp_path):
+    """The first pair of the seeded study from a pairs file, nlp timing only, --render with
+    MuJoCo's GL disabled: the rows are the seeded study's, and the video is missing with its
+    reason in one line."""
+    out = study[0]
+    first = "\n".join((out / "pairs.csv").read_text().splitlines()[:2]) + "\n"
+    (tmp_path / "pairs.csv").write_text(first)
+    done = run_process(["run", "--pairs-file", str(tmp_path / "pairs.csv"), "--grid", "41", "--intervals", "20",
+                        "--timing", "nlp", "--render", "--out", str(tmp_path / "out")], MUJOCO_GL="disable")
+    assert done.returncode == 0, done.stderr
+    again = read_metrics(tmp_path / "out" / "metrics.csv")
+    assert again == [r for r in rows if r["pair"] == "p01" and r["timing"] == "nlp"]
+    notes = [line for line in done.stderr.splitlines() if "--render: no video" in line]
+    assert len(notes) == 1 and "MUJOCO_GL=disable" in notes[0]
+    assert not (tmp_path / "out" / "figures" / "inside_outside.gif").exists()
+    assert "No video: " in (tmp_path / "out" / "report.md").read_text()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--start", "1,2"], "--start has 2 values but rpr3 has 3 joints"),
+    (["--pairs", "0"], "--pairs 0: give at least 1 pair"),
+    (["--pairs", "3", "--pairs-file", "x.csv"], "choose the pairs one way"),
+    (["--seed", "3", "--start", "1,0,0"], "choose the pairs one way"),
+    (["--pairs-file", "does-not-exist.csv"], "pairs file does-not-exist.csv: cannot read it"),
+])
+def test_run_rejects_bad_input_in_one_line_before_any_work(tmp_path, argv, message):
+    status, stdout, stderr = run_captured(["run", *argv, "--out", str(tmp_path / "x")])
+    assert status == 2 and stderr.startswith("zonetraj: error: ") and message in stderr
+    assert stderr.count("\n") == 1 and not (tmp_path / "x").exists()

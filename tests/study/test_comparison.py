@@ -1,15 +1,15 @@
-"""The comparison study on the paper's arm, and its default endpoints on planar2r's zone bands."""
+"""One pair compared across the modes on the paper's arm (plans, laws of every timing, MuJoCo
+replays, failures as data), and the default endpoints on planar2r's zone bands."""
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 import pytest
 
 from zonetraj.errors import SolverError
 from zonetraj.planning import MODES, TranscriptionOptions, plan
-from zonetraj.study import Failure, compare_modes, default_endpoints
+from zonetraj.study import Failure, LawResult, ModeResult, compare_modes, default_endpoints, metrics_row
+from zonetraj.study.comparison import FREE_FROM_INSIDE, FREE_IS_INSIDE
 from zonetraj.zones import analyze
 
 
@@ -30,48 +30,85 @@ def test_default_endpoints_lie_inside_the_zone(rpr3, zone):
     assert np.all(rpr3.bounds[:, 0] <= start) and np.all(start <= rpr3.bounds[:, 1])
 
 
-def test_every_mode_plans_and_is_retimed(comparison):
-    assert [r.mode for r in comparison.results] == list(MODES)
-    assert not comparison.failures, [r.error for r in comparison.failures]
+def test_every_mode_plans_and_every_timing_is_replayed(comparison):
+    assert [r.mode for r in comparison.results] == list(MODES) and "line" in MODES
+    assert not comparison.failures, comparison.failures
     for result in comparison.results:
         assert result.plan.duration_s == pytest.approx(comparison.duration_s)
-        assert result.law.method == "toppra"
+        assert [law.timing for law in result.laws] == ["nlp", "toppra"]
+        for law in result.laws:
+            assert law.law.method == law.timing
+            assert law.inverse.max_torque_error_fraction < 1e-6  # MuJoCo agrees with the law's τ
+            assert law.track.at_goal
+        # the equal-duration law is the plan's own motion at T (rounded up to whole 1 ms periods)
+        assert 0 <= result.law("nlp").law.duration - comparison.duration_s < 1e-3
 
 
 def test_energy_ordering_of_the_study(comparison):
-    """Free relaxes inside, and both optimize what naive does not: E_free ≤ E_inside ≤ E_naive."""
+    """Free relaxes inside, and both optimize what naive does not; line optimizes naive's timing
+    on naive's path: E_free ≤ E_inside < E_naive and E_line < E_naive."""
     energy = {r.mode: r.plan.energy_J for r in comparison.results}
-    assert energy["free"] <= energy["inside"]
-    assert energy["inside"] < energy["naive"]
+    assert energy["free"] <= energy["inside"] < energy["naive"]
+    assert energy["line"] < energy["naive"]
+
+
+def test_the_free_plan_notes_which_candidate_it_is(comparison):
+    free, inside = comparison.result("free").plan, comparison.result("inside").plan
+    if FREE_IS_INSIDE in free.notes:
+        assert free.energy_J == inside.energy_J
+    elif FREE_FROM_INSIDE in free.notes:
+        assert free.start_from.startswith("a guess plan")
+    else:
+        assert free.start_from.endswith("from the straight line")
 
 
 def test_zone_modes_keep_their_promise(comparison):
     fractions = {r.mode: r.plan.zone_time_fraction for r in comparison.results}
     assert fractions["inside"] == 1.0
     assert fractions["outside"] < fractions["inside"]
+    rows = {(row["mode"], row["timing"]): row for row in comparison.rows()}
+    assert rows["inside", "nlp"]["zone_time_fraction"] == 1.0  # the replayed motion too
 
 
-def test_report_rows_match_plans_and_laws(comparison):
-    rows = {row["mode"]: row for row in comparison.rows()}
+def test_rows_hold_mujocos_numbers(comparison):
+    rows = {(row["mode"], row["timing"]): row for row in comparison.rows()}
+    assert len(rows) == len(MODES) * 2
     for result in comparison.results:
-        row = rows[result.mode]
-        assert row["energy_J"] == result.plan.energy_J
-        assert row["law_duration_s"] == result.law.duration
-        assert row["peak_effort_fraction"] == pytest.approx(
-            np.max(np.abs(result.plan.dense.tau) / comparison.limits.effort))
+        for law in result.laws:
+            row = rows[result.mode, law.timing]
+            metrics = law.track.metrics
+            assert row["energy_J"] == metrics.energy_J and row["positive_work_J"] == metrics.positive_work_J
+            assert row["duration_s"] == law.law.duration and row["model_energy_J"] == law.law.energy_J
+            assert row["peak_effort_fraction"] == np.nanmax(metrics.peak_effort_fraction)
+            assert row["model_torque_error"] == law.inverse.max_torque_error_fraction
+            assert row["solver_status"] == result.plan.solver_status and row["error"] is None
+            # MuJoCo's tracked energy is the law's within the tracking's small difference
+            assert row["energy_J"] == pytest.approx(law.law.energy_J, rel=5e-3)
 
 
-def test_a_failed_law_is_reported_with_its_reason(comparison):
+def test_a_failed_law_is_reported_with_its_reason_and_keeps_the_plan(comparison):
     error = SolverError("TOPPRA found no feasible timing: test", solver="toppra", status="FailUncontrollable")
-    failure = Failure.of(error)
-    broken = dataclasses.replace(comparison, results=[
-        dataclasses.replace(comparison.results[0], law=None, failure=failure), *comparison.results[1:]])
-    assert broken.failures == [broken.results[0]]
-    assert "toppra law failed: TOPPRA found no feasible timing: test" in broken.table()
-    row = broken.rows()[0]
-    assert row["failure"] == {"message": "TOPPRA found no feasible timing: test", "solver": "toppra",
-                              "status": "FailUncontrollable", "iterations": None, "violated": None}
-    assert row["energy_J"] == comparison.results[0].plan.energy_J  # the plan survives a failed law
+    inside = comparison.result("inside")
+    broken = ModeResult("inside", inside.plan, laws=[LawResult("toppra", failure=Failure.of(error, "timing"))])
+    row = metrics_row(broken, "toppra")
+    assert row["error"] == "TOPPRA found no feasible timing: test" and row["failed_stage"] == "timing"
+    assert row["solver_status"] == "FailUncontrollable" and row["energy_J"] is None and row["iterations"] > 0
+    assert broken.failures == [Failure("timing", "TOPPRA found no feasible timing: test", "toppra",
+                                       "FailUncontrollable")]
+
+
+def test_a_duration_that_cannot_be_met_fails_every_mode_as_data(rpr3, zone):
+    """Far too short a duration: every plan fails with IPOPT's report, the naive line with its
+    limit check; nothing is raised."""
+    start, goal = default_endpoints(rpr3, zone)
+    failed = compare_modes(rpr3, zone, start, goal, duration_s=0.05, replay=False,
+                           transcription=TranscriptionOptions(intervals=10))
+    assert len(failed.failures) == len(MODES)
+    assert all(f.stage == "planning" for f in failed.failures)
+    naive = failed.result("naive").failure
+    assert naive.status == "not optimized" and naive.violated in ("velocity", "acceleration", "effort")
+    rows = failed.rows()
+    assert all(row["energy_J"] is None and row["error"] for row in rows)
 
 
 def test_outside_plan_really_leaves_the_zone(planar2r, planar2r_zone):

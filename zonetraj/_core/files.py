@@ -10,6 +10,7 @@ alone.
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import tempfile
 from collections.abc import Iterator
@@ -42,8 +43,20 @@ def write_atomically(path: str | Path, text: str) -> Path:
     return Path(path)
 
 
+def write_bytes_atomically(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically and return the path."""
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
+    return Path(path)
+
+
+def png_bytes(fig: Figure) -> bytes:
+    """``fig`` as PNG bytes, drawn as :func:`save_png` draws it (for embedding in a report)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
+    return buffer.getvalue()
+
+
 def save_png(fig: Figure, path: str | Path) -> Path:
     """Write ``fig`` to ``path`` as a PNG atomically and return the path."""
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110, bbox_inches="tight")
-    return Path(path)
+    return write_bytes_atomically(path, png_bytes(fig))

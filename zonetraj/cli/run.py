@@ -1,72 +1,141 @@
-"""``zonetraj run [MODEL] [--out DIR] …``: the whole pipeline on an arm (default: the paper's rpr3).
+"""``zonetraj run [MODEL] [--pairs N] [--seed S] [--pairs-file F] [--out DIR] …``: the study on an
+arm (default: the paper's rpr3).
 
 1. the zone analysis → DIR/zone.json, DIR/figures/;
-2. start and goal (given, or the 25% and 75% points of the joint ranges moved into the zone);
-3. the comparison study: energy-optimal plans inside, free of and outside the zone, and the
-   naive straight line, at one duration, each retimed into a motion law → DIR/MODE/;
-4. DIR/comparison.json and DIR/comparison.png, and the table on stdout.
+2. the start/goal pairs: N drawn inside the zone from the seed, read from a CSV file, or the one
+   pair of --start/--goal;
+3. for each pair, every mode planned for minimum energy at the pair's duration, each plan timed
+   (its own equal-duration law and a time-optimal one) and each law replayed in MuJoCo, with a
+   progress bar on stderr;
+4. DIR/pairs/, metrics.csv, pairs.csv, study.json, the report (report.md, report.html), with
+   --render a GIF; the verdict on stdout; DIR/timings.json, the wall time by stage.
 
-Exit status 1 when a mode of the study failed (its solver status is in the table and the JSON).
+Exit status 1 when a step of the study failed (the report lists it), 2 for bad input.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+import time
+from collections.abc import Callable
 from pathlib import Path
 
+from zonetraj._core.clock import StageClock
+from zonetraj._core.files import write_atomically
 from zonetraj.cli.analyze import summary, write_figures
 from zonetraj.cli.args import add_ruckig_tolerance, add_transcription, parse_configuration, transcription_of
+from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
-from zonetraj.model import load_robot
-from zonetraj.study import compare_modes, default_endpoints
-from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, analyze
+from zonetraj.model import Robot, load_robot
+from zonetraj.planning import MODES
+from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs, run_study, summarize, verdicts
+from zonetraj.study.pairs import DEFAULT_PAIRS, drawn_source, pair_names
+from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, Zone, analyze
+
+DEFAULT_SEED = 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("run", help="the whole pipeline on an arm: zone, plans by mode, motion laws, "
-                                               "comparison (default arm: rpr3)")
+    parser = subparsers.add_parser("run", help="the study on an arm: zone, start/goal pairs planned in every mode, "
+                                               "timed, replayed in MuJoCo, and the report (default arm: rpr3)")
     parser.add_argument("model", nargs="?", default="rpr3", help="MJCF file or built-in name (default: rpr3)")
     parser.add_argument("--out", type=Path, default=Path("zonetraj-run"), help="output directory (default: zonetraj-run)")
+    parser.add_argument("--pairs", type=int, help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS})")
+    parser.add_argument("--seed", type=int, help=f"the seed the pairs are drawn from (default {DEFAULT_SEED})")
+    parser.add_argument("--pairs-file", type=Path, help="a CSV of pairs instead: columns start,goal (optionally "
+                                                        'pair), each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
+    parser.add_argument("--start", help="one pair instead: its start q1,…,qn (default: 25%% of each range, moved "
+                                        "into the zone)")
+    parser.add_argument("--goal", help="one pair instead: its goal q1,…,qn (default: 75%% of each range, moved into "
+                                       "the zone)")
     parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA, help=f"zone level (default {DEFAULT_ALPHA})")
     parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
                         help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
     parser.add_argument("--grid", type=int, default=DEFAULT_GRID, help=f"zone grid points per joint (default {DEFAULT_GRID})")
-    parser.add_argument("--start", help="start configuration q1,…,qn (default: 25%% of each range, moved into the zone)")
-    parser.add_argument("--goal", help="goal configuration q1,…,qn (default: 75%% of each range, moved into the zone)")
-    parser.add_argument("--duration", type=float, help="the plans' common duration T, s (default: 2× the straight "
-                                                       "line's shortest feasible T)")
+    parser.add_argument("--duration", type=float, help="one duration T for every pair, s (default: each pair's own, "
+                                                       "2× its straight line's shortest feasible T)")
     add_transcription(parser)
-    parser.add_argument("--timing", choices=TIMINGS, default="toppra", help="motion-law method (default toppra)")
+    parser.add_argument("--timing", choices=TIMINGS, default="toppra",
+                        help="the time-optimal retiming compared by duration, beside every plan's own equal-duration "
+                             "law (nlp) compared by energy (default toppra; nlp: only the plans' own laws)")
     add_ruckig_tolerance(parser)
+    parser.add_argument("--render", action="store_true", help="a GIF of the arm following the inside and the outside "
+                                                              "law of the report's pair (needs an OpenGL backend)")
+    parser.add_argument("--all-figures", action="store_true",
+                        help="plan.png and law.png beside every plan and law (about 1 s a mode; default: none, the "
+                             "report has the figures)")
     parser.set_defaults(handler=handle)
 
 
+def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tuple[list[Pair], str]]:
+    """Check the pair options against ``robot`` (before the analysis, so bad input fails fast) and
+    return what gives the pairs, with how they were chosen (for the report), once the zone is known."""
+    one_pair = args.start is not None or args.goal is not None
+    if sum([one_pair, args.pairs_file is not None, args.pairs is not None or args.seed is not None]) > 1:
+        raise InputError("choose the pairs one way: --pairs N/--seed S (drawn in the zone), --pairs-file F, or "
+                         "--start Q/--goal Q (one pair)")
+    if args.pairs_file is not None:
+        pairs = read_pairs(args.pairs_file, robot)
+        return lambda zone: (pairs, f"read from {args.pairs_file}")
+    if one_pair:
+        start = parse_configuration(args.start, robot, "--start") if args.start else None
+        goal = parse_configuration(args.goal, robot, "--goal") if args.goal else None
+
+        def given(zone: Zone) -> tuple[list[Pair], str]:
+            default_start, default_goal = default_endpoints(robot, zone) if start is None or goal is None else (start, goal)
+            missing = "" if start is not None and goal is not None else " (the other the default endpoint)"
+            return ([Pair(pair_names(1)[0], default_start if start is None else start,
+                          default_goal if goal is None else goal)], f"given by --start/--goal{missing}")
+        return given
+    count = DEFAULT_PAIRS if args.pairs is None else args.pairs
+    if count < 1:
+        raise InputError(f"--pairs {count}: give at least 1 pair")
+    seed = DEFAULT_SEED if args.seed is None else args.seed
+    return lambda zone: (draw_pairs(robot, zone, count, seed), drawn_source(seed))
+
+
 def handle(args: argparse.Namespace) -> int:
-    from zonetraj.study.outputs import write_comparison  # matplotlib only when drawing
+    from tqdm import tqdm
 
-    def progress(message: str) -> None:
-        print(f"run: {message}", file=sys.stderr, flush=True)
+    from zonetraj.study.outputs import write_study  # matplotlib only when drawing
 
+    def say(message: str) -> None:
+        tqdm.write(f"run: {message}", file=sys.stderr)
+
+    started = time.perf_counter()
+    clock = StageClock()
     robot = load_robot(args.model)
-    start = parse_configuration(args.start, robot, "--start") if args.start else None
-    goal = parse_configuration(args.goal, robot, "--goal") if args.goal else None
+    choose_pairs = pairs_option(args, robot)
     transcription = transcription_of(args)
-    analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, progress=progress)
-    analysis.to_json(args.out / "zone.json")
-    progress("zone figures")
-    write_figures(analysis, args.out / "figures")
-    print(summary(analysis))
-    zone = analysis.zone
-    if start is None or goal is None:
-        default_start, default_goal = default_endpoints(robot, zone)
-        start = default_start if start is None else start
-        goal = default_goal if goal is None else goal
-    print(f"start {start.round(4).tolist()} → goal {goal.round(4).tolist()}")
-    comparison = compare_modes(robot, zone, start, goal, duration_s=args.duration, timing=args.timing,
-                               transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance)
-    write_comparison(comparison, args.out, progress)
-    print(comparison.table())
-    planned = [f"{r.mode}/" for r in comparison.results if r.plan is not None]
-    print(f"wrote {args.out}/: " + ", ".join(["zone.json", "figures/", *planned]) + " comparison.json, comparison.png")
-    return 1 if comparison.failures else 0
+    with clock.stage("analysis"):
+        analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, progress=say)
+        analysis.to_json(args.out / "zone.json")
+        say("zone figures")
+        write_figures(analysis, args.out / "figures")
+        print(summary(analysis))
+        pairs, source = choose_pairs(analysis.zone)
+    timings = tuple(dict.fromkeys(("nlp", args.timing)))
+    print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(timings)}")
+    with tqdm(total=len(pairs) * len(MODES), desc="study", unit="mode", file=sys.stderr, dynamic_ncols=True) as bar:
+        def progress(pair: str, mode: str | None, stage: str) -> None:
+            if stage == "done":
+                bar.update(1)
+            else:
+                bar.set_postfix_str(f"{pair} {mode or ''}: {stage}".replace("  ", " "), refresh=False)
+
+        study = run_study(robot, analysis.zone, pairs, pairs_source=source, duration_s=args.duration, timings=timings,
+                          transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance,
+                          clock=clock)
+    write_study(study, args.out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
+    for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
+        print(f"- {sentence}")
+    wall = time.perf_counter() - started
+    write_atomically(args.out / "timings.json", json.dumps({"stages_s": clock.seconds, "total_s": wall}, indent=1)
+                     + "\n")
+    print("wall time by stage: " + ", ".join(f"{name} {seconds:.1f} s" for name, seconds in clock.seconds.items())
+          + f"; total {wall:.1f} s", file=sys.stderr)
+    print(f"wrote {args.out}/: report.html, report.md, metrics.csv, pairs.csv, study.json, timings.json, pairs/, "
+          "zone.json, figures/")
+    return 1 if study.failures else 0

@@ -1,49 +1,63 @@
-"""The comparison study: the same motion planned inside, free of, and outside the zone, and naive.
+"""One start/goal pair in every zone mode: planned at one duration, timed, replayed in MuJoCo.
 
-For one start/goal pair and one duration T, each mode is planned for minimum energy (the NLP at
-fixed T, so energies compare like for like) and then retimed by a motion-law method (TOPPRA by
-default, so durations compare the time-optimal traversal of each path under the same limits).
-The free plan is the cheapest of its solves from the straight line and from the inside plan and
-of the inside plan itself (free relaxes inside, so it should never cost more). A mode that fails
-keeps its solver's report (:class:`Failure`) in the study instead of a result.
+For one pair and one duration T, each mode of ``zonetraj.planning.MODES`` is planned for
+minimum energy at T (so energies compare like for like), each plan is turned into a motion law
+by every timing asked for — ``nlp``, the plan's own equal-duration motion, and a time-optimal
+retiming such as ``toppra``, compared by duration — and each law is replayed in MuJoCo
+(``mj_inverse`` at every sample: does MuJoCo agree on τ? and a tracking simulation: what the
+actuators apply, and so the energy, the study reports). The free plan is the cheapest of its
+solves from the straight line and from the inside plan and of the inside plan itself (free
+relaxes inside, so it should never cost more). Whatever fails keeps its error as a
+:class:`Failure` in the result instead of a number: a failed plan, law or replay never stops the
+other modes.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any, Literal
 
 import numpy as np
 
+from zonetraj._core.clock import StageClock
 from zonetraj.errors import SolverError, ZonetrajError
 from zonetraj.laws.from_plans import Timing, plan_law
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.options import MODES, Mode, TranscriptionOptions
-from zonetraj.planning.planner import default_intervals, plan, shortest_naive_duration
+from zonetraj.planning.planner import plan, shortest_naive_duration
 from zonetraj.planning.result import Plan
-from zonetraj.zones.placement import project_into_zone
+from zonetraj.replay.inverse import inverse_replay
+from zonetraj.replay.results import InverseReplay, TrackReplay
+from zonetraj.replay.track import track_replay
 from zonetraj.zones.zone import Zone
 
 # The study's T is this multiple of the shortest T at which the straight line keeps the limits:
 # slack enough for the longer inside/outside paths, tight enough that effort matters.
 DURATION_FACTOR = 2.0
-# Endpoints by default: the points at these fractions of every joint range, moved into the zone.
-DEFAULT_ENDPOINT_FRACTIONS = (0.25, 0.75)
-# How deep inside the zone (units of g) the default endpoints are put: twice the planner's
-# default zone margin, so that they pass its endpoint check.
-ENDPOINT_MARGIN = 1e-2
+# The laws compared by energy (equal duration) and the time-optimal retiming compared by duration.
+DEFAULT_TIMINGS: tuple[Timing, ...] = ("nlp", "toppra")
+FREE_IS_INSIDE = ("the free solves ended in costlier local optima than the inside plan, a feasible free motion: "
+                  "kept it")
+FREE_FROM_INSIDE = "the free solve warm-started from the inside plan was the cheapest: kept it"
 
-Progress = Callable[[str], None]
+Stage = Literal["duration", "planning", "timing", "replay"]
+# Told (mode or None for the whole pair, what is starting: "planning", "nlp law", "replay toppra", …,
+# or "done" when a mode is finished).
+Progress = Callable[[str | None, str], None]
 
 
 @dataclass(frozen=True)
 class Failure:
-    """Why a mode failed: the error's ``message`` and, for a solver, its report (fields of
-    :class:`~zonetraj.errors.SolverError`; None where they do not apply)."""
+    """Why a step failed: the ``stage`` it failed in, the error's ``message`` and, for a
+    solver, its report (fields of :class:`~zonetraj.errors.SolverError`; None where they do not
+    apply)."""
 
+    stage: Stage
     message: str
     solver: str | None = None
     status: str | None = None
@@ -51,165 +65,207 @@ class Failure:
     violated: str | None = None
 
     @classmethod
-    def of(cls, error: ZonetrajError) -> Failure:
+    def of(cls, error: ZonetrajError, stage: Stage) -> Failure:
         if isinstance(error, SolverError):
-            return cls(str(error), error.solver, error.status, error.iterations, error.violated)
-        return cls(str(error))
+            return cls(stage, str(error), error.solver, error.status, error.iterations, error.violated)
+        return cls(stage, str(error))
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
 
 
 @dataclass
+class LawResult:
+    """One timing of one mode: the law and its two replays, or the failure that stopped them (a
+    failed replay keeps the law)."""
+
+    timing: Timing
+    law: MotionLaw | None = None
+    inverse: InverseReplay | None = None
+    track: TrackReplay | None = None
+    failure: Failure | None = None
+
+
+@dataclass
 class ModeResult:
-    """One mode of the study: its plan and law, or the failure that stopped it (a failed law
-    keeps the plan)."""
+    """One mode: its plan and a :class:`LawResult` per timing, or the failure that stopped the
+    plan (then ``laws`` is empty)."""
 
     mode: Mode
     plan: Plan | None = None
-    law: MotionLaw | None = None
     failure: Failure | None = None
+    laws: list[LawResult] = field(default_factory=list)
+
+    def law(self, timing: Timing) -> LawResult | None:
+        """This mode's result for ``timing``, None when the plan failed."""
+        return next((r for r in self.laws if r.timing == timing), None)
 
     @property
-    def error(self) -> str | None:
-        """The failure's message, None when the mode succeeded."""
-        return None if self.failure is None else self.failure.message
-
-    def row(self, limits: Limits) -> dict:
-        """The figures compared across modes (None where the mode failed); the peak effort as a
-        fraction of ``limits``' effort limits."""
-        if self.plan is None:
-            return {"mode": self.mode, "error": self.error, "failure": self.failure.to_dict()}
-        plan, law = self.plan, self.law
-        peak = np.abs(plan.dense.tau).max(axis=0) / limits.effort
-        row = {
-            "mode": self.mode, "error": self.error,
-            "energy_J": plan.energy_J, "duration_s": plan.duration_s,
-            "peak_effort_fraction": float(peak.max()),
-            "zone_time_fraction": plan.zone_time_fraction,
-            "solver_status": plan.solver_status, "iterations": plan.iterations, "wall_time_s": plan.wall_time_s,
-            "law_method": None if law is None else law.method,
-            "law_duration_s": None if law is None else law.duration,
-            "law_energy_J": None if law is None else law.energy_J,
-        }
-        if self.failure is not None:
-            row["failure"] = self.failure.to_dict()
-        return row
+    def failures(self) -> list[Failure]:
+        """The plan's failure, or those of its laws and replays."""
+        return [self.failure] if self.failure else [r.failure for r in self.laws if r.failure]
 
 
 @dataclass
 class Comparison:
-    """The study's inputs (the limits every plan and law kept) and one :class:`ModeResult` per mode."""
+    """One pair's inputs (the limits every plan and law kept; ``duration_s`` NaN when no
+    duration could be found) and one :class:`ModeResult` per mode, in ``MODES`` order."""
 
     robot: Robot
     zone: Zone
     start: np.ndarray
     goal: np.ndarray
     duration_s: float
-    timing: Timing
+    timings: tuple[Timing, ...]
     limits: Limits
     results: list[ModeResult]
 
-    def rows(self) -> list[dict]:
-        return [r.row(self.limits) for r in self.results]
+    def result(self, mode: Mode) -> ModeResult:
+        return next(r for r in self.results if r.mode == mode)
 
-    def to_dict(self) -> dict:
-        """The JSON-ready form (``comparison.json``)."""
-        return {"format": "zonetraj.comparison/1", "robot": self.robot.name, "model_hash": self.robot.model_hash,
-                "zone": None if self.zone is None else {"alpha": self.zone.alpha, "combine": self.zone.combine,
-                                                        "fraction": self.zone.fraction},
-                "start": self.start.tolist(), "goal": self.goal.tolist(), "duration_s": self.duration_s,
-                "objective": "energy", "timing": self.timing, "modes": self.rows()}
-
-    def table(self) -> str:
-        """The comparison as a text table."""
-        head = (f"{'mode':<9}{'energy J':>10}{'T s':>7}{'peak τ/limit':>13}{'in zone':>9}"
-                f"{self.timing + ' s':>12}{self.timing + ' J':>12}")
-        lines = [head]
-        for row in self.rows():
-            if row.get("energy_J") is None:
-                lines.append(f"{row['mode']:<9}  failed: {row['error']}")
-                continue
-            zone = "—" if row["zone_time_fraction"] is None else f"{100 * row['zone_time_fraction']:.0f}%"
-            law_t = "—" if row["law_duration_s"] is None else f"{row['law_duration_s']:.3f}"
-            law_e = "—" if row["law_energy_J"] is None else f"{row['law_energy_J']:.3f}"
-            lines.append(f"{row['mode']:<9}{row['energy_J']:>10.3f}{row['duration_s']:>7.2f}"
-                         f"{row['peak_effort_fraction']:>13.2f}{zone:>9}{law_t:>12}{law_e:>12}")
-            if row["error"]:
-                lines.append(f"{'':<9}  {self.timing} law failed: {row['error']}")
-        return "\n".join(lines)
+    def rows(self) -> list[dict[str, Any]]:
+        """One dict per mode × timing (the columns of ``metrics.csv`` but ``pair`` and ``law``;
+        :func:`metrics_row`), None where a number is missing."""
+        return [metrics_row(result, timing) for result in self.results for timing in self.timings]
 
     @property
-    def failures(self) -> list[ModeResult]:
-        return [r for r in self.results if r.failure is not None]
+    def failures(self) -> list[Failure]:
+        return [f for r in self.results for f in r.failures]
 
 
-def default_endpoints(robot: Robot, zone: Zone) -> tuple[np.ndarray, np.ndarray]:
-    """Start and goal (n,) each: the configurations at 25% and 75% of every joint range, moved to
-    the nearest point inside the zone (range-normalized distance) — the goal within the start's
-    connected part of the zone, so that an inside motion exists."""
-    low, high = robot.bounds.T
-    start_target, goal_target = (low + f * (high - low) for f in DEFAULT_ENDPOINT_FRACTIONS)
-    start = project_into_zone(robot, zone, start_target, ENDPOINT_MARGIN)
-    part = zone.part(start)
-    if part is not None and zone.part(project_into_zone(robot, zone, goal_target, ENDPOINT_MARGIN)) != part:
-        goal_target = zone.nearest_in_part(part, goal_target)
-    return start, project_into_zone(robot, zone, goal_target, ENDPOINT_MARGIN)
+def _largest(values: np.ndarray) -> float | None:
+    """max of (n,) values ignoring NaN (a joint without a limit); None when all are NaN."""
+    finite = values[~np.isnan(values)]
+    return float(finite.max()) if finite.size else None
 
 
-def _cheapest_free(found: Plan, inside: Plan, robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
-                   duration_s: float, transcription: TranscriptionOptions, limits: Limits) -> Plan:
+def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
+    """The figures of one mode × timing, from MuJoCo's track replay (energy, work, effort,
+    tracking, saturation, time in the zone) and inverse replay (``model_torque_error``: the
+    largest |τ_MuJoCo − τ_law| over the effort limit), beside the law's own energy by zonetraj's
+    model (``model_energy_J``) and the plan's solver report. ``solver_status`` is the failure's
+    status when a failure has one, else the plan's. None where a step failed."""
+    done = result.law(timing) or LawResult(timing)
+    failure = result.failure or done.failure
+    plan, law, track, inverse = result.plan, done.law, done.track, done.inverse
+    metrics = None if track is None else track.metrics
+    return {
+        "mode": result.mode, "timing": timing,
+        "duration_s": None if law is None else law.duration,
+        "energy_J": None if metrics is None else metrics.energy_J,
+        "positive_work_J": None if metrics is None else metrics.positive_work_J,
+        "effort_integral": None if metrics is None else metrics.effort_integral,
+        "peak_effort_fraction": None if metrics is None else _largest(metrics.peak_effort_fraction),
+        "max_tracking_error": None if metrics is None else float(metrics.max_tracking_error.max()),
+        "saturation_fraction": None if track is None else track.saturation_fraction,
+        "at_goal": None if track is None else track.at_goal,
+        "zone_time_fraction": None if metrics is None else metrics.zone_time_fraction,
+        "model_torque_error": None if inverse is None else inverse.max_torque_error_fraction,
+        "model_energy_J": None if law is None else law.energy_J,
+        "solver_status": (failure.status if failure is not None and failure.status
+                          else None if plan is None else plan.solver_status),
+        "iterations": None if plan is None else plan.iterations,
+        "notes": None if plan is None or not plan.notes else "; ".join(plan.notes),
+        "failed_stage": None if failure is None else failure.stage,
+        "error": None if failure is None else failure.message,
+    }
+
+
+def _free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, duration_s: float,
+               transcription: TranscriptionOptions, limits: Limits, inside: Plan | None) -> Plan:
     """The cheapest free motion known, by the energy the study reports.
 
-    ``free`` relaxes ``inside``, but IPOPT finds local optima: the free plan is solved again
-    from the inside plan, and the inside plan itself is a feasible free motion. Reporting a
-    free plan dearer than the inside one would misstate what the zone costs.
+    ``free`` relaxes ``inside``, but IPOPT finds local optima: with an inside plan, the free plan
+    is solved again from it, and the inside plan itself is a feasible free motion. Reporting a
+    free plan dearer than the inside one would misstate what the zone costs. The plan's notes
+    say which candidate was kept when it is not the solve from the straight line (and why that
+    solve is missing, if it failed).
+
+    Raises:
+        SolverError: the solve from the straight line failed and there is no inside plan.
     """
-    candidates = [found]
+    def solve(guess: Plan | None) -> Plan:
+        return plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
+                    limits=limits, guess=guess, transcription=transcription)
+
     try:
-        candidates.append(plan(robot, start, goal, zone=zone, mode="free", objective="energy",
-                               duration_s=duration_s, limits=limits, guess=inside, transcription=transcription))
-    except SolverError:
-        pass
-    best = min(candidates, key=lambda p: p.energy_J)
-    if inside.energy_J < best.energy_J:
-        note = "the free solves ended in costlier local optima than the inside plan, a feasible free motion: kept it"
-        return dataclasses.replace(inside, mode="free", notes=[*inside.notes, note])
+        best: Plan | None = solve(None)
+        lost: list[str] = []
+    except SolverError as exc:
+        if inside is None:
+            raise
+        best, lost = None, [f"the free solve from the straight line failed ({exc.status}): {exc}"]
+    if inside is None:
+        return best
+    with contextlib.suppress(SolverError):
+        warm = solve(inside)
+        if best is None or warm.energy_J < best.energy_J:
+            best = dataclasses.replace(warm, notes=[*warm.notes, *lost, FREE_FROM_INSIDE])
+    if best is None or inside.energy_J < best.energy_J:
+        return dataclasses.replace(inside, mode="free", notes=[*inside.notes, *lost, FREE_IS_INSIDE])
     return best
 
 
+def _replayed(robot: Robot, zone: Zone, law: LawResult) -> None:
+    """Fill ``law``'s inverse and track replays (the zone for the track's time in it)."""
+    law.inverse = inverse_replay(robot, law.law)
+    law.track = track_replay(robot, law.law, zone=zone)
+
+
 def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None = None,
-                  timing: Timing = "toppra", transcription: TranscriptionOptions = TranscriptionOptions(),
-                  limits: Limits | None = None, progress: Progress | None = None,
-                  ruckig_tolerance: float | None = None) -> Comparison:
+                  timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
+                  transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
+                  replay: bool = True, progress: Progress | None = None, ruckig_tolerance: float | None = None,
+                  clock: StageClock | None = None) -> Comparison:
     """Plan start → goal (each (n,), rad or m) in every mode for minimum energy at one T (s;
-    default DURATION_FACTOR × the naive line's shortest feasible T) and retime each path by
-    ``timing`` (``ruckig_tolerance``: a Ruckig law's largest deviation from the path, rad or m;
-    default the jerk-limited module's). ``progress`` is told each step; nothing is written
-    (:func:`zonetraj.study.outputs.write_comparison` writes the results with their figures).
+    default DURATION_FACTOR × the straight line's shortest feasible T), time each plan by every
+    one of ``timings`` (``ruckig_tolerance``: a Ruckig law's largest deviation from the path,
+    rad or m) and, with ``replay``, replay each law in MuJoCo (inverse and computed-torque
+    tracking at the model's timestep). ``progress`` is told each step; ``clock`` gets the wall
+    time of the stages duration and planning (both "planning"), timing and replay. Nothing is
+    written (:mod:`zonetraj.study.outputs` writes).
     """
-    say = progress or (lambda message: None)
+    say = progress or (lambda mode, stage: None)
+    clock = clock or StageClock()
     law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
     limits = limits or Limits.for_robot(robot)
-    intervals = transcription.intervals or default_intervals(transcription.representation)
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+
+    @contextlib.contextmanager
+    def step(stage: Stage, failed: Callable[[Failure], None]) -> Iterator[None]:
+        with clock.stage("planning" if stage == "duration" else stage):
+            try:
+                yield
+            except ZonetrajError as exc:
+                failed(Failure.of(exc, stage))
+
+    results = [ModeResult(mode) for mode in MODES]
     if duration_s is None:
-        duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits)
-        say(f"duration T = {duration_s:.3f} s ({DURATION_FACTOR:g}× the straight line's shortest)")
-    results = []
-    for mode in MODES:
-        say(f"{mode}: planning (energy, T = {duration_s:.3f} s, {transcription.representation}, {intervals} intervals)")
-        result = ModeResult(mode)
-        try:
-            result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
-                               duration_s=duration_s, limits=limits, transcription=transcription)
-            if mode == "free" and results and results[0].plan is not None:
-                result.plan = _cheapest_free(result.plan, results[0].plan, robot, zone, start, goal, duration_s,
-                                             transcription, limits)
-            say(f"{mode}: {timing} law")
-            result.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
-        except ZonetrajError as exc:
-            result.failure = Failure.of(exc)
-            say(f"{mode}: failed: {exc}")
-        results.append(result)
-    return Comparison(robot=robot, zone=zone, start=np.asarray(start, float), goal=np.asarray(goal, float),
-                      duration_s=float(duration_s), timing=timing, limits=limits, results=results)
+        say(None, "duration")
+        with step("duration", lambda failure: [setattr(r, "failure", failure) for r in results]):
+            duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits)
+    comparison = Comparison(robot=robot, zone=zone, start=start, goal=goal,
+                            duration_s=float("nan") if duration_s is None else float(duration_s),
+                            timings=tuple(timings), limits=limits, results=results)
+    for result in results:
+        if result.failure is None:
+            say(result.mode, "planning")
+            with step("planning", lambda failure: setattr(result, "failure", failure)):
+                if result.mode == "free":
+                    inside = next((r.plan for r in results if r.mode == "inside"), None)
+                    result.plan = _free_plan(robot, zone, start, goal, duration_s, transcription, limits, inside)
+                else:
+                    result.plan = plan(robot, start, goal, zone=zone, mode=result.mode, objective="energy",
+                                       duration_s=duration_s, limits=limits, transcription=transcription)
+        for timing in timings if result.plan is not None else ():
+            law = LawResult(timing)
+            result.laws.append(law)
+            say(result.mode, f"{timing} law")
+            with step("timing", lambda failure: setattr(law, "failure", failure)):
+                law.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
+            if replay and law.law is not None:
+                say(result.mode, f"replay {timing}")
+                with step("replay", lambda failure: setattr(law, "failure", failure)):
+                    _replayed(robot, zone, law)
+        say(result.mode, "done")
+    return comparison

@@ -1,51 +1,158 @@
 """Results written with their figures: a plan (``plan.json``, ``path.csv``, ``plan.png``), a
-motion law (``law.csv``, ``law.json``, ``law.png``) and a comparison study (each mode's plan
-and law in ``DIR/MODE/``, ``comparison.json``, ``comparison.png``). Every file is written
-atomically. Imports matplotlib."""
+motion law (``law.csv``, ``law.json``, ``law.png``) and the study (every plan, law and replay
+under ``DIR/pairs/``, ``metrics.csv``, ``pairs.csv``, ``study.json``, the figures, an optional
+video, ``report.md`` and ``report.html``). Every file is written atomically. Imports matplotlib.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Callable
 from pathlib import Path
 
-from zonetraj._core.files import save_png, write_atomically
+import mujoco
+
+from zonetraj._core.clock import StageClock
+from zonetraj._core.files import png_bytes, save_png, write_atomically, write_bytes_atomically
 from zonetraj.laws.law import MotionLaw
 from zonetraj.laws.plots import law_figure
 from zonetraj.model.robot import Robot
 from zonetraj.planning.plots import plan_figure
 from zonetraj.planning.result import Plan
-from zonetraj.study.comparison import Comparison
-from zonetraj.study.plots import comparison_figure
+from zonetraj.study.comparison import Comparison, LawResult
+from zonetraj.study.document import Image, html_document, markdown
+from zonetraj.study.metrics import metrics_csv
+from zonetraj.study.pairs import pairs_csv
+from zonetraj.study.plots import distributions_figure, motion_figure, paths_figure, ratios_figure
+from zonetraj.study.render import render_laws
+from zonetraj.study.report import report_blocks
+from zonetraj.study.study import Study, law_path
+from zonetraj.study.summary import EQUAL_DURATION, REFERENCE, representative_pair, summarize, verdicts
 from zonetraj.zones.zone import Zone
 
+FORMAT = "zonetraj.study/1"
+VIDEO = "figures/inside_outside.gif"
+VIDEO_MODES = (REFERENCE, "outside")
 
-def write_plan(plan: Plan, robot: Robot, zone: Zone | None, out_dir: str | Path) -> list[Path]:
-    """OUT/plan.json, OUT/path.csv and OUT/plan.png (the path over ``zone``, if given)."""
+
+def write_plan(plan: Plan, robot: Robot, zone: Zone | None, out_dir: str | Path, figure: bool = True) -> list[Path]:
+    """OUT/plan.json, OUT/path.csv and, with ``figure``, OUT/plan.png (the path over ``zone``, if given)."""
     out_dir = Path(out_dir)
-    return [*plan.write(out_dir), save_png(plan_figure(plan, robot.bounds, zone), out_dir / "plan.png")]
+    written = plan.write(out_dir)
+    return [*written, save_png(plan_figure(plan, robot.bounds, zone), out_dir / "plan.png")] if figure else written
 
 
-def write_law(law: MotionLaw, robot: Robot, out_dir: str | Path) -> list[Path]:
-    """OUT/law.csv, OUT/law.json and OUT/law.png."""
+def write_law(law: MotionLaw, robot: Robot, out_dir: str | Path, figure: bool = True) -> list[Path]:
+    """OUT/law.csv, OUT/law.json and, with ``figure``, OUT/law.png."""
     out_dir = Path(out_dir)
-    return [*law.to_csv(out_dir / "law.csv"), save_png(law_figure(law, robot), out_dir / "law.png")]
+    written = law.to_csv(out_dir / "law.csv")
+    return [*written, save_png(law_figure(law, robot), out_dir / "law.png")] if figure else written
 
 
-def write_comparison(comparison: Comparison, out_dir: str | Path,
-                     progress: Callable[[str], None] | None = None) -> list[Path]:
-    """Each mode's plan and law in OUT/MODE/ (what the mode produced before any failure), then
-    OUT/comparison.json and OUT/comparison.png; returns every path written."""
+def _write_replays(result: LawResult, out_dir: Path) -> Path:
+    """OUT/replay.json: the inverse and the track replay's summaries and the track's failures."""
+    summary = {"inverse": result.inverse.to_dict(),
+               "track": {**result.track.to_dict(), "failures": result.track.failures()}}
+    return write_atomically(out_dir / "replay.json", json.dumps(summary, indent=1, allow_nan=False) + "\n")
+
+
+def write_pair(comparison: Comparison, pair: str, out_dir: str | Path, figures: bool = False) -> list[Path]:
+    """Every plan and law of one pair under OUT/pairs/<pair>/<mode>/ (laws in <timing>/ with
+    replay.json), what each mode produced before any failure; PNGs with ``figures``."""
     out_dir = Path(out_dir)
-    say = progress or (lambda message: None)
     written: list[Path] = []
     for result in comparison.results:
         if result.plan is None:
             continue
-        say(f"{result.mode}: writing {out_dir / result.mode}/")
-        written += write_plan(result.plan, comparison.robot, comparison.zone, out_dir / result.mode)
-        if result.law is not None:
-            written += write_law(result.law, comparison.robot, out_dir / result.mode)
-    written.append(write_atomically(out_dir / "comparison.json", json.dumps(comparison.to_dict(), indent=1) + "\n"))
-    written.append(save_png(comparison_figure(comparison), out_dir / "comparison.png"))
+        written += write_plan(result.plan, comparison.robot, comparison.zone, out_dir / "pairs" / pair / result.mode,
+                              figures)
+        for law in result.laws:
+            if law.law is None:
+                continue
+            folder = (out_dir / law_path(pair, result.mode, law.timing)).parent
+            written += write_law(law.law, comparison.robot, folder, figures)
+            if law.track is not None:
+                written.append(_write_replays(law, folder))
     return written
+
+
+def write_study(study: Study, out_dir: str | Path, *, all_figures: bool = False, render: bool = False,
+                progress: Callable[[str], None] | None = None, clock: StageClock | None = None) -> list[Path]:
+    """Write the study to OUT (docs/study.md, "Files") and return every path written.
+
+    Plans and laws of every pair (their PNGs only with ``all_figures``: about 1 s a mode), then pairs.csv, metrics.csv, study.json, the report's figures in
+    OUT/figures/, with ``render`` a GIF of the representative pair's inside and outside laws
+    (none, and the reason in the report, without an OpenGL backend), and report.md, report.html.
+    ``clock`` gets the stages "report" and "render".
+    """
+    out_dir = Path(out_dir)
+    say = progress or (lambda message: None)
+    clock = clock or StageClock()
+    rows = study.rows()
+    summary = summarize(rows, study.zone.fraction)
+    representative = representative_pair(rows)
+    written: list[Path] = []
+    with clock.stage("report"):
+        say(f"writing {len(study.pairs)} pairs' plans, laws and replays under {out_dir / 'pairs'}/")
+        for pair, comparison in zip(study.pairs, study.comparisons):
+            written += write_pair(comparison, pair.name, out_dir, all_figures)
+        written.append(write_atomically(out_dir / "pairs.csv", pairs_csv(study.pairs)))
+        written.append(write_atomically(out_dir / "metrics.csv", metrics_csv(rows)))
+        document = {"format": FORMAT, "settings": study.settings(), "representative_pair": representative,
+                    "summary": dataclasses.asdict(summary), "verdicts": verdicts(summary)}
+        written.append(write_atomically(out_dir / "study.json", json.dumps(document, indent=1, allow_nan=False) + "\n"))
+        say("report figures")
+        images = _figures(study, rows, summary.fast_timing, representative)
+        written += [write_bytes_atomically(out_dir / image.path, image.data) for image in images]
+    video_note = None
+    if render:
+        with clock.stage("render"):
+            video, video_note = _video(study, representative, out_dir, say)
+        if video is not None:
+            images.append(video)
+            written.append(out_dir / video.path)
+    with clock.stage("report"):
+        blocks = report_blocks(study.settings(), rows, summary, representative, images, video_note,
+                               mujoco.__version__)
+        written.append(write_atomically(out_dir / "report.md", markdown(blocks)))
+        title = f"zonetraj study: {study.robot.name}, {summary.pairs} pairs"
+        written.append(write_atomically(out_dir / "report.html", html_document(blocks, title)))
+    return written
+
+
+def _figures(study: Study, rows: list[dict], fast_timing: str | None, representative: str | None) -> list[Image]:
+    images = []
+    if representative is not None:
+        comparison = study.comparisons[[p.name for p in study.pairs].index(representative)]
+        images += [Image("figures/paths.png", png_bytes(paths_figure(comparison, f"pair {representative}: paths over "
+                                                                                  "the zone (green)")),
+                         f"Pair {representative}: every mode's path on the zone map."),
+                   Image("figures/motion.png", png_bytes(motion_figure(comparison, EQUAL_DURATION)),
+                         f"Pair {representative}: q(t) and the applied τ(t) of every mode's equal-duration law in "
+                         "MuJoCo.")]
+    images += [Image("figures/distributions.png", png_bytes(distributions_figure(rows, fast_timing)),
+                     "Energy at T and time-optimal durations per mode, over the pairs (box: quartiles)."),
+               Image("figures/ratios.png", png_bytes(ratios_figure(rows)),
+                     "inside's energy over each other mode's, per pair (below 1: inside used less).")]
+    return images
+
+
+def _video(study: Study, representative: str | None, out_dir: Path,
+           say: Callable[[str], None]) -> tuple[Image | None, str | None]:
+    """The GIF of the representative pair's inside and outside equal-duration laws, or why not."""
+    if representative is None:
+        return None, "No video: no pair to show."
+    comparison = study.comparisons[[p.name for p in study.pairs].index(representative)]
+    laws = [(mode, out_dir / law_path(representative, mode, EQUAL_DURATION)) for mode in VIDEO_MODES
+            if (r := comparison.result(mode).law(EQUAL_DURATION)) is not None and r.law is not None]
+    if not laws:
+        return None, f"No video: pair {representative} has no inside or outside law."
+    say(f"rendering {', '.join(label for label, _ in laws)} of pair {representative}")
+    result = render_laws(study.robot.path, laws, out_dir / VIDEO)
+    if result.path is None:
+        say(f"--render: no video: {result.reason}")
+        return None, f"No video: {result.reason}."
+    caption = (f"Pair {representative}: the arm following the {' and the '.join(label for label, _ in laws)} law "
+               f"side by side, at the pair's T (MuJoCo's renderer, MUJOCO_GL={result.backend}).")
+    return Image(VIDEO, result.path.read_bytes(), caption), None

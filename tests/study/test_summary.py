@@ -1,0 +1,101 @@
+"""The study's summary and verdicts on rows made by hand: counts, ratios, ties, failures, and
+the sentences that state them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from zonetraj.study import COLUMNS, representative_pair, summarize, verdicts
+from zonetraj.study.comparison import FREE_IS_INSIDE
+from zonetraj.study.summary import Spread, percent_change
+
+# Energy at T (nlp) and TOPPRA duration per pair and mode; pair p4's outside plan failed.
+ENERGY = {"p1": {"inside": 5.0, "free": 5.0, "outside": 8.0, "naive": 9.0, "line": 7.0},
+          "p2": {"inside": 4.0, "free": 3.5, "outside": 3.0, "naive": 6.0, "line": 5.5},
+          "p3": {"inside": 2.0, "free": 2.0, "outside": 4.0, "naive": 3.0, "line": 2.5},
+          "p4": {"inside": 6.0, "free": 5.0, "outside": None, "naive": 7.0, "line": 6.5}}
+DURATION = {"inside": 2.0, "free": 1.9, "outside": 2.5, "naive": 1.2, "line": 1.2}
+ZONE_TIME = {"inside": 1.0, "free": 0.8, "outside": 0.2, "naive": 0.6, "line": 0.5}
+
+
+def make_rows() -> list[dict]:
+    rows = []
+    for pair, energies in ENERGY.items():
+        for mode, energy in energies.items():
+            for timing in ("nlp", "toppra"):
+                row = dict.fromkeys(COLUMNS)
+                row.update(pair=pair, mode=mode, timing=timing)
+                if energy is None:
+                    row.update(failed_stage="planning", error="IPOPT failed", solver_status="Infeasible_Problem_Detected")
+                else:
+                    row.update(energy_J=energy if timing == "nlp" else 2 * energy,
+                               duration_s=3.0 if timing == "nlp" else DURATION[mode] * (1 + 0.1 * int(pair[1])),
+                               zone_time_fraction=ZONE_TIME[mode], model_torque_error=1e-15, max_tracking_error=1e-5,
+                               saturation_fraction=0.0, at_goal=True)
+                if mode == "free" and energies["free"] == energies["inside"]:
+                    row["notes"] = FREE_IS_INSIDE
+                rows.append(row)
+    return rows
+
+
+@pytest.fixture(scope="module")
+def summary():
+    return summarize(make_rows(), zone_fraction=0.4)
+
+
+def test_inside_against_each_mode_counts_wins_ties_and_losses(summary):
+    ratios = {r.against: r for r in summary.energy_ratios}
+    for mode in ("free", "outside", "naive", "line"):
+        expected = [ENERGY[p]["inside"] / ENERGY[p][mode] for p in ENERGY if ENERGY[p][mode] is not None]
+        ratio = ratios[mode]
+        assert ratio.pairs == len(expected)
+        assert ratio.wins == sum(r < 1 for r in expected) and ratio.ties == sum(r == 1 for r in expected)
+        assert ratio.losses == sum(r > 1 for r in expected)
+        assert (ratio.ratio.q1, ratio.ratio.median, ratio.ratio.q3) == pytest.approx(
+            tuple(np.percentile(expected, [25, 50, 75])))
+
+
+def test_each_mode_is_summarized_with_its_wins(summary):
+    modes = {m.mode: m for m in summary.modes}
+    assert list(modes) == ["inside", "free", "outside", "naive", "line"]
+    assert modes["outside"].energy_J.count == 3 and modes["outside"].failed_rows == 2
+    assert modes["inside"].energy_J.median == pytest.approx(np.median([5, 4, 2, 6]))
+    lowest = {m: sum(v == min(x for x in ENERGY[p].values() if x is not None) for p in ENERGY
+                     if (v := ENERGY[p][m]) is not None) for m in modes}
+    assert {m: s.lowest_energy for m, s in modes.items()} == lowest
+    assert modes["naive"].shortest == 4 and modes["line"].shortest == 4 and modes["inside"].shortest == 0
+    assert modes["inside"].fast_energy_J.median == pytest.approx(2 * np.median([5, 4, 2, 6]))
+
+
+def test_the_timing_share_and_the_zone_numbers(summary):
+    shares = [(e["naive"] - e["line"]) / (e["naive"] - e["inside"]) for e in ENERGY.values() if e["naive"] > e["inside"]]
+    assert summary.timing_share.median == pytest.approx(np.median(shares))
+    assert summary.free_zone_time.median == ZONE_TIME["free"] and summary.free_is_inside == 2
+    assert summary.naive_zone_time.median == ZONE_TIME["naive"] and summary.zone_fraction == 0.4
+    assert summary.failed_pairs == 1 and summary.pairs == 4 and summary.replayed == 38
+
+
+def test_verdicts_state_the_computed_numbers_whichever_way_they_fall(summary):
+    sentences = verdicts(summary)
+    outside = next(r for r in summary.energy_ratios if r.against == "outside")
+    assert (f"inside used less energy than outside in {outside.wins} of 3 pairs, median "
+            f"{percent_change(outside.ratio.median)}") in sentences[1]
+    assert outside.wins == 2  # p2 went the other way: the sentence says 2 of 3, not "always"
+    free = sentences[0]
+    assert "than the free optimum in 0 of 4 pairs, as much in 2" in free
+    assert any("1 of 4 pairs had a failed step" in s for s in sentences)
+    assert any("in 2 of 4 pairs it is the inside plan itself" in s for s in sentences)
+    assert percent_change(0.72) == "−28.0 %" and percent_change(1.05) == "+5.0 %"
+
+
+def test_the_representative_pair_has_the_median_inside_outside_ratio():
+    rows = make_rows()
+    ratios = {p: e["inside"] / e["outside"] for p, e in ENERGY.items() if e["outside"]}
+    middle = np.median(list(ratios.values()))
+    assert representative_pair(rows) == min(ratios, key=lambda p: abs(ratios[p] - middle))
+
+
+def test_a_spread_of_nothing_is_empty():
+    assert Spread.of([]) == Spread(0, None, None, None)
+    assert Spread.of([None, 2.0]) == Spread(1, 2.0, 2.0, 2.0)

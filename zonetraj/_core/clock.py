@@ -1,0 +1,29 @@
+"""Wall time by stage: what a long job spent where, summed over every pass through a stage."""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from collections.abc import Iterator
+
+
+class StageClock:
+    """Sums wall time per named stage. ``seconds`` maps stage → s, in the order the stages
+    first ran."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {}
+
+    @contextlib.contextmanager
+    def stage(self, name: str) -> Iterator[None]:
+        """Time the block and add it to stage ``name`` (also when the block raises)."""
+        started = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - started
+
+    @property
+    def total_s(self) -> float:
+        """The sum over the stages, s."""
+        return sum(self.seconds.values())

@@ -1,0 +1,203 @@
+"""Where the study's motions start and end: start/goal pairs drawn inside the zone from a seed,
+read from a CSV file, or the one default pair (25 % and 75 % of every joint range, moved into
+the zone).
+
+A pairs file is a CSV with a header row and the columns ``start`` and ``goal`` (and optionally
+``pair``, a name), one pair per row; each configuration is q1,…,qn in the model's joint order,
+rad or m, quoted because it holds commas::
+
+    pair,start,goal
+    p01,"1.2,-0.1,0.4","4.0,0.2,-0.9"
+
+:func:`pairs_csv` writes the same form, so a study's ``pairs.csv`` can be run again.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from zonetraj.errors import InputError
+from zonetraj.model.robot import Robot
+from zonetraj.zones.placement import project_into_zone
+from zonetraj.zones.zone import Zone
+
+# Endpoints by default: the points at these fractions of every joint range, moved into the zone.
+DEFAULT_ENDPOINT_FRACTIONS = (0.25, 0.75)
+# How deep inside the zone (units of g) endpoints are put or drawn: twice the planner's default
+# zone margin, so that they pass its endpoint check.
+ENDPOINT_MARGIN = 1e-2
+# Drawn pairs are at least this far apart in range-normalized joint space (each joint's range
+# counts 1): a real motion, not a twitch. Random points in a 3-D unit box are 0.66 apart on
+# average, so about a third of the candidate goals is turned down.
+MIN_PAIR_DISTANCE = 0.5
+# `zonetraj run`'s pairs by default: about two minutes for rpr3 on the 2-core machine of
+# docs/study.md (measured there), and at least 8.
+DEFAULT_PAIRS = 24
+# Candidates drawn at a time, and the most drawn for one endpoint before giving up.
+_BATCH = 64
+_MAX_CANDIDATES = 100_000
+COLUMNS = ("pair", "start", "goal")
+
+
+@dataclass(frozen=True)
+class Pair:
+    """One motion of the study: its ``name`` (the folder DIR/pairs/<name>/) and ``start``,
+    ``goal`` (n,), rad or m."""
+
+    name: str
+    start: np.ndarray
+    goal: np.ndarray
+
+
+def pair_names(count: int) -> list[str]:
+    """p01, p02, … (zero-padded to sort in order; at least two digits)."""
+    width = max(2, len(str(count)))
+    return [f"p{k:0{width}d}" for k in range(1, count + 1)]
+
+
+def default_endpoints(robot: Robot, zone: Zone) -> tuple[np.ndarray, np.ndarray]:
+    """Start and goal (n,) each: the configurations at 25% and 75% of every joint range, moved to
+    the nearest point inside the zone (range-normalized distance) — the goal within the start's
+    connected part of the zone, so that an inside motion exists."""
+    low, high = robot.bounds.T
+    start_target, goal_target = (low + f * (high - low) for f in DEFAULT_ENDPOINT_FRACTIONS)
+    start = project_into_zone(robot, zone, start_target, ENDPOINT_MARGIN)
+    part = zone.part(start)
+    if part is not None and zone.part(project_into_zone(robot, zone, goal_target, ENDPOINT_MARGIN)) != part:
+        goal_target = zone.nearest_in_part(part, goal_target)
+    return start, project_into_zone(robot, zone, goal_target, ENDPOINT_MARGIN)
+
+
+def _deep_inside(zone: Zone, q: np.ndarray) -> np.ndarray:
+    """(N,) bool: q (N, n) in the zone with g ≤ −2·ENDPOINT_MARGIN (what the planner's inside
+    mode accepts as an endpoint, with room to spare)."""
+    return np.asarray(zone.contains(q)) & (np.asarray(zone.g(q)) <= -2 * ENDPOINT_MARGIN)
+
+
+def _draw(rng: np.random.Generator, robot: Robot, accept, what: str) -> np.ndarray:
+    """The first of uniformly drawn configurations (batches of _BATCH) that ``accept`` (a
+    function of (N, n) → (N,) bool) takes; InputError after _MAX_CANDIDATES."""
+    low, high = robot.bounds.T
+    for _ in range(_MAX_CANDIDATES // _BATCH):
+        candidates = rng.uniform(low, high, size=(_BATCH, robot.n))
+        taken = np.flatnonzero(accept(candidates))
+        if taken.size:
+            return candidates[taken[0]]
+    raise InputError(f"no {what} found in {_MAX_CANDIDATES} random configurations of {robot.name}: the zone is too "
+                     "small or thin for drawn pairs; give the pairs in a file (--pairs-file) or a larger --alpha")
+
+
+def draw_pairs(robot: Robot, zone: Zone, count: int, seed: int, *,
+               min_distance: float = MIN_PAIR_DISTANCE) -> list[Pair]:
+    """``count`` start/goal pairs drawn uniformly in the joint box from ``seed``: both endpoints
+    inside the zone (g ≤ −2·ENDPOINT_MARGIN), in one connected part of it (so an inside motion
+    exists), at least ``min_distance`` apart in range-normalized coordinates.
+
+    The pairs are drawn one after the other from one generator, so the first k pairs of a
+    larger count are the k pairs of a smaller one.
+
+    Raises:
+        InputError: count < 1, or no endpoint found (the zone is too small to draw from).
+    """
+    if count < 1:
+        raise InputError(f"--pairs {count}: give at least one pair")
+    rng = np.random.default_rng(seed)
+    width = np.ptp(robot.bounds, axis=1)
+    pairs = []
+    for name in pair_names(count):
+        start = _draw(rng, robot, lambda q: _deep_inside(zone, q), "start inside the zone")
+        part = zone.part(start)
+
+        def goal_fits(q: np.ndarray, start: np.ndarray = start, part: int | None = part) -> np.ndarray:
+            far = np.linalg.norm((q - start) / width, axis=1) >= min_distance
+            fits = far & _deep_inside(zone, q)
+            if part is not None:
+                fits[fits] = [zone.part(p) == part for p in q[fits]]
+            return fits
+
+        goal = _draw(rng, robot, goal_fits, f"goal inside the zone {min_distance:g} (range-normalized) from the start")
+        pairs.append(Pair(name, start, goal))
+    return pairs
+
+
+def drawn_source(seed: int, min_distance: float = MIN_PAIR_DISTANCE) -> str:
+    """How :func:`draw_pairs` chose its pairs, in words (for the report)."""
+    return (f"drawn from seed {seed} uniformly in the joint box: both endpoints inside the zone with "
+            f"g ≤ −{2 * ENDPOINT_MARGIN:g}, in one connected part of it, at least {min_distance:g} apart in "
+            "range-normalized joint coordinates")
+
+
+def _configuration(text: str, robot: Robot, where: str) -> np.ndarray:
+    try:
+        q = np.array([float(v) for v in text.replace(",", " ").split()])
+    except ValueError:
+        raise InputError(f"{where}: {text!r} is not a list of numbers q1,…,qn") from None
+    if q.size != robot.n or not np.all(np.isfinite(q)):
+        raise InputError(f"{where}: {text!r} must be {robot.n} finite numbers, one per joint of {robot.name} "
+                         f"({', '.join(robot.joint_names)})")
+    low, high = robot.bounds.T
+    outside = [f"{name} = {v:g} not in [{a:g}, {b:g}]"
+               for name, v, a, b in zip(robot.joint_names, q, low, high) if not a - 1e-9 <= v <= b + 1e-9]
+    if outside:
+        raise InputError(f"{where}: {'; '.join(outside)}: give configurations within the joint ranges")
+    return np.clip(q, low, high)
+
+
+def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
+    """The pairs of a pairs file (module docstring) for ``robot``.
+
+    Raises:
+        InputError: the file is missing or unreadable, lacks a ``start`` or ``goal`` column, has
+            another column, a row whose configuration is not n finite numbers within the joint
+            ranges, a pair whose start equals its goal, a repeated name, or no rows; the message
+            names the file, the line and the fix.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"pairs file {path}: cannot read it ({exc.__class__.__name__}: {exc}); give a CSV with "
+                         "columns start,goal") from None
+    reader = csv.DictReader(io.StringIO(text))
+    header = [name.strip() for name in reader.fieldnames or []]
+    missing = [name for name in ("start", "goal") if name not in header]
+    unknown = [name for name in header if name not in COLUMNS]
+    if missing or unknown:
+        problem = (f"has no column {' or '.join(missing)}" if missing else f"has unknown column(s) {', '.join(unknown)}")
+        raise InputError(f"pairs file {path} {problem}: its header must be start,goal (or pair,start,goal), "
+                         'each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
+    reader.fieldnames = header
+    pairs: list[Pair] = []
+    rows = list(reader)
+    names = pair_names(len(rows))
+    for number, (row, default_name) in enumerate(zip(rows, names), start=2):
+        where = f"pairs file {path} line {number}"
+        if None in row or any(row.get(name) is None for name in header):
+            raise InputError(f"{where}: expected {len(header)} cells ({','.join(header)}); quote each configuration")
+        start = _configuration(row["start"], robot, f"{where}, start")
+        goal = _configuration(row["goal"], robot, f"{where}, goal")
+        if np.array_equal(start, goal):
+            raise InputError(f"{where}: start equals goal, so there is no motion to compare; give distinct endpoints")
+        name = (row.get("pair") or "").strip() or default_name
+        if name in {p.name for p in pairs} or not name.replace("-", "").replace("_", "").isalnum():
+            raise InputError(f"{where}: pair name {name!r} is repeated or not a plain name (letters, digits, - and _)")
+        pairs.append(Pair(name, start, goal))
+    if not pairs:
+        raise InputError(f"pairs file {path} has no pairs: add rows of start,goal under its header")
+    return pairs
+
+
+def pairs_csv(pairs: list[Pair]) -> str:
+    """The pairs file of ``pairs`` (module docstring): shortest round-trip numbers, so reading it
+    back gives the same configurations."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(COLUMNS)
+    for pair in pairs:
+        writer.writerow([pair.name, ",".join(map(repr, pair.start.tolist())), ",".join(map(repr, pair.goal.tolist()))])
+    return out.getvalue()

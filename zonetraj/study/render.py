@@ -1,0 +1,125 @@
+"""Pictures of the arm moving: motion laws rendered offscreen by MuJoCo side by side into a GIF.
+
+MuJoCo picks its OpenGL backend from ``MUJOCO_GL`` once, when ``mujoco`` is first imported, and
+PyOpenGL its platform likewise, so a process that has imported mujoco cannot switch backends.
+:func:`render_laws` therefore renders in a child process (``python -m zonetraj.study.render``),
+trying ``MUJOCO_GL=egl`` (headless, works on a CPU with Mesa's llvmpipe), then ``osmesa`` —
+or only the backend the user set in ``MUJOCO_GL``. A backend that cannot make a context is
+reported in one line and the next one is tried; without any, the result says why and the
+caller goes on without a video.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from zonetraj._core.files import atomic_path
+
+BACKENDS = ("egl", "osmesa")
+FPS = 20
+FRAME_SIZE = (320, 240)  # width, height of each law's panel, pixels
+_NO_BACKEND = 3  # the child's exit status when the backend cannot make a GL context
+_TIMEOUT_S = 600.0
+
+
+@dataclass(frozen=True)
+class RenderResult:
+    """``path`` of the video and the ``backend`` that drew it, or ``reason`` why there is none."""
+
+    path: Path | None
+    backend: str | None
+    reason: str | None
+
+
+def _last_line(text: str) -> str:
+    lines = [line.strip() for line in text.strip().splitlines() if line.strip()]
+    return lines[-1] if lines else "no message"
+
+
+def render_laws(model_path: str | Path, laws: list[tuple[str, Path]], out_path: str | Path) -> RenderResult:
+    """Render each (label, law.csv) of ``laws`` on the MJCF ``model_path``, side by side in one
+    GIF at ``out_path`` (FPS frames per second of motion time, a shorter law holding its last
+    pose), in a child process per backend tried (module docstring). Never raises for a missing
+    backend: the result carries the reason."""
+    given = os.environ.get("MUJOCO_GL", "").strip()
+    reasons = []
+    for backend in [given] if given else BACKENDS:
+        env = {**os.environ, "MUJOCO_GL": backend}
+        if not given:  # PyOpenGL must use the same platform as the context
+            env["PYOPENGL_PLATFORM"] = backend
+        command = [sys.executable, "-m", "zonetraj.study.render", str(model_path), str(out_path),
+                   *(f"{label}={path}" for label, path in laws)]
+        try:
+            done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            return RenderResult(None, None, f"rendering with MUJOCO_GL={backend} took over {_TIMEOUT_S:g} s")
+        if done.returncode == 0:
+            return RenderResult(Path(out_path), backend, None)
+        if done.returncode != _NO_BACKEND:
+            return RenderResult(None, None, f"rendering with MUJOCO_GL={backend} failed: {_last_line(done.stderr)}")
+        reasons.append(f"MUJOCO_GL={backend}: {_last_line(done.stderr)}")
+    return RenderResult(None, None, "no offscreen OpenGL backend could make a context (" + "; ".join(reasons)
+                        + "): install EGL (libegl1) or OSMesa (libosmesa6), or set MUJOCO_GL to one that works")
+
+
+def _frames(model_path: Path, laws: list[tuple[str, Path]]) -> list[np.ndarray]:
+    """The side-by-side frames (height, width·len(laws), 3) uint8; exits with _NO_BACKEND when
+    no GL context can be made."""
+    import mujoco
+    from PIL import Image, ImageDraw
+
+    from zonetraj.laws.files import load_law
+
+    model = mujoco.MjModel.from_xml_path(str(model_path))
+    data = mujoco.MjData(model)
+    loaded = [(label, load_law(path)) for label, path in laws]
+    width, height = FRAME_SIZE
+    try:
+        renderer = mujoco.Renderer(model, height, width)
+    except Exception as exc:  # whatever the GL stack raises: the backend is unusable here
+        print(f"{type(exc).__name__}: {exc}", file=sys.stderr)
+        raise SystemExit(_NO_BACKEND) from None
+    camera = mujoco.MjvCamera()
+    mujoco.mjv_defaultFreeCamera(model, camera)
+    camera.azimuth, camera.elevation, camera.distance = 135.0, -20.0, 2.2 * model.stat.extent
+    times = np.arange(0.0, max(law.duration for _, law in loaded) + 0.5 / FPS, 1.0 / FPS)
+    frames = []
+    with renderer:
+        for t in times:
+            panels = []
+            for label, law in loaded:
+                data.qpos[:] = [np.interp(t, law.t, law.q[:, j]) for j in range(law.n)]
+                mujoco.mj_forward(model, data)
+                renderer.update_scene(data, camera)
+                image = Image.fromarray(renderer.render())
+                ImageDraw.Draw(image).text((6, 4), f"{label}   t = {min(t, law.duration):.2f} s", fill=(255, 255, 255))
+                panels.append(np.asarray(image))
+            frames.append(np.hstack(panels))
+    return frames
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The child process: MODEL OUT.gif LABEL=LAW.csv …"""
+    parser = argparse.ArgumentParser(prog="python -m zonetraj.study.render", description=__doc__.splitlines()[0])
+    parser.add_argument("model", type=Path)
+    parser.add_argument("out", type=Path)
+    parser.add_argument("laws", nargs="+", help="label=path/to/law.csv")
+    args = parser.parse_args(argv)
+    laws = [(label, Path(path)) for label, _, path in (item.partition("=") for item in args.laws)]
+    frames = _frames(args.model, laws)
+    import imageio.v3 as iio
+
+    with atomic_path(args.out) as tmp:
+        iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=1000 / FPS, loop=0)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,192 @@
+"""The study's report as a document (:mod:`zonetraj.study.document`): what was compared and how,
+the verdict, the tables per mode and of inside against each mode, the zone's predictive power,
+the figures, the replays' agreement and the failures.
+
+Every number comes from the rows of metrics.csv through :func:`~zonetraj.study.summary.summarize`
+(and the study's settings for the inputs); nothing is typed in.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table
+from zonetraj.study.summary import EQUAL_DURATION, Spread, StudySummary, percent, verdicts
+
+MODE_MEANINGS = {
+    "inside": "minimum energy, every check point inside the zone",
+    "free": "minimum energy ignoring the zone: the cheapest of the solve from the straight line, a solve from the "
+            "inside plan, and the inside plan itself",
+    "outside": "minimum energy pushed out of the zone (outside it from 25 % to 75 % of T; an exact penalty where "
+               "the zone cannot be left)",
+    "naive": "the straight line in joint space with the cubic rest-to-rest time law, not optimized",
+    "line": "the same straight line with its timing optimized for minimum energy",
+}
+TRACK_CONTROLLER = "computed torque at 10 Hz bandwidth, critically damped (zonetraj.replay.TrackingGains())"
+
+
+def number(value: float | None, digits: int = 3) -> str:
+    """A value with ``digits`` decimals, "—" when missing."""
+    return "—" if value is None else f"{value:.{digits}f}"
+
+
+def spread_cell(spread: Spread | None, digits: int = 3) -> str:
+    """"median (q1–q3)", "—" without values."""
+    if spread is None or not spread.count:
+        return "—"
+    return f"{spread.median:.{digits}f} ({spread.q1:.{digits}f}–{spread.q3:.{digits}f})"
+
+
+def _limits(settings: dict[str, Any]) -> str:
+    names = settings["joints"]
+    limits = settings["limits"]
+    units = {"hinge": ("N·m", "rad/s", "rad/s²"), "slide": ("N", "m/s", "m/s²")}
+
+    def listed(key: str, unit_index: int) -> str:
+        return ", ".join(f"{name} {'∞' if value is None else f'{value:g}'} {units[kind][unit_index]}"
+                         for name, value, kind in zip(names, limits[key], settings["joint_types"]))
+
+    return (f"Limits (every plan and law): effort {listed('effort', 0)}; velocity {listed('velocity', 1)}; "
+            f"acceleration {listed('acceleration', 2)}.")
+
+
+def _inputs(settings: dict[str, Any], summary: StudySummary, mujoco_version: str) -> list[str]:
+    zone = settings["zone"]
+    durations = Spread.of(d for d in settings["durations_s"] if d == d)  # NaN: no duration found
+    if "given_s" in settings["duration"]:
+        duration = f"T = {settings['duration']['given_s']:g} s for every pair (given)."
+    else:
+        factor = settings["duration"]["factor_of_shortest_straight_line"]
+        duration = (f"Each pair's T = {factor:g} × the shortest duration at which its straight line keeps the limits: "
+                    f"median {number(durations.median)} s (IQR {number(durations.q1)}–{number(durations.q3)} s).")
+    joints = ", ".join(f"{name} [{low:.4g}, {high:.4g}]" for name, (low, high) in zip(settings["joints"],
+                                                                                   settings["bounds"]))
+    return [
+        f"Arm: `{settings['robot']}` (model sha256 {settings['model_hash'][:12]}…), joints and ranges {joints}.",
+        _limits(settings),
+        f"Zone: `{zone['combine']}` of the elements' regions at α = {zone['alpha']:g} over "
+        f"({', '.join(zone['joints'])}), {percent(zone['fraction'])} of the joint box.",
+        f"Pairs: {summary.pairs}, {settings['pairs_source']}.",
+        duration,
+        "Modes, each planned for the energy ∫Σ|τᵢq̇ᵢ|dt at the pair's T: "
+        + "; ".join(f"`{m.mode}` — {MODE_MEANINGS.get(m.mode, m.mode)}" for m in summary.modes) + ".",
+        f"Planner: IPOPT on a `{settings['representation']}` motion of {settings['intervals']} intervals.",
+        f"Timings: `{EQUAL_DURATION}` (the plan's own motion at T, sampled at 1 ms: these laws are compared by "
+        "energy)" + (f" and `{summary.fast_timing}` (time-optimal on each plan's path under the same limits: "
+                     "compared by duration; its energies are each at its own duration)" if summary.fast_timing
+                     else "") + ".",
+        f"Replay: MuJoCo {mujoco_version} on the same MJCF, contacts off: `mj_inverse` at every sample (the model "
+        f"check) and a tracking simulation at the model's timestep through its actuators, {TRACK_CONTROLLER}. "
+        "Energy, work and effort in every table are MuJoCo's: the applied τ and the simulated q̇.",
+    ]
+
+
+def _mode_table(summary: StudySummary) -> Table:
+    fast = summary.fast_timing
+    header = ["mode", "pairs", "energy at T, J: median (IQR)", "lowest energy at T", "in zone at T: median"]
+    if fast:
+        header += [f"{fast} duration, s: median (IQR)", f"shortest {fast}", f"{fast} energy at its own duration, J"]
+    header.append("failed rows")
+    rows = []
+    for m in summary.modes:
+        row = [m.mode, str(m.energy_J.count), spread_cell(m.energy_J), str(m.lowest_energy),
+               "—" if m.zone_time.median is None else percent(m.zone_time.median)]
+        if fast:
+            row += [spread_cell(m.fast_duration_s), str(m.shortest), spread_cell(m.fast_energy_J)]
+        rows.append(row + [str(m.failed_rows)])
+    return Table(header, rows)
+
+
+def _ratio_table(summary: StudySummary) -> Table:
+    fast = summary.fast_timing
+    header = ["against", "pairs", "inside used less energy", "as much", "energy ratio inside/mode: median (IQR)"]
+    if fast:
+        header += [f"inside shorter ({fast})", f"{fast} duration ratio: median (IQR)"]
+    durations = {r.against: r for r in summary.duration_ratios}
+    rows = []
+    for ratio in summary.energy_ratios:
+        row = [ratio.against, str(ratio.pairs), str(ratio.wins), str(ratio.ties), spread_cell(ratio.ratio)]
+        if fast:
+            d = durations[ratio.against]
+            row += [f"{d.wins} of {d.pairs}", spread_cell(d.ratio)]
+        rows.append(row)
+    return Table(header, rows)
+
+
+def _zone_table(summary: StudySummary) -> Table:
+    rows = [[m.mode, str(m.zone_time.count), spread_cell(m.zone_time)] for m in summary.modes]
+    rows.append(["the zone's share of the joint box", "—", f"{summary.zone_fraction:.3f}"])
+    return Table(["motion (equal-duration law)", "pairs", "fraction of time in the zone: median (IQR)"], rows)
+
+
+def _replay_table(rows: list[dict[str, Any]]) -> Table | None:
+    flagged = [r for r in rows if r["energy_J"] is not None and (r["saturation_fraction"] or r["at_goal"] is False)]
+    if not flagged:
+        return None
+    return Table(["pair", "mode", "timing", "saturated, fraction of the motion", "at goal at rest",
+                  "max tracking error"],
+                 [[r["pair"], r["mode"], r["timing"], number(r["saturation_fraction"], 4),
+                   "yes" if r["at_goal"] else "no", f"{r['max_tracking_error']:.2e}"] for r in flagged])
+
+
+def _failure_table(rows: list[dict[str, Any]]) -> Table | None:
+    failed = [r for r in rows if r["error"] is not None]
+    if not failed:
+        return None
+    return Table(["pair", "mode", "timing", "stage", "status", "reason"],
+                 [[r["pair"], r["mode"], r["timing"], r["failed_stage"], r["solver_status"] or "—", r["error"]]
+                  for r in failed])
+
+
+def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary: StudySummary,
+                  representative: str | None, figures: list[Image], video_note: str | None,
+                  mujoco_version: str) -> list[Block]:
+    """The report: ``settings`` (:meth:`Study.settings`), ``rows`` (metrics.csv), their
+    ``summary``, the ``representative`` pair the per-pair figures show, the ``figures`` (and
+    video) in order, and ``video_note`` (why there is no video, or None)."""
+    blocks: list[Block] = [
+        Heading(f"zonetraj study: {settings['robot']}, {summary.pairs} start/goal pairs", 1),
+        Paragraph("The claim tested (Krakhmalev & Petreshin 2014): motions planned inside the zone of the inertia "
+                  "parameters need less actuator energy than the same motions outside it. Each pair was planned in "
+                  "every mode at one common duration, timed, and replayed in MuJoCo; energies are compared only "
+                  "between laws of equal duration. Every number below is computed from `metrics.csv`."),
+        Heading("Verdict"), Bullets(verdicts(summary)),
+        Heading("What was compared, and how"), Bullets(_inputs(settings, summary, mujoco_version)),
+        Heading("Per mode"),
+        Paragraph("Medians and interquartile ranges over the pairs; \"lowest energy\" and \"shortest\" count the "
+                  "pairs each mode won (a tie counts for each mode in it)."),
+        _mode_table(summary),
+        Heading("Inside against each mode"),
+        Paragraph("Per pair, inside's number over the other mode's; pairs where both have it."),
+        _ratio_table(summary),
+        Heading("The zone's predictive power"),
+        Paragraph("If the zone marks where cheap motions run, the free energy optimum, which ignores the zone, should "
+                  "spend much more of its time in it than the zone's share of the joint space."),
+        _zone_table(summary),
+        Heading("Figures"),
+    ]
+    if representative is not None:
+        blocks.append(Paragraph(f"The per-pair figures show pair `{representative}`, the pair whose inside/outside "
+                                "energy ratio is nearest the median."))
+    blocks += figures
+    if video_note:
+        blocks.append(Paragraph(video_note))
+    blocks.append(Heading("Replay in MuJoCo"))
+    blocks.append(Paragraph(
+        "Largest |τ_MuJoCo − τ_law| over the effort limit, over every law: "
+        f"{'—' if summary.model_torque_error is None else f'{summary.model_torque_error:.2e}'}; largest tracking "
+        f"error: {'—' if summary.tracking_error is None else f'{summary.tracking_error:.2e}'} rad or m; laws "
+        f"replayed: {summary.replayed}; saturated: {summary.saturated}; not at the goal at rest: {summary.off_goal}."))
+    if (flagged := _replay_table(rows)) is not None:
+        blocks.append(flagged)
+    blocks.append(Heading("Failures"))
+    failures = _failure_table(rows)
+    blocks.append(failures if failures is not None else Paragraph("None: every plan, law and replay succeeded."))
+    blocks += [Heading("Files"), Bullets([
+        "`metrics.csv`: one row per pair × mode × timing (the numbers above); `pairs.csv`: the pairs "
+        "(`zonetraj run --pairs-file pairs.csv` runs them again); `study.json`: the settings and this summary; "
+        "`timings.json`: wall time by stage (not part of the results).",
+        "`pairs/<pair>/<mode>/plan.json`, `path.csv`: each plan; `pairs/<pair>/<mode>/<timing>/law.csv`, `law.json`, "
+        "`replay.json`: each law and its replays.",
+        "`zone.json`, `figures/`: the zone analysis and the figures of this report."])]
+    return blocks

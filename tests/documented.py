@@ -43,6 +43,24 @@ def line_starting(document: str, prefix: str) -> str:
     return found
 
 
+def bullets_after(document: str, prefix: str) -> list[str]:
+    """The items of the first bullet list after the line of ``document`` that starts with
+    ``prefix``, each with its wrapped continuation lines (indented) joined by spaces."""
+    lines = (ROOT / document).read_text(encoding="utf-8").splitlines()
+    start = next((i for i, line in enumerate(lines) if line.startswith(prefix)), None)
+    if start is None:
+        raise LookupError(f"{document} has no line starting with {prefix!r}")
+    items: list[str] = []
+    for line in lines[start + 1:]:
+        if line.startswith("- "):
+            items.append(line[2:].strip())
+        elif items and line.startswith("  ") and line.strip():
+            items[-1] += " " + line.strip()
+        elif items:
+            break
+    return items
+
+
 def _cells(line: str) -> list[str]:
     return [cell.strip() for cell in line.strip().strip("|").split("|")]
 

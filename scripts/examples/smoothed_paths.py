@@ -2,11 +2,11 @@
 
     python scripts/examples/smoothed_paths.py [--gridpoints 4000]
 
-Shows the step between a plan and its TOPPRA law. The laws of ``zonetraj run`` do not follow
-the planner's 501 dense samples exactly: waypoints closer than 1 % of the path's length are
+Shows the step between a plan and its TOPPRA law. The TOPPRA laws of the study do not follow
+the planner's dense samples exactly: waypoints closer than 1 % of the path's length are
 dropped and a spline joins the rest (docs/laws.md), so a law is time-optimal on that smoothed
-path, not on the planned one. For each mode of the default rpr3 study (the plans of
-``zonetraj run``) this prints how many waypoints the smoothed path keeps, how far the dropped
+path, not on the planned one. For each mode planned between rpr3's default endpoints
+(``zonetraj.study.default_endpoints``) this prints how many waypoints the smoothed path keeps, how far the dropped
 ones lie from it (``law.info["waypoint_distance"]``), and TOPPRA's minimum time, margin 0 on a
 fine grid, along the smoothed path and along the spline through every waypoint. About 10 s with a
 warm compile cache.
@@ -27,18 +27,19 @@ def main() -> int:
     parser.add_argument("--gridpoints", type=int, default=4000, help="TOPPRA's grid on both paths")
     args = parser.parse_args()
 
-    # 1. The study of `zonetraj run`: the default zone, endpoints and duration, every mode
-    #    planned for minimum energy and retimed by TOPPRA (its laws use the smoothed paths).
+    # 1. One pair of the study: the default zone, endpoints and duration, every mode planned
+    #    for minimum energy (TOPPRA laws of these plans use the smoothed paths).
     robot = load_robot("rpr3")
     zone = analyze(robot).zone
     start, goal = default_endpoints(robot, zone)
-    comparison = compare_modes(robot, zone, start, goal, progress=lambda line: print(line, file=sys.stderr))
+    comparison = compare_modes(robot, zone, start, goal, timings=(), replay=False,
+                               progress=lambda mode, stage: print(f"{mode}: {stage}", file=sys.stderr))
 
     print(f"{'mode':<9}{'waypoints':>10}{'kept':>6}{'distance':>10}{'smoothed s':>12}{'every point s':>15}"
           f"{'difference':>12}")
     for result in comparison.results:
         if result.plan is None:
-            print(f"{result.mode:<9} failed: {result.error}")
+            print(f"{result.mode:<9} failed: {result.failure.message}")
             continue
         # 2. The two paths through the plan's dense samples: thinned as the laws do (the zone
         #    kept only for `inside`, the one mode that promises it), and through every sample.

@@ -1,58 +1,69 @@
-"""The default `zonetraj run` on rpr3 gives what README.md, docs/study.md and docs/laws.md print."""
+"""The default `zonetraj run` on rpr3 gives what README.md and docs/study.md print, and the plans
+between rpr3's default endpoints give docs/laws.md's smoothed-path table."""
 
 from __future__ import annotations
 
 import pytest
 
-from tests.documented import assert_as_printed, line_starting, markdown_table, numbers, value_of
+from tests.documented import assert_as_printed, bullets_after, markdown_table, numbers, value_of
 from zonetraj.laws import interpolate_path, toppra_timing
-from zonetraj.study import compare_modes, default_endpoints
+from zonetraj.study import compare_modes, default_endpoints, draw_pairs, run_study, summarize, verdicts
+from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source
+
+DOCUMENTS = ("README.md", "docs/study.md")
+# The line above each document's verdict list and the header of its per-mode table.
+VERDICTS = "The verdict of `zonetraj run`"
+TABLE = "| mode | energy at T, J: median (IQR) |"
 
 
 @pytest.fixture(scope="module")
-def default_study(rpr3, rpr3_zone):
-    """The comparison of `zonetraj run` with every default (zone grid 101, N = 50, TOPPRA)."""
-    start, goal = default_endpoints(rpr3, rpr3_zone)
-    return compare_modes(rpr3, rpr3_zone, start, goal)
+def default_summary(rpr3, rpr3_zone):
+    """The summary of `zonetraj run` with every default (rows as metrics.csv holds them)."""
+    pairs = draw_pairs(rpr3, rpr3_zone, DEFAULT_PAIRS, DEFAULT_SEED)
+    study = run_study(rpr3, rpr3_zone, pairs, pairs_source=drawn_source(DEFAULT_SEED))
+    return summarize(study.rows(), rpr3_zone.fraction)
 
 
-@pytest.fixture(scope="module")
-def rows(default_study):
-    assert not default_study.failures
-    return {row["mode"]: row for row in default_study.rows()}
+@pytest.mark.slow
+@pytest.mark.parametrize("document", DOCUMENTS)
+def test_the_documented_verdict_is_what_the_default_study_computes(default_summary, document):
+    assert bullets_after(document, VERDICTS) == verdicts(default_summary)
 
 
-@pytest.mark.parametrize("document, columns", [
-    ("docs/study.md", {"energy at T": "energy_J", "peak τ/limit": "peak_effort_fraction", "in zone": "zone_time_fraction",
-                       "TOPPRA duration": "law_duration_s", "TOPPRA energy": "law_energy_J"}),
-    ("README.md", {"energy at T": "energy_J", "in zone": "zone_time_fraction", "TOPPRA duration": "law_duration_s",
-                   "TOPPRA energy": "law_energy_J"}),
-])
-def test_the_documented_run_table_is_what_the_run_gives(rows, document, columns):
-    table = markdown_table(document, "| mode | energy at T |")
-    assert [line["mode"] for line in table] == list(rows)
+@pytest.mark.slow
+@pytest.mark.parametrize("document", DOCUMENTS)
+def test_the_documented_table_is_what_the_default_study_gives(default_summary, document):
+    table = markdown_table(document, TABLE)
+    assert [line["mode"] for line in table] == [m.mode for m in default_summary.modes]
     for line in table:
-        for title, key in columns.items():
-            value = rows[line["mode"]][key] * (100 if key == "zone_time_fraction" else 1)
-            assert_as_printed(value, numbers(line[title])[0], f"{document} {line['mode']} {title}")
+        mode = default_summary.mode(line["mode"])
+        columns = {"energy at T, J: median (IQR)": mode.energy_J, "toppra duration, s: median (IQR)":
+                   mode.fast_duration_s}
+        for title, spread in columns.items():
+            printed = numbers(line[title])
+            for value, text in zip((spread.median, spread.q1, spread.q3), printed, strict=True):
+                assert_as_printed(value, text, f"{document} {mode.mode} {title}")
+        assert int(line["lowest energy at T"]) == mode.lowest_energy
+        assert_as_printed(100 * mode.zone_time.median, numbers(line["in zone at T: median"])[0], f"{mode.mode} zone")
 
 
-def test_the_documented_duration_is_twice_the_straight_lines_shortest(default_study):
-    duration, _, shortest = numbers(line_starting("docs/study.md", "T = "))[:3]  # "T = 3.001 s = 2 × 1.500 s'
-    assert_as_printed(default_study.duration_s, duration, "T")
-    assert_as_printed(default_study.duration_s / 2, shortest, "the straight line's shortest T")
+@pytest.fixture(scope="module")
+def default_pair(rpr3, rpr3_zone):
+    """The plans between rpr3's default endpoints at the default duration (no laws, no replays)."""
+    start, goal = default_endpoints(rpr3, rpr3_zone)
+    return compare_modes(rpr3, rpr3_zone, start, goal, timings=(), replay=False)
 
 
-def test_the_smoothed_path_table_of_laws_md_is_what_toppra_gives(rpr3, rpr3_zone, default_study):
+def test_the_smoothed_path_table_of_laws_md_is_what_toppra_gives(rpr3, rpr3_zone, default_pair):
     """TOPPRA (margin 0, 4000 gridpoints) on each plan's smoothed path and on the spline through
     every waypoint, as scripts/examples/smoothed_paths.py prints them."""
-    plans = {r.mode: r.plan for r in default_study.results}
+    plans = {r.mode: r.plan for r in default_pair.results}
     for line in markdown_table("docs/laws.md", "| plan | kept |"):
         mode = line["plan"].split()[0]
         waypoints, zone = plans[mode].path, rpr3_zone if mode == "inside" else None
         smoothed = interpolate_path(rpr3, waypoints, zone)
         every = interpolate_path(rpr3, waypoints, zone, spacing_fraction=0.0)
-        durations = [toppra_timing(rpr3, path, default_study.limits, gridpoints=4000, margin=0.0).duration
+        durations = [toppra_timing(rpr3, path, default_pair.limits, gridpoints=4000, margin=0.0).duration
                      for path in (smoothed, every)]
         assert len(smoothed.knots) == int(line["kept"]) and len(every.knots) == len(waypoints)
         distance = smoothed.waypoint_distance(waypoints)

@@ -31,10 +31,8 @@ from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot, load_robot
 from zonetraj.planning import MODES
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs, run_study, summarize, verdicts
-from zonetraj.study.pairs import DEFAULT_PAIRS, drawn_source, pair_names
+from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source, pair_names
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, Zone, analyze
-
-DEFAULT_SEED = 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -201,7 +201,7 @@ def _free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, du
         warm = solve(inside)
         if best is None or warm.energy_J < best.energy_J:
             best = dataclasses.replace(warm, notes=[*warm.notes, *lost, FREE_FROM_INSIDE])
-    if best is None or inside.energy_J < best.energy_J:
+    if best is None or inside.energy_J <= best.energy_J:  # a tie is the inside motion itself
         return dataclasses.replace(inside, mode="free", notes=[*inside.notes, *lost, FREE_IS_INSIDE])
     return best
 

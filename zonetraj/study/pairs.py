@@ -38,6 +38,7 @@ MIN_PAIR_DISTANCE = 0.5
 # `zonetraj run`'s pairs by default: about two minutes for rpr3 on the 2-core machine of
 # docs/study.md (measured there), and at least 8.
 DEFAULT_PAIRS = 24
+DEFAULT_SEED = 0
 # Candidates drawn at a time, and the most drawn for one endpoint before giving up.
 _BATCH = 64
 _MAX_CANDIDATES = 100_000

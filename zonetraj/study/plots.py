@@ -41,7 +41,8 @@ def paths_figure(comparison: Comparison, title: str) -> Figure:
     if zone is not None and done:
         shade_zone(ax, zone, bounds, i, j, np.mean([r.plan.path.mean(axis=0) for r in done], axis=0))
     for result in done:
-        ax.plot(result.plan.path[:, i], result.plan.path[:, j], color=colours[result.mode], label=result.mode,
+        style = "--" if result.mode == "naive" else "-"  # naive and line share their path: naive dashed over it
+        ax.plot(result.plan.path[:, i], result.plan.path[:, j], style, color=colours[result.mode], label=result.mode,
                 lw=2.2 if result.mode == REFERENCE else 1.4)
     ax.plot(*comparison.start[[i, j]], "o", color="k", label="start")
     ax.plot(*comparison.goal[[i, j]], "s", color="k", label="goal")
@@ -86,7 +87,8 @@ def _strip(ax: Axes, groups: dict[str, list[float]], colours: dict[str, str], yl
     if not names:
         ax.set_title(f"{title}: no values")
         return
-    ax.boxplot([groups[name] for name in names], tick_labels=names, widths=0.5, showfliers=False)
+    ax.boxplot([groups[name] for name in names], widths=0.5, showfliers=False)
+    ax.set_xticks(range(1, len(names) + 1), names)
     for k, name in enumerate(names, start=1):
         values = np.asarray(groups[name])
         jitter = 0.12 * np.sin(np.arange(values.size) * 2.4)  # spread, same picture every run

@@ -69,6 +69,19 @@ def render_laws(model_path: str | Path, laws: list[tuple[str, Path]], out_path: 
                         + "): install EGL (libegl1) or OSMesa (libosmesa6), or set MUJOCO_GL to one that works")
 
 
+def _visible(model):
+    """``model`` drawn to be seen at a few hundred pixels (this process only renders): a bright
+    headlight, the links orange and three times as thick, the ground light grey."""
+    import mujoco
+
+    model.vis.headlight.ambient[:] = 0.45
+    model.vis.headlight.diffuse[:] = 0.7
+    plane = model.geom_type == int(mujoco.mjtGeom.mjGEOM_PLANE)
+    model.geom_rgba[:] = np.where(plane[:, None], [0.82, 0.84, 0.86, 1.0], [0.95, 0.45, 0.1, 1.0])
+    model.geom_size[~plane, 0] *= 3.0  # radius of capsules, cylinders and spheres
+    return model
+
+
 def _frames(model_path: Path, laws: list[tuple[str, Path]]) -> list[np.ndarray]:
     """The side-by-side frames (height, width·len(laws), 3) uint8; exits with _NO_BACKEND when
     no GL context can be made."""
@@ -77,7 +90,7 @@ def _frames(model_path: Path, laws: list[tuple[str, Path]]) -> list[np.ndarray]:
 
     from zonetraj.laws.files import load_law
 
-    model = mujoco.MjModel.from_xml_path(str(model_path))
+    model = _visible(mujoco.MjModel.from_xml_path(str(model_path)))
     data = mujoco.MjData(model)
     loaded = [(label, load_law(path)) for label, path in laws]
     width, height = FRAME_SIZE
@@ -88,7 +101,7 @@ def _frames(model_path: Path, laws: list[tuple[str, Path]]) -> list[np.ndarray]:
         raise SystemExit(_NO_BACKEND) from None
     camera = mujoco.MjvCamera()
     mujoco.mjv_defaultFreeCamera(model, camera)
-    camera.azimuth, camera.elevation, camera.distance = 135.0, -20.0, 2.2 * model.stat.extent
+    camera.azimuth, camera.elevation, camera.distance = 135.0, -25.0, 1.6 * model.stat.extent
     times = np.arange(0.0, max(law.duration for _, law in loaded) + 0.5 / FPS, 1.0 / FPS)
     frames = []
     with renderer:

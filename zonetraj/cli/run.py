@@ -25,7 +25,8 @@ from pathlib import Path
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import write_atomically
 from zonetraj.cli.analyze import summary, write_figures
-from zonetraj.cli.args import add_ruckig_tolerance, add_transcription, parse_configuration, transcription_of
+from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, parse_configuration, positive_float,
+                               transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot, load_robot
@@ -52,7 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
                         help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
     parser.add_argument("--grid", type=int, default=DEFAULT_GRID, help=f"zone grid points per joint (default {DEFAULT_GRID})")
-    parser.add_argument("--duration", type=float, help="one duration T for every pair, s (default: each pair's own, "
+    parser.add_argument("--duration", type=positive_float, help="one duration T for every pair, s (default: each pair's own, "
                                                        "2× its straight line's shortest feasible T)")
     add_transcription(parser)
     parser.add_argument("--timing", choices=TIMINGS, default="toppra",
@@ -91,6 +92,8 @@ def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tup
     if count < 1:
         raise InputError(f"--pairs {count}: give at least 1 pair")
     seed = DEFAULT_SEED if args.seed is None else args.seed
+    if seed < 0:
+        raise InputError(f"--seed {seed}: give a seed ≥ 0")
     return lambda zone: (draw_pairs(robot, zone, count, seed), drawn_source(seed))
 
 

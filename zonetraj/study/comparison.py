@@ -70,6 +70,11 @@ class Failure:
             return cls(stage, str(error), error.solver, error.status, error.iterations, error.violated)
         return cls(stage, str(error))
 
+    @property
+    def code(self) -> str:
+        """The solver's status, else "<solver> failed", else "failed" (an input error)."""
+        return self.status or (f"{self.solver} failed" if self.solver else "failed")
+
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
 
@@ -143,8 +148,8 @@ def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
     """The figures of one mode × timing, from MuJoCo's track replay (energy, work, effort,
     tracking, saturation, time in the zone) and inverse replay (``model_torque_error``: the
     largest |τ_MuJoCo − τ_law| over the effort limit), beside the law's own energy by zonetraj's
-    model (``model_energy_J``) and the plan's solver report. ``solver_status`` is the failure's
-    status when a failure has one, else the plan's. None where a step failed."""
+    model (``model_energy_J``) and the plan's solver report. ``solver_status`` is the plan's, or
+    the failure's :attr:`Failure.code` when a step failed. None where a number is missing."""
     done = result.law(timing) or LawResult(timing)
     failure = result.failure or done.failure
     plan, law, track, inverse = result.plan, done.law, done.track, done.inverse
@@ -162,8 +167,7 @@ def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
         "zone_time_fraction": None if metrics is None else metrics.zone_time_fraction,
         "model_torque_error": None if inverse is None else inverse.max_torque_error_fraction,
         "model_energy_J": None if law is None else law.energy_J,
-        "solver_status": (failure.status if failure is not None and failure.status
-                          else None if plan is None else plan.solver_status),
+        "solver_status": (None if plan is None else plan.solver_status) if failure is None else failure.code,
         "iterations": None if plan is None else plan.iterations,
         "notes": None if plan is None or not plan.notes else "; ".join(plan.notes),
         "failed_stage": None if failure is None else failure.stage,

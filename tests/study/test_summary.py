@@ -27,7 +27,8 @@ def make_rows() -> list[dict]:
                 row = dict.fromkeys(COLUMNS)
                 row.update(pair=pair, mode=mode, timing=timing)
                 if energy is None:
-                    row.update(failed_stage="planning", error="IPOPT failed", solver_status="Infeasible_Problem_Detected")
+                    row.update(failed_stage="planning", error="IPOPT failed",
+                               solver_status="Infeasible_Problem_Detected")
                 else:
                     row.update(energy_J=energy if timing == "nlp" else 2 * energy,
                                duration_s=3.0 if timing == "nlp" else DURATION[mode] * (1 + 0.1 * int(pair[1])),
@@ -69,7 +70,8 @@ def test_each_mode_is_summarized_with_its_wins(summary):
 
 
 def test_the_timing_share_and_the_zone_numbers(summary):
-    shares = [(e["naive"] - e["line"]) / (e["naive"] - e["inside"]) for e in ENERGY.values() if e["naive"] > e["inside"]]
+    shares = [(e["naive"] - e["line"]) / (e["naive"] - e["inside"])
+              for e in ENERGY.values() if e["naive"] > e["inside"]]
     assert summary.timing_share.median == pytest.approx(np.median(shares))
     assert summary.free_zone_time.median == ZONE_TIME["free"] and summary.free_is_inside == 2
     assert summary.naive_zone_time.median == ZONE_TIME["naive"] and summary.zone_fraction == 0.4

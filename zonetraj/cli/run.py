@@ -53,8 +53,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
                         help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
     parser.add_argument("--grid", type=int, default=DEFAULT_GRID, help=f"zone grid points per joint (default {DEFAULT_GRID})")
-    parser.add_argument("--duration", type=positive_float, help="one duration T for every pair, s (default: each pair's own, "
-                                                       "2× its straight line's shortest feasible T)")
+    parser.add_argument("--duration", type=positive_float,
+                        help="one duration T for every pair, s (default: each pair's own, 2× its straight line's "
+                             "shortest feasible T)")
     add_transcription(parser)
     parser.add_argument("--timing", choices=TIMINGS, default="toppra",
                         help="the time-optimal retiming compared by duration, beside every plan's own equal-duration "
@@ -83,10 +84,11 @@ def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tup
         goal = parse_configuration(args.goal, robot, "--goal") if args.goal else None
 
         def given(zone: Zone) -> tuple[list[Pair], str]:
-            default_start, default_goal = default_endpoints(robot, zone) if start is None or goal is None else (start, goal)
-            missing = "" if start is not None and goal is not None else " (the other the default endpoint)"
+            if start is not None and goal is not None:
+                return [Pair(pair_names(1)[0], start, goal)], "given by --start and --goal"
+            default_start, default_goal = default_endpoints(robot, zone)
             return ([Pair(pair_names(1)[0], default_start if start is None else start,
-                          default_goal if goal is None else goal)], f"given by --start/--goal{missing}")
+                          default_goal if goal is None else goal)], "given by --start or --goal, the other the default")
         return given
     count = DEFAULT_PAIRS if args.pairs is None else args.pairs
     if count < 1:

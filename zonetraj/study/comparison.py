@@ -236,17 +236,19 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
     start, goal = np.asarray(start, float), np.asarray(goal, float)
 
     @contextlib.contextmanager
-    def step(stage: Stage, failed: Callable[[Failure], None]) -> Iterator[None]:
+    def step(stage: Stage, *failing: ModeResult | LawResult) -> Iterator[None]:
+        """Time the block; a ZonetrajError in it becomes the ``failure`` of each of ``failing``."""
         with clock.stage("planning" if stage == "duration" else stage):
             try:
                 yield
             except ZonetrajError as exc:
-                failed(Failure.of(exc, stage))
+                for result in failing:
+                    result.failure = Failure.of(exc, stage)
 
     results = [ModeResult(mode) for mode in MODES]
     if duration_s is None:
         say(None, "duration")
-        with step("duration", lambda failure: [setattr(r, "failure", failure) for r in results]):
+        with step("duration", *results):
             duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits)
     comparison = Comparison(robot=robot, zone=zone, start=start, goal=goal,
                             duration_s=float("nan") if duration_s is None else float(duration_s),
@@ -254,7 +256,7 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
     for result in results:
         if result.failure is None:
             say(result.mode, "planning")
-            with step("planning", lambda failure: setattr(result, "failure", failure)):
+            with step("planning", result):
                 if result.mode == "free":
                     inside = next((r.plan for r in results if r.mode == "inside"), None)
                     result.plan = _free_plan(robot, zone, start, goal, duration_s, transcription, limits, inside)
@@ -265,11 +267,11 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
             law = LawResult(timing)
             result.laws.append(law)
             say(result.mode, f"{timing} law")
-            with step("timing", lambda failure: setattr(law, "failure", failure)):
+            with step("timing", law):
                 law.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
             if replay and law.law is not None:
                 say(result.mode, f"replay {timing}")
-                with step("replay", lambda failure: setattr(law, "failure", failure)):
+                with step("replay", law):
                     _replayed(robot, zone, law)
         say(result.mode, "done")
     return comparison

@@ -81,9 +81,10 @@ def write_study(study: Study, out_dir: str | Path, *, all_figures: bool = False,
                 progress: Callable[[str], None] | None = None, clock: StageClock | None = None) -> list[Path]:
     """Write the study to OUT (docs/study.md, "Files") and return every path written.
 
-    Plans and laws of every pair (their PNGs only with ``all_figures``: about 1 s a mode), then pairs.csv, metrics.csv, study.json, the report's figures in
-    OUT/figures/, with ``render`` a GIF of the representative pair's inside and outside laws
-    (none, and the reason in the report, without an OpenGL backend), and report.md, report.html.
+    Plans and laws of every pair (their PNGs only with ``all_figures``: about 1 s a mode), then
+    pairs.csv, metrics.csv, study.json, the report's figures in OUT/figures/, with ``render`` a
+    GIF of the representative pair's inside and outside laws (none, and the reason in the
+    report, without an OpenGL backend), and report.md, report.html.
     ``clock`` gets the stages "report" and "render".
     """
     out_dir = Path(out_dir)

@@ -142,10 +142,11 @@ def _configuration(text: str, robot: Robot, where: str) -> np.ndarray:
         raise InputError(f"{where}: {text!r} must be {robot.n} finite numbers, one per joint of {robot.name} "
                          f"({', '.join(robot.joint_names)})")
     low, high = robot.bounds.T
-    outside = [f"{name} = {v:g} not in [{a:g}, {b:g}]"
-               for name, v, a, b in zip(robot.joint_names, q, low, high) if not a - 1e-9 <= v <= b + 1e-9]
-    if outside:
-        raise InputError(f"{where}: {'; '.join(outside)}: give configurations within the joint ranges")
+    beyond = np.flatnonzero((q < low - 1e-9) | (q > high + 1e-9))  # the planner's tolerance
+    if beyond.size:
+        j = beyond[0]
+        raise InputError(f"{where}: {robot.joint_names[j]} = {q[j]:g} not in [{low[j]:g}, {high[j]:g}]: give "
+                         "configurations within the joint ranges")
     return np.clip(q, low, high)
 
 
@@ -169,7 +170,8 @@ def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
     missing = [name for name in ("start", "goal") if name not in header]
     unknown = [name for name in header if name not in COLUMNS]
     if missing or unknown:
-        problem = (f"has no column {' or '.join(missing)}" if missing else f"has unknown column(s) {', '.join(unknown)}")
+        problem = (f"has no column {' or '.join(missing)}" if missing
+                   else f"has unknown column(s) {', '.join(unknown)}")
         raise InputError(f"pairs file {path} {problem}: its header must be start,goal (or pair,start,goal), "
                          'each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
     reader.fieldnames = header

@@ -174,7 +174,8 @@ def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
             return Spread.of(_by_pair(rows, mode, timing, column).values())
 
         mode_summaries.append(ModeSummary(
-            mode=mode, energy_J=spread(EQUAL_DURATION, "energy_J"), zone_time=spread(EQUAL_DURATION, "zone_time_fraction"),
+            mode=mode, energy_J=spread(EQUAL_DURATION, "energy_J"),
+            zone_time=spread(EQUAL_DURATION, "zone_time_fraction"),
             lowest_energy=lowest[mode], fast_duration_s=spread(fast, "duration_s") if fast else None,
             fast_energy_J=spread(fast, "energy_J") if fast else None, shortest=shortest.get(mode),
             failed_rows=sum(1 for r in rows if r["mode"] == mode and r["error"] is not None)))
@@ -251,8 +252,8 @@ def verdicts(summary: StudySummary) -> list[str]:
         sentences.append(
             f"The free energy optimum spent a median {percent(free.median)} of its time in the zone (IQR "
             f"{percent(free.q1)} to {percent(free.q3)}; in {summary.free_is_inside} of {free.count} pairs it is the "
-            f"inside plan itself, the free solves ending costlier), against the zone's {percent(summary.zone_fraction)} "
-            f"share of the joint space{between}.")
+            f"inside plan itself, the free solves ending costlier), against the zone's "
+            f"{percent(summary.zone_fraction)} share of the joint space{between}.")
     if summary.replayed:
         sentences.append(
             f"In MuJoCo every replayed law's effort agreed with zonetraj's model within "

@@ -13,7 +13,7 @@ from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source
 DOCUMENTS = ("README.md", "docs/study.md")
 # The line above each document's verdict list and the header of its per-mode table.
 VERDICTS = "The verdict of `zonetraj run`"
-TABLE = "| mode | energy at T, J: median (IQR) |"
+TABLE = "| mode | pairs | energy at T, J: median (IQR) |"
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,7 @@ from zonetraj.cli import main
 from zonetraj.laws import load_law
 from zonetraj.planning import MODES
 from zonetraj.study import COLUMNS, read_metrics
-from zonetraj.study.summary import DESCRIPTIONS
+from zonetraj.study.summary import DESCRIPTIONS, TIE_RTOL
 
 # The smallest study that still has every mode, both timings and a spread: 3 pairs on a coarse
 # zone grid with 20 B-spline spans.
@@ -103,7 +103,7 @@ def test_the_reports_numbers_are_the_ones_in_metrics_csv(study, rows):
         ratios = [energy["inside"][p] / energy[mode][p] for p in energy["inside"]
                   if energy["inside"][p] is not None and energy[mode].get(p) is not None]
         assert int(line["pairs"]) == len(ratios)
-        assert int(line["inside used less energy"]) == sum(r < 1 - 1e-9 for r in ratios)
+        assert int(line["inside used less energy"]) == sum(r < 1 - TIE_RTOL for r in ratios)
         for printed, value in zip(numbers(line["energy ratio inside/mode: median (IQR)"]), spread(ratios)):
             assert_as_printed(value, printed, f"inside/{mode}")
         sentence = next(s for s in stdout.splitlines() if f"less energy than {DESCRIPTIONS[mode]} in" in s)

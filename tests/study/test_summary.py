@@ -34,6 +34,8 @@ def make_rows() -> list[dict]:
                                duration_s=3.0 if timing == "nlp" else DURATION[mode] * (1 + 0.1 * int(pair[1])),
                                zone_time_fraction=ZONE_TIME[mode], model_torque_error=1e-15, max_tracking_error=1e-5,
                                saturation_fraction=0.0, at_goal=True)
+                if (pair, mode, timing) == ("p3", "outside", "toppra"):
+                    row["model_torque_error"] = 1e-2  # MuJoCo's joint-limit constraint at the end of a range
                 if mode == "free" and energies["free"] == energies["inside"]:
                     row["notes"] = FREE_IS_INSIDE
                 rows.append(row)
@@ -76,6 +78,7 @@ def test_the_timing_share_and_the_zone_numbers(summary):
     assert summary.free_zone_time.median == ZONE_TIME["free"] and summary.free_is_inside == 2
     assert summary.naive_zone_time.median == ZONE_TIME["naive"] and summary.zone_fraction == 0.4
     assert summary.failed_pairs == 1 and summary.pairs == 4 and summary.replayed == 38
+    assert summary.model_agreeing == 37 and summary.model_torque_error == 1e-2
 
 
 def test_verdicts_state_the_computed_numbers_whichever_way_they_fall(summary):
@@ -87,6 +90,7 @@ def test_verdicts_state_the_computed_numbers_whichever_way_they_fall(summary):
     free = sentences[0]
     assert "than the free optimum in 0 of 4 pairs, as much in 2" in free
     assert any("1 of 4 pairs had a failed step" in s for s in sentences)
+    assert any("the effort of 37 of 38 laws agreed with zonetraj's model within 1e-06" in s for s in sentences)
     assert any("in 2 of 4 pairs it is the inside plan itself" in s for s in sentences)
     assert percent_change(0.72) == "−28.0 %" and percent_change(1.05) == "+5.0 %"
 

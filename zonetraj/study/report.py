@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from zonetraj.replay.results import DEFAULT_TORQUE_RTOL
 from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table
 from zonetraj.study.summary import EQUAL_DURATION, Spread, StudySummary, percent, verdicts
 
@@ -120,13 +121,17 @@ def _zone_table(summary: StudySummary) -> Table:
 
 
 def _replay_table(rows: list[dict[str, Any]]) -> Table | None:
-    flagged = [r for r in rows if r["energy_J"] is not None and (r["saturation_fraction"] or r["at_goal"] is False)]
+    """The laws MuJoCo did not replay cleanly: a model difference beyond replay's tolerance,
+    saturated actuators, or an end away from the goal."""
+    flagged = [r for r in rows if r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_RTOL
+                                                                 or r["saturation_fraction"] or r["at_goal"] is False)]
     if not flagged:
         return None
-    return Table(["pair", "mode", "timing", "saturated, fraction of the motion", "at goal at rest",
-                  "max tracking error"],
-                 [[r["pair"], r["mode"], r["timing"], number(r["saturation_fraction"], 4),
-                   "yes" if r["at_goal"] else "no", f"{r['max_tracking_error']:.2e}"] for r in flagged])
+    return Table(["pair", "mode", "timing", "max |τ_MuJoCo − τ_law| / limit", "saturated, fraction of the motion",
+                  "at goal at rest", "max tracking error"],
+                 [[r["pair"], r["mode"], r["timing"], f"{r['model_torque_error']:.2e}",
+                   number(r["saturation_fraction"], 4), "yes" if r["at_goal"] else "no",
+                   f"{r['max_tracking_error']:.2e}"] for r in flagged])
 
 
 def _failure_table(rows: list[dict[str, Any]]) -> Table | None:
@@ -176,7 +181,11 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
         "Largest |τ_MuJoCo − τ_law| over the effort limit, over every law: "
         f"{'—' if summary.model_torque_error is None else f'{summary.model_torque_error:.2e}'}; largest tracking "
         f"error: {'—' if summary.tracking_error is None else f'{summary.tracking_error:.2e}'} rad or m; laws "
-        f"replayed: {summary.replayed}; saturated: {summary.saturated}; not at the goal at rest: {summary.off_goal}."))
+        f"replayed: {summary.replayed}; within {DEFAULT_TORQUE_RTOL:g} of MuJoCo's effort: {summary.model_agreeing}; "
+        f"saturated: {summary.saturated}; not at the goal at rest: {summary.off_goal}."
+        + (" A law that reaches the end of a joint's range meets MuJoCo's joint-limit constraint there, which "
+           "zonetraj's τ leaves out: compare the law's q with the joint ranges."
+           if summary.model_agreeing < summary.replayed else "")))
     if (flagged := _replay_table(rows)) is not None:
         blocks.append(flagged)
     blocks.append(Heading("Failures"))

@@ -16,12 +16,15 @@ from typing import Any
 
 import numpy as np
 
+from zonetraj.replay.results import DEFAULT_TORQUE_RTOL
 from zonetraj.study.comparison import FREE_IS_INSIDE
 
 REFERENCE = "inside"
 EQUAL_DURATION = "nlp"
-# Two numbers within this relative difference are a tie (the free plan can be the inside plan).
-TIE_RTOL = 1e-9
+# Two numbers within this relative difference are a tie: the free plan can be the inside plan or
+# all but it, and MuJoCo's tracked energy differs from a law's own by a median 0.05 % (up to
+# 0.6 %; docs/study.md), so a 0.01 % difference says nothing about which motion is cheaper.
+TIE_RTOL = 1e-4
 # How the sentences name the modes.
 DESCRIPTIONS = {"outside": "outside", "free": "the free optimum", "naive": "the naive straight line",
                 "line": "the straight line with energy-optimal timing (line)"}
@@ -95,6 +98,7 @@ class StudySummary:
             line (equal-duration laws); free_is_inside: free optima that are the inside plan.
         zone_fraction: the zone's share of the joint box.
         model_torque_error: the largest |τ_MuJoCo − τ_law| / effort limit over every law;
+            model_agreeing: laws within DEFAULT_TORQUE_RTOL of it (replay's tolerance);
         tracking_error: the largest tracking error; saturated, off_goal: laws whose track
             replay saturated or did not end at the goal at rest; replayed: laws replayed.
     """
@@ -111,6 +115,7 @@ class StudySummary:
     naive_zone_time: Spread
     zone_fraction: float
     model_torque_error: float | None
+    model_agreeing: int
     tracking_error: float | None
     saturated: int
     off_goal: int
@@ -192,6 +197,7 @@ def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
         free_is_inside=sum(1 for r in free_rows if FREE_IS_INSIDE in (r["notes"] or "")),
         naive_zone_time=Spread.of(_by_pair(rows, "naive", EQUAL_DURATION, "zone_time_fraction").values()),
         zone_fraction=zone_fraction, model_torque_error=_largest(rows, "model_torque_error"),
+        model_agreeing=sum(1 for r in replayed if r["model_torque_error"] <= DEFAULT_TORQUE_RTOL),
         tracking_error=_largest(rows, "max_tracking_error"),
         saturated=sum(1 for r in replayed if r["saturation_fraction"]), off_goal=sum(1 for r in replayed
                                                                                    if r["at_goal"] is False),
@@ -256,8 +262,9 @@ def verdicts(summary: StudySummary) -> list[str]:
             f"{percent(summary.zone_fraction)} share of the joint space{between}.")
     if summary.replayed:
         sentences.append(
-            f"In MuJoCo every replayed law's effort agreed with zonetraj's model within "
-            f"{summary.model_torque_error:.1e} of the effort limit; the tracking simulations followed within "
+            f"In MuJoCo the effort of {summary.model_agreeing} of {summary.replayed} laws agreed with zonetraj's "
+            f"model within {DEFAULT_TORQUE_RTOL:g} of the effort limit (the largest difference "
+            f"{summary.model_torque_error:.1e}); the tracking simulations followed within "
             f"{summary.tracking_error:.1e} rad or m, {summary.saturated} of {summary.replayed} laws saturated an "
             f"actuator and {summary.off_goal} did not end at the goal at rest.")
     sentences.append(f"{summary.failed_pairs} of {summary.pairs} pairs had a failed step (listed under Failures)."

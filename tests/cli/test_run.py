@@ -144,13 +144,14 @@ def test_the_same_seed_gives_the_same_metrics_csv(study, tmp_path):
 
 def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(study, rows, tmp_path):
     """The first pair of the seeded study from a pairs file, nlp timing only, --render with
-    MuJoCo's GL disabled: the rows are the seeded study's, and the video is missing with its
-    reason in one line."""
+    MuJoCo's GL disabled, --all-figures: the rows are the seeded study's, the video is missing
+    with its reason in one line, and every plan and law has its figure."""
     out = study[0]
     first = "\n".join((out / "pairs.csv").read_text().splitlines()[:2]) + "\n"
     (tmp_path / "pairs.csv").write_text(first)
     done = run_process(["run", "--pairs-file", str(tmp_path / "pairs.csv"), "--grid", "41", "--intervals", "20",
-                        "--timing", "nlp", "--render", "--out", str(tmp_path / "out")], MUJOCO_GL="disable")
+                        "--timing", "nlp", "--render", "--all-figures", "--out", str(tmp_path / "out")],
+                       MUJOCO_GL="disable")
     assert done.returncode == 0, done.stderr
     again = read_metrics(tmp_path / "out" / "metrics.csv")
     assert again == [r for r in rows if r["pair"] == "p01" and r["timing"] == "nlp"]
@@ -158,6 +159,9 @@ def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(stud
     assert len(notes) == 1 and "MUJOCO_GL=disable" in notes[0]
     assert not (tmp_path / "out" / "figures" / "inside_outside.gif").exists()
     assert "No video: " in (tmp_path / "out" / "report.md").read_text()
+    for row in again:
+        law = tmp_path / "out" / row["law"]
+        assert law.with_name("law.png").is_file() and (law.parents[1] / "plan.png").is_file()
 
 
 @pytest.mark.parametrize("argv, message", [

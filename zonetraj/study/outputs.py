@@ -51,8 +51,9 @@ def write_law(law: MotionLaw, robot: Robot, out_dir: str | Path, figure: bool = 
 
 
 def _write_replays(result: LawResult, out_dir: Path) -> Path:
-    """OUT/replay.json: the inverse and the track replay's summaries and the track's failures."""
-    summary = {"inverse": result.inverse.to_dict(),
+    """OUT/replay.json: the inverse and the track replay's summaries, each with its failures at
+    replay's default tolerances."""
+    summary = {"inverse": {**result.inverse.to_dict(), "failures": result.inverse.failures()},
                "track": {**result.track.to_dict(), "failures": result.track.failures()}}
     return write_atomically(out_dir / "replay.json", json.dumps(summary, indent=1, allow_nan=False) + "\n")
 

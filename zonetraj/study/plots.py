@@ -72,7 +72,8 @@ def motion_figure(comparison: Comparison, timing: str = EQUAL_DURATION) -> Figur
         axes[j, 1].set_ylabel(f"τ {robot.joint_names[j]} ({units[robot.joint_types[j]]})")
         for ax in axes[j]:
             ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=8, ncol=2)
+    if axes[0, 0].lines:
+        axes[0, 0].legend(fontsize=8, ncol=2)
     axes[0, 0].set_title("q(t)")
     axes[0, 1].set_title("applied τ(t)")
     for ax in axes[-1]:

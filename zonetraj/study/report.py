@@ -53,7 +53,7 @@ def _limits(settings: dict[str, Any]) -> str:
 
 def _inputs(settings: dict[str, Any], summary: StudySummary, mujoco_version: str) -> list[str]:
     zone = settings["zone"]
-    durations = Spread.of(d for d in settings["durations_s"] if d == d)  # NaN: no duration found
+    durations = Spread.of(settings["durations_s"])  # None: no duration found
     if "given_s" in settings["duration"]:
         duration = f"T = {settings['duration']['given_s']:g} s for every pair (given)."
     else:

@@ -83,7 +83,7 @@ class Study:
                 "limits": self.limits.to_dict(), "pairs": len(self.pairs), "pairs_source": self.pairs_source,
                 "duration": ({"given_s": self.duration_s} if self.duration_s is not None
                              else {"factor_of_shortest_straight_line": DURATION_FACTOR}),
-                "durations_s": [c.duration_s for c in self.comparisons],
+                "durations_s": [None if np.isnan(c.duration_s) else c.duration_s for c in self.comparisons],
                 "objective": "energy", "timings": list(self.timings),
                 "representation": self.transcription.representation,
                 "intervals": self.transcription.intervals or default_intervals(self.transcription.representation),

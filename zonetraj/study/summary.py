@@ -199,9 +199,8 @@ def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
         zone_fraction=zone_fraction, model_torque_error=_largest(rows, "model_torque_error"),
         model_agreeing=sum(1 for r in replayed if r["model_torque_error"] <= DEFAULT_TORQUE_RTOL),
         tracking_error=_largest(rows, "max_tracking_error"),
-        saturated=sum(1 for r in replayed if r["saturation_fraction"]), off_goal=sum(1 for r in replayed
-                                                                                   if r["at_goal"] is False),
-        replayed=len(replayed))
+        saturated=sum(1 for r in replayed if r["saturation_fraction"]),
+        off_goal=sum(1 for r in replayed if r["at_goal"] is False), replayed=len(replayed))
 
 
 def percent_change(ratio: float) -> str:

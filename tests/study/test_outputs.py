@@ -1,0 +1,46 @@
+"""Writing a study whose every step failed: the failures are rows and the report's list, and
+every file is still written."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from zonetraj.model import Limits
+from zonetraj.planning import MODES
+from zonetraj.study import draw_pairs, read_metrics, run_study
+from zonetraj.study.outputs import write_study
+
+
+@pytest.fixture(scope="module")
+def failed(rpr3, rpr3_zone, tmp_path_factory):
+    """Effort limits below gravity's: no straight line keeps them, so no pair gets a duration."""
+    weak = Limits.for_robot(rpr3, effort=0.1)
+    study = run_study(rpr3, rpr3_zone, draw_pairs(rpr3, rpr3_zone, 2, seed=1), pairs_source="drawn from seed 1",
+                      limits=weak)
+    out = tmp_path_factory.mktemp("failed")
+    return study, out, write_study(study, out)
+
+
+def test_a_failed_pair_is_reported_not_dropped(failed):
+    study, out, written = failed
+    rows = read_metrics(out / "metrics.csv")
+    assert len(rows) == 2 * len(MODES) * 2
+    assert all(r["failed_stage"] == "duration" and r["law"] is None and r["energy_J"] is None for r in rows)
+    assert all(r["error"].startswith("the straight line stays beyond the limits") for r in rows)
+    assert len(study.failures) == 2 * len(MODES)
+    report = (out / "report.md").read_text()
+    assert "2 of 2 pairs had a failed step" in report
+    failures = report.split("## Failures")[1]
+    assert failures.count("| duration |") == len(rows)
+    assert json.loads((out / "study.json").read_text())["settings"]["durations_s"] == [None, None]
+
+
+def test_every_file_is_written_and_nothing_half(failed):
+    _, out, written = failed
+    assert {p.relative_to(out).as_posix() for p in written} >= {"metrics.csv", "pairs.csv", "study.json",
+                                                               "report.md", "report.html", "figures/distributions.png",
+                                                               "figures/ratios.png"}
+    assert all(p.is_file() for p in written)
+    assert not list(out.rglob("*.tmp")) and not (out / "pairs").exists()

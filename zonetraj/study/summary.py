@@ -214,6 +214,10 @@ def percent(fraction: float) -> str:
     return f"{100 * fraction:.1f} %"
 
 
+def _pairs(count: int) -> str:
+    return f"{count} pair" if count == 1 else f"{count} pairs"
+
+
 def _describe(mode: str) -> str:
     return DESCRIPTIONS.get(mode, mode)
 
@@ -224,13 +228,13 @@ def _energy_sentence(ratio: Ratio) -> str:
         return f"No pair has the energy of both inside and {who}."
     tied = f", as much in {ratio.ties}" if ratio.ties else ""
     spread = ratio.ratio
-    return (f"At equal duration inside used less energy than {who} in {ratio.wins} of {ratio.pairs} pairs{tied}, "
+    return (f"At equal duration inside used less energy than {who} in {ratio.wins} of {_pairs(ratio.pairs)}{tied}, "
             f"median {percent_change(spread.median)} (IQR {percent_change(spread.q1)} to "
             f"{percent_change(spread.q3)}).")
 
 
 def _duration_sentence(summary: StudySummary) -> str | None:
-    parts = [f"than {r.against}'s in {r.wins} of {r.pairs} pairs ("
+    parts = [f"than {r.against}'s in {r.wins} of {_pairs(r.pairs)} ("
              + (f"as long in {r.ties}; " if r.ties else "") + f"median {percent_change(r.ratio.median)})"
              for r in summary.duration_ratios if r.pairs]
     if not parts:
@@ -245,7 +249,7 @@ def verdicts(summary: StudySummary) -> list[str]:
     if share is not None and share.count:
         sentences.append(
             f"Energy-optimal timing on the straight path (line) recovers a median {percent(share.median)} "
-            f"(IQR {percent(share.q1)} to {percent(share.q3)}, {share.count} pairs) of what inside saves over the "
+            f"(IQR {percent(share.q1)} to {percent(share.q3)}, {_pairs(share.count)}) of what inside saves over the "
             "naive straight line; the path through the zone accounts for the rest.")
     if (duration := _duration_sentence(summary)) is not None:
         sentences.append(duration)
@@ -256,7 +260,7 @@ def verdicts(summary: StudySummary) -> list[str]:
                    if naive.count else "")
         sentences.append(
             f"The free energy optimum spent a median {percent(free.median)} of its time in the zone (IQR "
-            f"{percent(free.q1)} to {percent(free.q3)}; in {summary.free_is_inside} of {free.count} pairs it is the "
+            f"{percent(free.q1)} to {percent(free.q3)}; in {summary.free_is_inside} of {_pairs(free.count)} it is the "
             f"inside plan itself, the free solves ending costlier), against the zone's "
             f"{percent(summary.zone_fraction)} share of the joint space{between}.")
     if summary.replayed:
@@ -266,8 +270,8 @@ def verdicts(summary: StudySummary) -> list[str]:
             f"{summary.model_torque_error:.1e}); the tracking simulations followed within "
             f"{summary.tracking_error:.1e} rad or m, {summary.saturated} of {summary.replayed} laws saturated an "
             f"actuator and {summary.off_goal} did not end at the goal at rest.")
-    sentences.append(f"{summary.failed_pairs} of {summary.pairs} pairs had a failed step (listed under Failures)."
-                     if summary.failed_pairs else f"No step failed in the {summary.pairs} pairs.")
+    sentences.append(f"{summary.failed_pairs} of {_pairs(summary.pairs)} had a failed step (listed under Failures)."
+                     if summary.failed_pairs else f"No step failed in the {_pairs(summary.pairs)}.")
     return sentences
 
 

@@ -35,7 +35,7 @@ def test_a_zone_too_small_to_draw_from_is_an_input_error(rpr3):
     from zonetraj.zones import analyze
 
     tiny = analyze(rpr3, alpha=1e-6, grid=41).zone
-    with pytest.raises(InputError, match="no start inside the zone found"):
+    with pytest.raises(InputError, match="drew only 0 of 1 start/goal pairs inside the zone"):
         draw_pairs(rpr3, tiny, 1, seed=0)
 
 

@@ -42,6 +42,18 @@ def test_seeded_pairs_lie_inside_one_part_of_the_zone_far_apart_and_repeat(rpr3,
     assert not np.array_equal(np.array(pairs), np.array(other))
 
 
+def test_pairs_drawn_without_projection_spread_inside_the_zone(rpr3, rpr3_zone):
+    """Rejection keeps each endpoint where it was drawn: none sits on the margin's level set, where
+    projection puts the draws from outside, and a larger count extends a smaller one."""
+    kept = pairs_in_zone(rpr3, rpr3_zone, 6, seed=3, min_separation=0.4, project=False)
+    projected = pairs_in_zone(rpr3, rpr3_zone, 6, seed=3, min_separation=0.4)
+    g_kept, g_projected = (rpr3_zone.g(np.array(pairs).reshape(-1, rpr3.n)) for pairs in (kept, projected))
+    assert np.all(g_kept <= -2e-2) and np.all(rpr3_zone.contains(np.array(kept).reshape(-1, rpr3.n)))
+    assert not np.any(np.isclose(g_kept, -2e-2, atol=1e-6)) and np.any(np.isclose(g_projected, -2e-2, atol=1e-6))
+    fewer = pairs_in_zone(rpr3, rpr3_zone, 4, seed=3, min_separation=0.4, project=False)
+    np.testing.assert_array_equal(np.array(fewer), np.array(kept[:4]))
+
+
 def test_pairs_farther_apart_than_the_box_allows_are_refused(rpr3, rpr3_zone):
     with pytest.raises(InputError, match=r"drew only 0 of 2 start/goal pairs .* lower min_separation"):
         pairs_in_zone(rpr3, rpr3_zone, 2, seed=0, min_separation=2.0)  # the box's normalized diagonal is √3

@@ -23,7 +23,7 @@ import numpy as np
 
 from zonetraj.errors import InputError
 from zonetraj.model.robot import Robot
-from zonetraj.zones.placement import project_into_zone
+from zonetraj.zones.placement import pairs_in_zone, project_into_zone
 from zonetraj.zones.zone import Zone
 
 # Endpoints by default: the points at these fractions of every joint range, moved into the zone.
@@ -33,15 +33,12 @@ DEFAULT_ENDPOINT_FRACTIONS = (0.25, 0.75)
 ENDPOINT_MARGIN = 1e-2
 # Drawn pairs are at least this far apart in range-normalized joint space (each joint's range
 # counts 1): a real motion, not a twitch. Random points in a 3-D unit box are 0.66 apart on
-# average, so about a third of the candidate goals is turned down.
+# average.
 MIN_PAIR_DISTANCE = 0.5
 # `zonetraj run`'s pairs by default: about two minutes for rpr3 on the 2-core machine of
 # docs/study.md (measured there), and at least 8.
 DEFAULT_PAIRS = 24
 DEFAULT_SEED = 0
-# Candidates drawn at a time, and the most drawn for one endpoint before giving up.
-_BATCH = 64
-_MAX_CANDIDATES = 100_000
 COLUMNS = ("pair", "start", "goal")
 
 
@@ -74,62 +71,29 @@ def default_endpoints(robot: Robot, zone: Zone) -> tuple[np.ndarray, np.ndarray]
     return start, project_into_zone(robot, zone, goal_target, ENDPOINT_MARGIN)
 
 
-def _deep_inside(zone: Zone, q: np.ndarray) -> np.ndarray:
-    """(N,) bool: q (N, n) in the zone with g ≤ −2·ENDPOINT_MARGIN (what the planner's inside
-    mode accepts as an endpoint, with room to spare)."""
-    return np.asarray(zone.contains(q)) & (np.asarray(zone.g(q)) <= -2 * ENDPOINT_MARGIN)
-
-
-def _draw(rng: np.random.Generator, robot: Robot, accept, what: str) -> np.ndarray:
-    """The first of uniformly drawn configurations (batches of _BATCH) that ``accept`` (a
-    function of (N, n) → (N,) bool) takes; InputError after _MAX_CANDIDATES."""
-    low, high = robot.bounds.T
-    for _ in range(_MAX_CANDIDATES // _BATCH):
-        candidates = rng.uniform(low, high, size=(_BATCH, robot.n))
-        taken = np.flatnonzero(accept(candidates))
-        if taken.size:
-            return candidates[taken[0]]
-    raise InputError(f"no {what} found in {_MAX_CANDIDATES} random configurations of {robot.name}: the zone is too "
-                     "small or thin for drawn pairs; give the pairs in a file (--pairs-file) or a larger --alpha")
-
-
 def draw_pairs(robot: Robot, zone: Zone, count: int, seed: int, *,
                min_distance: float = MIN_PAIR_DISTANCE) -> list[Pair]:
-    """``count`` start/goal pairs drawn uniformly in the joint box from ``seed``: both endpoints
-    inside the zone (g ≤ −2·ENDPOINT_MARGIN), in one connected part of it (so an inside motion
-    exists), at least ``min_distance`` apart in range-normalized coordinates.
-
-    The pairs are drawn one after the other from one generator, so the first k pairs of a
-    larger count are the k pairs of a smaller one.
+    """``count`` start/goal pairs drawn uniformly in the joint box from ``seed``, kept when both
+    endpoints lie inside the zone with g ≤ −2·ENDPOINT_MARGIN (what the planner's inside mode
+    accepts, with room to spare), in one connected part of it (so an inside motion exists), at
+    least ``min_distance`` apart in range-normalized coordinates
+    (:func:`zonetraj.zones.pairs_in_zone` without projection: the endpoints spread uniformly
+    over the zone). The first k pairs of a larger count are the k pairs of a smaller one.
 
     Raises:
-        InputError: count < 1, or no endpoint found (the zone is too small to draw from).
+        InputError: count < 1, or too few pairs found (the zone is too small to draw from).
     """
     if count < 1:
         raise InputError(f"--pairs {count}: give at least one pair")
-    rng = np.random.default_rng(seed)
-    width = np.ptp(robot.bounds, axis=1)
-    pairs = []
-    for name in pair_names(count):
-        start = _draw(rng, robot, lambda q: _deep_inside(zone, q), "start inside the zone")
-        part = zone.part(start)
-
-        def goal_fits(q: np.ndarray, start: np.ndarray = start, part: int | None = part) -> np.ndarray:
-            far = np.linalg.norm((q - start) / width, axis=1) >= min_distance
-            fits = far & _deep_inside(zone, q)
-            if part is not None:
-                fits[fits] = [zone.part(p) == part for p in q[fits]]
-            return fits
-
-        goal = _draw(rng, robot, goal_fits, f"goal inside the zone {min_distance:g} (range-normalized) from the start")
-        pairs.append(Pair(name, start, goal))
-    return pairs
+    drawn = pairs_in_zone(robot, zone, count, seed, min_separation=min_distance, margin=ENDPOINT_MARGIN,
+                          project=False)
+    return [Pair(name, start, goal) for name, (start, goal) in zip(pair_names(count), drawn)]
 
 
 def drawn_source(seed: int, min_distance: float = MIN_PAIR_DISTANCE) -> str:
     """How :func:`draw_pairs` chose its pairs, in words (for the report)."""
-    return (f"drawn from seed {seed} uniformly in the joint box: both endpoints inside the zone with "
-            f"g ≤ −{2 * ENDPOINT_MARGIN:g}, in one connected part of it, at least {min_distance:g} apart in "
+    return (f"drawn from seed {seed} uniformly in the joint box and kept when both endpoints lie inside the zone "
+            f"with g ≤ −{2 * ENDPOINT_MARGIN:g}, in one connected part of it, at least {min_distance:g} apart in "
             "range-normalized joint coordinates")
 
 

@@ -40,13 +40,16 @@ def project_into_zone(robot: Robot, zone: Zone, q: np.ndarray, margin: float) ->
 
 
 def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separation: float = 0.3,
-                  margin: float = 1e-2) -> list[tuple[np.ndarray, np.ndarray]]:
+                  margin: float = 1e-2, project: bool = True) -> list[tuple[np.ndarray, np.ndarray]]:
     """``count`` (start, goal) pairs, each (n,), inside one connected part of the zone and at
     least ``min_separation`` apart in range-normalized distance (so they are real motions).
 
     Each endpoint is drawn uniformly in the joint box from ``numpy.random.default_rng(seed)`` and
-    moved to the nearest point with g ≤ −2·margin (:func:`project_into_zone`); pairs that fail
-    are drawn again, so the same seed gives the same pairs.
+    moved to the nearest point with g ≤ −2·margin (:func:`project_into_zone`), or, with
+    ``project=False``, kept only if it lies in the zone with g ≤ −2·margin already (rejection:
+    endpoints spread uniformly over that part of the zone, where projection puts every draw from
+    outside on its margin); pairs that fail are drawn again, so the same seed gives the same
+    pairs, and the first k pairs of a larger count are the pairs of count k.
 
     Raises:
         InputError: 100·count draws gave fewer pairs (the zone is too small or fragmented).
@@ -57,11 +60,16 @@ def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separa
     for _ in range(100 * count):
         if len(pairs) == count:
             break
-        try:
-            start, goal = (project_into_zone(robot, zone, low + rng.random(robot.n) * (high - low), margin)
-                           for _ in range(2))
-        except SolverError:
-            continue
+        drawn = [low + rng.random(robot.n) * (high - low) for _ in range(2)]
+        if not project:
+            if not np.all(zone.contains(np.array(drawn))) or np.any(zone.g(np.array(drawn)) > -2 * margin):
+                continue
+            start, goal = drawn
+        else:
+            try:
+                start, goal = (project_into_zone(robot, zone, q, margin) for q in drawn)
+            except SolverError:
+                continue
         if zone.part(start) == zone.part(goal) and np.linalg.norm((goal - start) / (high - low)) >= min_separation:
             pairs.append((start, goal))
     if len(pairs) < count:

@@ -52,12 +52,14 @@ def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separa
     pairs, and the first k pairs of a larger count are the pairs of count k.
 
     Raises:
-        InputError: 100·count draws gave fewer pairs (the zone is too small or fragmented).
+        InputError: 100·count draws (1000·count without projection, which turns most draws down:
+            about 96 % on rpr3) gave fewer pairs (the zone is too small or fragmented).
     """
     rng = np.random.default_rng(seed)
     low, high = robot.bounds.T
     pairs: list[tuple[np.ndarray, np.ndarray]] = []
-    for _ in range(100 * count):
+    tries = (100 if project else 1000) * count
+    for _ in range(tries):
         if len(pairs) == count:
             break
         drawn = [low + rng.random(robot.n) * (high - low) for _ in range(2)]
@@ -74,7 +76,7 @@ def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separa
             pairs.append((start, goal))
     if len(pairs) < count:
         raise InputError(f"drew only {len(pairs)} of {count} start/goal pairs inside the zone at least "
-                         f"{min_separation:g} apart in {100 * count} tries: lower min_separation or raise alpha")
+                         f"{min_separation:g} apart in {tries} tries: lower min_separation or raise alpha")
     return pairs
 
 

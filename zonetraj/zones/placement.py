@@ -53,7 +53,7 @@ def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separa
 
     Raises:
         InputError: 100·count draws (1000·count without projection, which turns most draws down:
-            about 96 % on rpr3) gave fewer pairs (the zone is too small or fragmented).
+            about 94 % on rpr3) gave fewer pairs (the zone is too small or fragmented).
     """
     rng = np.random.default_rng(seed)
     low, high = robot.bounds.T

@@ -62,14 +62,15 @@ def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separa
     for _ in range(tries):
         if len(pairs) == count:
             break
-        drawn = [low + rng.random(robot.n) * (high - low) for _ in range(2)]
         if not project:
-            if not np.all(zone.contains(np.array(drawn))) or np.any(zone.g(np.array(drawn)) > -2 * margin):
+            drawn = low + rng.random((2, robot.n)) * (high - low)
+            if not np.all(zone.contains(drawn)) or np.any(zone.g(drawn) > -2 * margin):
                 continue
             start, goal = drawn
         else:
             try:
-                start, goal = (project_into_zone(robot, zone, q, margin) for q in drawn)
+                start, goal = (project_into_zone(robot, zone, low + rng.random(robot.n) * (high - low), margin)
+                               for _ in range(2))
             except SolverError:
                 continue
         if zone.part(start) == zone.part(goal) and np.linalg.norm((goal - start) / (high - low)) >= min_separation:

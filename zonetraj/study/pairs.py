@@ -36,8 +36,8 @@ ENDPOINT_MARGIN = 1e-2
 # average.
 MIN_PAIR_DISTANCE = 0.5
 # `zonetraj run`'s pairs by default: about two minutes for rpr3 on the 2-core machine of
-# docs/study.md (measured there), and at least 8.
-DEFAULT_PAIRS = 24
+# docs/study.md (about 7.4 s a pair there, nearly all of it planning), and at least 8.
+DEFAULT_PAIRS = 15
 DEFAULT_SEED = 0
 COLUMNS = ("pair", "start", "goal")
 

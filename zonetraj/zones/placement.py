@@ -40,33 +40,44 @@ def project_into_zone(robot: Robot, zone: Zone, q: np.ndarray, margin: float) ->
 
 
 def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separation: float = 0.3,
-                  margin: float = 1e-2) -> list[tuple[np.ndarray, np.ndarray]]:
+                  margin: float = 1e-2, project: bool = True) -> list[tuple[np.ndarray, np.ndarray]]:
     """``count`` (start, goal) pairs, each (n,), inside one connected part of the zone and at
     least ``min_separation`` apart in range-normalized distance (so they are real motions).
 
     Each endpoint is drawn uniformly in the joint box from ``numpy.random.default_rng(seed)`` and
-    moved to the nearest point with g ≤ −2·margin (:func:`project_into_zone`); pairs that fail
-    are drawn again, so the same seed gives the same pairs.
+    moved to the nearest point with g ≤ −2·margin (:func:`project_into_zone`), or, with
+    ``project=False``, kept only if it lies in the zone with g ≤ −2·margin already (rejection:
+    endpoints spread uniformly over that part of the zone, where projection puts every draw from
+    outside on its margin); pairs that fail are drawn again, so the same seed gives the same
+    pairs, and the first k pairs of a larger count are the pairs of count k.
 
     Raises:
-        InputError: 100·count draws gave fewer pairs (the zone is too small or fragmented).
+        InputError: 100·count draws (1000·count without projection, which turns most draws down:
+            about 94 % on rpr3) gave fewer pairs (the zone is too small or fragmented).
     """
     rng = np.random.default_rng(seed)
     low, high = robot.bounds.T
     pairs: list[tuple[np.ndarray, np.ndarray]] = []
-    for _ in range(100 * count):
+    tries = (100 if project else 1000) * count
+    for _ in range(tries):
         if len(pairs) == count:
             break
-        try:
-            start, goal = (project_into_zone(robot, zone, low + rng.random(robot.n) * (high - low), margin)
-                           for _ in range(2))
-        except SolverError:
-            continue
+        if not project:
+            drawn = low + rng.random((2, robot.n)) * (high - low)
+            if not np.all(zone.contains(drawn)) or np.any(zone.g(drawn) > -2 * margin):
+                continue
+            start, goal = drawn
+        else:
+            try:
+                start, goal = (project_into_zone(robot, zone, low + rng.random(robot.n) * (high - low), margin)
+                               for _ in range(2))
+            except SolverError:
+                continue
         if zone.part(start) == zone.part(goal) and np.linalg.norm((goal - start) / (high - low)) >= min_separation:
             pairs.append((start, goal))
     if len(pairs) < count:
         raise InputError(f"drew only {len(pairs)} of {count} start/goal pairs inside the zone at least "
-                         f"{min_separation:g} apart in {100 * count} tries: lower min_separation or raise alpha")
+                         f"{min_separation:g} apart in {tries} tries: lower min_separation or raise alpha")
     return pairs
 
 

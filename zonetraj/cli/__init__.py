@@ -2,8 +2,9 @@
 ``make-model``, ``analyze``, ``plan``, ``check``, ``replay``), each with ``register(subparsers)`` that adds
 its parser and sets ``handler`` to a function ``(args) -> int``.
 
-User errors (:class:`ZonetrajError`) print one line and exit with status 2; nothing else is
-caught, so bugs keep their traceback.
+User errors (:class:`ZonetrajError`) print one line and exit with status 2, Ctrl-C one line
+and status 130 (128 + SIGINT, as shells report it); nothing else is caught, so bugs keep
+their traceback.
 """
 
 from __future__ import annotations
@@ -55,3 +56,6 @@ def main(argv: list[str] | None = None) -> int:
         except ZonetrajError as exc:
             print(f"zonetraj: error: {exc}", file=sys.stderr)
             return 2
+        except KeyboardInterrupt:
+            print("zonetraj: interrupted", file=sys.stderr)
+            return 130

@@ -143,7 +143,7 @@ class HermiteSimpsonNLP(PlanningNLP):
                   StageGroup(interval_function, interval_z, np.full((1, N), 1 / N))]
         stages, self.compiled = stage_functions(groups)
         self.nlp, self.callbacks = stage_nlp(groups, stages, n_x, parameter_count(n))
-        self.solver = ipopt_solver(self.nlp, self.callbacks, ipopt_options)
+        self.solver, self.stop = ipopt_solver(self.nlp, self.callbacks, ipopt_options)
 
     def bounds(self, problem: NLPProblem) -> dict[str, np.ndarray]:
         """lbx, ubx, lbg, ubg of ``problem`` in the NLP's variable and residual order."""

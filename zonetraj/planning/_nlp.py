@@ -27,6 +27,7 @@ import numpy as np
 
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
+from zonetraj.planning._interrupt import StopOnInterrupt, deferred_sigint
 from zonetraj.planning.objectives import Objective
 from zonetraj.planning.options import Mode
 from zonetraj.planning.zone_modes import ZoneConstraint
@@ -204,15 +205,18 @@ def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) 
     return np.vstack(lower), np.vstack(upper)
 
 
-def ipopt_solver(nlp: dict, callbacks: dict, ipopt_options: dict) -> ca.Function:
-    """IPOPT on ``nlp`` with the assembled derivative ``callbacks`` and the planner's options."""
-    options = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}}
-    return ca.nlpsol("zt_nlp", "ipopt", nlp, {**options, **callbacks})
+def ipopt_solver(nlp: dict, callbacks: dict, ipopt_options: dict) -> tuple[ca.Function, StopOnInterrupt]:
+    """IPOPT on ``nlp`` with the assembled derivative ``callbacks`` and the planner's options, and
+    its iteration callback that stops it on Ctrl-C (which the solver's owner must keep alive)."""
+    stop = StopOnInterrupt(nlp["x"].numel(), nlp["g"].numel(), nlp["p"].numel())
+    options = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}, "iteration_callback": stop}
+    return ca.nlpsol("zt_nlp", "ipopt", nlp, {**options, **callbacks}), stop
 
 
 class PlanningNLP(abc.ABC):
     """The NLP of one :class:`Structure` at one size as an IPOPT solver: a subclass's
-    ``__init__(structure, size, ipopt_options)`` sets ``solver`` and ``compiled``, and it maps
+    ``__init__(structure, size, ipopt_options)`` sets ``solver``, its ``stop`` callback
+    (:func:`ipopt_solver`) and ``compiled``, and it maps
     problems and solutions with ``bounds``, ``initial`` and ``unpack``."""
 
     # The most recently used solvers of each thread, by transcription, structure, size, options
@@ -221,6 +225,7 @@ class PlanningNLP(abc.ABC):
     _local = threading.local()
     CACHE_SIZE = 32
     solver: ca.Function
+    stop: StopOnInterrupt
     compiled: bool
 
     @classmethod
@@ -249,9 +254,12 @@ class PlanningNLP(abc.ABC):
 
     def solve(self, problem: NLPProblem) -> NLPSolution:
         """Run IPOPT on ``problem`` from its guess; the values are the solution, or the last
-        iterate on failure (``success`` tells)."""
+        iterate on failure (``success`` tells). Ctrl-C during the solve stops IPOPT at its next
+        iteration and raises KeyboardInterrupt (:mod:`._interrupt`)."""
         started = time.perf_counter()
-        result = self.solver(x0=self.initial(problem), p=parameters(problem), **self.bounds(problem))
+        arguments = {"x0": self.initial(problem), "p": parameters(problem), **self.bounds(problem)}
+        with deferred_sigint():
+            result = self.solver(**arguments)
         wall = time.perf_counter() - started
         stats = self.solver.stats()
         motion, tau = self.unpack(np.asarray(result["x"]).ravel())

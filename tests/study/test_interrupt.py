@@ -1,0 +1,44 @@
+"""Ctrl-C during a study stops it: the study does not record it as a failed step, and the
+``run`` command exits 130 with one line and leaves no temporary files."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from tests.planning.interrupting import in_ipopt, in_toppra, sigint_at
+from zonetraj.cli import main
+from zonetraj.planning import TranscriptionOptions
+from zonetraj.study import default_endpoints, draw_pairs, run_study
+from zonetraj.zones import analyze
+
+
+@pytest.fixture(scope="module")
+def zone(rpr3):
+    return analyze(rpr3, grid=61).zone
+
+
+@pytest.mark.parametrize("moment", [in_ipopt, in_toppra], ids=["planning", "timing"])
+def test_ctrl_c_stops_a_study_instead_of_failing_a_step(rpr3, zone, moment):
+    pairs = draw_pairs(rpr3, zone, 3, seed=1)
+    steps = []
+    with sigint_at(moment) as record, pytest.raises(KeyboardInterrupt):
+        run_study(rpr3, zone, pairs, pairs_source="test", transcription=TranscriptionOptions(intervals=20),
+                  progress=lambda pair, mode, stage: steps.append((pair, mode, stage)))
+    assert time.perf_counter() - record["sent"] < 1.0
+    assert steps[-1][0] == pairs[0].name  # the first pair's step was interrupted, nothing ran on
+    assert steps[-1][2] != "done"
+
+
+def test_the_run_command_exits_130_with_one_line(tmp_path, capsys, rpr3, zone):
+    start, goal = default_endpoints(rpr3, zone)
+    out = tmp_path / "run"
+    argv = ["run", "rpr3", "--grid", "61", "--start", ",".join(map(str, start)), "--goal",
+            ",".join(map(str, goal)), "--intervals", "20", "--out", str(out)]
+    with sigint_at(in_ipopt) as record:
+        status = main(argv)
+    assert "sent" in record
+    assert status == 130
+    assert capsys.readouterr().err.splitlines()[-1] == "zonetraj: interrupted"
+    assert not list(out.rglob("*.tmp")) and not (out / "pairs").exists() and not (out / "report.md").exists()

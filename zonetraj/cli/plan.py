@@ -12,11 +12,11 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, parse_configuration, parse_vector,
-                               transcription_of)
+                               positive_float, transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS, plan_law
 from zonetraj.model import Limits, Robot, load_robot, solve_ik
-from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, ZoneModeOptions, plan
+from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, SolverOptions, ZoneModeOptions, plan
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 
 
@@ -35,6 +35,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     timing.add_argument("--duration", type=float, help="final time T, s")
     timing.add_argument("--free-time", action="store_true", help="optimize the final time")
     add_transcription(parser)
+    add_max_time(parser)
     parser.add_argument("--energy-weight", type=float, default=ObjectiveOptions.energy_weight,
                         help="w of time_energy: T + w·E (s/J)")
     parser.add_argument("--project-endpoints", action="store_true",
@@ -48,6 +49,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "ruckig (jerk-limited) or nlp (the planner's own time law)")
     add_ruckig_tolerance(parser)
     parser.set_defaults(handler=handle)
+
+
+def add_max_time(parser: argparse.ArgumentParser) -> None:
+    """--max-time: the wall-time cap of one IPOPT solve (SolverOptions.max_time_s)."""
+    parser.add_argument("--max-time", type=positive_float, default=SolverOptions.max_time_s, metavar="SECONDS",
+                        help=f"wall-time cap of one IPOPT solve, s (default {SolverOptions.max_time_s:g}; a plan runs "
+                             "up to three)")
 
 
 def _endpoint(args: argparse.Namespace, robot: Robot, which: str, zone: Zone | None) -> np.ndarray:
@@ -99,7 +107,7 @@ def handle(args: argparse.Namespace) -> int:
                   duration_s=None if args.free_time else args.duration, limits=_limits(args, robot),
                   objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
                   zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
-                  transcription=transcription)
+                  transcription=transcription, solver=SolverOptions(max_time_s=args.max_time))
     written = write_plan(result, robot, zone, args.out)
     if args.timing:
         progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)

@@ -27,10 +27,11 @@ from zonetraj._core.files import write_atomically
 from zonetraj.cli.analyze import summary, write_figures
 from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, parse_configuration, positive_float,
                                transcription_of)
+from zonetraj.cli.plan import add_max_time
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot, load_robot
-from zonetraj.planning import MODES
+from zonetraj.planning import MODES, SolverOptions
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs, run_study, summarize, verdicts
 from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source, pair_names
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, Zone, analyze
@@ -57,6 +58,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="one duration T for every pair, s (default: each pair's own, 2× its straight line's "
                              "shortest feasible T)")
     add_transcription(parser)
+    add_max_time(parser)
     parser.add_argument("--timing", choices=TIMINGS, default="toppra",
                         help="the time-optimal retiming compared by duration, beside every plan's own equal-duration "
                              "law (nlp) compared by energy (default toppra; nlp: only the plans' own laws)")
@@ -130,7 +132,7 @@ def handle(args: argparse.Namespace) -> int:
 
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, duration_s=args.duration, timings=timings,
                           transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance,
-                          clock=clock)
+                          clock=clock, solver=SolverOptions(max_time_s=args.max_time))
     write_study(study, args.out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")

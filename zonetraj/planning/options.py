@@ -117,12 +117,22 @@ class SolverOptions:
         starts: the B-spline's starts from the straight line, the lowest objective kept
             (docs/planning.md, "Two starts"): ``direct`` (the exact NLP) and ``coarse`` (half
             the spans, the energy smoothed, then refined). One start takes about half the time.
+        max_time_s: the wall time one IPOPT solve may take, s (IPOPT's ``max_wall_time``; an
+            explicit ``ipopt["max_wall_time"]`` wins). A plan runs up to three solves, and a
+            Hermite–Simpson one after a failed B-spline, each capped; a solve that hits the
+            cap fails with status ``Maximum_WallTime_Exceeded`` and is not retried.
     """
 
     ipopt: Mapping[str, Any] = field(default_factory=dict)
     starts: tuple[Start, ...] = STARTS
+    # The slowest plan measured, chain7 inside/energy, took 55 s of IPOPT over its three solves
+    # (docs/planning.md, "Speed"); rpr3's plans take at most 1.5 s.
+    max_time_s: float = 120.0
 
     def __post_init__(self) -> None:
+        if isinstance(self.max_time_s, bool) or not isinstance(self.max_time_s, (int, float, np.floating, np.integer)) \
+                or not (np.isfinite(self.max_time_s) and self.max_time_s > 0):
+            raise InputError(f"max_time_s = {self.max_time_s!r} must be a positive finite number of seconds")
         starts = tuple(self.starts)
         if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):
             raise InputError(f"starts {starts!r} must be distinct values of {', '.join(STARTS)} (at least one)")

@@ -225,14 +225,17 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
                        constraint=None, limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
                          limits=_nlp_limits(robot, limits), objective=goal_objective, zone_constraint=constraint,
-                         guess=guess.motion if guess is not None else line, ipopt_options=dict(solver.ipopt),
+                         guess=guess.motion if guess is not None else line,
+                         ipopt_options={"max_wall_time": float(solver.max_time_s), **solver.ipopt},
                          on_line=mode == "line")
     started_from = "a guess plan" if guess is not None else STRAIGHT_LINE
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
                                limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     if representation == "bspline":
         solution, start_from = solve_bspline(problem, started_from, solver.starts)
-        if mode == "line":  # Hermite–Simpson cannot hold the path on the segment: no fallback
+        # Hermite–Simpson cannot hold the path on the segment (mode line); a solve stopped by
+        # the time cap would only spend another cap.
+        if mode == "line" or solution.status in TIME_CAPPED:
             if not solution.success:
                 _raise_failure(robot, limits, constraint, start, goal, solution)
             return finish(solution, start_from)
@@ -273,6 +276,30 @@ def _nlp_limits(robot: Robot, limits: Limits) -> Limits:
     return dataclasses.replace(limits, effort=limits.effort - friction)
 
 
+TIME_CAPPED = ("Maximum_WallTime_Exceeded", "Maximum_CpuTime_Exceeded")
+# What to change after IPOPT's return_status, by its cause.
+_ADVICE = {
+    "Infeasible_Problem_Detected": "no motion keeps every constraint: relax the limits at their bounds, lengthen the "
+                                   "duration or choose other endpoints",
+    "Maximum_Iterations_Exceeded": "IPOPT ran out of iterations: raise them (SolverOptions(ipopt={'max_iter': …})), "
+                                   "or change the duration or the endpoints",
+    **dict.fromkeys(TIME_CAPPED, "the solve hit its time cap: raise it (--max-time, SolverOptions(max_time_s=…)), "
+                                 "use fewer intervals, or change the duration or the endpoints"),
+    "Restoration_Failed": "IPOPT could not get back to feasible points: relax the limits at their bounds, lengthen "
+                          "the duration or choose other endpoints",
+    "Invalid_Number_Detected": "the dynamics or limits gave NaN or inf: check the model's numbers and the limits",
+    "Diverging_Iterates": "the iterates grew without bound: give finite limits or a fixed duration",
+    "User_Requested_Stop": "the solve was stopped: run it again",
+}
+_NUMERICAL_ADVICE = ("IPOPT stalled numerically: change the duration or the endpoints, or try the other "
+                     "representation (--representation)")
+
+
+def failure_advice(status: str) -> str:
+    """What to change after an IPOPT solve that ended with ``status`` (its return_status)."""
+    return _ADVICE.get(status, _NUMERICAL_ADVICE)
+
+
 def _raise_failure(robot: Robot, limits: Limits, constraint: ZoneConstraint | None, start: np.ndarray,
                    goal: np.ndarray, solution: NLPSolution) -> None:
     """SolverError for a failed solve: IPOPT's status, iterations, the most violated group at
@@ -285,7 +312,7 @@ def _raise_failure(robot: Robot, limits: Limits, constraint: ZoneConstraint | No
     active = at_limit(robot, limits, qd, qdd, solution.tau)
     raise SolverError(f"IPOPT failed ({solution.status}) after {solution.iterations} iterations; most violated "
                       f"constraint group: {group} ({amount:.3g}); at their limits: {', '.join(active) or 'none'}; "
-                      "relax those limits, lengthen the duration or choose other endpoints",
+                      f"{failure_advice(solution.status)}",
                       solver="ipopt", status=solution.status, iterations=solution.iterations, violated=group)
 
 

@@ -28,7 +28,7 @@ from zonetraj.laws.from_plans import Timing, plan_law
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning.options import MODES, Mode, TranscriptionOptions
+from zonetraj.planning.options import MODES, Mode, SolverOptions, TranscriptionOptions
 from zonetraj.planning.planner import plan, shortest_naive_duration
 from zonetraj.planning.result import Plan
 from zonetraj.replay.inverse import inverse_replay
@@ -176,7 +176,8 @@ def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
 
 
 def _free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, duration_s: float,
-               transcription: TranscriptionOptions, limits: Limits, inside: Plan | None) -> Plan:
+               transcription: TranscriptionOptions, limits: Limits, inside: Plan | None,
+               solver: SolverOptions) -> Plan:
     """The cheapest free motion known, by the energy the study reports.
 
     ``free`` relaxes ``inside``, but IPOPT finds local optima: with an inside plan, the free plan
@@ -190,7 +191,7 @@ def _free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, du
     """
     def solve(guess: Plan | None) -> Plan:
         return plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
-                    limits=limits, guess=guess, transcription=transcription)
+                    limits=limits, guess=guess, transcription=transcription, solver=solver)
 
     try:
         best: Plan | None = solve(None)
@@ -220,13 +221,14 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
                   timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
                   transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
                   replay: bool = True, progress: Progress | None = None, ruckig_tolerance: float | None = None,
-                  clock: StageClock | None = None) -> Comparison:
+                  clock: StageClock | None = None, solver: SolverOptions = SolverOptions()) -> Comparison:
     """Plan start → goal (each (n,), rad or m) in every mode for minimum energy at one T (s;
     default DURATION_FACTOR × the straight line's shortest feasible T), time each plan by every
     one of ``timings`` (``ruckig_tolerance``: a Ruckig law's largest deviation from the path,
     rad or m) and, with ``replay``, replay each law in MuJoCo (inverse and computed-torque
     tracking at the model's timestep). ``progress`` is told each step; ``clock`` gets the wall
-    time of the stages duration and planning (both "planning"), timing and replay. Nothing is
+    time of the stages duration and planning (both "planning"), timing and replay; ``solver``
+    caps each IPOPT solve's time (and passes IPOPT options). Nothing is
     written (:mod:`zonetraj.study.outputs` writes).
     """
     say = progress or (lambda mode, stage: None)
@@ -259,10 +261,12 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
             with step("planning", result):
                 if result.mode == "free":
                     inside = next((r.plan for r in results if r.mode == "inside"), None)
-                    result.plan = _free_plan(robot, zone, start, goal, duration_s, transcription, limits, inside)
+                    result.plan = _free_plan(robot, zone, start, goal, duration_s, transcription, limits, inside,
+                                             solver)
                 else:
                     result.plan = plan(robot, start, goal, zone=zone, mode=result.mode, objective="energy",
-                                       duration_s=duration_s, limits=limits, transcription=transcription)
+                                       duration_s=duration_s, limits=limits, transcription=transcription,
+                                       solver=solver)
         for timing in timings if result.plan is not None else ():
             law = LawResult(timing)
             result.laws.append(law)

@@ -19,7 +19,7 @@ from zonetraj._core.clock import StageClock
 from zonetraj.laws.from_plans import Timing
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning.options import TranscriptionOptions
+from zonetraj.planning.options import SolverOptions, TranscriptionOptions
 from zonetraj.planning.planner import default_intervals
 from zonetraj.study.comparison import DEFAULT_TIMINGS, DURATION_FACTOR, Comparison, Failure, compare_modes
 from zonetraj.study.pairs import Pair
@@ -94,10 +94,11 @@ def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str,
               timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
               transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
               progress: StudyProgress | None = None, ruckig_tolerance: float | None = None,
-              clock: StageClock | None = None) -> Study:
+              clock: StageClock | None = None, solver: SolverOptions = SolverOptions()) -> Study:
     """Compare every mode on every pair (:func:`compare_modes` with replays), each at its own T
     (s; or ``duration_s`` for all). ``progress`` is told (pair, mode, stage) at each step;
-    ``clock`` sums the wall time of the stages planning, timing and replay. Writes nothing
+    ``clock`` sums the wall time of the stages planning, timing and replay; ``solver`` caps each
+    IPOPT solve's time. Writes nothing
     (:func:`zonetraj.study.outputs.write_study` does)."""
     limits = limits or Limits.for_robot(robot)
     comparisons = []
@@ -106,6 +107,6 @@ def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str,
         comparisons.append(compare_modes(robot, zone, np.asarray(pair.start), np.asarray(pair.goal),
                                          duration_s=duration_s, timings=timings, transcription=transcription,
                                          limits=limits, progress=told, ruckig_tolerance=ruckig_tolerance,
-                                         clock=clock))
+                                         clock=clock, solver=solver))
     return Study(robot=robot, zone=zone, pairs=list(pairs), comparisons=comparisons, timings=tuple(timings),
                  transcription=transcription, limits=limits, pairs_source=pairs_source, duration_s=duration_s)

@@ -178,8 +178,9 @@ def stage_nlp(groups: list[StageGroup], stages: list[StageFunctions], n_x: int,
         multipliers = ca.reshape(lam_g[g_offset:g_offset + m * M], m, M)
         hess = stage.second.map(f"{name}_d2_map", "serial", M, [1, 3], [])(z, p, c, lam_f, multipliers)
         gradients.append(ca.vec(grad))
-        jacobians.append(jac.nz[:])
-        hessians.append(hess.nz[:])
+        # vec: the nonzeros of a one-row matrix (one residual, as a one-joint arm's) come as a row.
+        jacobians.append(ca.vec(jac.nz[:]))
+        hessians.append(ca.vec(hess.nz[:]))
         gradient_rows.append(group.z_index.ravel(order="F"))
         j_rows, j_cols = _pattern(stage.first.sparsity_out(1))
         index = np.repeat(np.arange(M), len(j_rows))

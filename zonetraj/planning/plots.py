@@ -35,10 +35,12 @@ def shade_zone(ax: Axes, zone: Zone, bounds: np.ndarray, i: int, j: int, referen
 
 
 def plan_figure(plan: Plan, bounds: np.ndarray, zone: Zone | None = None) -> Figure:
-    """The figure: q(t) and τ(t) over the dense samples, and the path on the (qᵢ, qⱼ) map with the
-    zone (exact membership, other joints at their mean along the path) shaded; ``bounds`` (n, 2)."""
-    figure = Figure(figsize=(15, 4.5), layout="constrained")
-    ax_q, ax_tau, ax_map = figure.subplots(1, 3)
+    """The figure: q(t) and τ(t) over the dense samples, and (with two joints or more) the path on
+    the (qᵢ, qⱼ) map with the zone (exact membership, other joints at their mean along the path)
+    shaded; ``bounds`` (n, 2)."""
+    mapped = plan.path.shape[1] >= 2
+    figure = Figure(figsize=(15 if mapped else 10, 4.5), layout="constrained")
+    ax_q, ax_tau, *ax_map = figure.subplots(1, 3 if mapped else 2)
     d = plan.dense
     for j, name in enumerate(plan.joint_names):
         ax_q.plot(d.t, d.q[:, j], label=name)
@@ -49,15 +51,21 @@ def plan_figure(plan: Plan, bounds: np.ndarray, zone: Zone | None = None) -> Fig
     for axis in (ax_q, ax_tau):
         axis.legend(fontsize=8)
         axis.grid(alpha=0.3)
-    i, j = map_joints(zone, plan.path)
-    if zone is not None:
-        shade_zone(ax_map, zone, bounds, i, j, plan.path.mean(axis=0))
-    ax_map.plot(plan.path[:, i], plan.path[:, j], color="C3", label=f"{plan.mode} path")
-    ax_map.plot(*plan.start[[i, j]], "o", color="k", label="start")
-    ax_map.plot(*plan.goal[[i, j]], "s", color="k", label="goal")
-    ax_map.set(xlim=bounds[i], ylim=bounds[j], xlabel=plan.joint_names[i], ylabel=plan.joint_names[j],
-               title="path over the zone (green)" if zone is not None else "path")
-    ax_map.legend(fontsize=8, loc="upper right")
+    if mapped:
+        _draw_map(ax_map[0], plan, bounds, zone)
     figure.suptitle(f"{plan.robot_name}: {plan.mode} / {plan.objective}, T = {plan.duration_s:.3g} s, "
                     f"J = {plan.objective_value:.4g}, energy {plan.energy_J:.4g} J")
     return figure
+
+
+def _draw_map(ax: Axes, plan: Plan, bounds: np.ndarray, zone: Zone | None) -> None:
+    """The path on the (qᵢ, qⱼ) map of :func:`map_joints`, over the zone when there is one."""
+    i, j = map_joints(zone, plan.path)
+    if zone is not None:
+        shade_zone(ax, zone, bounds, i, j, plan.path.mean(axis=0))
+    ax.plot(plan.path[:, i], plan.path[:, j], color="C3", label=f"{plan.mode} path")
+    ax.plot(*plan.start[[i, j]], "o", color="k", label="start")
+    ax.plot(*plan.goal[[i, j]], "s", color="k", label="goal")
+    ax.set(xlim=bounds[i], ylim=bounds[j], xlabel=plan.joint_names[i], ylabel=plan.joint_names[j],
+           title="path over the zone (green)" if zone is not None else "path")
+    ax.legend(fontsize=8, loc="upper right")

@@ -32,6 +32,16 @@ def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = No
                                         "solver_status": plan.solver_status})
 
 
+def hold_law(robot: Robot, q: np.ndarray, duration_s: float, timing: Timing, limits: Limits,
+             zone: ZoneLike | None = None, dt: float = 1e-3) -> MotionLaw:
+    """The configuration q (n,) held for ``duration_s`` (s, rounded up to whole periods dt) with
+    τ = G(q): the law of a plan whose goal is its start, for which a retiming has no path to time."""
+    t, _ = sample_times(duration_s, dt)
+    q = np.tile(np.asarray(q, float), (len(t), 1))
+    return MotionLaw.from_samples(robot, t, q, np.zeros_like(q), np.zeros_like(q), method=timing, limits=limits,
+                                  zone=zone, info={"hold": True, "unrounded_duration": duration_s})
+
+
 def plan_law(robot: Robot, plan: Plan, timing: Timing, limits: Limits | None = None, zone: ZoneLike | None = None,
              dt: float = 1e-3, progress: Callable[[str], None] | None = None,
              ruckig_tolerance: float = DEFAULT_DEVIATION_TOLERANCE) -> MotionLaw:
@@ -40,7 +50,8 @@ def plan_law(robot: Robot, plan: Plan, timing: Timing, limits: Limits | None = N
     ``ruckig_tolerance`` is the largest deviation (rad or m, joint space) a Ruckig law may keep
     from the path. ``limits`` default to the plan's own; ``zone`` (the plan's zone) constrains the interpolated
     path and is recorded in the law only for ``inside`` plans, the only mode that promises it.
-    The law is checked (:meth:`MotionLaw.check`) before it is returned.
+    A plan whose goal is its start gets, from toppra and ruckig, the hold of :func:`hold_law`
+    for the plan's duration. The law is checked (:meth:`MotionLaw.check`) before it is returned.
 
     Raises:
         InputError: unknown ``timing``.
@@ -51,7 +62,9 @@ def plan_law(robot: Robot, plan: Plan, timing: Timing, limits: Limits | None = N
     if limits is None:
         limits = Limits.from_dict(plan.settings["limits"]) if "limits" in plan.settings else Limits.for_robot(robot)
     kept = zone if plan.mode == "inside" else None
-    if timing == "toppra":
+    if timing != "nlp" and np.array_equal(plan.start, plan.goal):  # nothing to retime: hold for the plan's T
+        law = hold_law(robot, plan.start, plan.duration_s, timing, limits, zone=kept, dt=dt)
+    elif timing == "toppra":
         law = toppra_law(robot, plan.path, limits, zone=kept, dt=dt)
     elif timing == "ruckig":
         law = ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, tolerance=ruckig_tolerance, progress=progress)

@@ -24,6 +24,7 @@ from zonetraj._core.pickling import PicklesWithoutCaches
 from zonetraj.errors import ModelError
 from zonetraj.model.builtin import builtin_model_path, builtin_models
 from zonetraj.model.unmodelled import check_modelled
+from zonetraj.model.validation import check_numbers
 
 if TYPE_CHECKING:
     from zonetraj.model.dynamics import Dynamics
@@ -174,9 +175,11 @@ def load_robot(path_or_name: str | Path) -> Robot:
     """Read a serial arm from an MJCF file (or a built-in name: ``"rpr3"``, ``"chain7"``, …).
 
     Raises:
-        ModelError: the file does not parse, or the model is not a serial chain of hinge and
-            slide joints (free or ball joints, branching, no joints); the message names the
-            body or joint at fault.
+        ModelError: the file does not parse, holds a non-finite or out-of-scale number
+            (:mod:`zonetraj.model.validation`), or the model is not a serial chain of hinge and
+            slide joints (free or ball joints, branching, no joints), or has parts the dynamics
+            do not model (:mod:`zonetraj.model.unmodelled`); the message names the body or
+            joint at fault.
     """
     path = resolve_model_path(path_or_name)
     try:
@@ -194,6 +197,7 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
 
     if model.njnt == 0:
         raise ModelError(f"model {path} has no joints: an arm needs at least one hinge or slide joint")
+    check_numbers(model, path)
     types = {int(mujoco.mjtJoint.mjJNT_HINGE): "hinge", int(mujoco.mjtJoint.mjJNT_SLIDE): "slide"}
     for j in range(model.njnt):
         if int(model.jnt_type[j]) not in types:

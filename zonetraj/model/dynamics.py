@@ -37,9 +37,14 @@ from zonetraj.model.passive import (coulomb_friction, linear_passive_expr, smoot
                                     sticking_accelerations)
 from zonetraj.model.robot import Joint, Robot
 
-# Identity testing: an element is taken not to depend on q_s when |∂e/∂q_s|·(range of q_s) stays
-# below this fraction of its matrix's scale at every sample (an analytic function whose partial
-# vanishes at random points of a box is independent of that coordinate with probability 1).
+# Identity testing: an element is taken not to depend on q_s when it does not contain q_s at all
+# (CasADi's sparsity of ∂e/∂q, exact) or when |∂e/∂q_s|·(width of q_s's sample box) stays below
+# this fraction of its matrix's scale at every sample (an analytic function whose partial
+# vanishes at random points of a box is independent of that coordinate everywhere, with
+# probability 1). The sample box is the arm's own scale, not the joint range: hinges over one
+# period about ref (the elements are trigonometric polynomials in hinge angles), slides over
+# ref ± the chain's length. So the decision, and the folded expressions, are the same for any
+# range (a range of ±1e10 m once made a 1e20 scale that swallowed M22 = 4).
 _IDENTITY_TOLERANCE = 1e-10
 _IDENTITY_SAMPLES = 24
 
@@ -186,19 +191,22 @@ class Dynamics:
 
         The trace formulas leave trigonometric identities that CasADi does not simplify
         (sin²q1 + cos²q1 in m11; 1e-17 residues in elements that are zero). Dependence is
-        decided by sampling the gradient over the box (see _IDENTITY_TOLERANCE); independent
+        decided from the expression's structure and by sampling the gradient over the arm-scale
+        box of :meth:`_identity_box` (see _IDENTITY_TOLERANCE); independent
         coordinates are then set to 0, which folds the expression: constants become numbers and
         zero elements become exact, structural zeros.
         """
         flat = ca.vertcat(*[ca.vec(m) for m in matrices])
-        sampler = ca.Function("zt_identity", [self.q], [ca.densify(flat), ca.densify(ca.jacobian(flat, self.q))])
-        bounds = self.robot.bounds
+        jac = ca.jacobian(flat, self.q)
+        contains = np.array(ca.DM(jac.sparsity(), 1)) != 0  # (elements, n): e contains q_s at all
+        sampler = ca.Function("zt_identity", [self.q], [ca.densify(flat), ca.densify(jac)])
+        centre, width = self._identity_box()
         rng = np.random.default_rng(20140101)
-        points = bounds[:, 0] + rng.random((_IDENTITY_SAMPLES, self.n)) * (bounds[:, 1] - bounds[:, 0])
+        points = centre + (rng.random((_IDENTITY_SAMPLES, self.n)) - 0.5) * width
         values, grads = sampler.map(_IDENTITY_SAMPLES)(points.T)
         values = np.asarray(values).reshape(-1, _IDENTITY_SAMPLES)  # (elements, samples)
         grads = np.asarray(grads).reshape(-1, _IDENTITY_SAMPLES, self.n)  # (elements, samples, n)
-        variation = np.abs(grads).max(axis=1) * (bounds[:, 1] - bounds[:, 0])  # (elements, n)
+        variation = np.abs(grads).max(axis=1) * width  # (elements, n)
         folded, start = [], 0
         for m in matrices:
             stop = start + m.numel()
@@ -208,7 +216,8 @@ class Dynamics:
             scale = max(np.abs(values[start:stop]).max(), np.abs(variation[start:stop]).max(), 1e-300)
             elements = []
             for e in range(start, stop):
-                independent = [s for s in range(self.n) if variation[e, s] <= _IDENTITY_TOLERANCE * scale]
+                independent = [s for s in range(self.n)
+                               if not contains[e, s] or variation[e, s] <= _IDENTITY_TOLERANCE * scale]
                 if len(independent) == self.n and np.abs(values[e]).max() <= _IDENTITY_TOLERANCE * scale:
                     elements.append(ca.SX(1, 1))  # structural zero
                     continue
@@ -217,6 +226,15 @@ class Dynamics:
             folded.append(ca.reshape(ca.vertcat(*elements), m.size1(), m.size2()))
             start = stop
         return folded
+
+    def _identity_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """(centre, width), each (n,), of the box the identity test samples: about each joint's
+        ref, 2π wide for a hinge (rad) and twice the chain's length for a slide (m)."""
+        length = sum(np.linalg.norm(link.pos) + np.linalg.norm(link.com) for link in self.robot.links)
+        length += sum(np.linalg.norm(joint.anchor) for joint in self.robot.joints)
+        slide = np.array([joint.type == "slide" for joint in self.robot.joints])
+        width = np.where(slide, 2 * (length or 1.0), 2 * np.pi)
+        return np.array([joint.ref for joint in self.robot.joints]), width
 
     def inverse_expr(self, q: ca.SX | ca.MX, qd: ca.SX | ca.MX, qdd: ca.SX | ca.MX) -> ca.SX | ca.MX:
         """τ (n, 1) as an expression of the given symbols (SX or MX), for use inside an NLP."""

@@ -41,10 +41,11 @@ def test_parts_that_change_the_dynamics_are_refused_by_name(tmp_path, parts, nam
 
 def test_parts_that_leave_free_motion_alone_are_warned_about_by_name(tmp_path, caplog):
     """Colliding geoms (the world's floor against both links: MuJoCo filters parent and child
-    but not the world), an inactive equality and an actuator on a site are warned about on the
-    zonetraj logger, and the arm loads."""
+    but not the world), an inactive equality, a tendon that only measures a length and an
+    actuator on a site are warned about on the zonetraj logger, and the arm loads."""
     path = write(tmp_path, geom="", world='<geom name="floor" type="plane" size="1 1 0.1" pos="0 0 -1"/>',
                  extra='<equality><joint name="latch" joint1="shoulder" joint2="elbow" active="false"/></equality>'
+                       '<tendon><fixed name="gauge"><joint joint="elbow" coef="1"/></fixed></tendon>'
                        '<actuator><motor name="push" site="tip" gear="1 0 0 0 0 0"/></actuator>')
     with caplog.at_level(logging.WARNING, logger="zonetraj"):
         robot = load_robot(path)
@@ -53,6 +54,7 @@ def test_parts_that_leave_free_motion_alone_are_warned_about_by_name(tmp_path, c
     assert "geoms 'floor', 'g1', 'g2' can collide" in text and "replay disables them" in text
     assert "inactive equality constraints 'latch' are ignored" in text
     assert "actuators 'push' do not drive a joint directly" in text
+    assert "tendons 'gauge' exert no force" in text
     assert all(record.name.startswith("zonetraj") for record in caplog.records)
 
 

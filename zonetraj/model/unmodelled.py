@@ -8,7 +8,7 @@ refuses actuator armature and damping on transmissions other than joints and ten
 
 Warned about on the ``zonetraj`` logger — parts that leave free-space motion alone, so the model
 stays usable: geoms that can collide (zonetraj plans no contacts, and replay disables them),
-inactive equality constraints, and actuators without a joint transmission (they set no effort
+inactive equality constraints, tendons that exert no force, and actuators without a joint transmission (they set no effort
 limit and replay leaves their controls at 0).
 """
 
@@ -55,15 +55,7 @@ def _refused(model: mujoco.MjModel) -> list[str]:
             kind = mujoco.mjtEq(model.eq_type[e]).name.removeprefix("mjEQ_").lower()
             problems.append(f"equality constraint {_name(model, obj.mjOBJ_EQUALITY, e)!r} ({kind}) couples the "
                             "motion, which zonetraj's dynamics do not model: remove it, or give it active=\"false\"")
-    for t in range(model.ntendon):
-        actions = [what for what, acts in (
-            ("stiffness", model.tendon_stiffness[t] != 0 or np.any(model.tendon_stiffnesspoly[t])),
-            ("damping", model.tendon_damping[t] != 0 or np.any(model.tendon_dampingpoly[t])),
-            ("frictionloss", model.tendon_frictionloss[t] != 0), ("armature", model.tendon_armature[t] != 0),
-            ("a range", model.tendon_limited[t]),
-            ("an actuator", np.any((model.actuator_trntype == int(mujoco.mjtTrn.mjTRN_TENDON))
-                                   & (model.actuator_trnid[:, 0] == t))))
-            if acts]
+    for t, actions in _tendon_actions(model).items():
         if actions:
             problems.append(f"tendon {_name(model, obj.mjOBJ_TENDON, t)!r} has {' and '.join(actions)}, which "
                             "zonetraj's dynamics do not model: remove the tendon (or those attributes)")
@@ -86,6 +78,17 @@ def _refused(model: mujoco.MjModel) -> list[str]:
     return problems
 
 
+def _tendon_actions(model: mujoco.MjModel) -> dict[int, list[str]]:
+    """Per tendon, what it has that would act on the arm (empty: it only measures a length)."""
+    driven = model.actuator_trnid[model.actuator_trntype == int(mujoco.mjtTrn.mjTRN_TENDON), 0]
+    return {t: [what for what, acts in (
+        ("stiffness", model.tendon_stiffness[t] != 0 or np.any(model.tendon_stiffnesspoly[t])),
+        ("damping", model.tendon_damping[t] != 0 or np.any(model.tendon_dampingpoly[t])),
+        ("frictionloss", model.tendon_frictionloss[t] != 0), ("armature", model.tendon_armature[t] != 0),
+        ("a range", model.tendon_limited[t]), ("an actuator", np.any(driven == t))) if acts]
+        for t in range(model.ntendon)}
+
+
 def _ignored(model: mujoco.MjModel) -> list[str]:
     obj = mujoco.mjtObj
     warnings = []
@@ -98,6 +101,10 @@ def _ignored(model: mujoco.MjModel) -> list[str]:
     if inactive:
         warnings.append(f"inactive equality constraints {_listing(inactive)} are ignored (zonetraj never activates "
                         "them)")
+    inert = [_name(model, obj.mjOBJ_TENDON, t) for t, actions in _tendon_actions(model).items() if not actions]
+    if inert:
+        warnings.append(f"tendons {_listing(inert)} exert no force (no stiffness, damping, friction, range or "
+                        "actuator) and are ignored")
     joint_trn, tendon_trn = int(mujoco.mjtTrn.mjTRN_JOINT), int(mujoco.mjtTrn.mjTRN_TENDON)
     other = [_name(model, obj.mjOBJ_ACTUATOR, a) for a in range(model.nu)
              if int(model.actuator_trntype[a]) not in (joint_trn, tendon_trn)]

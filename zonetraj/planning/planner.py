@@ -40,8 +40,7 @@ from zonetraj.planning.objectives import Objective
 from zonetraj.planning.options import (MODES, NEEDS_DURATION, ZONE_MODES, Mode, ObjectiveName, ObjectiveOptions,
                                        Representation, SolverOptions, TranscriptionOptions, ZoneModeOptions)
 from zonetraj.planning.result import Motion, Plan, TimeLaw
-from zonetraj.planning.zone_modes import ZoneConstraint
-from zonetraj.zones.placement import project_into_zone
+from zonetraj.planning.zone_modes import ZoneConstraint, inside_endpoints
 from zonetraj.zones.zone import Zone
 
 # Violations (fractions of each constraint's scale, see _checks) accepted at the collocation
@@ -134,24 +133,7 @@ def _zone_constraint(robot: Robot, zone: Zone | None, mode: Mode, start: np.ndar
         raise InputError(f"mode {mode!r} needs a zone: pass zone= (zonetraj.load_zone('DIR/zone.json')) "
                          "or use mode 'free' or 'naive'")
     if mode == "inside":
-        margin = options.margin
-        endpoints = {"start": start, "goal": goal}
-        shallow = {name: q for name, q in endpoints.items() if float(zone.g(q)) > -margin}
-        if shallow and not options.project_endpoints:
-            described = "; ".join(f"{name} {np.round(q, 6).tolist()}: g = {float(zone.g(q)):.4g}, "
-                                  f"{float(zone.distance_outside(q)):.4g} outside it" for name, q in shallow.items())
-            raise InputError(f"not inside the zone (with margin {margin:g}): {described}; move the endpoint(s) into "
-                             "the zone or pass ZoneModeOptions(project_endpoints=True) (--project-endpoints) to use "
-                             "the nearest zone point")
-        for name, q in shallow.items():
-            endpoints[name] = projected = project_into_zone(robot, zone, q, margin)
-            notes.append(f"{name} projected into the zone: {np.round(q, 6).tolist()} -> "
-                         f"{np.round(projected, 6).tolist()}")
-        start, goal = endpoints["start"], endpoints["goal"]
-        if zone.part(start) != zone.part(goal):
-            raise InputError(f"start {np.round(start, 6).tolist()} and goal {np.round(goal, 6).tolist()} lie in "
-                             "different connected parts of the zone, so no motion can stay inside it: choose "
-                             "endpoints in one part (see the zone figure), raise alpha, or use mode 'free'")
+        start, goal = inside_endpoints(robot, zone, start, goal, options, notes)
     return ZoneConstraint.of(zone, mode, options, start, goal), start, goal
 
 

@@ -3,7 +3,11 @@
 The zone's g (:meth:`zonetraj.zones.Zone.g`) is ≤ 0 inside. At each time fraction f = t/T the
 constraint is lower(f) ≤ g(q(t)) ≤ upper(f):
 
-- ``inside``: upper = −margin, lower = −∞ — the whole motion stays in the zone.
+- ``inside``: upper = −margin, lower = −∞ — the whole motion stays in the zone. Its endpoints
+  are placed by :func:`inside_endpoints`: every endpoint the zone contains is accepted; one in
+  the boundary layer (contained, but g > −margin, so no motion from it can be certified inside)
+  is moved to the nearest point with g ≤ −2·margin (by at most 5 % of each joint's range) and
+  the move is noted.
 - ``outside``: the motion is pushed through the complement of the zone. Start and goal may lie
   in the zone, so the complement cannot be required at the ends; instead g must rise out of
   the zone no slower than a linear ramp. With m = margin + the zone's band (g exceeds the exact
@@ -27,12 +31,78 @@ constraint is lower(f) ≤ g(q(t)) ≤ upper(f):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
-from zonetraj.errors import InputError
+from zonetraj.errors import InputError, SolverError
+from zonetraj.model.robot import Robot
 from zonetraj.planning.options import ZONE_MODES, Mode, ZoneModeOptions
+from zonetraj.zones.placement import project_into_zone
 from zonetraj.zones.zone import Zone
+
+EndpointPlace = Literal["inside", "boundary", "outside"]
+# How far a boundary-layer endpoint may move, per joint, as a fraction of its range: the layer
+# is thin (score within band + margin of α), so the certified point is near.
+BOUNDARY_REACH = 0.05
+
+
+def endpoint_place(zone: Zone, q: np.ndarray, margin: float) -> EndpointPlace:
+    """Where an ``inside`` endpoint q (n,) lies: ``"inside"`` when g(q) ≤ −margin (usable as it
+    is; g ≤ 0 implies ``zone.contains``), ``"boundary"`` when the zone contains q but
+    g(q) > −margin (its score is within band + margin of α), ``"outside"`` when it does not."""
+    if not zone.contains(q):
+        return "outside"
+    return "inside" if float(zone.g(q)) <= -margin else "boundary"
+
+
+def inside_endpoints(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, options: ZoneModeOptions,
+                     notes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """The (start, goal) of an ``inside`` motion, each (n,), placed by :func:`endpoint_place`.
+
+    ``"inside"`` endpoints are kept; ``"boundary"`` ones are moved to the nearest point with
+    g ≤ −2·margin within BOUNDARY_REACH of each joint's range, and ``"outside"`` ones when
+    ``options.project_endpoints`` to the nearest such point in the box
+    (:func:`zonetraj.zones.project_into_zone`); each move is appended to ``notes``.
+
+    Raises:
+        InputError: an endpoint outside the zone (without ``project_endpoints``), a boundary
+            endpoint with no such point near it, or endpoints in different connected parts.
+    """
+    margin = options.margin
+    endpoints = {"start": np.asarray(start, dtype=float), "goal": np.asarray(goal, dtype=float)}
+    places = {name: endpoint_place(zone, q, margin) for name, q in endpoints.items()}
+    outside = {name: q for name, q in endpoints.items() if places[name] == "outside"}
+    if outside and not options.project_endpoints:
+        described = "; ".join(f"{name} {np.round(q, 6).tolist()}: g = {float(zone.g(q)):.4g}, "
+                              f"{float(zone.distance_outside(q)):.4g} outside it" for name, q in outside.items())
+        raise InputError(f"not inside the zone (score above alpha): {described}; move the endpoint(s) into the zone or pass "
+                         "ZoneModeOptions(project_endpoints=True) (--project-endpoints) to use the nearest zone point")
+    for name, q in endpoints.items():
+        if places[name] == "inside":
+            continue
+        reach = BOUNDARY_REACH if places[name] == "boundary" else None
+        try:
+            moved = project_into_zone(robot, zone, q, margin, reach)
+        except SolverError as exc:
+            if places[name] == "outside":
+                raise
+            raise InputError(f"{name} {np.round(q, 6).tolist()} lies on the zone's edge (g = {float(zone.g(q)):.4g} "
+                             f"> -{margin:g}) and no point with g <= {-2 * margin:g} is within {BOUNDARY_REACH:g} of "
+                             f"each joint's range of it ({exc.status}): move it deeper into the zone or lower the "
+                             "margin") from exc
+        step = float(np.linalg.norm((moved - q) / (robot.bounds[:, 1] - robot.bounds[:, 0])))
+        source = ("outside it" if places[name] == "outside" else
+                  f"its boundary layer (g = {float(zone.g(q)):.4g} > -{margin:g})")
+        notes.append(f"{name} projected into the zone from {source} by {step:.3g} (range-normalized): "
+                     f"{np.round(q, 6).tolist()} -> {np.round(moved, 6).tolist()}")
+        endpoints[name] = moved
+    start, goal = endpoints["start"], endpoints["goal"]
+    if zone.part(start) != zone.part(goal):
+        raise InputError(f"start {np.round(start, 6).tolist()} and goal {np.round(goal, 6).tolist()} lie in "
+                         "different connected parts of the zone, so no motion can stay inside it: choose "
+                         "endpoints in one part (see the zone figure), raise alpha, or use mode 'free'")
+    return start, goal
 
 
 @dataclass(frozen=True)

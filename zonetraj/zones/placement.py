@@ -15,18 +15,24 @@ from zonetraj.model.robot import Robot
 from zonetraj.zones.zone import Zone
 
 
-def project_into_zone(robot: Robot, zone: Zone, q: np.ndarray, margin: float) -> np.ndarray:
+def project_into_zone(robot: Robot, zone: Zone, q: np.ndarray, margin: float,
+                      reach: float | None = None) -> np.ndarray:
     """The configuration (n,) nearest to ``q`` (n,) with g ≤ −2·margin inside the joint box.
 
     Distance is measured in range-normalized coordinates, Σᵢ ((pᵢ − qᵢ)/rangeᵢ)², so metres and
-    radians weigh alike; solved by IPOPT from q itself (deterministic).
+    radians weigh alike; solved by IPOPT from q itself (deterministic). With ``reach``, each
+    joint moves at most that fraction of its range: the nearest point of a nonconvex zone may
+    otherwise be passed over for a farther one.
 
     Raises:
         SolverError: IPOPT found no such point (the zone may be empty near q); with its status.
     """
+    q = np.asarray(q, dtype=float)
     lo, hi = robot.bounds.T
+    if reach is not None:
+        lo, hi = np.maximum(lo, q - reach * (hi - lo)), np.minimum(hi, q + reach * (hi - lo))
     p = ca.SX.sym("p", robot.n)
-    width = ca.DM(hi - lo)
+    width = ca.DM(np.diff(robot.bounds, axis=1).ravel())
     problem = {"x": p, "f": ca.sumsqr((p - ca.DM(q)) / width), "g": zone.g_expr(p)}
     solver = ca.nlpsol("zt_projection", "ipopt", problem,
                        {"print_time": False, "ipopt": {"sb": "yes", "print_level": 0, "tol": 1e-10}})

@@ -17,6 +17,11 @@ sharpness β (over-estimating them by at most ln(m)/β for m elements). So
 g ≤ 0 implies q is in the zone, and g and the exact membership agree wherever the score is not
 within ``band`` below α. g is in units of the normalized modulus.
 
+Membership has one criterion, the exact score ≤ α: ``contains``, ``distance_outside`` (score − α
+above 0), the grid mask and the samples all use it. g is only the planner's certificate: a motion
+with g ≤ 0 throughout is inside; endpoints in the boundary layer −margin < g with score ≤ α are
+inside but cannot carry that certificate, and the planner moves them (planning/zone_modes.py).
+
 The zone is held as one of two representations of the same set: a boolean ``grid`` mask over
 the zone's joints (when the grid fits in memory), or a ``samples`` set (Sobol points with their
 membership, for long arms). Both derive from the exact score; g and ``contains`` need neither.
@@ -87,7 +92,8 @@ class ZoneLike(Protocol):
         """Membership of q (n,) → bool or (N, n) → (N,) bool."""
 
     def distance_outside(self, q: np.ndarray) -> float | np.ndarray:
-        """0 inside, else how far outside (the zone's own units), for q (n,) or (N, n)."""
+        """0 exactly where ``contains`` is True, else how far outside (the zone's own units), for
+        q (n,) or (N, n)."""
 
 
 class Zone(PicklesWithoutCaches):
@@ -163,6 +169,13 @@ class Zone(PicklesWithoutCaches):
         """Exact membership, score(q) ≤ α: bool for q (n,), (N,) bool array for q (N, n)."""
         inside = np.asarray(self.score(q)) <= self.alpha
         return bool(inside) if inside.ndim == 0 else inside
+
+    def distance_outside(self, q: np.ndarray) -> float | np.ndarray:
+        """max(score(q) − α, 0): how far the combined normalized modulus lies above the level,
+        for q (n,) → float or (N, n) → (N,). 0 exactly where ``contains`` is True (the same
+        comparison), positive exactly where it is False."""
+        d = np.maximum(np.asarray(self.score(q)) - self.alpha, 0.0)
+        return float(d) if np.ndim(d) == 0 else d
 
     def contains_path(self, path: np.ndarray) -> bool:
         """True when every configuration of a sampled path (N, n) lies inside."""
@@ -250,10 +263,6 @@ class Zone(PicklesWithoutCaches):
         value = self._numeric_g(self._check(q))[0]
         return float(value[0]) if np.ndim(q) == 1 else value.reshape(-1)
 
-    def distance_outside(self, q: np.ndarray) -> float | np.ndarray:
-        """max(g(q), 0): 0 inside, else how far outside in normalized-modulus units."""
-        d = np.maximum(self.g(q), 0.0)
-        return float(d) if np.ndim(d) == 0 else d
 
     def _check(self, q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=float)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import logging
+
 import pytest
 
 from zonetraj.errors import ModelError
@@ -65,3 +67,13 @@ def test_bad_number_is_refused_by_name(tmp_path, changes, named):
     message = str(caught.value)
     assert named in message and "give " in message, message
     assert "\n" not in message
+
+
+def test_mujocos_own_warnings_go_to_the_log_not_to_a_file(tmp_path, monkeypatch, caplog):
+    """MuJoCo warns about a NaN while parsing; by default it would write MUJOCO_LOG.TXT into
+    the working directory."""
+    monkeypatch.chdir(tmp_path)
+    with caplog.at_level(logging.WARNING, logger="zonetraj"), pytest.raises(ModelError):
+        load_robot(write_arm(tmp_path, pos="nan 0 0"))
+    assert "MuJoCo: XML contains a 'NaN'" in caplog.text
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()

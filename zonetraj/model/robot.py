@@ -11,8 +11,11 @@ torques in N·m; the configuration q is the vector of MuJoCo's ``qpos`` for the 
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
+import logging
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
@@ -28,6 +31,8 @@ from zonetraj.model.validation import check_numbers
 
 if TYPE_CHECKING:
     from zonetraj.model.dynamics import Dynamics
+
+_log = logging.getLogger(__name__)
 
 JointType = Literal["hinge", "slide"]
 
@@ -183,11 +188,24 @@ def load_robot(path_or_name: str | Path) -> Robot:
     """
     path = resolve_model_path(path_or_name)
     try:
-        model = mujoco.MjModel.from_xml_path(str(path))
+        with _mujoco_warnings_logged(path):
+            model = mujoco.MjModel.from_xml_path(str(path))
     except ValueError as exc:
         detail = " ".join(str(exc).split())
         raise ModelError(f"cannot read model {path}: {detail}") from exc
     return robot_from_mjmodel(model, path)
+
+
+@contextlib.contextmanager
+def _mujoco_warnings_logged(path: Path) -> Iterator[None]:
+    """Route MuJoCo's warnings to the ``zonetraj`` logger while the block runs: by default
+    MuJoCo prints them and appends them to MUJOCO_LOG.TXT in the working directory."""
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(lambda text: _log.warning("model %s: MuJoCo: %s", path.name, text))
+    try:
+        yield
+    finally:
+        mujoco.set_mju_user_warning(previous)
 
 
 def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:

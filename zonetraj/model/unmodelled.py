@@ -8,8 +8,8 @@ refuses actuator armature and damping on transmissions other than joints and ten
 
 Warned about on the ``zonetraj`` logger — parts that leave free-space motion alone, so the model
 stays usable: geoms that can collide (zonetraj plans no contacts, and replay disables them),
-inactive equality constraints, tendons that exert no force, and actuators without a joint transmission (they set no effort
-limit and replay leaves their controls at 0).
+inactive equality constraints, tendons that exert no force, and actuators without a joint
+transmission (they set no effort limit and replay leaves their controls at 0).
 """
 
 from __future__ import annotations

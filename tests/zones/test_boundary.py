@@ -61,22 +61,29 @@ def test_every_contained_endpoint_is_placed_inside_or_on_the_boundary_layer(rpr3
     assert (places == "boundary").sum() >= 200  # the edge points contained, and a layer of the sample
 
 
-def test_the_planners_check_accepts_contained_edge_points(rpr3, rpr3_zone, near_edge):
-    """Points the zone contains but g does not certify are moved to g ≤ −2·margin (IPOPT's
-    tolerance: to the inside of g ≤ −margin) and noted;
-    points it does not contain are refused."""
+def test_the_planners_check_accepts_every_contained_point(rpr3, rpr3_zone, near_edge):
+    """Of the edge points and the first 2,000 of the sample: each point the zone contains is
+    accepted — kept when g certifies it, else moved by at most BOUNDARY_REACH of each range to
+    g ≤ −2·margin (to IPOPT's tolerance; g ≤ −margin is what the planner needs) and noted —
+    and each point it does not contain is refused."""
     margin = OPTIONS.margin
-    edge = boundary_points(rpr3, rpr3_zone, 12, seed=8)
-    contained, outside = edge[:12], edge[12:]
-    assert rpr3_zone.contains(contained).all() and np.all(rpr3_zone.g(contained) > -margin)
-    for q in contained:
+    points = near_edge[:2400]
+    inside = rpr3_zone.contains(points)
+    reach = BOUNDARY_REACH * (rpr3.bounds[:, 1] - rpr3.bounds[:, 0])
+    moved = 0
+    for q in points[inside]:
         notes: list[str] = []
         start, goal = inside_endpoints(rpr3, rpr3_zone, q, DEEP, OPTIONS, notes)
-        assert rpr3_zone.contains(start) and endpoint_place(rpr3_zone, start, margin) == "inside"
-        assert np.all(np.abs(start - q) <= BOUNDARY_REACH * (rpr3.bounds[:, 1] - rpr3.bounds[:, 0]) + 1e-12)
+        assert endpoint_place(rpr3_zone, start, margin) == "inside" and rpr3_zone.contains(start)
+        assert np.all(np.abs(start - q) <= reach + 1e-12)
         np.testing.assert_array_equal(goal, DEEP)
-        assert len(notes) == 1 and notes[0].startswith("start projected into the zone from its boundary layer")
-    for q in outside[:3]:
+        if float(rpr3_zone.g(q)) > -margin:
+            assert len(notes) == 1 and notes[0].startswith("start projected into the zone from its boundary layer")
+            moved += 1
+        else:
+            assert notes == [] and np.array_equal(start, q)
+    assert moved >= 200
+    for q in points[~inside][::50]:
         with pytest.raises(InputError, match=r"not inside the zone \(score above alpha\): start"):
             inside_endpoints(rpr3, rpr3_zone, q, DEEP, OPTIONS, [])
 

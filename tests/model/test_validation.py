@@ -25,11 +25,14 @@ ARM = """<mujoco model="arm2">
       </body>
     </body>
   </worldbody>
+  <actuator>
+    <motor name="drive" joint="j1" gear="{gear}" forcerange="{forcerange}"/>
+  </actuator>
 </mujoco>
 """
 GOOD = {"gravity": "0 0 -9.81", "pos": "0 0 0", "quat": "1 0 0 0", "axis": "0 0 1", "hinge_range": "-3 3",
         "damping": "0.1", "ipos": "0 0 0.5", "mass": "2", "inertia": "0.2 0.2 0.01", "slide_range": "-0.5 0.5",
-        "armature": "0.01", "stiffness": "0", "frictionloss": "0"}
+        "armature": "0.01", "stiffness": "0", "frictionloss": "0", "gear": "2", "forcerange": "-10 10"}
 
 
 def write_arm(tmp_path, **changes) -> str:
@@ -41,6 +44,7 @@ def write_arm(tmp_path, **changes) -> str:
 def test_the_good_arm_loads(tmp_path):
     robot = load_robot(write_arm(tmp_path))
     assert robot.joint_names == ["j1", "j2"] and robot.links[0].mass == 2
+    assert robot.effort_limits[0] == 20
 
 
 @pytest.mark.parametrize(("changes", "named"), [
@@ -60,6 +64,8 @@ def test_the_good_arm_loads(tmp_path):
     ({"armature": "1e300"}, "joint 'j2' armature [1e+300] kg is out of scale"),
     ({"stiffness": "nan"}, "joint 'j2' stiffness [nan] N/m is not finite"),
     ({"frictionloss": "1e30"}, "joint 'j2' frictionloss [1e+30] N is out of scale"),
+    ({"gear": "nan"}, "actuator 'drive' gear [nan, 0, 0, 0, 0, 0] is not finite"),
+    ({"forcerange": "-inf inf"}, "actuator 'drive' forcerange [-inf, inf] is not finite"),
 ], ids=lambda value: "-".join(f"{k}={v}" for k, v in value.items()) if isinstance(value, dict) else None)
 def test_bad_number_is_refused_by_name(tmp_path, changes, named):
     with pytest.raises(ModelError) as caught:

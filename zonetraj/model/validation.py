@@ -12,7 +12,8 @@ of many orders of magnitude, not unusual designs:
   |x| ≤ 1e6 m or rad — a double still resolves 1.2e-10 there, finer than every tolerance
   zonetraj applies (1e-6 on joint ranges, IPOPT's 1e-8);
 - masses ≤ 1e6 kg (a thousand tonnes), inertias and armatures ≤ 1e18 kg·m² (that mass at
-  1e6 m), damping, stiffness and friction loss ≤ 1e18 in their units;
+  1e6 m), damping, stiffness and friction loss, and actuators' gear, gain, force and control
+  ranges ≤ 1e18 in their units;
 - gravity |g| ≤ 1e3 m/s² (a hundred times Earth's).
 """
 
@@ -28,7 +29,7 @@ from zonetraj.errors import ModelError
 
 POSITION_MAX = 1e6  # m or rad
 MASS_MAX_KG = 1e6
-INERTIA_MAX = MASS_MAX_KG * POSITION_MAX**2  # kg·m²; also the bound of armature, damping, stiffness, friction
+INERTIA_MAX = MASS_MAX_KG * POSITION_MAX**2  # kg·m²; also the bound of the passive and actuator coefficients
 GRAVITY_MAX_M_S2 = 1e3
 
 
@@ -85,4 +86,15 @@ def _problems(model: mujoco.MjModel) -> Iterator[str]:
                    "frictionloss=")]
         if model.jnt_limited[j]:
             fields.insert(2, ("range", model.jnt_range[j], unit, POSITION_MAX, 'a finite range="lo hi"'))
+        yield from filter(None, (_problem(owner, *field) for field in fields))
+    for a in range(model.nu):
+        owner = f"actuator {mujoco.mj_id2name(model, obj.mjOBJ_ACTUATOR, a) or f'actuator#{a}'!r}"
+        fields = [("gear", model.actuator_gear[a], "", INERTIA_MAX, "gear="),
+                  ("gain", model.actuator_gainprm[a, 0], "", INERTIA_MAX, "gain= (or kp=, kv=)")]
+        if model.actuator_forcelimited[a]:
+            fields.append(("forcerange", model.actuator_forcerange[a], "", INERTIA_MAX,
+                           'forcerange="lo hi" (or forcelimited="false" for no limit)'))
+        if model.actuator_ctrllimited[a]:
+            fields.append(("ctrlrange", model.actuator_ctrlrange[a], "", INERTIA_MAX,
+                           'ctrlrange="lo hi" (or ctrllimited="false")'))
         yield from filter(None, (_problem(owner, *field) for field in fields))

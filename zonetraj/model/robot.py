@@ -11,8 +11,11 @@ torques in N·m; the configuration q is the vector of MuJoCo's ``qpos`` for the 
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
+import logging
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
@@ -24,9 +27,12 @@ from zonetraj._core.pickling import PicklesWithoutCaches
 from zonetraj.errors import ModelError
 from zonetraj.model.builtin import builtin_model_path, builtin_models
 from zonetraj.model.unmodelled import check_modelled
+from zonetraj.model.validation import check_numbers
 
 if TYPE_CHECKING:
     from zonetraj.model.dynamics import Dynamics
+
+_log = logging.getLogger(__name__)
 
 JointType = Literal["hinge", "slide"]
 
@@ -174,17 +180,32 @@ def load_robot(path_or_name: str | Path) -> Robot:
     """Read a serial arm from an MJCF file (or a built-in name: ``"rpr3"``, ``"chain7"``, …).
 
     Raises:
-        ModelError: the file does not parse, or the model is not a serial chain of hinge and
-            slide joints (free or ball joints, branching, no joints); the message names the
-            body or joint at fault.
+        ModelError: the file does not parse, holds a non-finite or out-of-scale number
+            (:mod:`zonetraj.model.validation`), or the model is not a serial chain of hinge and
+            slide joints (free or ball joints, branching, no joints), or has parts the dynamics
+            do not model (:mod:`zonetraj.model.unmodelled`); the message names the body or
+            joint at fault.
     """
     path = resolve_model_path(path_or_name)
     try:
-        model = mujoco.MjModel.from_xml_path(str(path))
+        with _mujoco_warnings_logged(path):
+            model = mujoco.MjModel.from_xml_path(str(path))
     except ValueError as exc:
         detail = " ".join(str(exc).split())
         raise ModelError(f"cannot read model {path}: {detail}") from exc
     return robot_from_mjmodel(model, path)
+
+
+@contextlib.contextmanager
+def _mujoco_warnings_logged(path: Path) -> Iterator[None]:
+    """Route MuJoCo's warnings to the ``zonetraj`` logger while the block runs: by default
+    MuJoCo prints them and appends them to MUJOCO_LOG.TXT in the working directory."""
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(lambda text: _log.warning("model %s: MuJoCo: %s", path.name, text))
+    try:
+        yield
+    finally:
+        mujoco.set_mju_user_warning(previous)
 
 
 def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
@@ -194,6 +215,7 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
 
     if model.njnt == 0:
         raise ModelError(f"model {path} has no joints: an arm needs at least one hinge or slide joint")
+    check_numbers(model, path)
     types = {int(mujoco.mjtJoint.mjJNT_HINGE): "hinge", int(mujoco.mjtJoint.mjJNT_SLIDE): "slide"}
     for j in range(model.njnt):
         if int(model.jnt_type[j]) not in types:

@@ -25,10 +25,12 @@ import functools
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import mechanical_energy_J
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
+from zonetraj.planning._arguments import check_plan_arguments
 from zonetraj.planning._bspline_nlp import DEGREE
 from zonetraj.planning._bspline_starts import STRAIGHT_LINE, solve_bspline
 from zonetraj.planning._checks import at_limit, most_violated, violations
@@ -37,7 +39,7 @@ from zonetraj.planning._nlp import FREE_TIME_BOUNDS_S, NLPProblem, NLPSolution, 
 from zonetraj.planning.bspline import BSplineMotion
 from zonetraj.planning.hermite_simpson import Knots
 from zonetraj.planning.objectives import Objective
-from zonetraj.planning.options import (MODES, NEEDS_DURATION, ZONE_MODES, Mode, ObjectiveName, ObjectiveOptions,
+from zonetraj.planning.options import (NEEDS_DURATION, ZONE_MODES, Mode, ObjectiveName, ObjectiveOptions,
                                        Representation, SolverOptions, TranscriptionOptions, ZoneModeOptions)
 from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint
@@ -60,11 +62,7 @@ LINE_SAMPLES = 501
 
 
 def _configuration(robot: Robot, value, what: str) -> np.ndarray:
-    q = np.asarray(value, dtype=float)
-    if q.shape != (robot.n,):
-        raise InputError(f"{what} must have {robot.n} values ({', '.join(robot.joint_names)}), got shape {q.shape}")
-    if not np.all(np.isfinite(q)):
-        raise InputError(f"{what} {q} contains NaN or inf: give finite joint values")
+    q = checks.vector(value, what, robot.n, robot.joint_names)
     lo, hi = robot.bounds.T
     outside = [f"{name} = {v:.6g} not in [{a:.6g}, {b:.6g}]"
                for name, v, a, b in zip(robot.joint_names, q, lo, hi) if not a - 1e-9 <= v <= b + 1e-9]
@@ -179,19 +177,20 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
         solver: options passed on to IPOPT, and the B-spline's starts.
 
     Raises:
-        InputError: bad configurations (wrong length, NaN, outside the joint box), options, or
-            endpoints outside the zone in ``inside`` mode.
+        InputError: an argument of the wrong type or shape (naming it: a path where a Zone is
+            expected, a string for a number, …), bad configurations (wrong length, NaN, outside
+            the joint box), options, or endpoints outside the zone in ``inside`` mode.
         SolverError: IPOPT did not converge, the result breaks a constraint beyond tolerance, or
             the naive motion breaks a limit; with IPOPT's ``status``, its ``iterations`` and the
             most ``violated`` constraint group (also in the message).
     """
-    if mode not in MODES:
-        raise InputError(f"mode {mode!r} is not one of {', '.join(MODES)}")
+    check_plan_arguments(robot, zone, mode, objective, limits, guess, objective_options, zone_options, transcription,
+                         solver)
+    if duration_s is not None:
+        duration_s = checks.duration(duration_s)
     if mode == "line" and transcription.representation != "bspline":
         raise InputError("mode 'line' holds the B-spline's control points on the straight segment: use "
                          "representation 'bspline' (the default)")
-    if duration_s is not None and not (np.isfinite(duration_s) and duration_s > 0):
-        raise InputError(f"duration {duration_s} s must be a positive finite number (or None for a free final time)")
     representation, dense_per_interval = transcription.representation, transcription.dense_per_interval
     intervals = transcription.intervals or default_intervals(representation)
     limits = limits if limits is not None else Limits.for_robot(robot)

@@ -48,10 +48,10 @@ def test_user_errors_exit_2_with_one_line(tmp_path, capsys, args, message):
 def test_missing_model_and_unknown_combination_exit_2(tmp_path, capsys):
     assert main(["analyze", str(tmp_path / "none.xml"), "--out", str(tmp_path)]) == 2
     assert "not found" in capsys.readouterr().err
-    with pytest.raises(SystemExit) as exit_info:  # argparse rejects the choice itself
-        main(["analyze", "rpr3", "--combine", "mean", "--out", str(tmp_path)])
-    assert exit_info.value.code == 2
-    assert "invalid choice: 'mean'" in capsys.readouterr().err
+    assert main(["analyze", "rpr3", "--combine", "mean", "--out", str(tmp_path)]) == 2  # argparse's check
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("zonetraj: error: zonetraj analyze: argument --combine: invalid "
+                                                   "choice: 'mean'")
 
 
 @pytest.mark.parametrize("combine, tries", [

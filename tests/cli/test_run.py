@@ -166,9 +166,9 @@ def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(stud
 
 @pytest.mark.parametrize("argv, message", [
     (["--start", "1,2"], "--start has 2 values but rpr3 has 3 joints"),
-    (["--pairs", "0"], "--pairs 0: give at least 1 pair"),
+    (["--pairs", "0"], "argument --pairs: 0 must be an integer ≥ 1"),
     (["--pairs", "3", "--pairs-file", "x.csv"], "choose the pairs one way"),
-    (["--seed", "-1"], "--seed -1: give a seed ≥ 0"),
+    (["--seed", "-1"], "argument --seed: -1 must be an integer ≥ 0"),
     (["--seed", "3", "--start", "1,0,0"], "choose the pairs one way"),
     (["--pairs-file", "does-not-exist.csv"], "pairs file does-not-exist.csv: cannot read it"),
 ])

@@ -128,6 +128,7 @@ def output_folder(path: str | Path, what: str, marker: str) -> Iterator[Path]:
     ``path`` is absent, never a mix of old and new files.
     """
     path = check_output_folder(path, what, marker)
+    created = [parent for parent in path.parents if not parent.exists()]
     path.parent.mkdir(parents=True, exist_ok=True)
     _remove_leftovers(path)
     staging = _temporary_sibling(path)
@@ -141,8 +142,12 @@ def output_folder(path: str | Path, what: str, marker: str) -> Iterator[Path]:
             shutil.rmtree(retired)
         else:
             staging.rename(path)
-    finally:
+    except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
+        for parent in created:  # innermost first: a failed command leaves no empty folders behind
+            with contextlib.suppress(OSError):
+                parent.rmdir()
+        raise
 
 
 def png_bytes(fig: Figure) -> bytes:

@@ -1,32 +1,53 @@
 """The ``zonetraj`` command: one subcommand per module of this package (``run``, ``info``,
-``make-model``, ``analyze``, ``plan``, ``check``, ``replay``), each with ``register(subparsers)`` that adds
-its parser and sets ``handler`` to a function ``(args) -> int``.
+``make-model``, ``analyze``, ``plan``, ``check``, ``replay``), each with ``configure(parser)`` that
+adds its arguments and sets ``handler`` to a function ``(args) -> int``.
 
-User errors (:class:`ZonetrajError`) print one line and exit with status 2; nothing else is
-caught, so bugs keep their traceback.
+Only the module of the command being run is imported (it imports its pipeline stages), so
+``zonetraj --help`` and argument errors do not wait for MuJoCo, CasADi, TOPPRA or matplotlib.
+User errors (:class:`ZonetrajError`, argparse's included) print one line and exit with status
+2; nothing else is caught, so bugs keep their traceback.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib
 import logging
 import sys
 from collections.abc import Iterator
 
-from zonetraj.cli import analyze, check, info, make_model, plan, replay, run
+from zonetraj.cli.args import Parser, join_negative_values
 from zonetraj.errors import ZonetrajError
 
-COMMANDS = [run, info, make_model, analyze, plan, check, replay]
+# command → its one-line help (the module is zonetraj.cli.<command with _ for ->).
+COMMANDS = {
+    "run": "the study on an arm: zone, start/goal pairs planned in every mode, timed, replayed in MuJoCo, and the "
+           "report (default arm: rpr3)",
+    "info": "print the arm's model summary and M, S, K, G at a configuration",
+    "make-model": "write the paper's RPR arm with other parameters as MJCF",
+    "analyze": "find the extrema of the elements of M, S, K and the zone they mark",
+    "plan": "plan a rest-to-rest motion inside (or outside) the zone",
+    "check": "validate a motion law (law.csv + law.json) against the arm, its limits and a zone",
+    "replay": "replay a motion law in MuJoCo: its inverse dynamics at every sample, or a simulation that tracks it",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``zonetraj`` parser with every subcommand."""
-    parser = argparse.ArgumentParser(prog="zonetraj", description="motion laws for manipulators, planned inside the "
-                                     "zones of their inertia parameters (Krakhmalev & Petreshin 2014)")
+def _command_in(argv: list[str]) -> str | None:
+    """The subcommand ``argv`` names (its first word that is not an option), if any."""
+    return next((arg for arg in argv if not arg.startswith("-")), None)
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``zonetraj`` parser; ``command``'s subparser has its arguments (its module imported),
+    the others only their help line. Default: every subparser complete."""
+    parser = Parser(prog="zonetraj", description="motion laws for manipulators, planned inside the zones of their "
+                                                 "inertia parameters (Krakhmalev & Petreshin 2014)")
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for command in COMMANDS:
-        command.register(subparsers)
+    for name, help_line in COMMANDS.items():
+        subparser = subparsers.add_parser(name, help=help_line, description=help_line)
+        if command is None or name == command:
+            importlib.import_module(f"zonetraj.cli.{name.replace('-', '_')}").configure(subparser)
     return parser
 
 
@@ -46,12 +67,18 @@ def _library_notices_on_stderr() -> Iterator[None]:
         logger.setLevel(level)
 
 
+def _run(argv: list[str]) -> int:
+    argv = join_negative_values(argv)
+    command = _command_in(argv)
+    args = build_parser(command if command in COMMANDS else "").parse_args(argv)
+    with _library_notices_on_stderr():
+        return args.handler(args) or 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line ``argv`` (default: the process's); returns the exit status."""
-    args = build_parser().parse_args(argv)
-    with _library_notices_on_stderr():
-        try:
-            return args.handler(args) or 0
-        except ZonetrajError as exc:
-            print(f"zonetraj: error: {exc}", file=sys.stderr)
-            return 2
+    try:
+        return _run(sys.argv[1:] if argv is None else list(argv))
+    except ZonetrajError as exc:
+        print(f"zonetraj: error: {exc}", file=sys.stderr)
+        return 2

@@ -7,7 +7,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from zonetraj._core.files import save_png
+from zonetraj._core.files import output_folder, save_png
+from zonetraj.cli.args import finite_float
 from zonetraj.errors import InputError
 from zonetraj.model import load_robot
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, ZoneAnalysis, analyze
@@ -19,10 +20,10 @@ SMALLER_ALPHA_FACTOR = 0.1
 SCORE_EXAMPLE_ALPHA = 0.3
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("analyze", help="find the extrema of the elements of M, S, K and the zone they mark")
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The arguments of this command."""
     parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
-    parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA,
+    parser.add_argument("--alpha", type=finite_float, default=DEFAULT_ALPHA,
                         help=f"zone level in (0, 1]: normalized modulus counted as near the minimum "
                              f"(default {DEFAULT_ALPHA})")
     parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
@@ -41,8 +42,8 @@ def parse_weights(text: str) -> dict[str, float]:
     for item in filter(None, text.replace(" ", "").split(",")):
         name, sep, value = item.partition("=")
         try:
-            weights[name] = float(value)
-        except ValueError:
+            weights[name] = finite_float(value)
+        except argparse.ArgumentTypeError:
             sep = ""
         if not sep or not name:
             raise InputError(f"--weights item {item!r} is not NAME=NUMBER (e.g. m11=2,s21=1)")
@@ -73,12 +74,13 @@ def handle(args: argparse.Namespace) -> int:
     robot = load_robot(args.model)
     weights = parse_weights(args.weights) if args.weights else None
     progress = lambda message: print(f"analyze: {message}", file=sys.stderr, flush=True)
-    analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, weights=weights,
-                       progress=progress)
-    analysis.to_json(args.out / "zone.json")
-    if not args.no_figures:
-        progress("figures")
-        write_figures(analysis, args.out / "figures")
+    with output_folder(args.out, "--out", "zone.json") as out:
+        analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, weights=weights,
+                           progress=progress)
+        analysis.to_json(out / "zone.json")
+        if not args.no_figures:
+            progress("figures")
+            write_figures(analysis, out / "figures")
     print(summary(analysis))
     print(f"wrote {args.out / 'zone.json'}" + ("" if args.no_figures else f" and {args.out / 'figures'}/"))
     return 0

@@ -1,19 +1,54 @@
-"""Argument parsing shared by the subcommands."""
+"""Argument parsing shared by the subcommands: argparse types that refuse bad values while
+parsing (before any work), the vectors of joint values, and the parser whose errors are one line.
+
+This module imports no pipeline stage at module level, so ``zonetraj --help`` stays fast.
+"""
 
 from __future__ import annotations
 
 import argparse
+import re
 from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn
 
 import numpy as np
 
+from zonetraj._core.checks import MAX_DURATION_S
 from zonetraj.errors import InputError
-from zonetraj.model import Robot
-from zonetraj.planning import TranscriptionOptions
+
+if TYPE_CHECKING:
+    from zonetraj.model import Robot
+    from zonetraj.planning import TranscriptionOptions
+
+# A value that starts like a negative number ("-0.5,0", "-1e-3"): argparse would take it for an
+# option unless it is joined to the option before it.
+_NEGATIVE_VALUE = re.compile(r"^-(\d|\.\d)")
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are InputErrors, printed as one line by ``main`` (argparse's
+    own prints the usage, several lines)."""
+
+    def error(self, message: str) -> NoReturn:
+        raise InputError(f"{self.prog}: {message} (see `{self.prog} --help`)")
+
+
+def join_negative_values(argv: list[str]) -> list[str]:
+    """``argv`` with every value that starts like a negative number joined to the option before
+    it (``--start -0.5,0`` → ``--start=-0.5,0``), so argparse reads it as that option's value."""
+    joined: list[str] = []
+    for arg in argv:
+        previous = joined[-1] if joined else ""
+        if (_NEGATIVE_VALUE.match(arg) and previous.startswith("--") and "=" not in previous
+                and previous != "--"):
+            joined[-1] = f"{previous}={arg}"
+        else:
+            joined.append(arg)
+    return joined
 
 
 def parse_vector(text: str, what: str) -> np.ndarray:
-    """'0.1,0.2,0.3' → array; InputError naming ``what`` if it is not a list of finite numbers."""
+    """'0.1,0.2,0.3' → array (k,); InputError naming ``what`` if it is not a list of finite numbers."""
     try:
         values = np.array([float(v) for v in text.replace(" ", "").split(",") if v != ""])
     except ValueError:
@@ -23,24 +58,66 @@ def parse_vector(text: str, what: str) -> np.ndarray:
     return values
 
 
-def parse_configuration(text: str, robot: Robot, what: str = "configuration") -> np.ndarray:
-    """A configuration of ``robot`` from 'q1,…,qn', checked for length (not for range)."""
+def parse_configuration(text: str, robot: Robot, what: str = "configuration", *,
+                        within_range: bool = True) -> np.ndarray:
+    """A configuration (n,) of ``robot`` from 'q1,…,qn' (rad or m), checked for length and, with
+    ``within_range``, for the joint ranges."""
     q = parse_vector(text, what)
     if q.size != robot.n:
         raise InputError(f"{what} has {q.size} values but {robot.name} has {robot.n} joints "
                          f"({', '.join(robot.joint_names)})")
+    if within_range:
+        outside = [f"{name} = {v:g} not in [{lo:g}, {hi:g}]"
+                   for name, v, (lo, hi) in zip(robot.joint_names, q, robot.bounds) if not lo <= v <= hi]
+        if outside:
+            raise InputError(f"{what} is outside the joint box: {'; '.join(outside)}; give values within the ranges "
+                             f"(`zonetraj info {robot.name}` lists them)")
     return q
 
 
-def positive_float(text: str) -> float:
-    """argparse type: a positive finite number."""
+def _number(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (np.isfinite(value) and value > 0):
+    if not np.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text} must be a finite number")
+    return value
+
+
+def finite_float(text: str) -> float:
+    """argparse type: a finite number."""
+    return _number(text)
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a positive finite number."""
+    value = _number(text)
+    if value <= 0:
         raise argparse.ArgumentTypeError(f"{text} must be a positive number")
     return value
+
+
+def duration(text: str) -> float:
+    """argparse type: a duration in s, positive and at most MAX_DURATION_S."""
+    value = positive_float(text)
+    if value > MAX_DURATION_S:
+        raise argparse.ArgumentTypeError(f"{text} s is longer than {MAX_DURATION_S:g} s: give a shorter duration")
+    return value
+
+
+def integer_from(minimum: int):
+    """argparse type: an integer ≥ ``minimum``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{text} must be an integer ≥ {minimum}")
+        return value
+    parse.__name__ = f"integer ≥ {minimum}"
+    return parse
 
 
 def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
@@ -58,13 +135,15 @@ def add_transcription(parser: argparse.ArgumentParser) -> None:
 
     parser.add_argument("--representation", choices=REPRESENTATIONS, default="bspline",
                         help="the planner's motion: bspline (default) or hermite_simpson")
-    parser.add_argument("--intervals", type=int,
+    parser.add_argument("--intervals", type=integer_from(2),
                         help="the motion's intervals: B-spline knot spans (default 80) or "
                              "Hermite-Simpson intervals N (default 50)")
 
 
 def transcription_of(args: argparse.Namespace) -> TranscriptionOptions:
     """The TranscriptionOptions of --representation and --intervals."""
+    from zonetraj.planning import TranscriptionOptions
+
     return TranscriptionOptions(representation=args.representation, intervals=args.intervals)
 
 

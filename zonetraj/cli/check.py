@@ -10,16 +10,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from zonetraj._core.files import save_png
+from zonetraj._core.files import check_output_file, save_png
 from zonetraj.cli.args import add_law_arguments
 from zonetraj.laws import load_law
 from zonetraj.model import Limits, load_robot
 from zonetraj.zones import load_zone
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("check", help="validate a motion law (law.csv + law.json) against the arm, "
-                                                 "its limits and a zone")
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The arguments of this command."""
     add_law_arguments(parser)
     parser.add_argument("--zone", type=Path, help="zone.json from `zonetraj analyze`: check every sample is inside")
     parser.add_argument("--plot", type=Path, help="also draw the law (q, q̇, q̈, τ with limits) to this PNG")
@@ -27,11 +26,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
+    if args.plot is not None:
+        check_output_file(args.plot, "--plot")
     robot = load_robot(args.model)
     law = load_law(args.law, args.meta)
-    zone = None
-    if args.zone is not None:
-        zone = load_zone(args.zone)
+    zone = load_zone(args.zone) if args.zone is not None else None
     limits = law.limits if law.limits is not None else Limits.for_robot(robot)
     report = law.check(robot, limits, zone)
     print(f"{law.method} law, {law.n} joints, {law.t.size} samples, duration {law.duration:.4f} s, "

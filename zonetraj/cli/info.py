@@ -10,8 +10,8 @@ from zonetraj.cli.args import parse_configuration
 from zonetraj.model import Robot, load_robot
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("info", help="print the arm's model summary and M, S, K, G at a configuration")
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The arguments of this command."""
     parser.add_argument("model", nargs="?", default="rpr3", help="MJCF file or built-in name (default: rpr3)")
     parser.add_argument("--q", help="configuration q1,…,qn (default: the middle of the joint ranges)")
     parser.set_defaults(handler=handle)
@@ -35,6 +35,6 @@ def describe(robot: Robot, q: np.ndarray) -> str:
 
 def handle(args: argparse.Namespace) -> int:
     robot = load_robot(args.model)
-    q = parse_configuration(args.q, robot, "--q") if args.q else robot.bounds.mean(axis=1)
+    q = parse_configuration(args.q, robot, "--q", within_range=False) if args.q else robot.bounds.mean(axis=1)
     print(describe(robot, q))
     return 0

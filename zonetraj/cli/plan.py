@@ -6,22 +6,26 @@ DIR/plan.json, DIR/path.csv and DIR/plan.png. Endpoints may instead be tool posi
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, parse_configuration, parse_vector,
-                               transcription_of)
+from zonetraj._core.files import check_output_folder, output_folder, write_atomically
+from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, duration, finite_float, parse_configuration,
+                               parse_vector, transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS, plan_law
 from zonetraj.model import Limits, Robot, load_robot, solve_ik
 from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, ZoneModeOptions, plan
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 
+PLAN_FILE = "plan.json"  # what marks a folder as an earlier plan's output, which a plan may replace
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("plan", help="plan a rest-to-rest motion inside (or outside) the zone")
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The arguments of this command."""
     parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
     parser.add_argument("--zone", type=Path, help="zone.json from `zonetraj analyze` (needed for inside/outside)")
     parser.add_argument("--start", help="start configuration q1,…,qn (rad or m)")
@@ -32,10 +36,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--mode", choices=MODES, default="inside", help="zone mode (default inside)")
     parser.add_argument("--objective", choices=OBJECTIVES, default="energy", help="objective (default energy)")
     timing = parser.add_mutually_exclusive_group()
-    timing.add_argument("--duration", type=float, help="final time T, s")
+    timing.add_argument("--duration", type=duration, help="final time T, s")
     timing.add_argument("--free-time", action="store_true", help="optimize the final time")
     add_transcription(parser)
-    parser.add_argument("--energy-weight", type=float, default=ObjectiveOptions.energy_weight,
+    parser.add_argument("--energy-weight", type=finite_float, default=ObjectiveOptions.energy_weight,
                         help="w of time_energy: T + w·E (s/J)")
     parser.add_argument("--project-endpoints", action="store_true",
                         help="inside mode: move endpoints outside the zone to the nearest zone point")
@@ -80,7 +84,9 @@ def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
 def handle(args: argparse.Namespace) -> int:
     from zonetraj.study.outputs import write_law, write_plan  # matplotlib only when drawing
 
+    # Every argument, file and --out is checked before the solve, so bad input writes nothing.
     robot = load_robot(args.model)
+    check_output_folder(args.out, "--out", PLAN_FILE)
     zone = None
     if args.zone:
         analysis = load_zone_analysis(args.zone)
@@ -91,25 +97,30 @@ def handle(args: argparse.Namespace) -> int:
         zone = analysis.zone
     if args.duration is None and not args.free_time:
         raise InputError("give --duration T (s) or --free-time")
+    limits = _limits(args, robot)
     start = _endpoint(args, robot, "start", zone)
     goal = _endpoint(args, robot, "goal", zone)
     transcription = transcription_of(args)
     print(f"plan: {args.mode} / {args.objective}, {transcription.representation} …", file=sys.stderr, flush=True)
-    result = plan(robot, start, goal, zone=zone, mode=args.mode, objective=args.objective,
-                  duration_s=None if args.free_time else args.duration, limits=_limits(args, robot),
-                  objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
-                  zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
-                  transcription=transcription)
-    written = write_plan(result, robot, zone, args.out)
-    if args.timing:
-        progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)
-        law = plan_law(robot, result, args.timing, zone=zone, progress=progress, ruckig_tolerance=args.ruckig_tolerance)
-        written += write_law(law, robot, args.out)
-        print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
+    with output_folder(args.out, "--out", PLAN_FILE) as out:
+        result = plan(robot, start, goal, zone=zone, mode=args.mode, objective=args.objective,
+                      duration_s=None if args.free_time else args.duration, limits=limits,
+                      objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
+                      zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
+                      transcription=transcription)
+        written = write_plan(result, robot, zone, out)
+        if args.timing:
+            progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)
+            law = plan_law(robot, result, args.timing, zone=zone, progress=progress,
+                           ruckig_tolerance=args.ruckig_tolerance)
+            written += write_law(law, robot, out)
+            print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
+        # The wall time apart from plan.json, so identical runs give identical plans.
+        written.append(write_atomically(out / "timings.json", json.dumps({"solve_s": result.wall_time_s}) + "\n"))
     for note in result.notes:
         print(f"plan: {note}", file=sys.stderr)
     print(f"{result.mode} / {result.objective}: T = {result.duration_s:.4g} s, objective {result.objective_value:.6g}, "
           f"energy {result.energy_J:.6g} J, {result.solver_status} in {result.iterations} iterations "
           f"({result.wall_time_s:.3g} s), max violation {result.max_violation:.2g}")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print("wrote " + ", ".join(str(args.out / path.relative_to(out)) for path in written))
     return 0

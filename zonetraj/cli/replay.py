@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from zonetraj._core.files import output_folder
 from zonetraj.cli.args import add_law_arguments, parse_vector, positive_float
 from zonetraj.errors import InputError
 from zonetraj.laws import load_law
@@ -24,9 +25,8 @@ from zonetraj.replay.outputs import write_replay
 from zonetraj.zones import load_zone
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("replay", help="replay a motion law in MuJoCo: its inverse dynamics at every "
-                                                  "sample, or a simulation that tracks it")
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The arguments of this command."""
     add_law_arguments(parser)
     parser.add_argument("--mode", choices=REPLAY_MODES, default="inverse",
                         help="inverse: mj_inverse at every sample; track: mj_step under feed-forward + feedback "
@@ -83,25 +83,28 @@ def summary(result: ReplaySeries) -> list[str]:
 
 
 def handle(args: argparse.Namespace) -> int:
+    # Every argument, file and --out is checked before the replay, so bad input writes nothing.
     robot = load_robot(args.model)
     law = load_law(args.law, args.meta)
     zone = load_zone(args.zone) if args.zone is not None else None
     if zone is not None and zone.n != robot.n:
         raise InputError(f"{args.zone} is the zone of an arm with {zone.n} joints, {robot.name} has {robot.n}: "
                          f"give {robot.name}'s zone.json")
+    gains = _gains(args, robot)
     if law.model_hash != robot.model_hash:
         print(f"note: the law was made for model {law.model_hash[:12]}, replayed on {robot.name} "
               f"({robot.model_hash[:12]})")
-    if args.mode == "inverse":
-        result = inverse_replay(robot, law, zone)
-        failures = result.failures(args.torque_rtol)
-    else:
-        result = track_replay(robot, law, _gains(args, robot), timestep_s=args.timestep, zone=zone)
-        failures = result.failures(args.track_tol)
-    print(f"{args.mode} replay of the {law.method} law ({law.n} joints, {law.t.size} samples, "
-          f"{law.duration:.4f} s) on {robot.name} in MuJoCo")
-    print("\n".join(summary(result)))
-    paths = write_replay(result, args.out, extra={"law": str(args.law), "failures": failures})
-    print(f"wrote {', '.join(str(p) for p in paths)}")
+    with output_folder(args.out, "--out", "replay.json") as out:
+        if args.mode == "inverse":
+            result = inverse_replay(robot, law, zone)
+            failures = result.failures(args.torque_rtol)
+        else:
+            result = track_replay(robot, law, gains, timestep_s=args.timestep, zone=zone)
+            failures = result.failures(args.track_tol)
+        print(f"{args.mode} replay of the {law.method} law ({law.n} joints, {law.t.size} samples, "
+              f"{law.duration:.4f} s) on {robot.name} in MuJoCo")
+        print("\n".join(summary(result)))
+        paths = write_replay(result, out, extra={"law": str(args.law), "failures": failures})
+    print(f"wrote {', '.join(str(args.out / path.relative_to(out)) for path in paths)}")
     print("\n".join(failures) if failures else "replay within its tolerances")
     return 1 if failures else 0

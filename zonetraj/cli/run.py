@@ -23,37 +23,38 @@ from collections.abc import Callable
 from pathlib import Path
 
 from zonetraj._core.clock import StageClock
-from zonetraj._core.files import write_atomically
+from zonetraj._core.files import output_folder, write_atomically
 from zonetraj.cli.analyze import summary, write_figures
-from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, parse_configuration, positive_float,
-                               transcription_of)
+from zonetraj.cli.args import (add_ruckig_tolerance, add_transcription, duration, finite_float, integer_from,
+                               parse_configuration, transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot, load_robot
-from zonetraj.planning import MODES
+from zonetraj.planning import MODES, TranscriptionOptions
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs, run_study, summarize, verdicts
 from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source, pair_names
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, Zone, analyze
 
+STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser("run", help="the study on an arm: zone, start/goal pairs planned in every mode, "
-                                               "timed, replayed in MuJoCo, and the report (default arm: rpr3)")
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The arguments of this command."""
     parser.add_argument("model", nargs="?", default="rpr3", help="MJCF file or built-in name (default: rpr3)")
     parser.add_argument("--out", type=Path, default=Path("zonetraj-run"), help="output directory (default: zonetraj-run)")
-    parser.add_argument("--pairs", type=int, help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS})")
-    parser.add_argument("--seed", type=int, help=f"the seed the pairs are drawn from (default {DEFAULT_SEED})")
+    parser.add_argument("--pairs", type=integer_from(1), help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS})")
+    parser.add_argument("--seed", type=integer_from(0), help=f"the seed the pairs are drawn from (default {DEFAULT_SEED})")
     parser.add_argument("--pairs-file", type=Path, help="a CSV of pairs instead: columns start,goal (optionally "
                                                         'pair), each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
     parser.add_argument("--start", help="one pair instead: its start q1,…,qn (default: 25%% of each range, moved "
                                         "into the zone)")
     parser.add_argument("--goal", help="one pair instead: its goal q1,…,qn (default: 75%% of each range, moved into "
                                        "the zone)")
-    parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA, help=f"zone level (default {DEFAULT_ALPHA})")
+    parser.add_argument("--alpha", type=finite_float, default=DEFAULT_ALPHA, help=f"zone level (default {DEFAULT_ALPHA})")
     parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
                         help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
     parser.add_argument("--grid", type=int, default=DEFAULT_GRID, help=f"zone grid points per joint (default {DEFAULT_GRID})")
-    parser.add_argument("--duration", type=positive_float,
+    parser.add_argument("--duration", type=duration,
                         help="one duration T for every pair, s (default: each pair's own, 2× its straight line's "
                              "shortest feasible T)")
     add_transcription(parser)
@@ -91,15 +92,25 @@ def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tup
                           default_goal if goal is None else goal)], "given by --start or --goal, the other the default")
         return given
     count = DEFAULT_PAIRS if args.pairs is None else args.pairs
-    if count < 1:
-        raise InputError(f"--pairs {count}: give at least 1 pair")
     seed = DEFAULT_SEED if args.seed is None else args.seed
-    if seed < 0:
-        raise InputError(f"--seed {seed}: give a seed ≥ 0")
     return lambda zone: (draw_pairs(robot, zone, count, seed), drawn_source(seed))
 
 
 def handle(args: argparse.Namespace) -> int:
+    # Everything the options name is checked before the analysis, so bad input writes nothing.
+    robot = load_robot(args.model)
+    choose_pairs = pairs_option(args, robot)
+    transcription = transcription_of(args)
+    with output_folder(args.out, "--out", STUDY_FILE) as out:
+        status = _study(args, robot, choose_pairs, transcription, out)
+    print(f"wrote {args.out}/: report.html, report.md, metrics.csv, pairs.csv, study.json, timings.json, pairs/, "
+          "zone.json, figures/")
+    return status
+
+
+def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone], tuple[list[Pair], str]],
+           transcription: TranscriptionOptions, out: Path) -> int:
+    """The study of ``args`` written into the folder ``out``; its exit status."""
     from tqdm import tqdm
 
     from zonetraj.study.outputs import write_study  # matplotlib only when drawing
@@ -109,14 +120,11 @@ def handle(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
     clock = StageClock()
-    robot = load_robot(args.model)
-    choose_pairs = pairs_option(args, robot)
-    transcription = transcription_of(args)
     with clock.stage("analysis"):
         analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, progress=say)
-        analysis.to_json(args.out / "zone.json")
+        analysis.to_json(out / "zone.json")
         say("zone figures")
-        write_figures(analysis, args.out / "figures")
+        write_figures(analysis, out / "figures")
         print(summary(analysis))
         pairs, source = choose_pairs(analysis.zone)
     timings = tuple(dict.fromkeys(("nlp", args.timing)))
@@ -131,14 +139,12 @@ def handle(args: argparse.Namespace) -> int:
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, duration_s=args.duration, timings=timings,
                           transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance,
                           clock=clock)
-    write_study(study, args.out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
+    write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")
     wall = time.perf_counter() - started
-    write_atomically(args.out / "timings.json", json.dumps({"stages_s": clock.seconds, "total_s": wall}, indent=1)
+    write_atomically(out / "timings.json", json.dumps({"stages_s": clock.seconds, "total_s": wall}, indent=1)
                      + "\n")
     print("wall time by stage: " + ", ".join(f"{name} {seconds:.1f} s" for name, seconds in clock.seconds.items())
           + f"; total {wall:.1f} s", file=sys.stderr)
-    print(f"wrote {args.out}/: report.html, report.md, metrics.csv, pairs.csv, study.json, timings.json, pairs/, "
-          "zone.json, figures/")
     return 1 if study.failures else 0

@@ -99,14 +99,15 @@ class Plan:
         return self.dense.q
 
     def to_dict(self) -> dict:
-        """JSON-ready form (every field above; arrays as nested lists)."""
+        """JSON-ready form (every field above but ``wall_time_s``, so identical plans give identical
+        files; arrays as nested lists)."""
         return {
             "robot": self.robot_name, "model_hash": self.model_hash, "joint_names": self.joint_names,
             "mode": self.mode, "objective": self.objective,
             "start": self.start.tolist(), "goal": self.goal.tolist(),
             "duration_s": self.duration_s, "intervals": self.motion.intervals,
             "objective_value": self.objective_value, "energy_J": self.energy_J,
-            "solver": {"status": self.solver_status, "iterations": self.iterations, "wall_time_s": self.wall_time_s,
+            "solver": {"status": self.solver_status, "iterations": self.iterations,
                        "representation": self.representation, "start_from": self.start_from},
             "max_violation": self.max_violation, "violations": self.violations,
             "dense_violations": self.dense_violations, "zone_time_fraction": self.zone_time_fraction,

@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -19,78 +20,134 @@ from zonetraj.model.limits import Limits
 def load_law(path: str | Path, sidecar: str | Path | None = None) -> MotionLaw:
     """Read a law written by :meth:`MotionLaw.to_csv` (sidecar default: same name, ``.json``).
 
+    The CSV is UTF-8 (a byte-order mark and CRLF line ends are fine), parsed by numpy's C reader
+    straight into one float array, so memory stays close to the array's size (N·(1+4n)·8 bytes).
+
     Raises:
-        InputError: a file is missing or malformed; CSV problems (missing columns, a value that
-            is not a finite number, t not increasing) name the line.
+        InputError: a file is missing or malformed, naming the file; CSV problems (missing
+            columns, a value that is not a finite number, t not increasing, bytes that are not
+            UTF-8) name the line.
     """
     path = Path(path)
     if not path.is_file():
         raise InputError(f"law file {path} not found")
     sidecar = Path(sidecar) if sidecar is not None else path.with_suffix(".json")
     meta = _read_sidecar(sidecar)
-    table = _read_table(path, int(meta["joints"]))
-    n = int(meta["joints"])
-    if table.shape[0] != int(meta["samples"]):
+    n = meta["joints"]
+    table = _read_table(path, n)
+    if table.shape[0] != meta["samples"]:
         raise InputError(f"{path} has {table.shape[0]} samples but {sidecar} says {meta['samples']}: "
                          "the two files are not from the same law; write them again together")
     blocks = [table[:, 1 + i * n: 1 + (i + 1) * n] for i in range(4)]
-    limits = Limits.from_dict(meta["limits"]) if meta.get("limits") else None
     return MotionLaw(t=table[:, 0], q=blocks[0], qd=blocks[1], qdd=blocks[2], tau=blocks[3], method=meta["method"],
-                     model_hash=meta["model_hash"], limits=limits, zone=meta.get("zone"), info=meta.get("info", {}))
+                     model_hash=meta["model_hash"], limits=meta["limits"], zone=meta.get("zone"),
+                     info=meta.get("info", {}))
+
+
+# The sidecar's required fields: their type and, for counts, the least value.
+_SIDECAR_FIELDS = {"method": (str, None), "model_hash": (str, None), "joints": (int, 1), "samples": (int, 0)}
 
 
 def _read_sidecar(sidecar: Path) -> dict[str, Any]:
+    """The sidecar's fields, checked for type; ``limits`` as :class:`Limits` or None."""
     if not sidecar.is_file():
         raise InputError(f"sidecar {sidecar} not found: a law.csv needs its law.json beside it (give --meta PATH "
                          "if it lives elsewhere)")
+    again = "write it with MotionLaw.to_csv or `zonetraj plan`"
     try:
-        meta = json.loads(sidecar.read_text())
+        meta = json.loads(sidecar.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{sidecar} is not UTF-8 text (byte {exc.start}): {again}") from None
     except json.JSONDecodeError as exc:
         raise InputError(f"{sidecar} is not valid JSON (line {exc.lineno}): {exc.msg}") from None
-    missing = [k for k in ("method", "model_hash", "joints", "samples") if k not in meta]
+    if not isinstance(meta, dict):
+        raise InputError(f"{sidecar} holds a JSON {type(meta).__name__}, not a motion-law sidecar object: {again}")
+    missing = [k for k in _SIDECAR_FIELDS if k not in meta]
     if meta.get("format") != "zonetraj-motion-law" or missing:
-        raise InputError(f"{sidecar} is not a zonetraj motion-law sidecar (missing {missing or ['format']}): "
-                         "write it with MotionLaw.to_csv or `zonetraj plan`")
+        raise InputError(f"{sidecar} is not a zonetraj motion-law sidecar (missing {missing or ['format']}): {again}")
+    for key, (kind, least) in _SIDECAR_FIELDS.items():
+        value = meta[key]
+        if not isinstance(value, kind) or isinstance(value, bool) or (least is not None and value < least):
+            need = "a string" if least is None else f"an integer ≥ {least}"
+            raise InputError(f"{sidecar}: {key} is {value!r}, not {need}: {again}")
+    limits = meta.get("limits")
+    if limits:
+        try:
+            meta["limits"] = Limits.from_dict(limits)
+        except (KeyError, TypeError, ValueError, AttributeError, InputError) as exc:
+            what = f"no {exc.args[0]!r}" if isinstance(exc, KeyError) else " ".join(str(exc).split())[:120]
+            raise InputError(f"{sidecar}: limits are malformed ({what}): {again}") from None
+        if any(np.shape(getattr(meta["limits"], kind)) != (meta["joints"],) for kind in ("velocity", "effort")):
+            raise InputError(f"{sidecar}: limits are not one per joint ({meta['joints']}): {again}")
+    else:
+        meta["limits"] = None
     return meta
 
 
 def _read_table(path: Path, n: int) -> np.ndarray:
-    """The CSV's numbers as (N, 1 + 4n), checked line by line."""
+    """The CSV's numbers as (N, 1 + 4n): parsed in one pass by numpy; when anything is wrong,
+    scanned line by line to say where (:func:`_first_problem`)."""
     expected = csv_header(n)
-    rows: list[list[float]] = []
-    with path.open(newline="") as handle:
-        reader = csv.reader(handle)
-        header = next(reader, None)
-        if header is None:
-            raise InputError(f"{path} is empty: expected the header {','.join(expected)}")
-        header = [h.strip() for h in header]
-        if header != expected:
-            missing = [h for h in expected if h not in header]
-            what = f"missing columns {missing}" if missing else f"columns {header}"
-            raise InputError(f"{path} line 1: {what}; expected the header {','.join(expected)}")
-        previous_t = -math.inf
-        for row in reader:
-            line = reader.line_num
-            if not row:
-                continue
-            if len(row) != len(expected):
-                raise InputError(f"{path} line {line}: {len(row)} values, expected {len(expected)} (one per column)")
-            try:
-                values = [float(v) for v in row]
-            except ValueError:
-                raise InputError(f"{path} line {line}: {next(v for v in row if not _is_float(v))!r} is not a number") from None
-            if not all(math.isfinite(v) for v in values):
-                column = expected[next(i for i, v in enumerate(values) if not math.isfinite(v))]
-                raise InputError(f"{path} line {line}: column {column} is {row[expected.index(column)]}, "
-                                 "not a finite number")
-            if values[0] <= previous_t:
-                raise InputError(f"{path} line {line}: t = {values[0]} does not increase (previous t = {previous_t}); "
-                                 "samples must be in time order without repeats")
-            previous_t = values[0]
-            rows.append(values)
-    if len(rows) < 2:
-        raise InputError(f"{path} has {len(rows)} samples: a law needs at least 2")
-    return np.array(rows)
+    try:
+        with path.open(encoding="utf-8-sig", newline=None) as handle:
+            header = [h.strip() for h in next(csv.reader([handle.readline()]), [])]
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)  # "input contained no data": reported below
+                table = np.loadtxt(handle, delimiter=",", dtype=float, ndmin=2)
+    except (ValueError, csv.Error):  # UnicodeDecodeError included
+        table = None
+    if (table is None or header != expected or table.shape[0] < 2 or table.shape[1] != len(expected)
+            or not np.all(np.isfinite(table)) or np.any(np.diff(table[:, 0]) <= 0)):
+        _first_problem(path, expected)
+        # numpy refused a file the line checks accept (a form of number only Python reads)
+        raise InputError(f"{path} is not a motion-law CSV of plain numbers with the header {','.join(expected)}")
+    return table
+
+
+def _first_problem(path: Path, expected: list[str]) -> None:
+    """Raise an InputError for the first line of ``path`` that is not a law's (if any)."""
+    line = 0
+    try:
+        with path.open(encoding="utf-8-sig", newline=None) as handle:
+            reader = csv.reader(handle)
+            header = next(reader, None)
+            if header is None:
+                raise InputError(f"{path} is empty: expected the header {','.join(expected)}")
+            header = [h.strip() for h in header]
+            if header != expected:
+                missing = [h for h in expected if h not in header]
+                what = f"missing columns {missing}" if missing else f"columns {header}"
+                raise InputError(f"{path} line 1: {what}; expected the header {','.join(expected)}")
+            previous_t, samples = -math.inf, 0
+            for row in reader:
+                line = reader.line_num
+                if row:
+                    previous_t = _check_row(path, line, row, expected, previous_t)
+                    samples += 1
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path} after line {line}: byte {exc.object[exc.start:exc.start + 1]!r} is not UTF-8 "
+                         "text; save the CSV as UTF-8") from None
+    except csv.Error as exc:
+        raise InputError(f"{path} line {line + 1}: {exc} (not a text CSV)") from None
+    if samples < 2:
+        raise InputError(f"{path} has {samples} samples: a law needs at least 2")
+
+
+def _check_row(path: Path, line: int, row: list[str], expected: list[str], previous_t: float) -> float:
+    """The row's t after checking its values (InputError naming ``line`` otherwise)."""
+    if len(row) != len(expected):
+        raise InputError(f"{path} line {line}: {len(row)} values, expected {len(expected)} (one per column)")
+    try:
+        values = [float(v) for v in row]
+    except ValueError:
+        raise InputError(f"{path} line {line}: {next(v for v in row if not _is_float(v))!r} is not a number") from None
+    if not all(math.isfinite(v) for v in values):
+        column = next(i for i, v in enumerate(values) if not math.isfinite(v))
+        raise InputError(f"{path} line {line}: column {expected[column]} is {row[column]}, not a finite number")
+    if values[0] <= previous_t:
+        raise InputError(f"{path} line {line}: t = {values[0]} does not increase (previous t = {previous_t}); "
+                         "samples must be in time order without repeats")
+    return values[0]
 
 
 def _is_float(text: str) -> bool:

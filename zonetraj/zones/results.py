@@ -15,7 +15,7 @@ from zonetraj._core.files import write_atomically
 from zonetraj.errors import InputError
 from zonetraj.zones.elements import Element, find_element
 from zonetraj.zones.extrema import ElementExtrema, StationaryPoint
-from zonetraj.zones.zone import DEFAULT_SHARPNESS, DEFAULT_SMOOTHING, Zone, ZoneGrid, ZoneSamples, ZoneTerm
+from zonetraj.zones.zone import COMBINATIONS, DEFAULT_SHARPNESS, DEFAULT_SMOOTHING, Zone, ZoneGrid, ZoneSamples, ZoneTerm
 
 FORMAT = "zonetraj.zone/1"
 _AT_BOUND = 1e-9  # a coordinate this close to a bound (relative to the range) is on it
@@ -124,14 +124,21 @@ class ZoneAnalysis:
 
     @classmethod
     def from_dict(cls, data: dict) -> ZoneAnalysis:
+        """Inverse of :meth:`to_dict`; InputError saying what is missing or malformed."""
+        if not isinstance(data, dict):
+            raise InputError(f"holds a JSON {type(data).__name__}, not the object of a zone file")
         if data.get("format") != FORMAT:
-            raise InputError(f"not a zone file of format {FORMAT!r} (found {data.get('format')!r}): "
-                             "write it again with `zonetraj analyze`")
-        n = len(data["joints"])
-        return cls(robot_name=data["model"]["name"], model_path=data["model"]["path"],
-                   robot_hash=data["model"]["sha256"], joints=data["joints"], grid=data["grid"],
-                   elements=[_element_from_dict(e, n) for e in data["elements"]],
-                   zone=_zone_from_dict(data["zone"], n))
+            raise InputError(f"is not a zone file of format {FORMAT!r} (found {data.get('format')!r})")
+        try:
+            n = len(data["joints"])
+            return cls(robot_name=data["model"]["name"], model_path=data["model"]["path"],
+                       robot_hash=data["model"]["sha256"], joints=data["joints"], grid=data["grid"],
+                       elements=[_element_from_dict(e, n) for e in data["elements"]],
+                       zone=_zone_from_dict(data["zone"], n))
+        except KeyError as exc:
+            raise InputError(f"has no key {exc.args[0]!r}") from None
+        except (TypeError, ValueError, IndexError, AttributeError) as exc:
+            raise InputError(f"has a malformed value ({' '.join(str(exc).split())[:120]})") from None
 
 
 # --- JSON ----------------------------------------------------------------------------------------
@@ -191,25 +198,60 @@ def _zone_to_dict(zone: Zone) -> dict:
 
 
 def _zone_from_dict(d: dict, n: int) -> Zone:
+    joints = d["joints"]
+    if not (isinstance(joints, list) and all(isinstance(j, int) and 0 <= j < n for j in joints)):
+        raise InputError(f"has zone joints {joints!r} that are not joint indices of an arm of {n} joints")
+    if d["combine"] not in COMBINATIONS or not 0 < float(d["alpha"]) <= 1:
+        raise InputError(f"has a zone combine {d['combine']!r} or alpha {d['alpha']!r} that no zone has "
+                         f"({', '.join(COMBINATIONS)}; alpha in (0, 1])")
     grid = samples = None
     if d["representation"] == "grid":
         grid = ZoneGrid([np.array(a, dtype=float) for a in d["axes"]], np.array(d["mask"], dtype=bool))
-    else:
+        shape = tuple(len(a) for a in grid.axes)
+        if len(grid.axes) != len(joints) or grid.mask.shape != shape:
+            raise InputError(f"has a zone mask of shape {grid.mask.shape} where its {len(grid.axes)} axes (of "
+                             f"{len(joints)} zone joints) give {shape}")
+    elif d["representation"] == "samples":
         samples = ZoneSamples(np.array(d["samples"]["points"], dtype=float), np.array(d["samples"]["inside"], bool))
-    return Zone(alpha=d["alpha"], combine=d["combine"], joints=d["joints"], fraction=d["fraction"],
-                terms=[ZoneTerm(**t) for t in d["terms"]], n=n,
-                elements_function=ca.Function.deserialize(d["elements_function"]), grid=grid, samples=samples,
+        if samples.points.shape != (len(samples.inside), len(joints)) or samples.inside.ndim != 1:
+            raise InputError(f"has zone samples with points of shape {samples.points.shape} and inside of shape "
+                             f"{samples.inside.shape}: expected (N, {len(joints)}) and (N,)")
+    else:
+        raise InputError(f"has a zone representation {d['representation']!r}, neither 'grid' nor 'samples'")
+    terms = [ZoneTerm(**t) for t in d["terms"]]
+    try:
+        function = ca.Function.deserialize(d["elements_function"])
+    except RuntimeError:
+        raise InputError("has a zone elements_function that is not a serialized CasADi Function") from None
+    if function.n_in() != 1 or function.size_in(0) != (n, 1) or function.numel_out(0) != len(terms):
+        raise InputError(f"has a zone elements_function that does not map {n} joint values to the {len(terms)} terms")
+    return Zone(alpha=float(d["alpha"]), combine=d["combine"], joints=joints, fraction=d["fraction"], terms=terms,
+                n=n, elements_function=function, grid=grid, samples=samples,
                 sharpness=d.get("sharpness", DEFAULT_SHARPNESS), smoothing=d.get("smoothing", DEFAULT_SMOOTHING))
 
 
 def load_zone_analysis(path: str | Path) -> ZoneAnalysis:
-    """Read a zone.json written by :meth:`ZoneAnalysis.to_json` (InputError if unreadable)."""
+    """Read a zone.json written by :meth:`ZoneAnalysis.to_json`.
+
+    Raises:
+        InputError: the file cannot be read, is not UTF-8 JSON, or is not a whole zone file
+            (the message names the file and what is wrong).
+    """
     path = Path(path)
+    again = "write it again with `zonetraj analyze MODEL --out DIR`"
     try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise InputError(f"cannot read zone file {path}: {exc}; run `zonetraj analyze MODEL --out DIR` first") from exc
-    return ZoneAnalysis.from_dict(data)
+        data = json.loads(path.read_bytes().decode("utf-8"))
+    except OSError as exc:
+        raise InputError(f"cannot read zone file {path}: {exc.strerror}; run `zonetraj analyze MODEL --out DIR` "
+                         "first") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"zone file {path} is not UTF-8 text (byte {exc.start}): {again}") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"zone file {path} is not valid JSON (line {exc.lineno}: {exc.msg}): {again}") from None
+    try:
+        return ZoneAnalysis.from_dict(data)
+    except InputError as exc:
+        raise InputError(f"zone file {path} {exc}: {again}") from None
 
 
 def load_zone(path: str | Path) -> Zone:

@@ -1,0 +1,386 @@
+"""The malformed-input corpus: one parametrized test per input family (command-line arguments,
+zone.json, law CSV, law sidecar, MJCF files, pairs files, Python API arguments). Each case is
+refused with status 2 and one line `zonetraj: error: …` naming the problem, no traceback, and
+nothing written to --out; no case reaches a solve. Hypothesis properties: any bytes given to a
+reader give a value or an InputError, and the argument parsers read back what they are given."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import zonetraj
+from zonetraj.cli import build_parser, main
+from zonetraj.cli.args import join_negative_values, parse_vector
+from zonetraj.errors import InputError
+from zonetraj.laws import MotionLaw, load_law
+from zonetraj.model import Limits, load_robot
+from zonetraj.planning import ObjectiveOptions
+from zonetraj.zones import analyze, load_zone_analysis
+
+START, GOAL = "0.5,0,0.5", "2.5,0,2"
+
+
+@pytest.fixture(scope="module")
+def rpr3():
+    return load_robot("rpr3")
+
+
+@pytest.fixture(scope="module")
+def inputs(rpr3, tmp_path_factory):
+    """A folder with a valid zone.json, law.csv and law.json of rpr3."""
+    folder = tmp_path_factory.mktemp("inputs")
+    analyze(rpr3, grid=21).to_json(folder / "zone.json")
+    t = np.linspace(0.0, 1.0, 21)
+    q = np.outer(3 * t**2 - 2 * t**3, [1.0, 0.1, 0.5])
+    qd, qdd = np.outer(6 * t - 6 * t**2, [1.0, 0.1, 0.5]), np.outer(6 - 12 * t, [1.0, 0.1, 0.5])
+    MotionLaw(t=t, q=q, qd=qd, qdd=qdd, tau=rpr3.dynamics.inverse(q, qd, qdd), method="cubic",
+              model_hash=rpr3.model_hash, limits=Limits.for_robot(rpr3)).to_csv(folder / "law.csv")
+    return folder
+
+
+def refused(argv: list[str], capsys, message: str) -> str:
+    """Run ``argv`` in-process: status 2, one line naming ``message``; returns the line."""
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("zonetraj: error: "), captured.err
+    assert message in lines[0] and "Traceback" not in captured.err, lines[0]
+    return lines[0]
+
+
+def listing(folder) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+# --- command-line arguments ----------------------------------------------------------------
+
+ARGUMENTS = [
+    (["run", "--start", "100,0,0", "--goal", GOAL], "--start is outside the joint box: q1 = 100"),
+    (["run", "--start", "-0.5,0", "--goal", GOAL], "--start has 2 values but rpr3 has 3 joints"),  # read as a value
+    (["run", "--duration", "-1"], "argument --duration: -1 must be a positive number"),
+    (["run", "--duration", "1e300"], "argument --duration: 1e300 s is longer than 10000 s"),
+    (["run", "--duration", "nan"], "argument --duration: nan must be a finite number"),
+    (["run", "--intervals", "0"], "argument --intervals: 0 must be an integer ≥ 2"),
+    (["run", "--pairs", "two"], "argument --pairs: 'two' is not an integer"),
+    (["run", "--alpha", "inf"], "argument --alpha: inf must be a finite number"),
+    (["run", "--timing", "fast"], "argument --timing: invalid choice: 'fast'"),
+    (["run", "--bogus"], "unrecognized arguments: --bogus"),
+    (["fly"], "argument COMMAND: invalid choice: 'fly'"),
+    (["plan", "rpr3", "--start", START, "--goal", GOAL], "give --duration T (s) or --free-time"),
+    (["plan", "rpr3", "--start", START, "--goal", GOAL, "--duration", "2", "--free-time"], "not allowed with"),
+    (["plan", "rpr3", "--start", START, "--goal", "0,-0.2", "--duration", "2"], "--goal has 2 values"),
+    (["plan", "rpr3", "--start", START, "--goal", "0,nan,1", "--duration", "2"], "must be finite numbers"),
+    (["plan", "rpr3", "--start", START, "--goal", GOAL, "--duration", "2", "--effort-limit", "1,2"],
+     "--effort-limit needs 1 or 3 values"),
+    (["plan", "rpr3", "--start", START, "--goal", GOAL, "--duration", "2", "--energy-weight", "inf"],
+     "argument --energy-weight"),
+    (["plan", "rpr3", "--zone", "missing.json", "--start", START, "--goal", GOAL, "--duration", "2"],
+     "cannot read zone file missing.json"),
+    (["plan", "rpr3", "--start", START, "--goal", GOAL, "--duration", "2", "--mode", "sideways"], "invalid choice"),
+    (["analyze", "rpr3", "--weights", "m11=nan", "--combine", "score"], "is not NAME=NUMBER"),
+    (["analyze", "rpr3", "--grid", "many"], "argument --grid: invalid int value"),
+    (["analyze", "rpr3", "--alpha", "0"], "alpha = 0.0 is outside (0, 1]"),
+    (["info", "rpr3", "--q", "1,2"], "--q has 2 values but rpr3 has 3 joints"),
+    (["make-model", "rpr3", "--l3", "inf"], "argument --l3: inf must be a finite number"),
+    (["replay", "rpr3", "missing.csv"], "law file missing.csv not found"),
+    (["replay", "rpr3", "LAW", "--timestep", "0"], "argument --timestep: 0 must be a positive number"),
+    (["replay", "rpr3", "LAW", "--mode", "track", "--kp", "1,2"], "--kp has 2 values"),
+    (["check", "rpr3", "LAW", "--plot", "OUT"], "--plot OUT is a folder"),
+]
+
+
+@pytest.mark.parametrize("argv, message", ARGUMENTS, ids=[" ".join(a) for a, _ in ARGUMENTS])
+def test_bad_arguments_are_refused_before_any_work(inputs, tmp_path, capsys, argv, message):
+    out = tmp_path / "out"
+    argv = [str(inputs / "law.csv") if a == "LAW" else str(out) if a == "OUT" else a for a in argv]
+    if argv[0] == "check":
+        out.mkdir()
+    needs_out = argv[0] in ("run", "plan", "analyze", "make-model", "replay")
+    refused(argv + (["--out", str(out)] if needs_out else []), capsys, message.replace("OUT", str(out)))
+    assert listing(tmp_path) == (["out"] if argv[0] == "check" else [])
+
+
+def _other_files(folder):
+    folder.mkdir()
+    (folder / "notes.txt").write_text("mine")
+
+
+OUTS = [  # (how the --out path is prepared, the refusal)
+    (lambda out: out.write_text("a file"), "is a file: give a folder name"),
+    (_other_files, "is a folder with other files in it (no plan.json)"),
+    (lambda out: out.parent.joinpath("blocker").write_text("x"), "is a file, not a folder"),
+]
+
+
+@pytest.mark.parametrize("prepare, message", OUTS, ids=["a file", "a folder of other files", "under a file"])
+def test_an_out_that_cannot_be_replaced_is_refused_before_the_solve(inputs, tmp_path, capsys, prepare, message):
+    out = tmp_path / "out"
+    prepare(out)
+    target = tmp_path / "blocker" / "out" if message == "is a file, not a folder" else out
+    before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+    refused(["plan", "rpr3", "--zone", str(inputs / "zone.json"), "--start", START, "--goal", GOAL, "--duration",
+             "2", "--out", str(target)], capsys, message)
+    assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == before
+
+
+# --- zone.json -----------------------------------------------------------------------------
+
+def _zone_variants(valid: dict) -> dict[str, bytes]:
+    def edited(edit) -> bytes:
+        data = json.loads(json.dumps(valid))
+        edit(data)
+        return json.dumps(data).encode()
+
+    return {
+        "a list": b"[1, 2, 3]", "a number": b"42", "null": b"null", "empty": b"", "binary": bytes(range(256)),
+        "latin-1": '{"format": "zonetraj.zone/1", "x": "é"}'.encode("latin-1"), "truncated": json.dumps(valid)[:500].encode(),
+        "no format": edited(lambda d: d.pop("format")),
+        "no zone": edited(lambda d: d.pop("zone")),
+        "no mask": edited(lambda d: d["zone"].pop("mask")),
+        "no model sha256": edited(lambda d: d["model"].pop("sha256")),
+        "mask shape": edited(lambda d: d["zone"].update(mask=d["zone"]["mask"][:-1])),
+        "mask of text": edited(lambda d: d["zone"].update(mask="everywhere")),
+        "representation": edited(lambda d: d["zone"].update(representation="voxels")),
+        "joints out of range": edited(lambda d: d["zone"].update(joints=[0, 7])),
+        "alpha": edited(lambda d: d["zone"].update(alpha=5)),
+        "combine": edited(lambda d: d["zone"].update(combine="xor")),
+        "elements_function": edited(lambda d: d["zone"].update(elements_function="not casadi")),
+        "elements a dict": edited(lambda d: d.update(elements={"m11": 1})),
+        "terms of numbers": edited(lambda d: d["zone"].update(terms=[1, 2])),
+        "joints a string": edited(lambda d: d.update(joints="three")),
+    }
+
+
+@pytest.fixture(scope="module")
+def zone_variants(inputs):
+    return _zone_variants(json.loads((inputs / "zone.json").read_text()))
+
+
+ZONE_CASES = list(_zone_variants({"format": "", "model": {"sha256": ""}, "zone": {"mask": [1]}}))  # the names only
+
+
+@pytest.mark.parametrize("case", ZONE_CASES)
+def test_a_corrupt_zone_json_is_refused_by_name(zone_variants, tmp_path, capsys, case):
+    bad = tmp_path / "zone.json"
+    bad.write_bytes(zone_variants[case])
+    line = refused(["plan", "rpr3", "--zone", str(bad), "--start", START, "--goal", GOAL, "--duration", "2",
+                    "--out", str(tmp_path / "out")], capsys, f"zone file {bad}")
+    assert "zonetraj analyze" in line
+    assert listing(tmp_path) == ["zone.json"]
+
+
+# --- law CSV and sidecar -------------------------------------------------------------------
+
+def _csv_variants(text: str) -> dict[str, bytes]:
+    lines = text.splitlines()
+    row = lines[3].split(",")
+    return {
+        "latin-1 byte": text.replace("t,", "t\xe9,", 1).encode("latin-1"),
+        "binary data": text.encode()[:200] + bytes(range(256)),
+        "NUL byte": text.replace(lines[3], lines[3] + "\x00").encode(),
+        "empty": b"",
+        "header only": (lines[0] + "\n").encode(),
+        "missing column": "\n".join(line.rsplit(",", 1)[0] for line in lines).encode(),
+        "short row": text.replace(lines[3], ",".join(row[:-1])).encode(),
+        "not a number": text.replace(lines[3], ",".join(row[:2] + ["abc"] + row[3:])).encode(),
+        "nan": text.replace(lines[3], ",".join(row[:2] + ["nan"] + row[3:])).encode(),
+        "t repeats": text.replace(lines[3], ",".join([lines[2].split(",")[0]] + row[1:])).encode(),
+        "quoted": text.replace(lines[3], ",".join(f'"{v}"' for v in row)).encode(),
+    }
+
+
+CSV_CASES = list(_csv_variants("h,a\n1,2\n3,4\n5,6\n"))  # the names only
+
+
+@pytest.mark.parametrize("case", CSV_CASES)
+def test_a_corrupt_law_csv_is_refused_by_file_and_line(inputs, tmp_path, capsys, case):
+    shutil.copy(inputs / "law.json", tmp_path / "law.json")
+    bad = tmp_path / "law.csv"
+    bad.write_bytes(_csv_variants((inputs / "law.csv").read_text())[case])
+    refused(["replay", "rpr3", str(bad), "--out", str(tmp_path / "out")], capsys, str(bad))
+    assert listing(tmp_path) == ["law.csv", "law.json"]
+
+
+@pytest.mark.parametrize("encode", [lambda text: ("\ufeff" + text).encode(), lambda text: text.replace(
+    "\n", "\r\n").encode()], ids=["UTF-8 BOM", "CRLF"])
+def test_a_bom_or_crlf_law_csv_reads_as_the_plain_one(inputs, tmp_path, encode):
+    shutil.copy(inputs / "law.json", tmp_path / "law.json")
+    (tmp_path / "law.csv").write_bytes(encode((inputs / "law.csv").read_text()))
+    plain, read = load_law(inputs / "law.csv"), load_law(tmp_path / "law.csv")
+    for name in ("t", "q", "qd", "qdd", "tau"):
+        assert np.array_equal(getattr(read, name), getattr(plain, name))
+
+
+def _sidecar_variants(valid: dict) -> dict[str, bytes]:
+    def edited(**changes) -> bytes:
+        return json.dumps({**valid, **changes}).encode()
+
+    limits = {k: v for k, v in valid["limits"].items() if k != "effort"}
+    return {
+        "binary": bytes(range(256)), "a list": b"[]", "a string": b'"law"', "not JSON": b"{joints: 3}",
+        "no format": json.dumps({k: v for k, v in valid.items() if k != "format"}).encode(),
+        "joints a word": edited(joints="three"), "joints 0": edited(joints=0), "joints true": edited(joints=True),
+        "samples negative": edited(samples=-1), "samples mismatch": edited(samples=valid["samples"] + 1),
+        "method a number": edited(method=5), "limits without effort": edited(limits=limits),
+        "limits a list": edited(limits=[1, 2]), "limits of another arm": edited(
+            limits={k: [1.0, 2.0] for k in ("velocity", "acceleration", "jerk", "effort")}),
+    }
+
+
+SIDECAR_CASES = list(_sidecar_variants({"format": "", "limits": {"effort": 1}, "samples": 1}))  # the names only
+
+
+@pytest.mark.parametrize("case", SIDECAR_CASES)
+def test_a_corrupt_law_sidecar_is_refused_by_name(inputs, tmp_path, capsys, case):
+    shutil.copy(inputs / "law.csv", tmp_path / "law.csv")
+    sidecar = tmp_path / "law.json"
+    sidecar.write_bytes(_sidecar_variants(json.loads((inputs / "law.json").read_text()))[case])
+    refused(["replay", "rpr3", str(tmp_path / "law.csv"), "--out", str(tmp_path / "out")], capsys, str(tmp_path))
+    assert listing(tmp_path) == ["law.csv", "law.json"]
+
+
+# --- MJCF files and pairs files --------------------------------------------------------------
+
+MODELS = {
+    "binary": (bytes(range(256)), "cannot read model"),
+    "empty": (b"", "cannot read model"),
+    "not XML": (b"joint q1 hinge", "cannot read model"),
+    "no joints": (b"<mujoco/>", "has no joints"),
+    "free joint": (b'<mujoco><worldbody><body><freejoint/><geom size="0.1"/></body></worldbody></mujoco>',
+                   "is a free joint"),
+}
+
+
+@pytest.mark.parametrize("case", MODELS)
+def test_a_bad_model_file_is_refused_by_name(tmp_path, capsys, case):
+    data, message = MODELS[case]
+    (tmp_path / "arm.xml").write_bytes(data)
+    refused(["analyze", str(tmp_path / "arm.xml"), "--out", str(tmp_path / "out")], capsys, message)
+    assert listing(tmp_path) == ["arm.xml"]
+
+
+PAIRS = {
+    "binary": (bytes(range(256)), "cannot read it"),
+    "empty": (b"", "has no column start or goal"),
+    "other columns": (b"a,b\n1,2\n", "has no column start or goal"),
+    "not numbers": (b'start,goal\n"0.5,0,0.5","2.5,x,2"\n', "is not a list of numbers"),
+    "two values": (b'start,goal\n"0.5,0","2.5,0,2"\n', "must be 3 finite numbers"),
+}
+
+
+@pytest.mark.parametrize("case", PAIRS)
+def test_a_bad_pairs_file_is_refused_before_the_analysis(tmp_path, capsys, case):
+    data, message = PAIRS[case]
+    (tmp_path / "pairs.csv").write_bytes(data)
+    refused(["run", "--pairs-file", str(tmp_path / "pairs.csv"), "--out", str(tmp_path / "out")], capsys, message)
+    assert listing(tmp_path) == ["pairs.csv"]
+
+
+# --- Python API arguments ------------------------------------------------------------------
+
+API = [
+    (dict(start="abc"), "start must be 3 numbers, got the string 'abc'"),
+    (dict(start=[0.5, 0.0]), "start must have 3 values (q1, q2, q3), got shape (2,)"),
+    (dict(goal=[0.5, math.nan, 1.0]), "goal [0.5, nan, 1.0] contains NaN or inf"),
+    (dict(goal=[[0.5, 0.0, 1.0]]), "goal must have 3 values"),
+    (dict(duration_s="3"), "duration_s must be a number, got str '3'"),
+    (dict(duration_s=1e300), "duration_s = 1e+300 is larger than 10000"),
+    (dict(duration_s=math.inf), "duration_s = inf must be a positive finite number"),
+    (dict(duration_s=True), "duration_s must be a number, got bool"),
+    (dict(zone="zone.json"), "zone must be a Zone, got str 'zone.json': read a zone.json with zonetraj.load_zone"),
+    (dict(limits={}), "limits must be a Limits, got dict {}"),
+    (dict(mode="sideways"), "mode 'sideways' is not one of inside, free"),
+    (dict(objective="speed"), "objective 'speed' is not one of energy"),
+    (dict(objective="effort", objective_options=ObjectiveOptions(effort_weights=[1.0, 2.0])),
+     "objective_options.effort_weights must have 3 values"),
+    (dict(objective_options={"energy_weight": 2}), "objective_options must be a ObjectiveOptions"),
+    (dict(guess="plan.json"), "guess must be a Plan"),
+]
+
+
+@pytest.mark.parametrize("arguments, message", API, ids=[", ".join(a) for a, _ in API])
+def test_bad_plan_arguments_raise_an_input_error_naming_them(rpr3, arguments, message):
+    call = dict(start=[0.5, 0.0, 0.5], goal=[2.5, 0.0, 2.0], mode="free", duration_s=2.0) | arguments
+    with pytest.raises(InputError) as error:
+        zonetraj.plan(rpr3, call.pop("start"), call.pop("goal"), **call)
+    assert message in str(error.value)
+
+
+def test_a_limits_of_another_arm_is_refused(rpr3):
+    with pytest.raises(InputError, match=r"limits.velocity has shape \(2,\), rpr3 has 3 joints"):
+        zonetraj.plan(rpr3, [0.5, 0.0, 0.5], [2.5, 0.0, 2.0], mode="free", duration_s=2.0,
+                      limits=Limits.for_robot(load_robot("planar2r")))
+
+
+# --- properties ----------------------------------------------------------------------------
+
+READER_SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+@READER_SETTINGS
+@given(data=st.binary(max_size=400))
+def test_any_bytes_as_a_law_csv_give_a_law_or_an_input_error(inputs, tmp_path, data):
+    shutil.copy(inputs / "law.json", tmp_path / "law.json")
+    (tmp_path / "law.csv").write_bytes(data)
+    with pytest.raises(InputError):  # a valid 21-sample law in 400 random bytes is not on the cards
+        load_law(tmp_path / "law.csv")
+
+
+@READER_SETTINGS
+@given(data=st.binary(max_size=300) | st.text(max_size=300).map(str.encode))
+def test_any_bytes_as_a_sidecar_or_zone_file_give_an_input_error(inputs, tmp_path, data):
+    shutil.copy(inputs / "law.csv", tmp_path / "law.csv")
+    (tmp_path / "law.json").write_bytes(data)
+    with pytest.raises(InputError):
+        load_law(tmp_path / "law.csv")
+    (tmp_path / "zone.json").write_bytes(data)
+    with pytest.raises(InputError):
+        load_zone_analysis(tmp_path / "zone.json")
+
+
+JSON = st.recursive(st.none() | st.booleans() | st.integers() | st.floats() | st.text(max_size=5),
+                    lambda children: st.lists(children, max_size=3) | st.dictionaries(st.text(max_size=5), children,
+                                                                                        max_size=3), max_leaves=6)
+
+
+@READER_SETTINGS
+@given(where=st.lists(st.integers(0, 30), min_size=1, max_size=3), value=JSON)
+def test_a_zone_json_with_any_field_replaced_gives_a_zone_or_an_input_error(inputs, tmp_path, where, value):
+    data = json.loads((inputs / "zone.json").read_text())
+    node = data
+    for index in where:  # walk down to some field and replace it by any JSON value
+        keys = list(node) if isinstance(node, dict) else list(range(len(node)))
+        key = keys[index % len(keys)]
+        if not isinstance(node[key], (dict, list)) or not node[key] or index == where[-1]:
+            break
+        node = node[key]
+    node[key] = value
+    (tmp_path / "zone.json").write_text(json.dumps(data))
+    try:
+        load_zone_analysis(tmp_path / "zone.json")
+    except InputError:
+        pass
+
+
+FINITE = st.floats(allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=300, deadline=None)
+@given(values=st.lists(FINITE, min_size=1, max_size=8))
+def test_parse_vector_round_trips_finite_floats(values):
+    assert parse_vector(",".join(map(repr, values)), "--q").tolist() == values
+
+
+@settings(max_examples=100, deadline=None)
+@given(values=st.lists(FINITE, min_size=1, max_size=4))
+def test_vectors_with_a_leading_minus_are_read_as_option_values(values):
+    text = ",".join(map(repr, values))
+    args = build_parser("info").parse_args(join_negative_values(["info", "rpr3", "--q", text]))
+    assert args.q == text

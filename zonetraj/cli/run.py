@@ -140,7 +140,7 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, duration_s=args.duration, timings=timings,
                           transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance,
                           clock=clock, solver=SolverOptions(max_time_s=args.max_time))
-    write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock, solver=SolverOptions(max_time_s=args.max_time))
+    write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")
     wall = time.perf_counter() - started

@@ -10,9 +10,9 @@ c_k = c₀ + α_k (c_{K−1} − c₀) with α_k ∈ [0, 1] a variable (the conv
 whole path on the segment, so only its timing is optimized); the joint ranges on the control points and the velocity and
 acceleration limits on the control points of q̇ and q̈ (the convex-hull property makes them
 hold over the whole motion); at the 2(K−p)+1 check points (span ends and midpoints)
-τ = inverse(q, q̇, q̈), the effort limits on τ (variable bounds), τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ for the exact
-energy, and the zone bound. The objective is w_T·T + ∫ L dt by composite Simpson over the
-check points, span by span.
+τ = inverse(q, q̇, q̈), the effort limits on τ (variable bounds), s τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ for the exact
+energy (s scales long durations, :mod:`._nlp`), and the zone bound. The objective is
+w_T·T + ∫ L dt by composite Simpson over the check points, span by span.
 
 Why τ variables: with τ evaluated inline instead, in the effort bounds, the energy residuals
 and the objective, the inverse dynamics' derivatives enter each use: chain7's point Hessian
@@ -32,8 +32,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    outside_slack, parameter_count, point_terms, residual_bounds, rows)
+from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, duration_scale,
+                                    ipopt_solver, outside_slack, parameter_count, point_terms, residual_bounds, rows)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.bspline import BSplineMotion, basis_matrix, clamped_knots, derivative_matrix, span_of
 
@@ -170,7 +170,7 @@ class BSplineNLP(PlanningNLP):
         column = np.zeros((self.point_rows, self.points))
         column[self.point["tau"]] = tau.T
         if self.structure.power:
-            power = (tau * qd).T
+            power = duration_scale(problem) * (tau * qd).T
             column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
         if self.structure.slack:
             column[self.point["sigma"]] = outside_slack(problem.zone_constraint, self.fractions, q)

@@ -41,8 +41,8 @@ import casadi as ca
 import numpy as np
 
 from zonetraj.planning import hermite_simpson as hs
-from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    outside_slack, parameter_count, point_terms, residual_bounds, rows)
+from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, duration_scale,
+                                    ipopt_solver, outside_slack, parameter_count, point_terms, residual_bounds, rows)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.hermite_simpson import Knots
 
@@ -176,7 +176,8 @@ class HermiteSimpsonNLP(PlanningNLP):
         point = np.zeros((layout.point_rows, self.points))
         point[layout.point["tau"]] = tau.T
         if self.structure.power:
-            point[layout.point["p_plus"]], point[layout.point["p_minus"]] = np.maximum(tau * qd, 0).T, np.maximum(-tau * qd, 0).T
+            power = duration_scale(problem) * (tau * qd).T
+            point[layout.point["p_plus"]], point[layout.point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
         if self.structure.slack:
             point[layout.point["sigma"]] = outside_slack(problem.zone_constraint, fractions, q)
         knots = np.hstack([guess.q, guess.qd, guess.qdd])  # (N+1, 3n): row k is knot k's column

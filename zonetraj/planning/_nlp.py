@@ -6,9 +6,17 @@ subclass that builds its stage groups (:mod:`._stage_nlp`) for one :class:`Struc
 and maps a problem to IPOPT's bounds and initial point and IPOPT's solution back to a motion.
 
 The parameter vector w (:func:`parameters`): [w_T, w_power, w_effort (n), ρ_reg, 1/q̈_scale (n),
-ρ_out, ε]. The integrand (:func:`stage_cost`): w_power Σ(p⁺ + p⁻) with exact energy slacks, or
-w_power Σ(√((τᵢq̇ᵢ)² + ε²) − ε) for a smoothed energy without slacks; + Σ w_effort τ²
+ρ_out, ε, s]. The integrand (:func:`stage_cost`): (w_power/s) Σ(p⁺ + p⁻) with exact energy
+slacks, or w_power Σ(√((τᵢq̇ᵢ)² + ε²) − ε) for a smoothed energy without slacks; + Σ w_effort τ²
 + ρ_reg Σ(q̈/q̈_scale)² + ρ_out σ.
+
+Long durations (:func:`duration_scale`). With s = max(1, T/REFERENCE_DURATION_S) the slacks are
+s times the power (s τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻) and ρ_reg is ρ·s³. The power falls like 1/T and the q̈
+term like T⁻³, so without s a long motion's slacks and power residuals vanish and its energy is
+flat in every direction that does no work: IPOPT ran out of iterations at T = 100–1000 s on
+rpr3. With s they keep their size at T_ref, and the q̈ term weighs the motion's acceleration in
+normalized time u = t/T as it does at T_ref, ρ T_ref⁻³ ∫₀¹ Σ(d²qᵢ/du²/q̈_max,i)² du. Up to T_ref,
+s = 1 exactly: the NLP is unchanged (docs/planning.md, "Long durations").
 """
 
 from __future__ import annotations
@@ -35,6 +43,8 @@ from zonetraj.zones.zone import Zone
 
 # Range of a free final time, s.
 FREE_TIME_BOUNDS_S = (1e-2, 1e3)
+# Durations up to this one (s) are solved unscaled; longer ones are scaled to it (module docstring).
+REFERENCE_DURATION_S = 10.0
 
 IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "max_iter": 1000,
                  "mu_strategy": "adaptive"}
@@ -123,7 +133,14 @@ def rows(sizes: list[tuple[str, int]]) -> dict[str, slice]:
 
 def parameter_count(n: int) -> int:
     """Size of the parameter vector (module docstring)."""
-    return 2 * n + 5
+    return 2 * n + 6
+
+
+def duration_scale(problem: NLPProblem) -> float:
+    """s = max(1, T/REFERENCE_DURATION_S) of a fixed duration T; 1 for a free final time, whose
+    objective must not depend on where T starts (module docstring)."""
+    T = problem.duration_s
+    return 1.0 if T is None else max(1.0, T / REFERENCE_DURATION_S)
 
 
 def parameters(problem: NLPProblem) -> np.ndarray:
@@ -133,18 +150,19 @@ def parameters(problem: NLPProblem) -> np.ndarray:
     penalty = p.zone_constraint.penalty if p.zone_constraint is not None else 0.0
     effort = objective.effort_weights if objective.uses_effort else np.zeros_like(objective.effort_weights)
     smoothing = p.smoothing_W if p.smoothing_W is not None else 0.0
+    scale = duration_scale(problem)
     return np.concatenate([[objective.time_weight, objective.power_weight], effort,
-                           [objective.regularization], 1 / acc, [penalty, smoothing]])
+                           [objective.regularization * scale**3], 1 / acc, [penalty, smoothing, scale]])
 
 
 def stage_cost(n: int, w: ca.SX, tau: ca.SX, qd: ca.SX, qdd: ca.SX, p_plus: ca.SX | None = None,
                p_minus: ca.SX | None = None, sigma: ca.SX | None = None, smooth: bool = False) -> ca.SX:
     """The integrand of the objective at one point (module docstring), in objective units per s."""
     effort, regularization, inverse_scale = w[2:2 + n], w[2 + n], w[3 + n:3 + 2 * n]
-    penalty, smoothing = w[3 + 2 * n], w[4 + 2 * n]
+    penalty, smoothing, scale = w[3 + 2 * n], w[4 + 2 * n], w[5 + 2 * n]
     cost = ca.dot(effort, tau**2) + regularization * ca.sumsqr(qdd * inverse_scale)
     if p_plus is not None:
-        cost += w[1] * ca.sum1(p_plus + p_minus)
+        cost += w[1] / scale * ca.sum1(p_plus + p_minus)
     if smooth:
         cost += w[1] * ca.sum1(ca.sqrt((tau * qd) ** 2 + smoothing**2) - smoothing)
     if sigma is not None:
@@ -158,7 +176,7 @@ Blocks = list[tuple[str, int]]  # residual blocks of a stage: (kind, size)
 def point_terms(structure: Structure, y: ca.SX, point: dict[str, slice],
                 w: ca.SX) -> tuple[list[tuple[str, ca.SX]], ca.SX]:
     """A check point's residuals, named in order — dynamics τ = inverse(q, q̇, q̈), the energy
-    slacks' power τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻, the zone's g(q) (+ σ) — and its integrand (:func:`stage_cost`),
+    slacks' scaled power s τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻, the zone's g(q) (+ σ) — and its integrand (:func:`stage_cost`),
     from the lifted y = [q, q̇, q̈; the point's column (rows ``point``); T]."""
     n = structure.robot.n
     q, qd, qdd = y[0:n], y[n:2 * n], y[2 * n:3 * n]
@@ -166,7 +184,7 @@ def point_terms(structure: Structure, y: ca.SX, point: dict[str, slice],
     tau = column["tau"]
     residual = [("dynamics", structure.robot.dynamics.inverse_function(q, qd, qdd) - tau)]
     if structure.power:
-        residual.append(("power", tau * qd - (column["p_plus"] - column["p_minus"])))
+        residual.append(("power", w[5 + 2 * n] * tau * qd - (column["p_plus"] - column["p_minus"])))
     if structure.zone is not None:
         residual.append(("zone", structure.zone.g_function(q) + column.get("sigma", 0)))
     integrand = stage_cost(n, w, tau, qd, qdd, column.get("p_plus"), column.get("p_minus"), column.get("sigma"),

@@ -17,7 +17,8 @@ the same points.
 The solver minimizes J + ρ ∫ Σᵢ (q̈ᵢ/q̈_max,i)² dt. The energy is flat wherever a joint does no
 work (q̇ᵢ ≈ 0: its q̈ may chatter at no cost), so ``energy`` and ``time_energy`` use ρ = 0.01
 (in J), which smooths τ and, on rpr3, costs under 0.2 % of the energy; ``effort`` and ``time``
-are not flat and use ρ = 1e-4. ρ is left out of the reported objective value.
+are not flat and use ρ = 1e-4. ρ is left out of the reported objective value. Beyond 10 s the NLP
+scales ρ by (T/10 s)³ (:mod:`._nlp`, long durations).
 """
 
 from __future__ import annotations

@@ -3,12 +3,15 @@ between rpr3's default endpoints give docs/laws.md's smoothed-path table."""
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+
 import pytest
 
 from tests.documented import assert_as_printed, bullets_after, markdown_table, numbers, value_of
 from zonetraj.laws import interpolate_path, toppra_timing
-from zonetraj.study import compare_modes, default_endpoints, draw_pairs, run_study, summarize, verdicts
-from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source
+from zonetraj.study import compare_modes, default_endpoints, read_metrics, summarize, verdicts
 
 DOCUMENTS = ("README.md", "docs/study.md")
 # The line above each document's verdict list and the header of its per-mode table.
@@ -17,11 +20,15 @@ TABLE = "| mode | pairs | energy at T, J: median (IQR) |"
 
 
 @pytest.fixture(scope="module")
-def default_summary(rpr3, rpr3_zone):
-    """The summary of `zonetraj run` with every default (rows as metrics.csv holds them)."""
-    pairs = draw_pairs(rpr3, rpr3_zone, DEFAULT_PAIRS, DEFAULT_SEED)
-    study = run_study(rpr3, rpr3_zone, pairs, pairs_source=drawn_source(DEFAULT_SEED))
-    return summarize(study.rows(), rpr3_zone.fraction)
+def default_summary(tmp_path_factory):
+    """The summary of README's first command, `zonetraj run` with every default, run as a user
+    runs it: in a fresh process (rows as its metrics.csv holds them)."""
+    out = tmp_path_factory.mktemp("default_run") / "out"
+    done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "run", "--out", str(out)],
+                          capture_output=True, text=True)
+    assert done.returncode in (0, 1), done.stderr  # 1: a step failed, which the verdict reports
+    zone_fraction = json.loads((out / "study.json").read_text())["settings"]["zone"]["fraction"]
+    return summarize(read_metrics(out / "metrics.csv"), zone_fraction)
 
 
 @pytest.mark.slow

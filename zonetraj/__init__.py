@@ -9,8 +9,9 @@ public API; each is imported on first use, so ``import zonetraj`` stays fast.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from zonetraj._core.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from zonetraj._core.files import save_png
@@ -22,7 +23,7 @@ if TYPE_CHECKING:
     from zonetraj.study import Comparison, Study, compare_modes, run_study
     from zonetraj.zones import Zone, ZoneAnalysis, ZoneLike, analyze, load_zone
 
-_EXPORTS = {
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.errors": ("InputError", "ModelError", "SolverError", "ZonetrajError"),
     "zonetraj.model": ("Limits", "Robot", "load_robot"),
     "zonetraj.zones": ("Zone", "ZoneAnalysis", "ZoneLike", "analyze", "load_zone"),
@@ -32,21 +33,4 @@ _EXPORTS = {
                         "track_replay"),
     "zonetraj.study": ("Comparison", "Study", "compare_modes", "run_study"),
     "zonetraj._core.files": ("save_png",),  # writes the plots modules' figures atomically
-}
-_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
-
-__all__ = sorted(_MODULE_OF)
-
-
-def __getattr__(name: str) -> Any:
-    # PEP 562: the stage is imported when one of its names is first asked for (the laws pull in
-    # toppra, ~1 s), then the name is cached here.
-    if name not in _MODULE_OF:
-        raise AttributeError(f"module 'zonetraj' has no attribute {name!r}")
-    value = getattr(importlib.import_module(_MODULE_OF[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *__all__])
+})

@@ -144,6 +144,28 @@ print(light, sorted(set(zonetraj.__all__) - set(dir(zonetraj))))
     assert done.stdout.split() == ["True", "[]"], done.stderr
 
 
+@pytest.mark.parametrize("argv", [
+    ["plan", "rpr3", "--start", "100,0,0", "--goal", "0,0,0", "--duration", "2", "--out", "OUT"],
+    ["run", "--start", "100,0,0", "--goal", "0,0,0", "--out", "OUT"],
+    ["check", "rpr3", "OUT/missing.csv"],
+    ["replay", "rpr3", "OUT/missing.csv"],
+])
+def test_an_input_error_is_refused_before_the_heavy_stages_load(tmp_path, argv):
+    """A bad argument is refused with MuJoCo and CasADi loaded (the arm is read) but not toppra,
+    SciPy's interpolation or matplotlib, which made every error wait another second."""
+    argv = [str(tmp_path) if a == "OUT" else a.replace("OUT", str(tmp_path)) for a in argv]
+    code = f"""
+import sys
+from zonetraj.cli import main
+status = main({argv!r})
+heavy = sorted(m for m in ("toppra", "ruckig", "scipy.interpolate", "matplotlib") if m in sys.modules)
+print(status, heavy)
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split(maxsplit=1) == ["2", "[]\n"], done.stdout + done.stderr
+    assert done.stderr.startswith("zonetraj: error: ") and done.stderr.count("\n") == 1, done.stderr
+
+
 def test_figures_leave_pyplot_alone(tmp_path):
     """pyplot's global figure registry is not thread-safe, and a backend chosen by a library would
     override the user's: zonetraj never imports pyplot (toppra does, without choosing a backend),

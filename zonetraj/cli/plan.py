@@ -16,7 +16,7 @@ from zonetraj._core.files import check_output_folder, output_folder, write_atomi
 from zonetraj.cli.args import (add_max_time, add_ruckig_tolerance, add_transcription, duration, finite_float,
                                parse_configuration, parse_vector, transcription_of)
 from zonetraj.errors import InputError
-from zonetraj.laws import TIMINGS, plan_law
+from zonetraj.laws import TIMINGS
 from zonetraj.model import Limits, Robot, load_robot, solve_ik
 from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, SolverOptions, ZoneModeOptions, plan
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
@@ -83,8 +83,6 @@ def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
 
 
 def handle(args: argparse.Namespace) -> int:
-    from zonetraj.study.outputs import write_law, write_plan  # matplotlib only when drawing
-
     # Every argument, file and --out is checked before the solve, so bad input writes nothing.
     robot = load_robot(args.model)
     check_output_folder(args.out, "--out", PLAN_FILE)
@@ -102,6 +100,10 @@ def handle(args: argparse.Namespace) -> int:
     start = _endpoint(args, robot, "start", zone)
     goal = _endpoint(args, robot, "goal", zone)
     transcription = transcription_of(args)
+    # Timing (toppra) and drawing (matplotlib) load only now, after every argument was checked.
+    from zonetraj.laws import plan_law
+    from zonetraj.study.outputs import write_law, write_plan
+
     print(f"plan: {args.mode} / {args.objective}, {transcription.representation} …", file=sys.stderr, flush=True)
     with output_folder(args.out, "--out", PLAN_FILE) as out:
         result = plan(robot, start, goal, zone=zone, mode=args.mode, objective=args.objective,

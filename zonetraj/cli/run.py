@@ -31,7 +31,7 @@ from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot, load_robot
 from zonetraj.planning import MODES, SolverOptions, TranscriptionOptions
-from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs, run_study, summarize, verdicts
+from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
 from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source, pair_names
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, Zone, analyze
 
@@ -114,7 +114,10 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
     """The study of ``args`` written into the folder ``out``; its exit status."""
     from tqdm import tqdm
 
-    from zonetraj.study.outputs import write_study  # matplotlib only when drawing
+    # The study's stages (toppra, MuJoCo replay) and its figures' matplotlib load only now,
+    # after every argument was checked.
+    from zonetraj.study import run_study, summarize, verdicts
+    from zonetraj.study.outputs import write_study
 
     def say(message: str) -> None:
         tqdm.write(f"run: {message}", file=sys.stderr)

@@ -2,14 +2,17 @@
 or a plan's own time law — sampled at a fixed period as t, q, q̇, q̈, τ, checked, and written
 as CSV + JSON. Figures: :mod:`zonetraj.laws.plots` (imports matplotlib)."""
 
-from zonetraj.laws.checks import Finding, LawCheck, check_law
-from zonetraj.laws.files import load_law
-from zonetraj.laws.from_plans import TIMINGS, Timing, nlp_law, plan_law
-from zonetraj.laws.interpolation import JointPath, interpolate_path
-from zonetraj.laws.jerk_limited import DEFAULT_DEVIATION_TOLERANCE, ruckig_law
-from zonetraj.laws.law import MotionLaw, csv_header
-from zonetraj.laws.time_optimal import PathTiming, toppra_law, toppra_timing
+from zonetraj._core.lazy import lazy_exports
 
-__all__ = ["DEFAULT_DEVIATION_TOLERANCE", "Finding", "JointPath", "LawCheck", "MotionLaw", "PathTiming", "TIMINGS",
-           "Timing", "check_law", "csv_header", "interpolate_path", "load_law", "nlp_law", "plan_law", "ruckig_law",
-           "toppra_law", "toppra_timing"]
+# Each name is imported from its module on first use: toppra (and with it matplotlib.pyplot)
+# loads only when a law is timed, not when a law file is read or a command checks its input.
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "zonetraj.laws.checks": ("Finding", "LawCheck", "check_law"),
+    "zonetraj.laws.files": ("load_law",),
+    "zonetraj.laws.from_plans": ("nlp_law", "plan_law"),
+    "zonetraj.laws.interpolation": ("JointPath", "interpolate_path"),
+    "zonetraj.laws.jerk_limited": ("ruckig_law",),
+    "zonetraj.laws.law": ("MotionLaw", "csv_header"),
+    "zonetraj.laws.options": ("DEFAULT_DEVIATION_TOLERANCE", "TIMINGS", "Timing"),
+    "zonetraj.laws.time_optimal": ("PathTiming", "toppra_law", "toppra_timing"),
+})

@@ -4,21 +4,18 @@ or Ruckig, or the NLP's own time law sampled at the controller's period."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal, get_args
 
 import numpy as np
 
 from zonetraj.errors import InputError, SolverError
-from zonetraj.laws.jerk_limited import DEFAULT_DEVIATION_TOLERANCE, ruckig_law
+from zonetraj.laws.jerk_limited import ruckig_law
 from zonetraj.laws.law import MotionLaw, sample_times
+from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE, TIMINGS, Timing
 from zonetraj.laws.time_optimal import toppra_law
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.result import Plan
 from zonetraj.zones.zone import ZoneLike
-
-Timing = Literal["toppra", "ruckig", "nlp"]
-TIMINGS: tuple[Timing, ...] = get_args(Timing)
 
 
 def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3) -> MotionLaw:

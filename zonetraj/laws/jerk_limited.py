@@ -15,6 +15,7 @@ import ruckig
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.interpolation import MIN_SPACING_FRACTION, JointPath, interpolate_path
 from zonetraj.laws.law import MotionLaw, check_sample_period
+from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE
 from zonetraj.laws.time_optimal import DEFAULT_GRIDPOINTS, PathTiming, joint_motion, toppra_timing
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
@@ -24,8 +25,6 @@ RUCKIG_SLOWDOWN = 0.9
 WINDOW_GROWTH = 1.5
 MAX_WIDENINGS = 2
 RUCKIG_MAX_ATTEMPTS = 30
-# Largest joint-space distance (rad and m mixed) the Ruckig law may keep from the path by default.
-DEFAULT_DEVIATION_TOLERANCE = 1e-3
 # How many times the waypoint spacing may double to smooth the path Ruckig follows.
 SMOOTHING_DOUBLINGS = 4
 _RUCKIG_OK = (ruckig.Result.Working, ruckig.Result.Finished)

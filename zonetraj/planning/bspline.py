@@ -19,7 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import BSpline
 
 CHECKS_PER_SPAN = 2  # quadrature steps per knot span: Simpson's rule on each span
 
@@ -33,6 +32,8 @@ def clamped_knots(control_points: int, degree: int) -> np.ndarray:
 def basis_matrix(knots: np.ndarray, degree: int, u: np.ndarray, derivative: int = 0) -> np.ndarray:
     """(len(u), K) values of the ``derivative``-th u-derivative of every basis function at u."""
     count = len(knots) - degree - 1
+    from scipy.interpolate import BSpline  # here: scipy.interpolate takes ~0.7 s to import
+
     return BSpline(knots, np.eye(count), degree)(np.asarray(u, dtype=float), derivative)
 
 
@@ -73,6 +74,8 @@ class BSplineMotion:
 
     def evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(t (M,), q, q̇, q̈ (M, n)) at times t (M,) in s, clipped to [0, duration_s]."""
+        from scipy.interpolate import BSpline  # here: scipy.interpolate takes ~0.7 s to import
+
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration_s)
         spline = BSpline(self.knots, self.control_points, self.degree)
         u = t / self.duration_s

@@ -4,13 +4,14 @@ pair; each plan timed (its own equal-duration law, and time-optimal), each law r
 MuJoCo; the rows of metrics.csv, their summary and verdicts, and the report. Writing the
 results with their figures: :mod:`zonetraj.study.outputs` (imports matplotlib)."""
 
-from zonetraj.study.comparison import (DEFAULT_TIMINGS, DURATION_FACTOR, Comparison, Failure, LawResult, ModeResult,
-                                       compare_modes, metrics_row)
-from zonetraj.study.metrics import metrics_csv, read_metrics
-from zonetraj.study.pairs import Pair, default_endpoints, draw_pairs, pairs_csv, read_pairs
-from zonetraj.study.study import COLUMNS, Study, run_study
-from zonetraj.study.summary import StudySummary, representative_pair, summarize, verdicts
+from zonetraj._core.lazy import lazy_exports
 
-__all__ = ["COLUMNS", "DEFAULT_TIMINGS", "DURATION_FACTOR", "Comparison", "Failure", "LawResult", "ModeResult", "Pair",
-           "Study", "StudySummary", "compare_modes", "default_endpoints", "draw_pairs", "metrics_csv", "metrics_row",
-           "pairs_csv", "read_metrics", "read_pairs", "representative_pair", "run_study", "summarize", "verdicts"]
+# Imported on first use, so reading a pairs file does not wait for the planner, the laws and MuJoCo.
+__all__, __getattr__, __dir__ = lazy_exports(__name__, {
+    "zonetraj.study.comparison": ("DEFAULT_TIMINGS", "DURATION_FACTOR", "Comparison", "Failure", "LawResult",
+                                  "ModeResult", "compare_modes", "metrics_row"),
+    "zonetraj.study.metrics": ("metrics_csv", "read_metrics"),
+    "zonetraj.study.pairs": ("Pair", "default_endpoints", "draw_pairs", "pairs_csv", "read_pairs"),
+    "zonetraj.study.study": ("COLUMNS", "Study", "run_study"),
+    "zonetraj.study.summary": ("StudySummary", "representative_pair", "summarize", "verdicts"),
+})

@@ -24,7 +24,8 @@ import numpy as np
 
 from zonetraj._core.clock import StageClock
 from zonetraj.errors import SolverError, ZonetrajError
-from zonetraj.laws.from_plans import Timing, plan_law
+from zonetraj.laws.from_plans import plan_law
+from zonetraj.laws.options import Timing
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot

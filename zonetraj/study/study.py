@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from zonetraj._core.clock import StageClock
-from zonetraj.laws.from_plans import Timing
+from zonetraj.laws.options import Timing
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.options import SolverOptions, TranscriptionOptions

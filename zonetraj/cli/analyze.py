@@ -8,9 +8,8 @@ import sys
 from pathlib import Path
 
 from zonetraj._core.files import output_folder, save_png
-from zonetraj.cli.args import finite_float
+from zonetraj.cli.args import add_model, finite_float, robot_of
 from zonetraj.errors import InputError
-from zonetraj.model import load_robot
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, ZoneAnalysis, analyze
 
 UNSELECTIVE_FRACTION = 0.95  # a zone this large is worth a note: it hardly constrains a path
@@ -22,7 +21,7 @@ SCORE_EXAMPLE_ALPHA = 0.3
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The arguments of this command."""
-    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    add_model(parser)
     parser.add_argument("--alpha", type=finite_float, default=DEFAULT_ALPHA,
                         help=f"zone level in (0, 1]: normalized modulus counted as near the minimum "
                              f"(default {DEFAULT_ALPHA})")
@@ -71,7 +70,7 @@ def write_figures(analysis: ZoneAnalysis, directory: Path) -> list[Path]:
 
 
 def handle(args: argparse.Namespace) -> int:
-    robot = load_robot(args.model)
+    robot = robot_of(args)
     weights = parse_weights(args.weights) if args.weights else None
     progress = lambda message: print(f"analyze: {message}", file=sys.stderr, flush=True)
     with output_folder(args.out, "--out", "zone.json") as out:

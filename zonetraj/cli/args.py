@@ -156,8 +156,51 @@ def transcription_of(args: argparse.Namespace) -> TranscriptionOptions:
     return TranscriptionOptions(representation=args.representation, intervals=args.intervals)
 
 
+def parse_lock(text: str) -> dict[str, float | None]:
+    """argparse type: 'j1,j2=0.5' → {"j1": None, "j2": 0.5} (values in rad or m; None: the default)."""
+    lock: dict[str, float | None] = {}
+    for item in filter(None, text.replace(" ", "").split(",")):
+        name, _, value = item.partition("=")
+        if not name:
+            raise argparse.ArgumentTypeError(f"{item!r} has no joint name: give JOINT or JOINT=VALUE")
+        lock[name] = _number(value) if value else None
+    if not lock:
+        raise argparse.ArgumentTypeError("give JOINT[=VALUE],… (e.g. finger1,finger2=0.02)")
+    return lock
+
+
+def parse_chain(text: str) -> tuple[str, str]:
+    """argparse type: 'base:tip' → ("base", "tip"), two body names."""
+    base, _, tip = text.partition(":")
+    if not base or not tip:
+        raise argparse.ArgumentTypeError(f"{text!r} is not BASE:TIP (two body names, e.g. link0:link7)")
+    return base, tip
+
+
+def add_model(parser: argparse.ArgumentParser, *, default: str | None = None) -> None:
+    """MODEL (an MJCF or URDF file, a built-in name or a named real arm), --lock and --chain."""
+    names = "rpr3, planar2r, skew5, chain7; with zonetraj[arms]: panda, ur5, ur10, xarm7, kinova"
+    if default is None:
+        parser.add_argument("model", help=f"MJCF or URDF file, or a model name ({names})")
+    else:
+        parser.add_argument("model", nargs="?", default=default,
+                            help=f"MJCF or URDF file, or a model name ({names}; default: {default})")
+    parser.add_argument("--lock", type=parse_lock, metavar="JOINT[=VALUE],…",
+                        help="freeze these joints into the chain, at VALUE (rad or m; default 0, or the middle of "
+                             "the range when 0 is outside it); a named arm's gripper is locked already")
+    parser.add_argument("--chain", type=parse_chain, metavar="BASE:TIP",
+                        help="move only the joints between bodies BASE and TIP; lock every other joint at its default")
+
+
+def robot_of(args: argparse.Namespace) -> Robot:
+    """The Robot of MODEL, --lock and --chain."""
+    from zonetraj.model import load_robot
+
+    return load_robot(args.model, lock=args.lock, chain=args.chain)
+
+
 def add_law_arguments(parser: argparse.ArgumentParser) -> None:
-    """MODEL, law.csv and --meta: a motion law file and the arm it is for."""
-    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    """MODEL (with --lock, --chain), law.csv and --meta: a motion law file and the arm it is for."""
+    add_model(parser)
     parser.add_argument("law", type=Path, help="the law's CSV (t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun)")
     parser.add_argument("--meta", type=Path, help="its JSON sidecar (default: the CSV's name with .json)")

@@ -11,9 +11,9 @@ import argparse
 from pathlib import Path
 
 from zonetraj._core.files import check_output_file, save_png
-from zonetraj.cli.args import add_law_arguments
+from zonetraj.cli.args import add_law_arguments, robot_of
 from zonetraj.laws import load_law
-from zonetraj.model import Limits, load_robot
+from zonetraj.model import Limits
 from zonetraj.zones import load_zone
 
 
@@ -28,7 +28,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def handle(args: argparse.Namespace) -> int:
     if args.plot is not None:
         check_output_file(args.plot, "--plot")
-    robot = load_robot(args.model)
+    robot = robot_of(args)
     law = load_law(args.law, args.meta)
     zone = load_zone(args.zone) if args.zone is not None else None
     limits = law.limits if law.limits is not None else Limits.for_robot(robot)

@@ -6,13 +6,13 @@ import argparse
 
 import numpy as np
 
-from zonetraj.cli.args import parse_configuration
-from zonetraj.model import Robot, load_robot
+from zonetraj.cli.args import add_model, parse_configuration, robot_of
+from zonetraj.model import Robot
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The arguments of this command."""
-    parser.add_argument("model", nargs="?", default="rpr3", help="MJCF file or built-in name (default: rpr3)")
+    add_model(parser, default='rpr3')
     parser.add_argument("--q", help="configuration q1,…,qn (default: the middle of the joint ranges)")
     parser.set_defaults(handler=handle)
 
@@ -34,7 +34,7 @@ def describe(robot: Robot, q: np.ndarray) -> str:
 
 
 def handle(args: argparse.Namespace) -> int:
-    robot = load_robot(args.model)
+    robot = robot_of(args)
     q = parse_configuration(args.q, robot, "--q", within_range=False) if args.q else robot.bounds.mean(axis=1)
     print(describe(robot, q))
     return 0

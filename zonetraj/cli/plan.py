@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj._core.files import check_output_folder, output_folder, write_atomically
-from zonetraj.cli.args import (add_max_time, add_ruckig_tolerance, add_transcription, duration, finite_float,
-                               parse_configuration, parse_vector, transcription_of)
+from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
+                               finite_float, parse_configuration, parse_vector, robot_of, transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
-from zonetraj.model import Limits, Robot, load_robot, solve_ik
+from zonetraj.model import Limits, Robot, solve_ik
 from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, SolverOptions, ZoneModeOptions, plan
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 
@@ -26,7 +26,7 @@ PLAN_FILE = "plan.json"  # what marks a folder as an earlier plan's output, whic
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The arguments of this command."""
-    parser.add_argument("model", help="MJCF file or built-in name (rpr3)")
+    add_model(parser)
     parser.add_argument("--zone", type=Path, help="zone.json from `zonetraj analyze` (needed for inside/outside)")
     parser.add_argument("--start", help="start configuration q1,…,qn (rad or m)")
     parser.add_argument("--goal", help="goal configuration q1,…,qn (rad or m)")
@@ -84,7 +84,7 @@ def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
 
 def handle(args: argparse.Namespace) -> int:
     # Every argument, file and --out is checked before the solve, so bad input writes nothing.
-    robot = load_robot(args.model)
+    robot = robot_of(args)
     check_output_folder(args.out, "--out", PLAN_FILE)
     zone = None
     if args.zone:

@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj._core.files import output_folder
-from zonetraj.cli.args import add_law_arguments, parse_vector, positive_float
+from zonetraj.cli.args import add_law_arguments, parse_vector, positive_float, robot_of
 from zonetraj.errors import InputError
 from zonetraj.laws import load_law
-from zonetraj.model import Robot, load_robot
+from zonetraj.model import Robot
 from zonetraj.replay import (CONTROLLERS, DEFAULT_TORQUE_RTOL, DEFAULT_TRACK_TOL, REPLAY_MODES, InverseReplay,
                              ReplaySeries, TrackingGains, inverse_replay, track_replay)
 from zonetraj.replay.outputs import write_replay
@@ -84,7 +84,7 @@ def summary(result: ReplaySeries) -> list[str]:
 
 def handle(args: argparse.Namespace) -> int:
     # Every argument, file and --out is checked before the replay, so bad input writes nothing.
-    robot = load_robot(args.model)
+    robot = robot_of(args)
     law = load_law(args.law, args.meta)
     zone = load_zone(args.zone) if args.zone is not None else None
     if zone is not None and zone.n != robot.n:

@@ -25,11 +25,11 @@ from pathlib import Path
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import output_folder, write_atomically
 from zonetraj.cli.analyze import summary, write_figures
-from zonetraj.cli.args import (add_max_time, add_ruckig_tolerance, add_transcription, duration, finite_float,
-                               integer_from, parse_configuration, transcription_of)
+from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
+                               finite_float, integer_from, parse_configuration, robot_of, transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
-from zonetraj.model import Robot, load_robot
+from zonetraj.model import Robot
 from zonetraj.planning import MODES, SolverOptions, TranscriptionOptions
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
 from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source, pair_names
@@ -40,7 +40,7 @@ STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, whi
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """The arguments of this command."""
-    parser.add_argument("model", nargs="?", default="rpr3", help="MJCF file or built-in name (default: rpr3)")
+    add_model(parser, default='rpr3')
     parser.add_argument("--out", type=Path, default=Path("zonetraj-run"), help="output directory (default: zonetraj-run)")
     parser.add_argument("--pairs", type=integer_from(1), help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS})")
     parser.add_argument("--seed", type=integer_from(0), help=f"the seed the pairs are drawn from (default {DEFAULT_SEED})")
@@ -99,7 +99,7 @@ def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tup
 
 def handle(args: argparse.Namespace) -> int:
     # Everything the options name is checked before the analysis, so bad input writes nothing.
-    robot = load_robot(args.model)
+    robot = robot_of(args)
     choose_pairs = pairs_option(args, robot)
     transcription = transcription_of(args)
     with output_folder(args.out, "--out", STUDY_FILE) as out:

@@ -1,7 +1,8 @@
 """Per-joint kinematic and actuator limits shared by the planner and the time parameterization.
 
 MJCF carries joint ranges and actuator force ranges but no velocity, acceleration or jerk
-limits, so those default to round values per joint type that a user overrides for a real cell.
+limits; URDF adds the vendor's velocity limits. What the file does not give defaults to round
+values per joint type that a user overrides for a real cell.
 """
 
 from __future__ import annotations
@@ -45,9 +46,10 @@ class Limits:
     def for_robot(cls, robot: Robot, *, velocity: np.ndarray | float | None = None,
                   acceleration: np.ndarray | float | None = None, jerk: np.ndarray | float | None = None,
                   effort: np.ndarray | float | None = None) -> Limits:
-        """The robot's limits: effort from its actuators, rates from DEFAULT_RATES, each
-        overridable by a scalar (all joints) or an (n,) array."""
+        """The robot's limits: effort from its actuators or URDF, velocity from its URDF, the rest
+        of the rates from DEFAULT_RATES, each overridable by a scalar (all joints) or an (n,) array."""
         defaults = np.array([DEFAULT_RATES[t] for t in robot.joint_types]).T  # (3, n)
+        defaults[0] = np.where(np.isfinite(robot.velocity_limits), robot.velocity_limits, defaults[0])
 
         def pick(value, default):
             if value is None:

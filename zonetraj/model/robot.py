@@ -1,7 +1,9 @@
-"""The serial chain read from an MJCF model: joints, body frames and inertias.
+"""The serial chain read from an MJCF or URDF model: joints, body frames and inertias.
 
 MuJoCo compiles the file (so includes, defaults, ``fromto`` geoms and inertia inference all
-behave exactly as in the simulator) and zonetraj reads the compiled ``MjModel``. The chain is
+behave exactly as in the simulator; a URDF without its meshes, :mod:`zonetraj.model.urdf`), with
+the joints of ``lock`` frozen into the chain (:mod:`zonetraj.model.locking`), and zonetraj reads
+the compiled ``MjModel``. The chain is
 stored as plain numpy data; the symbolic model is built from it on first use of
 :attr:`Robot.dynamics`.
 
@@ -14,8 +16,9 @@ from __future__ import annotations
 import contextlib
 import functools
 import hashlib
+import json
 import logging
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
@@ -26,7 +29,10 @@ import numpy as np
 from zonetraj._core.pickling import PicklesWithoutCaches
 from zonetraj.errors import ModelError
 from zonetraj.model.builtin import builtin_model_path, builtin_models
+from zonetraj.model.locking import chain_locks, lock_joints, lock_values
+from zonetraj.model.real_arms import REAL_ARMS, real_arm_path
 from zonetraj.model.unmodelled import check_modelled
+from zonetraj.model.urdf import is_urdf, read_urdf
 from zonetraj.model.validation import check_numbers
 
 if TYPE_CHECKING:
@@ -98,27 +104,37 @@ class Link:
 
 
 class Robot(PicklesWithoutCaches):
-    """A serial arm of hinge and slide joints, read from MJCF.
+    """A serial arm of hinge and slide joints, read from MJCF or URDF.
 
     Attributes:
         name: the model's name.
         path: the model file.
-        model_hash: SHA-256 of the file's bytes (identifies the model in outputs).
+        locked: joint name → value (rad or m) of the file's joints frozen into the chain.
+        model_hash: SHA-256 of the file's bytes, and of ``locked`` when joints are locked
+            (identifies the model in outputs).
         links: the bodies from the base outwards (the world body excluded).
         joints: the joints in chain order; q follows this order.
         gravity: (3,) gravity acceleration in the world frame, m/s².
-        effort_limits: (n,) largest |τᵢ| the actuators can apply, N or N·m (inf: unlimited).
+        effort_limits: (n,) largest |τᵢ| the actuators (MJCF) or ``<limit effort>`` (URDF) allow,
+            N or N·m (inf: unlimited).
+        velocity_limits: (n,) the URDF's ``<limit velocity>``, rad/s or m/s (inf: none given).
     """
 
     def __init__(self, path: Path, links: tuple[Link, ...], joints: tuple[Joint, ...],
-                 gravity: np.ndarray, effort_limits: np.ndarray, name: str) -> None:
+                 gravity: np.ndarray, effort_limits: np.ndarray, name: str, *,
+                 velocity_limits: np.ndarray | None = None, locked: Mapping[str, float] | None = None) -> None:
         self.path = path
         self.name = name
         self.links = links
         self.joints = joints
         self.gravity = gravity
         self.effort_limits = effort_limits
-        self.model_hash = hashlib.sha256(path.read_bytes()).hexdigest()
+        self.velocity_limits = np.full(len(joints), np.inf) if velocity_limits is None else velocity_limits
+        self.locked = dict(locked or {})
+        digest = hashlib.sha256(path.read_bytes())
+        if self.locked:
+            digest.update(json.dumps(sorted(self.locked.items())).encode())
+        self.model_hash = digest.hexdigest()
 
     @property
     def n(self) -> int:
@@ -146,8 +162,9 @@ class Robot(PicklesWithoutCaches):
         return Dynamics(self)
 
     def mujoco_model(self) -> mujoco.MjModel:
-        """A fresh compiled MuJoCo model of the same file (for replay and cross-checks)."""
-        return mujoco.MjModel.from_xml_path(str(self.path))
+        """A fresh compiled MuJoCo model of the same file, its joints locked as this robot's
+        (for replay and cross-checks)."""
+        return _compile(self.path, self.locked).model
 
     def summary(self) -> str:
         """A human-readable table of the joints, limits and link inertias."""
@@ -166,34 +183,85 @@ class Robot(PicklesWithoutCaches):
 
 
 def resolve_model_path(path_or_name: str | Path) -> Path:
-    """The file behind a built-in model name (``"rpr3"``) or a path; raises ModelError if absent."""
-    if str(path_or_name) in builtin_models():
-        return builtin_model_path(str(path_or_name))
+    """The file behind a built-in name (``"rpr3"``), a named real arm (``"panda"``) or a path.
+
+    Raises:
+        ModelError: there is no such file, or a real arm's package is not installed.
+    """
+    name = str(path_or_name)
+    if name in builtin_models():
+        return builtin_model_path(name)
+    if name in REAL_ARMS:
+        return real_arm_path(name)
     path = Path(path_or_name)
     if not path.is_file():
-        names = ", ".join(builtin_models())
-        raise ModelError(f"model {str(path_or_name)!r} not found: give an MJCF file path or a built-in name ({names})")
+        names = ", ".join([*builtin_models(), *REAL_ARMS])
+        raise ModelError(f"model {name!r} not found: give an MJCF or URDF file path or a model name ({names})")
     return path
 
 
-def load_robot(path_or_name: str | Path) -> Robot:
-    """Read a serial arm from an MJCF file (or a built-in name: ``"rpr3"``, ``"chain7"``, …).
+def load_robot(path_or_name: str | Path, *, lock: Mapping[str, float | None] | None = None,
+               chain: tuple[str, str] | None = None) -> Robot:
+    """Read a serial arm from an MJCF or URDF file, a built-in name (``"rpr3"``, ``"chain7"``, …)
+    or a named real arm (``"panda"``, ``"ur5"``, …; the extra ``zonetraj[arms]``).
+
+    Args:
+        lock: joint name → value (rad or m) of joints to freeze into the chain; None takes the
+            default (0, or the middle of the range when 0 is outside it). A named arm's gripper
+            joints are locked by default; these entries add to or override them.
+        chain: (base body, tip body): only the joints between them move, every other joint is
+            locked at its default (``lock`` still sets values).
 
     Raises:
         ModelError: the file does not parse, holds a non-finite or out-of-scale number
             (:mod:`zonetraj.model.validation`), or the model is not a serial chain of hinge and
             slide joints (free or ball joints, branching, no joints), or has parts the dynamics
-            do not model (:mod:`zonetraj.model.unmodelled`); the message names the body or
-            joint at fault.
+            do not model (:mod:`zonetraj.model.unmodelled`), or a locked joint or chain body
+            does not exist; the message names the body or joint at fault.
     """
     path = resolve_model_path(path_or_name)
+    arm = REAL_ARMS.get(str(path_or_name))
+    wanted = {**dict.fromkeys(arm.locked if arm else ()), **(lock or {})}
+    compiled = _compile(path, wanted, chain)
+    if compiled.dropped:
+        _log.info("model %s: removed %d <visual>/<collision> elements (the dynamics need only <inertial>)",
+                  path.name, compiled.dropped)
+    return robot_from_mjmodel(compiled.model, path, velocity_limits=compiled.velocity_limits, locked=compiled.locked)
+
+
+@dataclass(frozen=True)
+class _Compiled:
+    model: mujoco.MjModel
+    locked: dict[str, float]
+    velocity_limits: dict[str, float]
+    dropped: int
+
+
+def _compile(path: Path, lock: Mapping[str, float | None], chain: tuple[str, str] | None = None) -> _Compiled:
+    """Compile ``path`` (MJCF, or URDF without its geometry) with the joints of ``lock`` and
+    those off ``chain`` frozen (values: :func:`load_robot`); raises ModelError if MuJoCo cannot."""
     try:
         with _mujoco_warnings_logged(path):
-            model = mujoco.MjModel.from_xml_path(str(path))
+            urdf = read_urdf(path) if is_urdf(path) else None
+            values: dict[str, float] = {}
+            if urdf is None and not (lock or chain):
+                # MjModel reads any file name; MjSpec.from_file picks its decoder by the extension.
+                return _Compiled(model=mujoco.MjModel.from_xml_path(str(path)), locked=values, velocity_limits={},
+                                 dropped=0)
+            spec = mujoco.MjSpec.from_string(urdf.xml) if urdf else mujoco.MjSpec.from_file(str(path))
+            if lock or chain:
+                # Body poses relative to the spec's own parents: no fixed body fused away yet.
+                fuse, spec.compiler.fusestatic = spec.compiler.fusestatic, False
+                unlocked = spec.compile()
+                spec.compiler.fusestatic = fuse
+                values = lock_values(unlocked, {**(chain_locks(unlocked, *chain) if chain else {}), **lock})
+                lock_joints(spec, unlocked, values)
+            model = spec.compile()
     except ValueError as exc:
         detail = " ".join(str(exc).split())
         raise ModelError(f"cannot read model {path}: {detail}") from exc
-    return robot_from_mjmodel(model, path)
+    return _Compiled(model=model, locked=values, velocity_limits=urdf.velocity_limits if urdf else {},
+                     dropped=urdf.dropped if urdf else 0)
 
 
 @contextlib.contextmanager
@@ -208,8 +276,13 @@ def _mujoco_warnings_logged(path: Path) -> Iterator[None]:
         mujoco.set_mju_user_warning(previous)
 
 
-def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
-    """Extract the chain from a compiled MuJoCo model (see :func:`load_robot`)."""
+def robot_from_mjmodel(model: mujoco.MjModel, path: Path, *, velocity_limits: Mapping[str, float] | None = None,
+                       locked: Mapping[str, float] | None = None) -> Robot:
+    """Extract the chain from a compiled MuJoCo model (see :func:`load_robot`).
+
+    ``velocity_limits`` (joint name → rad/s or m/s) are the URDF's; ``locked`` the joints of the
+    file that ``model`` has frozen (they identify the model in :attr:`Robot.model_hash`).
+    """
     body_name = lambda b: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) or f"body#{b}"
     joint_name = lambda j: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint#{j}"
 
@@ -254,8 +327,9 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path) -> Robot:
                           inertia=irot @ np.diag(model.body_inertia[b]) @ irot.T))
     name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_MODEL, 0) or path.stem
     gravity = np.zeros(3) if _disabled(model, mujoco.mjtDisableBit.mjDSBL_GRAVITY) else model.opt.gravity.copy()
+    velocity = np.array([(velocity_limits or {}).get(j.name, np.inf) for j in joints])
     return Robot(path=path, links=tuple(links), joints=tuple(joints), gravity=gravity,
-                 effort_limits=_effort_limits(model), name=name)
+                 effort_limits=_effort_limits(model), name=name, velocity_limits=velocity, locked=locked)
 
 
 def _disabled(model: mujoco.MjModel, flag: mujoco.mjtDisableBit) -> bool:
@@ -285,17 +359,39 @@ def _passive_parameters(model: mujoco.MjModel) -> dict[str, np.ndarray]:
 def _check_serial(model: mujoco.MjModel, body_name) -> None:
     """Raise unless the bodies that carry joints form one chain from the base outwards.
 
-    Bodies without joints (welded tools, covers) may hang anywhere: they only add mass.
+    Bodies without joints (welded tools, covers) may hang anywhere: they only add mass. The
+    error names the joints on both sides of the fork and the two ways on: lock one side, or
+    cut a chain out of the tree.
     """
     moving = [b for b in range(1, model.nbody) if model.body_jntnum[b] > 0]
     for parent_body, child_body in zip(moving, moving[1:]):
-        ancestor = int(model.body_parentid[child_body])
-        while ancestor not in (parent_body, 0):
-            ancestor = int(model.body_parentid[ancestor])
-        if ancestor != parent_body:
-            raise ModelError(f"body {body_name(child_body)!r} branches off the chain (it is not a descendant of "
-                             f"{body_name(parent_body)!r}): zonetraj supports serial arms only; "
-                             "weld or remove the side branch")
+        ancestors = _ancestors(model, parent_body)
+        if parent_body in _ancestors(model, child_body):
+            continue
+        fork = next(b for b in _ancestors(model, child_body) if b in ancestors)
+        sides = [_joints_below(model, b, fork) for b in (parent_body, child_body)]
+        raise ModelError(f"body {body_name(child_body)!r} branches off the chain at {body_name(fork)!r} "
+                         f"(it is not a descendant of {body_name(parent_body)!r}; joints {', '.join(sides[0])} on one side, {', '.join(sides[1])} on the other): "
+                         f"zonetraj supports serial arms only; lock one side (--lock {','.join(sides[1])}, Python: "
+                         "load_robot(..., lock={...})) or cut a serial chain out of the tree (--chain BASE:TIP, "
+                         "Python: load_robot(..., chain=(base, tip)))")
+
+
+def _ancestors(model: mujoco.MjModel, body: int) -> list[int]:
+    """``body``'s ancestors, nearest first, down to the world body (0)."""
+    chain = []
+    while body != 0:
+        body = int(model.body_parentid[body])
+        chain.append(body)
+    return chain
+
+
+def _joints_below(model: mujoco.MjModel, body: int, fork: int) -> list[str]:
+    """Names of the joints in the subtree of ``fork``'s child that holds ``body``."""
+    side = [body, *_ancestors(model, body)]
+    top = side[side.index(fork) - 1]
+    return [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"joint#{j}" for j in range(model.njnt)
+            if top in (b := int(model.jnt_bodyid[j]), *_ancestors(model, b))]
 
 
 def _effort_limits(model: mujoco.MjModel) -> np.ndarray:

@@ -53,8 +53,13 @@ def _refused(model: mujoco.MjModel) -> list[str]:
     for e in range(model.neq):
         if model.eq_active0[e]:
             kind = mujoco.mjtEq(model.eq_type[e]).name.removeprefix("mjEQ_").lower()
+            fix = "remove it, or give it active=\"false\""
+            if int(model.eq_type[e]) == int(mujoco.mjtEq.mjEQ_JOINT):  # a URDF <mimic> becomes one
+                joints = [_name(model, obj.mjOBJ_JOINT, int(j)) for j in (model.eq_obj1id[e], model.eq_obj2id[e])
+                          if j >= 0]
+                fix = f"lock its joints with --lock {','.join(joints)} (Python: load_robot(..., lock=...)), or {fix}"
             problems.append(f"equality constraint {_name(model, obj.mjOBJ_EQUALITY, e)!r} ({kind}) couples the "
-                            "motion, which zonetraj's dynamics do not model: remove it, or give it active=\"false\"")
+                            f"motion, which zonetraj's dynamics do not model: {fix}")
     for t, actions in _tendon_actions(model).items():
         if actions:
             problems.append(f"tendon {_name(model, obj.mjOBJ_TENDON, t)!r} has {' and '.join(actions)}, which "

@@ -42,11 +42,18 @@ def is_urdf(path: Path) -> bool:
     """Whether ``path`` holds URDF (its root element is ``<robot>``) rather than MJCF."""
     if path.suffix.lower() == ".urdf":
         return True
-    try:
-        for _, element in ET.iterparse(path, events=("start",)):
-            return element.tag == "robot"
-    except ET.ParseError:
-        return False  # MuJoCo's parser reports the error with its line
+    # A pull parser fed by hand, not iterparse: iterparse's generator, left after the first
+    # event, closes its file whenever the garbage collector gets to it, and a Ctrl-C arriving
+    # then is swallowed as an exception in a finalizer.
+    parser = ET.XMLPullParser(events=("start",))
+    with open(path, "rb") as source:
+        for chunk in iter(lambda: source.read(1 << 16), b""):
+            try:
+                parser.feed(chunk)
+            except ET.ParseError:
+                return False  # MuJoCo's parser reports the error with its line
+            for _, element in parser.read_events():
+                return element.tag == "robot"
     return False
 
 

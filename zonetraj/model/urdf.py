@@ -50,10 +50,10 @@ def is_urdf(path: Path) -> bool:
         for chunk in iter(lambda: source.read(1 << 16), b""):
             try:
                 parser.feed(chunk)
+                for _, element in parser.read_events():  # raises the ParseError feed() held back
+                    return element.tag == "robot"
             except ET.ParseError:
                 return False  # MuJoCo's parser reports the error with its line
-            for _, element in parser.read_events():
-                return element.tag == "robot"
     return False
 
 

@@ -7,10 +7,11 @@ import json
 
 import pytest
 
-from zonetraj.model import Limits
+from zonetraj.model import Limits, load_robot
 from zonetraj.planning import MODES
 from zonetraj.study import draw_pairs, read_metrics, run_study
 from zonetraj.study.outputs import write_study
+from zonetraj.study.render import arm_model
 
 
 @pytest.fixture(scope="module")
@@ -44,3 +45,13 @@ def test_every_file_is_written_and_nothing_half(failed):
                                                                "figures/ratios.png"}
     assert all(p.is_file() for p in written)
     assert not list(out.rglob("*.tmp")) and not (out / "pairs").exists()
+
+
+def test_the_video_shows_the_arm_as_loaded_a_urdf_with_its_gripper_locked():
+    """The renderer's child process rebuilds the robot's own MuJoCo model — a URDF without its
+    meshes (MuJoCo cannot open them), the gripper locked — not the raw file."""
+    robot = load_robot("panda")
+    assert robot.locked  # the fingers
+    model = arm_model(robot.path, robot.locked)
+    assert model.nq == model.nv == robot.n
+    assert [model.joint(j).name for j in range(model.njnt)] == robot.joint_names

@@ -151,7 +151,7 @@ def _video(study: Study, representative: str | None, out_dir: Path,
     if not laws:
         return None, f"No video: pair {representative} has no inside or outside law."
     say(f"rendering {', '.join(label for label, _ in laws)} of pair {representative}")
-    result = render_laws(study.robot.path, laws, out_dir / VIDEO)
+    result = render_laws(study.robot, laws, out_dir / VIDEO)
     if result.path is None:
         say(f"--render: no video: {result.reason}")
         return None, f"No video: {result.reason}."

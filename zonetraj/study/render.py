@@ -12,15 +12,20 @@ caller goes on without a video.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from zonetraj._core.files import atomic_path
+
+if TYPE_CHECKING:
+    from zonetraj.model.robot import Robot
 
 BACKENDS = ("egl", "osmesa")
 FPS = 20
@@ -43,8 +48,9 @@ def _last_line(text: str) -> str:
     return lines[-1] if lines else "no message"
 
 
-def render_laws(model_path: str | Path, laws: list[tuple[str, Path]], out_path: str | Path) -> RenderResult:
-    """Render each (label, law.csv) of ``laws`` on the MJCF ``model_path``, side by side in one
+def render_laws(robot: Robot, laws: list[tuple[str, Path]], out_path: str | Path) -> RenderResult:
+    """Render each (label, law.csv) of ``laws`` on ``robot`` (its file, with its locked joints),
+    side by side in one
     GIF at ``out_path`` (FPS frames per second of motion time, a shorter law holding its last
     pose), in a child process per backend tried (module docstring). Never raises for a missing
     backend: the result carries the reason."""
@@ -54,8 +60,8 @@ def render_laws(model_path: str | Path, laws: list[tuple[str, Path]], out_path: 
         env = {**os.environ, "MUJOCO_GL": backend}
         if not given:  # PyOpenGL must use the same platform as the context
             env["PYOPENGL_PLATFORM"] = backend
-        command = [sys.executable, "-m", "zonetraj.study.render", str(model_path), str(out_path),
-                   *(f"{label}={path}" for label, path in laws)]
+        command = [sys.executable, "-m", "zonetraj.study.render", str(robot.path), str(out_path),
+                   "--locked", json.dumps(robot.locked), *(f"{label}={path}" for label, path in laws)]
         try:
             done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=_TIMEOUT_S)
         except subprocess.TimeoutExpired:
@@ -82,15 +88,23 @@ def _visible(model):
     return model
 
 
-def _frames(model_path: Path, laws: list[tuple[str, Path]]) -> list[np.ndarray]:
-    """The side-by-side frames (height, width·len(laws), 3) uint8; exits with _NO_BACKEND when
-    no GL context can be made."""
+def arm_model(model_path: Path, locked: dict[str, float]):
+    """The MjModel the robot of ``model_path`` with the joints ``locked`` (name → rad or m)
+    replays on: a URDF without its meshes, the locked joints frozen (``Robot.mujoco_model``)."""
+    from zonetraj.model import load_robot
+
+    return load_robot(model_path, lock=locked).mujoco_model()
+
+
+def _frames(model: Any, laws: list[tuple[str, Path]]) -> list[np.ndarray]:
+    """The side-by-side frames (height, width·len(laws), 3) uint8 of ``model`` (an MjModel);
+    exits with _NO_BACKEND when no GL context can be made."""
     import mujoco
     from PIL import Image, ImageDraw
 
     from zonetraj.laws.files import load_law
 
-    model = _visible(mujoco.MjModel.from_xml_path(str(model_path)))
+    model = _visible(model)
     data = mujoco.MjData(model)
     loaded = [(label, load_law(path)) for label, path in laws]
     width, height = FRAME_SIZE
@@ -119,14 +133,15 @@ def _frames(model_path: Path, laws: list[tuple[str, Path]]) -> list[np.ndarray]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """The child process: MODEL OUT.gif LABEL=LAW.csv …"""
+    """The child process: MODEL OUT.gif [--locked JSON] LABEL=LAW.csv …"""
     parser = argparse.ArgumentParser(prog="python -m zonetraj.study.render", description=__doc__.splitlines()[0])
     parser.add_argument("model", type=Path)
     parser.add_argument("out", type=Path)
+    parser.add_argument("--locked", type=json.loads, default={}, help='the locked joints, JSON {"name": value}')
     parser.add_argument("laws", nargs="+", help="label=path/to/law.csv")
     args = parser.parse_args(argv)
     laws = [(label, Path(path)) for label, _, path in (item.partition("=") for item in args.laws)]
-    frames = _frames(args.model, laws)
+    frames = _frames(arm_model(args.model, args.locked), laws)
     import imageio.v3 as iio
 
     with atomic_path(args.out) as tmp:

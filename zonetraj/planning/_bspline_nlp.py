@@ -32,8 +32,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, duration_scale,
-                                    ipopt_solver, outside_slack, parameter_count, point_terms, residual_bounds, rows)
+from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
+                                    parameter_count, point_guess, point_layout, point_terms, residual_bounds)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.bspline import BSplineMotion, basis_matrix, clamped_knots, derivative_matrix, span_of
 
@@ -93,9 +93,7 @@ class BSplineNLP(PlanningNLP):
         self.structure, self.intervals, self.degree = structure, intervals, DEGREE
         n, p = structure.robot.n, DEGREE
         self.control_points = K = intervals + p
-        self.point = rows([("tau", n)] + [("p_plus", n), ("p_minus", n)] * structure.power
-                          + [("sigma", 1)] * structure.slack)
-        self.point_rows = sum(s.stop - s.start for s in self.point.values())
+        self.point, self.point_rows = point_layout(n, structure.power, structure.slack)
         template = BSplineMotion(1.0, p, np.zeros((K, n)))
         self.fractions, weights = template.quadrature()
         self.points = points = len(self.fractions)
@@ -166,14 +164,7 @@ class BSplineNLP(PlanningNLP):
         if self.structure.on_line:  # the guess's control points projected onto the segment
             motion, alpha = _onto_line(motion, problem.start, problem.goal)
         _, q, qd, qdd = motion.evaluate(self.fractions * T)
-        tau = problem.robot.dynamics.inverse(q, qd, qdd)
-        column = np.zeros((self.point_rows, self.points))
-        column[self.point["tau"]] = tau.T
-        if self.structure.power:
-            power = duration_scale(problem) * (tau * qd).T
-            column[self.point["p_plus"]], column[self.point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
-        if self.structure.slack:
-            column[self.point["sigma"]] = outside_slack(problem.zone_constraint, self.fractions, q)
+        column = point_guess(problem, self.structure, self.point, self.point_rows, self.fractions, q, qd, qdd)
         return np.concatenate([motion.control_points.ravel(), column.ravel(order="F"), alpha, [T]])
 
     def unpack(self, x: np.ndarray) -> tuple[BSplineMotion, np.ndarray]:

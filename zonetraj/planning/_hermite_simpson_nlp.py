@@ -41,8 +41,8 @@ import casadi as ca
 import numpy as np
 
 from zonetraj.planning import hermite_simpson as hs
-from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, duration_scale,
-                                    ipopt_solver, outside_slack, parameter_count, point_terms, residual_bounds, rows)
+from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
+                                    parameter_count, point_guess, point_layout, point_terms, residual_bounds, rows)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.hermite_simpson import Knots
 
@@ -55,8 +55,7 @@ class Layout:
     def __init__(self, n: int, power: bool, slack: bool) -> None:
         self.n = n
         self.knot = rows([("q", n), ("qd", n), ("qdd", n)])
-        self.point = rows([("tau", n)] + [("p_plus", n), ("p_minus", n)] * power + [("sigma", 1)] * slack)
-        self.point_rows = sum(s.stop - s.start for s in self.point.values())
+        self.point, self.point_rows = point_layout(n, power, slack)
 
 
 def _interval_data(z: ca.SX, n: int, h: ca.SX, right_offset: int, mid_offset: int) -> list[ca.SX]:
@@ -168,18 +167,11 @@ class HermiteSimpsonNLP(PlanningNLP):
     def initial(self, problem: NLPProblem) -> np.ndarray:
         """x₀ from the problem's guess (resampled to N intervals): its motion, τ = inverse along
         it, the slacks at their smallest feasible values."""
-        robot, layout, N = problem.robot, self.layout, self.intervals
+        layout, N = self.layout, self.intervals
         guess = Knots.resampled(problem.guess, N, problem.duration_s)
         fractions = hs.check_fractions(N)
         _, q, qd, qdd = guess.evaluate(fractions * guess.duration_s)
-        tau = robot.dynamics.inverse(q, qd, qdd)  # (points, n) in check-point order
-        point = np.zeros((layout.point_rows, self.points))
-        point[layout.point["tau"]] = tau.T
-        if self.structure.power:
-            power = duration_scale(problem) * (tau * qd).T
-            point[layout.point["p_plus"]], point[layout.point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
-        if self.structure.slack:
-            point[layout.point["sigma"]] = outside_slack(problem.zone_constraint, fractions, q)
+        point = point_guess(problem, self.structure, layout.point, layout.point_rows, fractions, q, qd, qdd)
         knots = np.hstack([guess.q, guess.qd, guess.qdd])  # (N+1, 3n): row k is knot k's column
         return np.concatenate([knots.ravel(), guess.qdd_mid.ravel(), point.ravel(order="F"), [guess.duration_s]])
 

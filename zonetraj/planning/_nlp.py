@@ -198,10 +198,28 @@ def duration_bounds(problem: NLPProblem) -> tuple[float, float]:
     return FREE_TIME_BOUNDS_S if T is None else (T, T)
 
 
-def outside_slack(constraint: ZoneConstraint, fractions: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """(M,) the smallest feasible slack σ of ``outside`` mode at time fractions (M,), q (M, n)."""
-    lower, _ = constraint.bounds(fractions)
-    return np.maximum(lower - constraint.zone.g(q), 0)
+def point_layout(n: int, power: bool, slack: bool) -> tuple[dict[str, slice], int]:
+    """The rows of a check point's column of variables and their count: τ (n), then p⁺, p⁻ (n
+    each) with the energy's power slacks, then σ (1) with outside mode's slack."""
+    point = rows([("tau", n)] + [("p_plus", n), ("p_minus", n)] * power + [("sigma", 1)] * slack)
+    return point, sum(s.stop - s.start for s in point.values())
+
+
+def point_guess(problem: NLPProblem, structure: Structure, point: dict[str, slice], point_rows: int,
+                fractions: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """x₀ of the check points' variables, (point_rows, M), from the guess's q, q̇, q̈ (M, n) at
+    time fractions (M,): τ by the inverse dynamics, p± the positive and negative parts of the
+    scaled power s·τq̇, σ its smallest feasible value."""
+    tau = problem.robot.dynamics.inverse(q, qd, qdd)
+    column = np.zeros((point_rows, len(fractions)))
+    column[point["tau"]] = tau.T
+    if structure.power:
+        power = duration_scale(problem) * (tau * qd).T
+        column[point["p_plus"]], column[point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
+    if structure.slack:
+        lower, _ = problem.zone_constraint.bounds(fractions)
+        column[point["sigma"]] = np.maximum(lower - problem.zone_constraint.zone.g(q), 0)
+    return column
 
 
 def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) -> tuple[np.ndarray, np.ndarray]:

@@ -18,6 +18,7 @@ from typing import Any, Literal, get_args
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError
 
 Mode = Literal["inside", "free", "outside", "naive", "line"]
@@ -96,11 +97,9 @@ class TranscriptionOptions:
     def __post_init__(self) -> None:
         if self.representation not in REPRESENTATIONS:
             raise InputError(f"representation {self.representation!r} is not one of {', '.join(REPRESENTATIONS)}")
-        if self.intervals is not None and not (isinstance(self.intervals, (int, np.integer)) and self.intervals >= 2):
-            raise InputError(f"intervals = {self.intervals!r} must be an integer ≥ 2 "
-                             "(or None: the representation's default)")
-        if not (isinstance(self.dense_per_interval, (int, np.integer)) and self.dense_per_interval >= 1):
-            raise InputError(f"dense_per_interval = {self.dense_per_interval!r} must be an integer ≥ 1")
+        if self.intervals is not None:
+            checks.integer(self.intervals, "intervals", minimum=2)
+        checks.integer(self.dense_per_interval, "dense_per_interval", minimum=1)
 
 
 Start = Literal["direct", "coarse"]
@@ -130,9 +129,7 @@ class SolverOptions:
     max_time_s: float = 120.0
 
     def __post_init__(self) -> None:
-        if isinstance(self.max_time_s, bool) or not isinstance(self.max_time_s, (int, float, np.floating, np.integer)) \
-                or not (np.isfinite(self.max_time_s) and self.max_time_s > 0):
-            raise InputError(f"max_time_s = {self.max_time_s!r} must be a positive finite number of seconds")
+        checks.real(self.max_time_s, "max_time_s", positive=True)
         starts = tuple(self.starts)
         if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):
             raise InputError(f"starts {starts!r} must be distinct values of {', '.join(STARTS)} (at least one)")

@@ -20,7 +20,7 @@ def hold_plan(rpr3):
 
 
 def gravity(robot, q):
-    model = mujoco.MjModel.from_xml_path(str(robot.path))
+    model = robot.mujoco_model()
     data = mujoco.MjData(model)
     data.qpos[:] = q
     mujoco.mj_forward(model, data)

@@ -54,21 +54,17 @@ def test_missing_model_and_unknown_combination_exit_2(tmp_path, capsys):
                                                    "choice: 'mean'")
 
 
-@pytest.mark.parametrize("combine, tries", [
-    ("union", "try a smaller level (e.g. --alpha 0.1, a tenth of 1) or the elements' mean score "
-              "(e.g. --combine score --alpha 0.3)"),
-    ("score", "try a smaller level (e.g. --alpha 0.1, a tenth of 1)\n"),
-])
-def test_a_zone_covering_the_workspace_gets_a_note_with_one_example_per_option(tmp_path, capsys, combine, tries):
-    assert main(["analyze", "rpr3", "--alpha", "1", "--combine", combine, "--grid", "21", "--no-figures",
-                 "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    assert "100.00% of the workspace" in out and "note: the zone covers almost the whole workspace" in out
-    assert tries in out
+def test_a_zone_covering_most_of_the_workspace_is_warned_about_with_the_ways_out(tmp_path, capsys):
+    assert main(["analyze", "rpr3", "--alpha", "1", "--grid", "21", "--no-figures", "--out", str(tmp_path)]) == 0
+    captured = capsys.readouterr()
+    assert "100.00% of the workspace" in captured.out
+    assert ("zonetraj: the zone covers 100.0% of the workspace (more than 60%), so it will hardly constrain a path; "
+            "make it smaller with --share (e.g. --share 0.3), --alpha, --elements diagonal or --combine score"
+            in captured.err)
 
 
 def test_analyze_an_arm_whose_zone_has_one_joint(tmp_path):
     out = tmp_path / "planar2r"
     assert main(["analyze", "planar2r", "--grid", "51", "--out", str(out)]) == 0
     assert load_zone_analysis(out / "zone.json").zone.joints == [1]
-    assert [p.name for p in (out / "figures").glob("*.png")] == ["zone.png"]
+    assert sorted(p.name for p in (out / "figures").glob("*.png")) == ["measures.png", "zone.png"]

@@ -201,7 +201,7 @@ def test_score_weights(rpr3):
     ({"alpha": float("nan")}, "outside"),
     ({"combine": "mean"}, "unknown combination 'mean'"), ({"grid": 2}, "at least 3"),
     ({"combine": "union", "weights": {"m11": 1.0}}, "'score' combination only"),
-    ({"combine": "score", "weights": {"m99": 1.0}}, "unknown elements m99"),
+    ({"combine": "score", "weights": {"m99": 1.0}}, "unknown terms m99"),
     ({"combine": "score", "weights": {"m11": -1.0}}, "non-negative"),
 ])
 def test_bad_arguments_are_clear_errors(rpr3, kwargs, message):

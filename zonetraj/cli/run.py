@@ -24,7 +24,7 @@ from pathlib import Path
 
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import output_folder, write_atomically
-from zonetraj.cli.analyze import summary, write_figures
+from zonetraj.cli.analyze import write_figures
 from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
                                finite_float, integer_from, parse_configuration, robot_of, transcription_of)
 from zonetraj.errors import InputError
@@ -33,7 +33,7 @@ from zonetraj.model import Robot
 from zonetraj.planning import MODES, SolverOptions, TranscriptionOptions
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
 from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source, pair_names
-from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, Zone, analyze
+from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, analyze
 
 STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
 
@@ -50,9 +50,13 @@ def configure(parser: argparse.ArgumentParser) -> None:
                                         "into the zone)")
     parser.add_argument("--goal", help="one pair instead: its goal q1,…,qn (default: 75%% of each range, moved into "
                                        "the zone)")
-    parser.add_argument("--alpha", type=finite_float, default=DEFAULT_ALPHA, help=f"zone level (default {DEFAULT_ALPHA})")
-    parser.add_argument("--combine", choices=COMBINATIONS, default=DEFAULT_COMBINE,
+    level = parser.add_mutually_exclusive_group()
+    level.add_argument("--alpha", type=finite_float, help=f"zone level (default {DEFAULT_ALPHA})")
+    level.add_argument("--share", type=finite_float, help="the zone's share of the workspace instead of a level")
+    parser.add_argument("--combine", choices=COMBINATIONS,
                         help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
+    parser.add_argument("--elements", choices=SELECTIONS, default="auto",
+                        help="the elements that make the zone (default auto: see zonetraj analyze --help)")
     parser.add_argument("--grid", type=int, default=DEFAULT_GRID, help=f"zone grid points per joint (default {DEFAULT_GRID})")
     parser.add_argument("--duration", type=duration,
                         help="one duration T for every pair, s (default: each pair's own, 2× its straight line's "
@@ -125,11 +129,12 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
     started = time.perf_counter()
     clock = StageClock()
     with clock.stage("analysis"):
-        analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, progress=say)
+        analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, elements=args.elements,
+                           share=args.share, progress=say)
         analysis.to_json(out / "zone.json")
         say("zone figures")
         write_figures(analysis, out / "figures")
-        print(summary(analysis))
+        print(analysis.summary())
         pairs, source = choose_pairs(analysis.zone)
     timings = tuple(dict.fromkeys(("nlp", args.timing)))
     print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(timings)}")

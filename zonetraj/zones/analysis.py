@@ -2,24 +2,36 @@
 
 ``analyze(robot)`` lists the nonzero elements of M, S, K, finds the extrema of each and of its
 modulus over the workspace box (:mod:`zonetraj.zones.extrema`), and builds the :class:`Zone`
-from the moduli ranges (:mod:`zonetraj.zones.zone`); the result is a
+from the moduli ranges (:mod:`zonetraj.zones.zone`) — or, with ``measures``, from classical inertia
+measures (:mod:`zonetraj.zones.measures`); the result is a
 :class:`~zonetraj.zones.results.ZoneAnalysis`.
+
+Which elements make the default zone: the paper's union of every varying element at α = 0.1
+where it is selective (rpr3: 40 % of the box); where it covers more than ``SELECTIVE_SHARE`` of the
+box — on long arms the union of 100–200 elements' near-minimum regions covers 96–100 % — the mean
+normalized modulus (``score``) of M's varying diagonal elements, at the level that leaves
+``AUTO_SHARE`` of the box inside. Measured on UR5 and the Panda (docs/zones.md, "Long arms"): of
+the candidates, that score ranked equal-length straight motions by their energy best.
 """
 
 from __future__ import annotations
 
+import logging
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Literal, get_args
 
 import casadi as ca
 import numpy as np
 
 from zonetraj.errors import InputError, ModelError
+from zonetraj.model.kinematics import point_function
 from zonetraj.model.robot import Robot
 from zonetraj.zones._derivatives import ElementDerivatives
 from zonetraj.zones.elements import Element, element_unit, list_elements
 from zonetraj.zones.extrema import constant_extrema, element_extrema, sobol
+from zonetraj.zones.measures import check_zone_measures, inertia_measures, measure_badness
 from zonetraj.zones.results import ElementReport, ZoneAnalysis
 from zonetraj.zones.zone import COMBINATIONS, Combination, Zone, ZoneGrid, ZoneSamples, ZoneTerm
 
@@ -29,14 +41,25 @@ DEFAULT_GRID = 101
 # A dense mask is kept while grid**d stays below this; beyond it, a Sobol sample of SAMPLES points.
 MAX_GRID_POINTS = 4_000_000
 SAMPLES_LOG2 = 15
+Selection = Literal["auto", "all", "diagonal"]
+SELECTIONS: tuple[Selection, ...] = get_args(Selection)
+SELECTIVE_SHARE = 0.6  # a zone covering more of the box hardly constrains a path: warned about
+AUTO_SHARE = 0.3  # the share of the box the automatic choice leaves inside on long arms
 
 Progress = Callable[[str], None]
+_log = logging.getLogger(__name__)
 
 
-def _validate(alpha: float, combine: str, grid: int, weights: dict[str, float] | None, names: list[str]) -> None:
-    if not (isinstance(alpha, (int, float)) and math.isfinite(alpha) and 0 < alpha <= 1):
+def _validate(alpha: float | None, share: float | None, combine: str, grid: int,
+              weights: dict[str, float] | None, names: list[str]) -> None:
+    if alpha is not None and share is not None:
+        raise InputError("give the zone's level (alpha) or its share of the workspace (share), not both")
+    if alpha is not None and not (isinstance(alpha, (int, float)) and math.isfinite(alpha) and 0 < alpha <= 1):
         raise InputError(f"alpha = {alpha} is outside (0, 1]: give a level such as {DEFAULT_ALPHA} "
                          "(the fraction of each element's modulus range counted as near its minimum)")
+    if share is not None and not (isinstance(share, (int, float)) and math.isfinite(share) and 0 < share < 1):
+        raise InputError(f"share = {share} is outside (0, 1): give the fraction of the workspace the zone "
+                         f"should cover, such as {AUTO_SHARE}")
     if combine not in COMBINATIONS:
         raise InputError(f"unknown combination {combine!r}: use one of {', '.join(COMBINATIONS)}")
     if not isinstance(grid, (int, np.integer)) or grid < 3:
@@ -48,7 +71,7 @@ def _validate(alpha: float, combine: str, grid: int, weights: dict[str, float] |
         raise InputError(f"weights apply to the 'score' combination only, not {combine!r}: drop them or use score")
     unknown = sorted(set(weights) - set(names))
     if unknown:
-        raise InputError(f"weights name unknown elements {', '.join(unknown)}: the varying elements are "
+        raise InputError(f"weights name unknown terms {', '.join(unknown)}: the zone's terms are "
                          f"{', '.join(names)}")
     values = np.array(list(weights.values()), dtype=float)
     if not np.all(np.isfinite(values)) or (values < 0).any() or values.sum() == 0:
@@ -69,25 +92,29 @@ def _zone_points(robot: Robot, joints: list[int], grid: int) -> tuple[np.ndarray
     return q, zone_grid, local
 
 
-def build_zone(robot: Robot, elements: list[Element], reports: list[ElementReport], alpha: float, combine: Combination,
-               grid: int, weights: dict[str, float] | None = None) -> Zone:
-    """The zone of the varying elements (nonempty, with their reports), measured on a grid or a sample.
+def zone_on(robot: Robot, function: ca.Function, terms: list[ZoneTerm], alpha: float | None, combine: Combination,
+            grid: int, share: float | None = None) -> Zone:
+    """The zone of the terms that ``function`` (q (n, 1) → (m, 1)) evaluates, measured on a grid or a
+    sample over the joints it depends on; at level ``alpha``, or at the level that leaves ``share``
+    of the grid or sample inside (the share's quantile of the combined score).
 
     Raises InputError when no grid point or sample lies inside, suggesting a larger α.
     """
-    joints = sorted({s for e in elements for s in e.depends_on})
-    terms = [ZoneTerm(r.name, r.abs_min, r.abs_max, (weights or {}).get(r.name, 1.0 if weights is None else 0.0))
-             for r in reports]
-    function = ca.Function("zt_zone_elements", [robot.dynamics.q], [ca.vertcat(*[e.expr for e in elements])])
-    zone = Zone(alpha=alpha, combine=combine, joints=joints, fraction=0.0, terms=terms, n=robot.n,
-                elements_function=function)
+    joints = sorted(set(function.jac_sparsity(0, 0).get_col()))  # structural: the elements are folded
+    zone = Zone(alpha=1.0 if alpha is None else alpha, combine=combine, joints=joints, fraction=0.0, terms=terms,
+                n=robot.n, elements_function=function)
     q, zone_grid, local = _zone_points(robot, joints, grid)
-    inside = zone.contains(q)
+    score = np.asarray(zone.score(q))
+    if share is not None:
+        # The smallest level with at least ``share`` of the points at or below it (> 0: a level of 0
+        # would hold only the exact minima).
+        zone.alpha = max(float(np.quantile(score, share, method="inverted_cdf")), np.finfo(float).tiny)
+    inside = score <= zone.alpha
     if not inside.any():
-        smallest = float(zone.score(q).min())
+        smallest = float(score.min())
         other = "" if combine == "union" else ", or --combine union"
         raise InputError(f"the zone is empty: with combine={combine!r} the smallest combined normalized modulus "
-                         f"is {smallest:.3g} > alpha = {alpha:g}; use --alpha {math.ceil(smallest * 100) / 100:g} "
+                         f"is {smallest:.3g} > alpha = {zone.alpha:g}; use --alpha {math.ceil(smallest * 100) / 100:g} "
                          f"or larger{other}")
     if zone_grid is not None:
         zone_grid.mask = inside.reshape(zone_grid.mask.shape)
@@ -98,35 +125,75 @@ def build_zone(robot: Robot, elements: list[Element], reports: list[ElementRepor
     return zone
 
 
-def analyze(robot: Robot, alpha: float = DEFAULT_ALPHA, combine: Combination = DEFAULT_COMBINE,
-            grid: int = DEFAULT_GRID, weights: dict[str, float] | None = None,
+def build_zone(robot: Robot, elements: list[Element], reports: list[ElementReport], alpha: float | None,
+               combine: Combination, grid: int, weights: dict[str, float] | None = None,
+               share: float | None = None) -> Zone:
+    """The zone of the varying elements (nonempty, with their reports) at level ``alpha`` or for a
+    ``share`` of the workspace (:func:`zone_on`)."""
+    terms = [ZoneTerm(r.name, r.abs_min, r.abs_max, (weights or {}).get(r.name, 1.0 if weights is None else 0.0))
+             for r in reports]
+    function = ca.Function("zt_zone_elements", [robot.dynamics.q], [ca.vertcat(*[e.expr for e in elements])])
+    return zone_on(robot, function, terms, alpha, combine, grid, share)
+
+
+def _diagonal(elements: list[Element]) -> list[Element]:
+    return [e for e in elements if e.matrix == "M" and e.index[0] == e.index[1]]
+
+
+def analyze(robot: Robot, alpha: float | None = None, combine: Combination | None = None,
+            grid: int = DEFAULT_GRID, weights: dict[str, float] | None = None, *,
+            elements: Selection = "auto", share: float | None = None, measures: Sequence[str] = (),
+            report_measures: bool = False, tool: str | None = None,
             progress: Progress | None = None) -> ZoneAnalysis:
     """Extrema of the nonzero elements of M, S, K over the workspace box and the zone they mark.
 
     Args:
         robot: the arm; its joint ranges are the workspace box.
-        alpha: the zone's level in (0, 1] (docs/zones.md).
+        alpha: the zone's level in (0, 1] (docs/zones.md); default 0.1, or from ``share``.
         combine: ``"union"`` (default, the paper's Fig. 13), ``"intersection"`` or ``"score"``.
         grid: points per zone joint of the mask (≥ 3); long arms get a sample set instead.
-        weights: per-element weights for ``"score"`` (default: all 1; elements left out weigh 0).
+        weights: per-term weights for ``"score"`` (default: all 1; terms left out weigh 0).
+        elements: which elements make the zone: ``"all"`` varying ones (the paper), M's varying
+            ``"diagonal"``, or ``"auto"`` (default): the paper's zone where it covers at most
+            ``SELECTIVE_SHARE`` of the box, else the score of M's diagonal for an ``AUTO_SHARE`` share
+            (the module docstring says why). ``auto`` with alpha, share, combine or weights given
+            is ``all``.
+        share: the zone's share of the workspace in (0, 1), instead of ``alpha``.
+        measures: build the zone on these inertia measures (:data:`~zonetraj.zones.measures.ZONE_MEASURES`)
+            instead of the elements; implies ``report_measures``.
+        report_measures: also report the inertia measures over the workspace (``measures`` of the result).
+        tool: the site or body the tool measures use (default: the site ``tool``, else the last link).
         progress: called with a short line per step (the CLI prints them on stderr).
 
     Raises:
-        InputError: bad alpha / combine / grid / weights, or an empty zone.
+        InputError: bad alpha / share / combine / grid / weights / elements / measures, or an empty zone.
         ModelError: no element varies with q (a single joint about the vertical, say).
     """
     say = progress or (lambda _message: None)
     dynamics = robot.dynamics
-    elements = list_elements(dynamics)
-    varying = [e for e in elements if not e.constant]
-    _validate(alpha, combine, grid, weights, [e.name for e in varying])
+    listed = list_elements(dynamics)
+    varying = [e for e in listed if not e.constant]
+    if elements not in SELECTIONS:
+        raise InputError(f"unknown element selection {elements!r}: use one of {', '.join(SELECTIONS)}")
+    explicit = alpha is not None or share is not None or combine is not None or weights is not None
+    chosen = _diagonal(varying) if elements == "diagonal" else varying
+    if elements == "diagonal" and not chosen and varying:
+        raise InputError(f"no diagonal element of {robot.name}'s M varies with q: use --elements all")
+    combination = combine or DEFAULT_COMBINE
+    check_zone_measures(list(measures))
+    if measures and elements != "auto":
+        raise InputError(f"the zone is built on the measures {', '.join(measures)} or on elements, not both: "
+                         f"drop elements={elements!r}")
+    if tool is not None:
+        point_function(robot, tool)  # an unknown name fails here, listing the sites and bodies
+    _validate(alpha, share, combination, grid, weights, list(measures) or [e.name for e in chosen])
     if not varying:
         raise ModelError(f"no element of {robot.name}'s M, S, K varies with q: the zone is undefined "
                          "(every configuration is dynamically the same)")
     say(f"compiling the derivatives of {len(varying)} elements")
     derivatives = ElementDerivatives(dynamics, varying)
     reports: list[ElementReport] = []
-    for element in elements:
+    for element in listed:
         unit = element_unit(element, dynamics)
         if element.constant:
             reports.append(ElementReport.of(element, unit, constant_extrema(float(ca.evalf(element.expr)), robot.n)))
@@ -136,9 +203,36 @@ def analyze(robot: Robot, alpha: float = DEFAULT_ALPHA, combine: Combination = D
             f"{', '.join(robot.joint_names[s] for s in element.depends_on)})")
         found = element_extrema(lambda q, i=i: derivatives.evaluate(i, q), robot.bounds, element.depends_on)
         reports.append(ElementReport.of(element, unit, found))
-    say(f"zone: {combine} at alpha = {alpha:g}")
-    zone = build_zone(robot, varying, [r for r in reports if not r.constant], alpha, combine, grid, weights)
+    by_name = {r.name: r for r in reports}
+    inertia = None
+    if measures or report_measures:
+        say("inertia measures over the workspace")
+        inertia = inertia_measures(robot, tool)
+    level = DEFAULT_ALPHA if alpha is None and share is None else alpha
+    if measures:
+        function, ranges = measure_badness(robot, inertia, list(measures))
+        terms = [ZoneTerm(name, low, high, (weights or {}).get(name, 1.0 if weights is None else 0.0))
+                 for name, low, high in ranges]
+        say(f"zone on the measures {', '.join(measures)}: {combination}")
+        zone = zone_on(robot, function, terms, level, combination, grid, share)
+        selection = f"the inertia measures {', '.join(measures)} ({combination})"
+    else:
+        say(f"zone: {combination} of {len(chosen)} elements")
+        zone = build_zone(robot, chosen, [by_name[e.name] for e in chosen], level, combination, grid, weights, share)
+        selection = "every varying element" if elements != "diagonal" else "M's varying diagonal elements"
+        if elements == "auto" and not explicit and zone.fraction > SELECTIVE_SHARE and _diagonal(varying):
+            paper = zone.fraction
+            diagonal = _diagonal(varying)
+            say(f"the paper's zone covers {100 * paper:.1f}% of the workspace: the score of M's diagonal instead")
+            zone = build_zone(robot, diagonal, [by_name[e.name] for e in diagonal], None, "score", grid,
+                              share=AUTO_SHARE)
+            selection = (f"automatic: the paper's union of every varying element at alpha = {DEFAULT_ALPHA:g} covers "
+                         f"{100 * paper:.1f}% (> {100 * SELECTIVE_SHARE:.0f}%), so M's {len(diagonal)} varying "
+                         f"diagonal elements' mean score at the level for a {100 * AUTO_SHARE:.0f}% share")
+    if zone.fraction > SELECTIVE_SHARE:
+        _log.warning("the zone covers %.1f%% of the workspace (more than %.0f%%), so it will hardly constrain a path; "
+                     "make it smaller with --share (e.g. --share %g), --alpha, --elements diagonal or "
+                     "--combine score", 100 * zone.fraction, 100 * SELECTIVE_SHARE, AUTO_SHARE)
     joints = [{"name": j.name, "type": j.type, "range": list(j.range)} for j in robot.joints]
-    return ZoneAnalysis(robot.name, str(Path(robot.path).resolve()), robot.model_hash, joints, grid, reports, zone)
-
-
+    return ZoneAnalysis(robot.name, str(Path(robot.path).resolve()), robot.model_hash, joints, grid, reports, zone,
+                        selection=selection, measures=inertia)

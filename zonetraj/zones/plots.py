@@ -209,11 +209,39 @@ def _projected_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
     return fig
 
 
+def measures_figure(analysis: ZoneAnalysis, title: str = "") -> Figure:
+    """Each inertia measure's distribution over the workspace (its percentiles against the share of
+    the box), its favourable end marked; ValueError when the analysis has no measures."""
+    inertia = analysis.measures
+    if inertia is None:
+        raise ValueError("the analysis has no inertia measures: analyze with report_measures=True")
+    columns = 3
+    rows = -(-len(inertia.measures) // columns)
+    fig = Figure(figsize=(4.2 * columns, 3.2 * rows), layout="constrained")
+    axes = fig.subplots(rows, columns, squeeze=False).ravel()
+    for ax in axes[len(inertia.measures):]:
+        ax.set_visible(False)
+    share = np.arange(101)
+    for ax, m in zip(axes, inertia.measures):
+        ax.plot(share, m.percentiles, color="C0")
+        ax.axhline(m.min if m.better == "low" else m.max, color="C2", ls="--", lw=1, label=f"best ({m.better})")
+        ax.set_xlabel("share of the workspace below (%)")
+        ax.set_ylabel(f"{m.name} ({m.unit})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title or f"inertia measures over the workspace (tool {inertia.tool})")
+    return fig
+
+
 def analysis_figures(analysis: ZoneAnalysis) -> dict[str, Figure]:
-    """The figures of ``zonetraj analyze`` by file name: the zone, and for a zone over two joints
-    the extremal lines and a surface per varying element."""
+    """The figures of ``zonetraj analyze`` by file name: the zone, the inertia measures (when
+    reported), and for a zone of elements over two joints the extremal lines and a surface per
+    varying element."""
     figures = {"zone.png": zone_figure(analysis)}
-    if len(analysis.zone.joints) == 2:
+    if analysis.measures is not None:
+        figures["measures.png"] = measures_figure(analysis)
+    element_names = {e.name for e in analysis.elements}
+    if len(analysis.zone.joints) == 2 and all(t.name in element_names for t in analysis.zone.terms):
         figures["extremal_lines.png"] = extremal_lines_figure(analysis)
         figures.update({f"surface_{t.name}.png": surface_figure(analysis, t.name) for t in analysis.zone.terms})
     return figures

@@ -15,6 +15,7 @@ from zonetraj._core.files import write_atomically
 from zonetraj.errors import InputError
 from zonetraj.zones.elements import Element, find_element
 from zonetraj.zones.extrema import ElementExtrema, StationaryPoint
+from zonetraj.zones.measures import InertiaMeasures, MeasureExtremes
 from zonetraj.zones.zone import COMBINATIONS, DEFAULT_SHARPNESS, DEFAULT_SMOOTHING, Zone, ZoneGrid, ZoneSamples, ZoneTerm
 
 FORMAT = "zonetraj.zone/1"
@@ -78,7 +79,8 @@ class ElementReport(ElementExtrema):
 @dataclass
 class ZoneAnalysis:
     """The result of :func:`~zonetraj.zones.analysis.analyze`: the model, its elements with their
-    extrema, and the zone."""
+    extrema, the zone and what it was built on (``selection``, a sentence), and the inertia
+    measures when they were asked for (else None)."""
 
     robot_name: str
     model_path: str
@@ -87,6 +89,8 @@ class ZoneAnalysis:
     grid: int
     elements: list[ElementReport]
     zone: Zone
+    selection: str = ""
+    measures: InertiaMeasures | None = None
 
     def element(self, name: str) -> ElementReport:
         """The report of element ``name`` (KeyError listing the names otherwise)."""
@@ -104,9 +108,13 @@ class ZoneAnalysis:
             joints = ", ".join(self.joints[s]["name"] for s in e.depends_on) or "(constant)"
             values = "".join(f"{v:>11.5g}" for v in (e.min, e.max, e.abs_min, e.abs_max))
             lines.append(f"{e.name:<8}{e.unit:<7}{values}  {joints}")
+        if self.measures is not None:
+            lines.append(self.measures.summary())
         zone = self.zone
-        lines.append(f"zone: {zone.combine}, alpha = {zone.alpha:g}: {100 * zone.fraction:.2f}% of the workspace "
+        lines.append(f"zone: {zone.combine}, alpha = {zone.alpha:.4g}: {100 * zone.fraction:.2f}% of the workspace "
                      f"(joints {', '.join(self.joints[s]['name'] for s in zone.joints)})")
+        if self.selection:
+            lines.append(f"zone terms: {self.selection}")
         return "\n".join(lines)
 
     def to_dict(self) -> dict:
@@ -116,7 +124,8 @@ class ZoneAnalysis:
                 "joints": self.joints, "grid": self.grid,
                 "elements": [_element_to_dict(e, self.bounds, [j["name"] for j in self.joints], self.zone.joints)
                              for e in self.elements],
-                "zone": _zone_to_dict(self.zone)}
+                "zone": _zone_to_dict(self.zone), "selection": self.selection,
+                "measures": None if self.measures is None else _measures_to_dict(self.measures)}
 
     def to_json(self, path: str | Path) -> None:
         """Write zone.json atomically."""
@@ -134,7 +143,8 @@ class ZoneAnalysis:
             return cls(robot_name=data["model"]["name"], model_path=data["model"]["path"],
                        robot_hash=data["model"]["sha256"], joints=data["joints"], grid=data["grid"],
                        elements=[_element_from_dict(e, n) for e in data["elements"]],
-                       zone=_zone_from_dict(data["zone"], n))
+                       zone=_zone_from_dict(data["zone"], n), selection=data.get("selection", ""),
+                       measures=_measures_from_dict(data["measures"]) if data.get("measures") else None)
         except KeyError as exc:
             raise InputError(f"has no key {exc.args[0]!r}") from None
         except (TypeError, ValueError, IndexError, AttributeError) as exc:
@@ -179,6 +189,19 @@ def _element_from_dict(d: dict, n: int) -> ElementReport:
                                  "abs_min_on_zero_set", "failed_starts")}
     return ElementReport(**scalars, **points, index=tuple(d["index"]), depends_on=tuple(d["depends_on"]),
                          stationary_points=stationary)
+
+
+def _measures_to_dict(inertia: InertiaMeasures) -> dict:
+    return {"tool": inertia.tool, "rank": inertia.rank,
+            "measures": [{"name": m.name, "unit": m.unit, "better": m.better, "min": m.min, "max": m.max,
+                          "argmin": m.argmin.tolist(), "argmax": m.argmax.tolist(),
+                          "percentiles": m.percentiles.tolist()} for m in inertia.measures]}
+
+
+def _measures_from_dict(d: dict) -> InertiaMeasures:
+    return InertiaMeasures(d["tool"], d["rank"], [
+        MeasureExtremes(m["name"], m["unit"], m["better"], m["min"], m["max"], _array(m["argmin"]),
+                        _array(m["argmax"]), _array(m["percentiles"])) for m in d["measures"]])
 
 
 def _zone_to_dict(zone: Zone) -> dict:

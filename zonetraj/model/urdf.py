@@ -20,6 +20,8 @@ from pathlib import Path
 from zonetraj.errors import ModelError
 
 _GEOMETRY = ("visual", "collision")
+_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
+_OTHER_URDF_TYPES = ("floating", "planar")  # URDF's, but not joints of a fixed-base serial arm
 
 
 @dataclass(frozen=True)
@@ -67,6 +69,10 @@ def read_urdf(path: Path) -> UrdfText:
         root = ET.parse(path).getroot()
     except ET.ParseError as exc:
         raise ModelError(f"cannot read URDF {path}: {exc}; fix the XML") from exc
+    try:
+        _check_tree(root)
+    except ModelError as exc:
+        raise ModelError(f"URDF {path}: {exc}") from None
     dropped = 0
     for link in root.iter("link"):
         for element in [child for child in link if child.tag in _GEOMETRY]:
@@ -79,3 +85,57 @@ def read_urdf(path: Path) -> UrdfText:
         if value > 0:  # 0 (or absent) is the URDF default: no limit given
             velocity[joint.get("name", "")] = value
     return UrdfText(xml=ET.tostring(root, encoding="unicode"), dropped=dropped, velocity_limits=velocity)
+
+
+def _mass(link: ET.Element) -> float:
+    """The ``<inertial><mass value>`` of a link, 0 without one; ModelError for a bad number."""
+    mass = link.find("inertial/mass")
+    if mass is None:
+        return 0.0
+    try:
+        value = float(mass.get("value", "nan"))
+    except ValueError:
+        value = float("nan")
+    if not value >= 0:  # NaN fails too
+        raise ModelError(f"link {link.get('name')!r} has mass {mass.get('value')!r}: give a positive <mass value>")
+    return value
+
+
+def _check_tree(root: ET.Element) -> None:
+    """What MuJoCo's URDF import would reject, said in URDF terms with the fix: unknown joint
+    types, joints naming missing links, links with two parents (a loop), moving links without mass."""
+    links = {link.get("name"): link for link in root.findall("link")}
+    parent_joint: dict[str, ET.Element] = {}
+    children: dict[str, list[tuple[str, str]]] = {}
+    for joint in root.findall("joint"):  # not the <joint> references inside <transmission>
+        name, kind = joint.get("name"), joint.get("type")
+        if kind in _OTHER_URDF_TYPES:
+            raise ModelError(f"joint {name!r} is {kind}: zonetraj models fixed-base serial arms; make it fixed "
+                             "or remove it")
+        if kind not in _JOINT_TYPES:
+            raise ModelError(f"joint {name!r} has type {kind!r}, which URDF does not define: use one of "
+                             f"{', '.join(_JOINT_TYPES)}")
+        ends = {}
+        for end in ("parent", "child"):
+            element = joint.find(end)
+            ends[end] = element.get("link") if element is not None else None
+            if ends[end] not in links:
+                raise ModelError(f"joint {name!r} names {end} link {ends[end]!r}, which the file does not define: "
+                                 "add the link or correct the name")
+        child = ends["child"]
+        if child in parent_joint:
+            raise ModelError(f"link {child!r} is the child of two joints ({parent_joint[child].get('name')!r} and "
+                             f"{name!r}): a closed loop cannot be modelled; remove one of them")
+        parent_joint[child] = joint
+        children.setdefault(ends["parent"], []).append((child, kind))
+
+    def carried_mass(link: str) -> float:
+        """The link's mass with everything welded to it by fixed joints (what MuJoCo fuses)."""
+        return _mass(links[link]) + sum(carried_mass(c) for c, kind in children.get(link, []) if kind == "fixed")
+
+    for link, joint in parent_joint.items():
+        if joint.get("type") != "fixed" and carried_mass(link) <= 0:
+            missing = links[link].find("inertial") is None
+            raise ModelError(f"link {link!r} moves (joint {joint.get('name')!r}) but has "
+                             f"{'no <inertial>' if missing else 'mass 0'}: give it an <inertial> with a positive "
+                             "<mass value> and its <inertia>")

@@ -69,13 +69,15 @@ def lock_joints(spec: mujoco.MjSpec, model: mujoco.MjModel, values: Mapping[str,
     ``model`` is ``spec`` compiled with ``fusestatic`` off, so that its body poses are those of
     the spec's bodies relative to their spec parents (frames and alternative orientations resolved).
     Actuators of a locked joint go with it, keyframes too (their qpos has the old size), and an
-    equality between two locked joints (a URDF ``<mimic>``) is deleted.
+    equality between two locked joints (a URDF ``<mimic>``) is deleted, as is a fixed tendon of
+    locked joints only (a gripper's, as in MuJoCo Menagerie's arms) with its actuators.
 
     Raises:
-        ModelError: an equality couples a locked joint to one that stays free.
+        ModelError: an equality or a fixed tendon couples a locked joint to one that stays free.
     """
     if not values:
         return
+    _drop_tendons(spec, model, values)
     _drop_couplings(spec, values)
     for b in {int(model.jnt_bodyid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)]) for name in values}:
         _weld(spec, model, b, values)
@@ -96,6 +98,30 @@ def _drop_couplings(spec: mujoco.MjSpec, values: Mapping[str, float]) -> None:
             raise ModelError(f"joint {free[0]!r} is coupled to the locked joint {locked!r} by equality "
                              f"{eq.name or '(unnamed)'!r} (a <mimic>): lock both ({free[0]},{locked})")
         spec.delete(eq)
+
+
+def _drop_tendons(spec: mujoco.MjSpec, model: mujoco.MjModel, values: Mapping[str, float]) -> None:
+    """Delete the fixed tendons made of locked joints only, with their actuators."""
+    doomed = []
+    for t, tendon in enumerate(spec.tendons):  # the spec's tendons are the model's, in order
+        wraps = range(model.tendon_adr[t], model.tendon_adr[t] + model.tendon_num[t])
+        joints = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, model.wrap_objid[w]) for w in wraps
+                  if model.wrap_type[w] == mujoco.mjtWrap.mjWRAP_JOINT]
+        locked = [name for name in joints if name in values]
+        if not locked:
+            continue
+        free = [name for name in joints if name not in values]
+        label = tendon.name or f"#{t}"
+        if free:
+            raise ModelError(f"tendon {label!r} couples the locked joint {locked[0]!r} to the free joint {free[0]!r}: "
+                             f"lock both ({free[0]},{locked[0]}) or remove the tendon")
+        doomed.append(tendon)
+    names = {tendon.name for tendon in doomed}
+    for actuator in list(spec.actuators):
+        if actuator.trntype == mujoco.mjtTrn.mjTRN_TENDON and actuator.target in names:
+            spec.delete(actuator)
+    for tendon in doomed:
+        spec.delete(tendon)
 
 
 def _weld(spec: mujoco.MjSpec, model: mujoco.MjModel, b: int, values: Mapping[str, float]) -> None:

@@ -172,3 +172,24 @@ def test_box_extremum_of_a_linear_function_goes_to_the_corner():
     run = box_extremum(linear, np.array([[0.2, 0.1]]), LOWER, UPPER, maximize=False, scale=1.0)
     assert run.converged[0]
     np.testing.assert_allclose(run.x[0], [-1.0, 1.0])
+
+
+def _quartic_ridge(x):
+    """f = −(x − 0.3)⁴ − (y + 0.2)⁴: a maximum with a zero Hessian, where Newton gains only a
+    third of the distance per step (linear convergence)."""
+    d = x - np.array([0.3, -0.2])
+    f = -(d**4).sum(axis=1)
+    grad = -4 * d**3
+    hess = np.zeros((len(x), 2, 2))
+    hess[:, 0, 0], hess[:, 1, 1] = -12 * d[:, 0] ** 2, -12 * d[:, 1] ** 2
+    return f, grad, hess
+
+
+@pytest.mark.parametrize(("iterations", "status"), [(16, CONVERGED), (8, NOT_CONVERGED)])
+def test_a_start_out_of_iterations_counts_as_converged_only_with_a_vanishing_gradient(iterations, status):
+    """After 16 steps from (0.9, 0.4) the distance is 0.6·(2/3)¹⁶ ≈ 9e-4, the scaled gradient
+    ≈ 6e-9: above the tolerance 1e-11 but at the extremum up to the stall test (1e-7), as the
+    Kinova's k18 maxima were; after 8 steps (gradient ≈ 4e-3) it is not."""
+    run = box_extremum(_quartic_ridge, np.array([[0.9, 0.4]]), LOWER, UPPER, maximize=True, scale=1.0,
+                       max_iterations=iterations)
+    assert run.status[0] == status and run.iterations[0] == iterations

@@ -140,8 +140,7 @@ def box_extremum(evaluate: Evaluate, starts: np.ndarray, lower: np.ndarray, uppe
         if idx.size == 0:
             break
         xi, gi, hi = x[idx], grad[idx], hess[idx]
-        tight = 1e-12 * width
-        held = ((xi <= lower + tight) & (gi > 0)) | ((xi >= upper - tight) & (gi < 0))
+        held = _held(xi, gi, lower, upper)
         projected = np.where(held, 0.0, gi)
         done = _scaled_gradient_norm(projected, width) <= tolerance * scale
         status[idx[done]] = CONVERGED
@@ -178,7 +177,19 @@ def box_extremum(evaluate: Evaluate, starts: np.ndarray, lower: np.ndarray, uppe
         stuck = ~accepted
         status[idx[stuck]] = np.where(residual[stuck] <= _STALL_TOLERANCE * scale, CONVERGED, NOT_CONVERGED)
         active[idx[stuck]] = False
+    # Out of iterations: Newton converges only linearly onto a degenerate extremum (a ridge, as the
+    # Kinova's k18 maxima, whose projected gradient stalls near 3e-11 of the scale); at the
+    # extremum up to rounding by the same test as a failed line search.
+    idx = np.flatnonzero(active)
+    residual = _scaled_gradient_norm(np.where(_held(x[idx], grad[idx], lower, upper), 0.0, grad[idx]), width)
+    status[idx] = np.where(residual <= _STALL_TOLERANCE * scale, CONVERGED, NOT_CONVERGED)
     return NewtonRun(x, status, iterations)
+
+
+def _held(x: np.ndarray, grad: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """(N, d) True where x sits on a bound that the (sign-adjusted) gradient pushes against."""
+    tight = 1e-12 * (upper - lower)
+    return ((x <= lower + tight) & (grad > 0)) | ((x >= upper - tight) & (grad < 0))
 
 
 def classify(eigenvalues: np.ndarray) -> str:

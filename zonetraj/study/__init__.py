@@ -9,7 +9,8 @@ from zonetraj._core.lazy import lazy_exports
 # Imported on first use, so reading a pairs file does not wait for the planner, the laws and MuJoCo.
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.study.comparison": ("DEFAULT_TIMINGS", "DURATION_FACTOR", "Comparison", "Failure", "LawResult",
-                                  "ModeResult", "compare_modes", "metrics_row"),
+                                  "ModeResult", "compare_modes", "free_plan", "metrics_row", "pair_duration",
+                                  "run_mode"),
     "zonetraj.study.metrics": ("metrics_csv", "read_metrics"),
     "zonetraj.study.pairs": ("Pair", "default_endpoints", "draw_pairs", "pairs_csv", "read_pairs"),
     "zonetraj.study.study": ("COLUMNS", "Study", "run_study"),

@@ -176,10 +176,21 @@ def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
     }
 
 
-def _free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, duration_s: float,
-               transcription: TranscriptionOptions, limits: Limits, inside: Plan | None,
-               solver: SolverOptions) -> Plan:
-    """The cheapest free motion known, by the energy the study reports.
+def pair_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, limits: Limits,
+                  factor: float = DURATION_FACTOR) -> float:
+    """The pair's common T, s: ``factor`` × the shortest T at which the straight line start →
+    goal ((n,) each, rad or m) keeps ``limits``.
+
+    Raises:
+        SolverError: no T up to the free-time bound keeps the limits.
+    """
+    return factor * shortest_naive_duration(robot, start, goal, limits)
+
+
+def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, duration_s: float, *,
+              transcription: TranscriptionOptions, limits: Limits, inside: Plan | None,
+              solver: SolverOptions = SolverOptions()) -> Plan:
+    """The cheapest free motion known, by the energy the study reports (J).
 
     ``free`` relaxes ``inside``, but IPOPT finds local optima: with an inside plan, the free plan
     is solved again from it, and the inside plan itself is a feasible free motion. Reporting a
@@ -212,10 +223,55 @@ def _free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, du
     return best
 
 
-def _replayed(robot: Robot, zone: Zone, law: LawResult) -> None:
-    """Fill ``law``'s inverse and track replays (the zone for the track's time in it)."""
-    law.inverse = inverse_replay(robot, law.law)
-    law.track = track_replay(robot, law.law, zone=zone)
+@contextlib.contextmanager
+def _step(clock: StageClock, stage: Stage, *failing: ModeResult | LawResult) -> Iterator[None]:
+    """Time the block; a ZonetrajError in it becomes the ``failure`` of each of ``failing``."""
+    with clock.stage("planning" if stage == "duration" else stage):
+        try:
+            yield
+        except ZonetrajError as exc:
+            for result in failing:
+                result.failure = Failure.of(exc, stage)
+
+
+def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, duration_s: float, *,
+             timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
+             transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
+             inside: Plan | None = None, replay: bool = True, progress: Progress | None = None,
+             ruckig_tolerance: float | None = None, clock: StageClock | None = None,
+             solver: SolverOptions = SolverOptions()) -> ModeResult:
+    """One mode of one pair: start → goal ((n,) each, rad or m) planned for minimum energy at
+    ``duration_s`` (s), timed by every one of ``timings`` and, with ``replay``, each law replayed
+    in MuJoCo. ``inside`` is the pair's inside plan, which the ``free`` mode starts from and
+    keeps when cheaper (:func:`free_plan`); other modes ignore it. A failed step is the result's
+    or its law's ``failure``, never raised; ``progress``, ``clock``, ``solver`` and
+    ``ruckig_tolerance`` as in :func:`compare_modes` (no "done" is told)."""
+    say = progress or (lambda mode, stage: None)
+    clock = clock or StageClock()
+    law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
+    limits = limits or Limits.for_robot(robot)
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    result = ModeResult(mode)
+    say(mode, "planning")
+    with _step(clock, "planning", result):
+        if mode == "free":
+            result.plan = free_plan(robot, zone, start, goal, duration_s, transcription=transcription, limits=limits,
+                                    inside=inside, solver=solver)
+        else:
+            result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy", duration_s=duration_s,
+                               limits=limits, transcription=transcription, solver=solver)
+    for timing in timings if result.plan is not None else ():
+        law = LawResult(timing)
+        result.laws.append(law)
+        say(mode, f"{timing} law")
+        with _step(clock, "timing", law):
+            law.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
+        if replay and law.law is not None:
+            say(mode, f"replay {timing}")
+            with _step(clock, "replay", law):
+                law.inverse = inverse_replay(robot, law.law)
+                law.track = track_replay(robot, law.law, zone=zone)  # the zone: the track's time in it
+    return result
 
 
 def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None = None,
@@ -227,56 +283,28 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
     default DURATION_FACTOR × the straight line's shortest feasible T), time each plan by every
     one of ``timings`` (``ruckig_tolerance``: a Ruckig law's largest deviation from the path,
     rad or m) and, with ``replay``, replay each law in MuJoCo (inverse and computed-torque
-    tracking at the model's timestep). ``progress`` is told each step; ``clock`` gets the wall
-    time of the stages duration and planning (both "planning"), timing and replay; ``solver``
-    caps each IPOPT solve's time (and passes IPOPT options). Nothing is
-    written (:mod:`zonetraj.study.outputs` writes).
+    tracking at the model's timestep): :func:`run_mode` per mode, the free mode given the
+    inside plan. ``progress`` is told each step; ``clock`` gets the wall time of the stages
+    duration and planning (both "planning"), timing and replay; ``solver`` caps each IPOPT
+    solve's time (and passes IPOPT options). Nothing is written (:mod:`zonetraj.study.outputs`
+    writes).
     """
     say = progress or (lambda mode, stage: None)
     clock = clock or StageClock()
-    law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
     limits = limits or Limits.for_robot(robot)
     start, goal = np.asarray(start, float), np.asarray(goal, float)
-
-    @contextlib.contextmanager
-    def step(stage: Stage, *failing: ModeResult | LawResult) -> Iterator[None]:
-        """Time the block; a ZonetrajError in it becomes the ``failure`` of each of ``failing``."""
-        with clock.stage("planning" if stage == "duration" else stage):
-            try:
-                yield
-            except ZonetrajError as exc:
-                for result in failing:
-                    result.failure = Failure.of(exc, stage)
-
     results = [ModeResult(mode) for mode in MODES]
     if duration_s is None:
         say(None, "duration")
-        with step("duration", *results):
-            duration_s = DURATION_FACTOR * shortest_naive_duration(robot, start, goal, limits)
-    comparison = Comparison(robot=robot, zone=zone, start=start, goal=goal,
-                            duration_s=float("nan") if duration_s is None else float(duration_s),
-                            timings=tuple(timings), limits=limits, results=results)
-    for result in results:
-        if result.failure is None:
-            say(result.mode, "planning")
-            with step("planning", result):
-                if result.mode == "free":
-                    inside = next((r.plan for r in results if r.mode == "inside"), None)
-                    result.plan = _free_plan(robot, zone, start, goal, duration_s, transcription, limits, inside,
-                                             solver)
-                else:
-                    result.plan = plan(robot, start, goal, zone=zone, mode=result.mode, objective="energy",
-                                       duration_s=duration_s, limits=limits, transcription=transcription,
-                                       solver=solver)
-        for timing in timings if result.plan is not None else ():
-            law = LawResult(timing)
-            result.laws.append(law)
-            say(result.mode, f"{timing} law")
-            with step("timing", law):
-                law.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
-            if replay and law.law is not None:
-                say(result.mode, f"replay {timing}")
-                with step("replay", law):
-                    _replayed(robot, zone, law)
-        say(result.mode, "done")
-    return comparison
+        with _step(clock, "duration", *results):
+            duration_s = pair_duration(robot, start, goal, limits)
+    for k, mode in enumerate(MODES):
+        if results[k].failure is None:
+            inside = next((r.plan for r in results if r.mode == "inside"), None)
+            results[k] = run_mode(robot, zone, mode, start, goal, duration_s, timings=timings,
+                                  transcription=transcription, limits=limits, inside=inside, replay=replay,
+                                  progress=progress, ruckig_tolerance=ruckig_tolerance, clock=clock, solver=solver)
+        say(mode, "done")
+    return Comparison(robot=robot, zone=zone, start=start, goal=goal,
+                      duration_s=float("nan") if duration_s is None else float(duration_s),
+                      timings=tuple(timings), limits=limits, results=results)

@@ -46,7 +46,8 @@ FREE_IS_INSIDE = ("the free solves ended in costlier local optima than the insid
                   "kept it")
 FREE_FROM_INSIDE = "the free solve warm-started from the inside plan was the cheapest: kept it"
 
-Stage = Literal["duration", "planning", "timing", "replay"]
+# "task": a batch task that stopped on an unexpected error (zonetraj.batch), not a pipeline step.
+Stage = Literal["duration", "planning", "timing", "replay", "task"]
 # Told (mode or None for the whole pair, what is starting: "planning", "nlp law", "replay toppra", …,
 # or "done" when a mode is finished).
 Progress = Callable[[str | None, str], None]

@@ -27,13 +27,18 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
-def metrics_csv(rows: list[dict[str, Any]]) -> str:
-    """The CSV text of ``rows`` (dicts with the :data:`~zonetraj.study.study.COLUMNS`)."""
+def rows_csv(rows: list[dict[str, Any]], columns: tuple[str, ...]) -> str:
+    """The CSV text of ``rows`` (dicts with every one of ``columns``), cells as metrics.csv's."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(COLUMNS)
-    writer.writerows([_cell(row[name]) for name in COLUMNS] for row in rows)
+    writer.writerow(columns)
+    writer.writerows([_cell(row[name]) for name in columns] for row in rows)
     return out.getvalue()
+
+
+def metrics_csv(rows: list[dict[str, Any]]) -> str:
+    """The CSV text of ``rows`` (dicts with the :data:`~zonetraj.study.study.COLUMNS`)."""
+    return rows_csv(rows, COLUMNS)
 
 
 def _parsed(name: str, text: str) -> Any:

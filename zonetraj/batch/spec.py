@@ -1,0 +1,334 @@
+"""The study file: ``STUDY.toml`` read with :mod:`tomllib` and checked, key by key, into a
+:class:`StudySpec` (docs/batch.md gives the schema and a worked example).
+
+Every key is checked before any work: a wrong type or value, a missing required key and an
+unknown key (a typo would otherwise be ignored silently) are each one :class:`InputError`
+naming the file, the key and what is allowed. Paths in the file are relative to the file.
+"""
+
+from __future__ import annotations
+
+import itertools
+import tomllib
+from collections.abc import Callable
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, Literal
+
+from zonetraj._core import checks
+from zonetraj.errors import InputError
+from zonetraj.laws.options import TIMINGS, Timing
+from zonetraj.model.arms import RPR3Parameters
+from zonetraj.planning.options import MODES, REPRESENTATIONS, Mode, Representation
+from zonetraj.study.comparison import DEFAULT_TIMINGS, DURATION_FACTOR
+from zonetraj.study.pairs import MIN_PAIR_DISTANCE
+from zonetraj.zones.analysis import DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID
+from zonetraj.zones.zone import COMBINATIONS
+
+MotionKind = Literal["random", "file", "cartesian"]
+MOTION_KINDS: tuple[MotionKind, ...] = ("random", "file", "cartesian")
+# The built-in arm whose generator's parameters (make-model) a variant may set.
+GENERATED_ARM = "rpr3"
+RPR3_FIELDS = tuple(f.name for f in fields(RPR3Parameters))
+# Planner defaults of a batch study: the single study's representation, and its intervals and
+# IPOPT time cap unless the file sets them.
+DEFAULT_MAX_TIME_S = 120.0
+
+
+class _Key:
+    """A key's place in the file, for messages: ``study.toml: [variants] grid.payload``."""
+
+    def __init__(self, path: Path, table: str, key: str = "") -> None:
+        self.path, self.table, self.key = path, table, key
+
+    def __truediv__(self, key: str | int) -> _Key:
+        """The key ``key`` (a name, or an array index) inside this one."""
+        sub = f"{self.key}[{key}]" if isinstance(key, int) else (f"{self.key}.{key}" if self.key else key)
+        return _Key(self.path, self.table, sub)
+
+    def __str__(self) -> str:
+        return f"{self.path}: [{self.table}]" + (f" {self.key}" if self.key else "")
+
+    def error(self, problem: str) -> InputError:
+        return InputError(f"{self}: {problem}")
+
+
+def _fraction(value: Any, key: _Key) -> float:
+    number = checks.real(value, str(key), positive=True)
+    if number > 1:
+        raise key.error(f"{number:g} is outside (0, 1]: give a zone level such as {DEFAULT_ALPHA}")
+    return number
+
+
+def _non_negative(value: Any, key: _Key) -> float:
+    number = checks.real(value, str(key))
+    if number < 0:
+        raise key.error(f"{number:g} is negative: give a mass ≥ 0 kg")
+    return number
+
+
+# Variant parameters: name → (check, default, what it is). The defaults are the single study's.
+PARAMETERS: dict[str, tuple[Callable[[Any, _Key], Any], Any, str]] = {
+    "payload": (_non_negative, 0.0, "kg added as a point mass on [arm] payload_body"),
+    "effort_scale": (lambda v, k: checks.real(v, str(k), positive=True), 1.0, "× every effort limit"),
+    "velocity_scale": (lambda v, k: checks.real(v, str(k), positive=True), 1.0, "× every velocity limit"),
+    "acceleration_scale": (lambda v, k: checks.real(v, str(k), positive=True), 1.0, "× every acceleration limit"),
+    "alpha": (_fraction, DEFAULT_ALPHA, "the zone level, in (0, 1]"),
+    "combine": (lambda v, k: checks.choice(v, COMBINATIONS, str(k)), DEFAULT_COMBINE,
+                f"how the elements' regions combine: {', '.join(COMBINATIONS)}"),
+    "grid": (lambda v, k: checks.integer(v, str(k), minimum=3), DEFAULT_GRID, "zone grid points per joint, ≥ 3"),
+    "duration_factor": (lambda v, k: checks.real(v, str(k), positive=True), DURATION_FACTOR,
+                        "each motion's T = this × its straight line's shortest feasible T"),
+    "duration_s": (lambda v, k: checks.duration(v, str(k)), None, "one T for every motion, s (instead of the factor)"),
+    **{name: (lambda v, k: checks.real(v, str(k), positive=True), getattr(RPR3Parameters, name),
+              f"rpr3's {name} (make-model), SI units") for name in RPR3_FIELDS},
+}
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One arm variant: its ``name`` (v01, v02, …) and the parameters it sets (the others take
+    :data:`PARAMETERS`' defaults), in the file's order."""
+
+    name: str
+    params: tuple[tuple[str, Any], ...]
+
+    def value(self, key: str) -> Any:
+        """The parameter ``key``: this variant's, else its default."""
+        return dict(self.params).get(key, PARAMETERS[key][1])
+
+    @property
+    def rpr3(self) -> dict[str, float]:
+        """The rpr3 generator parameters this variant sets."""
+        return {k: v for k, v in self.params if k in RPR3_FIELDS}
+
+
+@dataclass(frozen=True)
+class MotionSpec:
+    """The motions every variant runs: ``count`` pairs drawn in the variant's zone from ``seed``
+    (``random``), the pairs of a CSV ``file`` (``file``), or start/goal tool ``positions`` of
+    ``site`` (m, world frame), each solved by IK (``cartesian``)."""
+
+    kind: MotionKind
+    count: int = 0
+    seed: int = 0
+    min_distance: float = MIN_PAIR_DISTANCE
+    file: Path | None = None
+    site: str | None = None
+    positions: tuple[tuple[tuple[float, ...], tuple[float, ...]], ...] = ()
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A checked study file (module docstring). ``varied``: the parameters the variants set, in
+    the file's order (the report plots against each); ``model``: a built-in or real arm's
+    name, or the model file's absolute path."""
+
+    path: Path
+    name: str
+    model: str
+    payload_body: str | None
+    payload_pos: tuple[float, float, float]
+    variants: tuple[Variant, ...]
+    varied: tuple[str, ...]
+    motions: MotionSpec
+    modes: tuple[Mode, ...] = MODES
+    timings: tuple[Timing, ...] = DEFAULT_TIMINGS
+    representation: Representation = "bspline"
+    intervals: int | None = None
+    max_time_s: float = DEFAULT_MAX_TIME_S
+    base: tuple[tuple[str, Any], ...] = field(default=())
+
+
+def _table(data: dict, key: _Key, allowed: dict[str, str], required: tuple[str, ...] = ()) -> dict:
+    """``data`` checked to be a table with only ``allowed`` keys (name → what it is) and every
+    ``required`` one."""
+    if not isinstance(data, dict):
+        raise key.error(f"must be a table, got {type(data).__name__} {data!r}")
+    unknown = [name for name in data if name not in allowed]
+    if unknown:
+        raise (key / unknown[0]).error(f"unknown key; allowed: {', '.join(allowed)}")
+    missing = [name for name in required if name not in data]
+    if missing:
+        raise (key / missing[0]).error(f"missing: give {allowed[missing[0]]}")
+    return data
+
+
+def _string(value: Any, key: _Key, what: str) -> str:
+    if not isinstance(value, str) or not value:
+        raise key.error(f"must be a non-empty string ({what}), got {value!r}")
+    return value
+
+
+def _list(value: Any, key: _Key, what: str) -> list:
+    if not isinstance(value, list) or not value:
+        raise key.error(f"must be a non-empty array ({what}), got {value!r}")
+    return value
+
+
+def _choices(value: Any, key: _Key, allowed: tuple[str, ...]) -> tuple[str, ...]:
+    items = _list(value, key, f"of {', '.join(allowed)}")
+    chosen = tuple(checks.choice(item, allowed, str(key / k)) for k, item in enumerate(items))
+    if len(set(chosen)) != len(chosen):
+        raise key.error(f"{list(chosen)} repeats a value: give each of {', '.join(allowed)} at most once")
+    return chosen
+
+
+def _parameters(data: Any, key: _Key, model: str, payload_body: str | None, *, grid: bool) -> dict[str, Any]:
+    """A table of variant parameters (``grid``: each an array of values), checked."""
+    if not isinstance(data, dict) or not data:
+        raise key.error(f"must be a non-empty table of parameters ({', '.join(PARAMETERS)})")
+    checked = {}
+    for name, value in data.items():
+        at = key / name
+        if name not in PARAMETERS:
+            raise at.error(f"unknown parameter; allowed: {', '.join(PARAMETERS)}")
+        if name in RPR3_FIELDS and model != GENERATED_ARM:
+            raise at.error(f"sets a parameter of the built-in arm {GENERATED_ARM}, but [arm] model is {model!r}")
+        if name == "payload" and payload_body is None:
+            raise at.error("a payload needs the body it sits on: set [arm] payload_body")
+        check = PARAMETERS[name][0]
+        checked[name] = ([check(v, at / k) for k, v in enumerate(_list(value, at, PARAMETERS[name][2]))] if grid
+                         else check(value, at))
+    if "duration_s" in checked and "duration_factor" in checked:
+        raise key.error("sets both duration_s and duration_factor: give one duration rule")
+    return checked
+
+
+def _variants(data: Any, key: _Key, model: str, payload_body: str | None
+              ) -> tuple[tuple[Variant, ...], tuple[str, ...], dict[str, Any]]:
+    """The variants of [variants] (a ``grid`` or a ``list``, over a ``base``), the parameters
+    they vary, and the base."""
+    allowed = {"base": "parameters every variant has", "grid": "a table of parameter → array of values (every "
+               "combination)", "list": "an array of tables of parameters, one per variant"}
+    table = _table(data, key, allowed)
+    if ("grid" in table) == ("list" in table):
+        raise key.error("give exactly one of grid (every combination of values) or list (one table per variant)")
+    base = _parameters(table["base"], key / "base", model, payload_body, grid=False) if "base" in table else {}
+    if "grid" in table:
+        grid = _parameters(table["grid"], key / "grid", model, payload_body, grid=True)
+        combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+        varied = tuple(grid)
+    else:
+        combos = [_parameters(item, key / "list" / k, model, payload_body, grid=False)
+                  for k, item in enumerate(_list(table["list"], key / "list", "tables of parameters"))]
+        varied = tuple(dict.fromkeys(name for combo in combos for name in combo))
+    width = max(2, len(str(len(combos))))
+    variants = []
+    for k, combo in enumerate(combos):
+        params = {**base, **combo}
+        if "duration_s" in params and "duration_factor" in params:
+            raise key.error(f"variant {k + 1} gets both duration_s and duration_factor: give one duration rule")
+        variants.append(Variant(f"v{k + 1:0{width}d}", tuple(params.items())))
+    if len({v.params for v in variants}) != len(variants):
+        raise key.error("two variants are the same: give each variant different parameters")
+    return tuple(variants), varied, base
+
+
+def _position(value: Any, key: _Key) -> tuple[float, ...]:
+    items = _list(value, key, "x, y, z in m")
+    if len(items) != 3:
+        raise key.error(f"must be 3 numbers x, y, z in m, got {value!r}")
+    return tuple(checks.real(v, str(key / k)) for k, v in enumerate(items))
+
+
+def _motions(data: Any, key: _Key, folder: Path) -> MotionSpec:
+    allowed = {"kind": f"one of {', '.join(MOTION_KINDS)}", "count": "how many pairs to draw (random)",
+               "seed": "the draw's seed (random)", "min_distance": "the pairs' least range-normalized distance "
+               "(random)", "file": "a pairs CSV (file)", "site": "the site or body the positions are of (cartesian)",
+               "pairs": "an array of {start = [x, y, z], goal = [x, y, z]} (cartesian)"}
+    table = _table(data, key, allowed, required=("kind",))
+    kind = checks.choice(table["kind"], MOTION_KINDS, str(key / "kind"))
+    needs = {"random": ("count",), "file": ("file",), "cartesian": ("site", "pairs")}[kind]
+    belongs = {"random": ("count", "seed", "min_distance"), "file": ("file",), "cartesian": ("site", "pairs")}[kind]
+    for name in table:
+        if name != "kind" and name not in belongs:
+            raise (key / name).error(f"does not apply to kind = {kind!r}; its keys: {', '.join(belongs)}")
+    missing = [name for name in needs if name not in table]
+    if missing:
+        raise (key / missing[0]).error(f"missing: kind = {kind!r} needs {allowed[missing[0]]}")
+    if kind == "random":
+        return MotionSpec(kind, count=checks.integer(table["count"], str(key / "count"), minimum=1),
+                          seed=checks.integer(table.get("seed", 0), str(key / "seed"), minimum=0),
+                          min_distance=checks.real(table.get("min_distance", MIN_PAIR_DISTANCE),
+                                                   str(key / "min_distance"), positive=True))
+    if kind == "file":
+        path = folder / _string(table["file"], key / "file", "a CSV path relative to the study file")
+        if not path.is_file():
+            raise (key / "file").error(f"{path} is not a file: give a pairs CSV (columns start,goal)")
+        return MotionSpec(kind, file=path)
+    positions = []
+    for k, pair in enumerate(_list(table["pairs"], key / "pairs", "tables {start = [x, y, z], goal = [x, y, z]}")):
+        at = key / "pairs" / k
+        pair = _table(pair, at, {"start": "the start position [x, y, z], m", "goal": "the goal position, m"},
+                      required=("start", "goal"))
+        positions.append((_position(pair["start"], at / "start"), _position(pair["goal"], at / "goal")))
+    return MotionSpec(kind, site=_string(table["site"], key / "site", "a site or body name"),
+                      positions=tuple(positions))
+
+
+def read_study(path: str | Path) -> StudySpec:
+    """The checked study of the TOML file ``path`` (module docstring; docs/batch.md).
+
+    Raises:
+        InputError: the file cannot be read or parsed, or a key is unknown, missing, of the
+            wrong type or out of range (the message names the file, the key and what is allowed).
+    """
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise InputError(f"cannot read study file {path}: {exc.strerror}: give a STUDY.toml") from None
+    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise InputError(f"study file {path} is not valid TOML ({exc}): fix its syntax") from None
+    folder = path.resolve().parent
+    top = {"study": "name, modes, timings", "arm": "model (and payload_body, payload_pos)",
+           "variants": "a grid or a list of parameters", "motions": "the motions every variant runs",
+           "planner": "representation, intervals, max_time_s"}
+    unknown = [name for name in data if name not in top]
+    if unknown:
+        raise InputError(f"{path}: unknown table or key [{unknown[0]}]; allowed: {', '.join(f'[{t}]' for t in top)}")
+    missing = [name for name in ("arm", "variants", "motions") if name not in data]
+    if missing:
+        raise InputError(f"{path}: missing table [{missing[0]}]: give {top[missing[0]]}")
+    study = _table(data.get("study", {}), _Key(path, "study"), {
+        "name": "the study's name (the report's title)", "modes": f"an array of {', '.join(MODES)}",
+        "timings": f"an array of {', '.join(TIMINGS)}"})
+    arm = _table(data["arm"], _Key(path, "arm"), {
+        "model": "a built-in or named arm, or an MJCF/URDF path relative to the study file",
+        "payload_body": "the body a payload sits on", "payload_pos": "the payload's position in that body, m"},
+        required=("model",))
+    model = _string(arm["model"], _Key(path, "arm", "model"), "an arm name or a model path")
+    if model.endswith((".xml", ".urdf", ".mjcf")) or "/" in model:
+        resolved = folder / model
+        if not resolved.is_file():
+            raise _Key(path, "arm", "model").error(f"{resolved} is not a file: give a model path relative to the "
+                                                   "study file, or a built-in name")
+        model = str(resolved)
+    payload_body = (_string(arm["payload_body"], _Key(path, "arm", "payload_body"), "a body name")
+                    if "payload_body" in arm else None)
+    payload_pos = _position(arm.get("payload_pos", [0.0, 0.0, 0.0]), _Key(path, "arm", "payload_pos"))
+    variants, varied, base = _variants(data["variants"], _Key(path, "variants"), model, payload_body)
+    modes = (_choices(study["modes"], _Key(path, "study", "modes"), MODES) if "modes" in study else MODES)
+    timings = (_choices(study["timings"], _Key(path, "study", "timings"), TIMINGS) if "timings" in study
+               else DEFAULT_TIMINGS)
+    if "nlp" not in timings:
+        raise _Key(path, "study", "timings").error("must hold nlp: the equal-duration laws the energies compare")
+    if len(timings) > 2:
+        raise _Key(path, "study", "timings").error("holds two time-optimal retimings: give nlp and at most one of "
+                                                   "toppra, ruckig")
+    planner = _table(data.get("planner", {}), _Key(path, "planner"), {
+        "representation": f"one of {', '.join(REPRESENTATIONS)}", "intervals": "the motion's intervals, ≥ 2",
+        "max_time_s": "the wall-time cap of one IPOPT solve, s"})
+    name = (_string(study["name"], _Key(path, "study", "name"), "a title") if "name" in study else path.stem)
+    return StudySpec(
+        path=path, name=name, model=model, payload_body=payload_body, payload_pos=payload_pos,
+        variants=variants, varied=varied, base=tuple(base.items()),
+        motions=_motions(data["motions"], _Key(path, "motions"), folder), modes=modes,
+        timings=tuple(sorted(timings, key=lambda t: t != "nlp")),
+        representation=checks.choice(planner.get("representation", "bspline"), REPRESENTATIONS,
+                                     str(_Key(path, "planner", "representation"))),
+        intervals=(checks.integer(planner["intervals"], str(_Key(path, "planner", "intervals")), minimum=2)
+                   if "intervals" in planner else None),
+        max_time_s=checks.real(planner.get("max_time_s", DEFAULT_MAX_TIME_S),
+                               str(_Key(path, "planner", "max_time_s")), positive=True))

@@ -15,7 +15,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "zonetraj"
 # The pipeline's order: a module may import from its own stage and the ones before it.
-STAGES = ("errors", "_core", "model", "zones", "planning", "laws", "replay", "study", "cli")
+STAGES = ("errors", "_core", "model", "zones", "planning", "laws", "replay", "study", "batch", "cli")
 
 
 def module_name(path: Path, root: Path = ROOT) -> str:
@@ -122,7 +122,7 @@ def test_every_package_is_installed():
     found = {module_name(init) for init in PACKAGE.rglob("__init__.py")}
     assert set(setuptools["packages"]) == found | {"zonetraj.models"}
     assert setuptools["package-dir"] == {"zonetraj.models": "models"}
-    assert setuptools["package-data"] == {"zonetraj.models": ["*.xml"]}
+    assert setuptools["package-data"] == {"zonetraj.models": ["*.xml", "studies/*.toml"]}
 
 
 def test_the_public_api_resolves_and_import_stays_light():
@@ -134,7 +134,7 @@ import zonetraj
 light = not any(m.startswith(("zonetraj.model", "zonetraj.laws", "casadi", "toppra")) for m in sys.modules)
 for name in zonetraj.__all__:
     getattr(zonetraj, name)
-for stage in ("model", "zones", "planning", "laws", "replay", "study"):
+for stage in ("model", "zones", "planning", "laws", "replay", "study", "batch"):
     module = importlib.import_module("zonetraj." + stage)
     for name in module.__all__:
         getattr(module, name)

@@ -1,4 +1,4 @@
-"""The ``zonetraj`` command: one subcommand per module of this package (``run``, ``info``,
+"""The ``zonetraj`` command: one subcommand per module of this package (``run``, ``study``, ``info``,
 ``make-model``, ``analyze``, ``plan``, ``check``, ``replay``), each with ``configure(parser)`` that
 adds its arguments and sets ``handler`` to a function ``(args) -> int``.
 
@@ -25,6 +25,8 @@ from zonetraj.errors import ZonetrajError
 COMMANDS = {
     "run": "the study on an arm: zone, start/goal pairs planned in every mode, timed, replayed in MuJoCo, and the "
            "report (default arm: rpr3)",
+    "study": "a study across arm variants from a STUDY.toml: every variant × motion × mode as a task on a Dask "
+             "cluster, resumable, with a report across variants",
     "info": "print the arm's model summary and M, S, K, G at a configuration",
     "make-model": "write the paper's RPR arm with other parameters as MJCF",
     "analyze": "find the extrema of the elements of M, S, K and the zone they mark",

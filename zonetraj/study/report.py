@@ -134,13 +134,15 @@ def _replay_table(rows: list[dict[str, Any]]) -> Table | None:
                    f"{r['max_tracking_error']:.2e}"] for r in flagged])
 
 
-def _failure_table(rows: list[dict[str, Any]]) -> Table | None:
+def failure_table(rows: list[dict[str, Any]], lead: tuple[str, ...] = ("pair",)) -> Table | None:
+    """The failed rows: their ``lead`` columns (which motion), mode, timing, stage, status and
+    reason; None when none failed."""
     failed = [r for r in rows if r["error"] is not None]
     if not failed:
         return None
-    return Table(["pair", "mode", "timing", "stage", "status", "reason"],
-                 [[r["pair"], r["mode"], r["timing"], r["failed_stage"], r["solver_status"] or "—", r["error"]]
-                  for r in failed])
+    return Table([*lead, "mode", "timing", "stage", "status", "reason"],
+                 [[*(str(r[name]) for name in lead), r["mode"], r["timing"], r["failed_stage"],
+                   r["solver_status"] or "—", r["error"]] for r in failed])
 
 
 def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary: StudySummary,
@@ -189,7 +191,7 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
     if (flagged := _replay_table(rows)) is not None:
         blocks.append(flagged)
     blocks.append(Heading("Failures"))
-    failures = _failure_table(rows)
+    failures = failure_table(rows)
     blocks.append(failures if failures is not None else Paragraph("None: every plan, law and replay succeeded."))
     blocks += [Heading("Files"), Bullets([
         "`metrics.csv`: one row per pair × mode × timing (the numbers above); `pairs.csv`: the pairs "

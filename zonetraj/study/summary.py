@@ -222,7 +222,7 @@ def _describe(mode: str) -> str:
     return DESCRIPTIONS.get(mode, mode)
 
 
-def _energy_sentence(ratio: Ratio) -> str:
+def energy_sentence(ratio: Ratio) -> str:
     who = _describe(ratio.against)
     if not ratio.pairs:
         return f"No pair has the energy of both inside and {who}."
@@ -244,7 +244,7 @@ def _duration_sentence(summary: StudySummary) -> str | None:
 
 def verdicts(summary: StudySummary) -> list[str]:
     """The study's findings as sentences, every number computed from the summary."""
-    sentences = [_energy_sentence(r) for r in summary.energy_ratios]
+    sentences = [energy_sentence(r) for r in summary.energy_ratios]
     share = summary.timing_share
     if share is not None and share.count:
         sentences.append(

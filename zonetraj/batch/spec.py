@@ -278,9 +278,9 @@ def read_study(path: str | Path) -> StudySpec:
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except OSError as exc:
-        raise InputError(f"cannot read study file {path}: {exc.strerror}: give a STUDY.toml") from None
+        raise InputError(f"{path}: cannot read the study file ({exc.strerror}): give a STUDY.toml") from None
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(f"study file {path} is not valid TOML ({exc}): fix its syntax") from None
+        raise InputError(f"{path}: not valid TOML ({exc}): fix its syntax") from None
     folder = path.resolve().parent
     top = {"study": "name, modes, timings", "arm": "model (and payload_body, payload_pos)",
            "variants": "a grid or a list of parameters", "motions": "the motions every variant runs",

@@ -1,0 +1,104 @@
+"""The study file: a valid one read into variants in the file's order, and every malformed one
+refused with one line naming the key and what is allowed, before any work."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from zonetraj.batch.spec import read_study
+from zonetraj.errors import InputError
+from zonetraj.model.builtin import models_dir
+
+VALID = """
+[study]
+modes = ["inside", "outside"]
+[arm]
+model = "rpr3"
+[variants]
+base = { alpha = 0.2 }
+grid = { m3 = [0.5, 2.0], effort_scale = [1.0, 0.8] }
+[motions]
+kind = "random"
+count = 3
+[planner]
+intervals = 12
+"""
+
+
+def test_a_grid_is_every_combination_in_the_files_order(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(VALID)
+    study = read_study(path)
+    assert [v.name for v in study.variants] == ["v01", "v02", "v03", "v04"]
+    assert [dict(v.params) for v in study.variants] == [
+        {"alpha": 0.2, "m3": m3, "effort_scale": scale} for m3 in (0.5, 2.0) for scale in (1.0, 0.8)]
+    assert study.varied == ("m3", "effort_scale") and study.modes == ("inside", "outside")
+    assert study.variants[0].value("combine") == "union"  # a default where the file sets none
+
+
+def test_the_shipped_example_studies_are_valid():
+    studies = sorted((models_dir() / "studies").glob("*.toml"))
+    assert len(studies) == 2
+    for path in studies:
+        assert read_study(path).variants
+
+
+# (replacement of a line of VALID, or text appended, and the words the one-line error must hold)
+CORPUS = [
+    ('model = "rpr3"', 'model = "rpr3"\ncolour = "red"', "[arm] colour: unknown key; allowed: model"),
+    ("[planner]", "[plannr]", "unknown table or key [plannr]"),
+    ('kind = "random"', 'kind = "spiral"', "[motions] kind"),
+    ("count = 3", "count = 0", "[motions] count"),
+    ("count = 3", 'count = 3\nfile = "p.csv"', "[motions] file: does not apply to kind = 'random'"),
+    ("grid = { m3 = [0.5, 2.0], effort_scale = [1.0, 0.8] }", "grid = { m3 = [0.5, -2.0] }",
+     "[variants] grid.m3[1]"),
+    ("grid = { m3 = [0.5, 2.0], effort_scale = [1.0, 0.8] }", "grid = { mass = [1.0] }",
+     "[variants] grid.mass: unknown parameter; allowed: payload"),
+    ("grid = { m3 = [0.5, 2.0], effort_scale = [1.0, 0.8] }", "grid = { payload = [1.0] }",
+     "[variants] grid.payload: a payload needs the body it sits on: set [arm] payload_body"),
+    ("base = { alpha = 0.2 }", "base = { alpha = 1.5 }", "[variants] base.alpha"),
+    ("base = { alpha = 0.2 }", 'base = { combine = "sum" }', "[variants] base.combine"),
+    ("grid = { m3 = [0.5, 2.0], effort_scale = [1.0, 0.8] }", "list = [{ m3 = 1.0 }]\ngrid = { m3 = [1.0] }",
+     "give exactly one of grid"),
+    ('modes = ["inside", "outside"]', 'modes = ["inside", "sideways"]', "[study] modes[1]"),
+    ('modes = ["inside", "outside"]', 'timings = ["toppra"]', "[study] timings: must hold nlp"),
+    ("intervals = 12", "intervals = 1", "[planner] intervals"),
+    ('model = "rpr3"', 'model = "rpr3"\n[arm2]', "unknown table or key [arm2]"),
+    ('model = "rpr3"', 'model = "arms/none.xml"', "[arm] model:"),
+    ('model = "rpr3"', 'model = "planar2r"', "[variants] grid.m3: sets a parameter of the built-in arm rpr3"),
+    ("[motions]", "[motions", "is not valid TOML"),
+    ("base = { alpha = 0.2 }", "base = { duration_s = 2.0, duration_factor = 2.0 }", "give one duration rule"),
+]
+
+
+@pytest.mark.parametrize("old, new, words", CORPUS, ids=[words for _, _, words in CORPUS])
+def test_a_malformed_study_file_gets_one_line_naming_the_key(tmp_path, old, new, words):
+    assert old in VALID
+    path = tmp_path / "s.toml"
+    path.write_text(VALID.replace(old, new, 1))
+    with pytest.raises(InputError) as caught:
+        read_study(path)
+    message = str(caught.value)
+    assert words in message and "\n" not in message and message.startswith(str(path))
+
+
+def test_a_missing_table_is_named(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(VALID.replace("[motions]\nkind = \"random\"\ncount = 3\n", ""))
+    with pytest.raises(InputError, match=r"missing table \[motions\]"):
+        read_study(path)
+
+
+def test_the_command_prints_one_line_and_exits_2_writing_nothing(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(VALID.replace("count = 3", "count = -1"))
+    done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "study", str(path), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True)
+    assert done.returncode == 2
+    assert done.stderr.startswith("zonetraj: error: ") and done.stderr.count("\n") == 1, done.stderr
+    assert "[motions] count" in done.stderr
+    assert not (tmp_path / "out").exists()

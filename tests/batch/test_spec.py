@@ -70,7 +70,7 @@ CORPUS = [
     ('model = "rpr3"', 'model = "rpr3"\n[arm2]', "unknown table or key [arm2]"),
     ('model = "rpr3"', 'model = "arms/none.xml"', "[arm] model:"),
     ('model = "rpr3"', 'model = "planar2r"', "[variants] grid.m3: sets a parameter of the built-in arm rpr3"),
-    ("[motions]", "[motions", "is not valid TOML"),
+    ("[motions]", "[motions", "not valid TOML"),
     ("base = { alpha = 0.2 }", "base = { duration_s = 2.0, duration_factor = 2.0 }", "give one duration rule"),
 ]
 

@@ -117,12 +117,13 @@ def test_the_import_checks_catch_what_they_forbid(tmp_path):
 
 
 def test_every_package_is_installed():
-    """pyproject.toml lists the packages (models/ as zonetraj.models, the MJCF package data)."""
+    """pyproject.toml lists the packages (models/ as zonetraj.models with its MJCF files, and its
+    example studies as zonetraj.models.studies)."""
     setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     found = {module_name(init) for init in PACKAGE.rglob("__init__.py")}
-    assert set(setuptools["packages"]) == found | {"zonetraj.models"}
-    assert setuptools["package-dir"] == {"zonetraj.models": "models"}
-    assert setuptools["package-data"] == {"zonetraj.models": ["*.xml", "studies/*.toml"]}
+    assert set(setuptools["packages"]) == found | {"zonetraj.models", "zonetraj.models.studies"}
+    assert setuptools["package-dir"] == {"zonetraj.models": "models", "zonetraj.models.studies": "models/studies"}
+    assert setuptools["package-data"] == {"zonetraj.models": ["*.xml"], "zonetraj.models.studies": ["*.toml"]}
 
 
 def test_the_public_api_resolves_and_import_stays_light():

@@ -1,10 +1,16 @@
-"""`zonetraj study` at scale on rpr3: throughput in motions per minute with 1 and 2 Dask workers,
-Dask's per-task overhead against calling the task function directly (in-process, --workers 0),
-and the time to resume a study whose tasks have all finished.
+"""`zonetraj study` at scale: throughput in motions per minute with 1 and 2 Dask workers on rpr3
+and chain7, Dask's per-task overhead against calling the task function directly, and the time to
+resume a study whose tasks have all finished.
 
-    python scripts/benchmarks/bench_cluster.py [--motions N] [--intervals N] [--resume-tasks N]
+    python scripts/benchmarks/bench_cluster.py [--motions N] [--chain7-motions N] [--resume-tasks N]
 
-Each run writes into a fresh temporary folder; the compile cache is ZONETRAJ_CACHE_DIR's.
+Each configuration runs the same study twice into fresh folders and times the second run: the
+first loads the models and zones into the workers' processes (as a long study does once) and
+fills the compile cache, so the second measures the steady state a long study runs in. The
+LocalCluster is started before the clock (its start-up, ~2 s, is paid once per study, not per
+task). Baseline of the same run: the tasks called directly in this process (``--workers 0``).
+Targets (the cluster issue): 2 workers ≥ 1.8× one worker; Dask's overhead ≤ 5 % per task;
+resuming 1,000 finished tasks ≤ 2 s. Needs ``pip install "zonetraj[cluster]"``.
 """
 
 from __future__ import annotations
@@ -14,13 +20,15 @@ import tempfile
 import time
 from pathlib import Path
 
+from dask.distributed import LocalCluster
+
 from zonetraj.batch.runner import run_batch
 from zonetraj.batch.spec import read_study
 
 STUDY = """
 [study]
-modes = ["inside", "outside"]
-timings = ["nlp", "toppra"]
+modes = {modes}
+timings = {timings}
 [arm]
 model = "{model}"
 [variants]
@@ -33,45 +41,67 @@ intervals = {intervals}
 """
 
 
-def _timed(study, workers: int) -> tuple[float, int]:
-    with tempfile.TemporaryDirectory() as folder:
-        started = time.perf_counter()
-        run = run_batch(study, Path(folder) / "out", workers=workers)
-        return time.perf_counter() - started, run.executed
+def _study(folder: Path, name: str, **fields):
+    path = folder / f"{name}.toml"
+    path.write_text(STUDY.format(**fields))
+    return read_study(path)
+
+
+def _steady_seconds(study, folder: Path, **where) -> tuple[float, int]:
+    """Wall time of the second of two runs of ``study`` into fresh folders, and its task count."""
+    run_batch(study, folder / f"warm-{len(list(folder.iterdir()))}", **where)
+    started = time.perf_counter()
+    run = run_batch(study, folder / f"timed-{len(list(folder.iterdir()))}", **where)
+    return time.perf_counter() - started, run.executed
+
+
+def _throughput(model: str, motions: int, intervals: int, folder: Path) -> None:
+    study = _study(folder, model, model=model, motions=motions, intervals=intervals,
+                   modes='["inside", "outside"]', timings='["nlp", "toppra"]')
+    count = len(study.variants) * motions
+    here, tasks = _steady_seconds(study, folder, workers=0)
+    times = {"in process (direct calls)": here}
+    for workers in (1, 2):
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+            times[f"{workers} Dask worker{'s' * (workers > 1)}"] = _steady_seconds(
+                study, folder, scheduler=cluster.scheduler_address)[0]
+    print(f"\n{model}: {len(study.variants)} variants × {motions} motions × {len(study.modes)} modes = {tasks} tasks "
+          f"({intervals} intervals)")
+    print("| run | wall s | motions/min | vs direct |")
+    print("|---|---|---|---|")
+    for name, seconds in times.items():
+        print(f"| {name} | {seconds:.1f} | {60 * count / seconds:.1f} | {here / seconds:.2f}× |")
+    one, two = times["1 Dask worker"], times["2 Dask workers"]
+    overhead = (one - here) / tasks
+    print(f"2 workers / 1 worker: {one / two:.2f}× ({'PASS' if one / two >= 1.8 else 'MISS'}, target ≥ 1.8×); "
+          f"Dask's overhead with 1 worker: {1000 * overhead:+.0f} ms per task, {100 * (one - here) / here:+.1f} % "
+          f"({'PASS' if one - here <= 0.05 * here else 'MISS'}, target ≤ 5 %)")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--motions", type=int, default=6)
-    parser.add_argument("--intervals", type=int, default=20)
+    parser.add_argument("--motions", type=int, default=10, help="rpr3 motions per variant (default 10)")
+    parser.add_argument("--chain7-motions", type=int, default=3, help="chain7 motions per variant (default 3)")
+    parser.add_argument("--intervals", type=int, default=40)
     parser.add_argument("--resume-tasks", type=int, default=1000)
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "s.toml"
-        path.write_text(STUDY.format(model="rpr3", motions=args.motions, intervals=args.intervals))
-        study = read_study(path)
-        motions = len(study.variants) * args.motions
-        here, tasks = _timed(study, 0)
-        one, _ = _timed(study, 1)
-        two, _ = _timed(study, 2)
-        print(f"rpr3: {len(study.variants)} variants × {args.motions} motions × {len(study.modes)} modes = {tasks} "
-              f"tasks, {args.intervals} intervals")
-        print("| run | wall s | motions/min | vs in-process |")
-        print("|---|---|---|---|")
-        for name, seconds in (("in process (--workers 0)", here), ("1 Dask worker", one), ("2 Dask workers", two)):
-            print(f"| {name} | {seconds:.1f} | {60 * motions / seconds:.1f} | {here / seconds:.2f}× |")
-        print(f"2 workers / 1 worker: {one / two:.2f}×; Dask overhead per task with 1 worker (cluster start "
-              f"included): {100 * (one - here) / here:+.1f} %")
-        # Resume: a study of --resume-tasks tasks whose results are all stored.
-        count = max(1, args.resume_tasks // (2 * len(study.modes)))
-        path.write_text(STUDY.format(model="rpr3", motions=count, intervals=4))
-        big = read_study(path)
-        out = Path(folder) / "resume"
-        run_batch(big, out, workers=2)
+    with tempfile.TemporaryDirectory() as scratch:
+        folder = Path(scratch)
+        _throughput("rpr3", args.motions, args.intervals, folder)
+        if args.chain7_motions:
+            _throughput("chain7", args.chain7_motions, args.intervals, folder)
+        # Resume: a study of --resume-tasks cheap tasks (the naive mode, few intervals), all stored.
+        per_variant = max(1, args.resume_tasks // 2)
+        big = _study(folder, "resume", model="rpr3", motions=per_variant, intervals=4, modes='["naive"]',
+                     timings='["nlp"]')
+        out = folder / "resume-out"
+        first = run_batch(big, out, workers=2)
         started = time.perf_counter()
-        run = run_batch(big, out, workers=2)
-        print(f"resume of {run.reused} stored tasks: {time.perf_counter() - started:.2f} s "
-              f"({run.executed} run again)")
+        again = run_batch(big, out, workers=2)
+        seconds = time.perf_counter() - started
+        print(f"\nresume of {again.reused} stored tasks ({first.executed} run first): {seconds:.2f} s, "
+              f"{again.executed} run again ({'PASS' if seconds <= 2.0 else 'MISS'}, target ≤ 2 s for "
+              "1,000)")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,8 @@ more than the actuators give, and its energy converges to the law's as the times
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -35,6 +37,18 @@ def test_the_seven_joint_arm_is_followed_under_computed_torque():
     robot = load_robot("chain7")
     low, high = robot.bounds.T
     law = toppra(robot, np.linspace(low + 0.3 * (high - low), low + 0.7 * (high - low), 4))
+    replay = track_replay(robot, law)
+    assert np.abs(replay.tracking_error).max() <= FOLLOWS and replay.at_goal and not replay.saturated.any()
+
+
+def test_a_urdf_arm_is_driven_through_a_motor_per_joint_bounded_by_its_urdf_efforts():
+    """A URDF declares no actuators; the loaded model has one motor (gear 1) per joint, and the
+    URDF's <limit effort> still bounds each joint."""
+    robot = load_robot(Path(__file__).parents[1] / "data" / "two_link.urdf")
+    model = robot.mujoco_model()
+    assert model.nu == 2 and list(model.actuator_trnid[:, 0]) == [0, 1] and np.all(model.actuator_gear[:, 0] == 1)
+    np.testing.assert_array_equal(robot.effort_limits, [40.0, 20.0])
+    law = toppra(robot, np.linspace([-0.8, 1.0], [0.6, -0.4], 4))
     replay = track_replay(robot, law)
     assert np.abs(replay.tracking_error).max() <= FOLLOWS and replay.at_goal and not replay.saturated.any()
 

@@ -249,6 +249,8 @@ def _compile(path: Path, lock: Mapping[str, float | None], chain: tuple[str, str
                 return _Compiled(model=mujoco.MjModel.from_xml_path(str(path)), locked=values, velocity_limits={},
                                  dropped=0)
             spec = mujoco.MjSpec.from_string(urdf.xml) if urdf else mujoco.MjSpec.from_file(str(path))
+            if urdf:
+                _add_motors(spec)
             if lock or chain:
                 # Body poses relative to the spec's own parents: no fixed body fused away yet.
                 fuse, spec.compiler.fusestatic = spec.compiler.fusestatic, False
@@ -262,6 +264,15 @@ def _compile(path: Path, lock: Mapping[str, float | None], chain: tuple[str, str
         raise ModelError(f"cannot read model {path}: {detail}") from exc
     return _Compiled(model=model, locked=values, velocity_limits=urdf.velocity_limits if urdf else {},
                      dropped=urdf.dropped if urdf else 0)
+
+
+def _add_motors(spec: mujoco.MjSpec) -> None:
+    """A motor (gear 1, unlimited control) on every moving joint of a URDF, which declares none:
+    MuJoCo's track replay drives each joint through one. The URDF's ``<limit effort>`` stays the
+    joint's actuator force range, so it still bounds the effort."""
+    for joint in spec.joints:
+        if joint.type in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+            spec.add_actuator(name=f"motor_{joint.name}", target=joint.name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
 
 
 @contextlib.contextmanager

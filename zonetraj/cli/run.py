@@ -32,7 +32,8 @@ from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot
 from zonetraj.planning import MODES, SolverOptions, TranscriptionOptions
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
-from zonetraj.study.pairs import DEFAULT_PAIRS, DEFAULT_SEED, drawn_source, pair_names
+from zonetraj.study.pairs import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, default_pair_count,
+                                  drawn_source, pair_names)
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, analyze
 
 STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
@@ -42,7 +43,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     """The arguments of this command."""
     add_model(parser, default='rpr3')
     parser.add_argument("--out", type=Path, default=Path("zonetraj-run"), help="output directory (default: zonetraj-run)")
-    parser.add_argument("--pairs", type=integer_from(1), help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS})")
+    parser.add_argument("--pairs", type=integer_from(1), help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS}; "
+                             f"{LONG_ARM_PAIRS} on arms of {LONG_ARM_JOINTS} or more joints)")
     parser.add_argument("--seed", type=integer_from(0), help=f"the seed the pairs are drawn from (default {DEFAULT_SEED})")
     parser.add_argument("--pairs-file", type=Path, help="a CSV of pairs instead: columns start,goal (optionally "
                                                         'pair), each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
@@ -96,7 +98,7 @@ def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tup
             return ([Pair(pair_names(1)[0], default_start if start is None else start,
                           default_goal if goal is None else goal)], "given by --start or --goal, the other the default")
         return given
-    count = DEFAULT_PAIRS if args.pairs is None else args.pairs
+    count = default_pair_count(robot.n) if args.pairs is None else args.pairs
     seed = DEFAULT_SEED if args.seed is None else args.seed
     return lambda zone: (draw_pairs(robot, zone, count, seed), drawn_source(seed))
 

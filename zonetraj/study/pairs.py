@@ -38,8 +38,17 @@ MIN_PAIR_DISTANCE = 0.5
 # `zonetraj run`'s pairs by default: about two minutes for rpr3 on the 2-core machine of
 # docs/study.md (about 7.4 s a pair there, nearly all of it planning), and at least 8.
 DEFAULT_PAIRS = 15
+# On longer arms a pair costs minutes (the Panda: about 5 min of planning for its five modes on
+# that machine, docs/study.md), so the default there is a small study that ends in about 15 min.
+LONG_ARM_JOINTS = 4
+LONG_ARM_PAIRS = 3
 DEFAULT_SEED = 0
 COLUMNS = ("pair", "start", "goal")
+
+
+def default_pair_count(n: int) -> int:
+    """`zonetraj run`'s number of drawn pairs for an arm of ``n`` joints."""
+    return LONG_ARM_PAIRS if n >= LONG_ARM_JOINTS else DEFAULT_PAIRS
 
 
 @dataclass(frozen=True)

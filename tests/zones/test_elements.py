@@ -7,10 +7,11 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from tests.reference import TraceDerivatives
 from zonetraj.model import RPR3Parameters
 from zonetraj.model.paper import PRINTED_ELEMENTS
 from zonetraj.zones import element_unit, find_element, list_elements
-from zonetraj.zones._derivatives import ElementDerivatives, TraceDerivatives
+from zonetraj.zones._derivatives import ElementDerivatives
 
 
 
@@ -105,7 +106,7 @@ def test_trace_formula_derivatives_equal_automatic_differentiation(arm):
 def test_batch_evaluator_matches_casadi(arm):
     dyn = arm.dynamics
     elements = [e for e in list_elements(dyn) if not e.constant]
-    # skew5: its first element (4 joints, the trace form is compiled) and its last (2 joints, AD).
+    # skew5: its first element (4 joints) and its last (2 joints).
     elements = elements if arm.n <= 3 else [elements[0], elements[-1]]
     batch = ElementDerivatives(dyn, elements)
     q = _random_q(arm, 4, seed=11)

@@ -23,13 +23,14 @@ import tempfile
 import threading
 import time
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
 _BATCH_TEMPLATE = """
-int zt_batch(long long n_points, const casadi_real** inputs, const long long* in_sizes,
+int {entry}(long long n_points, const casadi_real** inputs, const long long* in_sizes,
              casadi_real** outputs, const long long* out_sizes) {{
   const casadi_real* arg[{sz_arg}];
   casadi_real* res[{sz_res}];
@@ -76,19 +77,42 @@ def _compiler() -> str | None:
     return os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
 
 
-def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
+def cached_library(key: str, make_source: Callable[[], str], optimization: str | None = None) -> Path | None:
     """The shared library named ``key`` in the cache, compiled from ``make_source()`` (called only
     when it is not there yet) and written atomically; None when compilation is off or fails.
-    ``key`` must identify the source (a digest of it, or of what it is generated from)."""
+    ``key`` must identify the source (a digest of it, or of what it is generated from);
+    ``optimization`` (``"-O0"`` …) overrides the level chosen by the source's size."""
+    return cached_libraries({key: make_source}, optimization)[key]
+
+
+def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | None = None) -> dict[str, Path | None]:
+    """:func:`cached_library` for several keys at once: the missing sources are made here, one
+    after the other (making one may be CasADi symbolic work, which is not thread-safe), then
+    compiled in parallel, one C compiler per core."""
     compiler = _compiler()
     if compiler is None:
-        return None
-    library = cache_dir() / f"{key}_{hashlib.sha256(compiler.encode()).hexdigest()[:8]}.so"
-    if library.exists():
-        return library
+        return {key: None for key in sources}
+    tag = hashlib.sha256(compiler.encode()).hexdigest()[:8]
+    libraries: dict[str, Path | None] = {key: cache_dir() / f"{key}_{tag}.so" for key in sources}
+    missing = {key: library for key, library in libraries.items() if not library.exists()}
+    if not missing:
+        return libraries
+    builds = []
+    for key, library in missing.items():
+        _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
+        builds.append((key, library, sources[key]()))
+    # The compiler runs outside the GIL: threads keep every core busy.
+    with ThreadPoolExecutor(max_workers=min(len(builds), os.cpu_count() or 1)) as pool:
+        built = list(pool.map(lambda build: _build(compiler, *build, optimization), builds))
+    for (key, _, _), ok in zip(builds, built):
+        if not ok:
+            libraries[key] = None
+    return libraries
+
+
+def _build(compiler: str, key: str, library: Path, source: str, optimization: str | None) -> bool:
+    """Compile ``source`` into ``library``; False (with a warning) when the compiler fails."""
     started = time.perf_counter()
-    _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
-    source = make_source()
     library.parent.mkdir(parents=True, exist_ok=True)
     # A private build directory beside the cache: processes and threads compiling the same key
     # at once never share a partial file, and the rename onto the cache name is atomic.
@@ -96,17 +120,17 @@ def cached_library(key: str, make_source: Callable[[], str]) -> Path | None:
         c_file = Path(tmp) / "source.c"
         c_file.write_text(source)
         partial = Path(tmp) / "lib.so"
-        level = _optimization(source)
+        level = optimization or _optimization(source)
         done = subprocess.run([compiler, level, "-shared", "-fPIC", "-o", str(partial), str(c_file)],
                               capture_output=True, text=True)
         if done.returncode != 0:
             _log.warning("compiling %s failed (%s); evaluating it in CasADi's virtual machine instead",
                          key, (done.stderr.strip().splitlines() or ["no message"])[-1])
-            return None
+            return False
         os.replace(partial, library)  # never a half-written library
     _log.info("compiled %s (%d kB of C at %s) in %.1f s", key, len(source) // 1000, level,
               time.perf_counter() - started)
-    return library
+    return True
 
 
 def generated_source(functions: list[ca.Function], name: str) -> str:
@@ -119,22 +143,59 @@ def generated_source(functions: list[ca.Function], name: str) -> str:
         return (Path(tmp) / f"{name}.c").read_text()
 
 
-def _compile(function: ca.Function) -> ctypes.CDLL | None:
+def _batch_entry(function: ca.Function, entry: str) -> str:
+    """C of ``entry``, a loop calling ``function`` at each of n_points (the calling convention of
+    :class:`BatchEntry`)."""
+    return _BATCH_TEMPLATE.format(entry=entry, name=function.name(), n_in=function.n_in(), n_out=function.n_out(),
+                                  sz_arg=max(function.sz_arg(), 1), sz_res=max(function.sz_res(), 1),
+                                  sz_iw=max(function.sz_iw(), 1), sz_w=max(function.sz_w(), 1))
+
+
+def batch_source(functions: list[ca.Function], name: str) -> str:
+    """C source of ``functions`` (dense inputs and outputs, distinct names), each with its batch
+    entry ``<function name>_batch``: one library that :class:`BatchEntry` calls into."""
+    return generated_source(functions, name) + "".join(_batch_entry(f, f"{f.name()}_batch") for f in functions)
+
+
+class BatchEntry:
+    """The batch entry point ``entry`` of a loaded library, evaluating the function ``name``:
+    inputs (N, size) → outputs (N, size) (flat, CasADi's column-major order for matrices)."""
+
+    def __init__(self, library: ctypes.CDLL, entry: str, name: str, in_sizes: list[int], out_sizes: list[int]) -> None:
+        self._call = getattr(library, entry)
+        self._call.restype = ctypes.c_int
+        self._call.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+        self.name = name
+        self.out_sizes = out_sizes
+        self.in_sz = (ctypes.c_longlong * len(in_sizes))(*in_sizes)
+        self.out_sz = (ctypes.c_longlong * len(out_sizes))(*out_sizes)
+
+    def raw(self, n_points: int, input_pointers: ctypes.Array, output_pointers: ctypes.Array) -> None:
+        """Evaluate at n_points given pointer tables to contiguous float64 buffers."""
+        if self._call(n_points, input_pointers, self.in_sz, output_pointers, self.out_sz):
+            raise FloatingPointError(f"{self.name} failed to evaluate")
+
+    def __call__(self, *inputs: np.ndarray) -> list[np.ndarray]:
+        """Outputs (N, size) at the N points of the C-contiguous float64 inputs (N, size)."""
+        n_points = len(inputs[0])
+        outputs = [np.empty((n_points, size)) for size in self.out_sizes]
+        self.raw(n_points, (ctypes.c_void_p * len(inputs))(*[a.ctypes.data for a in inputs]),
+                 (ctypes.c_void_p * len(outputs))(*[o.ctypes.data for o in outputs]))
+        return outputs
+
+
+def _compile(function: ca.Function) -> BatchEntry | None:
     """Generate, compile (cached) and load ``function`` with a batch loop; None without a compiler."""
     if _compiler() is None:
         return None
-    source = generated_source([function], function.name())
-    source += _BATCH_TEMPLATE.format(name=function.name(), n_in=function.n_in(), n_out=function.n_out(),
-                                     sz_arg=max(function.sz_arg(), 1), sz_res=max(function.sz_res(), 1),
-                                     sz_iw=max(function.sz_iw(), 1), sz_w=max(function.sz_w(), 1))
+    source = generated_source([function], function.name()) + _batch_entry(function, "zt_batch")
     digest = hashlib.sha256(source.encode()).hexdigest()[:20]
     library = cached_library(f"{function.name()}_{digest}", lambda: source)
     if library is None:
         return None
-    lib = ctypes.CDLL(str(library))
-    lib.zt_batch.restype = ctypes.c_int
-    lib.zt_batch.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
-    return lib
+    in_sizes = [function.nnz_in(i) for i in range(function.n_in())]
+    return BatchEntry(ctypes.CDLL(str(library)), "zt_batch", function.name(), in_sizes,
+                      [function.nnz_out(i) for i in range(function.n_out())])
 
 
 class _SingleCallBuffers:
@@ -168,8 +229,6 @@ class NumericFunction:
         self.vector_outputs = vector_outputs or tuple(c == 1 for _, c in self.out_shapes)
         self._all_vectors = all(self.vector_outputs)
         self._lib = _compile(self.function)
-        self._in_sz = (ctypes.c_longlong * len(self.in_sizes))(*self.in_sizes)
-        self._out_sz = (ctypes.c_longlong * len(self.out_shapes))(*[r * c for r, c in self.out_shapes])
         self._threads = threading.local()
 
     @property
@@ -218,8 +277,7 @@ class NumericFunction:
             buffers = self._single_call_buffers()
             for buf, a in zip(buffers.inputs, arrays):
                 buf[:] = a
-            if self._lib.zt_batch(1, buffers.input_pointers, self._in_sz, buffers.output_pointers, self._out_sz):
-                raise FloatingPointError(f"{self.function.name()} failed to evaluate")
+            self._lib.raw(1, buffers.input_pointers, buffers.output_pointers)
             flats = [b.copy() for b in buffers.outputs]
         if self._all_vectors:  # the common case (inverse, forward): no reshaping needed
             return tuple(flats)
@@ -231,10 +289,6 @@ class NumericFunction:
             outs = mapped.call([ca.DM(a.T) for a in arrays])
             flats = [np.asarray(o.full()).T.reshape(n_points, -1) for o in outs]
         else:
-            flats = [np.empty((n_points, r * c)) for r, c in self.out_shapes]
-            in_ptrs = (ctypes.c_void_p * len(arrays))(*[a.ctypes.data for a in arrays])
-            out_ptrs = (ctypes.c_void_p * len(flats))(*[f.ctypes.data for f in flats])
-            if self._lib.zt_batch(n_points, in_ptrs, self._in_sz, out_ptrs, self._out_sz):
-                raise FloatingPointError(f"{self.function.name()} failed to evaluate")
+            flats = self._lib(*arrays)
         return tuple(self._shape(f, s, v, (n_points,))
                      for f, s, v in zip(flats, self.out_shapes, self.vector_outputs))

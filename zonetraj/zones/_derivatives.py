@@ -1,146 +1,80 @@
-"""Gradients and Hessians of the elements: the paper's trace formulas, and the batch evaluator.
+"""Values, gradients and Hessians of the elements at batches of configurations, in compiled C.
 
-Every element is a sum of traces e = Σ_k tr(D_a A · H_k · D_b Aᵀ) with A = A_{0,k}(q) and D_a the
-partial derivative by the multi-index a: m_ij has a = (i), b = (j); s_ij has a = (i), b = (j, j);
-k_ih has a = (i), b = (j, l) for the pair h ↔ (j, l). The product rule gives the paper's
-formulas (6)–(8),
+Newton's iteration (:mod:`zonetraj.zones._newton`) evaluates one element's (e, ∇e, ∇²e) at
+many starts at once. Each element gets its own C function, by CasADi's automatic
+differentiation of the folded element after common-subexpression elimination. The paper's trace
+formulas (6)–(8) give the same derivatives (the tests check it) but were the larger form for
+every element of UR5, the Panda and chain7 and saved 4 % of skew5's instructions, for 5–10× the
+symbolic time (docs/zones.md, Speed), so the analysis does not build them.
 
-    ∂e/∂q_s = Σ_k tr(D_{a+s} A H D_bᵀ) + tr(D_a A H D_{b+s}ᵀ),
-
-and their second-derivative counterparts (up to fourth derivatives of A),
-
-    ∂²e/∂q_s∂q_t = Σ_k tr(D_{a+s+t} H D_bᵀ) + tr(D_{a+s} H D_{b+t}ᵀ) + tr(D_{a+t} H D_{b+s}ᵀ)
-                   + tr(D_a H D_{b+s+t}ᵀ).
-
-:class:`TraceDerivatives` builds those. Where the derivatives run hot (Newton's iteration over
-many starts) :class:`ElementDerivatives` compiles, per element, whichever of the two forms has
-fewer instructions after common-subexpression elimination: CasADi's automatic differentiation
-of the folded element, or the trace formulas. Measured: for rpr3 AD wins by far (277 vs 1,894
-instructions for all values, gradients and Hessians: folding removed the trigonometric
-identities the traces carry); for skew5's m12 the traces win (13,779 vs 16,599). The tests check
-that both forms give the same numbers.
+The element functions are compiled _ELEMENTS_PER_LIBRARY to a C file, the files at once on all
+cores, at -O0: on the Panda's elements -O0 compiled 2.5× faster than -O1 and ran 1.3× slower,
+and a library per element spent most of its time starting the compiler. Each library is cached
+under a digest of its elements' expressions and of the code that generates it, so a warm run
+loads it without differentiating anything.
 """
 
 from __future__ import annotations
 
-import functools
-import os
-from concurrent.futures import ThreadPoolExecutor
+import ctypes
+import hashlib
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from zonetraj._core.compiled import NumericFunction
-from zonetraj.model.dynamics import Dynamics, trace_product
+from zonetraj._core import compiled
+from zonetraj._core.compiled import BatchEntry, NumericFunction, batch_source, cached_libraries
+from zonetraj.model.dynamics import Dynamics
 from zonetraj.zones.elements import Element
 
-# Above this many instructions for all elements together, one compiled function per element is
-# cheaper than evaluating every element's Hessian at every Newton iterate of every other one.
-_COMBINED_INSTRUCTIONS = 20_000
+_ELEMENTS_PER_LIBRARY = 32
+_OPTIMIZATION = "-O0"
+# What turns expressions into a library besides the expressions: CasADi and the two modules.
+_GENERATOR = hashlib.sha256(b"".join([ca.__version__.encode(), Path(__file__).read_bytes(),
+                                      Path(compiled.__file__).read_bytes()])).hexdigest()
 
 
-def _multi_indices(element: Element, dynamics: Dynamics) -> tuple[tuple[int, ...], tuple[int, ...]]:
-    """(a, b) with e = Σ_k tr(D_a A H D_bᵀ), 0-based joint indices."""
-    row, column = element.index
-    if element.matrix == "M":
-        return (row,), (column,)
-    if element.matrix == "S":
-        return (row,), (column, column)
-    return (row,), dynamics.pairs[column]
-
-
-class TraceDerivatives:
-    """The elements and their derivatives by the trace formulas, from derivatives of A_{0,k}."""
-
-    def __init__(self, dynamics: Dynamics) -> None:
-        self.dynamics = dynamics
-        self._massive = [(k, link.pseudo_inertia) for k, link in enumerate(dynamics.robot.links) if link.mass > 0]
-
-    @functools.lru_cache(maxsize=None)
-    def derivative(self, link: int, multi_index: tuple[int, ...]) -> ca.SX:
-        """∂^|a| A_{0,link} / ∂q_a (4×4) for a sorted multi-index a (cached; () gives A itself)."""
-        if not multi_index:
-            return self.dynamics.transforms[link]
-        lower = self.derivative(link, multi_index[:-1])
-        s = multi_index[-1]
-        return ca.reshape(ca.jacobian(ca.vec(lower), self.dynamics.q[s]), 4, 4)
-
-    def _term(self, a: tuple[int, ...], b: tuple[int, ...]) -> ca.SX:
-        total = ca.SX(0)
-        for k, h in self._massive:
-            left, right = self.derivative(k, tuple(sorted(a))), self.derivative(k, tuple(sorted(b)))
-            if left.nnz() and right.nnz():
-                total += trace_product(left, h, right)
-        return total
-
-    def value(self, element: Element) -> ca.SX:
-        """The element by its trace formula (2)–(4), unfolded; a diagonal element of M gets its
-        joint's armature (a constant, so the derivatives need none)."""
-        row, column = element.index
-        armature = self.dynamics.armature[row] if element.matrix == "M" and row == column else 0.0
-        return self._term(*_multi_indices(element, self.dynamics)) + armature
-
-    def gradient(self, element: Element) -> ca.SX:
-        """(n, 1) gradient of the element by the trace formulas (6)–(8)."""
-        a, b = _multi_indices(element, self.dynamics)
-        return ca.vertcat(*[self._term(a + (s,), b) + self._term(a, b + (s,)) for s in range(self.dynamics.n)])
-
-    def hessian(self, element: Element) -> ca.SX:
-        """(n, n) Hessian of the element by the second-derivative trace formulas."""
-        a, b = _multi_indices(element, self.dynamics)
-        n = self.dynamics.n
-        hess = ca.SX.zeros(n, n)
-        for s in range(n):
-            for t in range(s, n):
-                hess[s, t] = (self._term(a + (s, t), b) + self._term(a + (s,), b + (t,))
-                              + self._term(a + (t,), b + (s,)) + self._term(a, b + (s, t)))
-                hess[t, s] = hess[s, t]
-        return hess
+def element_function(element: Element, q: ca.SX, name: str) -> ca.Function:
+    """q (n, 1) → (e (1, 1), ∇eᵀ (1, n), ∇²e (n, n)), dense, by automatic differentiation."""
+    hess, grad = ca.hessian(element.expr, q)
+    return ca.Function(name, [q], [ca.densify(x) for x in ca.cse([element.expr, grad.T, hess])])
 
 
 class ElementDerivatives:
-    """Values, gradients and Hessians of elements at batches of configurations, in compiled C.
-
-    ``evaluate(i, q)`` with q of shape (N, n) returns (value (N,), gradient (N, n), Hessian
-    (N, n, n)) of ``elements[i]``, by automatic differentiation of the folded expressions.
-    """
+    """``evaluate(i, q)`` with q of shape (N, n) returns (value (N,), gradient (N, n), Hessian
+    (N, n, n)) of ``elements[i]``."""
 
     def __init__(self, dynamics: Dynamics, elements: list[Element]) -> None:
         self.q = dynamics.q
         self.n = dynamics.n
         self.elements = elements
-        self._traces = TraceDerivatives(dynamics)
-        parts = [self._parts(e) for e in elements]
-        size = sum(ca.Function("zt_size", [self.q], list(p)).n_instructions() for p in parts)
-        self._combined = size <= _COMBINED_INSTRUCTIONS
-        if self._combined:
-            self._all = self._compile("zt_element_derivatives", [ca.vertcat(*c) for c in zip(*parts)])
-        else:
-            # The C compiler runs outside the GIL: compile the elements on all cores at once.
-            with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-                self._single = list(pool.map(lambda ip: self._compile(f"zt_element_{ip[0]}", list(ip[1])),
-                                             enumerate(parts)))
+        chunks = [range(start, min(start + _ELEMENTS_PER_LIBRARY, len(elements)))
+                  for start in range(0, len(elements), _ELEMENTS_PER_LIBRARY)]
+        keys = [f"zt_elements_{self._digest(chunk)}" for chunk in chunks]
+        libraries = cached_libraries({key: lambda chunk=chunk: batch_source(self._functions(chunk), "zt_elements")
+                                      for key, chunk in zip(keys, chunks)}, _OPTIMIZATION)
+        self._evaluators: list[BatchEntry | NumericFunction] = []
+        for key, chunk in zip(keys, chunks):
+            library = libraries[key]
+            if library is None:  # no compiler: CasADi's virtual machine
+                self._evaluators += [NumericFunction(f, (True, True, True)) for f in self._functions(chunk)]
+                continue
+            loaded = ctypes.CDLL(str(library))
+            self._evaluators += [BatchEntry(loaded, f"zt_element_{k}_batch", elements[i].name, [self.n],
+                                            [1, self.n, self.n * self.n]) for k, i in enumerate(chunk)]
 
-    def _parts(self, element: Element) -> tuple[ca.SX, ...]:
-        """(e, ∇eᵀ (1, n), ∇²e (n, n)) in the smaller of the AD and trace forms."""
-        hess, grad = ca.hessian(element.expr, self.q)
-        forms = [ca.cse([element.expr, grad.T, hess])]
-        # The trace form costs ~0.06 s of symbolic work per element of a 5-joint arm; for elements
-        # of one or two joints (rpr3, planar2r) AD was the smaller in every case measured.
-        if len(element.depends_on) > 2:
-            traces = self._traces
-            forms.append(ca.cse([traces.value(element), traces.gradient(element).T, traces.hessian(element)]))
-        return tuple(min(forms, key=lambda f: ca.Function("zt_size", [self.q], f).n_instructions()))
+    def _digest(self, chunk: range) -> str:
+        expressions = ca.Function("zt_chunk", [self.q], [self.elements[i].expr for i in chunk]).serialize()
+        return hashlib.sha256((_GENERATOR + expressions).encode()).hexdigest()[:20]
 
-    def _compile(self, name: str, outputs: list[ca.SX]) -> NumericFunction:
-        return NumericFunction(ca.Function(name, [self.q], outputs))
+    def _functions(self, chunk: range) -> list[ca.Function]:
+        """The chunk's element functions, named by their place in it (the library depends only
+        on the chunk's expressions)."""
+        return [element_function(self.elements[i], self.q, f"zt_element_{k}") for k, i in enumerate(chunk)]
 
     def evaluate(self, index: int, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        q = np.atleast_2d(q)
-        if self._combined:
-            values, grads, hessians = self._all(q)
-            m, n = len(self.elements), self.n
-            return (values.reshape(-1, m)[:, index], grads.reshape(-1, m, n)[:, index],
-                    hessians.reshape(-1, m, n, n)[:, index])
-        value, grad, hess = self._single[index](q)
-        return value.reshape(-1), grad.reshape(-1, self.n), hess.reshape(-1, self.n, self.n)
+        q = np.ascontiguousarray(np.atleast_2d(q), dtype=float)
+        value, grad, hess = self._evaluators[index](q)
+        # CasADi's matrices are column-major: transpose back to H[s, t].
+        return value.reshape(-1), grad.reshape(-1, self.n), np.swapaxes(hess.reshape(-1, self.n, self.n), 1, 2)

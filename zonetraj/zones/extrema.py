@@ -17,6 +17,7 @@ plane in joint space (m23's maximum along the whole line q3 = −π/2, say) expl
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -104,20 +105,27 @@ def _starts(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     return lower + sobol(d, _SOBOL_STARTS_LOG2) * (upper - lower)
 
 
+@functools.lru_cache(maxsize=None)  # every element with d joints starts from the same points
 def sobol(d: int, log2_count: int) -> np.ndarray:
-    """(2**log2_count, d) scrambled Sobol points in the unit cube, fixed seed (deterministic)."""
+    """(2**log2_count, d) scrambled Sobol points in the unit cube, fixed seed (deterministic;
+    read-only: the same array is returned to every caller)."""
     from scipy.stats import qmc  # imported here: scipy.stats takes 0.5 s to import, short arms never need it
 
-    return qmc.Sobol(d, scramble=True, seed=_SEED).random_base2(log2_count)
+    points = qmc.Sobol(d, scramble=True, seed=_SEED).random_base2(log2_count)
+    points.flags.writeable = False
+    return points
 
 
 def _distinct(points: np.ndarray, lower: np.ndarray, width: np.ndarray) -> np.ndarray:
-    """Indices of points that are not within _SAME_POINT of an earlier one (normalized)."""
-    kept: list[int] = []
+    """Indices of points that are not within _SAME_POINT of an earlier kept one (normalized)."""
     unit = (points - lower) / width
-    for i, p in enumerate(unit):
-        if not kept or np.abs(unit[kept] - p).max(axis=1).min() > _SAME_POINT:
+    close = (np.abs(unit[:, None, :] - unit[None, :, :]) <= _SAME_POINT).all(axis=2)  # (k, k)
+    kept: list[int] = []
+    covered = np.zeros(len(unit), dtype=bool)
+    for i in range(len(unit)):
+        if not covered[i]:  # no kept point is close: keep it, and cover the points close to it
             kept.append(i)
+            covered |= close[i]
     return np.array(kept, dtype=int)
 
 

@@ -10,8 +10,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import casadi as ca
 import numpy as np
+import pytest
 
-from zonetraj._core.compiled import NumericFunction, cached_library, cache_dir
+from zonetraj._core.compiled import NumericFunction, cache_dir, cached_libraries, cached_library
 
 SOURCE = "double zt_twice(double x) { return 2 * x; }\n"
 
@@ -60,3 +61,53 @@ def test_a_build_is_announced_and_a_failed_one_warns_and_falls_back(tmp_path, mo
     assert cached_library("zt_test_failing", lambda: SOURCE) is None
     assert caplog.records[-1].levelno == logging.WARNING
     assert "compiling zt_test_failing failed" in caplog.records[-1].getMessage()
+
+
+def _mixed_function():
+    """A nonsymmetric 3×2 matrix output and a vector output, from two inputs."""
+    x, y = ca.SX.sym("x", 3), ca.SX.sym("y", 2)
+    matrix = ca.horzcat(ca.sin(x) * y[0], x**2 + y[1])
+    return ca.Function("zt_test_shapes", [x, y], [matrix, ca.vertcat(ca.cos(x[0]) * y, x[2])])
+
+
+def test_outputs_keep_their_shapes_on_every_path_and_are_fresh_arrays(monkeypatch):
+    function = _mixed_function()
+    rng = np.random.default_rng(2)
+    xs, ys = rng.normal(size=(5, 3)), rng.normal(size=(5, 2))
+    expected = [[np.array(o.full()) for o in function(x, y)] for x, y in zip(xs, ys)]
+    compiled = NumericFunction(function)
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
+    interpreted = NumericFunction(function)
+    assert compiled.compiled and not interpreted.compiled
+    for numeric in (compiled, interpreted):
+        batch_matrix, batch_vector = numeric(xs, ys)
+        for k, (matrix, vector) in enumerate(expected):
+            for inputs in ((xs[k], ys[k]), (list(xs[k]), ys[k].tolist())):  # arrays (the fast path), lists
+                got_matrix, got_vector = numeric(*inputs)
+                np.testing.assert_allclose(got_matrix, matrix, rtol=1e-14, atol=1e-15)
+                np.testing.assert_allclose(got_vector, vector.ravel(), rtol=1e-14, atol=1e-15)
+            np.testing.assert_allclose(batch_matrix[k], matrix, rtol=1e-14, atol=1e-15)
+            np.testing.assert_allclose(batch_vector[k], vector.ravel(), rtol=1e-14, atol=1e-15)
+    first, _ = compiled(xs[0], ys[0])
+    kept = first.copy()
+    compiled(xs[1], ys[1])  # the next call must not write into the arrays already returned
+    assert np.array_equal(first, kept)
+    with pytest.raises(ValueError, match="expected shape"):
+        compiled(xs[0][:2], ys[0])
+
+
+def test_several_libraries_compile_at_once_and_come_from_the_cache_next_time(tmp_path, monkeypatch, caplog):
+    monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path / "cache"))
+    caplog.set_level(logging.INFO, logger="zonetraj")
+    sources = {f"zt_test_scale{k}": (lambda k=k: f"double zt_scale(double x) {{ return {k} * x; }}\n")
+               for k in range(3)}
+    libraries = cached_libraries(sources)
+    assert len([r for r in caplog.records if "compiled zt_test_scale" in r.getMessage()]) == 3
+    for k, key in enumerate(sources):
+        scale = ctypes.CDLL(str(libraries[key])).zt_scale
+        scale.restype, scale.argtypes = ctypes.c_double, [ctypes.c_double]
+        assert scale(1.5) == 1.5 * k
+    caplog.clear()
+    made = []
+    assert cached_libraries({key: (lambda key=key: made.append(key) or "") for key in sources}) == libraries
+    assert made == [] and not caplog.records  # found in the cache: no source made, nothing compiled

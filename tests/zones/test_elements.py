@@ -3,6 +3,8 @@ derivatives against CasADi's automatic differentiation."""
 
 from __future__ import annotations
 
+import logging
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -124,3 +126,22 @@ def test_batch_evaluator_matches_casadi(arm):
 
 def test_trace_forms_carry_the_armature_of_diagonal_elements(passive3):
     _check_trace_forms(passive3, [e for e in list_elements(passive3.dynamics) if not e.constant])
+
+
+def test_element_libraries_load_from_the_cache_and_equal_the_virtual_machine(rpr3, tmp_path, monkeypatch, caplog):
+    monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path))
+    caplog.set_level(logging.INFO, logger="zonetraj")
+    dyn = rpr3.dynamics
+    elements = [e for e in list_elements(dyn) if not e.constant]
+    q = _random_q(rpr3, 6, seed=4)
+    cold = ElementDerivatives(dyn, elements)
+    assert any("compiled zt_elements_" in r.getMessage() for r in caplog.records)
+    caplog.clear()
+    warm = ElementDerivatives(dyn, elements)
+    assert not caplog.records  # loaded: nothing generated or compiled
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
+    interpreted = ElementDerivatives(dyn, elements)
+    for i in range(len(elements)):
+        for a, b, c in zip(cold.evaluate(i, q), warm.evaluate(i, q), interpreted.evaluate(i, q)):
+            assert np.array_equal(a, b)
+            np.testing.assert_allclose(c, a, rtol=1e-13, atol=1e-14)

@@ -167,12 +167,13 @@ class BatchEntry:
         self._call.argtypes = [ctypes.c_longlong, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
         self.name = name
         self.out_sizes = out_sizes
-        self.in_sz = (ctypes.c_longlong * len(in_sizes))(*in_sizes)
-        self.out_sz = (ctypes.c_longlong * len(out_sizes))(*out_sizes)
+        self._in_sz = _pointer((ctypes.c_longlong * len(in_sizes))(*in_sizes))
+        self._out_sz = _pointer((ctypes.c_longlong * len(out_sizes))(*out_sizes))
 
-    def raw(self, n_points: int, input_pointers: ctypes.Array, output_pointers: ctypes.Array) -> None:
+    def raw(self, n_points: int | ctypes.c_longlong, input_pointers: ctypes.c_void_p | ctypes.Array,
+            output_pointers: ctypes.c_void_p | ctypes.Array) -> None:
         """Evaluate at n_points given pointer tables to contiguous float64 buffers."""
-        if self._call(n_points, input_pointers, self.in_sz, output_pointers, self.out_sz):
+        if self._call(n_points, input_pointers, self._in_sz, output_pointers, self._out_sz):
             raise FloatingPointError(f"{self.name} failed to evaluate")
 
     def __call__(self, *inputs: np.ndarray) -> list[np.ndarray]:
@@ -198,14 +199,26 @@ def _compile(function: ca.Function) -> BatchEntry | None:
                       [function.nnz_out(i) for i in range(function.n_out())])
 
 
-class _SingleCallBuffers:
-    """Input and output arrays of one point, with the pointer tables the batch entry takes."""
+def _pointer(table: ctypes.Array) -> ctypes.c_void_p:
+    """``table`` as a c_void_p (which keeps it alive): ctypes passes it ~0.4 µs faster per call
+    than converting the array each time."""
+    return ctypes.cast(table, ctypes.c_void_p)
 
-    def __init__(self, in_sizes: list[int], out_shapes: list[tuple[int, int]]) -> None:
+
+_ONE_POINT = ctypes.c_longlong(1)
+
+
+class _SingleCallBuffers:
+    """Input and output arrays of one point, with the pointer tables the batch entry takes.
+    A matrix output's buffer is a Fortran-ordered (rows, cols) array, CasADi's own layout, so
+    a copy of it is the result (no reshaping per call)."""
+
+    def __init__(self, in_sizes: list[int], out_shapes: list[tuple[int, int]], vector_outputs: tuple[bool, ...]) -> None:
         self.inputs = [np.zeros(s) for s in in_sizes]
-        self.outputs = [np.zeros(r * c) for r, c in out_shapes]
-        self.input_pointers = (ctypes.c_void_p * len(self.inputs))(*[b.ctypes.data for b in self.inputs])
-        self.output_pointers = (ctypes.c_void_p * len(self.outputs))(*[b.ctypes.data for b in self.outputs])
+        self.outputs = [np.zeros(r * c) if vector else np.zeros((r, c), order="F")
+                        for (r, c), vector in zip(out_shapes, vector_outputs)]
+        self.input_pointers = _pointer((ctypes.c_void_p * len(self.inputs))(*[b.ctypes.data for b in self.inputs]))
+        self.output_pointers = _pointer((ctypes.c_void_p * len(self.outputs))(*[b.ctypes.data for b in self.outputs]))
 
 
 class NumericFunction:
@@ -227,7 +240,6 @@ class NumericFunction:
         self.in_sizes = [self.function.size1_in(i) for i in range(self.function.n_in())]
         self.out_shapes = [self.function.size_out(i) for i in range(self.function.n_out())]
         self.vector_outputs = vector_outputs or tuple(c == 1 for _, c in self.out_shapes)
-        self._all_vectors = all(self.vector_outputs)
         self._lib = _compile(self.function)
         self._threads = threading.local()
 
@@ -242,10 +254,21 @@ class NumericFunction:
         try:
             return self._threads.buffers
         except AttributeError:
-            self._threads.buffers = _SingleCallBuffers(self.in_sizes, self.out_shapes)
+            self._threads.buffers = _SingleCallBuffers(self.in_sizes, self.out_shapes, self.vector_outputs)
             return self._threads.buffers
 
     def __call__(self, *inputs: np.ndarray) -> tuple[np.ndarray, ...]:
+        if self._lib is not None and len(inputs) == len(self.in_sizes):
+            # One point given as arrays of the inputs' sizes, the common case (the planner, the
+            # replay, the model's own calls): straight into the buffers, one C call, copies out.
+            buffers = self._single_call_buffers()
+            for x, buf in zip(inputs, buffers.inputs):
+                if type(x) is not np.ndarray or x.shape != buf.shape:
+                    break  # the general path below (the buffers are scratch space)
+                buf[:] = x
+            else:
+                self._lib.raw(_ONE_POINT, buffers.input_pointers, buffers.output_pointers)
+                return tuple([b.copy() for b in buffers.outputs])
         if len(inputs) != len(self.in_sizes):
             raise TypeError(f"{self.function.name()} takes {len(self.in_sizes)} inputs, got {len(inputs)}")
         arrays = [x if type(x) is np.ndarray and x.dtype == np.float64 else np.asarray(x, dtype=float)
@@ -270,17 +293,10 @@ class NumericFunction:
         return np.swapaxes(flat.reshape(*lead, cols, rows), -1, -2)
 
     def _call_single(self, arrays: list[np.ndarray]) -> tuple[np.ndarray, ...]:
-        if self._lib is None:
-            outs = self.function.call([ca.DM(a) for a in arrays])
-            flats = [np.asarray(o.full()).ravel(order="F") for o in outs]
-        else:
-            buffers = self._single_call_buffers()
-            for buf, a in zip(buffers.inputs, arrays):
-                buf[:] = a
-            self._lib.raw(1, buffers.input_pointers, buffers.output_pointers)
-            flats = [b.copy() for b in buffers.outputs]
-        if self._all_vectors:  # the common case (inverse, forward): no reshaping needed
-            return tuple(flats)
+        if self._lib is not None:
+            return self(*[a.reshape(size) for a, size in zip(arrays, self.in_sizes)])  # the one-point path
+        outs = self.function.call([ca.DM(a) for a in arrays])
+        flats = [np.asarray(o.full()).ravel(order="F") for o in outs]
         return tuple(self._shape(f, s, v, ()) for f, s, v in zip(flats, self.out_shapes, self.vector_outputs))
 
     def _call_batch(self, arrays: list[np.ndarray], n_points: int) -> tuple[np.ndarray, ...]:

@@ -126,6 +126,7 @@ class Dynamics:
         self.pairs = pair_index(n)
         for name in ("armature", "damping", "stiffness", "springref", "frictionloss"):
             setattr(self, name, np.array([getattr(j, name) for j in robot.joints], dtype=float))
+        self._has_friction = bool(self.frictionloss.any())  # read on every call of inverse
         self.transforms = self._link_transforms()
         self._masses = [(k, link) for k, link in enumerate(robot.links) if link.mass > 0]
         self._first = {k: self._jacobian_blocks(self.transforms[k]) for k, _ in self._masses}
@@ -321,6 +322,16 @@ class Dynamics:
     def _numeric_matrices(self) -> NumericFunction:
         return NumericFunction(self.matrices_function, vector_outputs=(False, False, False, True))
 
+    # M and G alone: through the matrices they would cost S and K too (7 joints: 2.7 µs of C
+    # against 0.3 µs for M).
+    @functools.cached_property
+    def _numeric_mass(self) -> NumericFunction:
+        return NumericFunction(ca.Function("zt_mass", [self.q], [self.M_expr]), vector_outputs=(False,))
+
+    @functools.cached_property
+    def _numeric_gravity(self) -> NumericFunction:
+        return NumericFunction(ca.Function("zt_gravity", [self.q], [self.G_expr]))
+
     @functools.cached_property
     def _numeric_inverse(self) -> NumericFunction:
         return NumericFunction(self._frictionless_function)
@@ -342,7 +353,7 @@ class Dynamics:
 
     def M(self, q: np.ndarray) -> np.ndarray:
         """Mass matrix (n, n) or (N, n, n), with the armature on its diagonal."""
-        return self.matrices(q)[0]
+        return self._numeric_mass(q)[0]
 
     def S(self, q: np.ndarray) -> np.ndarray:
         """Centrifugal matrix (n, n) or (N, n, n): its column j multiplies q̇_j²."""
@@ -354,7 +365,7 @@ class Dynamics:
 
     def G(self, q: np.ndarray) -> np.ndarray:
         """Gravity-holding generalized force (n,) or (N, n)."""
-        return self.matrices(q)[3]
+        return self._numeric_gravity(q)[0]
 
     def inverse(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, *,
                 friction: Literal["coulomb", "smooth"] = "coulomb") -> np.ndarray:
@@ -364,7 +375,7 @@ class Dynamics:
         if friction == "smooth":
             return self._numeric_smooth_inverse(q, qd, qdd)[0]
         tau = self._numeric_inverse(q, qd, qdd)[0]
-        if self.frictionloss.any():
+        if self._has_friction:
             tau = tau + coulomb_friction(self.frictionloss, qd, qdd)
         return tau
 
@@ -384,7 +395,7 @@ class Dynamics:
         (except at states where a moving joint would stop within ε = 1 µs)."""
         mass, bias = self._numeric_mass_bias(q, qd)
         rhs = np.asarray(tau, dtype=float) - bias
-        if not self.frictionloss.any():
+        if not self._has_friction:
             return np.linalg.solve(mass, rhs[..., None])[..., 0]
         qd = np.broadcast_to(np.asarray(qd, dtype=float), rhs.shape)
         rhs = rhs - self.frictionloss * np.sign(qd)

@@ -11,6 +11,7 @@ from zonetraj._core.compiled import NumericFunction
 from zonetraj.model import RPR3Parameters
 from zonetraj.model.arms import POINT_MASS_INERTIA
 from zonetraj.zones import element_extrema, list_elements, moduli
+from zonetraj.zones.extrema import _SAME_POINT, _distinct
 from zonetraj.zones._derivatives import ElementDerivatives
 from zonetraj.zones._newton import MAXIMUM, MINIMUM
 
@@ -181,3 +182,20 @@ def test_zero_set_found_even_when_no_start_sees_the_sign_change():
     assert found.abs_min_on_zero_set and found.abs_min == 0.0
     np.testing.assert_allclose(sorted(set(np.round(found.abs_argmin_points[:, 0], 12))),
                                [x0 - np.sqrt(c), x0 + np.sqrt(c)], atol=1e-12)
+
+
+def test_distinct_keeps_each_point_no_earlier_kept_point_is_within_tolerance_of():
+    # Clusters of near-copies with offsets on both sides of the tolerance, in 1 to 6 joints.
+    rng = np.random.default_rng(1)
+    for _ in range(100):
+        d, k = int(rng.integers(1, 7)), int(rng.integers(1, 200))
+        centres = rng.random((max(k // 4, 1), d))
+        offsets = rng.choice([0.0, 1e-7, 9e-7, 1.1e-6, 2e-6, 1e-3], (k, d)) * rng.choice([-1, 1], (k, d))
+        width = np.full(d, 2 * np.pi)
+        points = (centres[rng.integers(0, len(centres), k)] + offsets) * width - np.pi
+        unit = (points + np.pi) / width  # box-normalized coordinates
+        kept: list[int] = []
+        for i in range(k):  # the definition, point by point
+            if all(np.abs(unit[i] - unit[j]).max() > _SAME_POINT for j in kept):
+                kept.append(i)
+        assert _distinct(points, np.full(d, -np.pi), width).tolist() == kept

@@ -119,13 +119,21 @@ def sobol(d: int, log2_count: int) -> np.ndarray:
 def _distinct(points: np.ndarray, lower: np.ndarray, width: np.ndarray) -> np.ndarray:
     """Indices of points that are not within _SAME_POINT of an earlier kept one (normalized)."""
     unit = (points - lower) / width
-    close = (np.abs(unit[:, None, :] - unit[None, :, :]) <= _SAME_POINT).all(axis=2)  # (k, k)
+    # Close points are neighbours in the order of the first coordinate: compare each kept point
+    # only with its window there (twice as wide, so rounding at its edges loses no neighbour).
+    order = np.argsort(unit[:, 0], kind="stable")
+    first = unit[order, 0]
+    start = np.searchsorted(first, first - 2 * _SAME_POINT, "left")
+    stop = np.searchsorted(first, first + 2 * _SAME_POINT, "right")
+    position = np.empty(len(unit), dtype=int)
+    position[order] = np.arange(len(unit))
     kept: list[int] = []
     covered = np.zeros(len(unit), dtype=bool)
     for i in range(len(unit)):
         if not covered[i]:  # no kept point is close: keep it, and cover the points close to it
             kept.append(i)
-            covered |= close[i]
+            window = order[start[position[i]]:stop[position[i]]]
+            covered[window[np.abs(unit[window] - unit[i]).max(axis=1) <= _SAME_POINT]] = True
     return np.array(kept, dtype=int)
 
 

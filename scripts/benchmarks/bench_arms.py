@@ -1,6 +1,7 @@
 """Benchmark of the pipeline on real 6–7-joint arms against rpr3, every ratio within one run.
 
     python scripts/benchmarks/bench_arms.py [--arms rpr3,ur5,panda] [--chain7] [--calls 2000]
+                                            [--plan-timeout 1200]
 
 For each arm, two fresh processes:
 
@@ -12,9 +13,10 @@ For each arm, two fresh processes:
   Pinocchio's ``crba``, ``computeGeneralizedGravity`` and ``rnea`` on the same file (URDF or
   MJCF, the same joints locked; their M is checked equal first) and against MuJoCo's cheapest
   dense M (``mj_kinematics``, ``mj_comPos``, ``mj_crb``, ``mj_fullM``) and ``mj_inverse``, the
-  best of 7 loops of ``--calls`` calls each; then one inside/energy plan (T = 2 s) on the zone
-  ``analyze`` returned, between the first pair of ``pairs_in_zone(robot, zone, 1, seed=0)``:
-  the first plan (which compiles the planner's stages for that zone) and the same plan again.
+  best of 7 loops of ``--calls`` calls each; then one inside/energy plan on the zone ``analyze``
+  returned, as ``zonetraj run`` plans (the first pair it draws from seed 0, T =
+  ``DURATION_FACTOR`` (2) × the straight line's shortest feasible duration): the first plan (which compiles the planner's stages for that zone) and the same plan again,
+  in a third process (stopped after ``--plan-timeout`` s).
 
 The issue's targets, each against rpr3 in the same run: the Panda's cold analysis ≤ 25× and
 warm ≤ 10× rpr3's; M, G and the inverse per call ≤ 3× Pinocchio's (every arm); the Panda's plan
@@ -34,7 +36,6 @@ import timeit
 
 import numpy as np
 
-DURATION_S = 2.0
 TARGETS = {"analyze cold": 25.0, "analyze warm": 10.0, "plan": 10.0}  # the Panda ÷ rpr3
 PER_CALL_TARGET = 3.0  # zonetraj ÷ Pinocchio
 
@@ -123,10 +124,8 @@ def _timed(function):
 
 def child(stage: str, arm: str, calls: int) -> dict:
     """The measurements of one process (``stage`` cold or warm) on the cache in the environment."""
-    from zonetraj.errors import ZonetrajError
     from zonetraj.model import load_robot
-    from zonetraj.planning import plan
-    from zonetraj.zones import analyze, pairs_in_zone
+    from zonetraj.zones import analyze
 
     out: dict = {}
     robot = load_robot(arm)
@@ -145,21 +144,41 @@ def child(stage: str, arm: str, calls: int) -> dict:
     zone = analysis.zone
     out["zone elements"], out["zone fraction"] = len(zone.terms), zone.fraction
     out.update(per_call(robot, calls))
-    start, goal = pairs_in_zone(robot, zone, 1, seed=0)[0]
+    return out
+
+
+def plan_child(arm: str) -> dict:
+    """The first and the second inside/energy plan on the default zone (analyzed warm here)."""
+    from zonetraj.errors import ZonetrajError
+    from zonetraj.model import Limits, load_robot
+    from zonetraj.planning import plan, shortest_naive_duration
+    from zonetraj.study.comparison import DURATION_FACTOR
+    from zonetraj.study.pairs import draw_pairs
+    from zonetraj.zones import analyze
+
+    out: dict = {}
+    robot = load_robot(arm)
+    zone = analyze(robot).zone
+    pair = draw_pairs(robot, zone, 1, seed=0)[0]
+    duration_s = DURATION_FACTOR * shortest_naive_duration(robot, pair.start, pair.goal, Limits.for_robot(robot))
+    out["plan T"] = duration_s
     for key in ("plan first", "plan"):
         try:
-            out[key], result = _timed(lambda: plan(robot, start, goal, zone, "inside", "energy",
-                                                   duration_s=DURATION_S))
+            out[key], result = _timed(lambda: plan(robot, pair.start, pair.goal, zone, "inside", "energy",
+                                                   duration_s=duration_s))
             out[f"{key} ipopt"] = result.wall_time_s
         except ZonetrajError as error:
             out[key], out[f"{key} error"] = float("nan"), str(error).splitlines()[0][:100]
     return out
 
 
-def run_child(stage: str, arm: str, cache: str, calls: int) -> dict:
+def run_child(stage: str, arm: str, cache: str, calls: int, timeout_s: float | None = None) -> dict:
     env = dict(os.environ, ZONETRAJ_CACHE_DIR=cache, MPLBACKEND="Agg")
-    done = subprocess.run([sys.executable, __file__, "--child", stage, arm, "--calls", str(calls)], env=env,
-                          capture_output=True, text=True)
+    try:
+        done = subprocess.run([sys.executable, __file__, "--child", stage, arm, "--calls", str(calls)], env=env,
+                              capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return {key: float("nan") for key in ("plan first", "plan")} | {"plan error": f"stopped after {timeout_s:g} s"}
     if done.returncode != 0:
         raise RuntimeError(f"{stage} {arm} failed:\n{done.stderr[-3000:]}")
     return json.loads(done.stdout.strip().splitlines()[-1])
@@ -173,7 +192,7 @@ def report(results: dict[str, dict]) -> None:
     base = results["rpr3"]
     print(f"\nload average before/after: {results['_load']}")
     print(f"{'arm':<8}{'n':>3}{'elem':>6}{'build s':>9}{'1st call s':>11}{'cold s':>9}{'÷rpr3':>7}{'warm s':>9}"
-          f"{'÷rpr3':>7}{'plan 1st s':>11}{'plan s':>9}{'÷rpr3':>7}{'IPOPT s':>9}{'zone %':>8}")
+          f"{'÷rpr3':>7}{'plan 1st s':>11}{'plan s':>9}{'÷rpr3':>7}{'IPOPT s':>9}{'T s':>7}{'zone %':>8}")
     for arm, r in results.items():
         if arm.startswith("_"):
             continue
@@ -181,7 +200,7 @@ def report(results: dict[str, dict]) -> None:
               f"{r['analyze cold']:>9.2f}{r['analyze cold'] / base['analyze cold']:>7.1f}"
               f"{r['analyze warm']:>9.2f}{r['analyze warm'] / base['analyze warm']:>7.1f}"
               f"{r['plan first']:>11.2f}{r['plan']:>9.2f}{r['plan'] / base['plan']:>7.1f}"
-              f"{r.get('plan ipopt', float('nan')):>9.2f}{100 * r['zone fraction']:>8.1f}")
+              f"{r.get('plan ipopt', float('nan')):>9.2f}{r['plan T']:>7.2f}{100 * r['zone fraction']:>8.1f}")
         for key in ("plan first error", "plan error"):
             if key in r:
                 print(f"    {key}: {r[key]}")
@@ -209,10 +228,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--arms", default="rpr3,ur5,panda", help="comma-separated; rpr3 (the baseline) is always run")
     parser.add_argument("--chain7", action="store_true", help="also chain7 (7 joints, 175 elements: minutes)")
     parser.add_argument("--calls", type=int, default=2000, help="calls per timing loop of M, G, inverse")
+    parser.add_argument("--plan-timeout", type=float, default=1200.0,
+                        help="seconds before an arm's two plans are stopped and reported as such")
     parser.add_argument("--child", nargs=2, metavar=("STAGE", "ARM"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child:
-        print(json.dumps(child(*args.child, args.calls)))
+        stage, arm = args.child
+        print(json.dumps(plan_child(arm) if stage == "plan" else child(stage, arm, args.calls)))
         return 0
     arms = ["rpr3"] + [a for a in args.arms.split(",") if a and a != "rpr3"] + (["chain7"] if args.chain7 else [])
     results: dict[str, dict] = {"_load": [round(x, 2) for x in os.getloadavg()]}
@@ -220,7 +242,8 @@ def main(argv: list[str] | None = None) -> int:
         with tempfile.TemporaryDirectory(prefix="zt-bench-") as cache:
             cold = run_child("cold", arm, cache, args.calls)
             warm = run_child("warm", arm, cache, args.calls)
-        results[arm] = {**cold, **warm}
+            planned = run_child("plan", arm, cache, args.calls, args.plan_timeout)
+        results[arm] = {**cold, **warm, **planned}
         print(f"{arm}: {json.dumps(results[arm])}", flush=True)
     results["_load"] = f"{results['_load']} / {[round(x, 2) for x in os.getloadavg()]}"
     report(results)

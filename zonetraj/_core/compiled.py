@@ -261,13 +261,19 @@ class NumericFunction:
         if self._lib is not None and len(inputs) == len(self.in_sizes):
             # One point given as arrays of the inputs' sizes, the common case (the planner, the
             # replay, the model's own calls): straight into the buffers, one C call, copies out.
-            buffers = self._single_call_buffers()
+            # Inlined (no helper calls): this path is ~1.5 µs, 0.5 of it ctypes' own call.
+            try:
+                buffers = self._threads.buffers
+            except AttributeError:
+                buffers = self._single_call_buffers()
             for x, buf in zip(inputs, buffers.inputs):
                 if type(x) is not np.ndarray or x.shape != buf.shape:
                     break  # the general path below (the buffers are scratch space)
                 buf[:] = x
             else:
-                self._lib.raw(_ONE_POINT, buffers.input_pointers, buffers.output_pointers)
+                lib = self._lib
+                if lib._call(_ONE_POINT, buffers.input_pointers, lib._in_sz, buffers.output_pointers, lib._out_sz):
+                    raise FloatingPointError(f"{lib.name} failed to evaluate")
                 return tuple([b.copy() for b in buffers.outputs])
         if len(inputs) != len(self.in_sizes):
             raise TypeError(f"{self.function.name()} takes {len(self.in_sizes)} inputs, got {len(inputs)}")

@@ -87,8 +87,8 @@ def cached_library(key: str, make_source: Callable[[], str], optimization: str |
 
 def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | None = None) -> dict[str, Path | None]:
     """:func:`cached_library` for several keys at once: the missing sources are made here, one
-    after the other (making one may be CasADi symbolic work, which is not thread-safe), then
-    compiled in parallel, one C compiler per core."""
+    after the other (making one may be CasADi symbolic work, which is not thread-safe), each
+    compiled as soon as it is made, one C compiler per core."""
     compiler = _compiler()
     if compiler is None:
         return {key: None for key in sources}
@@ -97,16 +97,15 @@ def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | 
     missing = {key: library for key, library in libraries.items() if not library.exists()}
     if not missing:
         return libraries
-    builds = []
-    for key, library in missing.items():
-        _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
-        builds.append((key, library, sources[key]()))
     # The compiler runs outside the GIL: threads keep every core busy.
-    with ThreadPoolExecutor(max_workers=min(len(builds), os.cpu_count() or 1)) as pool:
-        built = list(pool.map(lambda build: _build(compiler, *build, optimization), builds))
-    for (key, _, _), ok in zip(builds, built):
-        if not ok:
-            libraries[key] = None
+    with ThreadPoolExecutor(max_workers=min(len(missing), os.cpu_count() or 1)) as pool:
+        builds = {}
+        for key, library in missing.items():
+            _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
+            builds[key] = pool.submit(_build, compiler, key, library, sources[key](), optimization)
+        for key, build in builds.items():
+            if not build.result():
+                libraries[key] = None
     return libraries
 
 

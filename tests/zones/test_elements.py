@@ -3,14 +3,17 @@ derivatives against CasADi's automatic differentiation."""
 
 from __future__ import annotations
 
+import logging
+
 import casadi as ca
 import numpy as np
 import pytest
 
+from tests.reference import TraceDerivatives
 from zonetraj.model import RPR3Parameters
 from zonetraj.model.paper import PRINTED_ELEMENTS
 from zonetraj.zones import element_unit, find_element, list_elements
-from zonetraj.zones._derivatives import ElementDerivatives, TraceDerivatives
+from zonetraj.zones._derivatives import ElementDerivatives
 
 
 
@@ -105,7 +108,7 @@ def test_trace_formula_derivatives_equal_automatic_differentiation(arm):
 def test_batch_evaluator_matches_casadi(arm):
     dyn = arm.dynamics
     elements = [e for e in list_elements(dyn) if not e.constant]
-    # skew5: its first element (4 joints, the trace form is compiled) and its last (2 joints, AD).
+    # skew5: its first element (4 joints) and its last (2 joints).
     elements = elements if arm.n <= 3 else [elements[0], elements[-1]]
     batch = ElementDerivatives(dyn, elements)
     q = _random_q(arm, 4, seed=11)
@@ -123,3 +126,22 @@ def test_batch_evaluator_matches_casadi(arm):
 
 def test_trace_forms_carry_the_armature_of_diagonal_elements(passive3):
     _check_trace_forms(passive3, [e for e in list_elements(passive3.dynamics) if not e.constant])
+
+
+def test_element_libraries_load_from_the_cache_and_equal_the_virtual_machine(rpr3, tmp_path, monkeypatch, caplog):
+    monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path))
+    caplog.set_level(logging.INFO, logger="zonetraj")
+    dyn = rpr3.dynamics
+    elements = [e for e in list_elements(dyn) if not e.constant]
+    q = _random_q(rpr3, 6, seed=4)
+    cold = ElementDerivatives(dyn, elements)
+    assert any("compiled zt_elements_" in r.getMessage() for r in caplog.records)
+    caplog.clear()
+    warm = ElementDerivatives(dyn, elements)
+    assert not caplog.records  # loaded: nothing generated or compiled
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
+    interpreted = ElementDerivatives(dyn, elements)
+    for i in range(len(elements)):
+        for a, b, c in zip(cold.evaluate(i, q), warm.evaluate(i, q), interpreted.evaluate(i, q)):
+            assert np.array_equal(a, b)
+            np.testing.assert_allclose(c, a, rtol=1e-13, atol=1e-14)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from zonetraj import load_robot
-from zonetraj.zones import AUTO_SHARE, SELECTIVE_SHARE, ZoneAnalysis, analyze, list_elements
+from zonetraj.zones import AUTO_SHARE, SELECTIVE_SHARE, ZoneAnalysis, analyze, build_zone, list_elements
 
 SPATIAL = Path(__file__).parents[1] / "data" / "rrr_spatial.xml"
 GRID = 41
@@ -66,3 +66,17 @@ def test_the_diagonal_selection_and_its_file_round_trip(spatial):
     for before, after in zip(analysis.measures.measures, again.measures.measures):
         assert (before.name, before.min, before.max) == (after.name, after.min, after.max)
         np.testing.assert_array_equal(before.percentiles, after.percentiles)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["ur5", "ur10", "kinova", "xarm7"])  # the Panda: tests/cli/test_panda.py
+def test_the_default_zone_of_each_named_arm_is_selective(name):
+    """On the vendors' arms the paper's union covers 95–100 % of the box; the default replaces it
+    by M's diagonal score at a 30 % share (docs/zones.md)."""
+    robot = load_robot(name)
+    analysis = analyze(robot)
+    varying = [e for e in list_elements(robot.dynamics) if not e.constant]
+    paper = build_zone(robot, varying, [analysis.element(e.name) for e in varying], 0.1, "union", 101)
+    assert paper.fraction > SELECTIVE_SHARE
+    assert analysis.zone.fraction == pytest.approx(AUTO_SHARE, abs=0.005)
+    assert [t.name for t in analysis.zone.terms] == _diagonal_names(robot)

@@ -32,7 +32,7 @@ timings = {timings}
 [arm]
 model = "{model}"
 [variants]
-grid = {{ alpha = [0.1, 0.15] }}
+grid = {{ effort_scale = [1.0, 0.8] }}
 [motions]
 kind = "random"
 count = {motions}

@@ -36,7 +36,8 @@ def test_a_grid_is_every_combination_in_the_files_order(tmp_path):
     assert [dict(v.params) for v in study.variants] == [
         {"alpha": 0.2, "m3": m3, "effort_scale": scale} for m3 in (0.5, 2.0) for scale in (1.0, 0.8)]
     assert study.varied == ("m3", "effort_scale") and study.modes == ("inside", "outside")
-    assert study.variants[0].value("combine") == "union"  # a default where the file sets none
+    # Where the file sets none, the defaults: the analysis's own zone (combine None), T's factor 2.
+    assert study.variants[0].value("combine") is None and study.variants[0].value("duration_factor") == 2.0
 
 
 def test_the_shipped_example_studies_are_valid():

@@ -22,7 +22,7 @@ from zonetraj.model.arms import RPR3Parameters
 from zonetraj.planning.options import MODES, REPRESENTATIONS, Mode, Representation
 from zonetraj.study.comparison import DEFAULT_TIMINGS, DURATION_FACTOR
 from zonetraj.study.pairs import MIN_PAIR_DISTANCE
-from zonetraj.zones.analysis import DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID
+from zonetraj.zones.analysis import DEFAULT_ALPHA, DEFAULT_GRID
 from zonetraj.zones.zone import COMBINATIONS
 
 MotionKind = Literal["random", "file", "cartesian"]
@@ -73,8 +73,9 @@ PARAMETERS: dict[str, tuple[Callable[[Any, _Key], Any], Any, str]] = {
     "effort_scale": (lambda v, k: checks.real(v, str(k), positive=True), 1.0, "× every effort limit"),
     "velocity_scale": (lambda v, k: checks.real(v, str(k), positive=True), 1.0, "× every velocity limit"),
     "acceleration_scale": (lambda v, k: checks.real(v, str(k), positive=True), 1.0, "× every acceleration limit"),
-    "alpha": (_fraction, DEFAULT_ALPHA, "the zone level, in (0, 1]"),
-    "combine": (lambda v, k: checks.choice(v, COMBINATIONS, str(k)), DEFAULT_COMBINE,
+    # None: the analysis's own default zone (the paper's where it is selective, zones.md).
+    "alpha": (_fraction, None, "the zone level, in (0, 1]"),
+    "combine": (lambda v, k: checks.choice(v, COMBINATIONS, str(k)), None,
                 f"how the elements' regions combine: {', '.join(COMBINATIONS)}"),
     "grid": (lambda v, k: checks.integer(v, str(k), minimum=3), DEFAULT_GRID, "zone grid points per joint, ≥ 3"),
     "duration_factor": (lambda v, k: checks.real(v, str(k), positive=True), DURATION_FACTOR,

@@ -8,22 +8,31 @@ Each configuration runs the same study twice into fresh folders and times the se
 first loads the models and zones into the workers' processes (as a long study does once) and
 fills the compile cache, so the second measures the steady state a long study runs in. The
 LocalCluster is started before the clock (its start-up, ~2 s, is paid once per study, not per
-task). Baseline of the same run: the tasks called directly in this process (``--workers 0``).
+task). Baseline of the same run: the tasks called directly in this process (``--workers 0``),
+with one BLAS/OpenMP thread as Dask's workers have.
 Targets (the cluster issue): 2 workers ≥ 1.8× one worker; Dask's overhead ≤ 5 % per task;
 resuming 1,000 finished tasks ≤ 2 s. Needs ``pip install "zonetraj[cluster]"``.
 """
 
 from __future__ import annotations
 
-import argparse
-import tempfile
-import time
-from pathlib import Path
+import os
 
-from dask.distributed import LocalCluster
+# Dask's workers run with one BLAS/OpenMP thread each (distributed's pre-spawn environment); the
+# direct baseline must too, or it borrows the second core and inflates the overhead. Set before
+# numpy, CasADi and IPOPT load their libraries.
+for _variable in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ[_variable] = "1"
 
-from zonetraj.batch.runner import run_batch
-from zonetraj.batch.spec import read_study
+import argparse  # noqa: E402 — after the thread settings
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from dask.distributed import LocalCluster  # noqa: E402
+
+from zonetraj.batch.runner import run_batch  # noqa: E402
+from zonetraj.batch.spec import read_study  # noqa: E402
 
 STUDY = """
 [study]

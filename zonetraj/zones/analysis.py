@@ -100,6 +100,8 @@ def zone_on(robot: Robot, function: ca.Function, terms: list[ZoneTerm], alpha: f
 
     Raises InputError when no grid point or sample lies inside, suggesting a larger α.
     """
+    if (alpha is None) == (share is None):
+        raise ValueError(f"give the zone's level or its share, one of them (alpha={alpha}, share={share})")
     joints = sorted(set(function.jac_sparsity(0, 0).get_col()))  # structural: the elements are folded
     zone = Zone(alpha=1.0 if alpha is None else alpha, combine=combine, joints=joints, fraction=0.0, terms=terms,
                 n=robot.n, elements_function=function)
@@ -125,19 +127,42 @@ def zone_on(robot: Robot, function: ca.Function, terms: list[ZoneTerm], alpha: f
     return zone
 
 
+def _weight(weights: dict[str, float] | None, name: str) -> float:
+    """A term's weight in the score: 1 without weights, else as given (0 when left out)."""
+    return 1.0 if weights is None else weights.get(name, 0.0)
+
+
 def build_zone(robot: Robot, elements: list[Element], reports: list[ElementReport], alpha: float | None,
                combine: Combination, grid: int, weights: dict[str, float] | None = None,
                share: float | None = None) -> Zone:
     """The zone of the varying elements (nonempty, with their reports) at level ``alpha`` or for a
     ``share`` of the workspace (:func:`zone_on`)."""
-    terms = [ZoneTerm(r.name, r.abs_min, r.abs_max, (weights or {}).get(r.name, 1.0 if weights is None else 0.0))
-             for r in reports]
+    terms = [ZoneTerm(r.name, r.abs_min, r.abs_max, _weight(weights, r.name)) for r in reports]
     function = ca.Function("zt_zone_elements", [robot.dynamics.q], [ca.vertcat(*[e.expr for e in elements])])
     return zone_on(robot, function, terms, alpha, combine, grid, share)
 
 
 def _diagonal(elements: list[Element]) -> list[Element]:
     return [e for e in elements if e.matrix == "M" and e.index[0] == e.index[1]]
+
+
+def _element_zone(robot: Robot, elements: list[Element], reports: dict[str, ElementReport], alpha: float | None,
+                  combine: Combination, grid: int, weights: dict[str, float] | None, share: float | None,
+                  label: str, automatic: bool, say: Progress) -> tuple[Zone, str]:
+    """The zone of ``elements`` and the sentence saying what it is built on (``label``, or why it
+    was replaced); ``automatic``: the score of M's diagonal for an AUTO_SHARE share instead when
+    that zone covers more than SELECTIVE_SHARE of the box (the module docstring says why)."""
+    say(f"zone: {combine} of {len(elements)} elements")
+    zone = build_zone(robot, elements, [reports[e.name] for e in elements], alpha, combine, grid, weights, share)
+    diagonal = _diagonal(elements)
+    if not (automatic and zone.fraction > SELECTIVE_SHARE and diagonal):
+        return zone, label
+    say(f"the paper's zone covers {100 * zone.fraction:.1f}% of the workspace: the score of M's diagonal instead")
+    selection = (f"automatic: the paper's union of every varying element at alpha = {DEFAULT_ALPHA:g} covers "
+                 f"{100 * zone.fraction:.1f}% (> {100 * SELECTIVE_SHARE:.0f}%), so M's {len(diagonal)} varying "
+                 f"diagonal elements' mean score at the level for a {100 * AUTO_SHARE:.0f}% share")
+    return build_zone(robot, diagonal, [reports[e.name] for e in diagonal], None, "score", grid,
+                      share=AUTO_SHARE), selection
 
 
 def analyze(robot: Robot, alpha: float | None = None, combine: Combination | None = None,
@@ -211,24 +236,14 @@ def analyze(robot: Robot, alpha: float | None = None, combine: Combination | Non
     level = DEFAULT_ALPHA if alpha is None and share is None else alpha
     if measures:
         function, ranges = measure_badness(robot, inertia, list(measures))
-        terms = [ZoneTerm(name, low, high, (weights or {}).get(name, 1.0 if weights is None else 0.0))
-                 for name, low, high in ranges]
+        terms = [ZoneTerm(name, low, high, _weight(weights, name)) for name, low, high in ranges]
         say(f"zone on the measures {', '.join(measures)}: {combination}")
         zone = zone_on(robot, function, terms, level, combination, grid, share)
         selection = f"the inertia measures {', '.join(measures)} ({combination})"
     else:
-        say(f"zone: {combination} of {len(chosen)} elements")
-        zone = build_zone(robot, chosen, [by_name[e.name] for e in chosen], level, combination, grid, weights, share)
-        selection = "every varying element" if elements != "diagonal" else "M's varying diagonal elements"
-        if elements == "auto" and not explicit and zone.fraction > SELECTIVE_SHARE and _diagonal(varying):
-            paper = zone.fraction
-            diagonal = _diagonal(varying)
-            say(f"the paper's zone covers {100 * paper:.1f}% of the workspace: the score of M's diagonal instead")
-            zone = build_zone(robot, diagonal, [by_name[e.name] for e in diagonal], None, "score", grid,
-                              share=AUTO_SHARE)
-            selection = (f"automatic: the paper's union of every varying element at alpha = {DEFAULT_ALPHA:g} covers "
-                         f"{100 * paper:.1f}% (> {100 * SELECTIVE_SHARE:.0f}%), so M's {len(diagonal)} varying "
-                         f"diagonal elements' mean score at the level for a {100 * AUTO_SHARE:.0f}% share")
+        label = "M's varying diagonal elements" if elements == "diagonal" else "every varying element"
+        zone, selection = _element_zone(robot, chosen, by_name, level, combination, grid, weights, share, label,
+                                        elements == "auto" and not explicit, say)
     if zone.fraction > SELECTIVE_SHARE:
         _log.warning("the zone covers %.1f%% of the workspace (more than %.0f%%), so it will hardly constrain a path; "
                      "make it smaller with --share (e.g. --share %g), --alpha, --elements diagonal or "

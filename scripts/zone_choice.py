@@ -5,7 +5,7 @@
 For each arm, the element extrema once (``zonetraj.analyze``), then candidate zones built from
 them: the paper's union of every varying element at α = 0.1 and 0.01, the mean score of every
 element, and the union and mean score of M's varying diagonal elements — each at its usual level
-and at the level that leaves 30 % of the box inside. Each is measured by
+and at the level that leaves 30 % of the box inside (``AUTO_SHARE``, as the default does). Each is measured by
 
 - its share of the joint box (the zone's own grid or Sobol sample);
 - how well it ranks motions by effort: 200 seeded straight rest-to-rest motions of equal
@@ -28,12 +28,10 @@ from scipy.stats import spearmanr
 
 from zonetraj import load_robot
 from zonetraj.model.energy import mechanical_energy_J
-from zonetraj.zones import analyze, build_zone, list_elements
-from zonetraj.zones.extrema import sobol
+from zonetraj.zones import AUTO_SHARE, analyze, build_zone, list_elements
 
 ARMS = ("rpr3", "ur5", "ur10", "kinova", "panda", "xarm7")
 MOTIONS, LENGTH, DURATION_S, SAMPLES, SEED = 200, 0.2, 2.0, 101, 0
-TARGET_SHARE = 0.3
 
 
 def straight_motions(robot) -> tuple[np.ndarray, np.ndarray]:
@@ -79,22 +77,19 @@ def main() -> None:
                       "union M diagonal": (diagonal, "union", [0.1]), "score M diagonal": (diagonal, "score", [0.3])}
         paths, energies = straight_motions(robot)
         flat = paths.reshape(-1, robot.n)
-        lo, hi = robot.bounds.T
-        box = lo + sobol(robot.n, 14) * (hi - lo)
         for label, (elements, combine, levels) in candidates.items():
             if not elements:
                 continue
             chosen = [reports[e.name] for e in elements]
-            everywhere = build_zone(robot, elements, chosen, 1.0, combine, 101)
-            levels = levels + [float(np.quantile(everywhere.score(box), TARGET_SHARE))]
-            for alpha in levels:
-                zone = build_zone(robot, elements, chosen, alpha, combine, 101)
+            zones = [build_zone(robot, elements, chosen, alpha, combine, 101) for alpha in levels]
+            zones.append(build_zone(robot, elements, chosen, None, combine, 101, share=AUTO_SHARE))
+            for zone in zones:
                 score = np.asarray(zone.score(flat)).reshape(MOTIONS, SAMPLES).mean(axis=1)
                 inside = np.asarray(zone.contains(flat)).reshape(MOTIONS, SAMPLES).mean(axis=1)
                 rho = spearmanr(score, energies).statistic
                 ins, outs = energies[inside >= 0.9], energies[inside <= 0.1]
                 ratio = f"{np.median(ins) / np.median(outs):.2f}" if len(ins) >= 5 and len(outs) >= 5 else "-"
-                print(f"{arm:<8}{label:<24}{len(elements):>6}{alpha:>9.4f}{100 * zone.fraction:>7.1f}%"
+                print(f"{arm:<8}{label:<24}{len(elements):>6}{zone.alpha:>9.4f}{100 * zone.fraction:>7.1f}%"
                       f"{rho:>+7.2f}{ratio:>10}  ({len(ins)}/{len(outs)})")
         print(f"{arm:<8}(analysis {analysed:.0f} s; straight-motion energy median {np.median(energies):.3g} J)",
               flush=True)

@@ -33,6 +33,7 @@ COMMANDS = {
     "plan": "plan a rest-to-rest motion inside (or outside) the zone",
     "check": "validate a motion law (law.csv + law.json) against the arm, its limits and a zone",
     "replay": "replay a motion law in MuJoCo: its inverse dynamics at every sample, or a simulation that tracks it",
+    "export": "write a motion law as ROS's JointTrajectory message (YAML or JSON) for a controller's tooling",
 }
 
 

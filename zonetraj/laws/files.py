@@ -1,5 +1,6 @@
 """Reading motion-law files back: ``load_law`` with line-by-line checks of the CSV and its
-JSON sidecar (written by :meth:`zonetraj.laws.law.MotionLaw.to_csv`)."""
+JSON sidecar (written by :meth:`zonetraj.laws.law.MotionLaw.to_csv`; version 1's files, with
+columns ``q1..qn`` and no robot or joint names, too)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from zonetraj.errors import InputError
-from zonetraj.laws.law import MotionLaw, csv_header
+from zonetraj.laws.law import FORMAT_VERSION, MotionLaw, check_joint_names, csv_header
 from zonetraj.model.limits import Limits
 
 
@@ -34,14 +35,14 @@ def load_law(path: str | Path, sidecar: str | Path | None = None) -> MotionLaw:
     sidecar = Path(sidecar) if sidecar is not None else path.with_suffix(".json")
     meta = _read_sidecar(sidecar)
     n = meta["joints"]
-    table = _read_table(path, n)
+    table = _read_table(path, csv_header(n, meta.get("joint_names")))
     if table.shape[0] != meta["samples"]:
         raise InputError(f"{path} has {table.shape[0]} samples but {sidecar} says {meta['samples']}: "
                          "the two files are not from the same law; write them again together")
     blocks = [table[:, 1 + i * n: 1 + (i + 1) * n] for i in range(4)]
     return MotionLaw(t=table[:, 0], q=blocks[0], qd=blocks[1], qdd=blocks[2], tau=blocks[3], method=meta["method"],
                      model_hash=meta["model_hash"], limits=meta["limits"], zone=meta.get("zone"),
-                     info=meta.get("info", {}))
+                     info=meta.get("info", {}), joint_names=meta.get("joint_names"), robot_name=meta.get("robot"))
 
 
 # The sidecar's required fields: their type and, for counts, the least value.
@@ -70,6 +71,20 @@ def _read_sidecar(sidecar: Path) -> dict[str, Any]:
         if not isinstance(value, kind) or isinstance(value, bool) or (least is not None and value < least):
             need = "a string" if least is None else f"an integer ≥ {least}"
             raise InputError(f"{sidecar}: {key} is {value!r}, not {need}: {again}")
+    version = meta.get("version", 1)
+    if not isinstance(version, int) or isinstance(version, bool) or not 1 <= version <= FORMAT_VERSION:
+        raise InputError(f"{sidecar}: version {version!r} is not one this zonetraj reads (1 to {FORMAT_VERSION}): "
+                         "write it with this version's MotionLaw.to_csv, or update zonetraj")
+    names, robot = meta.get("joint_names"), meta.get("robot")
+    if names is not None:
+        try:
+            if not isinstance(names, list):
+                raise InputError(f"joint_names {names!r} is not a list")
+            meta["joint_names"] = check_joint_names(names, meta["joints"])
+        except InputError as exc:
+            raise InputError(f"{sidecar}: {exc}: {again}") from None
+    if robot is not None and not isinstance(robot, str):
+        raise InputError(f"{sidecar}: robot is {robot!r}, not a string: {again}")
     limits = meta.get("limits")
     if limits:
         try:
@@ -84,10 +99,10 @@ def _read_sidecar(sidecar: Path) -> dict[str, Any]:
     return meta
 
 
-def _read_table(path: Path, n: int) -> np.ndarray:
-    """The CSV's numbers as (N, 1 + 4n): parsed in one pass by numpy; when anything is wrong,
-    scanned line by line to say where (:func:`_first_problem`)."""
-    expected = csv_header(n)
+def _read_table(path: Path, expected: list[str]) -> np.ndarray:
+    """The CSV's numbers as (N, len(expected)) under the header ``expected``: parsed in one pass
+    by numpy; when anything is wrong, scanned line by line to say where (:func:`_first_problem`)."""
+    expected = [h.strip() for h in expected]
     try:
         with path.open(encoding="utf-8-sig", newline=None) as handle:
             header = [h.strip() for h in next(csv.reader([handle.readline()]), [])]

@@ -2,17 +2,21 @@
 
 A law is what a controller runs: at t_k = k·dt the joint positions q, velocities q̇,
 accelerations q̈ and the efforts τ that produce them (from the arm's inverse dynamics). It is
-written as ``law.csv`` (header ``t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun``, one row per sample,
-every number in shortest round-trip form so reading it back gives the same floats) with a JSON
-sidecar ``law.json`` (model hash, limits, method, zone parameters, duration);
-:func:`zonetraj.laws.files.load_law` reads them back, and :mod:`zonetraj.laws.checks` holds its
-checks.
+written as ``law.csv`` (header ``t,q_<joint>…,qd_<joint>…,qdd_<joint>…,tau_<joint>…``, as
+``path.csv``; one row per sample, every number in shortest round-trip form so reading it back
+gives the same floats) with a JSON sidecar ``law.json`` (robot, model hash, joint names, limits,
+method, zone parameters, duration); :func:`zonetraj.laws.files.load_law` reads them back (and
+version-1 files, whose columns are ``q1..qn`` without names), and :mod:`zonetraj.laws.checks`
+holds its checks. :meth:`MotionLaw.eval` samples the law at any time.
 """
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,7 +31,10 @@ from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.zones.zone import ZoneLike
 
-FORMAT_VERSION = 1
+# 2: columns named by joint (q_<joint>, …), "robot" and "joint_names" in the sidecar.
+# 1: columns q1..qn, qd1..qdn, qdd1..qddn, tau1..taun; no robot or joint names.
+FORMAT_VERSION = 2
+KINDS = ("q", "qd", "qdd", "tau")
 
 
 def zone_parameters(zone: ZoneLike | None) -> dict[str, Any] | None:
@@ -55,9 +62,67 @@ def sample_times(duration: float, dt: float) -> tuple[np.ndarray, float]:
     return np.arange(periods + 1) * dt, duration / (periods * dt)
 
 
-def csv_header(n: int) -> list[str]:
-    """``t, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun``."""
-    return ["t"] + [f"{name}{i}" for name in ("q", "qd", "qdd", "tau") for i in range(1, n + 1)]
+def csv_header(n: int, joint_names: Sequence[str] | None = None) -> list[str]:
+    """``t, q_<joint>…, qd_<joint>…, qdd_<joint>…, tau_<joint>…`` for the ``n`` joints named
+    ``joint_names``; without names, version 1's ``t, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun``.
+
+    A column splits at its first underscore (no kind holds one), so joint names may hold
+    underscores; the CSV quotes a name with a comma or a quote (:func:`csv_line`)."""
+    if joint_names is None:
+        return ["t"] + [f"{kind}{i}" for kind in KINDS for i in range(1, n + 1)]
+    return ["t"] + [f"{kind}_{name}" for kind in KINDS for name in joint_names]
+
+
+def csv_line(fields: Sequence[str]) -> str:
+    """``fields`` as one CSV line (no line end), quoted where a field holds a comma or a quote."""
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="").writerow(fields)
+    return buffer.getvalue()
+
+
+def check_joint_names(names: Sequence[str], n: int) -> tuple[str, ...]:
+    """``names`` as a tuple of ``n`` distinct, non-empty, one-line strings (InputError otherwise:
+    a CSV column per name must stay on the header's line)."""
+    names = tuple(names)
+    if len(names) != n or not all(isinstance(name, str) and name and name.splitlines() == [name] for name in names):
+        raise InputError(f"joint_names {list(names)!r} must be {n} non-empty one-line strings, one per joint")
+    if len(set(names)) != n:
+        raise InputError(f"joint_names {list(names)!r} repeat a name: give each joint its own")
+    return names
+
+
+def _quintic_hermite(h: np.ndarray, s: np.ndarray, q0: np.ndarray, qd0: np.ndarray, qdd0: np.ndarray,
+                     q1: np.ndarray, qd1: np.ndarray, qdd1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, q̇, q̈ (m, n) at ``s`` (m, 1) s into steps of ``h`` (m, 1) s, of the quintic with value,
+    first and second derivative (m, n) ``q0, qd0, qdd0`` at the step's start and ``q1, qd1, qdd1``
+    at its end. In powers of s from the start, so s = 0 gives the start's values bit for bit."""
+    dq = q1 - q0
+    c3 = (20 * dq - (8 * qd1 + 12 * qd0) * h - (3 * qdd0 - qdd1) * h ** 2) / (2 * h ** 3)
+    c4 = (-30 * dq + (14 * qd1 + 16 * qd0) * h + (3 * qdd0 - 2 * qdd1) * h ** 2) / (2 * h ** 4)
+    c5 = (12 * dq - 6 * (qd1 + qd0) * h - (qdd0 - qdd1) * h ** 2) / (2 * h ** 5)
+    c2 = qdd0 / 2
+    q = q0 + s * (qd0 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+    qd = qd0 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))
+    qdd = 2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))
+    return q, qd, qdd
+
+
+@dataclass(frozen=True)
+class LawState:
+    """A law evaluated at times t (:meth:`MotionLaw.eval`).
+
+    Attributes:
+        t: the times, s: a float, or (m,).
+        q, qd, qdd: joint positions (rad or m), velocities (/s), accelerations (/s²): (n,) for
+            a scalar t, else (m, n).
+        tau: joint efforts, N·m or N, shaped as q.
+    """
+
+    t: float | np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -73,6 +138,8 @@ class MotionLaw:
         limits: the limits it was made under (None if unknown).
         zone: the zone's parameters (:func:`zone_parameters`), None if made without a zone.
         info: method-specific facts (grid size, path deviation, …), JSON-ready.
+        joint_names: (n,) the joints' names in the model, None if unknown (version-1 files).
+        robot_name: the model's name (:attr:`Robot.name`), None if unknown.
     """
 
     t: np.ndarray
@@ -85,6 +152,8 @@ class MotionLaw:
     limits: Limits | None = None
     zone: dict[str, Any] | None = None
     info: dict[str, Any] = field(default_factory=dict)
+    joint_names: tuple[str, ...] | None = None
+    robot_name: str | None = None
 
     def __post_init__(self) -> None:
         t = np.asarray(self.t, dtype=float)
@@ -103,6 +172,8 @@ class MotionLaw:
         object.__setattr__(self, "t", t)
         for name, a in arrays.items():
             object.__setattr__(self, name, a)
+        if self.joint_names is not None:
+            object.__setattr__(self, "joint_names", check_joint_names(self.joint_names, arrays["q"].shape[1]))
 
     @classmethod
     def from_samples(cls, robot: Robot, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, *,
@@ -111,7 +182,8 @@ class MotionLaw:
         """A law from kinematic samples, with τ from ``robot.dynamics.inverse`` (shapes as the class)."""
         tau = robot.dynamics.inverse(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
         return cls(t=t, q=q, qd=qd, qdd=qdd, tau=tau, method=method, model_hash=robot.model_hash,
-                   limits=limits, zone=zone_parameters(zone), info=dict(info or {}))
+                   limits=limits, zone=zone_parameters(zone), info=dict(info or {}),
+                   joint_names=tuple(robot.joint_names), robot_name=robot.name)
 
     @property
     def n(self) -> int:
@@ -138,6 +210,43 @@ class MotionLaw:
         """(N-1, n) mean jerk over each sample step, Δq̈/Δt, /s³."""
         return np.diff(self.qdd, axis=0) / np.diff(self.t)[:, None]
 
+    def eval(self, t: float | np.ndarray, robot: Robot | None = None) -> LawState:
+        """The law at times ``t`` (s, a float or (m,), within [t[0], t[-1]] = [0, duration] for
+        laws zonetraj makes), as TOPPRA's ``eval``/``evald``/``evaldd`` give q, q̇, q̈.
+
+        Between two samples q is the quintic Hermite polynomial of (q, q̇, q̈) at both ends, q̇
+        and q̈ its derivatives: the samples themselves at the sample times, C² across them, exact
+        for motions of degree ≤ 5 and otherwise within max|q⁽⁶⁾|·h⁶/46080 of the motion sampled
+        (h the sample step; the error is q⁽⁶⁾(ξ)/720·(t − tₖ)³(t − tₖ₊₁)³). τ is linear between
+        the samples' τ, or with ``robot`` its inverse dynamics at the interpolated state (what
+        the samples' τ are; it follows a friction sign change inside a step, linear τ does not).
+
+        Raises:
+            InputError: ``t`` is not finite, not a float or 1-D, or outside the law's time range.
+        """
+        times = np.asarray(t, dtype=float)
+        if times.ndim > 1 or not np.all(np.isfinite(times)):
+            raise InputError(f"eval takes a finite time or a 1-D array of them (s), got shape {times.shape}")
+        s, start, end = np.atleast_1d(times), float(self.t[0]), float(self.t[-1])
+        outside = s[(s < start) | (s > end)]
+        if outside.size:
+            raise InputError(f"t = {float(outside[0])!r} s is outside the law's time range [{start!r}, {end!r}] s")
+        k = np.clip(np.searchsorted(self.t, s, side="right") - 1, 0, self.t.size - 2)
+        h, tau_k = (self.t[k + 1] - self.t[k])[:, None], (s - self.t[k])[:, None]
+        q, qd, qdd = _quintic_hermite(h, tau_k, *(a[k] for a in (self.q, self.qd, self.qdd)),
+                                      *(a[k + 1] for a in (self.q, self.qd, self.qdd)))
+        last = s == end  # the polynomial's end agrees to rounding only: give the sample
+        q[last], qd[last], qdd[last] = self.q[-1], self.qd[-1], self.qdd[-1]
+        if robot is not None:
+            tau = robot.dynamics.inverse(q, qd, qdd)
+        else:
+            w = tau_k / h
+            tau = self.tau[k] + w * (self.tau[k + 1] - self.tau[k])
+            tau[last] = self.tau[-1]
+        if times.ndim == 0:
+            return LawState(t=float(times), q=q[0], qd=qd[0], qdd=qdd[0], tau=tau[0])
+        return LawState(t=times, q=q, qd=qd, qdd=qdd, tau=tau)
+
     def check(self, robot: Robot, limits: Limits | None = None, zone: ZoneLike | None = None, *,
               check_jerk: bool | None = None) -> LawCheck:
         """Check the law against the arm, its limits (default: its own) and a zone
@@ -147,7 +256,9 @@ class MotionLaw:
     def metadata(self) -> dict[str, Any]:
         """The JSON sidecar's content."""
         return {"format": "zonetraj-motion-law", "version": FORMAT_VERSION, "method": self.method,
-                "model_hash": self.model_hash, "joints": self.n, "samples": int(self.t.size),
+                "robot": self.robot_name, "model_hash": self.model_hash, "joints": self.n,
+                "joint_names": list(self.joint_names) if self.joint_names is not None else None,
+                "samples": int(self.t.size),
                 "dt": self.dt, "duration": self.duration,
                 "limits": self.limits.to_dict() if self.limits is not None else None,
                 "zone": self.zone, "info": self.info}
@@ -157,7 +268,7 @@ class MotionLaw:
         path = Path(path)
         sidecar = path.with_suffix(".json")
         table = np.column_stack([self.t, self.q, self.qd, self.qdd, self.tau])
-        lines = [",".join(csv_header(self.n))]
+        lines = [csv_line(csv_header(self.n, self.joint_names))]
         lines.extend(",".join(map(repr, row)) for row in table.tolist())
         write_atomically(path, "\n".join(lines) + "\n")
         write_atomically(sidecar, json.dumps(self.metadata(), indent=2) + "\n")

@@ -95,12 +95,13 @@ def test_jerk_is_checked_for_jerk_limited_methods_only(rpr3, law):
 def test_csv_round_trip_is_exact(rpr3, law, tmp_path):
     csv_path, sidecar = law.to_csv(tmp_path / "law.csv")
     assert sidecar == tmp_path / "law.json"
-    assert csv_path.read_text().splitlines()[0] == ",".join(csv_header(3))
+    assert csv_path.read_text().splitlines()[0] == ",".join(csv_header(3, rpr3.joint_names))
     back = load_law(csv_path)
     for name in ("t", "q", "qd", "qdd", "tau"):
         assert np.array_equal(getattr(back, name), getattr(law, name)), name
     assert back.limits.to_dict() == law.limits.to_dict()
     assert (back.method, back.model_hash, back.zone, back.info) == (law.method, law.model_hash, law.zone, law.info)
+    assert (back.robot_name, back.joint_names) == (rpr3.name, tuple(rpr3.joint_names))
     meta = json.loads(sidecar.read_text())
     assert meta["duration"] == law.duration and meta["zone"]["alpha"] == EllipseZone.alpha
     assert back.check(rpr3, zone=EllipseZone()).ok
@@ -113,9 +114,9 @@ def _rewrite(path, line_number, edit):
 
 
 @pytest.mark.parametrize("line, edit, message", [
-    (1, lambda h: h.rsplit(",", 1)[0], "line 1: missing columns ['tau3']"),
+    (1, lambda h: h.rsplit(",", 1)[0], "line 1: missing columns ['tau_q3']"),
     (7, lambda row: ",".join(["0.001"] + row.split(",")[1:]), "line 7: t = 0.001 does not increase"),
-    (9, lambda row: ",".join(row.split(",")[:4] + ["nan"] + row.split(",")[5:]), "line 9: column qd1 is nan"),
+    (9, lambda row: ",".join(row.split(",")[:4] + ["nan"] + row.split(",")[5:]), "line 9: column qd_q1 is nan"),
     (12, lambda row: row.rsplit(",", 1)[0], "line 12: 12 values, expected 13"),
     (15, lambda row: ",".join(row.split(",")[:2] + ["abc"] + row.split(",")[3:]), "line 15: 'abc' is not a number"),
 ])

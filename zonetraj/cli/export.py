@@ -32,8 +32,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def handle(args: argparse.Namespace) -> int:
-    check_export_path(args.out)
     check_output_file(args.out, "--out")
+    check_export_path(args.out, "--out")
     law = load_law(args.law, args.meta)
     path = write_joint_trajectory(law, args.out, args.dt)
     if law.joint_names is None:

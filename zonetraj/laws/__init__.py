@@ -1,6 +1,7 @@
 """Motion laws: a path timed for a controller — time-optimal (TOPPRA) or jerk-limited (Ruckig),
 or a plan's own time law — sampled at a fixed period as t, q, q̇, q̈, τ, checked, written
-as CSV + JSON, evaluated at any time, and exported as ROS's JointTrajectory. Figures: :mod:`zonetraj.laws.plots` (imports matplotlib)."""
+as CSV + JSON, evaluated at any time, and exported as ROS's JointTrajectory. Figures:
+:mod:`zonetraj.laws.plots` (imports matplotlib)."""
 
 from zonetraj._core.lazy import lazy_exports
 

@@ -75,11 +75,12 @@ def joint_trajectory(law: MotionLaw, dt: float | None = None) -> dict[str, Any]:
     return {"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""}, "joint_names": names, "points": points}
 
 
-def check_export_path(path: str | Path) -> str:
-    """The serialization of ``path`` by its extension (``"yaml"`` or ``"json"``; InputError otherwise)."""
+def check_export_path(path: str | Path, what: str = "export file") -> str:
+    """The serialization of ``path`` by its extension (``"yaml"`` or ``"json"``; InputError naming
+    ``what`` otherwise)."""
     kind = EXTENSIONS.get(Path(path).suffix.lower())
     if kind is None:
-        raise InputError(f"{path}: the file name must end in {', '.join(EXTENSIONS)} (YAML or JSON)")
+        raise InputError(f"{what} {path}: the file name must end in {', '.join(EXTENSIONS)} (YAML or JSON)")
     return kind
 
 

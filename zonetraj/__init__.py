@@ -16,7 +16,7 @@ from zonetraj._core.lazy import lazy_exports
 if TYPE_CHECKING:
     from zonetraj._core.files import save_png
     from zonetraj.errors import InputError, ModelError, SolverError, ZonetrajError
-    from zonetraj.laws import MotionLaw, load_law, plan_law, ruckig_law, toppra_law
+    from zonetraj.laws import MotionLaw, load_law, plan_law, ruckig_law, toppra_law, write_joint_trajectory
     from zonetraj.model import Limits, Robot, load_robot
     from zonetraj.planning import Plan, plan
     from zonetraj.replay import InverseReplay, TrackingGains, TrackReplay, assert_replays, inverse_replay, track_replay
@@ -28,7 +28,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.model": ("Limits", "Robot", "load_robot"),
     "zonetraj.zones": ("Zone", "ZoneAnalysis", "ZoneLike", "analyze", "load_zone"),
     "zonetraj.planning": ("Plan", "plan"),
-    "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law"),
+    "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law", "write_joint_trajectory"),
     "zonetraj.replay": ("InverseReplay", "TrackReplay", "TrackingGains", "assert_replays", "inverse_replay",
                         "track_replay"),
     "zonetraj.study": ("Comparison", "Study", "compare_modes", "run_study"),

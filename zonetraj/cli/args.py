@@ -202,5 +202,5 @@ def robot_of(args: argparse.Namespace) -> Robot:
 def add_law_arguments(parser: argparse.ArgumentParser) -> None:
     """MODEL (with --lock, --chain), law.csv and --meta: a motion law file and the arm it is for."""
     add_model(parser)
-    parser.add_argument("law", type=Path, help="the law's CSV (t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun)")
+    parser.add_argument("law", type=Path, help="the law's CSV (t,q_<joint>…,qd_<joint>…,qdd_<joint>…,tau_<joint>…)")
     parser.add_argument("--meta", type=Path, help="its JSON sidecar (default: the CSV's name with .json)")

@@ -67,13 +67,13 @@ def csv_header(n: int, joint_names: Sequence[str] | None = None) -> list[str]:
     ``joint_names``; without names, version 1's ``t, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun``.
 
     A column splits at its first underscore (no kind holds one), so joint names may hold
-    underscores; the CSV quotes a name with a comma or a quote (:func:`csv_line`)."""
+    underscores; the CSV quotes a name with a comma or a quote (when written)."""
     if joint_names is None:
         return ["t"] + [f"{kind}{i}" for kind in KINDS for i in range(1, n + 1)]
     return ["t"] + [f"{kind}_{name}" for kind in KINDS for name in joint_names]
 
 
-def csv_line(fields: Sequence[str]) -> str:
+def _csv_line(fields: Sequence[str]) -> str:
     """``fields`` as one CSV line (no line end), quoted where a field holds a comma or a quote."""
     buffer = io.StringIO()
     csv.writer(buffer, lineterminator="").writerow(fields)
@@ -232,15 +232,15 @@ class MotionLaw:
         if outside.size:
             raise InputError(f"t = {float(outside[0])!r} s is outside the law's time range [{start!r}, {end!r}] s")
         k = np.clip(np.searchsorted(self.t, s, side="right") - 1, 0, self.t.size - 2)
-        h, tau_k = (self.t[k + 1] - self.t[k])[:, None], (s - self.t[k])[:, None]
-        q, qd, qdd = _quintic_hermite(h, tau_k, *(a[k] for a in (self.q, self.qd, self.qdd)),
+        h, elapsed = (self.t[k + 1] - self.t[k])[:, None], (s - self.t[k])[:, None]
+        q, qd, qdd = _quintic_hermite(h, elapsed, *(a[k] for a in (self.q, self.qd, self.qdd)),
                                       *(a[k + 1] for a in (self.q, self.qd, self.qdd)))
         last = s == end  # the polynomial's end agrees to rounding only: give the sample
         q[last], qd[last], qdd[last] = self.q[-1], self.qd[-1], self.qdd[-1]
         if robot is not None:
             tau = robot.dynamics.inverse(q, qd, qdd)
         else:
-            w = tau_k / h
+            w = elapsed / h
             tau = self.tau[k] + w * (self.tau[k + 1] - self.tau[k])
             tau[last] = self.tau[-1]
         if times.ndim == 0:
@@ -268,7 +268,7 @@ class MotionLaw:
         path = Path(path)
         sidecar = path.with_suffix(".json")
         table = np.column_stack([self.t, self.q, self.qd, self.qdd, self.tau])
-        lines = [csv_line(csv_header(self.n, self.joint_names))]
+        lines = [_csv_line(csv_header(self.n, self.joint_names))]
         lines.extend(",".join(map(repr, row)) for row in table.tolist())
         write_atomically(path, "\n".join(lines) + "\n")
         write_atomically(sidecar, json.dumps(self.metadata(), indent=2) + "\n")

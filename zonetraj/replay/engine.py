@@ -1,27 +1,51 @@
-"""The arm's own MJCF as MuJoCo replays it: contacts off, and efforts mapped to actuator controls.
+"""The arm's own MJCF as MuJoCo replays it: contacts off, friction loss matched to the dynamics'
+Coulomb friction, and efforts mapped to actuator controls.
 
 Replay reads the same file as :class:`~zonetraj.model.robot.Robot` (``robot.mujoco_model()``) and
 changes only what replay must: contacts are disabled (zonetraj plans free-space motion; the
 loader warned about geoms that can collide) and so are sensors (not used, and they cost time).
-Joint limits, friction loss and the actuators' force and control ranges stay as the file says.
+
+**Friction** (``friction="coulomb"``, the default): MuJoCo's friction loss is a soft constraint,
+F·clamp((q̈ + b q̇)/(R F), −1, 1) (:mod:`zonetraj.model.passive`); with the default
+``solreffriction`` (b ≈ 105 /s) and ``solimpfriction`` (R = 0.111·``dof_invweight0``) it applies
+only part of F on light joints (xArm7's joint 7: a third of its 1 N·m in an inverse replay, and
+the track replay drifts 0.26 rad; docs/replay.md). Each joint with friction loss then gets the
+dynamics' own friction: ``solreffriction`` in its direct form with b = 1/ε
+(ε = ``FRICTION_LOOKAHEAD_S``, the Coulomb term's lookahead) and a near-hard ``solimpfriction``
+(R = 1e-4·``dof_invweight0``), so MuJoCo applies F·sgn(q̇ + ε q̈), the model's term.
+``friction="file"`` keeps the file's own settings. Joint limits, the passive forces and the
+actuators' force and control ranges stay as the file says.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, get_args
 
 import mujoco
 import numpy as np
 
 from zonetraj.errors import InputError
+from zonetraj.model.passive import FRICTION_LOOKAHEAD_S
 from zonetraj.model.robot import Robot
 
 _JOINT_TRANSMISSIONS = (int(mujoco.mjtTrn.mjTRN_JOINT), int(mujoco.mjtTrn.mjTRN_JOINTINPARENT))
+ReplayFriction = Literal["coulomb", "file"]
+REPLAY_FRICTIONS: tuple[str, ...] = get_args(ReplayFriction)
+# solreffriction's direct form (−stiffness, −damping): only the damping b acts on a friction row.
+COULOMB_SOLREF = (-1.0, -1 / FRICTION_LOOKAHEAD_S)
+# A near-hard impedance: R = (1 − d)/d · dof_invweight0 with d = 0.9999 (tests/data/passive3.xml's).
+COULOMB_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 
 
-def replay_model(robot: Robot, timestep_s: float | None = None) -> mujoco.MjModel:
+def replay_model(robot: Robot, timestep_s: float | None = None, *,
+                 friction: ReplayFriction = "coulomb") -> mujoco.MjModel:
     """A fresh MjModel of the robot's file with contacts and sensors disabled; ``timestep_s``
-    (s) replaces the model's ``option/timestep`` when given."""
+    (s) replaces the model's ``option/timestep`` when given; ``friction`` "coulomb" gives every
+    joint with friction loss the dynamics' Coulomb friction, "file" keeps the file's
+    ``solreffriction``/``solimpfriction`` (module docstring)."""
+    if friction not in REPLAY_FRICTIONS:
+        raise InputError(f"friction {friction!r} is not one of {', '.join(REPLAY_FRICTIONS)}")
     model = robot.mujoco_model()
     if model.nq != robot.n or model.nv != robot.n:  # the loader admits hinge and slide joints only
         raise AssertionError(f"{robot.name}: nq = {model.nq}, nv = {model.nv} for {robot.n} joints")
@@ -30,6 +54,10 @@ def replay_model(robot: Robot, timestep_s: float | None = None) -> mujoco.MjMode
         if not (np.isfinite(timestep_s) and 0 < timestep_s <= 0.1):
             raise InputError(f"timestep {timestep_s} s must be in (0, 0.1]")
         model.opt.timestep = timestep_s
+    if friction == "coulomb":
+        frictional = model.dof_frictionloss > 0
+        model.dof_solref[frictional] = COULOMB_SOLREF
+        model.dof_solimp[frictional] = COULOMB_SOLIMP
     return model
 
 

@@ -7,8 +7,9 @@ import numpy as np
 
 from zonetraj.errors import InputError
 from zonetraj.laws.law import MotionLaw
+from zonetraj.model.passive import coulomb_friction
 from zonetraj.model.robot import Robot
-from zonetraj.replay.engine import replay_model
+from zonetraj.replay.engine import ReplayFriction, replay_model
 from zonetraj.replay.metrics import ReplayMetrics
 from zonetraj.replay.results import InverseReplay
 from zonetraj.zones.zone import ZoneLike
@@ -40,18 +41,47 @@ def mujoco_inverse(model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray, qdd: np
     return out
 
 
-def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None) -> InverseReplay:
+def _passive_parts(robot: Robot, model: mujoco.MjModel, law: MotionLaw,
+                   tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(friction, damper and spring) parts of τ_MuJoCo − τ_law, each (K, n), N·m or N: MuJoCo's
+    friction loss (its τ less that of the model with friction loss off) minus the model's Coulomb
+    term, and MuJoCo's damper and spring (that τ less the one with them off too) minus the
+    model's B q̇ + Kₛ(q − q_s). Zeros, without extra passes, for the parts the arm has not.
+    Changes ``model`` (a replay's own copy)."""
+    dyn = robot.dynamics
+    friction, linear = np.zeros_like(tau), np.zeros_like(tau)
+    frictionless = tau
+    if dyn.frictionloss.any():
+        model.dof_frictionloss[:] = 0
+        frictionless = mujoco_inverse(model, law.q, law.qd, law.qdd)
+        friction = tau - frictionless - coulomb_friction(dyn.frictionloss, law.qd, law.qdd)
+    if dyn.damping.any() or dyn.stiffness.any():
+        model.dof_damping[:] = model.actuator_damping[:] = model.jnt_stiffness[:] = 0
+        linear = (frictionless - mujoco_inverse(model, law.q, law.qd, law.qdd)
+                  - dyn.damping * law.qd - dyn.stiffness * (law.q - dyn.springref))
+    return friction, linear
+
+
+def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None, *,
+                   friction: ReplayFriction = "coulomb") -> InverseReplay:
     """MuJoCo's effort for every sample of ``law`` on the robot's own MJCF (contacts off), and
     its metrics (:class:`~zonetraj.replay.metrics.ReplayMetrics`, with the law's q̇ and
-    MuJoCo's τ; ``zone`` for the time spent in it).
+    MuJoCo's τ; ``zone`` for the time spent in it). ``friction``: MuJoCo's friction loss matched
+    to the dynamics' Coulomb term ("coulomb") or as the file sets it ("file";
+    :func:`~zonetraj.replay.engine.replay_model`). The difference's friction and damper/spring
+    parts are reported apart (``friction_error``, ``passive_error``).
 
     Raises:
         InputError: the law does not have the robot's joint count.
     """
     check_law_fits(robot, law)
-    tau = mujoco_inverse(replay_model(robot), law.q, law.qd, law.qdd)
+    model = replay_model(robot, friction=friction)
+    tau = mujoco_inverse(model, law.q, law.qd, law.qdd)
+    friction_error, passive_error = _passive_parts(robot, model, law, tau)
     metrics = ReplayMetrics.of(law.t, law.q, law.qd, tau, robot.effort_limits, np.zeros_like(law.q), zone)
     return InverseReplay(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names,
                          joint_types=list(robot.joint_types), law_method=law.method,
                          effort_limits=robot.effort_limits.copy(), t=law.t, q_ref=law.q, qd_ref=law.qd,
-                         tau_ref=law.tau, q=law.q, qd=law.qd, tau=tau, metrics=metrics)
+                         tau_ref=law.tau, q=law.q, qd=law.qd, tau=tau, metrics=metrics, friction=friction,
+                         friction_error=friction_error, passive_error=passive_error,
+                         coulomb=coulomb_friction(robot.dynamics.frictionloss, law.qd, law.qdd))

@@ -40,6 +40,8 @@ class ReplaySeries:
         t: sample times; q_ref, qd_ref, tau_ref: the law (its feed-forward τ).
         q, qd, tau: MuJoCo's: the state replayed and the effort MuJoCo says it took.
         metrics: :class:`ReplayMetrics` of (t, q, qd, tau).
+        friction: how MuJoCo's friction loss was set: "coulomb" (matched to the dynamics) or
+            "file" (:func:`zonetraj.replay.engine.replay_model`).
     """
 
     mode: ClassVar[ReplayMode]
@@ -57,6 +59,7 @@ class ReplaySeries:
     qd: np.ndarray
     tau: np.ndarray
     metrics: ReplayMetrics
+    friction: str
 
     def unit(self, joint: int, quantity: str) -> str:
         """The unit of ``quantity`` ("q", "qd" or "tau") of joint ``joint``."""
@@ -74,7 +77,8 @@ class ReplaySeries:
         """The JSON form (replay.json): the summary; the series are the CSV's."""
         return {"format": FORMAT, "mode": self.mode, "robot": self.robot_name, "model_hash": self.model_hash,
                 "joints": self.joint_names, "law_method": self.law_method, "samples": int(self.t.size),
-                "effort_limits": _limits_for_json(self.effort_limits), "metrics": self.metrics.to_dict()}
+                "effort_limits": _limits_for_json(self.effort_limits), "friction": self.friction,
+                "metrics": self.metrics.to_dict()}
 
     def _where(self, k: int, j: int, what: str = "sample") -> str:
         return f"at t = {self.t[k]:.4f} s ({what} {k}) on joint {self.joint_names[j]!r}"
@@ -83,14 +87,27 @@ class ReplaySeries:
 @dataclass(frozen=True)
 class InverseReplay(ReplaySeries):
     """MuJoCo's inverse dynamics at every sample of a law: q, qd are the law's; ``tau`` is
-    ``mj_inverse``'s ``qfrc_inverse``, the effort MuJoCo says the motion needs."""
+    ``mj_inverse``'s ``qfrc_inverse``, the effort MuJoCo says the motion needs.
+
+    Extra attributes, (K, n), N·m or N: ``coulomb`` the model's Coulomb friction F·sgn(q̇ + ε q̈);
+    ``friction_error`` MuJoCo's friction loss less it; ``passive_error`` MuJoCo's dampers and
+    springs less the model's B q̇ + Kₛ(q − q_s) (zeros where the arm has none).
+    """
 
     mode: ClassVar[ReplayMode] = "inverse"
+    coulomb: np.ndarray
+    friction_error: np.ndarray
+    passive_error: np.ndarray
 
     @property
     def torque_error(self) -> np.ndarray:
         """(K, n) τ_MuJoCo − τ_law, N·m or N."""
         return self.tau - self.tau_ref
+
+    @property
+    def rigid_error(self) -> np.ndarray:
+        """(K, n) the part of ``torque_error`` that is not the joints' passive forces, N·m or N."""
+        return self.torque_error - self.friction_error - self.passive_error
 
     @property
     def torque_scale(self) -> np.ndarray:
@@ -115,21 +132,48 @@ class InverseReplay(ReplaySeries):
         k, j = self.worst
         return float(abs(self.torque_error[k, j]) / self.torque_scale[j])
 
+    @property
+    def friction_share(self) -> np.ndarray:
+        """(n,) the share of the model's Coulomb friction that MuJoCo's friction loss applied,
+        mean over the samples where the model's is not 0 (NaN for joints without friction)."""
+        moving = self.coulomb != 0
+        applied = (self.coulomb + self.friction_error) / np.where(moving, self.coulomb, 1.0)
+        counts = moving.sum(axis=0)
+        share = np.full(counts.shape, np.nan)
+        share[counts > 0] = (applied * moving).sum(axis=0)[counts > 0] / counts[counts > 0]
+        return share
+
     def failures(self, torque_rtol: float = DEFAULT_TORQUE_RTOL) -> list[str]:
         """[] when |τ_MuJoCo − τ_law| ≤ torque_rtol·(effort limit) everywhere, else the one line
-        that names the worst sample and joint."""
+        that names the worst sample and joint, and the cause: dry friction or the dampers and
+        springs when the rest of the difference is within the tolerance."""
         if self.max_torque_error_fraction <= torque_rtol:
             return []
         k, j = self.worst
-        return [f"inverse replay: MuJoCo's effort differs from the law's by {self.torque_error[k, j]:+.4g} "
+        head = (f"inverse replay: MuJoCo's effort differs from the law's by {self.torque_error[k, j]:+.4g} "
                 f"{self.unit(j, 'tau')} ({self.max_torque_error_fraction:.3g} of the effort limit, tolerance "
-                f"{torque_rtol:g}) {self._where(k, j)}: the law's τ is not this arm's inverse dynamics (made for "
-                "another model file, or its samples edited)"]
+                f"{torque_rtol:g}) {self._where(k, j)}")
+        unit = self.unit(j, "tau")
+        friction, passive = self.friction_error[k, j], self.passive_error[k, j]
+        if (np.abs(self.rigid_error) / self.torque_scale).max() > torque_rtol:
+            split = (f" (of which dry friction {friction:+.4g} {unit}, dampers and springs {passive:+.4g} {unit})"
+                     if friction or passive else "")
+            return [f"{head}{split}: the law's τ is not this arm's inverse dynamics (made for another model file, "
+                    "or its samples edited)"]
+        if abs(friction) >= abs(passive):
+            return [f"{head}: the difference is dry friction ({friction:+.4g} {unit} of it): MuJoCo's soft friction "
+                    f"loss applied {self.friction_share[j]:.3g} of the model's Coulomb friction on that joint "
+                    f"(friction {self.friction!r}); replay with friction 'coulomb', which matches it to the model"]
+        return [f"{head}: the difference is the joints' dampers and springs ({passive:+.4g} {unit} of it): the law was "
+                "made with other damping, stiffness or springref than this model file's"]
 
     def to_dict(self) -> dict[str, Any]:
         k, j = self.worst
         return {**super().to_dict(), "max_torque_error": self.max_torque_error.tolist(),
                 "max_torque_error_fraction": self.max_torque_error_fraction,
+                "max_friction_error": np.abs(self.friction_error).max(axis=0).tolist(),
+                "max_passive_error": np.abs(self.passive_error).max(axis=0).tolist(),
+                "friction_share": [None if np.isnan(v) else float(v) for v in self.friction_share],
                 "worst": {"t": float(self.t[k]), "sample": k, "joint": self.joint_names[j]}}
 
 

@@ -27,7 +27,7 @@ import numpy as np
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.robot import Robot
-from zonetraj.replay.engine import Actuation, replay_model
+from zonetraj.replay.engine import Actuation, ReplayFriction, replay_model
 from zonetraj.replay.inverse import check_law_fits
 from zonetraj.replay.metrics import ReplayMetrics
 from zonetraj.replay.resample import resample_law
@@ -86,8 +86,8 @@ class TrackingGains:
 
 def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGains(), *,
                  timestep_s: float | None = None, zone: ZoneLike | None = None,
-                 goal_tolerance: float = DEFAULT_GOAL_TOLERANCE,
-                 rest_tolerance: float = DEFAULT_REST_TOLERANCE) -> TrackReplay:
+                 goal_tolerance: float = DEFAULT_GOAL_TOLERANCE, rest_tolerance: float = DEFAULT_REST_TOLERANCE,
+                 friction: ReplayFriction = "coulomb") -> TrackReplay:
     """Simulate ``robot`` (its MJCF, contacts off) following ``law`` from the law's first state,
     for the law's duration rounded to whole timesteps.
 
@@ -97,6 +97,9 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
         zone: for the metrics' time in the zone.
         goal_tolerance, rest_tolerance: ``TrackReplay.at_goal`` holds when the arm ends within
             goal_tolerance (rad or m) of the law's last q, slower than rest_tolerance (/s).
+        friction: MuJoCo's friction loss matched to the dynamics' Coulomb term ("coulomb"), which
+            the law's feed-forward compensates, or as the file sets it ("file";
+            :func:`~zonetraj.replay.engine.replay_model`).
 
     Raises:
         InputError: the law does not fit the arm, a joint has no actuator that maps efforts to
@@ -104,7 +107,7 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
         SolverError: MuJoCo's simulation diverged (``status`` names MuJoCo's warning).
     """
     check_law_fits(robot, law)
-    model = replay_model(robot, timestep_s)
+    model = replay_model(robot, timestep_s, friction=friction)
     if model.opt.integrator == int(mujoco.mjtIntegrator.mjINT_RK4):
         raise InputError(f"{robot.name} integrates with RK4, which MuJoCo's mj_step1/mj_step2 (the controller reads "
                          "the state between them) do not support: set <option integrator=\"implicitfast\"/>")
@@ -134,7 +137,7 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
     return TrackReplay(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names,
                        joint_types=list(robot.joint_types), law_method=law.method,
                        effort_limits=robot.effort_limits.copy(), t=t, q_ref=q_ref, qd_ref=qd_ref, tau_ref=tau_ref,
-                       q=q, qd=qd, tau=tau, metrics=metrics, controller=gains.controller, kp=kp, kd=kd,
+                       q=q, qd=qd, tau=tau, metrics=metrics, friction=friction, controller=gains.controller, kp=kp, kd=kd,
                        timestep_s=h, tau_command=tau_ref + feedback, goal=law.q[-1].copy(),
                        goal_tolerance=goal_tolerance, rest_tolerance=rest_tolerance)
 

@@ -41,25 +41,15 @@ def mujoco_inverse(model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray, qdd: np
     return out
 
 
-def _passive_parts(robot: Robot, model: mujoco.MjModel, law: MotionLaw,
-                   tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(friction, damper and spring) parts of τ_MuJoCo − τ_law, each (K, n), N·m or N: MuJoCo's
-    friction loss (its τ less that of the model with friction loss off) minus the model's Coulomb
-    term, and MuJoCo's damper and spring (that τ less the one with them off too) minus the
-    model's B q̇ + Kₛ(q − q_s). Zeros, without extra passes, for the parts the arm has not.
-    Changes ``model`` (a replay's own copy)."""
-    dyn = robot.dynamics
-    friction, linear = np.zeros_like(tau), np.zeros_like(tau)
-    frictionless = tau
-    if dyn.frictionloss.any():
-        model.dof_frictionloss[:] = 0
-        frictionless = mujoco_inverse(model, law.q, law.qd, law.qdd)
-        friction = tau - frictionless - coulomb_friction(dyn.frictionloss, law.qd, law.qdd)
-    if dyn.damping.any() or dyn.stiffness.any():
-        model.dof_damping[:] = model.actuator_damping[:] = model.jnt_stiffness[:] = 0
-        linear = (frictionless - mujoco_inverse(model, law.q, law.qd, law.qdd)
-                  - dyn.damping * law.qd - dyn.stiffness * (law.q - dyn.springref))
-    return friction, linear
+def _friction_error(robot: Robot, model: mujoco.MjModel, law: MotionLaw, tau: np.ndarray) -> np.ndarray:
+    """(K, n) the dry-friction part of τ_MuJoCo − τ_law, N·m or N: MuJoCo's friction loss (``tau``
+    less the τ of ``model`` with friction loss off) minus the model's Coulomb term; zeros,
+    without a second pass, on an arm without friction. Changes ``model`` (a replay's own copy)."""
+    frictionloss = robot.dynamics.frictionloss
+    if not frictionloss.any():
+        return np.zeros_like(tau)
+    model.dof_frictionloss[:] = 0
+    return tau - mujoco_inverse(model, law.q, law.qd, law.qdd) - coulomb_friction(frictionloss, law.qd, law.qdd)
 
 
 def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None, *,
@@ -68,8 +58,8 @@ def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None, *
     its metrics (:class:`~zonetraj.replay.metrics.ReplayMetrics`, with the law's q̇ and
     MuJoCo's τ; ``zone`` for the time spent in it). ``friction``: MuJoCo's friction loss matched
     to the dynamics' Coulomb term ("coulomb") or as the file sets it ("file";
-    :func:`~zonetraj.replay.engine.replay_model`). The difference's friction and damper/spring
-    parts are reported apart (``friction_error``, ``passive_error``).
+    :func:`~zonetraj.replay.engine.replay_model`). The difference's dry-friction part is reported
+    apart (``friction_error``).
 
     Raises:
         InputError: the law does not have the robot's joint count.
@@ -77,11 +67,10 @@ def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None, *
     check_law_fits(robot, law)
     model = replay_model(robot, friction=friction)
     tau = mujoco_inverse(model, law.q, law.qd, law.qdd)
-    friction_error, passive_error = _passive_parts(robot, model, law, tau)
+    friction_error = _friction_error(robot, model, law, tau)
     metrics = ReplayMetrics.of(law.t, law.q, law.qd, tau, robot.effort_limits, np.zeros_like(law.q), zone)
     return InverseReplay(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names,
                          joint_types=list(robot.joint_types), law_method=law.method,
                          effort_limits=robot.effort_limits.copy(), t=law.t, q_ref=law.q, qd_ref=law.qd,
                          tau_ref=law.tau, q=law.q, qd=law.qd, tau=tau, metrics=metrics, friction=friction,
-                         friction_error=friction_error, passive_error=passive_error,
-                         coulomb=coulomb_friction(robot.dynamics.frictionloss, law.qd, law.qdd))
+                         friction_error=friction_error, coulomb=coulomb_friction(robot.dynamics.frictionloss, law.qd, law.qdd))

@@ -89,15 +89,13 @@ class InverseReplay(ReplaySeries):
     """MuJoCo's inverse dynamics at every sample of a law: q, qd are the law's; ``tau`` is
     ``mj_inverse``'s ``qfrc_inverse``, the effort MuJoCo says the motion needs.
 
-    Extra attributes, (K, n), N·m or N: ``coulomb`` the model's Coulomb friction F·sgn(q̇ + ε q̈);
-    ``friction_error`` MuJoCo's friction loss less it; ``passive_error`` MuJoCo's dampers and
-    springs less the model's B q̇ + Kₛ(q − q_s) (zeros where the arm has none).
+    Extra attributes, (K, n), N·m or N: ``coulomb`` the model's Coulomb friction F·sgn(q̇ + ε q̈)
+    and ``friction_error`` MuJoCo's friction loss less it (zeros on an arm without friction).
     """
 
     mode: ClassVar[ReplayMode] = "inverse"
     coulomb: np.ndarray
     friction_error: np.ndarray
-    passive_error: np.ndarray
 
     @property
     def torque_error(self) -> np.ndarray:
@@ -105,9 +103,9 @@ class InverseReplay(ReplaySeries):
         return self.tau - self.tau_ref
 
     @property
-    def rigid_error(self) -> np.ndarray:
-        """(K, n) the part of ``torque_error`` that is not the joints' passive forces, N·m or N."""
-        return self.torque_error - self.friction_error - self.passive_error
+    def frictionless_error(self) -> np.ndarray:
+        """(K, n) the part of ``torque_error`` that is not dry friction, N·m or N."""
+        return self.torque_error - self.friction_error
 
     @property
     def torque_scale(self) -> np.ndarray:
@@ -145,34 +143,29 @@ class InverseReplay(ReplaySeries):
 
     def failures(self, torque_rtol: float = DEFAULT_TORQUE_RTOL) -> list[str]:
         """[] when |τ_MuJoCo − τ_law| ≤ torque_rtol·(effort limit) everywhere, else the one line
-        that names the worst sample and joint, and the cause: dry friction or the dampers and
-        springs when the rest of the difference is within the tolerance."""
+        that names the worst sample and joint, and the cause: dry friction when the rest of the
+        difference is within the tolerance, the law's τ otherwise."""
         if self.max_torque_error_fraction <= torque_rtol:
             return []
         k, j = self.worst
-        head = (f"inverse replay: MuJoCo's effort differs from the law's by {self.torque_error[k, j]:+.4g} "
-                f"{self.unit(j, 'tau')} ({self.max_torque_error_fraction:.3g} of the effort limit, tolerance "
-                f"{torque_rtol:g}) {self._where(k, j)}")
-        unit = self.unit(j, "tau")
-        friction, passive = self.friction_error[k, j], self.passive_error[k, j]
-        if (np.abs(self.rigid_error) / self.torque_scale).max() > torque_rtol:
-            split = (f" (of which dry friction {friction:+.4g} {unit}, dampers and springs {passive:+.4g} {unit})"
-                     if friction or passive else "")
-            return [f"{head}{split}: the law's τ is not this arm's inverse dynamics (made for another model file, "
-                    "or its samples edited)"]
-        if abs(friction) >= abs(passive):
-            return [f"{head}: the difference is dry friction ({friction:+.4g} {unit} of it): MuJoCo's soft friction "
-                    f"loss applied {self.friction_share[j]:.3g} of the model's Coulomb friction on that joint "
-                    f"(friction {self.friction!r}); replay with friction 'coulomb', which matches it to the model"]
-        return [f"{head}: the difference is the joints' dampers and springs ({passive:+.4g} {unit} of it): the law was "
-                "made with other damping, stiffness or springref than this model file's"]
+        unit, friction = self.unit(j, "tau"), self.friction_error[k, j]
+        head = (f"inverse replay: MuJoCo's effort differs from the law's by {self.torque_error[k, j]:+.4g} {unit} "
+                f"({self.max_torque_error_fraction:.3g} of the effort limit, tolerance {torque_rtol:g}) "
+                f"{self._where(k, j)}")
+        if (np.abs(self.frictionless_error) / self.torque_scale).max() <= torque_rtol:
+            return [f"{head}: the difference is dry friction: MuJoCo's friction loss applied "
+                    f"{self.friction_share[j]:.3g} of the model's Coulomb friction on that joint (friction "
+                    f"{self.friction!r}); replay with friction 'coulomb', which matches MuJoCo's to the model's"]
+        of_which = (f" ({friction:+.4g} {unit} of it dry friction)" if abs(friction) > torque_rtol * self.torque_scale[j]
+                    else "")
+        return [f"{head}{of_which}: the law's τ is not this arm's inverse dynamics (made for another model file, "
+                "or its samples edited)"]
 
     def to_dict(self) -> dict[str, Any]:
         k, j = self.worst
         return {**super().to_dict(), "max_torque_error": self.max_torque_error.tolist(),
                 "max_torque_error_fraction": self.max_torque_error_fraction,
                 "max_friction_error": np.abs(self.friction_error).max(axis=0).tolist(),
-                "max_passive_error": np.abs(self.passive_error).max(axis=0).tolist(),
                 "friction_share": [None if np.isnan(v) else float(v) for v in self.friction_share],
                 "worst": {"t": float(self.t[k]), "sample": k, "joint": self.joint_names[j]}}
 

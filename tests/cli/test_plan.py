@@ -53,7 +53,6 @@ def test_cartesian_endpoints_are_solved_and_reported(zone_file, tmp_path, capsys
 
 @pytest.mark.parametrize("arguments, message", [
     (["--start", "0,-0.2,-1", "--goal", "3,0.9,1", "--duration", "2"], "outside the joint box"),
-    (["--start", "0,-0.2,-1", "--goal", "3,-0.2,1"], "--duration"),
     (["--start", "0,-0.2,nan", "--goal", "3,-0.2,1", "--duration", "2"], "finite"),
     (["--start-xyz", "3,0,1", "--site", "tool", "--goal", "3,-0.2,1", "--duration", "2"], "cannot reach"),
     (["--goal", "3,-0.2,1", "--duration", "2"], "exactly one of --start"),
@@ -76,3 +75,38 @@ def test_zone_of_another_model_is_refused(rpr3, tmp_path, capsys):
                  "--duration", "2", "--out", str(tmp_path / "never")])
     assert code == 2
     assert "was analyzed for model" in capsys.readouterr().err
+
+
+def test_without_a_duration_the_plan_takes_the_studys_rule_and_says_so(rpr3, tmp_path, capsys):
+    from zonetraj.model import Limits
+    from zonetraj.study import pair_duration
+
+    start, goal = np.array([0.0, -0.2, -1.0]), np.array([3.0, -0.2, 1.0])
+    code = main(["plan", "rpr3", "--mode", "naive", "--start", "0,-0.2,-1", "--goal", "3,-0.2,1",
+                 "--intervals", "20", "--out", str(tmp_path)])
+    assert code == 0
+    expected = pair_duration(rpr3, start, goal, Limits.for_robot(rpr3))
+    [line] = [line for line in capsys.readouterr().err.splitlines() if "the study's rule" in line]
+    assert f"T = {expected:.6g} s" in line and "2× the shortest T" in line
+    assert json.loads((tmp_path / "plan.json").read_text())["duration_s"] == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("arguments, flag", [
+    (["--mode", "inside"], "--zone DIR/zone.json"),
+    (["--mode", "outside"], "--zone DIR/zone.json"),
+    (["--mode", "line", "--representation", "hermite_simpson"], "--representation bspline"),
+    (["--mode", "free", "--objective", "time", "--duration", "2"], "drop --duration"),
+    (["--mode", "free", "--free-time"], "drop --free-time"),
+    (["--mode", "free", "--velocity-limit", "1,0,1"], "--velocity-limit 1,0,1 must be positive"),
+    (["--mode", "free", "--energy-weight", "-1"], "--energy-weight"),
+])
+def test_errors_the_planner_would_raise_name_the_cli_flag(tmp_path, capsys, arguments, flag):
+    code = main(["plan", "rpr3", "--start", "0,-0.2,-1", "--goal", "3,-0.2,1", *arguments,
+                 "--out", str(tmp_path / "never")])
+    assert code == 2
+    err = capsys.readouterr().err
+    [error] = [line for line in err.splitlines() if line.startswith("zonetraj: error:")]
+    assert flag in error and "Traceback" not in err
+    for python_advice in ("zone=", "duration_s", "SolverOptions(", "limits.", "load_zone", "representation '"):
+        assert python_advice not in error
+    assert not (tmp_path / "never").exists()

@@ -14,9 +14,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import importlib.metadata
 import logging
 import sys
+import tomllib
 from collections.abc import Iterator
+from pathlib import Path
 
 from zonetraj.cli.args import Parser, join_negative_values
 from zonetraj.errors import ZonetrajError
@@ -41,11 +44,27 @@ def _command_in(argv: list[str]) -> str | None:
     return next((arg for arg in argv if not arg.startswith("-")), None)
 
 
+def version() -> str:
+    """``zonetraj X.Y.Z (PACKAGE DIR)``: the installed distribution's version, or, when zonetraj
+    runs from a source tree that is not installed, the version its pyproject.toml declares."""
+    package = Path(__file__).resolve().parents[1]
+    try:
+        number = importlib.metadata.version("zonetraj")
+    except importlib.metadata.PackageNotFoundError:
+        pyproject = package.parent / "pyproject.toml"
+        try:
+            number = f"{tomllib.loads(pyproject.read_text())['project']['version']} (source tree, not installed)"
+        except (OSError, KeyError, tomllib.TOMLDecodeError):
+            number = "unknown (not installed, no pyproject.toml)"
+    return f"zonetraj {number} ({package})"
+
+
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The ``zonetraj`` parser; ``command``'s subparser has its arguments (its module imported),
     the others only their help line. Default: every subparser complete."""
     parser = Parser(prog="zonetraj", description="motion laws for manipulators, planned inside the zones of their "
                                                  "inertia parameters (Krakhmalev & Petreshin 2014)")
+    parser.add_argument("--version", action="version", version=version())
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help_line in COMMANDS.items():
         subparser = subparsers.add_parser(name, help=help_line, description=help_line)

@@ -1,7 +1,12 @@
 """``zonetraj plan MODEL --zone DIR/zone.json --start Q --goal Q [--mode M] [--objective O]
 [--duration T | --free-time] [--intervals N] --out DIR``: a planned motion, written to
 DIR/plan.json, DIR/path.csv and DIR/plan.png. Endpoints may instead be tool positions:
-``--start-xyz x,y,z`` / ``--goal-xyz x,y,z`` with ``--site NAME`` (a site or body)."""
+``--start-xyz x,y,z`` / ``--goal-xyz x,y,z`` with ``--site NAME`` (a site or body).
+
+Without --duration or --free-time, T is the study's (2× the shortest T at which the straight
+line start → goal keeps the limits) for the objectives that need a fixed T, and free for
+``time`` and ``time_energy``. The flags the planner would refuse are checked here first, so the
+message names the flag."""
 
 from __future__ import annotations
 
@@ -14,11 +19,12 @@ import numpy as np
 
 from zonetraj._core.files import check_output_folder, output_folder, write_atomically
 from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
-                               finite_float, parse_configuration, parse_vector, robot_of, transcription_of)
+                               parse_configuration, parse_vector, positive_float, robot_of, transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Limits, Robot, solve_ik
-from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, SolverOptions, ZoneModeOptions, plan
+from zonetraj.planning import (MODES, NEEDS_DURATION, OBJECTIVES, ZONE_MODES, ObjectiveOptions, SolverOptions,
+                               ZoneModeOptions, plan)
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 
 PLAN_FILE = "plan.json"  # what marks a folder as an earlier plan's output, which a plan may replace
@@ -36,11 +42,13 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mode", choices=MODES, default="inside", help="zone mode (default inside)")
     parser.add_argument("--objective", choices=OBJECTIVES, default="energy", help="objective (default energy)")
     timing = parser.add_mutually_exclusive_group()
-    timing.add_argument("--duration", type=duration, help="final time T, s")
+    timing.add_argument("--duration", type=duration,
+                        help="final time T, s (default: the study's, 2× the shortest T at which the straight line "
+                             "start → goal keeps the limits)")
     timing.add_argument("--free-time", action="store_true", help="optimize the final time")
     add_transcription(parser)
     add_max_time(parser)
-    parser.add_argument("--energy-weight", type=finite_float, default=ObjectiveOptions.energy_weight,
+    parser.add_argument("--energy-weight", type=positive_float, default=ObjectiveOptions.energy_weight,
                         help="w of time_energy: T + w·E (s/J)")
     parser.add_argument("--project-endpoints", action="store_true",
                         help="inside mode: move endpoints outside the zone to the nearest zone point")
@@ -70,6 +78,23 @@ def _endpoint(args: argparse.Namespace, robot: Robot, which: str, zone: Zone | N
     return result.q
 
 
+def _check_flags(args: argparse.Namespace) -> None:
+    """InputError naming the flags for combinations the planner refuses (its messages name its
+    Python arguments)."""
+    if args.mode in ZONE_MODES and not args.zone:
+        raise InputError(f"--mode {args.mode} needs a zone: give --zone DIR/zone.json (from `zonetraj analyze "
+                         f"{args.model} --out DIR`), or use --mode free or --mode naive")
+    if args.mode == "line" and args.representation != "bspline":
+        raise InputError("--mode line holds the B-spline's control points on the straight segment: use "
+                         "--representation bspline (the default)")
+    if args.objective == "time" and args.duration is not None:
+        raise InputError("--objective time optimizes the duration: drop --duration")
+    if args.free_time and args.objective in NEEDS_DURATION and args.mode != "naive":
+        raise InputError(f"--objective {args.objective} needs a fixed duration (it falls towards 0 as T grows): drop "
+                         "--free-time (T then follows the study's rule) or give --duration T, or use --objective time "
+                         "or time_energy")
+
+
 def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
     values = {}
     for kind in ("velocity", "acceleration", "effort"):
@@ -78,12 +103,15 @@ def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
             vector = parse_vector(text, f"--{kind}-limit")
             if vector.size not in (1, robot.n):
                 raise InputError(f"--{kind}-limit needs 1 or {robot.n} values, got {vector.size}")
+            if (vector <= 0).any():
+                raise InputError(f"--{kind}-limit {text} must be positive (inf: unlimited)")
             values[kind] = vector
     return Limits.for_robot(robot, **values)
 
 
 def handle(args: argparse.Namespace) -> int:
     # Every argument, file and --out is checked before the solve, so bad input writes nothing.
+    _check_flags(args)
     robot = robot_of(args)
     check_output_folder(args.out, "--out", PLAN_FILE)
     zone = None
@@ -94,11 +122,16 @@ def handle(args: argparse.Namespace) -> int:
                              f"{analysis.robot_hash[:12]}), not {robot.path} (sha256 {robot.model_hash[:12]}): "
                              f"run `zonetraj analyze {args.model} --out DIR` and pass DIR/zone.json")
         zone = analysis.zone
-    if args.duration is None and not args.free_time:
-        raise InputError("give --duration T (s) or --free-time")
     limits = _limits(args, robot)
     start = _endpoint(args, robot, "start", zone)
     goal = _endpoint(args, robot, "goal", zone)
+    duration_s = args.duration
+    if duration_s is None and not args.free_time and args.objective in NEEDS_DURATION:
+        from zonetraj.study.comparison import DURATION_FACTOR, pair_duration  # imports the laws: only when needed
+
+        duration_s = pair_duration(robot, start, goal, limits)
+        print(f"plan: T = {duration_s:.6g} s, the study's rule ({DURATION_FACTOR:g}× the shortest T at which the "
+              "straight line keeps the limits; --duration T sets it)", file=sys.stderr)
     transcription = transcription_of(args)
     # Timing (toppra) and drawing (matplotlib) load only now, after every argument was checked.
     from zonetraj.laws import plan_law
@@ -107,7 +140,7 @@ def handle(args: argparse.Namespace) -> int:
     print(f"plan: {args.mode} / {args.objective}, {transcription.representation} …", file=sys.stderr, flush=True)
     with output_folder(args.out, "--out", PLAN_FILE) as out:
         result = plan(robot, start, goal, zone=zone, mode=args.mode, objective=args.objective,
-                      duration_s=None if args.free_time else args.duration, limits=limits,
+                      duration_s=duration_s, limits=limits,
                       objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
                       zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
                       transcription=transcription, solver=SolverOptions(max_time_s=args.max_time))

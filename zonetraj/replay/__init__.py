@@ -5,7 +5,7 @@ metrics from MuJoCo's numbers, and ``assert_replays`` for test suites. Files:
 :mod:`zonetraj.replay.outputs`; figures: :mod:`zonetraj.replay.plots` (import matplotlib)."""
 
 from zonetraj.replay.asserts import assert_replays
-from zonetraj.replay.engine import Actuation, replay_model
+from zonetraj.replay.engine import REPLAY_FRICTIONS, Actuation, ReplayFriction, replay_model
 from zonetraj.replay.inverse import inverse_replay
 from zonetraj.replay.metrics import ReplayMetrics
 from zonetraj.replay.resample import resample_law
@@ -15,6 +15,6 @@ from zonetraj.replay.results import (DEFAULT_GOAL_TOLERANCE, DEFAULT_REST_TOLERA
 from zonetraj.replay.track import CONTROLLERS, Controller, TrackingGains, track_replay
 
 __all__ = ["Actuation", "CONTROLLERS", "Controller", "DEFAULT_GOAL_TOLERANCE", "DEFAULT_REST_TOLERANCE",
-           "DEFAULT_TORQUE_RTOL", "DEFAULT_TRACK_TOL", "InverseReplay", "REPLAY_MODES", "ReplayMetrics",
-           "ReplayMode", "ReplaySeries", "TrackReplay", "TrackingGains", "assert_replays", "inverse_replay",
-           "replay_model", "resample_law", "track_replay"]
+           "DEFAULT_TORQUE_RTOL", "DEFAULT_TRACK_TOL", "InverseReplay", "REPLAY_FRICTIONS", "REPLAY_MODES",
+           "ReplayFriction", "ReplayMetrics", "ReplayMode", "ReplaySeries", "TrackReplay", "TrackingGains",
+           "assert_replays", "inverse_replay", "replay_model", "resample_law", "track_replay"]

@@ -153,9 +153,11 @@ class InverseReplay(ReplaySeries):
                 f"({self.max_torque_error_fraction:.3g} of the effort limit, tolerance {torque_rtol:g}) "
                 f"{self._where(k, j)}")
         if (np.abs(self.frictionless_error) / self.torque_scale).max() <= torque_rtol:
-            return [f"{head}: the difference is dry friction: MuJoCo's friction loss applied "
-                    f"{self.friction_share[j]:.3g} of the model's Coulomb friction on that joint (friction "
-                    f"{self.friction!r}); replay with friction 'coulomb', which matches MuJoCo's to the model's"]
+            coulomb = self.coulomb[k, j]
+            return [f"{head}: the difference is dry friction: MuJoCo's soft friction loss gives {coulomb + friction:+.4g} "
+                    f"{unit} there against the model's Coulomb {coulomb:+.4g} {unit} ({self.friction_share[j]:.3g} of it "
+                    f"on average on that joint, friction {self.friction!r}); replay with friction 'coulomb', which "
+                    "matches MuJoCo's friction loss to the model's"]
         of_which = (f" ({friction:+.4g} {unit} of it dry friction)" if abs(friction) > torque_rtol * self.torque_scale[j]
                     else "")
         return [f"{head}{of_which}: the law's τ is not this arm's inverse dynamics (made for another model file, "

@@ -10,19 +10,28 @@ of each range, ranges clipped to ±3 rad; tests/replay/test_friction.py replays 
 - track (computed torque, 10 Hz): MuJoCo's friction force (its friction rows' ``efc_force``,
   re-evaluated by mj_forward at each step's state and controls) over F·sgn(q̇), mean over the
   steps where |q̇| > 1e-3, and the replay's largest tracking error and whether it ended at the
-  goal, at 1 ms and at the model's timestep.
+  goal, at 0.5 ms, 1 ms and the model's timestep;
+- for a URDF arm, the same track replays of the arm with its URDF's friction set to 0 (a copy
+  of the file) and its own TOPPRA law on that path, which show what is not friction;
+- the file's friction settings per joint: dof_invweight0, R·F (the friction's width in q̈ + b q̇,
+  rad/s² or m/s², with the file's solimpfriction) and b, and the error F/(M_jj·Kp) below which
+  computed-torque feedback (Kp = (2π·10 Hz)²) cannot move a sticking joint, M at the law's start.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
+import tempfile
+from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from zonetraj.laws import toppra_law
 from zonetraj.model import Limits, Robot, load_robot
-from zonetraj.replay import Actuation, REPLAY_FRICTIONS, TrackReplay, inverse_replay, replay_model, track_replay
+from zonetraj.replay import (REPLAY_FRICTIONS, Actuation, TrackingGains, TrackReplay, inverse_replay, replay_model,
+                             track_replay)
 
 MOVING = 1e-3  # rad/s or m/s: steps where the joint slides
 
@@ -54,6 +63,44 @@ def track_share(robot: Robot, replay: TrackReplay, friction: str) -> np.ndarray:
         return ratios / counts
 
 
+def friction_settings(robot: Robot, law) -> dict[str, np.ndarray]:
+    """Per joint: dof_invweight0, R·F and b of the file's friction rows (docs/replay.md), and
+    F/(M_jj·Kp) at the law's start."""
+    model = replay_model(robot, friction="file")
+    solref, solimp = model.dof_solref, model.dof_solimp
+    direct = solref[:, 0] < 0
+    b = np.where(direct, -solref[:, 1], 2 / (solimp[:, 1] * solref[:, 0]))
+    regularization = (1 - solimp[:, 0]) / solimp[:, 0] * model.dof_invweight0
+    data = mujoco.MjData(model)
+    data.qpos[:] = law.q[0]
+    mujoco.mj_forward(model, data)
+    mass = np.zeros((robot.n, robot.n))
+    mujoco.mj_fullM(model, data, mass)
+    kp = (2 * np.pi * TrackingGains.bandwidth_hz) ** 2
+    frictionloss = robot.dynamics.frictionloss
+    return {"dof_invweight0": model.dof_invweight0.copy(), "R·F": regularization * frictionloss, "b": b,
+            "F/(M_jj·Kp)": frictionloss / (np.diag(mass) * kp)}
+
+
+def without_friction(robot: Robot) -> Robot:
+    """The arm of a URDF with every joint's friction set to 0 (a copy in a temporary folder; the
+    loader drops the meshes it would not find there)."""
+    text = re.sub(r'friction="[^"]*"', 'friction="0"', robot.path.read_text())
+    folder = Path(tempfile.mkdtemp())
+    (folder / robot.path.name).write_text(text)
+    return load_robot(folder / robot.path.name)
+
+
+def print_tracks(robot: Robot, law, friction: str, timesteps: list[float], shown) -> None:
+    for timestep in timesteps:
+        replay = track_replay(robot, law, timestep_s=timestep, friction=friction)
+        share = shown(track_share(robot, replay, friction)) if robot.dynamics.frictionloss.any() else "-"
+        print(f"    track at {timestep * 1e3:g} ms: share {share}, max error "
+              f"{shown(replay.metrics.max_tracking_error, 2)} rad or m, "
+              f"{'ends at the goal' if replay.at_goal else 'misses the goal'} (final error "
+              f"{shown(replay.final_position_error, 2)}, speed {shown(replay.final_speed, 2)})")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("arms", nargs="*", default=["xarm7", "tests/data/passive3.xml"])
@@ -63,14 +110,16 @@ def main() -> None:
         law = straight_law(robot)
         print(f"{robot.name}: friction loss F = {shown(robot.dynamics.frictionloss)}; TOPPRA law of "
               f"{law.duration:.4g} s, travel {shown(np.abs(law.q[-1] - law.q[0]))}")
+        for key, values in friction_settings(robot, law).items():
+            print(f"  {key}: {shown(values, 4)}")
+        timesteps = list(dict.fromkeys([5e-4, 1e-3, float(robot.mujoco_model().opt.timestep)]))
         for friction in REPLAY_FRICTIONS:
             print(f"  friction {friction!r}: inverse share {shown(inverse_replay(robot, law, friction=friction).friction_share)}")
-            for timestep in dict.fromkeys([1e-3, float(robot.mujoco_model().opt.timestep)]):
-                replay = track_replay(robot, law, timestep_s=timestep, friction=friction)
-                print(f"    track at {timestep * 1e3:g} ms: share {shown(track_share(robot, replay, friction))}, "
-                      f"max error {shown(replay.metrics.max_tracking_error, 2)} rad or m, "
-                      f"{'ends at the goal' if replay.at_goal else 'misses the goal'} "
-                      f"(final error {shown(replay.final_position_error, 2)})")
+            print_tracks(robot, law, friction, timesteps, shown)
+        if robot.path.suffix.lower() == ".urdf":
+            bare = without_friction(robot)
+            print("  the URDF with friction 0 on every joint (its own law):")
+            print_tracks(bare, straight_law(bare), "coulomb", timesteps, shown)
 
 
 if __name__ == "__main__":

@@ -114,7 +114,8 @@ def main() -> None:
             print(f"  {key}: {shown(values, 4)}")
         timesteps = list(dict.fromkeys([5e-4, 1e-3, float(robot.mujoco_model().opt.timestep)]))
         for friction in REPLAY_FRICTIONS:
-            print(f"  friction {friction!r}: inverse share {shown(inverse_replay(robot, law, friction=friction).friction_share)}")
+            share = inverse_replay(robot, law, friction=friction).friction_share
+            print(f"  friction {friction!r}: inverse share {shown(share)}")
             print_tracks(robot, law, friction, timesteps, shown)
         if robot.path.suffix.lower() == ".urdf":
             bare = without_friction(robot)

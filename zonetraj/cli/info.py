@@ -81,7 +81,8 @@ def points_table(robot: Robot, model: mujoco.MjModel, configurations: dict[str, 
                                                                   for label in labels)).rstrip())
     for s, name in enumerate(sites):
         body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, int(model.site_bodyid[s])) or "world"
-        lines.append((f"  {name:<{width}}{body:<{width}}" + "".join(f"{shown(p):<29}" for p in positions[name])).rstrip())
+        cells = "".join(f"{shown(p):<29}" for p in positions[name])
+        lines.append(f"  {name:<{width}}{body:<{width}}{cells}".rstrip())
     return "\n".join(lines)
 
 

@@ -41,15 +41,15 @@ def mujoco_inverse(model: mujoco.MjModel, q: np.ndarray, qd: np.ndarray, qdd: np
     return out
 
 
-def _friction_error(robot: Robot, model: mujoco.MjModel, law: MotionLaw, tau: np.ndarray) -> np.ndarray:
+def _friction_error(model: mujoco.MjModel, law: MotionLaw, tau: np.ndarray, coulomb: np.ndarray) -> np.ndarray:
     """(K, n) the dry-friction part of τ_MuJoCo − τ_law, N·m or N: MuJoCo's friction loss (``tau``
-    less the τ of ``model`` with friction loss off) minus the model's Coulomb term; zeros,
-    without a second pass, on an arm without friction. Changes ``model`` (a replay's own copy)."""
-    frictionloss = robot.dynamics.frictionloss
-    if not frictionloss.any():
+    less the τ of ``model`` with friction loss off) minus the model's Coulomb term ``coulomb``
+    (K, n); zeros, without a second pass, on an arm without friction. Changes ``model`` (a
+    replay's own copy)."""
+    if not model.dof_frictionloss.any():
         return np.zeros_like(tau)
     model.dof_frictionloss[:] = 0
-    return tau - mujoco_inverse(model, law.q, law.qd, law.qdd) - coulomb_friction(frictionloss, law.qd, law.qdd)
+    return tau - mujoco_inverse(model, law.q, law.qd, law.qdd) - coulomb
 
 
 def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None, *,
@@ -67,10 +67,11 @@ def inverse_replay(robot: Robot, law: MotionLaw, zone: ZoneLike | None = None, *
     check_law_fits(robot, law)
     model = replay_model(robot, friction=friction)
     tau = mujoco_inverse(model, law.q, law.qd, law.qdd)
-    friction_error = _friction_error(robot, model, law, tau)
+    coulomb = coulomb_friction(robot.dynamics.frictionloss, law.qd, law.qdd)
+    friction_error = _friction_error(model, law, tau, coulomb)
     metrics = ReplayMetrics.of(law.t, law.q, law.qd, tau, robot.effort_limits, np.zeros_like(law.q), zone)
     return InverseReplay(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names,
                          joint_types=list(robot.joint_types), law_method=law.method,
                          effort_limits=robot.effort_limits.copy(), t=law.t, q_ref=law.q, qd_ref=law.qd,
                          tau_ref=law.tau, q=law.q, qd=law.qd, tau=tau, metrics=metrics, friction=friction,
-                         friction_error=friction_error, coulomb=coulomb_friction(robot.dynamics.frictionloss, law.qd, law.qdd))
+                         coulomb=coulomb, friction_error=friction_error)

@@ -154,12 +154,15 @@ class InverseReplay(ReplaySeries):
                 f"{self._where(k, j)}")
         if (np.abs(self.frictionless_error) / self.torque_scale).max() <= torque_rtol:
             coulomb = self.coulomb[k, j]
-            return [f"{head}: the difference is dry friction: MuJoCo's soft friction loss gives {coulomb + friction:+.4g} "
-                    f"{unit} there against the model's Coulomb {coulomb:+.4g} {unit} ({self.friction_share[j]:.3g} of it "
-                    f"on average on that joint, friction {self.friction!r}); replay with friction 'coulomb', which "
-                    "matches MuJoCo's friction loss to the model's"]
-        of_which = (f" ({friction:+.4g} {unit} of it dry friction)" if abs(friction) > torque_rtol * self.torque_scale[j]
-                    else "")
+            fix = ("a sample within ε = 1 µs of a stop or reversal, where MuJoCo's friction is not saturated yet "
+                   "(docs/replay.md)"
+                   if self.friction == "coulomb" else
+                   "replay with friction 'coulomb', which matches MuJoCo's friction loss to the model's")
+            return [f"{head}: the difference is dry friction: MuJoCo's soft friction loss gives "
+                    f"{coulomb + friction:+.4g} {unit} there against the model's Coulomb {coulomb:+.4g} {unit} "
+                    f"({self.friction_share[j]:.3g} of it on average on that joint, friction {self.friction!r}); {fix}"]
+        significant = abs(friction) > torque_rtol * self.torque_scale[j]
+        of_which = f" ({friction:+.4g} {unit} of it dry friction)" if significant else ""
         return [f"{head}{of_which}: the law's τ is not this arm's inverse dynamics (made for another model file, "
                 "or its samples edited)"]
 

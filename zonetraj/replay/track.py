@@ -137,8 +137,8 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
     return TrackReplay(robot_name=robot.name, model_hash=robot.model_hash, joint_names=robot.joint_names,
                        joint_types=list(robot.joint_types), law_method=law.method,
                        effort_limits=robot.effort_limits.copy(), t=t, q_ref=q_ref, qd_ref=qd_ref, tau_ref=tau_ref,
-                       q=q, qd=qd, tau=tau, metrics=metrics, friction=friction, controller=gains.controller, kp=kp, kd=kd,
-                       timestep_s=h, tau_command=tau_ref + feedback, goal=law.q[-1].copy(),
+                       q=q, qd=qd, tau=tau, metrics=metrics, friction=friction, controller=gains.controller, kp=kp,
+                       kd=kd, timestep_s=h, tau_command=tau_ref + feedback, goal=law.q[-1].copy(),
                        goal_tolerance=goal_tolerance, rest_tolerance=rest_tolerance)
 
 

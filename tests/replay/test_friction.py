@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from zonetraj.errors import InputError
 from zonetraj.model import load_robot
 from zonetraj.replay import (DEFAULT_GOAL_TOLERANCE, DEFAULT_TORQUE_RTOL, DEFAULT_TRACK_TOL, inverse_replay,
                              replay_model, track_replay)
@@ -101,3 +102,8 @@ def test_the_track_replay_of_a_law_on_xarm7_holds_and_ends_at_the_goal(xarm7, xa
     drifted = track_replay(xarm7, xarm7_law, timestep_s=1e-3, friction="file")
     assert drifted.friction == "file" and not drifted.at_goal
     assert drifted.metrics.max_tracking_error[-1] > DEFAULT_TRACK_TOL
+
+
+def test_an_unknown_friction_setting_is_refused(rpr3):
+    with pytest.raises(InputError, match="friction 'soft' is not one of coulomb, file"):
+        replay_model(rpr3, friction="soft")

@@ -59,12 +59,25 @@ def version() -> str:
     return f"zonetraj {number} ({package})"
 
 
+class _Version(argparse.Action):
+    """--version: prints :func:`version` and exits 0; reads the metadata only when given (it
+    costs ~20 ms, which every other command would pay)."""
+
+    def __init__(self, option_strings: list[str], dest: str, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="print the installed version and the package's folder, and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        print(version())
+        parser.exit()
+
+
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The ``zonetraj`` parser; ``command``'s subparser has its arguments (its module imported),
     the others only their help line. Default: every subparser complete."""
     parser = Parser(prog="zonetraj", description="motion laws for manipulators, planned inside the zones of their "
                                                  "inertia parameters (Krakhmalev & Petreshin 2014)")
-    parser.add_argument("--version", action="version", version=version())
+    parser.add_argument("--version", action=_Version)
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help_line in COMMANDS.items():
         subparser = subparsers.add_parser(name, help=help_line, description=help_line)

@@ -8,8 +8,8 @@ loader warned about geoms that can collide) and so are sensors (not used, and th
 **Friction** (``friction="coulomb"``, the default): MuJoCo's friction loss is a soft constraint,
 F·clamp((q̈ + b q̇)/(R F), −1, 1) (:mod:`zonetraj.model.passive`); with the default
 ``solreffriction`` (b ≈ 105 /s) and ``solimpfriction`` (R = 0.111·``dof_invweight0``) it applies
-only part of F on light joints (xArm7's joint 7: a third of its 1 N·m in an inverse replay, and
-the track replay drifts 0.26 rad; docs/replay.md). Each joint with friction loss then gets the
+only part of F on light joints (on xArm7's joint 7, 0.28 of its 1 N·m in the inverse replay of
+a TOPPRA law, whose track replay then drifts 0.26 rad; docs/replay.md). Each joint with friction loss then gets the
 dynamics' own friction: ``solreffriction`` in its direct form with b = 1/ε
 (ε = ``FRICTION_LOOKAHEAD_S``, the Coulomb term's lookahead) and a near-hard ``solimpfriction``
 (R = 1e-4·``dof_invweight0``), so MuJoCo applies F·sgn(q̇ + ε q̈), the model's term.

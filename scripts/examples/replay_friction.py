@@ -1,7 +1,7 @@
 """How much of the model's Coulomb friction MuJoCo's friction loss applies, per joint, in the
 inverse and the track replay, with the file's friction settings and matched to the model.
 
-    python scripts/examples/replay_friction.py [ARM …]     (default: xarm7 tests/data/passive3.xml)
+    python scripts/examples/replay_friction.py [ARM …] [--energy]   (default: xarm7 tests/data/passive3.xml)
 
 For each arm, a TOPPRA law on the straight path across the middle of the joint box (35 % → 65 %
 of each range, ranges clipped to ±3 rad; tests/replay/test_friction.py replays the same law):
@@ -13,6 +13,9 @@ of each range, ranges clipped to ±3 rad; tests/replay/test_friction.py replays 
   goal, at 0.5 ms, 1 ms and the model's timestep;
 - for a URDF arm, the same track replays of the arm with its URDF's friction set to 0 (a copy
   of the file) and its own TOPPRA law on that path, which show what is not friction;
+- with --energy, the same for the free energy-optimal plan between the path's ends (T by the
+  study's rule, 20 B-spline intervals) timed by its own law (nlp): about 4 minutes of IPOPT on
+  xArm7;
 - the file's friction settings per joint: dof_invweight0, R·F (the friction's width in q̈ + b q̇,
   rad/s² or m/s², with the file's solimpfriction) and b, and the error F/(M_jj·Kp) below which
   computed-torque feedback (Kp = (2π·10 Hz)²) cannot move a sticking joint, M at the law's start.
@@ -28,8 +31,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from zonetraj.laws import toppra_law
+from zonetraj.laws import plan_law, toppra_law
 from zonetraj.model import Limits, Robot, load_robot
+from zonetraj.planning import TranscriptionOptions, plan
 from zonetraj.replay import (REPLAY_FRICTIONS, Actuation, TrackingGains, TrackReplay, inverse_replay, replay_model,
                              track_replay)
 
@@ -40,6 +44,18 @@ def straight_law(robot: Robot):
     low, high = np.clip(robot.bounds.T, -3, 3)
     path = np.linspace(low + 0.35 * (high - low), low + 0.65 * (high - low), 4)
     return toppra_law(robot, path, Limits.for_robot(robot), gridpoints=200)
+
+
+def energy_law(robot: Robot):
+    """The free energy-optimal plan's own law between the ends of :func:`straight_law`'s path."""
+    from zonetraj.study import pair_duration
+
+    low, high = np.clip(robot.bounds.T, -3, 3)
+    start, goal = low + 0.35 * (high - low), low + 0.65 * (high - low)
+    duration = pair_duration(robot, start, goal, Limits.for_robot(robot))
+    result = plan(robot, start, goal, mode="free", objective="energy", duration_s=duration,
+                  transcription=TranscriptionOptions(intervals=20))
+    return plan_law(robot, result, "nlp")
 
 
 def track_share(robot: Robot, replay: TrackReplay, friction: str) -> np.ndarray:
@@ -104,14 +120,24 @@ def print_tracks(robot: Robot, law, friction: str, timesteps: list[float], shown
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("arms", nargs="*", default=["xarm7", "tests/data/passive3.xml"])
+    parser.add_argument("--energy", action="store_true", help="also the free energy-optimal law (minutes)")
+    args = parser.parse_args()
     shown = lambda values, digits=3: "[" + ", ".join(f"{v:.{digits}g}" for v in values) + "]"
-    for name in parser.parse_args().arms:
+    for name in args.arms:
         robot = load_robot(name)
         law = straight_law(robot)
         print(f"{robot.name}: friction loss F = {shown(robot.dynamics.frictionloss)}; TOPPRA law of "
               f"{law.duration:.4g} s, travel {shown(np.abs(law.q[-1] - law.q[0]))}")
         for key, values in friction_settings(robot, law).items():
             print(f"  {key}: {shown(values, 4)}")
+        if args.energy:
+            energy = energy_law(robot)
+            print(f"  the free energy law ({energy.duration:.4g} s):")
+            for friction in REPLAY_FRICTIONS:
+                share = inverse_replay(robot, energy, friction=friction).friction_share
+                print(f"  friction {friction!r}: inverse share {shown(share)}")
+                print_tracks(robot, energy, friction, [1e-3, float(robot.mujoco_model().opt.timestep)], shown)
+            print("  the TOPPRA law:")
         timesteps = list(dict.fromkeys([5e-4, 1e-3, float(robot.mujoco_model().opt.timestep)]))
         for friction in REPLAY_FRICTIONS:
             share = inverse_replay(robot, law, friction=friction).friction_share

@@ -10,7 +10,7 @@ import pytest
 from tests.planning.interrupting import in_ipopt, in_toppra, sigint_at
 from zonetraj.cli import main
 from zonetraj.planning import TranscriptionOptions
-from zonetraj.study import default_endpoints, draw_pairs, run_study
+from zonetraj.study import StudyObserver, default_endpoints, draw_pairs, run_study
 from zonetraj.zones import analyze
 
 
@@ -23,12 +23,25 @@ def zone(rpr3):
 def test_ctrl_c_stops_a_study_instead_of_failing_a_step(rpr3, zone, moment):
     pairs = draw_pairs(rpr3, zone, 3, seed=1)
     steps = []
+
+    class Steps(StudyObserver):
+        def stage_started(self, pair, mode, stage):
+            steps.append(("started", pair, mode, str(stage)))
+
+        def stage_finished(self, pair, mode, stage, seconds):
+            steps.append(("finished", pair, mode, str(stage)))
+
+        def finished(self):
+            steps.append(("study finished",))
+
     with sigint_at(moment) as record, pytest.raises(KeyboardInterrupt):
         run_study(rpr3, zone, pairs, pairs_source="test", transcription=TranscriptionOptions(intervals=20),
-                  progress=lambda pair, mode, stage: steps.append((pair, mode, stage)))
+                  observers=[Steps()])
     assert time.perf_counter() - record["sent"] < 1.0
-    assert steps[-1][0] == pairs[0].name  # the first pair's step was interrupted, nothing ran on
-    assert steps[-1][2] != "done"
+    # The first pair's stage was interrupted (told as ended), nothing ran on, the study was told its end.
+    assert steps[-1] == ("study finished",)
+    assert steps[-2][0] == "finished" and steps[-2][1:] == steps[-3][1:] and steps[-3][0] == "started"
+    assert steps[-2][1] == pairs[0].name
 
 
 def test_the_run_command_exits_130_with_one_line(tmp_path, capsys, rpr3, zone):

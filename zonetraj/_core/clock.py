@@ -21,7 +21,11 @@ class StageClock:
         try:
             yield
         finally:
-            self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - started
+            self.add(name, time.perf_counter() - started)
+
+    def add(self, name: str, seconds: float) -> None:
+        """Add ``seconds`` (s, measured elsewhere) to stage ``name``."""
+        self.seconds[name] = self.seconds.get(name, 0.0) + seconds
 
     @property
     def total_s(self) -> float:

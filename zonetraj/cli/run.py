@@ -6,7 +6,8 @@ arm (default: the paper's rpr3).
    pair of --start/--goal;
 3. for each pair, every mode planned for minimum energy at the pair's duration, each plan timed
    (its own equal-duration law and a time-optimal one) and each law replayed in MuJoCo, with a
-   progress bar on stderr;
+   progress bar on stderr over every stage (pairs × modes × plan, laws, replays) naming the
+   stage in progress, the library's log lines on their own lines above it;
 4. DIR/pairs/, metrics.csv, pairs.csv, study.json, the report (report.md, report.html), with
    --render a GIF; the verdict on stdout; DIR/timings.json, the wall time by stage.
 
@@ -17,10 +18,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import output_folder, write_atomically
@@ -34,7 +37,11 @@ from zonetraj.planning import MODES, SolverOptions, TranscriptionOptions
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
 from zonetraj.study.pairs import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, default_pair_count,
                                   drawn_source, pair_names)
+from zonetraj.study.observer import StageTimes, StudyObserver, StudyStage, stage_label
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, analyze
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
 
@@ -103,6 +110,29 @@ def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tup
     return lambda zone: (draw_pairs(robot, zone, count, seed), drawn_source(seed))
 
 
+class BarObserver(StudyObserver):
+    """A tqdm bar over the study's stages: its label names the stage in progress ("p03 inside:
+    planning"), it ticks as each stage ends, and skips the stages a failure makes moot."""
+
+    def __init__(self, bar: tqdm) -> None:
+        self.bar = bar
+
+    def started(self, total: int) -> None:
+        self.bar.reset(total=total)
+
+    def stage_started(self, pair: str | None, mode: str | None, stage: StudyStage) -> None:
+        self.bar.set_description_str(f"{stage_label(pair, mode)}: {stage}")  # redraws now
+
+    def stage_finished(self, pair: str | None, mode: str | None, stage: StudyStage, seconds: float) -> None:
+        self.bar.update(1)
+
+    def skipped(self, pair: str | None, mode: str | None, count: int) -> None:
+        self.bar.update(count)
+
+    def finished(self) -> None:
+        self.bar.set_description_str("study")
+
+
 def handle(args: argparse.Namespace) -> int:
     # Everything the options name is checked before the analysis, so bad input writes nothing.
     robot = robot_of(args)
@@ -119,6 +149,7 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
            transcription: TranscriptionOptions, out: Path) -> int:
     """The study of ``args`` written into the folder ``out``; its exit status."""
     from tqdm import tqdm
+    from tqdm.contrib.logging import logging_redirect_tqdm
 
     # The study's stages (toppra, MuJoCo replay) and its figures' matplotlib load only now,
     # after every argument was checked.
@@ -140,16 +171,12 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
         pairs, source = choose_pairs(analysis.zone)
     timings = tuple(dict.fromkeys(("nlp", args.timing)))
     print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(timings)}")
-    with tqdm(total=len(pairs) * len(MODES), desc="study", unit="mode", file=sys.stderr, dynamic_ncols=True) as bar:
-        def progress(pair: str, mode: str | None, stage: str) -> None:
-            if stage == "done":
-                bar.update(1)
-            else:
-                bar.set_postfix_str(f"{pair} {mode or ''}: {stage}".replace("  ", " "), refresh=False)
-
+    # The library's notices (compiling, …) go through tqdm.write, each on its own line above the bar.
+    with (tqdm(desc="study", unit="stage", file=sys.stderr, dynamic_ncols=True) as bar,
+          logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, duration_s=args.duration, timings=timings,
-                          transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance,
-                          clock=clock, solver=SolverOptions(max_time_s=args.max_time))
+                          transcription=transcription, observers=(BarObserver(bar), StageTimes(clock)),
+                          ruckig_tolerance=args.ruckig_tolerance, solver=SolverOptions(max_time_s=args.max_time))
     write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")

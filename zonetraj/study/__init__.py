@@ -11,6 +11,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.study.comparison": ("DEFAULT_TIMINGS", "DURATION_FACTOR", "Comparison", "Failure", "LawResult",
                                   "ModeResult", "compare_modes", "free_plan", "metrics_row", "pair_duration",
                                   "run_mode"),
+    "zonetraj.study.observer": ("LoggingObserver", "StageTimes", "StudyObserver", "StudyStage"),
     "zonetraj.study.metrics": ("metrics_csv", "read_metrics", "rows_csv"),
     "zonetraj.study.pairs": ("Pair", "default_endpoints", "draw_pairs", "pairs_csv", "read_pairs"),
     "zonetraj.study.study": ("COLUMNS", "Study", "run_study"),

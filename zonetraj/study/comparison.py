@@ -16,13 +16,12 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
-from zonetraj._core.clock import StageClock
 from zonetraj.errors import SolverError, ZonetrajError
 from zonetraj.laws.from_plans import plan_law
 from zonetraj.laws.options import Timing
@@ -35,6 +34,7 @@ from zonetraj.planning.result import Plan
 from zonetraj.replay.inverse import inverse_replay
 from zonetraj.replay.results import InverseReplay, TrackReplay
 from zonetraj.replay.track import track_replay
+from zonetraj.study.observer import Observers, Stage, StudyObserver, StudyStage, mode_stages
 from zonetraj.zones.zone import Zone
 
 # The study's T is this multiple of the shortest T at which the straight line keeps the limits:
@@ -46,11 +46,6 @@ FREE_IS_INSIDE = ("the free solves ended in costlier local optima than the insid
                   "kept it")
 FREE_FROM_INSIDE = "the free solve warm-started from the inside plan was the cheapest: kept it"
 
-# "task": a batch task that stopped on an unexpected error (zonetraj.batch), not a pipeline step.
-Stage = Literal["duration", "planning", "timing", "replay", "task"]
-# Told (mode or None for the whole pair, what is starting: "planning", "nlp law", "replay toppra", …,
-# or "done" when a mode is finished).
-Progress = Callable[[str | None, str], None]
 
 
 @dataclass(frozen=True)
@@ -225,87 +220,114 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, dur
 
 
 @contextlib.contextmanager
-def _step(clock: StageClock, stage: Stage, *failing: ModeResult | LawResult) -> Iterator[None]:
-    """Time the block; a ZonetrajError in it becomes the ``failure`` of each of ``failing``."""
-    with clock.stage("planning" if stage == "duration" else stage):
+def _step(told: Observers, pair: str | None, mode: Mode | None, stage: StudyStage,
+          *failing: ModeResult | LawResult) -> Iterator[None]:
+    """The block as ``stage`` to the observers; a ZonetrajError in it becomes the ``failure`` of
+    each of ``failing``."""
+    with told.stage(pair, mode, stage):
         try:
             yield
         except ZonetrajError as exc:
             for result in failing:
-                result.failure = Failure.of(exc, stage)
+                result.failure = Failure.of(exc, stage.kind)
 
 
 def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, duration_s: float, *,
              timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
              transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
-             inside: Plan | None = None, replay: bool = True, progress: Progress | None = None,
-             ruckig_tolerance: float | None = None, clock: StageClock | None = None,
+             inside: Plan | None = None, replay: bool = True, observers: Sequence[StudyObserver] | None = None,
+             pair: str | None = None, ruckig_tolerance: float | None = None,
              solver: SolverOptions = SolverOptions()) -> ModeResult:
     """One mode of one pair: start → goal ((n,) each, rad or m) planned for minimum energy at
     ``duration_s`` (s), timed by every one of ``timings`` and, with ``replay``, each law replayed
     in MuJoCo. ``inside`` is the pair's inside plan, which the ``free`` mode starts from and
     keeps when cheaper (:func:`free_plan`); other modes ignore it. A failed step is the result's
-    or its law's ``failure``, never raised; ``progress``, ``clock``, ``solver`` and
-    ``ruckig_tolerance`` as in :func:`compare_modes` (no "done" is told)."""
-    say = progress or (lambda mode, stage: None)
-    clock = clock or StageClock()
+    or its law's ``failure``, never raised. The ``observers`` are told each stage of ``pair``
+    (its name, or None) and the stages a failed plan skips, not the study's start and end;
+    ``solver`` and ``ruckig_tolerance`` as in :func:`compare_modes`."""
+    return _run_mode(robot, zone, mode, start, goal, duration_s, timings=timings, transcription=transcription,
+                     limits=limits, inside=inside, replay=replay, told=Observers(observers), pair=pair,
+                     ruckig_tolerance=ruckig_tolerance, solver=solver)
+
+
+def _run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, duration_s: float, *,
+              timings: tuple[Timing, ...], transcription: TranscriptionOptions, limits: Limits | None,
+              inside: Plan | None, replay: bool, told: Observers, pair: str | None, ruckig_tolerance: float | None,
+              solver: SolverOptions) -> ModeResult:
     law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
     limits = limits or Limits.for_robot(robot)
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     result = ModeResult(mode)
-    say(mode, "planning")
-    with _step(clock, "planning", result):
+    with _step(told, pair, mode, StudyStage("planning"), result):
         if mode == "free":
             result.plan = free_plan(robot, zone, start, goal, duration_s, transcription=transcription, limits=limits,
                                     inside=inside, solver=solver)
         else:
             result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy", duration_s=duration_s,
                                limits=limits, transcription=transcription, solver=solver)
+    if result.plan is None:
+        told.skipped(pair, mode, mode_stages(timings, replay) - 1)
     for timing in timings if result.plan is not None else ():
         law = LawResult(timing)
         result.laws.append(law)
-        say(mode, f"{timing} law")
-        with _step(clock, "timing", law):
+        with _step(told, pair, mode, StudyStage("timing", timing), law):
             law.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
         if replay and law.law is not None:
-            say(mode, f"replay {timing}")
-            with _step(clock, "replay", law):
+            with _step(told, pair, mode, StudyStage("replay", timing), law):
                 law.inverse = inverse_replay(robot, law.law)
                 law.track = track_replay(robot, law.law, zone=zone)  # the zone: the track's time in it
+        elif replay:
+            told.skipped(pair, mode, 1)
     return result
 
 
 def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None = None,
                   timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
                   transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
-                  replay: bool = True, progress: Progress | None = None, ruckig_tolerance: float | None = None,
-                  clock: StageClock | None = None, solver: SolverOptions = SolverOptions()) -> Comparison:
+                  replay: bool = True, observers: Sequence[StudyObserver] | None = None,
+                  ruckig_tolerance: float | None = None, solver: SolverOptions = SolverOptions()) -> Comparison:
     """Plan start → goal (each (n,), rad or m) in every mode for minimum energy at one T (s;
     default DURATION_FACTOR × the straight line's shortest feasible T), time each plan by every
     one of ``timings`` (``ruckig_tolerance``: a Ruckig law's largest deviation from the path,
     rad or m) and, with ``replay``, replay each law in MuJoCo (inverse and computed-torque
     tracking at the model's timestep): :func:`run_mode` per mode, the free mode given the
-    inside plan. ``progress`` is told each step; ``clock`` gets the wall time of the stages
-    duration and planning (both "planning"), timing and replay; ``solver`` caps each IPOPT
-    solve's time (and passes IPOPT options). Nothing is written (:mod:`zonetraj.study.outputs`
-    writes).
+    inside plan. The ``observers`` (:mod:`zonetraj.study.observer`; default: one that logs to
+    ``zonetraj.study``) are told the start, each stage with its wall time, and the end;
+    ``solver`` caps each IPOPT solve's time (and passes IPOPT options). Nothing is written
+    (:mod:`zonetraj.study.outputs` writes).
     """
-    say = progress or (lambda mode, stage: None)
-    clock = clock or StageClock()
+    told = Observers(observers)
+    with told.study(comparison_stages(duration_s is None, timings, replay)):
+        return compare_pair(robot, zone, start, goal, duration_s=duration_s, timings=timings, transcription=transcription,
+                        limits=limits, replay=replay, told=told, pair=None, ruckig_tolerance=ruckig_tolerance,
+                        solver=solver)
+
+
+def comparison_stages(find_duration: bool, timings: Sequence[str], replay: bool) -> int:
+    """How many stages one pair's comparison runs: every mode's, and its duration's when
+    ``find_duration``."""
+    return int(find_duration) + len(MODES) * mode_stages(timings, replay)
+
+
+def compare_pair(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None,
+             timings: tuple[Timing, ...], transcription: TranscriptionOptions, limits: Limits | None, replay: bool,
+             told: Observers, pair: str | None, ruckig_tolerance: float | None, solver: SolverOptions) -> Comparison:
+    """:func:`compare_modes` as one pair (named ``pair``, or None) of a larger study: ``told`` is
+    told its stages, not the study's start and end."""
     limits = limits or Limits.for_robot(robot)
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     results = [ModeResult(mode) for mode in MODES]
     if duration_s is None:
-        say(None, "duration")
-        with _step(clock, "duration", *results):
+        with _step(told, pair, None, StudyStage("duration"), *results):
             duration_s = pair_duration(robot, start, goal, limits)
     for k, mode in enumerate(MODES):
         if results[k].failure is None:
             inside = next((r.plan for r in results if r.mode == "inside"), None)
-            results[k] = run_mode(robot, zone, mode, start, goal, duration_s, timings=timings,
-                                  transcription=transcription, limits=limits, inside=inside, replay=replay,
-                                  progress=progress, ruckig_tolerance=ruckig_tolerance, clock=clock, solver=solver)
-        say(mode, "done")
+            results[k] = _run_mode(robot, zone, mode, start, goal, duration_s, timings=timings,
+                                   transcription=transcription, limits=limits, inside=inside, replay=replay,
+                                   told=told, pair=pair, ruckig_tolerance=ruckig_tolerance, solver=solver)
+        else:
+            told.skipped(pair, mode, mode_stages(timings, replay))
     return Comparison(robot=robot, zone=zone, start=start, goal=goal,
                       duration_s=float("nan") if duration_s is None else float(duration_s),
                       timings=tuple(timings), limits=limits, results=results)

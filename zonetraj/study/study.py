@@ -9,19 +9,20 @@ the report are computed from these rows alone (:mod:`zonetraj.study.summary`).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from zonetraj._core.clock import StageClock
 from zonetraj.laws.options import Timing
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.options import SolverOptions, TranscriptionOptions
 from zonetraj.planning.planner import default_intervals
-from zonetraj.study.comparison import DEFAULT_TIMINGS, DURATION_FACTOR, Comparison, Failure, compare_modes
+from zonetraj.study.comparison import (DEFAULT_TIMINGS, DURATION_FACTOR, Comparison, Failure, compare_pair,
+                                       comparison_stages)
+from zonetraj.study.observer import Observers, StudyObserver
 from zonetraj.study.pairs import Pair
 from zonetraj.zones.zone import Zone
 
@@ -30,8 +31,6 @@ from zonetraj.zones.zone import Zone
 COLUMNS = ("pair", "mode", "timing", "law", "duration_s", "energy_J", "positive_work_J", "effort_integral",
            "peak_effort_fraction", "max_tracking_error", "saturation_fraction", "at_goal", "zone_time_fraction",
            "model_torque_error", "model_energy_J", "solver_status", "iterations", "notes", "failed_stage", "error")
-# Told (pair name, mode or None for the whole pair, what is starting; see comparison.Progress).
-StudyProgress = Callable[[str, str | None, str], None]
 
 
 def law_path(pair: str, mode: str, timing: str) -> str:
@@ -93,20 +92,22 @@ class Study:
 def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str, duration_s: float | None = None,
               timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
               transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
-              progress: StudyProgress | None = None, ruckig_tolerance: float | None = None,
-              clock: StageClock | None = None, solver: SolverOptions = SolverOptions()) -> Study:
+              observers: Sequence[StudyObserver] | None = None, ruckig_tolerance: float | None = None,
+              solver: SolverOptions = SolverOptions()) -> Study:
     """Compare every mode on every pair (:func:`compare_modes` with replays), each at its own T
-    (s; or ``duration_s`` for all). ``progress`` is told (pair, mode, stage) at each step;
-    ``clock`` sums the wall time of the stages planning, timing and replay; ``solver`` caps each
-    IPOPT solve's time. Writes nothing
+    (s; or ``duration_s`` for all). The ``observers`` (:mod:`zonetraj.study.observer`; default:
+    one that logs each stage at INFO to ``zonetraj.study``) are told the number of stages, each
+    stage of each pair and mode as it starts and ends (with its wall time) and the end;
+    ``solver`` caps each IPOPT solve's time. Writes nothing
     (:func:`zonetraj.study.outputs.write_study` does)."""
     limits = limits or Limits.for_robot(robot)
+    told = Observers(observers)
     comparisons = []
-    for pair in pairs:
-        told = None if progress is None else (lambda mode, stage, name=pair.name: progress(name, mode, stage))
-        comparisons.append(compare_modes(robot, zone, np.asarray(pair.start), np.asarray(pair.goal),
-                                         duration_s=duration_s, timings=timings, transcription=transcription,
-                                         limits=limits, progress=told, ruckig_tolerance=ruckig_tolerance,
-                                         clock=clock, solver=solver))
+    with told.study(len(pairs) * comparison_stages(duration_s is None, timings, replay=True)):
+        for pair in pairs:
+            comparisons.append(compare_pair(robot, zone, np.asarray(pair.start), np.asarray(pair.goal),
+                                        duration_s=duration_s, timings=timings, transcription=transcription,
+                                        limits=limits, replay=True, told=told, pair=pair.name,
+                                        ruckig_tolerance=ruckig_tolerance, solver=solver))
     return Study(robot=robot, zone=zone, pairs=list(pairs), comparisons=comparisons, timings=tuple(timings),
                  transcription=transcription, limits=limits, pairs_source=pairs_source, duration_s=duration_s)

@@ -176,3 +176,33 @@ def test_run_rejects_bad_input_in_one_line_before_any_work(tmp_path, argv, messa
     status, stdout, stderr = run_captured(["run", *argv, "--out", str(tmp_path / "x")])
     assert status == 2 and stderr.startswith("zonetraj: error: ") and message in stderr
     assert stderr.count("\n") == 1 and not (tmp_path / "x").exists()
+
+
+def test_the_bar_names_the_stage_in_progress_and_log_lines_stand_on_their_own(tmp_path, monkeypatch):
+    """One planar2r pair, nlp laws only; a library notice logged inside the inside mode's law
+    (as the compiler's are) is a line of its own above the bar, and the bar drawn after it names
+    that stage, still running."""
+    import logging
+
+    from zonetraj.study import comparison
+
+    notice = "zonetraj: compiled a test notice"
+    original = comparison.plan_law
+
+    def noisy(robot, plan, timing, **options):
+        if plan.mode == "inside":
+            logging.getLogger("zonetraj.test").info(notice.removeprefix("zonetraj: "))
+        return original(robot, plan, timing, **options)
+
+    monkeypatch.setattr(comparison, "plan_law", noisy)
+    status, _, stderr = run_captured(["run", "planar2r", "--pairs", "1", "--grid", "41", "--intervals", "12",
+                                      "--timing", "nlp",
+                                      "--out", str(tmp_path / "out")])
+    assert status == 0, stderr
+    before, _, after = stderr.partition(notice + "\n")
+    assert after, stderr
+    # tqdm.write cleared the bar's line ("\r", blanks, "\r") before the notice, and redrew the bar after it.
+    cleared = before.rsplit("\n", 1)[-1].split("\r")
+    assert cleared[-1] == "" and cleared[-2].strip() == ""
+    assert after.split("\r")[1].startswith("p01 inside: nlp law: ")
+    assert "p01 inside: planning: " in before and "p01: duration: " in before

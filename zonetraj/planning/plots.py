@@ -7,6 +7,7 @@ from matplotlib.figure import Figure
 import numpy as np
 
 from zonetraj.planning.result import Plan
+from zonetraj.zones.plots import ZONE_COLOUR, ZONE_EDGE
 from zonetraj.zones.zone import Zone
 
 MAP_RESOLUTION = 161
@@ -30,8 +31,8 @@ def shade_zone(ax: Axes, zone: Zone, bounds: np.ndarray, i: int, j: int, referen
     q = np.tile(reference_q, (grid_i.size, 1))
     q[:, i], q[:, j] = grid_i.ravel(), grid_j.ravel()
     inside = np.asarray(zone.contains(q), dtype=float).reshape(grid_i.shape)
-    ax.contourf(axes[0], axes[1], inside.T, levels=[0.5, 1.5], colors=["#b7dfb0"])
-    ax.contour(axes[0], axes[1], inside.T, levels=[0.5], colors=["#4a8a44"], linewidths=0.8)
+    ax.contourf(axes[0], axes[1], inside.T, levels=[0.5, 1.5], colors=[ZONE_COLOUR])
+    ax.contour(axes[0], axes[1], inside.T, levels=[0.5], colors=[ZONE_EDGE], linewidths=0.8)
 
 
 def plan_figure(plan: Plan, bounds: np.ndarray, zone: Zone | None = None) -> Figure:

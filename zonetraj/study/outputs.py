@@ -24,8 +24,8 @@ from zonetraj.study.comparison import Comparison, LawResult
 from zonetraj.study.document import Image, html_document, markdown
 from zonetraj.study.metrics import metrics_csv
 from zonetraj.study.pairs import pairs_csv
-from zonetraj.study.plots import distributions_figure, motion_figure, paths_figure, ratios_figure
-from zonetraj.study.render import render_laws
+from zonetraj.study.plots import MODE_COLOURS, distributions_figure, motion_figure, paths_figure, ratios_figure
+from zonetraj.study.render import Overlay, marked_lowest, render_laws
 from zonetraj.study.report import report_blocks
 from zonetraj.study.study import Study, law_path
 from zonetraj.study.summary import EQUAL_DURATION, REFERENCE, representative_pair, summarize, verdicts
@@ -129,7 +129,9 @@ def _figures(study: Study, rows: list[dict], fast_timing: str | None, representa
         comparison = study.comparisons[[p.name for p in study.pairs].index(representative)]
         images += [Image("figures/paths.png", png_bytes(paths_figure(comparison, f"pair {representative}: paths over "
                                                                                   "the zone (green)")),
-                         f"Pair {representative}: every mode's path on the zone map."),
+                         f"Pair {representative}: every mode's path on the zone map (left; the map's title says "
+                         "whether it is the whole zone or a slice of it) and its distance to the zone's boundary "
+                         "over time (right; below 0: in the zone, for any number of zone joints)."),
                    Image("figures/motion.png", png_bytes(motion_figure(comparison, EQUAL_DURATION)),
                          f"Pair {representative}: q(t) and the applied τ(t) of every mode's equal-duration law in "
                          "MuJoCo.")]
@@ -146,15 +148,20 @@ def _video(study: Study, representative: str | None, out_dir: Path,
     if representative is None:
         return None, "No video: no pair to show."
     comparison = study.comparisons[[p.name for p in study.pairs].index(representative)]
-    laws = [(mode, out_dir / law_path(representative, mode, EQUAL_DURATION)) for mode in VIDEO_MODES
-            if (r := comparison.result(mode).law(EQUAL_DURATION)) is not None and r.law is not None]
-    if not laws:
+    done = {mode: r for mode in VIDEO_MODES if (r := comparison.result(mode).law(EQUAL_DURATION)) is not None
+            and r.law is not None}
+    if not done:
         return None, f"No video: pair {representative} has no inside or outside law."
+    laws = [(mode, out_dir / law_path(representative, mode, EQUAL_DURATION)) for mode in done]
+    overlays = {mode: Overlay.of(r.track, study.zone, MODE_COLOURS[mode]) for mode, r in done.items()
+                if r.track is not None}
     say(f"rendering {', '.join(label for label, _ in laws)} of pair {representative}")
-    result = render_laws(study.robot, laws, out_dir / VIDEO)
+    result = render_laws(study.robot, laws, out_dir / VIDEO, marked_lowest(overlays) if overlays else None)
     if result.path is None:
         say(f"--render: no video: {result.reason}")
         return None, f"No video: {result.reason}."
     caption = (f"Pair {representative}: the arm following the {' and the '.join(label for label, _ in laws)} law "
-               f"side by side, at the pair's T (MuJoCo's renderer, MUJOCO_GL={result.backend}).")
+               f"side by side, at the pair's T (MuJoCo's renderer, MUJOCO_GL={result.backend}); each panel shows "
+               "the time, the energy spent so far (MuJoCo's applied τ·q̇; \"lowest\": the cheaper motion) and "
+               "whether the arm is in the zone.")
     return Image(VIDEO, result.path.read_bytes(), caption), None

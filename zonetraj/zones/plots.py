@@ -7,13 +7,23 @@ from __future__ import annotations
 
 import matplotlib
 from matplotlib.cm import ScalarMappable
-from matplotlib.colors import Normalize
+from matplotlib.colors import LinearSegmentedColormap, ListedColormap, Normalize
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 import numpy as np
 
 from zonetraj.zones.results import ZoneAnalysis
 
 _GRID = 121  # points per axis of the surfaces and maps
+# The zone's colour in every figure (zone.png, plan.png, the study's figures): a pale green fill
+# and a darker edge. The motions' colours (zonetraj.study.plots.MODE_COLOURS) avoid green.
+ZONE_COLOUR = "#b7dfb0"
+ZONE_EDGE = "#4a8a44"
+
+
+def zone_patch(label: str = "zone") -> Patch:
+    """The zone's legend entry."""
+    return Patch(facecolor=ZONE_COLOUR, edgecolor=ZONE_EDGE, label=label)
 
 
 def _label(analysis: ZoneAnalysis, joint: int) -> str:
@@ -146,18 +156,18 @@ def zone_figure(analysis: ZoneAnalysis, title: str = "") -> Figure:
     inside = zone.grid.mask
     fig = Figure(figsize=(7.2, 5.4))
     ax = fig.subplots()
-    ax.pcolormesh(a0, a1, inside.T, cmap="Greys", vmin=0, vmax=2.5, shading="auto")
-    colors = matplotlib.colormaps["tab10"](np.arange(len(zone.terms)) % 10)
-    for k, (term, color) in enumerate(zip(zone.terms, colors)):
+    ax.pcolormesh(a0, a1, inside.T, cmap=ListedColormap(["white", ZONE_COLOUR]), vmin=0, vmax=1, shading="auto")
+    colors = [c for k, c in enumerate(matplotlib.colormaps["tab10"].colors) if k != 2]  # no green: the zone's
+    for k, (term, color) in enumerate(zip(zone.terms, colors * len(zone.terms))):
         field = normalized[:, k].reshape(len(a0), len(a1))
         if field.min() <= zone.alpha <= field.max():
             ax.contour(a0, a1, field.T, levels=[zone.alpha], colors=[color], linewidths=1)
         ax.plot([], [], color=color, label=f"{term.name}: n = {zone.alpha:g}")
-    ax.fill_between([], [], color="0.6", label="zone")
     ax.set_xlabel(_label(analysis, j0))
     ax.set_ylabel(_label(analysis, j1))
     ax.set_title(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace")
-    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
+    ax.legend(handles=[*ax.get_legend_handles_labels()[0], zone_patch()], loc="center left",
+              bbox_to_anchor=(1.01, 0.5), fontsize=9)
     return fig
 
 
@@ -172,7 +182,7 @@ def _line_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
     q[:, joint] = axis
     fig = Figure(figsize=(7.2, 4.4))
     ax = fig.subplots()
-    ax.fill_between(axis, 0, 1, where=zone.contains(q), color="0.85", label="zone", step="mid")
+    ax.fill_between(axis, 0, 1, where=zone.contains(q), color=ZONE_COLOUR, label="zone", step="mid")
     for term, values in zip(zone.terms, zone.normalized(q).T):
         ax.plot(axis, values, lw=1.5, label=f"{term.name}")
     ax.axhline(zone.alpha, color="k", ls="--", lw=1, label=f"α = {zone.alpha:g}")
@@ -185,7 +195,13 @@ def _line_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
     return fig
 
 
+# White (none of the other joints' box inside) to the zone's edge colour (all of it).
+_ZONE_SHARE = LinearSegmentedColormap.from_list("zone share", ["white", ZONE_COLOUR, ZONE_EDGE])
+
+
 def _projected_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
+    """A zone over three joints or more: for each pair of its joints (the first six pairs), the
+    share of the other zone joints' box inside, per cell — a projection, not a slice."""
     zone = analysis.zone
     if zone.grid is not None:
         points, inside = zone.grid.points(), zone.grid.mask.ravel()
@@ -201,7 +217,7 @@ def _projected_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
     for ax, (a, b) in zip(axes.ravel(), pairs):
         total, ex, ey = np.histogram2d(points[:, a], points[:, b], bins=24)
         hits, _, _ = np.histogram2d(points[inside, a], points[inside, b], bins=[ex, ey])
-        image = ax.pcolormesh(ex, ey, (hits / np.maximum(total, 1)).T, cmap="Greens", vmin=0, vmax=1)
+        image = ax.pcolormesh(ex, ey, (hits / np.maximum(total, 1)).T, cmap=_ZONE_SHARE, vmin=0, vmax=1)
         ax.set_xlabel(_label(analysis, zone.joints[a]))
         ax.set_ylabel(_label(analysis, zone.joints[b]))
     fig.colorbar(image, ax=axes.ravel().tolist(), label="fraction of the other joints' box inside")

@@ -36,21 +36,13 @@ def comparison(rpr3, analysis):
                          transcription=TranscriptionOptions(intervals=12), observers=())
 
 
-class BallZone:
-    """A stand-in zone over all three of rpr3's joints (the real one depends on q2 and q3 only):
-    score = |q − centre| / radius, inside where score ≤ α = 1."""
-
-    alpha = 1.0
-    joints = [0, 1, 2]
-
-    def __init__(self, centre: np.ndarray, radius: np.ndarray) -> None:
-        self.centre, self.radius = centre, radius
-
-    def score(self, q):
-        return np.linalg.norm((np.asarray(q) - self.centre) / self.radius, axis=-1)
-
-    def contains(self, q):
-        return self.score(q) <= self.alpha
+@pytest.fixture(scope="module")
+def wide(rpr3):
+    """A zone over all three of rpr3's joints (the element zone depends on q2 and q3 only): the
+    global inertia ellipsoid's."""
+    analysis = analyze(rpr3, measures=["gie"], grid=21)
+    assert analysis.zone.joints == [0, 1, 2]
+    return analysis
 
 
 def margins_axes(figure):
@@ -71,9 +63,9 @@ def test_a_zone_over_the_maps_two_joints_is_called_exact(comparison):
     assert "exact" in title and "q2 and q3 alone" in title and "slice" not in title
 
 
-def test_the_map_of_a_zone_over_more_joints_names_its_slice(comparison, rpr3):
-    ball = BallZone(np.mean(rpr3.bounds, axis=1), np.ptp(rpr3.bounds, axis=1) / 3)
-    figure = paths_figure(dataclasses.replace(comparison, zone=ball), "pair")
+def test_the_map_of_a_zone_over_more_joints_names_its_slice(comparison, rpr3, wide):
+    # The element zone's plans drawn over the wider zone: the figure's text is what is tested.
+    figure = paths_figure(dataclasses.replace(comparison, zone=wide.zone), "pair")
     title = figure.axes[0].get_title()
     i, j = 0, 1  # the map's joints: the zone's first two
     assert figure.axes[0].get_xlabel().startswith(rpr3.joint_names[i])
@@ -85,10 +77,9 @@ def test_the_map_of_a_zone_over_more_joints_names_its_slice(comparison, rpr3):
     assert float(stated.group(1)) == pytest.approx(mean_q3, abs=0.005)
 
 
-@pytest.mark.parametrize("zone_kind", ["real", "ball"])
-def test_the_membership_over_time_has_one_line_per_mode_below_zero_exactly_inside(comparison, rpr3, zone_kind):
-    zone = comparison.zone if zone_kind == "real" else BallZone(np.mean(rpr3.bounds, axis=1),
-                                                                np.ptp(rpr3.bounds, axis=1) / 3)
+@pytest.mark.parametrize("zone_kind", ["elements", "three joints"])
+def test_the_membership_over_time_has_one_line_per_mode_below_zero_exactly_inside(comparison, wide, zone_kind):
+    zone = comparison.zone if zone_kind == "elements" else wide.zone
     ax = margins_axes(paths_figure(dataclasses.replace(comparison, zone=zone), "pair"))
     lines = {line.get_label(): line for line in ax.get_lines() if line.get_label() in MODES}
     assert sorted(lines) == sorted(MODES)
@@ -109,6 +100,12 @@ def test_naive_and_line_share_a_path_and_both_stay_visible(comparison):
         np.testing.assert_allclose(offset[:, 0] * span[1] - offset[:, 1] * span[0], 0.0, atol=1e-9)
     assert line.get_linewidth() > 2 * naive.get_linewidth() and naive.get_linestyle() == "--"  # … seen twice
     assert naive.get_zorder() > line.get_zorder()
+
+
+def test_zone_png_over_more_than_two_joints_says_it_is_a_projection(wide):
+    title = zone_figure(wide).texts[0].get_text()  # the suptitle
+    assert "over 3 joints, a projection onto 3 pairs of them (not a slice)" in title
+    assert "the share inside over the other 1 zone joint" in title
 
 
 def test_zone_png_and_the_study_map_fill_the_zone_in_one_colour(analysis, comparison):

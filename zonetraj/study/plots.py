@@ -55,7 +55,7 @@ def slice_caption(robot: Robot, zone_joints: list[int], i: int, j: int, referenc
     if not fixed:
         return f"the zone, exact: it depends on {robot.joint_names[i]} and {robot.joint_names[j]} alone"
     return ("the zone's slice at " + ", ".join(value_text(robot, k, reference_q[k]) for k in fixed)
-            + ": the paths leave it where those joints differ (the membership over time: right)")
+            + " (the paths' mean); the paths are projected onto it: their membership is on the right")
 
 
 def paths_figure(comparison: Comparison, title: str) -> Figure:

@@ -207,7 +207,8 @@ def _projected_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
         points, inside = zone.grid.points(), zone.grid.mask.ravel()
     else:
         points, inside = zone.samples.points, zone.samples.inside
-    pairs = [(a, b) for a in range(len(zone.joints)) for b in range(a + 1, len(zone.joints))][:6]
+    every = [(a, b) for a in range(len(zone.joints)) for b in range(a + 1, len(zone.joints))]
+    pairs = every[:6]
     columns = min(3, len(pairs))
     rows = -(-len(pairs) // columns)
     fig = Figure(figsize=(4.4 * columns, 3.6 * rows), layout="constrained")
@@ -215,13 +216,19 @@ def _projected_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
     for ax in axes.ravel()[len(pairs):]:
         ax.set_visible(False)
     for ax, (a, b) in zip(axes.ravel(), pairs):
-        total, ex, ey = np.histogram2d(points[:, a], points[:, b], bins=24)
+        # No more bins than grid values per axis: a bin between two grid values would count none.
+        bins = [min(24, np.unique(points[:, k]).size) for k in (a, b)]
+        total, ex, ey = np.histogram2d(points[:, a], points[:, b], bins=bins)
         hits, _, _ = np.histogram2d(points[inside, a], points[inside, b], bins=[ex, ey])
         image = ax.pcolormesh(ex, ey, (hits / np.maximum(total, 1)).T, cmap=_ZONE_SHARE, vmin=0, vmax=1)
         ax.set_xlabel(_label(analysis, zone.joints[a]))
         ax.set_ylabel(_label(analysis, zone.joints[b]))
-    fig.colorbar(image, ax=axes.ravel().tolist(), label="fraction of the other joints' box inside")
-    fig.suptitle(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace")
+    fig.colorbar(image, ax=axes.ravel().tolist(), label="share of the other zone joints' box inside")
+    others = len(zone.joints) - 2
+    shown = f"{len(pairs)} pairs" if len(pairs) == len(every) else f"the first {len(pairs)} of {len(every)} pairs"
+    fig.suptitle(title or f"zone ({zone.combine}, α = {zone.alpha:g}): {100 * zone.fraction:.1f}% of the workspace\n"
+                 f"over {len(zone.joints)} joints, a projection onto {shown} of them (not a slice): each cell "
+                 f"shaded by the share inside over the other {others} zone joint{'s' if others > 1 else ''}")
     return fig
 
 

@@ -15,6 +15,7 @@ warm compile cache.
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 
 from zonetraj import analyze, compare_modes, load_robot
@@ -32,8 +33,8 @@ def main() -> int:
     robot = load_robot("rpr3")
     zone = analyze(robot).zone
     start, goal = default_endpoints(robot, zone)
-    comparison = compare_modes(robot, zone, start, goal, timings=(), replay=False,
-                               progress=lambda mode, stage: print(f"{mode}: {stage}", file=sys.stderr))
+    logging.basicConfig(level=logging.INFO, format="%(message)s")  # compare_modes logs each stage
+    comparison = compare_modes(robot, zone, start, goal, timings=(), replay=False)
 
     print(f"{'mode':<9}{'waypoints':>10}{'kept':>6}{'distance':>10}{'smoothed s':>12}{'every point s':>15}"
           f"{'difference':>12}")

@@ -245,15 +245,7 @@ def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.n
     or its law's ``failure``, never raised. The ``observers`` are told each stage of ``pair``
     (its name, or None) and the stages a failed plan skips, not the study's start and end;
     ``solver`` and ``ruckig_tolerance`` as in :func:`compare_modes`."""
-    return _run_mode(robot, zone, mode, start, goal, duration_s, timings=timings, transcription=transcription,
-                     limits=limits, inside=inside, replay=replay, told=Observers(observers), pair=pair,
-                     ruckig_tolerance=ruckig_tolerance, solver=solver)
-
-
-def _run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, duration_s: float, *,
-              timings: tuple[Timing, ...], transcription: TranscriptionOptions, limits: Limits | None,
-              inside: Plan | None, replay: bool, told: Observers, pair: str | None, ruckig_tolerance: float | None,
-              solver: SolverOptions) -> ModeResult:
+    told = Observers(observers)
     law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
     limits = limits or Limits.for_robot(robot)
     start, goal = np.asarray(start, float), np.asarray(goal, float)
@@ -298,9 +290,9 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
     """
     told = Observers(observers)
     with told.study(comparison_stages(duration_s is None, timings, replay)):
-        return compare_pair(robot, zone, start, goal, duration_s=duration_s, timings=timings, transcription=transcription,
-                        limits=limits, replay=replay, told=told, pair=None, ruckig_tolerance=ruckig_tolerance,
-                        solver=solver)
+        return compare_pair(robot, zone, start, goal, duration_s=duration_s, timings=timings,
+                            transcription=transcription, limits=limits, replay=replay, observers=told.observers,
+                            pair=None, ruckig_tolerance=ruckig_tolerance, solver=solver)
 
 
 def comparison_stages(find_duration: bool, timings: Sequence[str], replay: bool) -> int:
@@ -310,10 +302,12 @@ def comparison_stages(find_duration: bool, timings: Sequence[str], replay: bool)
 
 
 def compare_pair(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None,
-             timings: tuple[Timing, ...], transcription: TranscriptionOptions, limits: Limits | None, replay: bool,
-             told: Observers, pair: str | None, ruckig_tolerance: float | None, solver: SolverOptions) -> Comparison:
-    """:func:`compare_modes` as one pair (named ``pair``, or None) of a larger study: ``told`` is
-    told its stages, not the study's start and end."""
+                 timings: tuple[Timing, ...], transcription: TranscriptionOptions, limits: Limits | None,
+                 replay: bool, observers: Sequence[StudyObserver], pair: str | None, ruckig_tolerance: float | None,
+                 solver: SolverOptions) -> Comparison:
+    """:func:`compare_modes` as one pair (named ``pair``, or None) of a larger study: the
+    ``observers`` are told its stages, not the study's start and end."""
+    told = Observers(observers)
     limits = limits or Limits.for_robot(robot)
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     results = [ModeResult(mode) for mode in MODES]
@@ -323,9 +317,10 @@ def compare_pair(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, 
     for k, mode in enumerate(MODES):
         if results[k].failure is None:
             inside = next((r.plan for r in results if r.mode == "inside"), None)
-            results[k] = _run_mode(robot, zone, mode, start, goal, duration_s, timings=timings,
-                                   transcription=transcription, limits=limits, inside=inside, replay=replay,
-                                   told=told, pair=pair, ruckig_tolerance=ruckig_tolerance, solver=solver)
+            results[k] = run_mode(robot, zone, mode, start, goal, duration_s, timings=timings,
+                                  transcription=transcription, limits=limits, inside=inside, replay=replay,
+                                  observers=told.observers, pair=pair, ruckig_tolerance=ruckig_tolerance,
+                                  solver=solver)
         else:
             told.skipped(pair, mode, mode_stages(timings, replay))
     return Comparison(robot=robot, zone=zone, start=start, goal=goal,

@@ -106,8 +106,8 @@ def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str,
     with told.study(len(pairs) * comparison_stages(duration_s is None, timings, replay=True)):
         for pair in pairs:
             comparisons.append(compare_pair(robot, zone, np.asarray(pair.start), np.asarray(pair.goal),
-                                        duration_s=duration_s, timings=timings, transcription=transcription,
-                                        limits=limits, replay=True, told=told, pair=pair.name,
-                                        ruckig_tolerance=ruckig_tolerance, solver=solver))
+                                            duration_s=duration_s, timings=timings, transcription=transcription,
+                                            limits=limits, replay=True, observers=told.observers, pair=pair.name,
+                                            ruckig_tolerance=ruckig_tolerance, solver=solver))
     return Study(robot=robot, zone=zone, pairs=list(pairs), comparisons=comparisons, timings=tuple(timings),
                  transcription=transcription, limits=limits, pairs_source=pairs_source, duration_s=duration_s)

@@ -70,11 +70,9 @@ def test_the_map_of_a_zone_over_more_joints_names_its_slice(comparison, rpr3, wi
     i, j = 0, 1  # the map's joints: the zone's first two
     assert figure.axes[0].get_xlabel().startswith(rpr3.joint_names[i])
     assert figure.axes[0].get_ylabel().startswith(rpr3.joint_names[j])
-    stated = re.search(r"slice at q3 = (-?\d+\.\d+) rad", title)
+    stated = re.search(r"slice through the start, q3 = (-?\d+\.\d+) rad", title)
     assert stated, title
-    # The slice is taken where the caption says: the other zone joint at the paths' mean.
-    mean_q3 = np.mean([r.plan.path[:, 2].mean() for r in comparison.results if r.plan is not None])
-    assert float(stated.group(1)) == pytest.approx(mean_q3, abs=0.005)
+    assert float(stated.group(1)) == pytest.approx(comparison.start[2], abs=0.005)  # rounded to 2 decimals
 
 
 @pytest.mark.parametrize("zone_kind", ["elements", "three joints"])

@@ -9,6 +9,7 @@ mode the same colour (:data:`MODE_COLOURS`), none the zone's green.
 
 from __future__ import annotations
 
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -48,19 +49,21 @@ def value_text(robot: Robot, joint: int, value: float) -> str:
     return f"{robot.joint_names[joint]} = {value:.2f} {'rad' if robot.joint_types[joint] == 'hinge' else 'm'}"
 
 
-def slice_caption(robot: Robot, zone_joints: list[int], i: int, j: int, reference_q: np.ndarray) -> str:
+def slice_caption(robot: Robot, zone_joints: list[int], i: int, j: int, start: np.ndarray) -> str:
     """What the zone map shows: the zone exactly when it is over joints i and j alone, else its
-    slice through ``reference_q`` (n,) with the other zone joints' values named."""
+    slice through ``start`` (n,), the other zone joints' values named."""
     fixed = [k for k in zone_joints if k not in (i, j)]
     if not fixed:
         return f"the zone, exact: it depends on {robot.joint_names[i]} and {robot.joint_names[j]} alone"
-    return ("the zone's slice at " + ", ".join(value_text(robot, k, reference_q[k]) for k in fixed)
-            + " (the paths' mean); the paths are projected onto it: their membership is on the right")
+    return textwrap.fill("the zone's slice through the start, " + ", ".join(value_text(robot, k, start[k])
+                                                                          for k in fixed)
+                         + "; the paths are projected onto it: their membership is on the right", 90)
 
 
 def paths_figure(comparison: Comparison, title: str) -> Figure:
     """Two panels: every planned mode's path on the zone map (the zone's first two joints; the
-    other zone joints at the paths' mean, named in the map's title), start and goal marked; and
+    other zone joints at the start's values — the start is in the zone, so the slice shows the
+    zone round it — named in the map's title), start and goal marked; and
     each mode's distance to the zone's boundary over time (:func:`draw_margins`), which holds for
     a zone over any number of joints."""
     robot, zone = comparison.robot, comparison.zone
@@ -69,15 +72,14 @@ def paths_figure(comparison: Comparison, title: str) -> Figure:
     ax, margins = figure.subplots(1, 2)
     bounds = robot.bounds
     i, j = map_joints(zone, np.vstack([comparison.start, comparison.goal]))
-    reference_q = np.mean([r.plan.path.mean(axis=0) for r in done], axis=0) if done else comparison.start
     if done:
-        shade_zone(ax, zone, bounds, i, j, reference_q)
+        shade_zone(ax, zone, bounds, i, j, comparison.start)
     for result in done:
         ax.plot(result.plan.path[:, i], result.plan.path[:, j], label=result.mode, **_style(result.mode))
     ax.plot(*comparison.start[[i, j]], "o", color="k", label="start", zorder=4)
     ax.plot(*comparison.goal[[i, j]], "s", color="k", label="goal", zorder=4)
     ax.set(xlim=bounds[i], ylim=bounds[j], xlabel=axis_label(robot, i), ylabel=axis_label(robot, j),
-           title=f"{title}\n{slice_caption(robot, zone.joints, i, j, reference_q)}")
+           title=f"{title}\n{slice_caption(robot, zone.joints, i, j, comparison.start)}")
     ax.title.set_fontsize(9)
     ax.legend(handles=[*ax.get_legend_handles_labels()[0], zone_patch()], fontsize=8, loc="best")
     draw_margins(margins, comparison)
@@ -100,7 +102,7 @@ def draw_margins(ax: Axes, comparison: Comparison) -> None:
     pad = 0.05 * max(high - low, zone.alpha)
     ax.set(xlim=(0.0, 1.0), ylim=(low - pad, high + pad), xlabel="t / T",
            ylabel="score(q(t)) − α (normalized modulus; ≤ 0: in the zone)",
-           title="each motion's distance to the zone's boundary over time (shaded: in the zone)")
+           title="each motion's distance to the zone's boundary over time\n(shaded: in the zone)")
     ax.title.set_fontsize(9)
     ax.grid(alpha=0.3)
     ax.legend(handles=[*ax.get_legend_handles_labels()[0], zone_patch("in the zone")], fontsize=8, loc="best")

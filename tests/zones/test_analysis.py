@@ -13,7 +13,7 @@ from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj._core.files import save_png
 from zonetraj.errors import InputError, ModelError
 from zonetraj.model import load_robot
-from zonetraj.zones import (COMBINATIONS, ElementReport, Zone, ZoneAnalysis, ZoneTerm, analyze, build_zone,
+from zonetraj.zones import (COMBINATIONS, ElementReport, Zone, ZoneAnalysis, ZoneOptions, ZoneTerm, analyze, build_zone,
                             element_extrema, element_unit, list_elements, load_zone, load_zone_analysis)
 from zonetraj.zones._derivatives import ElementDerivatives
 import zonetraj.zones.analysis as analysis_module
@@ -207,6 +207,19 @@ def test_score_weights(rpr3):
 def test_bad_arguments_are_clear_errors(rpr3, kwargs, message):
     with pytest.raises(InputError, match=message):
         analyze(rpr3, **kwargs)
+
+
+def test_options_are_checked_on_construction_and_the_shortcut_is_the_same_analysis(rpr3, rpr3_analyses):
+    with pytest.raises(InputError, match="at least 3"):
+        ZoneOptions(grid=2)
+    options = ZoneOptions(combine="score", alpha=0.3, grid=GRID)
+    assert options.measures == () and not options.automatic and ZoneOptions().automatic
+    expected = rpr3_analyses["score"].to_dict()
+    assert analyze(rpr3, options).to_dict() == expected
+    # keywords replace the options' fields (and are checked again)
+    assert analyze(rpr3, ZoneOptions(combine="score", alpha=0.9, grid=21), alpha=0.3, grid=GRID).to_dict() == expected
+    with pytest.raises(InputError, match="not both"):
+        analyze(rpr3, ZoneOptions(alpha=0.2), share=0.3)
 
 
 def test_empty_zone_suggests_a_larger_alpha(rpr3):

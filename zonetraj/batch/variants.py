@@ -27,7 +27,7 @@ from zonetraj.model.kinematics import solve_ik
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot, load_robot, resolve_model_path
 from zonetraj.study.pairs import Pair, draw_pairs, pair_names, pairs_csv, read_pairs
-from zonetraj.zones.analysis import analyze
+from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.results import load_zone
 
 FORMAT = "zonetraj.batch.variant/1"
@@ -173,8 +173,8 @@ def prepare_variant(study: StudySpec, variant: Variant, out: str | Path) -> Prep
     marker, zone_path, pairs_path = _paths(out, variant)
     model = variant_model(study, variant, out)
     robot = load_robot(model)
-    analysis = analyze(robot, alpha=variant.value("alpha"), combine=variant.value("combine"),
-                       grid=variant.value("grid"))
+    analysis = analyze(robot, ZoneOptions(alpha=variant.value("alpha"), combine=variant.value("combine"),
+                                          grid=variant.value("grid")))
     pairs = _pairs(study, robot, analysis.zone)
     analysis.to_json(zone_path)
     write_atomically(pairs_path, pairs_csv(pairs))

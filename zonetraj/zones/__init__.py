@@ -3,7 +3,7 @@ workspace, the zone they mark, its file (zone.json) and placing configurations i
 Figures: :mod:`zonetraj.zones.plots` (imports matplotlib)."""
 
 from zonetraj.zones.analysis import (AUTO_SHARE, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, SELECTIVE_SHARE,
-                                     Selection, analyze, build_zone, zone_on)
+                                     Selection, ZoneOptions, analyze, build_zone, zone_on)
 from zonetraj.zones.elements import Element, element_name, element_unit, find_element, list_elements
 from zonetraj.zones.extrema import ElementExtrema, StationaryPoint, element_extrema, moduli
 from zonetraj.zones.measures import MEASURES, ZONE_MEASURES, InertiaMeasures, MeasureExtremes, inertia_measures
@@ -14,6 +14,6 @@ from zonetraj.zones.zone import COMBINATIONS, Combination, Zone, ZoneGrid, ZoneL
 __all__ = ["AUTO_SHARE", "COMBINATIONS", "MEASURES", "SELECTIONS", "SELECTIVE_SHARE", "ZONE_MEASURES", "InertiaMeasures",
            "MeasureExtremes", "Selection", "inertia_measures", "zone_on", "Combination", "DEFAULT_ALPHA", "DEFAULT_COMBINE", "DEFAULT_GRID", "Element",
            "ElementExtrema", "ElementReport", "StationaryPoint", "Zone", "ZoneAnalysis", "ZoneGrid", "ZoneLike",
-           "ZoneSamples", "ZoneTerm", "analyze", "build_zone", "element_extrema", "element_name", "element_unit",
+           "ZoneOptions", "ZoneSamples", "ZoneTerm", "analyze", "build_zone", "element_extrema", "element_name", "element_unit",
            "find_element", "list_elements", "load_zone", "load_zone_analysis", "moduli", "pairs_in_zone",
            "prefer_in_zone", "project_into_zone"]

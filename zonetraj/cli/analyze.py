@@ -8,11 +8,12 @@ import argparse
 import sys
 from pathlib import Path
 
-from zonetraj._core.files import output_folder, save_png
+from zonetraj._core.files import output_folder
 from zonetraj.cli.args import add_model, finite_float, robot_of
 from zonetraj.errors import InputError
 from zonetraj.zones import (AUTO_SHARE, COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS,
-                            ZONE_MEASURES, ZoneAnalysis, analyze)
+                            ZONE_MEASURES, ZoneOptions, analyze)
+from zonetraj.zones.outputs import FIGURES, ZONE_FILE, write_analysis
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -55,25 +56,16 @@ def parse_weights(text: str) -> dict[str, float]:
     return weights
 
 
-def write_figures(analysis: ZoneAnalysis, directory: Path) -> list[Path]:
-    """The analysis's figures (:func:`zonetraj.zones.plots.analysis_figures`) as PNGs in ``directory``."""
-    from zonetraj.zones.plots import analysis_figures  # matplotlib only when drawing
-
-    return [save_png(figure, directory / name) for name, figure in analysis_figures(analysis).items()]
-
-
 def handle(args: argparse.Namespace) -> int:
     robot = robot_of(args)
     weights = parse_weights(args.weights) if args.weights else None
     progress = lambda message: print(f"analyze: {message}", file=sys.stderr, flush=True)
-    with output_folder(args.out, "--out", "zone.json") as out:
-        analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, weights=weights,
-                           elements=args.elements, share=args.share, measures=args.measure or (),
-                           report_measures=True, tool=args.tool, progress=progress)
-        analysis.to_json(out / "zone.json")
-        if not args.no_figures:
-            progress("figures")
-            write_figures(analysis, out / "figures")
+    with output_folder(args.out, "--out", ZONE_FILE) as out:
+        options = ZoneOptions(alpha=args.alpha, share=args.share, combine=args.combine, elements=args.elements,
+                              measures=args.measure or (), weights=weights, grid=args.grid, report_measures=True,
+                              tool=args.tool)
+        analysis = analyze(robot, options, progress=progress)
+        write_analysis(analysis, out, figures=not args.no_figures, progress=progress)
     print(analysis.summary())
-    print(f"wrote {args.out / 'zone.json'}" + ("" if args.no_figures else f" and {args.out / 'figures'}/"))
+    print(f"wrote {args.out / ZONE_FILE}" + ("" if args.no_figures else f" and {args.out / FIGURES}/"))
     return 0

@@ -27,7 +27,6 @@ from typing import TYPE_CHECKING
 
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import output_folder, write_atomically
-from zonetraj.cli.analyze import write_figures
 from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
                                finite_float, integer_from, parse_configuration, robot_of, transcription_of)
 from zonetraj.errors import InputError
@@ -38,7 +37,8 @@ from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
 from zonetraj.study.pairs import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, default_pair_count,
                                   drawn_source, pair_names)
 from zonetraj.study.observer import StageTimes, StudyObserver, StudyStage, stage_label
-from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, analyze
+from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, ZoneOptions, analyze
+from zonetraj.zones.outputs import write_analysis
 
 if TYPE_CHECKING:
     from tqdm import tqdm
@@ -162,11 +162,9 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
     started = time.perf_counter()
     clock = StageClock()
     with clock.stage("analysis"):
-        analysis = analyze(robot, alpha=args.alpha, combine=args.combine, grid=args.grid, elements=args.elements,
-                           share=args.share, progress=say)
-        analysis.to_json(out / "zone.json")
-        say("zone figures")
-        write_figures(analysis, out / "figures")
+        analysis = analyze(robot, ZoneOptions(alpha=args.alpha, share=args.share, combine=args.combine,
+                                              elements=args.elements, grid=args.grid), progress=say)
+        write_analysis(analysis, out, progress=say)
         print(analysis.summary())
         pairs, source = choose_pairs(analysis.zone)
     timings = tuple(dict.fromkeys(("nlp", args.timing)))

@@ -9,7 +9,7 @@ from scipy.optimize import minimize
 
 from zonetraj._core.compiled import NumericFunction
 from zonetraj.model import RPR3Parameters
-from zonetraj.model.arms import POINT_MASS_INERTIA
+from zonetraj.model.rpr3_generator import POINT_MASS_INERTIA
 from zonetraj.zones import element_extrema, list_elements, moduli
 from zonetraj.zones.extrema import _SAME_POINT, _distinct
 from zonetraj.zones._derivatives import ElementDerivatives

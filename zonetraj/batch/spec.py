@@ -18,7 +18,7 @@ from typing import Any, Literal
 from zonetraj._core import checks
 from zonetraj.errors import InputError
 from zonetraj.laws.options import TIMINGS, Timing
-from zonetraj.model.arms import RPR3Parameters
+from zonetraj.model.rpr3_generator import RPR3Parameters
 from zonetraj.planning.options import MODES, REPRESENTATIONS, Mode, Representation
 from zonetraj.study.comparison import DEFAULT_TIMINGS, DURATION_FACTOR
 from zonetraj.study.pairs import MIN_PAIR_DISTANCE

@@ -28,7 +28,8 @@ from zonetraj.batch.variants import PreparedVariant
 from zonetraj.errors import ZonetrajError
 from zonetraj.laws.options import Timing
 from zonetraj.model.limits import Limits
-from zonetraj.model.robot import Robot, load_robot
+from zonetraj.model.loading import load_robot
+from zonetraj.model.robot import Robot
 from zonetraj.planning.options import Mode, SolverOptions, TranscriptionOptions
 from zonetraj.study.comparison import Failure, ModeResult, metrics_row, pair_duration, run_mode
 from zonetraj.study.study import COLUMNS

@@ -22,10 +22,11 @@ import numpy as np
 from zonetraj._core.files import write_atomically
 from zonetraj.batch.spec import StudySpec, Variant
 from zonetraj.errors import InputError, ZonetrajError
-from zonetraj.model.arms import RPR3Parameters, rpr3_mjcf
 from zonetraj.model.kinematics import solve_ik
 from zonetraj.model.limits import Limits
-from zonetraj.model.robot import Robot, load_robot, resolve_model_path
+from zonetraj.model.loading import load_robot, resolve_model_path
+from zonetraj.model.robot import Robot
+from zonetraj.model.rpr3_generator import RPR3Parameters, rpr3_mjcf
 from zonetraj.study.pairs import Pair, draw_pairs, pair_names, pairs_csv, read_pairs
 from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.results import load_zone

@@ -119,13 +119,29 @@ class Dynamics:
     ``damping``, ``stiffness``, ``springref``, ``frictionloss`` (:class:`Joint`).
     """
 
+    robot: Robot
+    n: int
+    q: ca.SX
+    pairs: list[tuple[int, int]]
+    armature: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    springref: np.ndarray
+    frictionloss: np.ndarray
+    transforms: list[ca.SX]
+    M_expr: ca.SX
+    S_expr: ca.SX
+    K_expr: ca.SX
+    G_expr: ca.SX
+
     def __init__(self, robot: Robot) -> None:
         self.robot = robot
         self.n = n = robot.n
         self.q = ca.SX.sym("q", n)
         self.pairs = pair_index(n)
-        for name in ("armature", "damping", "stiffness", "springref", "frictionloss"):
-            setattr(self, name, np.array([getattr(j, name) for j in robot.joints], dtype=float))
+        passive = lambda name: np.array([getattr(j, name) for j in robot.joints], dtype=float)
+        self.armature, self.damping, self.stiffness = passive("armature"), passive("damping"), passive("stiffness")
+        self.springref, self.frictionloss = passive("springref"), passive("frictionloss")
         self._has_friction = bool(self.frictionloss.any())  # read on every call of inverse
         self.transforms = self._link_transforms()
         self._masses = [(k, link) for k, link in enumerate(robot.links) if link.mass > 0]
@@ -236,14 +252,6 @@ class Dynamics:
         slide = np.array([joint.type == "slide" for joint in self.robot.joints])
         width = np.where(slide, 2 * (length or 1.0), 2 * np.pi)
         return np.array([joint.ref for joint in self.robot.joints]), width
-
-    def inverse_expr(self, q: ca.SX | ca.MX, qd: ca.SX | ca.MX, qdd: ca.SX | ca.MX) -> ca.SX | ca.MX:
-        """τ (n, 1) as an expression of the given symbols (SX or MX), for use inside an NLP."""
-        return self.inverse_function(q, qd, qdd)
-
-    def forward_expr(self, q: ca.SX | ca.MX, qd: ca.SX | ca.MX, tau: ca.SX | ca.MX) -> ca.SX | ca.MX:
-        """q̈ (n, 1) = M⁻¹ (τ − bias) as an expression of the given symbols (SX or MX)."""
-        return self.forward_function(q, qd, tau)
 
     @functools.cached_property
     def digest(self) -> str:

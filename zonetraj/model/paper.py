@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from zonetraj.model.arms import RPR3Parameters
+from zonetraj.model.rpr3_generator import RPR3Parameters
 from zonetraj.model.robot import Robot
 
 Closed = Callable[[np.ndarray, np.ndarray, RPR3Parameters], np.ndarray]

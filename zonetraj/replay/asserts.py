@@ -5,7 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from zonetraj.laws.law import MotionLaw
-from zonetraj.model.robot import Robot, load_robot
+from zonetraj.model.loading import load_robot
+from zonetraj.model.robot import Robot
 from zonetraj.replay.inverse import inverse_replay
 from zonetraj.replay.results import DEFAULT_TORQUE_RTOL
 from zonetraj.replay.track import TrackingGains, track_replay

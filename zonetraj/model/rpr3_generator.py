@@ -1,4 +1,4 @@
-"""Generators of built-in arm models as MJCF text.
+"""The generator of the built-in rpr3 arm (the paper's RPR arm) as MJCF text, from its parameters.
 
 ``models/rpr3.xml`` is ``rpr3_mjcf()`` with the defaults (a test keeps the two equal); cell
 designers vary the parameters, above all the third link's length ``l3`` and the payload ``m3``.

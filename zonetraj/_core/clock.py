@@ -26,8 +26,3 @@ class StageClock:
     def add(self, name: str, seconds: float) -> None:
         """Add ``seconds`` (s, measured elsewhere) to stage ``name``."""
         self.seconds[name] = self.seconds.get(name, 0.0) + seconds
-
-    @property
-    def total_s(self) -> float:
-        """The sum over the stages, s."""
-        return sum(self.seconds.values())

@@ -56,11 +56,6 @@ class TaskStore:
         record = {"task": task_id, "host": host, "pid": pid, "started_ns": now}
         return write_atomically(self.attempts / f"{task_id}.{host}-{pid}-{now}.json", json.dumps(record) + "\n")
 
-    def attempts_of(self, task_id: str) -> list[dict[str, Any]]:
-        """The attempt records of ``task_id``, oldest first."""
-        records = [json.loads(p.read_text(encoding="utf-8")) for p in self.attempts.glob(f"{task_id}.*.json")]
-        return sorted(records, key=lambda r: r["started_ns"])
-
     def write_plan(self, task_id: str, plan: Plan) -> Path:
         return write_bytes_atomically(self.tasks / f"{task_id}.plan.pkl", pickle.dumps(plan))
 

@@ -28,7 +28,7 @@ from scipy.stats import spearmanr
 
 from zonetraj import load_robot
 from zonetraj.model.energy import mechanical_energy_J
-from zonetraj.zones import AUTO_SHARE, analyze, build_zone, list_elements
+from zonetraj.zones import AUTO_SHARE, ZoneOptions, analyze, build_zone, list_elements
 
 ARMS = ("rpr3", "ur5", "ur10", "kinova", "panda", "xarm7")
 MOTIONS, LENGTH, DURATION_S, SAMPLES, SEED = 200, 0.2, 2.0, 101, 0
@@ -68,7 +68,7 @@ def main() -> None:
     for arm in arms:
         robot = load_robot(arm)
         started = time.perf_counter()
-        analysis = analyze(robot, elements="all")  # the extrema; every candidate reuses them
+        analysis = analyze(robot, ZoneOptions(elements="all"))  # the extrema; every candidate reuses them
         analysed = time.perf_counter() - started
         varying = [e for e in list_elements(robot.dynamics) if not e.constant]
         reports = {r.name: r for r in analysis.elements}

@@ -27,8 +27,8 @@ import os, sys, time
 os.sched_setaffinity(0, {{0}})
 start = time.perf_counter()
 from zonetraj.model import load_robot
-from zonetraj.zones import analyze
-analysis = analyze(load_robot({model!r}), grid={grid})
+from zonetraj.zones import ZoneOptions, analyze
+analysis = analyze(load_robot({model!r}), ZoneOptions(grid={grid}))
 print(time.perf_counter() - start, analysis.zone.fraction)
 """
 
@@ -45,10 +45,10 @@ def timed_analyze(model: str, grid: int, cache: str) -> tuple[float, float]:
 def grid_evaluation(grid: int, repeats: int) -> None:
     from zonetraj.model import RPR3Parameters, load_robot
     from zonetraj.model.paper import PRINTED_ELEMENTS
-    from zonetraj.zones import analyze
+    from zonetraj.zones import ZoneOptions, analyze
 
     robot = load_robot("rpr3")
-    zone = analyze(robot, grid=grid).zone
+    zone = analyze(robot, ZoneOptions(grid=grid)).zone
     q = np.tile(robot.bounds.mean(axis=1), (zone.grid.mask.size, 1))
     q[:, zone.joints] = zone.grid.points()
     forms = {e.name: e.corrected or e.printed for e in PRINTED_ELEMENTS}

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj import analyze, load_robot, save_png
-from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_GRID
+from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_GRID, ZoneOptions
 from zonetraj.zones.plots import extremal_lines_figure, projection_figure, surface_figure, zone_figure
 
 SURFACES = ["m11", "m23", "s21", "s23", "s31", "k11"]  # Figs. 2–7: one element each
@@ -38,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # 2. The analysis: each nonzero element's extrema and the extrema of its modulus over the
     #    joint box, and the zone (by default the union of the elements' near-minimum regions).
-    analysis = analyze(robot, alpha=args.alpha, grid=args.grid)
+    analysis = analyze(robot, ZoneOptions(alpha=args.alpha, grid=args.grid))
     print(analysis.summary())
 
     # 3. The other combinations may leave no point at this α, and analyze refuses an empty zone:
@@ -46,7 +46,7 @@ def main(argv: list[str] | None = None) -> int:
     #    zone does not depend on mid-range) and count those with score ≤ α.
     print(f"\nzone fractions at alpha = {args.alpha:g} (grid {args.grid}×{args.grid} over q2, q3):")
     for combine in COMBINATIONS:
-        zone = analyze(robot, alpha=1.0, combine=combine, grid=args.grid).zone
+        zone = analyze(robot, ZoneOptions(alpha=1.0, combine=combine, grid=args.grid)).zone
         q = np.tile(robot.bounds.mean(axis=1), (zone.grid.mask.size, 1))
         q[:, zone.joints] = zone.grid.points()
         score = zone.score(q)

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from zonetraj._core.compiled import NumericFunction, cache_dir, cached_libraries, cached_library
+from zonetraj.errors import InputError
 
 SOURCE = "double zt_twice(double x) { return 2 * x; }\n"
 
@@ -92,7 +93,7 @@ def test_outputs_keep_their_shapes_on_every_path_and_are_fresh_arrays(monkeypatc
     kept = first.copy()
     compiled(xs[1], ys[1])  # the next call must not write into the arrays already returned
     assert np.array_equal(first, kept)
-    with pytest.raises(ValueError, match="expected shape"):
+    with pytest.raises(InputError, match="does not fit"):
         compiled(xs[0][:2], ys[0])
 
 

@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from zonetraj._core.compiled import NumericFunction
+from zonetraj.errors import InputError
 from zonetraj.model import load_robot
 
 from tests.reference import mujoco_reference, random_states
@@ -144,9 +145,9 @@ def test_vm_fallback_agrees_with_compiled_code(rpr3, monkeypatch):
 
 
 def test_numeric_function_rejects_wrong_shapes(rpr3):
-    with pytest.raises(ValueError, match=r"expected shape \(3,\) or \(N, 3\)"):
+    with pytest.raises(InputError, match=r"shape \(2,\) does not fit: give \(3,\) for one point or \(N, 3\)"):
         rpr3.dynamics.inverse(np.zeros(2), np.zeros(3), np.zeros(3))
-    with pytest.raises(ValueError, match="batch sizes differ"):
+    with pytest.raises(InputError, match=r"batch sizes differ \(\[4, 5\]\)"):
         rpr3.dynamics.inverse(np.zeros((4, 3)), np.zeros((5, 3)), np.zeros(3))
 
 

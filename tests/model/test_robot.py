@@ -40,6 +40,8 @@ def test_every_model_file_is_a_builtin_arm_by_name():
     for name in shipped:
         robot = load_robot(name)
         assert robot.path == builtin_model_path(name) and robot.n >= 2
+    with pytest.raises(ModelError, match="no built-in arm 'rpr4': use one of " + ", ".join(shipped)):
+        builtin_model_path("rpr4")
 
 
 def test_generated_rpr3_follows_its_parameters(tmp_path):

@@ -141,7 +141,7 @@ def test_membership_of_points_and_paths(rpr3, rpr3_analyses):
     path = np.column_stack([np.linspace(0, 2, 50), np.linspace(-0.5, 0.5, 50), np.zeros(50)])
     assert zone.contains_path(path)
     assert not zone.contains_path(np.vstack([path, outside_point]))
-    with pytest.raises(ValueError, match=r"\(3,\)"):
+    with pytest.raises(InputError, match=r"shape \(2,\) does not fit: give \(3,\)"):
         zone.contains(np.zeros(2))
 
 
@@ -220,6 +220,9 @@ def test_options_are_checked_on_construction_and_the_shortcut_is_the_same_analys
     assert analyze(rpr3, ZoneOptions(combine="score", alpha=0.9, grid=21), alpha=0.3, grid=GRID).to_dict() == expected
     with pytest.raises(InputError, match="not both"):
         analyze(rpr3, ZoneOptions(alpha=0.2), share=0.3)
+    function = ca.Function("f", [rpr3.dynamics.q], [rpr3.dynamics.q[2]])
+    with pytest.raises(InputError, match="one of them, not alpha=None and share=None"):
+        analysis_module.zone_on(rpr3, function, [], None, "union", GRID)
 
 
 def test_empty_zone_suggests_a_larger_alpha(rpr3):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from tests.reference import TraceDerivatives
+from zonetraj.errors import InputError
 from zonetraj.model import RPR3Parameters
 from zonetraj.model.paper import PRINTED_ELEMENTS
 from zonetraj.zones import element_unit, find_element, list_elements
@@ -35,7 +36,7 @@ def test_rpr3_lists_the_papers_nonzero_elements_without_q1(rpr3):
     assert {e.name for e in elements if e.constant} == {"m22", "m33"}
     assert find_element(elements, "m23").depends_on == (2,)
     assert find_element(elements, "s21").depends_on == (1, 2)
-    with pytest.raises(KeyError, match="m11"):
+    with pytest.raises(InputError, match="no element 'm32': use one of .*m11"):
         find_element(elements, "m32")
 
 

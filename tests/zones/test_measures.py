@@ -110,6 +110,8 @@ def test_a_zone_on_a_measure_is_where_it_is_near_its_favourable_end(planar2r):
     expected = (report.max - w) / (report.max - report.min) <= 0.2
     np.testing.assert_array_equal(zone.contains(q), expected)
     assert 0 < zone.fraction < 1
+    with pytest.raises(InputError, match="no measure 'size': use one of " + ", ".join(MEASURES)):
+        analysis.measures.measure("size")
 
 
 def test_a_share_sets_the_level_that_leaves_that_share_inside(planar2r):

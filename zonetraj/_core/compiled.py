@@ -29,6 +29,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from zonetraj.errors import InputError
+
 _BATCH_TEMPLATE = """
 int {entry}(long long n_points, const casadi_real** inputs, const long long* in_sizes,
              casadi_real** outputs, const long long* out_sizes) {{
@@ -280,13 +282,15 @@ class NumericFunction:
                   for x in inputs]
         for a, size in zip(arrays, self.in_sizes):
             if a.ndim not in (1, 2) or a.shape[-1] != size:
-                raise ValueError(f"{self.function.name()}: expected shape ({size},) or (N, {size}), got {a.shape}")
+                raise InputError(f"{self.function.name()}: an input of shape {a.shape} does not fit: give "
+                                 f"({size},) for one point or (N, {size}) for N points")
         batch = [a.shape[0] for a in arrays if a.ndim == 2]
         if not batch:
             return self._call_single(arrays)
         n_points = batch[0]
         if any(b != n_points for b in batch):
-            raise ValueError(f"{self.function.name()}: batch sizes differ: {batch}")
+            raise InputError(f"{self.function.name()}: batch sizes differ ({batch}): give every batched input "
+                             "the same N, or single points (n,) that are broadcast")
         stacked = [np.ascontiguousarray(np.broadcast_to(a, (n_points, a.shape[-1]))) for a in arrays]
         return self._call_batch(stacked, n_points)
 

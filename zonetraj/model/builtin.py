@@ -7,6 +7,8 @@ import functools
 import importlib.resources
 from pathlib import Path
 
+from zonetraj.errors import ModelError
+
 
 @functools.cache
 def models_dir() -> Path:
@@ -20,8 +22,8 @@ def builtin_models() -> list[str]:
 
 
 def builtin_model_path(name: str) -> Path:
-    """The MJCF file of the built-in arm ``name`` (KeyError listing the names if there is none)."""
+    """The MJCF file of the built-in arm ``name`` (ModelError listing the names if there is none)."""
     path = models_dir() / f"{name}.xml"
     if not path.is_file():
-        raise KeyError(f"no built-in arm {name!r}; the built-in arms are {', '.join(builtin_models())}")
+        raise ModelError(f"no built-in arm {name!r}: use one of {', '.join(builtin_models())}")
     return path

@@ -129,8 +129,8 @@ class ZoneOptions:
     @property
     def automatic(self) -> bool:
         """Whether the automatic choice applies: ``auto`` elements and no level, share, combination or weights."""
-        return self.elements == "auto" and self.alpha is None and self.share is None and self.combine is None \
-            and self.weights is None
+        given = (self.alpha, self.share, self.combine, self.weights)
+        return self.elements == "auto" and all(value is None for value in given)
 
 
 def _zone_points(robot: Robot, joints: list[int], grid: int) -> tuple[np.ndarray, ZoneGrid | None, np.ndarray]:
@@ -153,10 +153,11 @@ def zone_on(robot: Robot, function: ca.Function, terms: list[ZoneTerm], alpha: f
     sample over the joints it depends on; at level ``alpha``, or at the level that leaves ``share``
     of the grid or sample inside (the share's quantile of the combined score).
 
-    Raises InputError when no grid point or sample lies inside, suggesting a larger α.
+    Raises InputError when no grid point or sample lies inside, suggesting a larger α, or when
+    neither or both of ``alpha`` and ``share`` are given.
     """
     if (alpha is None) == (share is None):
-        raise ValueError(f"give the zone's level or its share, one of them (alpha={alpha}, share={share})")
+        raise InputError(f"give the zone's level (alpha) or its share, one of them, not {alpha=} and {share=}")
     joints = sorted(set(function.jac_sparsity(0, 0).get_col()))  # structural: the elements are folded
     zone = Zone(alpha=1.0 if alpha is None else alpha, combine=combine, joints=joints, fraction=0.0, terms=terms,
                 n=robot.n, elements_function=function)

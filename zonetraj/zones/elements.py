@@ -13,6 +13,7 @@ from typing import Protocol, TypeVar
 
 import casadi as ca
 
+from zonetraj.errors import InputError
 from zonetraj.model.dynamics import Dynamics
 
 MATRICES = ("M", "S", "K")
@@ -89,8 +90,8 @@ Named = TypeVar("Named", bound=_Named)
 
 
 def find_element(elements: Sequence[Named], name: str) -> Named:
-    """The element (or element report) called ``name``; KeyError listing the known names otherwise."""
+    """The element (or element report) called ``name``; InputError listing the known names otherwise."""
     for element in elements:
         if element.name == name:
             return element
-    raise KeyError(f"no element {name!r}; the nonzero elements are {', '.join(e.name for e in elements)}")
+    raise InputError(f"no element {name!r}: use one of the nonzero elements {', '.join(e.name for e in elements)}")

@@ -75,11 +75,11 @@ class InertiaMeasures:
     measures: list[MeasureExtremes]
 
     def measure(self, name: str) -> MeasureExtremes:
-        """The measure called ``name``; KeyError listing the names otherwise."""
+        """The measure called ``name``; InputError listing the names otherwise."""
         for m in self.measures:
             if m.name == name:
                 return m
-        raise KeyError(f"no measure {name!r}; the measures are {', '.join(MEASURES)}")
+        raise InputError(f"no measure {name!r}: use one of {', '.join(MEASURES)}")
 
     def summary(self) -> str:
         """The table of extremes, as text."""

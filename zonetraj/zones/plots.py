@@ -12,6 +12,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 import numpy as np
 
+from zonetraj.errors import InputError
 from zonetraj.zones.results import ZoneAnalysis
 
 _GRID = 121  # points per axis of the surfaces and maps
@@ -45,14 +46,15 @@ def _plane(analysis: ZoneAnalysis, joints: tuple[int, int], points: int = _GRID)
 def _term_index(analysis: ZoneAnalysis, name: str) -> int:
     names = [t.name for t in analysis.zone.terms]
     if name not in names:
-        raise KeyError(f"{name!r} is constant or not an element; the varying elements are {', '.join(names)}")
+        raise InputError(f"{name!r} is constant or not an element: use one of the varying elements {', '.join(names)}")
     return names.index(name)
 
 
 def _plane_joints(analysis: ZoneAnalysis) -> tuple[int, int]:
     joints = analysis.zone.joints
     if len(joints) != 2:
-        raise ValueError(f"plane figures need a zone over two joints, this one has {len(joints)}")
+        raise InputError(f"plane figures need a zone over two joints, this one has {len(joints)}: draw "
+                         "its extremal lines instead (extremal_lines_figure)")
     return joints[0], joints[1]
 
 
@@ -234,10 +236,10 @@ def _projected_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
 
 def measures_figure(analysis: ZoneAnalysis, title: str = "") -> Figure:
     """Each inertia measure's distribution over the workspace (its percentiles against the share of
-    the box), its favourable end marked; ValueError when the analysis has no measures."""
+    the box), its favourable end marked; InputError when the analysis has no measures."""
     inertia = analysis.measures
     if inertia is None:
-        raise ValueError("the analysis has no inertia measures: analyze with report_measures=True")
+        raise InputError("the analysis has no inertia measures: analyze with report_measures=True")
     columns = 3
     rows = -(-len(inertia.measures) // columns)
     fig = Figure(figsize=(4.2 * columns, 3.2 * rows), layout="constrained")

@@ -39,6 +39,7 @@ import numpy as np
 
 from zonetraj._core.compiled import NumericFunction
 from zonetraj._core.pickling import PicklesWithoutCaches
+from zonetraj.errors import InputError
 
 Combination = Literal["union", "intersection", "score"]
 COMBINATIONS: tuple[Combination, ...] = get_args(Combination)
@@ -218,7 +219,8 @@ class Zone(PicklesWithoutCaches):
         """q (n,) with the zone's joints moved to the grid point of ``part`` nearest to it
         (range-normalized distance); the other joints are kept."""
         if self._parts is None:
-            raise ValueError("the zone is held as samples: it has no grid parts")
+            raise InputError("the zone is held as samples, which have no grid parts: use a zone on a grid "
+                             "(fewer zone joints or a smaller --grid)")
         moved = np.array(q, dtype=float)
         moved[self.joints] = self._parts[1][self._nearest_inside(q, part)]
         return moved
@@ -267,5 +269,6 @@ class Zone(PicklesWithoutCaches):
     def _check(self, q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=float)
         if q.shape[-1:] != (self.n,) or q.ndim > 2:
-            raise ValueError(f"q must have shape ({self.n},) or (N, {self.n}), got {q.shape}")
+            raise InputError(f"q of shape {q.shape} does not fit: give ({self.n},) for one configuration or "
+                             f"(N, {self.n}) for N")
         return q

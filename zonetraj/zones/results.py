@@ -93,7 +93,7 @@ class ZoneAnalysis:
     measures: InertiaMeasures | None = None
 
     def element(self, name: str) -> ElementReport:
-        """The report of element ``name`` (KeyError listing the names otherwise)."""
+        """The report of element ``name`` (InputError listing the names otherwise)."""
         return find_element(self.elements, name)
 
     @property

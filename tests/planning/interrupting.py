@@ -16,6 +16,11 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from types import FrameType
 
+import pytest
+
+from zonetraj.planning._interrupt import StopOnInterrupt
+from zonetraj.planning._nlp import PlanningNLP
+
 Moment = Callable[[FrameType], bool]
 
 
@@ -40,11 +45,49 @@ def in_toppra(frame: FrameType) -> bool:
     return any(f"{os.sep}toppra{os.sep}" in f.f_code.co_filename for f in _callers(frame))
 
 
+def raised_in(excinfo: pytest.ExceptionInfo, moment: Moment) -> bool:
+    """The exception was raised while the main thread was at ``moment``: a frame of its
+    traceback is (promptness as an event: the work interrupted had not ended)."""
+    tb = excinfo.tb
+    while tb is not None:
+        if moment(tb.tb_frame):
+            return True
+        tb = tb.tb_next
+    return False
+
+
+def in_planning_solve(frame: FrameType) -> bool:
+    """The frame is, or is called from, the planner's ``PlanningNLP.solve``."""
+    return any(f.f_code.co_name == "solve" and Path(f.f_code.co_filename).name == "_nlp.py" for f in _callers(frame))
+
+
+def ipopt_iterations(monkeypatch: pytest.MonkeyPatch) -> list[bool]:
+    """Record every call of IPOPT's iteration callback (one per iteration, the initial point's
+    included) in the returned list: whether it asked IPOPT to stop."""
+    calls: list[bool] = []
+    real = StopOnInterrupt.eval
+
+    def counted(self, arg: list) -> list:
+        stop = real(self, arg)
+        calls.append(bool(float(stop[0])))
+        return stop
+
+    monkeypatch.setattr(StopOnInterrupt, "eval", counted)
+    return calls
+
+
+def last_ipopt_stats() -> dict:
+    """IPOPT's statistics of the main thread's most recent planning solve."""
+    return next(reversed(PlanningNLP._local.cache.values())).solver.stats()
+
+
 @contextlib.contextmanager
-def sigint_at(moment: Moment, timeout_s: float = 60.0) -> Iterator[dict[str, float]]:
+def sigint_at(moment: Moment, timeout_s: float = 60.0,
+              snapshot: Callable[[], object] | None = None) -> Iterator[dict[str, object]]:
     """Within the block, send SIGINT once the main thread reaches ``moment``; the yielded dict
-    gets ``sent``, the time.perf_counter() of the signal (absent if it was never sent)."""
-    record: dict[str, float] = {}
+    gets ``sent`` (absent if it was never sent), the value of ``snapshot()`` just before the
+    signal (True without one)."""
+    record: dict[str, object] = {}
     main, done = threading.main_thread().ident, threading.Event()
 
     def watch() -> None:
@@ -52,7 +95,7 @@ def sigint_at(moment: Moment, timeout_s: float = 60.0) -> Iterator[dict[str, flo
         while not done.is_set() and time.monotonic() < deadline:
             frame = sys._current_frames().get(main)
             if frame is not None and moment(frame):
-                record["sent"] = time.perf_counter()
+                record["sent"] = snapshot() if snapshot is not None else True
                 os.kill(os.getpid(), signal.SIGINT)
                 return
             time.sleep(0.002)

@@ -17,6 +17,7 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import plan_law
 from zonetraj.model import Limits
 from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions, plan
+from zonetraj.planning._nlp import IPOPT_OPTIONS
 
 PAIR_A = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
 PAIR_B = (np.array([0.0, -0.2, -1.0]), np.array([3.0, -0.2, 1.0]))
@@ -24,6 +25,17 @@ PAIRS = {"A": PAIR_A, "B": PAIR_B}
 DURATION_S = 2.0
 INTERVALS = 30
 TRANSCRIPTION = TranscriptionOptions(intervals=INTERVALS)
+# IPOPT relaxes a variable's bounds by bound_relax_factor × max(1, |bound|) (its option reference;
+# default 1e-8, which the planner keeps), so a successful solve may end that far past a joint
+# range, and a dense sample (a convex combination of the spline's coefficients) no further.
+BOUND_RELAX = IPOPT_OPTIONS.get("bound_relax_factor", 1e-8)
+
+
+def in_range(q, robot):
+    """q (…, n) within the joint ranges up to the solver's bound relaxation."""
+    lo, hi = robot.bounds.T
+    return bool(np.all(q >= lo - BOUND_RELAX * np.maximum(1, np.abs(lo)))
+                and np.all(q <= hi + BOUND_RELAX * np.maximum(1, np.abs(hi))))
 
 
 @pytest.fixture(scope="module")
@@ -86,8 +98,7 @@ def test_limits_hold_at_the_points_and_in_between(rpr3, plans, key):
     limits = Limits.for_robot(rpr3)
     _, q, qd, qdd = result.motion.sample(40)
     tau = rpr3.dynamics.inverse(q, qd, qdd)
-    lo, hi = rpr3.bounds.T
-    assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9)
+    assert in_range(q, rpr3)
     assert np.all(np.abs(qd) <= limits.velocity * (1 + 1e-7))
     assert np.all(np.abs(qdd) <= limits.acceleration * (1 + 1e-7))
     assert np.all(np.abs(result.time_law.tau) <= limits.effort * (1 + 1e-6))
@@ -107,8 +118,7 @@ def test_every_mode_and_objective_keeps_endpoints_limits_and_zone_densely(rpr3, 
     _, q, qd, qdd = result.motion.sample(20)
     np.testing.assert_allclose(q[[0, -1]], np.array(PAIR_A), atol=1e-9)
     np.testing.assert_allclose(qd[[0, -1]], 0, atol=1e-9)
-    lo, hi = rpr3.bounds.T
-    assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9)
+    assert in_range(q, rpr3)
     assert np.all(np.abs(qd) <= limits.velocity * (1 + 1e-7))
     assert np.all(np.abs(qdd) <= limits.acceleration * (1 + 1e-7))
     assert np.all(np.abs(rpr3.dynamics.inverse(q, qd, qdd)) <= limits.effort * 1.02)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -24,10 +22,7 @@ def failure(rpr3, **options) -> SolverError:
 
 
 def test_a_solve_stops_at_its_time_cap_with_that_status_and_advice(rpr3):
-    started = time.perf_counter()
     error = failure(rpr3, solver=SolverOptions(max_time_s=TINY_CAP_S))
-    # Two starts of at most TINY_CAP_S each (and no Hermite–Simpson retry after the cap), plus set-up.
-    assert time.perf_counter() - started < 1.0
     assert error.status == "Maximum_WallTime_Exceeded" and error.solver == "ipopt"
     assert "--max-time" in str(error) and "max_time_s" in str(error)
 

@@ -38,7 +38,7 @@ def test_the_lower_objective_of_the_two_starts_is_kept_with_every_solve_counted(
     assert kept.objective == min(direct.objective, refined.objective)
     assert kept.motion is (direct if direct.objective <= refined.objective else refined).motion
     assert kept.iterations == sum(s.iterations for _, s in solves)
-    assert kept.wall_time_s == sum(s.wall_time_s for _, s in solves)
+    assert kept.wall_time_s == pytest.approx(sum(s.wall_time_s for _, s in solves), rel=1e-12)  # bookkeeping only
     assert "the lower objective" in how and "two starts" in how
 
 

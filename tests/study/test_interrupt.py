@@ -3,11 +3,9 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 
-from tests.planning.interrupting import in_ipopt, in_toppra, sigint_at
+from tests.planning.interrupting import in_ipopt, in_planning_solve, in_toppra, raised_in, sigint_at
 from zonetraj.cli import main
 from zonetraj.planning import TranscriptionOptions
 from zonetraj.study import default_endpoints, draw_pairs, run_study
@@ -23,10 +21,13 @@ def zone(rpr3):
 def test_ctrl_c_stops_a_study_instead_of_failing_a_step(rpr3, zone, moment):
     pairs = draw_pairs(rpr3, zone, 3, seed=1)
     steps = []
-    with sigint_at(moment) as record, pytest.raises(KeyboardInterrupt):
+    with sigint_at(moment) as record, pytest.raises(KeyboardInterrupt) as caught:
         run_study(rpr3, zone, pairs, pairs_source="test", transcription=TranscriptionOptions(intervals=20),
                   progress=lambda pair, mode, stage: steps.append((pair, mode, stage)))
-    assert time.perf_counter() - record["sent"] < 1.0
+    assert "sent" in record
+    # Promptness as events: raised within the step interrupted (an IPOPT solve ends the interrupt
+    # at its next iteration), and no step began after it.
+    assert raised_in(caught, in_planning_solve if moment is in_ipopt else moment)
     assert steps[-1][0] == pairs[0].name  # the first pair's step was interrupted, nothing ran on
     assert steps[-1][2] != "done"
 

@@ -6,6 +6,7 @@ one unit in its last printed digit (so a value on a rounding boundary does not f
 
 from __future__ import annotations
 
+import importlib.util
 import re
 from pathlib import Path
 
@@ -85,3 +86,11 @@ def assert_as_printed(value: float, printed: str, what: str = "") -> None:
     documented, unit = value_of(printed)
     assert abs(value - documented) <= unit * (1 + 1e-9), \
         f"{what}: computed {value:.6g}, the documentation prints {printed}"
+
+
+def record_runs():
+    """scripts/record_runs.py as a module: the documented runs' records and the text they give."""
+    spec = importlib.util.spec_from_file_location("record_runs", ROOT / "scripts" / "record_runs.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

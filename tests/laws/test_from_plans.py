@@ -3,17 +3,25 @@ path, and the laws of ``inside`` plans stay inside the real zone."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
-from tests.documented import assert_as_printed, markdown_table, numbers
+from tests.documented import ROOT, markdown_table, numbers
 from zonetraj.errors import InputError
 from zonetraj.laws import plan_law, ruckig_law, toppra_law
+from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE
 from zonetraj.model import Limits
 from zonetraj.planning import plan
 
 ENDPOINTS = {"free": ([0.5, -0.3, -1.0], [2.5, 0.3, 1.0]),
              "inside": ([0.5, -0.45, 0.0], [2.5, 0.45, 0.0])}  # along the rpr3 zone's q3 = 0 band
+# Fresh durations against the record (docs/runs/README.md gives the measured spread): the NLP's
+# minimum time and TOPPRA's on its path, and Ruckig's, which follows the path's curvature more
+# closely (measured 1.317 s on an Intel Xeon, 1.347 s on an AMD EPYC: 2.3 %).
+TIMING_RTOL = 0.02
+RUCKIG_RTOL = 0.05
 
 
 def min_time(robot, rpr3_zone, mode):
@@ -43,19 +51,26 @@ def test_toppra_duration_equals_the_nlp_minimum_time_within_2_percent(rpr3, rpr3
 
 
 def test_the_timing_table_of_laws_md_is_what_these_plans_give(rpr3, rpr3_zone, min_time_plan):
-    """The plans and laws of scripts/examples/compare_timing.py: its endpoints are ENDPOINTS."""
+    """The plans and laws of scripts/examples/compare_timing.py (its endpoints are ENDPOINTS)
+    against their record, docs/runs/laws/timing.json, which the table prints
+    (tests/study/test_documented.py checks that). The plans are local optima of IPOPT whose last
+    bits differ between machines; how much that moves each duration was measured (docs/runs/README.md)."""
     limits, mode = Limits.for_robot(rpr3), min_time_plan.mode
     zone = rpr3_zone if mode == "inside" else None
+    recorded = json.loads((ROOT / "docs" / "runs" / "laws" / "timing.json").read_text())["plans"][mode]
     line = next(row for row in markdown_table("docs/laws.md", "| plan | NLP s |") if row["plan"].startswith(mode))
     start, goal = (np.array([float(x.replace("−", "-")) for x in numbers(end)]) for end in line["plan"].split("→"))
     assert np.array_equal(start, ENDPOINTS[mode][0]) and np.array_equal(goal, ENDPOINTS[mode][1])
+    assert [recorded["start"], recorded["goal"]] == list(ENDPOINTS[mode])
     exact, default = (toppra_law(rpr3, min_time_plan.path, limits, zone=zone, margin=m) for m in (0.0, 0.01))
     jerk_limited = ruckig_law(rpr3, min_time_plan.path, limits, zone=zone)
-    for title, value in (("NLP s", min_time_plan.duration_s), ("TOPPRA margin 0, s", exact.info["unrounded_duration"]),
-                         ("TOPPRA margin 1 %, s", default.info["unrounded_duration"]),
-                         ("Ruckig s", jerk_limited.duration),
-                         ("Ruckig max deviation", jerk_limited.info["max_deviation"])):
-        assert_as_printed(value, numbers(line[title])[0], f"{mode} {title}")
+    for key, value, rtol in (("nlp_s", min_time_plan.duration_s, TIMING_RTOL),
+                             ("toppra_margin_0_s", exact.info["unrounded_duration"], TIMING_RTOL),
+                             ("toppra_margin_1_s", default.info["unrounded_duration"], TIMING_RTOL),
+                             ("ruckig_s", jerk_limited.duration, RUCKIG_RTOL)):
+        assert value == pytest.approx(recorded[key], rel=rtol), f"{mode} {key}"
+    # Ruckig's deviation is what its tolerance allows, not a number of the record.
+    assert jerk_limited.info["max_deviation"] <= DEFAULT_DEVIATION_TOLERANCE
 
 
 def test_laws_of_inside_plans_stay_inside_the_zone(rpr3, rpr3_zone, inside_plan):

@@ -126,6 +126,13 @@ def test_every_mode_and_objective_keeps_endpoints_limits_and_zone_densely(rpr3, 
         assert np.all(rpr3_zone.g(q) <= 0)
 
 
+@pytest.mark.parametrize("key", [(p, m) for p in PAIRS for m in MODES])
+def test_the_time_in_the_zone_is_the_share_of_dense_samples_in_the_real_zone(rpr3_zone, plans, key):
+    """Exact membership (zone.contains), not the smooth g the planner constrains."""
+    result = plans[key]
+    assert result.zone_time_fraction == np.count_nonzero(rpr3_zone.contains(result.dense.q)) / len(result.dense.q)
+
+
 @pytest.mark.parametrize("pair", sorted(PAIRS))
 @pytest.mark.parametrize("mode", ["free", "inside"])
 def test_energy_optimal_costs_no_more_than_naive(plans, pair, mode):
@@ -136,8 +143,8 @@ def test_energy_optimal_costs_no_more_than_naive(plans, pair, mode):
 @pytest.mark.parametrize("pair", sorted(PAIRS))
 def test_line_keeps_the_straight_path_and_times_it_no_worse_than_naive(plans, pair):
     """Mode line optimizes only the timing: every dense sample lies on the segment start → goal,
-    moving forward from 0 to 1 along it, and its energy is at most naive's (the naive timing is
-    one of line's feasible timings)."""
+    moving forward from 0 to 1 along it, and its energy is below naive's (the naive timing is
+    one of line's feasible timings, and not the energy-optimal one)."""
     start, goal = PAIRS[pair]
     line, naive = plans[pair, "line"], plans[pair, "naive"]
     delta = goal - start
@@ -145,7 +152,8 @@ def test_line_keeps_the_straight_path_and_times_it_no_worse_than_naive(plans, pa
     np.testing.assert_allclose(line.dense.q, start + along[:, None] * delta, atol=1e-9)
     assert along.min() >= -1e-9 and along.max() <= 1 + 1e-9
     assert line.energy_J <= naive.energy_J
-    assert line.objective_value <= naive.objective_value
+    # Strictly lower, by far more than IPOPT's tol (1e-8): the timing was optimized, not kept.
+    assert line.objective_value < naive.objective_value * (1 - 1e-6)
 
 
 def test_line_mode_needs_the_bspline(rpr3):

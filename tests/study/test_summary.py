@@ -81,6 +81,32 @@ def test_the_timing_share_and_the_zone_numbers(summary):
     assert summary.model_agreeing == 37 and summary.model_torque_error == 1e-2
 
 
+def test_saturated_laws_the_timing_shares_guard_and_time_optimal_duration_ratios():
+    """Rows whose expected numbers follow from their construction: two saturated laws; a pair
+    p5 where inside saved nothing over naive (no timing share: the share of a saving needs one);
+    equal-duration laws of equal durations, so that only the time-optimal ones tell modes apart."""
+    rows = make_rows()
+    saturated = {("p2", "outside", "toppra"), ("p1", "naive", "nlp")}
+    for row in rows:
+        if (row["pair"], row["mode"], row["timing"]) in saturated:
+            row["saturation_fraction"] = 0.05
+    extra = [dict(row, pair="p5") for row in rows if row["pair"] == "p1"]
+    for row in extra:
+        if row["mode"] == "naive" and row["timing"] == "nlp":
+            row["energy_J"], row["saturation_fraction"] = 4.0, 0.0  # below inside's 5.0
+    summary = summarize(rows + extra, zone_fraction=0.4)
+    assert summary.saturated == len(saturated) < summary.replayed
+    assert f"{len(saturated)} of {summary.replayed} laws saturated an actuator" in verdicts(summary)[-2]
+    energy = {**ENERGY, "p5": {**ENERGY["p1"], "naive": 4.0}}
+    shares = [(e["naive"] - e["line"]) / (e["naive"] - e["inside"]) for e in energy.values() if e["naive"] > e["inside"]]
+    assert summary.timing_share.count == len(shares) == len(energy) - 1
+    assert summary.timing_share.median == pytest.approx(np.median(shares))
+    for ratio in summary.duration_ratios:  # TOPPRA durations: DURATION[mode] × (1 + 0.1 k) in pair pk
+        assert ratio.ratio.median == pytest.approx(DURATION["inside"] / DURATION[ratio.against])
+        wins = DURATION["inside"] < DURATION[ratio.against]
+        assert (ratio.wins, ratio.losses) == ((ratio.pairs, 0) if wins else (0, ratio.pairs))
+
+
 def test_verdicts_state_the_computed_numbers_whichever_way_they_fall(summary):
     sentences = verdicts(summary)
     outside = next(r for r in summary.energy_ratios if r.against == "outside")

@@ -77,38 +77,88 @@ def test_a_restart_redoes_nothing_that_finished(serial):
 
 
 def _wait_for(condition, timeout_s: float = 120.0) -> None:
+    """Wait until ``condition()`` (a state of files) holds; every state waited for is one the
+    command reaches whatever its speed, since the tasks it could race are held at the gate."""
     deadline = time.monotonic() + timeout_s
     while not condition():
         assert time.monotonic() < deadline, "timed out"
         time.sleep(0.05)
 
 
+# On the command's PYTHONPATH (it and its Dask workers run it at start-up): once
+# zonetraj.batch.tasks is imported, every task waits, after its attempt record and before its
+# work, until the test releases it with a file named after it, so the test decides which tasks
+# finish before the kill. (Importing zonetraj from sitecustomize itself hangs the interpreter's
+# start-up, hence the import hook.)
+GATE = """
+import importlib.abc, importlib.util, os, sys, time
+from pathlib import Path
+
+class Gate(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name != "zonetraj.batch.tasks":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.util.find_spec(name)
+        load = spec.loader.exec_module
+
+        def exec_module(module):
+            load(module)
+            gate, run = Path(os.environ["ZONETRAJ_TEST_GATE"]), module._run
+
+            def gated(task, store):
+                while not (gate / task.id).exists():
+                    time.sleep(0.01)
+                return run(task, store)
+            module._run = gated
+        spec.loader.exec_module = exec_module
+        return spec
+
+if os.environ.get("ZONETRAJ_TEST_GATE"):
+    sys.meta_path.insert(0, Gate())
+"""
+
+
 def test_killed_worker_then_killed_command_restart_loses_and_repeats_nothing(serial, tmp_path):
     study, _, expected = serial
     (tmp_path / "s.toml").write_text(STUDY)
-    out = tmp_path / "out"
+    out, gate, hook = tmp_path / "out", tmp_path / "gate", tmp_path / "hook"
+    gate.mkdir()
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(GATE)
     command = [sys.executable, "-m", "zonetraj.cli", "study", str(tmp_path / "s.toml"), "--out", str(out),
                "--workers", "2"]
+    env = {**os.environ, "ZONETRAJ_TEST_GATE": str(gate),
+           "PYTHONPATH": os.pathsep.join(filter(None, [str(hook), os.environ.get("PYTHONPATH")]))}
     store = TaskStore(out)
+    finish_before = TASKS // 2
     # In a session of its own, so that SIGKILL reaches the command and its worker processes.
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+                               env=env)
     try:
-        def running() -> list[dict]:
+        def held() -> list[dict]:
             started = [json.loads(p.read_text()) for p in store.attempts.glob("*.json")]
-            return [a for a in started if not store.result_path(a["task"]).exists()]
+            return [a for a in started if not store.result_path(a["task"]).exists()
+                    and not (gate / a["task"]).exists()]
 
-        _wait_for(lambda: running())
-        victim = running()[0]
+        _wait_for(lambda: held())
+        victim = held()[0]
         os.kill(victim["pid"], signal.SIGKILL)  # a worker dies mid-task: Dask runs the task again elsewhere
-        _wait_for(lambda: len(list(store.tasks.glob("*.json"))) >= TASKS // 2)
-        os.killpg(process.pid, signal.SIGKILL)  # then the whole command
+        for _ in range(finish_before):  # release one held task at a time (the victim once it runs again)
+            _wait_for(lambda: [a for a in held() if a["task"] != victim["task"]
+                               or _attempts(out).get(victim["task"], 0) >= 2])
+            task = next(a["task"] for a in held() if a["task"] != victim["task"]
+                        or _attempts(out).get(victim["task"], 0) >= 2)
+            (gate / task).touch()
+            _wait_for(lambda: store.result_path(task).exists())
+        os.killpg(process.pid, signal.SIGKILL)  # then the whole command, the other tasks held
         process.wait(30)
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
     done_before = {p.stem for p in store.tasks.glob("*.json")}
     attempts_before = _attempts(out)
-    assert 0 < len(done_before) < TASKS
+    assert len(done_before) == finish_before
     restarted = subprocess.run(command, capture_output=True, text=True, timeout=240)
     assert restarted.returncode in (0, 1), restarted.stderr
     assert f"{TASKS - len(done_before)} run now, {len(done_before)} done before" in restarted.stdout

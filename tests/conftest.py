@@ -12,6 +12,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 import pytest
 
+from tests.profiles import PROFILE  # noqa: F401 — loads the Hypothesis profile before any test module
 from zonetraj.model import Robot, load_robot
 from zonetraj.zones import Zone, analyze
 

@@ -15,6 +15,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from tests.profiles import examples
+
 import zonetraj
 from zonetraj.cli import build_parser, main
 from zonetraj.cli.args import join_negative_values, parse_vector
@@ -321,7 +323,7 @@ def test_a_limits_of_another_arm_is_refused(rpr3):
 
 # --- properties ----------------------------------------------------------------------------
 
-READER_SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+READER_SETTINGS = settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 @READER_SETTINGS
@@ -372,13 +374,13 @@ def test_a_zone_json_with_any_field_replaced_gives_a_zone_or_an_input_error(inpu
 FINITE = st.floats(allow_nan=False, allow_infinity=False)
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(values=st.lists(FINITE, min_size=1, max_size=8))
 def test_parse_vector_round_trips_finite_floats(values):
     assert parse_vector(",".join(map(repr, values)), "--q").tolist() == values
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(values=st.lists(FINITE, min_size=1, max_size=4))
 def test_vectors_with_a_leading_minus_are_read_as_option_values(values):
     text = ",".join(map(repr, values))

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from zonetraj._core.compiled import NumericFunction
 from zonetraj.model import load_robot
 
+from tests.profiles import examples
 from tests.reference import mujoco_reference, random_states
 
 
@@ -156,7 +157,7 @@ def skew5():
 
 
 @pytest.mark.slow
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.lists(st.floats(-1, 1), min_size=9, max_size=9))
 def test_forward_inverse_round_trip_property(values):
     robot = skew5()

@@ -123,7 +123,10 @@ def assert_studies_agree(fresh: StudySummary, recorded: StudySummary) -> None:
         assert abs(getattr(fresh, name) - getattr(recorded, name)) <= COUNT_SLACK, name
 
 
+# The default study took 318 s and 683 s with the 2 cores shared by five other jobs (2026-12-21),
+# about 140 s on an idle machine: pytest-timeout's 300 s would fail it under load.
 @pytest.mark.slow
+@pytest.mark.timeout(1200)
 def test_a_fresh_default_study_agrees_with_the_record(tmp_path, recorded):
     """README's first command, `zonetraj run` with every default, run as a user runs it: in a
     fresh process."""

@@ -12,13 +12,14 @@ import numpy as np
 import pytest
 
 from zonetraj.model import Limits, load_robot
-from zonetraj.planning import plan
+from zonetraj.planning import TranscriptionOptions, plan
 from zonetraj.planning._checks import violations
 from zonetraj.zones import ElementReport, build_zone, element_extrema, element_unit, list_elements, pairs_in_zone
 from zonetraj.zones._derivatives import ElementDerivatives
 
 pytestmark = pytest.mark.slow
 DURATION_S = 2.0
+OTHER_SPANS = 20
 
 
 @pytest.fixture(scope="module")
@@ -79,8 +80,11 @@ def test_minimum_time_is_no_slower_than_the_fixed_duration_plan(chain7, chain7_z
 
 @pytest.mark.parametrize("mode, objective", [("outside", "effort"), ("line", "time_energy")])
 def test_other_modes_and_objectives_keep_endpoints_and_limits(chain7, chain7_zone, pair, mode, objective):
+    """On OTHER_SPANS spans: what is checked (endpoints, limits between check points) does not
+    depend on the spans, and a quarter of the default 80 makes each solve several times cheaper."""
     duration_s = None if objective == "time_energy" else DURATION_S
-    result = plan(chain7, *pair, zone=chain7_zone, mode=mode, objective=objective, duration_s=duration_s)
+    result = plan(chain7, *pair, zone=chain7_zone, mode=mode, objective=objective, duration_s=duration_s,
+                  transcription=TranscriptionOptions(intervals=OTHER_SPANS))
     _, q, qd, qdd = result.motion.sample(20)
     np.testing.assert_allclose(q[[0, -1]], np.array(pair), atol=1e-12)
     np.testing.assert_allclose(qd[[0, -1]], 0, atol=1e-12)

@@ -63,7 +63,7 @@ def test_the_recorded_line_names_the_machine_and_versions_of_the_record():
                        if line and not line.startswith("#"))
     assert constraints == machine["packages"] and {"numpy", "casadi", "mujoco"} <= set(constraints)
     for document in (*DOCUMENTS, "docs/laws.md"):
-        text = (ROOT / document).read_text(encoding="utf-8")
+        text = " ".join((ROOT / document).read_text(encoding="utf-8").split())  # the lines joined
         assert machine["cpu"] in text and f"Python {machine['python']}" in text, document
 
 

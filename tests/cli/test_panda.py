@@ -1,7 +1,6 @@
-"""The whole pipeline on a 7-joint industrial arm from its vendor's URDF: a one-pair `zonetraj run
-panda` — its zone analysis, and the study's every mode planned, timed and replayed in MuJoCo
-through the motors the URDF lacks — and `zonetraj plan` of an inside plan between two of that
-zone's points."""
+"""The whole pipeline on a 7-joint industrial arm from its vendor's URDF: `zonetraj analyze panda`,
+an inside plan between two of its zone's points, and a one-pair `zonetraj run panda` — the
+study's every mode planned, timed and replayed in MuJoCo through the motors the URDF lacks."""
 
 from __future__ import annotations
 
@@ -19,17 +18,10 @@ INTERVALS = ["--intervals", "16"]  # a coarse plan: the point is the pipeline, n
 
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    """A one-pair `zonetraj run panda`. Its zone.json is the analysis `zonetraj analyze panda`
-    writes (the same defaults and call), so the file analyses the Panda once, not twice."""
-    out = tmp_path_factory.mktemp("panda") / "run"
-    main(["run", "panda", "--pairs", "1", "--seed", "3", *INTERVALS, "--out", str(out)])
-    return out
-
-
-@pytest.fixture(scope="module")
-def analysed(study):
-    return study / "zone.json"
+def analysed(tmp_path_factory):
+    out = tmp_path_factory.mktemp("panda-zone")
+    assert main(["analyze", "panda", "--no-figures", "--out", str(out)]) == 0
+    return out / "zone.json"
 
 
 def test_the_pandas_default_zone_is_selective_and_built_on_its_inertia_diagonal(analysed):
@@ -50,11 +42,13 @@ def test_an_inside_plan_between_zone_points_is_written(analysed, tmp_path):
     assert status == 0 and all((tmp_path / "plan" / name).is_file() for name in ("plan.json", "path.csv", "plan.png"))
 
 
-def test_a_one_pair_study_plans_times_and_replays_every_mode(study):
-    rows = read_metrics(study / "metrics.csv")
+def test_a_one_pair_study_plans_times_and_replays_every_mode(tmp_path):
+    out = tmp_path / "run"
+    main(["run", "panda", "--pairs", "1", "--seed", "3", *INTERVALS, "--out", str(out)])
+    rows = read_metrics(out / "metrics.csv")
     assert {r["mode"] for r in rows} == set(MODES)
     replayed = [r for r in rows if r["energy_J"] is not None]
     assert {r["mode"] for r in replayed} >= {"free", "outside", "naive", "line"}
     for r in replayed:  # MuJoCo's torques are zonetraj's (1e-6 of the effort limits, docs/replay.md)
         assert r["model_torque_error"] <= 1e-6
-    assert (study / "report.html").is_file()
+    assert (out / "report.html").is_file()

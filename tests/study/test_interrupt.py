@@ -3,11 +3,9 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 
-from tests.planning.interrupting import in_ipopt, in_toppra, sigint_at
+from tests.planning.interrupting import in_ipopt, in_planning_solve, in_toppra, raised_in, sigint_at
 from zonetraj.cli import main
 from zonetraj.planning import TranscriptionOptions
 from zonetraj.study import StudyObserver, default_endpoints, draw_pairs, run_study
@@ -34,10 +32,13 @@ def test_ctrl_c_stops_a_study_instead_of_failing_a_step(rpr3, zone, moment):
         def finished(self):
             steps.append(("study finished",))
 
-    with sigint_at(moment) as record, pytest.raises(KeyboardInterrupt):
+    with sigint_at(moment) as record, pytest.raises(KeyboardInterrupt) as caught:
         run_study(rpr3, zone, pairs, pairs_source="test", transcription=TranscriptionOptions(intervals=20),
                   observers=[Steps()])
-    assert time.perf_counter() - record["sent"] < 1.0
+    assert "sent" in record
+    # Promptness as events: raised within the step interrupted (an IPOPT solve ends the interrupt
+    # at its next iteration), and no step began after it.
+    assert raised_in(caught, in_planning_solve if moment is in_ipopt else moment)
     # The first pair's stage was interrupted (told as ended), nothing ran on, the study was told its end.
     assert steps[-1] == ("study finished",)
     assert steps[-2][0] == "finished" and steps[-2][1:] == steps[-3][1:] and steps[-3][0] == "started"

@@ -40,7 +40,8 @@ def smoothing_W(robot: Robot, line: Motion) -> float:
     return max(SMOOTHING_FRACTION * power, np.finfo(float).tiny)
 
 
-def _solve(problem: NLPProblem) -> NLPSolution:
+def solve_exact(problem: NLPProblem) -> NLPSolution:
+    """One B-spline solve of ``problem`` from its guess."""
     return BSplineNLP.of(Structure.of(problem), problem.intervals, problem.ipopt_options).solve(problem)
 
 
@@ -57,10 +58,10 @@ def _coarse_start(problem: NLPProblem) -> tuple[list[NLPSolution], NLPSolution |
     coarse = dataclasses.replace(problem, intervals=coarse_spans(problem.intervals))
     if problem.objective.power_weight > 0:
         coarse = dataclasses.replace(coarse, smoothing_W=smoothing_W(problem.robot, problem.guess))
-    first = _solve(coarse)
+    first = solve_exact(coarse)
     if not first.success:
         return [first], None
-    refined = _solve(dataclasses.replace(problem, guess=first.motion))
+    refined = solve_exact(dataclasses.replace(problem, guess=first.motion))
     return [first, refined], refined
 
 
@@ -70,12 +71,12 @@ def solve_bspline(problem: NLPProblem, started_from: str,
     started; a failed solution only if no start succeeded. ``starts``: which of the two run
     from the straight line (the coarse one only with at least 4 spans)."""
     if started_from != STRAIGHT_LINE:
-        return _solve(problem), started_from
+        return solve_exact(problem), started_from
     runs: list[tuple[NLPSolution, str]] = []  # each start's last solve, and how it started
     solves: list[NLPSolution] = []
     coarse = coarse_spans(problem.intervals)
     if "direct" in starts or coarse < 2:
-        solves.append(_solve(problem))
+        solves.append(solve_exact(problem))
         runs.append((solves[-1], STRAIGHT_LINE))
     if "coarse" in starts and coarse >= 2:
         coarse_solves, refined = _coarse_start(problem)

@@ -54,6 +54,44 @@ def violations(robot: Robot, limits: Limits, fractions: np.ndarray, q: np.ndarra
     return result
 
 
+def _peaks(values: np.ndarray, per_interval: int) -> np.ndarray:
+    """An upper bound of |values| on each step between consecutive samples, (S−1, n), from S
+    samples (S, n) taken ``per_interval`` to an interval of a piecewise-smooth motion: the larger
+    end plus h²/8·|f''| (the most a function can bulge over a step h), f'' from the second
+    differences inside the interval (not across its ends, where τ has kinks). Exact for
+    quadratics, the error O(h³) otherwise."""
+    second = np.zeros_like(values)
+    second[1:-1] = np.abs(values[2:] - 2 * values[1:-1] + values[:-2])
+    if per_interval > 1:
+        second[::per_interval] = 0.0  # an interval's end: the differences would straddle a kink
+    else:
+        second[:] = 0.0
+    ends = np.maximum(np.abs(values[:-1]), np.abs(values[1:]))
+    return ends + np.maximum(second[:-1], second[1:]) / 8
+
+
+def _relative(values: np.ndarray, limit: np.ndarray) -> np.ndarray:
+    """Per joint (n,) the largest |value|/limit − 1 (0 − 1 where the limit is inf)."""
+    finite = np.isfinite(limit)
+    ratio = np.zeros(limit.shape)
+    ratio[finite] = np.abs(values[:, finite]).max(axis=0) / limit[finite]
+    return ratio - 1.0
+
+
+def limit_excess(robot: Robot, motion, limits: Limits, per_interval: int,
+                 speeds: tuple[float, ...] = (1.0,)) -> dict[str, np.ndarray]:
+    """Per joint (n,) the largest |x|/limit − 1 of velocity, acceleration and effort over the
+    whole of ``motion`` (< 0: within), from ``per_interval`` samples an interval (the motion's
+    ``sample``) and, for τ, the bound of :func:`_peaks` between them. τ = ``robot.dynamics.inverse``
+    (exact Coulomb friction, as a law's) of the motion played at each speed factor λ of
+    ``speeds`` (q̇·λ, q̈·λ²: a law slowed to whole controller periods plays it at λ ≤ 1)."""
+    _, q, qd, qdd = motion.sample(per_interval)
+    effort = np.max([_relative(_peaks(robot.dynamics.inverse(q, qd * speed, qdd * speed**2), per_interval),
+                               limits.effort) for speed in speeds], axis=0)
+    return {"velocity": _relative(qd, limits.velocity), "acceleration": _relative(qdd, limits.acceleration),
+            "effort": effort}
+
+
 def most_violated(groups: dict[str, float]) -> tuple[str, float]:
     """The group with the largest violation and its value."""
     name = max(groups, key=groups.get)

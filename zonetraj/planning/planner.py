@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from collections.abc import Callable
 
 import numpy as np
 
@@ -32,8 +33,9 @@ from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning._arguments import check_plan_arguments
 from zonetraj.planning._bspline_nlp import DEGREE
-from zonetraj.planning._bspline_starts import STRAIGHT_LINE, solve_bspline
-from zonetraj.planning._checks import at_limit, most_violated, violations
+from zonetraj.laws.law import sample_times
+from zonetraj.planning._bspline_starts import STRAIGHT_LINE, solve_bspline, solve_exact
+from zonetraj.planning._checks import at_limit, limit_excess, most_violated, violations
 from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
 from zonetraj.planning._nlp import FREE_TIME_BOUNDS_S, NLPProblem, NLPSolution, Structure
 from zonetraj.planning.bspline import BSplineMotion
@@ -46,10 +48,23 @@ from zonetraj.planning.zone_modes import ZoneConstraint, inside_endpoints
 from zonetraj.zones.zone import Zone
 
 # Violations (fractions of each constraint's scale, see _checks) accepted at the collocation
-# points, and on the dense samples between them, where the polynomial τ(q(t)) may bulge
-# slightly past a bound that holds at the points.
+# points, and over the whole motion: a law sampled from a plan is checked to 1e-6 of its limits
+# (zonetraj.laws.checks.LIMIT_RTOL), so the plan keeps a tenth of that; IPOPT's own slips
+# (bound_relax_factor, constr_viol_tol: 1e-8, _nlp.IPOPT_OPTIONS) are a tenth again.
 POINT_TOLERANCE = 1e-6
-DENSE_TOLERANCE = 0.02
+DENSE_TOLERANCE = 1e-7
+# The whole-motion limit check (_checks.limit_excess) samples this many points an interval
+# (or dense_per_interval if more) and bounds τ's bulge between them: at 40 the bound exceeds
+# the true peak by ~1e-5 of the limit, so the polish below tightens by little more than needed.
+LIMIT_SAMPLES_PER_INTERVAL = 40
+# The period (s) nlp_law samples a plan at by default: the plan is checked at the speed that law
+# plays it at (slowed to whole periods), as well as at its own.
+LAW_PERIOD_S = 1e-3
+# The feasibility polish (_polish): re-solves, each warm-started from the last, with the effort,
+# velocity or acceleration limit of every joint that exceeds its limit lowered by
+# POLISH_SAFETY × its excess (the re-solve moves the peak by about the excess, not exactly).
+POLISH_ROUNDS = 4
+POLISH_SAFETY = 2.0
 # Hermite–Simpson's intervals when none are given.
 HERMITE_SIMPSON_INTERVALS = 50
 # B-spline knot spans (K = 83 control points per joint) for every arm and duration: on rpr3
@@ -93,19 +108,29 @@ def straight_line(start: np.ndarray, goal: np.ndarray, duration_s: float, repres
     return BSplineMotion.fit(t, q, duration_s, intervals + DEGREE, DEGREE)
 
 
-def _limit_excess(robot: Robot, limits: Limits, knots: Knots, samples: int) -> float:
-    t, q, qd, qdd = knots.evaluate(np.linspace(0.0, knots.duration_s, samples))
-    tau = robot.dynamics.inverse(q, qd, qdd)
-    groups = violations(robot, limits, t / knots.duration_s, q, qd, qdd, tau, None, q[0], q[-1])
-    return max(groups["velocity"], groups["acceleration"], groups["effort"])
+def _law_speeds(duration_s: float) -> tuple[float, ...]:
+    """The speed factors a motion of ``duration_s`` is checked at: its own, and that of its law
+    at LAW_PERIOD_S (:func:`zonetraj.laws.law.sample_times`)."""
+    return 1.0, sample_times(duration_s, LAW_PERIOD_S)[1]
+
+
+def _excess_by_joint(robot: Robot, limits: Limits, motion: Motion, per_interval: int) -> dict[str, np.ndarray]:
+    """:func:`_checks.limit_excess` at the plan's limit-check density and its law's speeds."""
+    return limit_excess(robot, motion, limits, max(per_interval, LIMIT_SAMPLES_PER_INTERVAL),
+                        _law_speeds(motion.duration_s))
 
 
 def shortest_naive_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, limits: Limits,
                             samples: int = LINE_SAMPLES) -> float:
-    """The shortest T (s) for which the straight line stays within the limits on ``samples``
-    uniform samples (bisection to 0.1 %); SolverError when no T up to the free-time bound does."""
+    """The shortest T (s) for which the straight line stays within the limits over the whole
+    motion (``samples`` uniform samples and τ's bound between them, at its own speed and its law's;
+    bisection to 0.1 %); SolverError when no T up to the free-time bound does."""
     slow, fast = FREE_TIME_BOUNDS_S[1], FREE_TIME_BOUNDS_S[0]
-    excess = lambda T: _limit_excess(robot, limits, straight_line_knots(start, goal, T, 1), samples)  # noqa: E731
+
+    def excess(T: float) -> float:
+        line = straight_line_knots(start, goal, T, 1)
+        return max(float(v.max()) for v in limit_excess(robot, line, limits, samples - 1, _law_speeds(T)).values())
+
     if excess(slow) > 0:
         raise SolverError(f"the straight line stays beyond the limits even at T = {slow:g} s (gravity alone "
                           "exceeds an effort limit): raise the effort limits or move the endpoints", violated="effort")
@@ -212,6 +237,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     started_from = "a guess plan" if guess is not None else STRAIGHT_LINE
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
                                limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
+    polish = functools.partial(_polish, robot, limits, per_interval=dense_per_interval, notes=notes)
     if representation == "bspline":
         solution, start_from = solve_bspline(problem, started_from, solver.starts)
         # Hermite–Simpson cannot hold the path on the segment (mode line); a solve stopped by
@@ -219,10 +245,10 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
         if mode == "line" or solution.status in TIME_CAPPED:
             if not solution.success:
                 _raise_failure(robot, limits, constraint, start, goal, solution)
-            return finish(solution, start_from)
+            return finish(polish(problem, solution, solve_exact), start_from)
         if solution.success:
             try:
-                return finish(solution, start_from)
+                return finish(polish(problem, solution, solve_exact), start_from)
             except SolverError as exc:  # a check between the B-spline's check points: finer points may pass
                 failure = f"failed its check ({exc.violated})"
         else:
@@ -230,10 +256,49 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
         settings.update(representation="hermite_simpson", transcription=_TRANSCRIPTIONS["hermite_simpson"])
         notes.append(f"the B-spline solve {failure}; solved with Hermite–Simpson (N = {intervals}) instead")
         started_from = f"{started_from} with Hermite–Simpson, after the B-spline {failure}"
-    solution = HermiteSimpsonNLP.of(Structure.of(problem), intervals, problem.ipopt_options).solve(problem)
+    solution = _solve_hermite_simpson(problem)
     if not solution.success:
         _raise_failure(robot, limits, constraint, start, goal, solution)
-    return finish(solution, started_from)
+    return finish(polish(problem, solution, _solve_hermite_simpson), started_from)
+
+
+def _solve_hermite_simpson(problem: NLPProblem) -> NLPSolution:
+    return HermiteSimpsonNLP.of(Structure.of(problem), problem.intervals, problem.ipopt_options).solve(problem)
+
+
+def _polish(robot: Robot, limits: Limits, problem: NLPProblem, solution: NLPSolution,
+            solve: Callable[[NLPProblem], NLPSolution], *, per_interval: int, notes: list[str]) -> NLPSolution:
+    """A successful ``solution`` of ``problem`` whose motion keeps ``limits`` over its whole
+    length (:func:`_excess_by_joint`, within DENSE_TOLERANCE), or the last re-solve tried.
+
+    The NLP bounds τ at its check points only, and τ(q(t)) bulges between them (by ~1e-4 of the
+    limit at rpr3's energy optima, which ride their effort limits). Up to POLISH_ROUNDS times,
+    the limits of each joint and kind that exceed theirs are lowered in the NLP by POLISH_SAFETY
+    times the excess and the problem solved again by ``solve`` from the last motion; the
+    iterations and IPOPT time of every solve are summed into the result."""
+    nlp_limits, rounds, kept = problem.limits, 0, solution
+    while True:
+        excess = _excess_by_joint(robot, limits, kept.motion, per_interval)
+        over = {kind: np.where(amount > DENSE_TOLERANCE, amount, 0.0) for kind, amount in excess.items()}
+        if not any(amount.any() for amount in over.values()) or rounds == POLISH_ROUNDS:
+            break
+        nlp_limits = dataclasses.replace(nlp_limits, **{
+            kind: getattr(nlp_limits, kind) - POLISH_SAFETY * amount * np.where(amount > 0, getattr(limits, kind), 0.0)
+            for kind, amount in over.items()})
+        problem = dataclasses.replace(problem, limits=nlp_limits, guess=kept.motion)
+        rounds += 1
+        polished = solve(problem)
+        polished = dataclasses.replace(polished, iterations=kept.iterations + polished.iterations,
+                                       wall_time_s=kept.wall_time_s + polished.wall_time_s)
+        if not polished.success:  # the last motion stays, to fail its check (or pass it at finer points)
+            kept = dataclasses.replace(kept, iterations=polished.iterations, wall_time_s=polished.wall_time_s)
+            notes.append(f"polish re-solve {rounds} failed ({polished.status})")
+            break
+        kept = polished
+    if rounds:
+        notes.append(f"{rounds} polish re-solve(s), the NLP's limits lowered where the motion exceeded them between "
+                     "its check points")
+    return kept
 
 
 _TRANSCRIPTIONS = {
@@ -324,6 +389,9 @@ def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, g
     t, dq, dqd, dqdd = motion.sample(per_interval)
     dtau = robot.dynamics.inverse(dq, dqd, dqdd)
     dense_groups = violations(robot, limits, t / motion.duration_s, dq, dqd, dqdd, dtau, constraint, start, goal)
+    # The limits over the whole motion, at the plan's speed and its law's, not only on its samples.
+    dense_groups.update({kind: max(0.0, float(amount.max()))
+                         for kind, amount in _excess_by_joint(robot, limits, motion, per_interval).items()})
     # The dense check of a hard zone bound is strict: g ≤ 0 without the margin.
     if constraint is not None and constraint.hard:
         strict = dataclasses.replace(constraint, options=dataclasses.replace(constraint.options, margin=0.0))

@@ -119,8 +119,8 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0, help="the seed of the pairs (default 0)")
     parser.add_argument("--model", default="rpr3", help="MJCF file or built-in name (default rpr3)")
     parser.add_argument("--intervals", type=int, help="the B-spline's knot spans (default: the planner's)")
-    parser.add_argument("--max-time", type=float, default=SolverOptions.max_time_s,
-                        help=f"wall-time cap of one IPOPT solve, s (default {SolverOptions.max_time_s:g})")
+    parser.add_argument("--max-cpu-time", type=float, default=SolverOptions.max_cpu_time_s,
+                        help=f"CPU-time cap of one IPOPT solve, s (default {SolverOptions.max_cpu_time_s:g})")
     args = parser.parse_args()
     if args.pairs < 1:
         parser.error("--pairs must be at least 1")
@@ -129,7 +129,7 @@ def main() -> int:
     zone = analyze(robot).zone
     limits = Limits.for_robot(robot)
     transcription = TranscriptionOptions(intervals=args.intervals)
-    solver = SolverOptions(max_time_s=args.max_time)
+    solver = SolverOptions(max_cpu_time_s=args.max_cpu_time)
     drawn = cases(robot, zone, limits, args.pairs, args.seed)
     print(f"{robot.name}: {len(drawn)} pairs from seed {args.seed}, modes {', '.join(MODES)} × objectives "
           f"{', '.join(OBJECTIVES)}; zone fraction {zone.fraction:.3f}")

@@ -320,7 +320,7 @@ def read_study(path: str | Path) -> StudySpec:
                                                    "toppra, ruckig")
     planner = _table(data.get("planner", {}), _Key(path, "planner"), {
         "representation": f"one of {', '.join(REPRESENTATIONS)}", "intervals": "the motion's intervals, ≥ 2",
-        "max_time_s": "the wall-time cap of one IPOPT solve, s"})
+        "max_time_s": "the CPU-time cap of one IPOPT solve, s"})
     name = (_string(study["name"], _Key(path, "study", "name"), "a title") if "name" in study else path.stem)
     return StudySpec(
         path=path, name=name, model=model, payload_body=payload_body, payload_pos=payload_pos,

@@ -141,7 +141,7 @@ def _run(task: Task, store: TaskStore) -> ModeResult:
         inside = store.read_plan(task.inside[0])
     return run_mode(robot, zone, task.mode, start, goal, duration_s, timings=task.timings,
                     transcription=TranscriptionOptions(representation=task.representation, intervals=task.intervals),
-                    limits=limits, inside=inside, solver=SolverOptions(max_time_s=task.max_time_s))
+                    limits=limits, inside=inside, solver=SolverOptions(max_cpu_time_s=task.max_time_s))
 
 
 def execute_task(task: Task, out: str, after: object = None) -> bool:

@@ -4,9 +4,10 @@ adds its arguments and sets ``handler`` to a function ``(args) -> int``.
 
 Only the module of the command being run is imported (it imports its pipeline stages), so
 ``zonetraj --help`` and argument errors do not wait for MuJoCo, CasADi, TOPPRA or matplotlib.
-User errors (:class:`ZonetrajError`, argparse's included) print one line and exit with status
-2, Ctrl-C one line and status 130 (128 + SIGINT, as shells report it); nothing else is caught,
-so bugs keep their traceback.
+Exit statuses: 0 all done; 1 a solve, law, replay or check failed (a :class:`SolverError`, or a
+command's own list of failures), one line each; 2 bad input only (:class:`InputError`,
+:class:`ModelError`, argparse's errors), one line; Ctrl-C one line and status 130 (128 + SIGINT,
+as shells report it). Nothing else is caught, so bugs keep their traceback.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import sys
 from collections.abc import Iterator
 
 from zonetraj.cli.args import Parser, join_negative_values
-from zonetraj.errors import ZonetrajError
+from zonetraj.errors import SolverError, ZonetrajError
 
 # command → its one-line help (the module is zonetraj.cli.<command with _ for ->).
 COMMANDS = {
@@ -84,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         return _run(sys.argv[1:] if argv is None else list(argv))
     except ZonetrajError as exc:
         print(f"zonetraj: error: {exc}", file=sys.stderr)
-        return 2
+        return 1 if isinstance(exc, SolverError) else 2
     except KeyboardInterrupt:
         print("zonetraj: interrupted", file=sys.stderr)
         return 130

@@ -18,7 +18,7 @@ from zonetraj.errors import InputError
 
 if TYPE_CHECKING:
     from zonetraj.model import Robot
-    from zonetraj.planning import TranscriptionOptions
+    from zonetraj.planning import SolverOptions, TranscriptionOptions
 
 # A value that starts like a negative number ("-0.5,0", "-1e-3"): argparse would take it for an
 # option unless it is joined to the option before it.
@@ -129,13 +129,23 @@ def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
                              f"{DEFAULT_DEVIATION_TOLERANCE:g}; paths with sharp turns need more, e.g. 0.01)")
 
 
-def add_max_time(parser: argparse.ArgumentParser) -> None:
-    """--max-time: the wall-time cap of one IPOPT solve (SolverOptions.max_time_s)."""
+def add_solve_caps(parser: argparse.ArgumentParser) -> None:
+    """--max-iterations and --max-cpu-time: the caps of one IPOPT solve (SolverOptions)."""
     from zonetraj.planning import SolverOptions
 
-    parser.add_argument("--max-time", type=positive_float, default=SolverOptions.max_time_s, metavar="SECONDS",
-                        help=f"wall-time cap of one IPOPT solve, s (default {SolverOptions.max_time_s:g}; a plan runs "
-                             "up to three)")
+    parser.add_argument("--max-iterations", type=integer_from(1), default=SolverOptions.max_iterations, metavar="N",
+                        help=f"iteration cap of one IPOPT solve (default {SolverOptions.max_iterations}; a plan runs "
+                             "up to three, and a few polish re-solves)")
+    parser.add_argument("--max-cpu-time", type=positive_float, default=SolverOptions.max_cpu_time_s,
+                        metavar="SECONDS", help="CPU-time cap of one IPOPT solve, s, a safety net (default "
+                                                f"{SolverOptions.max_cpu_time_s:g})")
+
+
+def solver_options(args: argparse.Namespace) -> SolverOptions:
+    """The SolverOptions of :func:`add_solve_caps`'s flags."""
+    from zonetraj.planning import SolverOptions
+
+    return SolverOptions(max_iterations=args.max_iterations, max_cpu_time_s=args.max_cpu_time)
 
 
 def add_transcription(parser: argparse.ArgumentParser) -> None:

@@ -1,7 +1,8 @@
 """``zonetraj plan MODEL --zone DIR/zone.json --start Q --goal Q [--mode M] [--objective O]
 [--duration T | --free-time] [--intervals N] --out DIR``: a planned motion, written to
 DIR/plan.json, DIR/path.csv and DIR/plan.png. Endpoints may instead be tool positions:
-``--start-xyz x,y,z`` / ``--goal-xyz x,y,z`` with ``--site NAME`` (a site or body)."""
+``--start-xyz x,y,z`` / ``--goal-xyz x,y,z`` with ``--site NAME`` (a site or body). With
+``--timing``, its law too; a law that fails leaves the plan written, says why, and exits 1."""
 
 from __future__ import annotations
 
@@ -13,12 +14,13 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj._core.files import check_output_folder, output_folder, write_atomically
-from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
-                               finite_float, parse_configuration, parse_vector, robot_of, transcription_of)
-from zonetraj.errors import InputError
+from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, duration,
+                               finite_float, parse_configuration, parse_vector, robot_of, solver_options,
+                               transcription_of)
+from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Limits, Robot, solve_ik
-from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, SolverOptions, ZoneModeOptions, plan
+from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, ZoneModeOptions, plan
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 
 PLAN_FILE = "plan.json"  # what marks a folder as an earlier plan's output, which a plan may replace
@@ -39,7 +41,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     timing.add_argument("--duration", type=duration, help="final time T, s")
     timing.add_argument("--free-time", action="store_true", help="optimize the final time")
     add_transcription(parser)
-    add_max_time(parser)
+    add_solve_caps(parser)
     parser.add_argument("--energy-weight", type=finite_float, default=ObjectiveOptions.energy_weight,
                         help="w of time_energy: T + w·E (s/J)")
     parser.add_argument("--project-endpoints", action="store_true",
@@ -110,14 +112,19 @@ def handle(args: argparse.Namespace) -> int:
                       duration_s=None if args.free_time else args.duration, limits=limits,
                       objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
                       zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
-                      transcription=transcription, solver=SolverOptions(max_time_s=args.max_time))
+                      transcription=transcription, solver=solver_options(args))
         written = write_plan(result, robot, zone, out)
+        law_failure = None
         if args.timing:
             progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)
-            law = plan_law(robot, result, args.timing, zone=zone, progress=progress,
-                           ruckig_tolerance=args.ruckig_tolerance)
-            written += write_law(law, robot, out)
-            print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
+            try:
+                law = plan_law(robot, result, args.timing, zone=zone, progress=progress,
+                               ruckig_tolerance=args.ruckig_tolerance)
+            except SolverError as exc:  # the plan succeeded: it is written all the same
+                law_failure = f"the {args.timing} law failed, none written: {exc}"
+            else:
+                written += write_law(law, robot, out)
+                print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
         # The wall time apart from plan.json, so identical runs give identical plans.
         written.append(write_atomically(out / "timings.json", json.dumps({"solve_s": result.wall_time_s}) + "\n"))
     for note in result.notes:
@@ -126,4 +133,7 @@ def handle(args: argparse.Namespace) -> int:
           f"energy {result.energy_J:.6g} J, {result.solver_status} in {result.iterations} iterations "
           f"({result.wall_time_s:.3g} s), max violation {result.max_violation:.2g}")
     print("wrote " + ", ".join(str(args.out / path.relative_to(out)) for path in written))
+    if law_failure is not None:
+        print(f"zonetraj: {law_failure}", file=sys.stderr)
+        return 1
     return 0

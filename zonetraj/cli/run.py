@@ -25,12 +25,13 @@ from pathlib import Path
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import output_folder, write_atomically
 from zonetraj.cli.analyze import write_figures
-from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
-                               finite_float, integer_from, parse_configuration, robot_of, transcription_of)
+from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, duration,
+                               finite_float, integer_from, parse_configuration, robot_of, solver_options,
+                               transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot
-from zonetraj.planning import MODES, SolverOptions, TranscriptionOptions
+from zonetraj.planning import MODES, TranscriptionOptions
 from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
 from zonetraj.study.pairs import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, default_pair_count,
                                   drawn_source, pair_names)
@@ -64,7 +65,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="one duration T for every pair, s (default: each pair's own, 2× its straight line's "
                              "shortest feasible T)")
     add_transcription(parser)
-    add_max_time(parser)
+    add_solve_caps(parser)
     parser.add_argument("--timing", choices=TIMINGS, default="toppra",
                         help="the time-optimal retiming compared by duration, beside every plan's own equal-duration "
                              "law (nlp) compared by energy (default toppra; nlp: only the plans' own laws)")
@@ -149,7 +150,7 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
 
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, duration_s=args.duration, timings=timings,
                           transcription=transcription, progress=progress, ruckig_tolerance=args.ruckig_tolerance,
-                          clock=clock, solver=SolverOptions(max_time_s=args.max_time))
+                          clock=clock, solver=solver_options(args))
     write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")

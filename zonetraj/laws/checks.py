@@ -40,7 +40,9 @@ class Finding:
     detail: str
 
     def line(self) -> str:
-        return f"{'ok  ' if self.ok else 'FAIL'} {self.name:<28} worst {self.worst:.4g} (bound {self.bound:.4g}) {self.detail}"
+        # Enough digits to show a small excess over a bound near 1 (1.00045 against 1.000001).
+        return (f"{'ok  ' if self.ok else 'FAIL'} {self.name:<28} worst {self.worst:.7g} (bound {self.bound:.7g}) "
+                f"{self.detail}")
 
 
 @dataclass(frozen=True)

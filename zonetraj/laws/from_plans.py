@@ -14,13 +14,18 @@ from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE, TIMINGS, Timing
 from zonetraj.laws.time_optimal import toppra_law
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
+from zonetraj.planning.planner import LAW_PERIOD_S
 from zonetraj.planning.result import Plan
 from zonetraj.zones.zone import ZoneLike
 
 
-def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3) -> MotionLaw:
+def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = None,
+            dt: float = LAW_PERIOD_S) -> MotionLaw:
     """The plan's own motion (its exact spline) sampled at period dt (s), its duration rounded
-    up to whole periods by slowing it uniformly (:func:`~zonetraj.laws.law.sample_times`)."""
+    up to whole periods by slowing it uniformly (:func:`~zonetraj.laws.law.sample_times`).
+    Slowing lowers q̇ and q̈ but moves τ towards gravity's, which may be the larger: the planner
+    checks its plans over their whole motion at their own speed and at this slowed one for the
+    default dt (``zonetraj.planning.planner.LAW_PERIOD_S``), so their law keeps the limits."""
     duration = plan.duration_s
     t, slow = sample_times(duration, dt)
     _, q, qd, qdd = plan.motion.evaluate(np.minimum(t * slow, duration))

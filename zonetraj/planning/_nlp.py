@@ -46,7 +46,11 @@ FREE_TIME_BOUNDS_S = (1e-2, 1e3)
 # Durations up to this one (s) are solved unscaled; longer ones are scaled to it (module docstring).
 REFERENCE_DURATION_S = 10.0
 
-IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "max_iter": 1000,
+# bound_relax_factor and constr_viol_tol are set (to IPOPT's default and below its 1e-4) because
+# a "successful" solve may exceed each bound by that much: 1e-8, ten times below what the
+# planner's whole-motion check accepts (planner.DENSE_TOLERANCE). The iteration and CPU-time
+# caps come from SolverOptions.
+IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "bound_relax_factor": 1e-8,
                  "mu_strategy": "adaptive"}
 ACCEPTED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 

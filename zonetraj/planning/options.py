@@ -116,20 +116,27 @@ class SolverOptions:
         starts: the B-spline's starts from the straight line, the lowest objective kept
             (docs/planning.md, "Two starts"): ``direct`` (the exact NLP) and ``coarse`` (half
             the spans, the energy smoothed, then refined). One start takes about half the time.
-        max_time_s: the wall time one IPOPT solve may take, s (IPOPT's ``max_wall_time``; an
-            explicit ``ipopt["max_wall_time"]`` wins). A plan runs up to three solves, and a
-            Hermite–Simpson one after a failed B-spline, each capped; a solve that hits the
-            cap fails with status ``Maximum_WallTime_Exceeded`` and is not retried.
+        max_iterations: the iterations one IPOPT solve may take (IPOPT's ``max_iter``; an
+            explicit ``ipopt["max_iter"]`` wins): the cap, and deterministic — the same inputs
+            stop at the same iterate on an idle and on a loaded machine.
+        max_cpu_time_s: the CPU time one IPOPT solve may take, s (IPOPT's ``max_cpu_time``; an
+            explicit ``ipopt["max_cpu_time"]`` wins): a safety net far above any plan measured,
+            so that no outcome depends on the machine's load. A plan runs up to three solves,
+            a few polish re-solves, and a Hermite–Simpson one after a failed B-spline, each
+            capped; a solve that hits the CPU cap fails with status ``Maximum_CpuTime_Exceeded``
+            and is not retried.
     """
 
     ipopt: Mapping[str, Any] = field(default_factory=dict)
     starts: tuple[Start, ...] = STARTS
-    # The slowest plan measured, chain7 inside/energy, took 55 s of IPOPT over its three solves
-    # (docs/planning.md, "Speed"); rpr3's plans take at most 1.5 s.
-    max_time_s: float = 120.0
+    # The most a plan measured took: chain7 inside/energy, 55 s of IPOPT over its three solves
+    # (docs/planning.md, "Speed"), under 1000 iterations each; rpr3's plans take at most 1.5 s.
+    max_iterations: int = 1000
+    max_cpu_time_s: float = 1000.0
 
     def __post_init__(self) -> None:
-        checks.real(self.max_time_s, "max_time_s", positive=True)
+        checks.integer(self.max_iterations, "max_iterations", minimum=1)
+        checks.real(self.max_cpu_time_s, "max_cpu_time_s", positive=True)
         starts = tuple(self.starts)
         if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):
             raise InputError(f"starts {starts!r} must be distinct values of {', '.join(STARTS)} (at least one)")

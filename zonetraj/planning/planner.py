@@ -232,7 +232,8 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
                          limits=_nlp_limits(robot, limits), objective=goal_objective, zone_constraint=constraint,
                          guess=guess.motion if guess is not None else line,
-                         ipopt_options={"max_wall_time": float(solver.max_time_s), **solver.ipopt},
+                         ipopt_options={"max_iter": int(solver.max_iterations),
+                                        "max_cpu_time": float(solver.max_cpu_time_s), **solver.ipopt},
                          on_line=mode == "line")
     started_from = "a guess plan" if guess is not None else STRAIGHT_LINE
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
@@ -322,14 +323,16 @@ def _nlp_limits(robot: Robot, limits: Limits) -> Limits:
     return dataclasses.replace(limits, effort=limits.effort - friction)
 
 
-TIME_CAPPED = ("Maximum_WallTime_Exceeded", "Maximum_CpuTime_Exceeded")
+TIME_CAPPED = ("Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")  # the second: an explicit ipopt cap
 # What to change after IPOPT's return_status, by its cause.
 _ADVICE = {
     "Infeasible_Problem_Detected": "no motion keeps every constraint: relax the limits at their bounds, lengthen the "
                                    "duration or choose other endpoints",
-    "Maximum_Iterations_Exceeded": "IPOPT ran out of iterations: raise them (SolverOptions(ipopt={'max_iter': …})), "
+    "Maximum_Iterations_Exceeded": "IPOPT ran out of iterations: raise them (--max-iterations, "
+                                   "SolverOptions(max_iterations=…)), "
                                    "or change the duration or the endpoints",
-    **dict.fromkeys(TIME_CAPPED, "the solve hit its time cap: raise it (--max-time, SolverOptions(max_time_s=…)), "
+    **dict.fromkeys(TIME_CAPPED, "the solve hit its time cap: raise it (--max-cpu-time, "
+                                 "SolverOptions(max_cpu_time_s=…)), "
                                  "use fewer intervals, or change the duration or the endpoints"),
     "Restoration_Failed": "IPOPT could not get back to feasible points: relax the limits at their bounds, lengthen "
                           "the duration or choose other endpoints",

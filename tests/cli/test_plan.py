@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -76,3 +77,22 @@ def test_zone_of_another_model_is_refused(rpr3, tmp_path, capsys):
                  "--duration", "2", "--out", str(tmp_path / "never")])
     assert code == 2
     assert "was analyzed for model" in capsys.readouterr().err
+
+
+def test_a_failed_law_leaves_the_plan_written_and_exits_1(zone_file, tmp_path, capsys, monkeypatch):
+    from zonetraj.laws import from_plans
+
+    # The law made against a hundredth of the plan's velocity limits: its own check fails, for real.
+    made = from_plans.nlp_law
+    monkeypatch.setattr(from_plans, "nlp_law", lambda robot, plan, limits, **kw: made(
+        robot, plan, dataclasses.replace(limits, velocity=limits.velocity / 100), **kw))
+    out = tmp_path / "out"
+    code = main(["plan", "rpr3", "--zone", str(zone_file), "--start", "0,-0.2,-1", "--goal", "3,-0.2,1",
+                 "--duration", "2", "--intervals", "20", "--timing", "nlp", "--out", str(out)])
+    assert code == 1
+    assert json.loads((out / "plan.json").read_text())["solver"]["status"] == "Solve_Succeeded"
+    assert not (out / "law.csv").exists()
+    last = capsys.readouterr().err.splitlines()[-1]
+    assert last.startswith("zonetraj: the nlp law failed, none written: ") and "FAIL velocity limits" in last
+    worst = float(last.split("worst ")[1].split()[0])
+    assert worst > 1 + 1e-6 and "(bound 1.000001)" in last

@@ -9,7 +9,8 @@ outside and line at T = each factor × the straight line's shortest T within the
 1 kHz, ``zonetraj.plan_law``) is checked: ranges, velocity/acceleration/effort limits to 1e-6,
 the zone for inside plans, consistency and τ = inverse dynamics. Printed: the counts — cases,
 plan successes, plan failures by IPOPT status, law passes and law failures, each failure with
-its case and message. Progress on stderr. Exit status 1 if a law failed.
+its case and message. Progress on stderr; Ctrl-C stops the run and prints the counts so far.
+Exit status 1 if a law failed.
 
 ``--arm ur5 --pairs 3`` runs three UR5 pairs (needs ``pip install "zonetraj[arms]"``; a UR5
 plan takes minutes).
@@ -64,11 +65,22 @@ def outcome(robot: Robot, zone: Zone, limits: Limits, pair: Pair, mode: str, fac
 
 
 def outcomes(robot: Robot, zone: Zone, pairs: list[Pair], modes=MODES, factors=FACTORS,
-             progress: bool = False) -> list[Outcome]:
-    """Every pair × mode × factor's :class:`Outcome`, in that order."""
+             progress: bool = False, stop_on_interrupt: bool = False) -> list[Outcome]:
+    """Every pair × mode × factor's :class:`Outcome`, in that order; with ``stop_on_interrupt``,
+    Ctrl-C ends the run with the outcomes so far."""
     limits = Limits.for_robot(robot)
     grid = [(pair, mode, factor) for pair in pairs for mode in modes for factor in factors]
-    return [outcome(robot, zone, limits, *case) for case in tqdm(grid, file=sys.stderr, disable=not progress)]
+    results: list[Outcome] = []
+    try:
+        for case in tqdm(grid, file=sys.stderr, disable=not progress):
+            results.append(outcome(robot, zone, limits, *case))
+            if progress and results[-1].law_failure is not None:
+                tqdm.write(f"law failed: {results[-1].case}: {results[-1].law_failure}", file=sys.stderr)
+    except KeyboardInterrupt:
+        if not stop_on_interrupt:
+            raise
+        print(f"interrupted after {len(results)} of {len(grid)} cases", file=sys.stderr)
+    return results
 
 
 def main() -> int:
@@ -87,12 +99,12 @@ def main() -> int:
     print(f"{robot.name}: analyzing its zone …", file=sys.stderr, flush=True)
     zone = zonetraj.analyze(robot).zone
     pairs = draw_pairs(robot, zone, args.pairs, seed=args.seed)
-    results = outcomes(robot, zone, pairs, MODES, factors, progress=True)
+    results = outcomes(robot, zone, pairs, MODES, factors, progress=True, stop_on_interrupt=True)
     planned = [r for r in results if r.planned]
     failed_plans = collections.Counter(r.status for r in results if not r.planned)
     failed_laws = [r for r in planned if r.law_failure is not None]
     print(f"{robot.name}: {len(pairs)} pairs (seed {args.seed}) × {', '.join(MODES)} × T = "
-          f"{', '.join(f'{f:g}' for f in factors)}× the shortest: {len(results)} cases")
+          f"{', '.join(f'{f:g}' for f in factors)}× the shortest: {len(results)} cases run")
     print(f"plans: {len(planned)} succeeded, {sum(failed_plans.values())} failed"
           + "".join(f"; {status} {count}" for status, count in sorted(failed_plans.items())))
     print(f"nlp laws of the successful plans: {len(planned) - len(failed_laws)} passed their check, "

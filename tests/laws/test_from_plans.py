@@ -1,16 +1,22 @@
 """Motion laws on the planner's paths: TOPPRA agrees with the NLP's minimum time on the same
-path, and the laws of ``inside`` plans stay inside the real zone."""
+path, the laws of ``inside`` plans stay inside the real zone, and every successful plan's own
+(nlp) law passes its check."""
 
 from __future__ import annotations
+
+import importlib.util
+import sys
 
 import numpy as np
 import pytest
 
-from tests.documented import assert_as_printed, markdown_table, numbers
+from tests.documented import ROOT, assert_as_printed, markdown_table, numbers
 from zonetraj.errors import InputError
 from zonetraj.laws import plan_law, ruckig_law, toppra_law
+from zonetraj.laws.checks import LIMIT_RTOL
 from zonetraj.model import Limits
 from zonetraj.planning import plan
+from zonetraj.study import Pair, draw_pairs
 
 ENDPOINTS = {"free": ([0.5, -0.3, -1.0], [2.5, 0.3, 1.0]),
              "inside": ([0.5, -0.45, 0.0], [2.5, 0.45, 0.0])}  # along the rpr3 zone's q3 = 0 band
@@ -89,3 +95,35 @@ def test_plan_law_retimes_the_plans_path_inside_its_zone(rpr3, rpr3_zone, inside
 def test_plan_law_rejects_unknown_timings(rpr3, inside_plan):
     with pytest.raises(InputError, match="timing 'fast' is not one of toppra, ruckig, nlp"):
         plan_law(rpr3, inside_plan, "fast")
+
+
+def _stress_laws():
+    """scripts/stress_laws.py as a module: its cases and their checks are the test's."""
+    spec = importlib.util.spec_from_file_location("stress_laws", ROOT / "scripts" / "stress_laws.py")
+    module = sys.modules.setdefault(spec.name, importlib.util.module_from_spec(spec))
+    spec.loader.exec_module(module)
+    return module
+
+
+README_START, README_GOAL = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])
+
+
+def test_readmes_example_plan_gives_an_nlp_law_that_passes_its_check(rpr3, rpr3_zone):
+    result = plan(rpr3, README_START, README_GOAL, zone=rpr3_zone, mode="inside", objective="energy", duration_s=2.0)
+    law = plan_law(rpr3, result, "nlp", zone=rpr3_zone)  # raises SolverError if its check fails
+    assert law.check(rpr3, zone=rpr3_zone).ok
+    assert np.abs(law.tau / law.limits.effort).max() <= 1 + LIMIT_RTOL
+
+
+def test_every_successful_plan_of_these_pairs_modes_and_durations_gives_an_nlp_law_that_passes(rpr3, rpr3_zone):
+    """README's pair in every mode at 1.3, 2 and 4× its shortest T, and three drawn pairs in every
+    mode, each at one of those durations in turn; scripts/stress_laws.py runs many more."""
+    stress = _stress_laws()
+    readme = Pair("readme", README_START, README_GOAL)
+    results = stress.outcomes(rpr3, rpr3_zone, [readme])
+    drawn = draw_pairs(rpr3, rpr3_zone, 3, seed=1)
+    results += [outcome for pair, factor in zip(drawn, stress.FACTORS)
+                for outcome in stress.outcomes(rpr3, rpr3_zone, [pair], factors=(factor,))]
+    assert len(results) == len(stress.MODES) * (len(stress.FACTORS) + len(drawn))
+    planned = [r for r in results if r.planned]
+    assert planned and [r for r in planned if r.law_failure is not None] == []

@@ -82,9 +82,11 @@ def limit_excess(robot: Robot, motion, limits: Limits, per_interval: int,
                  speeds: tuple[float, ...] = (1.0,)) -> dict[str, np.ndarray]:
     """Per joint (n,) the largest |x|/limit − 1 of velocity, acceleration and effort over the
     whole of ``motion`` (< 0: within), from ``per_interval`` samples an interval (the motion's
-    ``sample``) and, for τ, the bound of :func:`_peaks` between them. τ = ``robot.dynamics.inverse``
-    (exact Coulomb friction, as a law's) of the motion played at each speed factor λ of
-    ``speeds`` (q̇·λ, q̈·λ²: a law slowed to whole controller periods plays it at λ ≤ 1)."""
+    ``sample``). q̇ and q̈ on the samples at the motion's own speed (slowing only lowers them; a
+    B-spline keeps its bounds everywhere by its convex hull); τ = ``robot.dynamics.inverse``
+    (exact Coulomb friction, as a law's) with the bound of :func:`_peaks` between samples, of
+    the motion played at each speed factor λ of ``speeds`` (q̇·λ, q̈·λ²: a law slowed to whole
+    controller periods plays it at λ ≤ 1, and τ then moves towards gravity's)."""
     _, q, qd, qdd = motion.sample(per_interval)
     effort = np.max([_relative(_peaks(robot.dynamics.inverse(q, qd * speed, qdd * speed**2), per_interval),
                                limits.effort) for speed in speeds], axis=0)

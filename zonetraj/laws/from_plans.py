@@ -9,7 +9,8 @@ import numpy as np
 
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.jerk_limited import ruckig_law
-from zonetraj.laws.law import MotionLaw, sample_times
+from zonetraj._core.periods import sample_times
+from zonetraj.laws.law import MotionLaw
 from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE, TIMINGS, Timing
 from zonetraj.laws.time_optimal import toppra_law
 from zonetraj.model.limits import Limits
@@ -22,7 +23,7 @@ from zonetraj.zones.zone import ZoneLike
 def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = None,
             dt: float = LAW_PERIOD_S) -> MotionLaw:
     """The plan's own motion (its exact spline) sampled at period dt (s), its duration rounded
-    up to whole periods by slowing it uniformly (:func:`~zonetraj.laws.law.sample_times`).
+    up to whole periods by slowing it uniformly (:func:`~zonetraj._core.periods.sample_times`).
     Slowing lowers q̇ and q̈ but moves τ towards gravity's, which may be the larger: the planner
     checks its plans over their whole motion at their own speed and at this slowed one for the
     default dt (``zonetraj.planning.planner.LAW_PERIOD_S``), so their law keeps the limits."""

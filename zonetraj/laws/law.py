@@ -12,7 +12,6 @@ checks.
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -44,15 +43,6 @@ def check_sample_period(dt: float) -> None:
     """Raise InputError unless the sample period ``dt`` (s) is in (0, 0.1]."""
     if not (np.isfinite(dt) and 0 < dt <= 0.1):
         raise InputError(f"sample period dt = {dt} s must be in (0, 0.1] (controllers run at 1–10 ms)")
-
-
-def sample_times(duration: float, dt: float) -> tuple[np.ndarray, float]:
-    """Sample times t = k·dt (M,) covering ``duration`` (s) rounded up to whole periods, and the
-    factor λ = duration / t[-1] ≤ 1 by which a law must be slowed to end on the last sample:
-    its own time is λ·t, q̇ scales by λ and q̈ by λ² — which keeps velocity and acceleration
-    limits and moves efforts towards the static ones (between the moving and the resting τ)."""
-    periods = max(1, math.ceil(duration / dt - 1e-9))
-    return np.arange(periods + 1) * dt, duration / (periods * dt)
 
 
 def csv_header(n: int) -> list[str]:

@@ -31,10 +31,11 @@ import toppra.algorithm
 import toppra.constraint
 from toppra.algorithm import ParameterizationReturnCode
 
+from zonetraj._core.periods import sample_times
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.checks import LawCheck
 from zonetraj.laws.interpolation import JointPath, interpolate_path
-from zonetraj.laws.law import MotionLaw, check_sample_period, sample_times
+from zonetraj.laws.law import MotionLaw, check_sample_period
 from zonetraj.model.limits import Limits
 from zonetraj.model.passive import coulomb_friction
 from zonetraj.model.robot import Robot
@@ -142,7 +143,7 @@ class PathTiming:
 
     def parameter(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """t, s, ṡ, s̈ (M,) at period dt, the duration rounded up to whole periods by slowing
-        the whole motion uniformly (:func:`~zonetraj.laws.law.sample_times`)."""
+        the whole motion uniformly (:func:`~zonetraj._core.periods.sample_times`)."""
         t, slow = sample_times(self.duration, dt)
         tau = np.minimum(t * slow, self.duration)  # time in the TOPPRA solution
         i = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, len(self.u) - 1)

@@ -27,13 +27,13 @@ from collections.abc import Callable
 import numpy as np
 
 from zonetraj._core import checks
+from zonetraj._core.periods import sample_times
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import mechanical_energy_J
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning._arguments import check_plan_arguments
 from zonetraj.planning._bspline_nlp import DEGREE
-from zonetraj.laws.law import sample_times
 from zonetraj.planning._bspline_starts import STRAIGHT_LINE, solve_bspline, solve_exact
 from zonetraj.planning._checks import at_limit, limit_excess, most_violated, violations
 from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
@@ -110,7 +110,7 @@ def straight_line(start: np.ndarray, goal: np.ndarray, duration_s: float, repres
 
 def _law_speeds(duration_s: float) -> tuple[float, ...]:
     """The speed factors a motion of ``duration_s`` is checked at: its own, and that of its law
-    at LAW_PERIOD_S (:func:`zonetraj.laws.law.sample_times`)."""
+    at LAW_PERIOD_S (:func:`zonetraj._core.periods.sample_times`)."""
     return 1.0, sample_times(duration_s, LAW_PERIOD_S)[1]
 
 

@@ -42,3 +42,12 @@ def test_a_speed_factor_checks_the_motion_slowed_by_it_and_several_check_the_wor
     np.testing.assert_array_equal(both["effort"], np.maximum(own["effort"], at(T, (slow,))["effort"]))
     for kind in ("velocity", "acceleration"):
         np.testing.assert_array_equal(both[kind], own[kind])
+
+
+def test_a_jump_of_dry_friction_inside_a_step_takes_either_side_and_adds_no_bulge():
+    per_interval = 4
+    smooth = np.linspace(1.0, 2.0, 2 * per_interval + 1)[:, None]  # linear: no bulge
+    jumps = np.where(np.arange(len(smooth)) < 3, -0.5, 0.5)[:, None]  # F·sgn(q̇) switching between samples 2 and 3
+    bound = _peaks(smooth, per_interval, jumps)
+    np.testing.assert_allclose(bound, np.maximum(np.abs(smooth[:-1] + jumps[1:]), np.abs(smooth[1:] + jumps[1:])))
+    assert bound[2, 0] == smooth[3, 0] + 0.5  # the step of the switch: the larger value with the larger jump

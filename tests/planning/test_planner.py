@@ -315,7 +315,9 @@ def test_an_arm_with_friction_plans_within_the_exact_effort_limits(passive3):
                   transcription=TRANSCRIPTION)
     assert result.solver_status == "Solve_Succeeded" and result.violations["dynamics"] <= 1e-6
     limit, friction = Limits.for_robot(passive3).effort[0], passive3.dynamics.frictionloss[0]
-    assert np.abs(result.time_law.tau[:, 0]).max() == pytest.approx(limit - friction, rel=1e-6)
+    # At the limit less F, or below it by what the polish lowered it for τ's bulge between points.
+    peak = np.abs(result.time_law.tau[:, 0]).max()
+    assert (limit - friction) * (1 - 1e-4) <= peak <= (limit - friction) * (1 + 1e-8)
     np.testing.assert_array_equal(result.dense.tau, passive3.dynamics.inverse(result.dense.q, result.dense.qd,
                                                                               result.dense.qdd))
     law = plan_law(passive3, result, "nlp")  # checked as it is made: the limits hold with the exact τ

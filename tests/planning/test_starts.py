@@ -26,8 +26,8 @@ def _problem(robot, zone) -> NLPProblem:
 def test_the_lower_objective_of_the_two_starts_is_kept_with_every_solve_counted(rpr3, rpr3_zone, monkeypatch):
     problem = _problem(rpr3, rpr3_zone)
     solves = []
-    real_solve = starts._solve
-    monkeypatch.setattr(starts, "_solve", lambda p: solves.append((p, real_solve(p))) or solves[-1][1])
+    real_solve = starts.solve_exact
+    monkeypatch.setattr(starts, "solve_exact", lambda p: solves.append((p, real_solve(p))) or solves[-1][1])
     kept, how = starts.solve_bspline(problem, starts.STRAIGHT_LINE)
     # the direct start, then the coarse start: smoothed at half the spans, refined exactly at SPANS
     assert [p.intervals for p, _ in solves] == [SPANS, starts.coarse_spans(SPANS), SPANS]
@@ -46,8 +46,8 @@ def test_the_lower_objective_of_the_two_starts_is_kept_with_every_solve_counted(
 def test_one_start_runs_its_solves_only(rpr3, rpr3_zone, monkeypatch, chosen, spans):
     problem = _problem(rpr3, rpr3_zone)
     solves = []
-    real_solve = starts._solve
-    monkeypatch.setattr(starts, "_solve", lambda p: solves.append(p) or real_solve(p))
+    real_solve = starts.solve_exact
+    monkeypatch.setattr(starts, "solve_exact", lambda p: solves.append(p) or real_solve(p))
     kept, how = starts.solve_bspline(problem, starts.STRAIGHT_LINE, chosen)
     assert [p.intervals for p in solves] == spans and "two starts" not in how
     assert kept.success and how == (starts.STRAIGHT_LINE if chosen == ("direct",) else f"a {SPANS // 2}-span plan "
@@ -63,8 +63,8 @@ def test_bad_starts_are_refused(chosen):
 def test_a_guess_is_solved_once_from_the_guess(rpr3, rpr3_zone, monkeypatch):
     problem = _problem(rpr3, rpr3_zone)
     solves = []
-    real_solve = starts._solve
-    monkeypatch.setattr(starts, "_solve", lambda p: solves.append(p) or real_solve(p))
+    real_solve = starts.solve_exact
+    monkeypatch.setattr(starts, "solve_exact", lambda p: solves.append(p) or real_solve(p))
     _, how = starts.solve_bspline(problem, "a guess plan")
     assert len(solves) == 1 and solves[0] is problem and how == "a guess plan"
 

@@ -17,6 +17,7 @@ from typing import Literal
 import numpy as np
 
 from zonetraj.model.limits import Limits
+from zonetraj.model.passive import coulomb_friction
 from zonetraj.model.robot import Robot
 from zonetraj.planning.zone_modes import ZoneConstraint
 
@@ -54,19 +55,22 @@ def violations(robot: Robot, limits: Limits, fractions: np.ndarray, q: np.ndarra
     return result
 
 
-def _peaks(values: np.ndarray, per_interval: int) -> np.ndarray:
-    """An upper bound of |values| on each step between consecutive samples, (S−1, n), from S
-    samples (S, n) taken ``per_interval`` to an interval of a piecewise-smooth motion: the larger
-    end plus h²/8·|f''| (the most a function can bulge over a step h), f'' from the second
-    differences inside the interval (not across its ends, where τ has kinks). Exact for
-    quadratics, the error O(h³) otherwise."""
+def _peaks(values: np.ndarray, per_interval: int, jumps: np.ndarray | None = None) -> np.ndarray:
+    """An upper bound of |values + jumps| on each step between consecutive samples, (S−1, n),
+    from S samples (S, n) taken ``per_interval`` to an interval of a piecewise-smooth motion:
+    ``values`` smooth within each interval, ``jumps`` (default 0) piecewise constant (dry
+    friction F·sgn(q̇), which may switch inside a step: either end's is taken with either end's
+    value). The bound is the larger end plus h²/8·|f''| (the most a function can bulge over a
+    step h), f'' from the second differences of ``values`` inside the interval (not across its
+    ends, where τ has kinks). Exact for quadratics, the error O(h³) otherwise."""
     second = np.zeros_like(values)
     second[1:-1] = np.abs(values[2:] - 2 * values[1:-1] + values[:-2])
     if per_interval > 1:
         second[::per_interval] = 0.0  # an interval's end: the differences would straddle a kink
     else:
         second[:] = 0.0
-    ends = np.maximum(np.abs(values[:-1]), np.abs(values[1:]))
+    jumps = np.zeros_like(values) if jumps is None else jumps
+    ends = np.max([np.abs(v + j) for v in (values[:-1], values[1:]) for j in (jumps[:-1], jumps[1:])], axis=0)
     return ends + np.maximum(second[:-1], second[1:]) / 8
 
 
@@ -84,12 +88,18 @@ def limit_excess(robot: Robot, motion, limits: Limits, per_interval: int,
     whole of ``motion`` (< 0: within), from ``per_interval`` samples an interval (the motion's
     ``sample``). q̇ and q̈ on the samples at the motion's own speed (slowing only lowers them; a
     B-spline keeps its bounds everywhere by its convex hull); τ = ``robot.dynamics.inverse``
-    (exact Coulomb friction, as a law's) with the bound of :func:`_peaks` between samples, of
+    (exact Coulomb friction, as a law's) with the bound of :func:`_peaks` between samples (the
+    friction's jumps apart from the smooth rest), of
     the motion played at each speed factor λ of ``speeds`` (q̇·λ, q̈·λ²: a law slowed to whole
     controller periods plays it at λ ≤ 1, and τ then moves towards gravity's)."""
     _, q, qd, qdd = motion.sample(per_interval)
-    effort = np.max([_relative(_peaks(robot.dynamics.inverse(q, qd * speed, qdd * speed**2), per_interval),
-                               limits.effort) for speed in speeds], axis=0)
+    effort = []
+    for speed in speeds:
+        moving = (qd * speed, qdd * speed**2)
+        friction = coulomb_friction(robot.dynamics.frictionloss, *moving)
+        tau = robot.dynamics.inverse(q, *moving)
+        effort.append(_relative(_peaks(tau - friction, per_interval, friction), limits.effort))
+    effort = np.max(effort, axis=0)
     return {"velocity": _relative(qd, limits.velocity), "acceleration": _relative(qdd, limits.acceleration),
             "effort": effort}
 

@@ -16,7 +16,7 @@ straight line's shortest feasible T. Every plan ends as one of:
 The dense check is written apart from the planner's own checks: the motion sampled at 10× the
 density of the planner's dense check (100 samples per interval), τ recomputed with
 ``robot.dynamics.inverse``, and the endpoints, rest at both ends, the joint box, the velocity,
-acceleration and effort limits (within the planner's documented 2 % on dense samples), a fixed
+acceleration and effort limits (within 2 %; scripts/stress_laws.py checks laws to 1e-6), a fixed
 T, and for inside g(q) ≤ 1e-6 (the planner's zone tolerance) at every sample. Then the wall-time
 percentiles of the plan calls. Ctrl-C stops the run and prints what ran so far.
 """
@@ -44,7 +44,7 @@ DURATION_FACTORS = (1.2, 3.0)  # an energy plan's T over the straight line's sho
 DENSER = 10  # samples per interval over the planner's dense check
 ENDPOINT_TOLERANCE = 1e-6  # rad or m
 REST_TOLERANCE = 1e-6  # rad/s or m/s
-LIMIT_TOLERANCE = 0.02  # the planner's DENSE_TOLERANCE, a fraction of each limit
+LIMIT_TOLERANCE = 0.02  # a fraction of each limit; scripts/stress_laws.py checks the laws to 1e-6
 ZONE_TOLERANCE = 1e-6  # the planner's POINT_TOLERANCE for the zone, units of g
 
 

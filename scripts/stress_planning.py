@@ -1,6 +1,6 @@
 """Stress test of the planner: many random start/goal pairs, every outcome accounted for.
 
-    python scripts/stress_planning.py --pairs N --seed S [--model rpr3] [--intervals K] [--max-time SECONDS]
+    python scripts/stress_planning.py --pairs N --seed S [--model rpr3] [--intervals K] [--max-cpu-time SECONDS]
 
 Pair i gets a mode (inside, free, outside) and an objective (energy at a fixed T, or time with a
 free final time) in turn, so every combination is covered evenly; its endpoints are drawn from

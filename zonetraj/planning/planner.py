@@ -270,10 +270,11 @@ def _solve_hermite_simpson(problem: NLPProblem) -> NLPSolution:
 def _polish(robot: Robot, limits: Limits, problem: NLPProblem, solution: NLPSolution,
             solve: Callable[[NLPProblem], NLPSolution], *, per_interval: int, notes: list[str]) -> NLPSolution:
     """A successful ``solution`` of ``problem`` whose motion keeps ``limits`` over its whole
-    length (:func:`_excess_by_joint`, within DENSE_TOLERANCE), or the last re-solve tried.
+    length (:func:`_excess_by_joint`, within DENSE_TOLERANCE); when the rounds run out or a
+    re-solve fails, the last successful solution, which then fails the plan's check.
 
-    The NLP bounds τ at its check points only, and τ(q(t)) bulges between them (by ~1e-4 of the
-    limit at rpr3's energy optima, which ride their effort limits). Up to POLISH_ROUNDS times,
+    The NLP bounds τ at its check points only, and τ(q(t)) bulges between them (by 4.5e-4 of
+    q1's limit on README's example, an energy optimum riding its effort limit). Up to POLISH_ROUNDS times,
     the limits of each joint and kind that exceed theirs are lowered in the NLP by POLISH_SAFETY
     times the excess and the problem solved again by ``solve`` from the last motion; the
     iterations and IPOPT time of every solve are summed into the result."""

@@ -1,6 +1,6 @@
 """Stress test of the planner: many random start/goal pairs, every outcome accounted for.
 
-    python scripts/stress_planning.py --pairs N --seed S [--model rpr3] [--intervals K] [--max-time SECONDS]
+    python scripts/stress_planning.py --pairs N --seed S [--model rpr3] [--intervals K] [--max-cpu-time SECONDS]
 
 Pair i gets a mode (inside, free, outside) and an objective (energy at a fixed T, or time with a
 free final time) in turn, so every combination is covered evenly; its endpoints are drawn from
@@ -16,7 +16,7 @@ straight line's shortest feasible T. Every plan ends as one of:
 The dense check is written apart from the planner's own checks: the motion sampled at 10× the
 density of the planner's dense check (100 samples per interval), τ recomputed with
 ``robot.dynamics.inverse``, and the endpoints, rest at both ends, the joint box, the velocity,
-acceleration and effort limits (within the planner's documented 2 % on dense samples), a fixed
+acceleration and effort limits (within 2 %; scripts/stress_laws.py checks laws to 1e-6), a fixed
 T, and for inside g(q) ≤ 1e-6 (the planner's zone tolerance) at every sample. Then the wall-time
 percentiles of the plan calls. Ctrl-C stops the run and prints what ran so far.
 """
@@ -44,7 +44,7 @@ DURATION_FACTORS = (1.2, 3.0)  # an energy plan's T over the straight line's sho
 DENSER = 10  # samples per interval over the planner's dense check
 ENDPOINT_TOLERANCE = 1e-6  # rad or m
 REST_TOLERANCE = 1e-6  # rad/s or m/s
-LIMIT_TOLERANCE = 0.02  # the planner's DENSE_TOLERANCE, a fraction of each limit
+LIMIT_TOLERANCE = 0.02  # a fraction of each limit; scripts/stress_laws.py checks the laws to 1e-6
 ZONE_TOLERANCE = 1e-6  # the planner's POINT_TOLERANCE for the zone, units of g
 
 
@@ -119,8 +119,8 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0, help="the seed of the pairs (default 0)")
     parser.add_argument("--model", default="rpr3", help="MJCF file or built-in name (default rpr3)")
     parser.add_argument("--intervals", type=int, help="the B-spline's knot spans (default: the planner's)")
-    parser.add_argument("--max-time", type=float, default=SolverOptions.max_time_s,
-                        help=f"wall-time cap of one IPOPT solve, s (default {SolverOptions.max_time_s:g})")
+    parser.add_argument("--max-cpu-time", type=float, default=SolverOptions.max_cpu_time_s,
+                        help=f"CPU-time cap of one IPOPT solve, s (default {SolverOptions.max_cpu_time_s:g})")
     args = parser.parse_args()
     if args.pairs < 1:
         parser.error("--pairs must be at least 1")
@@ -129,7 +129,7 @@ def main() -> int:
     zone = analyze(robot).zone
     limits = Limits.for_robot(robot)
     transcription = TranscriptionOptions(intervals=args.intervals)
-    solver = SolverOptions(max_time_s=args.max_time)
+    solver = SolverOptions(max_cpu_time_s=args.max_cpu_time)
     drawn = cases(robot, zone, limits, args.pairs, args.seed)
     print(f"{robot.name}: {len(drawn)} pairs from seed {args.seed}, modes {', '.join(MODES)} × objectives "
           f"{', '.join(OBJECTIVES)}; zone fraction {zone.fraction:.3f}")

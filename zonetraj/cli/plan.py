@@ -6,7 +6,8 @@ DIR/plan.json, DIR/path.csv and DIR/plan.png. Endpoints may instead be tool posi
 Without --duration or --free-time, T is the study's (2× the shortest T at which the straight
 line start → goal keeps the limits) for the objectives that need a fixed T, and free for
 ``time`` and ``time_energy``. The flags the planner would refuse are checked here first, so the
-message names the flag."""
+message names the flag. With ``--timing``, its law too; a law that fails leaves the plan
+written, says why, and exits 1."""
 
 from __future__ import annotations
 
@@ -18,13 +19,13 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj._core.files import check_output_folder, output_folder, write_atomically
-from zonetraj.cli.args import (add_max_time, add_model, add_ruckig_tolerance, add_transcription, duration,
-                               parse_configuration, parse_vector, positive_float, robot_of, transcription_of)
-from zonetraj.errors import InputError
+from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, duration,
+                               parse_configuration, parse_vector, positive_float, robot_of, solver_options,
+                               transcription_of)
+from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Limits, Robot, solve_ik
-from zonetraj.planning import (MODES, NEEDS_DURATION, OBJECTIVES, ZONE_MODES, ObjectiveOptions, SolverOptions,
-                               ZoneModeOptions, plan)
+from zonetraj.planning import MODES, NEEDS_DURATION, OBJECTIVES, ZONE_MODES, ObjectiveOptions, ZoneModeOptions, plan
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 
 PLAN_FILE = "plan.json"  # what marks a folder as an earlier plan's output, which a plan may replace
@@ -47,7 +48,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                              "start → goal keeps the limits)")
     timing.add_argument("--free-time", action="store_true", help="optimize the final time")
     add_transcription(parser)
-    add_max_time(parser)
+    add_solve_caps(parser)
     parser.add_argument("--energy-weight", type=positive_float, default=ObjectiveOptions.energy_weight,
                         help="w of time_energy: T + w·E (s/J)")
     parser.add_argument("--project-endpoints", action="store_true",
@@ -143,14 +144,19 @@ def handle(args: argparse.Namespace) -> int:
                       duration_s=duration_s, limits=limits,
                       objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
                       zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
-                      transcription=transcription, solver=SolverOptions(max_time_s=args.max_time))
+                      transcription=transcription, solver=solver_options(args))
         written = write_plan(result, robot, zone, out)
+        law_failure = None
         if args.timing:
             progress = lambda message: print(f"plan: {message}", file=sys.stderr, flush=True)
-            law = plan_law(robot, result, args.timing, zone=zone, progress=progress,
-                           ruckig_tolerance=args.ruckig_tolerance)
-            written += write_law(law, robot, out)
-            print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
+            try:
+                law = plan_law(robot, result, args.timing, zone=zone, progress=progress,
+                               ruckig_tolerance=args.ruckig_tolerance)
+            except SolverError as exc:  # the plan succeeded: it is written all the same
+                law_failure = f"the {args.timing} law failed, none written: {exc}"
+            else:
+                written += write_law(law, robot, out)
+                print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
         # The wall time apart from plan.json, so identical runs give identical plans.
         written.append(write_atomically(out / "timings.json", json.dumps({"solve_s": result.wall_time_s}) + "\n"))
     for note in result.notes:
@@ -159,4 +165,7 @@ def handle(args: argparse.Namespace) -> int:
           f"energy {result.energy_J:.6g} J, {result.solver_status} in {result.iterations} iterations "
           f"({result.wall_time_s:.3g} s), max violation {result.max_violation:.2g}")
     print("wrote " + ", ".join(str(args.out / path.relative_to(out)) for path in written))
+    if law_failure is not None:
+        print(f"zonetraj: {law_failure}", file=sys.stderr)
+        return 1
     return 0

@@ -36,6 +36,7 @@ def test_score_with_weights_from_the_command_line(tmp_path):
     (["--grid", "2"], "at least 3"),
     (["--combine", "intersection", "--alpha", "0.05"], "zone is empty"),
     (["--weights", "m11:2", "--combine", "score"], "is not NAME=NUMBER"),
+    (["--measure", "gie", "--elements", "all"], "drop elements='all' (--elements all)"),
 ])
 def test_user_errors_exit_2_with_one_line(tmp_path, capsys, args, message):
     assert main(["analyze", "rpr3", *args, "--no-figures", "--out", str(tmp_path / "x")]) == 2

@@ -67,6 +67,7 @@ def test_gains_from_the_command_line_reach_the_replay(files, tmp_path, capsys):
 @pytest.mark.parametrize("extra, message", [
     (["--kp", "1,2"], "--kp has 2 values: give one, or one per joint (3)"),
     (["--mode", "track", "--kp", "x"], "--kp 'x' is not a comma-separated list of numbers"),
+    (["--kp=-1"], "(--kp) must be finite and ≥ 0"),
 ])
 def test_bad_options_are_one_line_errors(files, tmp_path, capsys, extra, message):
     folder, _ = files

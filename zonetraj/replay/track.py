@@ -73,7 +73,7 @@ class TrackingGains:
         for name in ("kp", "kd"):
             value = getattr(self, name)
             if value is not None and not (np.all(np.isfinite(value)) and np.all(np.asarray(value) >= 0)):
-                raise InputError(f"{name} = {value} must be finite and ≥ 0")
+                raise InputError(f"{name} = {value} (--{name}) must be finite and ≥ 0")
 
     def resolve(self, mass_diagonal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(Kp, Kd), each (n,), for an arm whose M has ``mass_diagonal`` (n,) at the law's start."""

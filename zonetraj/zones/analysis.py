@@ -100,7 +100,7 @@ class ZoneOptions:
         check_zone_measures(list(self.measures))
         if self.measures and self.elements != "auto":
             raise InputError(f"the zone is built on the measures {', '.join(self.measures)} or on elements, not "
-                             f"both: drop elements={self.elements!r}")
+                             f"both: drop elements={self.elements!r} (--elements {self.elements})")
         _check_level(self.alpha, self.share)
         if self.combination not in COMBINATIONS:
             raise InputError(f"unknown combination {self.combine!r}: use one of {', '.join(COMBINATIONS)}")

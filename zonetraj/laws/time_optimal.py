@@ -13,7 +13,13 @@ checked against the true limits, and if it still exceeds one the grid is doubled
 MAX_GRIDPOINTS). On fine grids TOPPRA's path acceleration chatters between neighbouring
 intervals, so a law can keep a last percent of overshoot however fine the grid: then the margin
 is doubled (from at least DEFAULT_MARGIN, up to MAX_MARGIN) and the grid starts again;
-``law.info["margin"]`` records the one used. The refinement is finite — at most 5 margins, each
+``law.info["margin"]`` records the one used. The grid is doubled too when the samples' q̈ is
+inconsistent with their q̇ (:func:`zonetraj.laws.checks.check_law`): with u = s̈ constant on a
+grid interval, q̈ = p′u + p″ṡ² drifts within it (by ~6 % of the limit where p″ṡ² changes fast
+along an active acceleration limit) and jumps back at the next gridpoint, a sawtooth whose
+period is the interval's duration; when that is about the sample period, the samples catch the
+teeth at a slowly drifting phase and their q̈ lags Δq̇/Δt for many periods. The teeth's height
+is proportional to the interval's duration, so halving it halves the lag. The refinement is finite — at most 5 margins, each
 with the grid doubled until it would pass MAX_GRIDPOINTS (from the default grid and margin: 28
 TOPPRA solves, 50,800 gridpoints in all) — and a law that still exceeds a limit after it is a
 SolverError.
@@ -265,6 +271,9 @@ def _solve(path: JointPath, constraints: dict, grid: np.ndarray) -> PathTiming:
 
 
 KINEMATIC_AND_EFFORT = ("velocity limits", "acceleration limits", "effort limits")
+# The findings a finer grid cures: TOPPRA's overshoot of the limits between gridpoints, and
+# the q̈ sawtooth of its constant path acceleration per interval (module docstring).
+REFINED = (*KINEMATIC_AND_EFFORT, "qdd consistent with qd")
 
 
 def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
@@ -283,7 +292,8 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
     Raises:
         InputError: bad path or options, or the path cannot be interpolated inside the zone.
         SolverError: TOPPRA infeasible (which limit, where), or a limit still exceeded between
-            gridpoints when the refinement (module docstring) is used up.
+            gridpoints (or q̈ still inconsistent with q̇) when the refinement (module docstring)
+            is used up.
     """
     check_sample_period(dt)
     joint_path = interpolate_path(robot, path, zone)
@@ -299,16 +309,18 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
                                                "waypoint_distance": joint_path.waypoint_distance(path),
                                                "unrounded_duration": timing.duration})
             report = law.check(robot, limits, zone)
-            over = [f for f in report.findings if f.name in KINEMATIC_AND_EFFORT and not f.ok]
+            over = [f for f in report.findings if f.name in REFINED and not f.ok]
             if not over:
                 _raise_on_geometry(report)
                 return law
             n_grid = 2 * len(timing.s)
             if n_grid > MAX_GRIDPOINTS:
                 break
-    raise SolverError(f"TOPPRA's law still exceeds a limit between gridpoints after {solves} solves "
-                      f"({total_gridpoints} gridpoints in all, up to {len(timing.s)} per solve, margins up to "
-                      f"{used_margin:g}): {over[0].line()}; smooth the path or relax that limit", solver="toppra",
+    limit = over[0].name in KINEMATIC_AND_EFFORT
+    raise SolverError(f"TOPPRA's law still {'exceeds a limit' if limit else 'has q̈ inconsistent with q̇'} between "
+                      f"gridpoints after {solves} solves ({total_gridpoints} gridpoints in all, up to "
+                      f"{len(timing.s)} per solve, margins up to {used_margin:g}): {over[0].line()}; smooth the path "
+                      f"or {'relax that limit' if limit else 'sample it at a shorter dt'}", solver="toppra",
                       iterations=solves, violated=over[0].name)
 
 

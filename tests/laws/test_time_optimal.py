@@ -12,6 +12,8 @@ from zonetraj.laws import MotionLaw, time_optimal, toppra_law, toppra_timing
 from zonetraj.laws.interpolation import interpolate_path
 from zonetraj.laws.time_optimal import BatchedJointTorqueConstraint
 from zonetraj.model import Limits
+from zonetraj.planning import plan
+from zonetraj.study import draw_pairs, pair_duration
 
 STRAIGHT = np.linspace([0.5, -0.2, -1.0], [2.5, 0.2, 1.0], 4)
 
@@ -68,6 +70,30 @@ def test_toppra_grid_is_doubled_until_the_law_keeps_the_limits(rpr3, limits):
     law = toppra_law(rpr3, swinging, limits, gridpoints=3, margin=0.0)
     assert law.info["gridpoints"] in {7 * 2 ** k for k in range(1, 10)}
     assert law.check(rpr3, limits).ok
+
+
+@pytest.fixture(scope="module")
+def seed5_p12(rpr3, rpr3_zone, limits):
+    """The waypoints of the inside plan (energy, at the pair's T) of pair p12 of ``zonetraj run --seed 5``."""
+    pair = next(p for p in draw_pairs(rpr3, rpr3_zone, 15, seed=5) if p.name == "p12")
+    duration_s = pair_duration(rpr3, pair.start, pair.goal, limits)
+    return plan(rpr3, pair.start, pair.goal, zone=rpr3_zone, mode="inside", objective="energy",
+                duration_s=duration_s, limits=limits).path
+
+
+def test_toppra_grid_is_doubled_until_qdd_is_consistent_with_qd(rpr3, rpr3_zone, limits, seed5_p12):
+    """On seed 5's p12 the grid that keeps the limits has intervals of ~1 ms, the sample period:
+    q̈'s sawtooth (constant s̈ per interval) is aliased and the 1 ms samples' q̈ lags Δq̇/Δt past
+    the check's allowance, while the same motion sampled at 0.1 ms is consistent. The law
+    comes from the doubled grid and passes its check."""
+    law = toppra_law(rpr3, seed5_p12, limits, zone=rpr3_zone)
+    assert law.check(rpr3, limits, rpr3_zone).ok, law.check(rpr3, limits, rpr3_zone).summary()
+    coarse = toppra_timing(rpr3, interpolate_path(rpr3, seed5_p12, rpr3_zone), limits,
+                           gridpoints=law.info["gridpoints"] // 2, margin=law.info["margin"])
+    aliased = MotionLaw.from_samples(rpr3, *coarse.sample(1e-3), method="toppra").check(rpr3, limits)
+    assert all(aliased[name].ok for name in time_optimal.KINEMATIC_AND_EFFORT)  # the limits did not refine it
+    assert not aliased["qdd consistent with qd"].ok
+    assert MotionLaw.from_samples(rpr3, *coarse.sample(1e-4), method="toppra").check(rpr3, limits).ok
 
 
 @pytest.mark.parametrize("path", [CURVED, np.linspace([0.5, -0.45, 0.0], [2.5, 0.45, 0.0], 5)],

@@ -87,7 +87,9 @@ def check_law(law: MotionLaw, robot: Robot, limits: Limits | None = None, zone: 
       trapezoid integral of q̈| ≤ Σ Δt/2·|Δq̈| (the trapezoid rule's bound for q̈ moving
       monotonically within each step, jumps included) + CONSISTENCY_RTOL·max(max|q̈|,
       acceleration limit)·(window duration), the slack for moves hidden inside a step (Ruckig
-      switching its jerk's sign, a TOPPRA bang-bang switch within one period).
+      switching its jerk's sign, a TOPPRA bang-bang switch within one period). A TOPPRA q̈
+      sawtooth with teeth of about one period is aliased past it; ``toppra_law`` then refines
+      its grid (:mod:`zonetraj.laws.time_optimal`).
     - ``τ = inverse dynamics``: |τ − ID(q, q̇, q̈)| ≤ TAU_RTOL·(1 + max|ID|) per joint.
     """
     findings = [_check_model(law, robot)]

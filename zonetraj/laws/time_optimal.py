@@ -15,11 +15,11 @@ intervals, so a law can keep a last percent of overshoot however fine the grid: 
 is doubled (from at least DEFAULT_MARGIN, up to MAX_MARGIN) and the grid starts again;
 ``law.info["margin"]`` records the one used. The grid is doubled too when the samples' q̈ is
 inconsistent with their q̇ (:func:`zonetraj.laws.checks.check_law`): with u = s̈ constant on a
-grid interval, q̈ = p′u + p″ṡ² drifts within it (by ~6 % of the limit where p″ṡ² changes fast
-along an active acceleration limit) and jumps back at the next gridpoint, a sawtooth whose
-period is the interval's duration; when that is about the sample period, the samples catch the
-teeth at a slowly drifting phase and their q̈ lags Δq̇/Δt for many periods. The teeth's height
-is proportional to the interval's duration, so halving it halves the lag. The refinement is finite — at most 5 margins, each
+grid interval, q̈ = p′u + p″ṡ² drifts within it (where p″ṡ² changes fast along an active
+acceleration limit) and jumps back at the next gridpoint, a sawtooth whose period is the
+interval's duration; when that is about the sample period, the samples catch the teeth at a
+slowly drifting phase and their q̈ lags Δq̇/Δt for many periods (docs/laws.md). The teeth's
+height is proportional to the interval's duration, so halving it halves the lag. The refinement is finite — at most 5 margins, each
 with the grid doubled until it would pass MAX_GRIDPOINTS (from the default grid and margin: 28
 TOPPRA solves, 50,800 gridpoints in all) — and a law that still exceeds a limit after it is a
 SolverError.

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import toppra
 
 from tests.laws.ellipse_zone import CURVED, EllipseZone
 from zonetraj.errors import InputError, SolverError
-from zonetraj.laws import MotionLaw, time_optimal, toppra_law, toppra_timing
+from zonetraj.laws import MotionLaw, checks, time_optimal, toppra_law, toppra_timing
 from zonetraj.laws.interpolation import interpolate_path
 from zonetraj.laws.time_optimal import BatchedJointTorqueConstraint
 from zonetraj.model import Limits
@@ -94,6 +96,29 @@ def test_toppra_grid_is_doubled_until_qdd_is_consistent_with_qd(rpr3, rpr3_zone,
     assert all(aliased[name].ok for name in time_optimal.KINEMATIC_AND_EFFORT)  # the limits did not refine it
     assert not aliased["qdd consistent with qd"].ok
     assert MotionLaw.from_samples(rpr3, *coarse.sample(1e-4), method="toppra").check(rpr3, limits).ok
+
+
+def test_a_qdd_inconsistency_the_refinement_does_not_cure_is_named(rpr3, limits, monkeypatch):
+    """A law whose q̈ stays inconsistent with q̇ (planted: the finding always fails) ends the
+    refinement with a SolverError naming that finding, after every margin and grid."""
+    def inconsistent(*args):
+        velocity, acceleration = real_consistency(*args)
+        return [velocity, dataclasses.replace(acceleration, ok=False)]
+
+    def counted(*args, **kwargs):
+        grids.append(kwargs["gridpoints"])
+        return real_timing(*args, **kwargs)
+
+    real_consistency, real_timing, grids = checks._check_consistency, time_optimal.toppra_timing, []
+    monkeypatch.setattr(checks, "_check_consistency", inconsistent)
+    monkeypatch.setattr(time_optimal, "toppra_timing", counted)
+    monkeypatch.setattr(time_optimal, "MAX_GRIDPOINTS", 400)  # keeps it quick
+    with pytest.raises(SolverError, match=r"still has q̈ inconsistent with q̇ between gridpoints after \d+ solves "
+                                          r".*qdd consistent with qd.*sample it at a shorter dt") as failure:
+        toppra_law(rpr3, CURVED, limits)
+    assert failure.value.violated == "qdd consistent with qd" and failure.value.iterations == len(grids)
+    margins = time_optimal.refinement_margins(time_optimal.DEFAULT_MARGIN)
+    assert grids.count(time_optimal.DEFAULT_GRIDPOINTS) == len(margins)  # every margin, each from the default grid
 
 
 @pytest.mark.parametrize("path", [CURVED, np.linspace([0.5, -0.45, 0.0], [2.5, 0.45, 0.0], 5)],

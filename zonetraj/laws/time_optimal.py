@@ -19,10 +19,10 @@ grid interval, q̈ = p′u + p″ṡ² drifts within it (where p″ṡ² changes
 acceleration limit) and jumps back at the next gridpoint, a sawtooth whose period is the
 interval's duration; when that is about the sample period, the samples catch the teeth at a
 slowly drifting phase and their q̈ lags Δq̇/Δt for many periods (docs/laws.md). The teeth's
-height is proportional to the interval's duration, so halving it halves the lag. The refinement is finite — at most 5 margins, each
-with the grid doubled until it would pass MAX_GRIDPOINTS (from the default grid and margin: 28
-TOPPRA solves, 50,800 gridpoints in all) — and a law that still exceeds a limit after it is a
-SolverError.
+height is proportional to the interval's duration, so halving it halves the lag. The refinement
+is finite — at most 5 margins, each with the grid doubled until it would pass MAX_GRIDPOINTS
+(from the default grid and margin: 28 TOPPRA solves, 50,800 gridpoints in all) — and a law that
+still exceeds a limit, or whose q̈ is still inconsistent, after it is a SolverError.
 """
 
 from __future__ import annotations

@@ -3,6 +3,7 @@ more than the actuators give, and its energy converges to the law's as the times
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -116,8 +117,8 @@ def test_a_diverging_simulation_is_a_solver_error_with_mujocos_status(tmp_path, 
 @pytest.mark.parametrize("kwargs, message", [
     ({"controller": "lqr"}, "controller 'lqr' is not one of computed_torque, pd"),
     ({"bandwidth_hz": 0}, "bandwidth_hz = 0 must be a positive number"),
-    ({"kp": -1.0}, "kp = -1.0 must be finite and ≥ 0"),
+    ({"kp": -1.0}, "kp = -1.0 (--kp) must be finite and ≥ 0"),
 ])
 def test_bad_gains_are_input_errors(kwargs, message):
-    with pytest.raises(InputError, match=message):
+    with pytest.raises(InputError, match=re.escape(message)):
         TrackingGains(**kwargs)

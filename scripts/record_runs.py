@@ -40,9 +40,8 @@ import numpy as np
 from zonetraj import Limits, analyze, compare_modes, load_robot, plan, ruckig_law, toppra_law
 from zonetraj._core.files import write_atomically
 from zonetraj.laws import interpolate_path, toppra_timing
-from zonetraj.study import default_endpoints, read_metrics, summarize
-from zonetraj.study.document import Bullets, Table, markdown
-from zonetraj.study.report import report_blocks
+from zonetraj.study import (Bullets, StudyOptions, Table, default_endpoints, markdown, read_metrics, report_blocks,
+                            summarize)
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "docs" / "runs"
@@ -128,7 +127,7 @@ def smoothed_paths() -> dict[str, Any]:
     robot = load_robot("rpr3")
     zone = analyze(robot).zone
     start, goal = default_endpoints(robot, zone)
-    comparison = compare_modes(robot, zone, start, goal, timings=(), replay=False)
+    comparison = compare_modes(robot, zone, start, goal, options=StudyOptions(timings=(), replay=False))
     modes = {}
     for result in comparison.results:
         waypoints, kept_zone = result.plan.path, zone if result.mode == "inside" else None

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from zonetraj.model import Limits, Robot, load_robot
     from zonetraj.planning import Plan, plan
     from zonetraj.replay import InverseReplay, TrackingGains, TrackReplay, assert_replays, inverse_replay, track_replay
-    from zonetraj.study import Comparison, Study, compare_modes, run_study
+    from zonetraj.study import Comparison, Study, StudyOptions, compare_modes, run_study
     from zonetraj.zones import Zone, ZoneAnalysis, ZoneLike, ZoneOptions, analyze, load_zone
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
@@ -31,6 +31,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law", "write_joint_trajectory"),
     "zonetraj.replay": ("InverseReplay", "TrackReplay", "TrackingGains", "assert_replays", "inverse_replay",
                         "track_replay"),
-    "zonetraj.study": ("Comparison", "Study", "compare_modes", "run_study"),
+    "zonetraj.study": ("Comparison", "Study", "StudyOptions", "compare_modes", "run_study"),
     "zonetraj._core.files": ("save_png",),  # writes the plots modules' figures atomically
 })

@@ -152,8 +152,7 @@ def plan_child(arm: str) -> dict:
     from zonetraj.errors import ZonetrajError
     from zonetraj.model import Limits, load_robot
     from zonetraj.planning import plan, shortest_naive_duration
-    from zonetraj.study.comparison import DURATION_FACTOR
-    from zonetraj.study.pairs import draw_pairs
+    from zonetraj.study import DURATION_FACTOR, draw_pairs
     from zonetraj.zones import analyze
 
     out: dict = {}

@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 from zonetraj.planning import MODES
-from zonetraj.study.pairs import DEFAULT_PAIRS
+from zonetraj.study import DEFAULT_PAIRS
 
 BUDGET_S = 120.0  # docs/study.md: the default pair count is what runs in about two minutes on rpr3
 

@@ -20,7 +20,7 @@ import sys
 
 from zonetraj import analyze, compare_modes, load_robot
 from zonetraj.laws import interpolate_path, toppra_timing
-from zonetraj.study import default_endpoints
+from zonetraj.study import StudyOptions, default_endpoints
 
 
 def main() -> int:
@@ -34,7 +34,7 @@ def main() -> int:
     zone = analyze(robot).zone
     start, goal = default_endpoints(robot, zone)
     logging.basicConfig(level=logging.INFO, format="%(message)s")  # compare_modes logs each stage
-    comparison = compare_modes(robot, zone, start, goal, timings=(), replay=False)
+    comparison = compare_modes(robot, zone, start, goal, options=StudyOptions(timings=(), replay=False))
 
     print(f"{'mode':<9}{'waypoints':>10}{'kept':>6}{'distance':>10}{'smoothed s':>12}{'every point s':>15}"
           f"{'difference':>12}")

@@ -18,7 +18,7 @@ from zonetraj.batch.runner import run_batch
 from zonetraj.batch.spec import read_study
 from zonetraj.batch.store import TaskStore
 from zonetraj.batch.tasks import study_columns
-from zonetraj.study.metrics import rows_csv
+from zonetraj.study import rows_csv
 
 STUDY = """
 [study]
@@ -64,7 +64,7 @@ def test_a_local_cluster_gives_the_serial_rows_bit_for_bit(serial, tmp_path):
     run = run_batch(study, tmp_path / "out", workers=2)
     assert run.executed == TASKS
     assert _csv(study, tmp_path / "out", run) == expected
-    assert expected.count("\n") == 1 + TASKS * len(study.timings)
+    assert expected.count("\n") == 1 + TASKS * len(study.options.timings)
 
 
 def test_a_restart_redoes_nothing_that_finished(serial):

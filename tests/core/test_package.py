@@ -1,14 +1,21 @@
 """The package's shape: stages import only the stages before them, private names stay in their
-module, every package is installed, and drawing never goes through pyplot."""
+module, later stages use the study through its package's names, no public function takes more
+than 8 parameters, every package is installed, and drawing never goes through pyplot."""
 
 from __future__ import annotations
 
 import ast
+import dataclasses
+import importlib
+import inspect
 import os
+import pkgutil
 import subprocess
 import sys
 import tomllib
+from collections.abc import Iterator
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
@@ -114,6 +121,102 @@ def test_the_import_checks_catch_what_they_forbid(tmp_path):
     assert backward_imports(probe, tmp_path) == ["line 1: zonetraj.study.comparison"]
     assert private_imports(probe, tmp_path) == ["line 2: _snap from zonetraj.model.dynamics",
                                                 "line 3: private module zonetraj.zones._newton"]
+
+
+def test_batch_and_the_cli_use_the_study_through_its_package():
+    """zonetraj.study's __all__ is what later stages may use: none imports one of its modules."""
+    later = sorted(p for stage in ("batch", "cli") for p in (PACKAGE / stage).rglob("*.py"))
+    assert later
+    assert not [f"{path.relative_to(ROOT)} line {line}: {module}" for path in later
+                for line, module, _ in imported_modules(path) if module.startswith("zonetraj.study.")]
+
+
+# Parameters one public function may take (self and cls not counted): more, and the settings that
+# travel together belong in an options object (zonetraj.study.StudyOptions, SolverOptions, …).
+MAX_PARAMETERS = 8
+# The packages checked so far; the others join as their offenders are fixed.
+CHECKED_PACKAGES = ("zonetraj.study", "zonetraj.batch", "zonetraj.cli")
+# Known offenders outside the checked packages, to be emptied as each is fixed (the test fails on
+# an entry that no longer offends, once its package is checked).
+ALLOWED_LONG = {
+    "zonetraj.planning.planner.plan",  # 13: split by the planning work of issue 22
+    "zonetraj.zones.zone.Zone.__init__",  # 11
+    "zonetraj.laws.law.MotionLaw.from_samples",  # 9
+}
+
+
+def public_modules(package: str) -> list[ModuleType]:
+    """``package`` and its modules, but private ones (a part starting with _) and __main__."""
+    root = importlib.import_module(package)
+    names = [m.name for m in pkgutil.walk_packages(root.__path__, package + ".")]
+    return [root, *(importlib.import_module(name) for name in names
+                    if not any(part.startswith("_") for part in name.split(".")[1:]))]
+
+
+def public_functions(module: ModuleType) -> Iterator[tuple[str, object]]:
+    """(qualified name, function) of every public function and method ``module`` defines,
+    explicit ``__init__`` methods included; a dataclass's generated ``__init__`` is its fields,
+    a record, not a function's parameters."""
+    for name, value in vars(module).items():
+        if name.startswith("_") or getattr(value, "__module__", None) != module.__name__:
+            continue
+        if inspect.isfunction(value):
+            yield f"{module.__name__}.{name}", value
+        elif inspect.isclass(value):
+            generated = dataclasses.is_dataclass(value) and value.__dataclass_params__.init
+            for attribute, member in vars(value).items():
+                if (attribute.startswith("_") and attribute != "__init__") or (attribute == "__init__" and generated):
+                    continue
+                function = member.__func__ if isinstance(member, (classmethod, staticmethod)) else member
+                if inspect.isfunction(function):
+                    yield f"{module.__name__}.{name}.{attribute}", function
+
+
+def parameter_count(function) -> int:
+    names = list(inspect.signature(function).parameters)
+    return len(names) - (names[:1] in (["self"], ["cls"]))
+
+
+def long_signatures(package: str) -> dict[str, int]:
+    """Qualified name → parameter count of every public function of ``package`` over MAX_PARAMETERS."""
+    return {name: count for module in public_modules(package) for name, function in public_functions(module)
+            if (count := parameter_count(function)) > MAX_PARAMETERS}
+
+
+@pytest.mark.parametrize("package", CHECKED_PACKAGES)
+def test_no_public_function_takes_more_than_8_parameters(package):
+    found = long_signatures(package)
+    assert not {name: count for name, count in found.items() if name not in ALLOWED_LONG}
+    assert not [name for name in ALLOWED_LONG if name.startswith(package + ".") and name not in found]
+
+
+def test_the_signature_check_counts_what_it_should(tmp_path, monkeypatch):
+    """A probe package: a 9-parameter function and method are caught; 8 and self, a classmethod's
+    cls, a dataclass's fields, private functions and private modules are not."""
+    probe = tmp_path / "probe_signatures"
+    probe.mkdir()
+    (probe / "__init__.py").write_text("")
+    (probe / "_hidden.py").write_text("def wide(a, b, c, d, e, f, g, h, i): pass\n")
+    (probe / "shapes.py").write_text("""
+import dataclasses
+
+def wide(a, b, c, d, e, f, g, h, i): pass
+def eight(a, b, c, d, e, f, g, *, h): pass
+def _private(a, b, c, d, e, f, g, h, i): pass
+
+class Thing:
+    def method(self, a, b, c, d, e, f, g, h): pass
+    def wider(self, a, b, c, d, e, f, g, h, i): pass
+    @classmethod
+    def make(cls, a, b, c, d, e, f, g, h): pass
+
+@dataclasses.dataclass
+class Record:
+    a: int; b: int; c: int; d: int; e: int; f: int; g: int; h: int; i: int
+""")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert long_signatures("probe_signatures") == {"probe_signatures.shapes.wide": 9,
+                                                   "probe_signatures.shapes.Thing.wider": 9}
 
 
 def test_every_package_is_installed():

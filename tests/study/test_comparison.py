@@ -8,7 +8,8 @@ import pytest
 
 from zonetraj.errors import SolverError
 from zonetraj.planning import MODES, TranscriptionOptions, plan
-from zonetraj.study import Failure, LawResult, ModeResult, compare_modes, default_endpoints, metrics_row
+from zonetraj.study import (Failure, LawResult, ModeResult, StudyOptions, compare_modes, default_endpoints,
+                            metrics_row)
 from zonetraj.study.comparison import FREE_FROM_INSIDE, FREE_IS_INSIDE
 from zonetraj.zones import analyze
 
@@ -21,7 +22,7 @@ def zone(rpr3):
 @pytest.fixture(scope="module")
 def comparison(rpr3, zone):
     start, goal = default_endpoints(rpr3, zone)
-    return compare_modes(rpr3, zone, start, goal, transcription=TranscriptionOptions(intervals=25))
+    return compare_modes(rpr3, zone, start, goal, options=StudyOptions(transcription=TranscriptionOptions(intervals=25)))
 
 
 def test_default_endpoints_lie_inside_the_zone(rpr3, zone):
@@ -101,8 +102,8 @@ def test_a_duration_that_cannot_be_met_fails_every_mode_as_data(rpr3, zone):
     """Far too short a duration: every plan fails with IPOPT's report, the naive line with its
     limit check; nothing is raised."""
     start, goal = default_endpoints(rpr3, zone)
-    failed = compare_modes(rpr3, zone, start, goal, duration_s=0.05, replay=False,
-                           transcription=TranscriptionOptions(intervals=10))
+    failed = compare_modes(rpr3, zone, start, goal, options=StudyOptions(
+        duration_s=0.05, replay=False, transcription=TranscriptionOptions(intervals=10)))
     assert len(failed.failures) == len(MODES)
     assert all(f.stage == "planning" for f in failed.failures)
     naive = failed.result("naive").failure

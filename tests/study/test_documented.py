@@ -19,7 +19,8 @@ import pytest
 from tests.documented import ROOT, assert_as_printed, bullets_after, markdown_table, numbers, record_runs, value_of
 from zonetraj.laws import interpolate_path, toppra_timing
 from zonetraj.laws.interpolation import MIN_SPACING_FRACTION
-from zonetraj.study import StudySummary, compare_modes, default_endpoints, read_metrics, summarize, verdicts
+from zonetraj.study import (StudyOptions, StudySummary, compare_modes, default_endpoints, read_metrics, summarize,
+                            verdicts)
 
 DOCUMENTS = ("README.md", "docs/study.md")
 # The line above each document's verdict list and the header of its per-mode table.
@@ -142,7 +143,7 @@ def test_a_fresh_default_study_agrees_with_the_record(tmp_path, recorded):
 def default_pair(rpr3, rpr3_zone):
     """The plans between rpr3's default endpoints at the default duration (no laws, no replays)."""
     start, goal = default_endpoints(rpr3, rpr3_zone)
-    return compare_modes(rpr3, rpr3_zone, start, goal, timings=(), replay=False)
+    return compare_modes(rpr3, rpr3_zone, start, goal, options=StudyOptions(timings=(), replay=False))
 
 
 def test_the_smoothed_path_table_of_laws_md_is_what_toppra_gives(rpr3, rpr3_zone, default_pair):

@@ -8,7 +8,7 @@ import pytest
 from tests.planning.interrupting import in_ipopt, in_planning_solve, in_toppra, raised_in, sigint_at
 from zonetraj.cli import main
 from zonetraj.planning import TranscriptionOptions
-from zonetraj.study import StudyObserver, default_endpoints, draw_pairs, run_study
+from zonetraj.study import StudyObserver, StudyOptions, default_endpoints, draw_pairs, run_study
 from zonetraj.zones import analyze
 
 
@@ -33,7 +33,8 @@ def test_ctrl_c_stops_a_study_instead_of_failing_a_step(rpr3, zone, moment):
             steps.append(("study finished",))
 
     with sigint_at(moment) as record, pytest.raises(KeyboardInterrupt) as caught:
-        run_study(rpr3, zone, pairs, pairs_source="test", transcription=TranscriptionOptions(intervals=20),
+        run_study(rpr3, zone, pairs, pairs_source="test",
+                  options=StudyOptions(transcription=TranscriptionOptions(intervals=20)),
                   observers=[Steps()])
     assert "sent" in record
     # Promptness as events: raised within the step interrupted (an IPOPT solve ends the interrupt

@@ -4,17 +4,19 @@ told."""
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 
 import pytest
 
 from zonetraj._core.clock import StageClock
 from zonetraj.planning import MODES, TranscriptionOptions
-from zonetraj.study import StageTimes, StudyObserver, compare_modes, default_endpoints, run_study
+from zonetraj.study import StageTimes, StudyObserver, StudyOptions, compare_modes, default_endpoints, run_study
 from zonetraj.study.pairs import Pair
 
-TIMINGS = ("nlp",)
-OPTIONS = TranscriptionOptions(intervals=12)
+OPTIONS = StudyOptions(timings=("nlp",), transcription=TranscriptionOptions(intervals=12))
+# Far too short a T: every plan fails, so its laws and replays never run.
+FAILING = dataclasses.replace(OPTIONS, duration_s=0.02)
 
 
 class Recorder(StudyObserver):
@@ -42,8 +44,8 @@ class Recorder(StudyObserver):
 def observed(planar2r, planar2r_zone):
     start, goal = default_endpoints(planar2r, planar2r_zone)
     recorder, clock = Recorder(), StageClock()
-    study = run_study(planar2r, planar2r_zone, [Pair("p01", start, goal)], pairs_source="test", timings=TIMINGS,
-                      transcription=OPTIONS, observers=[recorder, StageTimes(clock)])
+    study = run_study(planar2r, planar2r_zone, [Pair("p01", start, goal)], pairs_source="test", options=OPTIONS,
+                      observers=[recorder, StageTimes(clock)])
     return study, recorder.events, clock
 
 
@@ -72,9 +74,7 @@ def test_the_stage_times_are_the_seconds_the_observers_were_told(observed):
 def test_a_failed_plan_skips_its_stages_so_the_count_adds_up(planar2r, planar2r_zone):
     start, goal = default_endpoints(planar2r, planar2r_zone)
     recorder = Recorder()
-    # Far too short a T: every plan fails, so its laws and replays never run.
-    comparison = compare_modes(planar2r, planar2r_zone, start, goal, duration_s=0.02, timings=TIMINGS,
-                               transcription=OPTIONS, observers=[recorder])
+    comparison = compare_modes(planar2r, planar2r_zone, start, goal, options=FAILING, observers=[recorder])
     assert comparison.failures
     total = recorder.events[0][1]
     ran = sum(1 for e in recorder.events if e[0] == "stage_finished")
@@ -86,7 +86,7 @@ def test_a_failed_plan_skips_its_stages_so_the_count_adds_up(planar2r, planar2r_
 def test_the_default_observer_logs_each_stage_at_info(planar2r, planar2r_zone, caplog):
     start, goal = default_endpoints(planar2r, planar2r_zone)
     with caplog.at_level(logging.INFO, logger="zonetraj.study"):
-        compare_modes(planar2r, planar2r_zone, start, goal, duration_s=0.02, timings=TIMINGS, transcription=OPTIONS)
+        compare_modes(planar2r, planar2r_zone, start, goal, options=FAILING)
     messages = [r.getMessage() for r in caplog.records if r.name == "zonetraj.study"]
     assert all(r.levelno == logging.INFO for r in caplog.records if r.name == "zonetraj.study")
     for mode in MODES:

@@ -9,7 +9,7 @@ import pytest
 
 from zonetraj.model import Limits, load_robot
 from zonetraj.planning import MODES
-from zonetraj.study import draw_pairs, read_metrics, run_study
+from zonetraj.study import StudyOptions, draw_pairs, read_metrics, run_study
 from zonetraj.study.outputs import write_study
 from zonetraj.study.render import arm_model
 
@@ -19,7 +19,7 @@ def failed(rpr3, rpr3_zone, tmp_path_factory):
     """Effort limits below gravity's: no straight line keeps them, so no pair gets a duration."""
     weak = Limits.for_robot(rpr3, effort=0.1)
     study = run_study(rpr3, rpr3_zone, draw_pairs(rpr3, rpr3_zone, 2, seed=1), pairs_source="drawn from seed 1",
-                      limits=weak)
+                      options=StudyOptions(limits=weak))
     out = tmp_path_factory.mktemp("failed")
     return study, out, write_study(study, out)
 

@@ -14,7 +14,7 @@ from matplotlib.collections import QuadMesh
 from matplotlib.colors import to_rgb
 
 from zonetraj.planning import MODES, TranscriptionOptions
-from zonetraj.study import compare_modes, default_endpoints
+from zonetraj.study import StudyOptions, compare_modes, default_endpoints
 from zonetraj.study.plots import MODE_COLOURS, paths_figure
 from zonetraj.study.render import Overlay, marked_lowest
 from zonetraj.zones import analyze
@@ -32,8 +32,9 @@ def analysis(rpr3):
 @pytest.fixture(scope="module")
 def comparison(rpr3, analysis):
     start, goal = default_endpoints(rpr3, analysis.zone)
-    return compare_modes(rpr3, analysis.zone, start, goal, timings=("nlp",),
-                         transcription=TranscriptionOptions(intervals=12), observers=())
+    return compare_modes(rpr3, analysis.zone, start, goal,
+                         options=StudyOptions(timings=("nlp",), transcription=TranscriptionOptions(intervals=12)),
+                         observers=())
 
 
 @pytest.fixture(scope="module")

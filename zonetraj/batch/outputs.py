@@ -17,8 +17,7 @@ from zonetraj.batch.report import VariantSummary, report_blocks, summarize_varia
 from zonetraj.batch.runner import BatchRun
 from zonetraj.batch.spec import StudySpec
 from zonetraj.batch.tasks import study_columns
-from zonetraj.study.document import Image, html_document
-from zonetraj.study.metrics import rows_csv
+from zonetraj.study import Image, html_document, rows_csv
 
 FORMAT = "zonetraj.batch/1"
 

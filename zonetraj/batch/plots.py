@@ -8,7 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from zonetraj.batch.report import AGAINST, VariantSummary
-from zonetraj.study.summary import Spread
+from zonetraj.study import Spread
 
 
 def _errorbar(ax, x: np.ndarray, spreads: list[Spread | None], label: str, colour: str) -> None:

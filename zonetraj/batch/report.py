@@ -10,9 +10,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from zonetraj.batch.spec import StudySpec
-from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table
-from zonetraj.study.report import failure_table, spread_cell
-from zonetraj.study.summary import Ratio, StudySummary, energy_sentence, summarize
+from zonetraj.study import (Block, Bullets, Heading, Image, Paragraph, Ratio, StudySummary, Table, energy_sentence,
+                            failure_table, spread_cell, summarize)
 
 # The ratios the across-variant table and figures show: inside's energy over these modes'.
 AGAINST = ("outside", "naive")
@@ -77,6 +76,7 @@ def report_blocks(study: StudySpec, variants: list[VariantSummary], rows: list[d
     variant's verdict, the ``figures`` (energy ratios against each varied parameter), the failed
     rows and the variants that could not be prepared."""
     arm = study.model if "/" not in study.model else study.model.rsplit("/", 1)[1]
+    transcription = study.options.transcription
     blocks: list[Block] = [
         Heading(f"zonetraj study: {study.name} ({arm}, {len(study.variants)} variants)", 1),
         Paragraph("Each variant's motions were planned in every mode at one common duration per motion, timed and "
@@ -87,9 +87,10 @@ def report_blocks(study: StudySpec, variants: list[VariantSummary], rows: list[d
                  f"Motions: {study.motions.kind}"
                  + (f", {study.motions.count} drawn in each variant's zone from seed {study.motions.seed}"
                     if study.motions.kind == "random" else "") + ".",
-                 f"Modes: {', '.join(study.modes)}; timings: {', '.join(study.timings)}.",
-                 f"Planner: IPOPT on a `{study.representation}` motion"
-                 + (f" of {study.intervals} intervals" if study.intervals else " (default intervals)") + "."]),
+                 f"Modes: {', '.join(study.modes)}; timings: {', '.join(study.options.timings)}.",
+                 f"Planner: IPOPT on a `{transcription.representation}` motion"
+                 + (f" of {transcription.intervals} intervals" if transcription.intervals else " (default intervals)")
+                 + "."]),
         Heading("Across variants"),
         Paragraph("Per variant, medians over its motions with the interquartile range in brackets; the ratios are "
                   "per motion, inside's energy over the other mode's (below 1: inside used less)."),

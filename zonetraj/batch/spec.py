@@ -17,11 +17,10 @@ from typing import Any, Literal
 
 from zonetraj._core import checks
 from zonetraj.errors import InputError
-from zonetraj.laws.options import TIMINGS, Timing
+from zonetraj.laws.options import TIMINGS
 from zonetraj.model.rpr3_generator import RPR3Parameters
-from zonetraj.planning.options import MODES, REPRESENTATIONS, Mode, Representation
-from zonetraj.study.comparison import DEFAULT_TIMINGS, DURATION_FACTOR
-from zonetraj.study.pairs import MIN_PAIR_DISTANCE
+from zonetraj.planning.options import MODES, REPRESENTATIONS, Mode, SolverOptions, TranscriptionOptions
+from zonetraj.study import DEFAULT_TIMINGS, DURATION_FACTOR, MIN_PAIR_DISTANCE, StudyOptions
 from zonetraj.zones.analysis import DEFAULT_ALPHA, DEFAULT_GRID
 from zonetraj.zones.zone import COMBINATIONS
 
@@ -123,7 +122,8 @@ class MotionSpec:
 class StudySpec:
     """A checked study file (module docstring). ``varied``: the parameters the variants set, in
     the file's order (the report plots against each); ``model``: a built-in or real arm's
-    name, or the model file's absolute path."""
+    name, or the model file's absolute path; ``options``: the settings of [study] and
+    [planner] (each task's add its variant's limits and duration rule)."""
 
     path: Path
     name: str
@@ -133,11 +133,8 @@ class StudySpec:
     variants: tuple[Variant, ...]
     varied: tuple[str, ...]
     motions: MotionSpec
+    options: StudyOptions
     modes: tuple[Mode, ...] = MODES
-    timings: tuple[Timing, ...] = DEFAULT_TIMINGS
-    representation: Representation = "bspline"
-    intervals: int | None = None
-    max_time_s: float = DEFAULT_MAX_TIME_S
     base: tuple[tuple[str, Any], ...] = field(default=())
 
 
@@ -326,10 +323,12 @@ def read_study(path: str | Path) -> StudySpec:
         path=path, name=name, model=model, payload_body=payload_body, payload_pos=payload_pos,
         variants=variants, varied=varied, base=tuple(base.items()),
         motions=_motions(data["motions"], _Key(path, "motions"), folder), modes=modes,
-        timings=tuple(sorted(timings, key=lambda t: t != "nlp")),
-        representation=checks.choice(planner.get("representation", "bspline"), REPRESENTATIONS,
-                                     str(_Key(path, "planner", "representation"))),
-        intervals=(checks.integer(planner["intervals"], str(_Key(path, "planner", "intervals")), minimum=2)
-                   if "intervals" in planner else None),
-        max_time_s=checks.real(planner.get("max_time_s", DEFAULT_MAX_TIME_S),
-                               str(_Key(path, "planner", "max_time_s")), positive=True))
+        options=StudyOptions(
+            timings=tuple(sorted(timings, key=lambda t: t != "nlp")),
+            transcription=TranscriptionOptions(
+                representation=checks.choice(planner.get("representation", "bspline"), REPRESENTATIONS,
+                                             str(_Key(path, "planner", "representation"))),
+                intervals=(checks.integer(planner["intervals"], str(_Key(path, "planner", "intervals")), minimum=2)
+                           if "intervals" in planner else None)),
+            solver=SolverOptions(max_cpu_time_s=checks.real(planner.get("max_time_s", DEFAULT_MAX_TIME_S),
+                                                            str(_Key(path, "planner", "max_time_s")), positive=True))))

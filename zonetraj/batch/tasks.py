@@ -10,13 +10,14 @@ which the inside task stores (:mod:`zonetraj.batch.store`).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import json
 import logging
 import os
 import traceback
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -25,14 +26,11 @@ import numpy as np
 from zonetraj.batch.spec import StudySpec
 from zonetraj.batch.store import TaskStore
 from zonetraj.batch.variants import PreparedVariant
-from zonetraj.errors import ZonetrajError
-from zonetraj.laws.options import Timing
 from zonetraj.model.limits import Limits
 from zonetraj.model.loading import load_robot
 from zonetraj.model.robot import Robot
-from zonetraj.planning.options import Mode, SolverOptions, TranscriptionOptions
-from zonetraj.study.comparison import Failure, ModeResult, metrics_row, pair_duration, run_mode
-from zonetraj.study.study import COLUMNS
+from zonetraj.planning.options import Mode
+from zonetraj.study import COLUMNS, Failure, ModeResult, StudyOptions, metrics_row, run_mode
 from zonetraj.zones.results import load_zone
 from zonetraj.zones.zone import Zone
 
@@ -50,10 +48,10 @@ def study_columns(varied: tuple[str, ...]) -> tuple[str, ...]:
 @dataclass(frozen=True)
 class Task:
     """One variant × motion × mode (module docstring). ``start``, ``goal``: (n,) as tuples, rad
-    or m; ``limits``: :meth:`Limits.to_dict`; ``duration_s`` one T for the motion or None (then
-    ``duration_factor`` × its straight line's shortest); ``params``: the varied parameters'
-    values, for the rows; ``inside``: the id and key of the inside task the free mode starts
-    from, or None."""
+    or m; ``options``: the study's settings with the variant's limits and duration rule
+    (``duration_s`` one T for the motion, or None: ``duration_factor`` × its straight line's
+    shortest); ``params``: the varied parameters' values, for the rows; ``inside``: the id and
+    key of the inside task the free mode starts from, or None."""
 
     id: str
     variant: str
@@ -63,32 +61,30 @@ class Task:
     zone: str
     start: tuple[float, ...]
     goal: tuple[float, ...]
-    limits: dict
-    duration_factor: float
-    duration_s: float | None
-    timings: tuple[Timing, ...]
-    representation: str
-    intervals: int | None
-    max_time_s: float
+    options: StudyOptions
     params: tuple[tuple[str, Any], ...]
     inside: tuple[str, str] | None = None
 
     @functools.cached_property
     def key(self) -> str:
-        """The digest of the task's inputs (its model and zone files' contents included)."""
+        """The digest of the task's inputs: every field, every setting of its options
+        (:meth:`StudyOptions.to_dict`) and its model and zone files' contents."""
         files = {name: hashlib.sha256(Path(path).read_bytes()).hexdigest()
                  for name, path in (("model", self.model), ("zone", self.zone))}
-        return hashlib.sha256(json.dumps({**asdict(self), **files}, sort_keys=True).encode()).hexdigest()
+        inputs = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        inputs["options"] = self.options.to_dict()
+        return hashlib.sha256(json.dumps({**inputs, **files}, sort_keys=True).encode()).hexdigest()
 
 
 def make_tasks(study: StudySpec, prepared: PreparedVariant) -> list[Task]:
     """The tasks of one prepared variant, motion by motion, in the study's mode order (the
     inside task before the free one it feeds)."""
     variant = next(v for v in study.variants if v.name == prepared.name)
-    common = dict(variant=prepared.name, model=prepared.model, zone=prepared.zone, limits=prepared.limits,
-                  duration_factor=variant.value("duration_factor"), duration_s=variant.value("duration_s"),
-                  timings=study.timings, representation=study.representation, intervals=study.intervals,
-                  max_time_s=study.max_time_s, params=tuple((k, variant.value(k)) for k in study.varied))
+    options = dataclasses.replace(study.options, limits=Limits.from_dict(prepared.limits),
+                                  duration_factor=variant.value("duration_factor"),
+                                  duration_s=variant.value("duration_s"))
+    common = dict(variant=prepared.name, model=prepared.model, zone=prepared.zone, options=options,
+                  params=tuple((k, variant.value(k)) for k in study.varied))
     tasks = []
     for pair in prepared.pairs:
         by_mode: dict[str, Task] = {}
@@ -119,7 +115,7 @@ def _zone(stamp: tuple[str, int, int]) -> Zone:
 def _rows(task: Task, result: ModeResult) -> list[dict[str, Any]]:
     head = {"variant": task.variant, **dict(task.params), "pair": task.pair}
     return [{**head, **{name: row[name] for name in METRICS}}
-            for row in (metrics_row(result, timing) for timing in task.timings)]
+            for row in (metrics_row(result, timing) for timing in task.options.timings)]
 
 
 def failure_rows(task: Task, message: str) -> list[dict[str, Any]]:
@@ -129,21 +125,11 @@ def failure_rows(task: Task, message: str) -> list[dict[str, Any]]:
 
 def _run(task: Task, store: TaskStore) -> ModeResult:
     robot, zone = _robot(_stamp(task.model)), _zone(_stamp(task.zone))
-    limits = Limits.from_dict(task.limits)
-    start, goal = np.array(task.start), np.array(task.goal)
-    duration_s = task.duration_s
-    if duration_s is None:
-        try:
-            duration_s = pair_duration(robot, start, goal, limits, task.duration_factor)
-        except ZonetrajError as exc:
-            return ModeResult(task.mode, failure=Failure.of(exc, "duration"))
     inside = None
     if task.inside is not None and store.read(*task.inside) is not None:
         inside = store.read_plan(task.inside[0])
-    return run_mode(robot, zone, task.mode, start, goal, duration_s, timings=task.timings,
-                    transcription=TranscriptionOptions(representation=task.representation, intervals=task.intervals),
-                    limits=limits, inside=inside, solver=SolverOptions(max_cpu_time_s=task.max_time_s),
-                    observers=())  # the batch's bar counts tasks; a worker logs no stages
+    return run_mode(robot, zone, task.mode, np.array(task.start), np.array(task.goal), options=task.options,
+                    inside=inside, observers=())  # the batch's bar counts tasks; a worker logs no stages
 
 
 def execute_task(task: Task, out: str, after: object = None) -> bool:

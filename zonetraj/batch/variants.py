@@ -27,7 +27,7 @@ from zonetraj.model.limits import Limits
 from zonetraj.model.loading import load_robot, resolve_model_path
 from zonetraj.model.robot import Robot
 from zonetraj.model.rpr3_generator import RPR3Parameters, rpr3_mjcf
-from zonetraj.study.pairs import Pair, draw_pairs, pair_names, pairs_csv, read_pairs
+from zonetraj.study import Pair, draw_pairs, pair_names, pairs_csv, read_pairs
 from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.results import load_zone
 

@@ -128,7 +128,7 @@ def handle(args: argparse.Namespace) -> int:
     goal = _endpoint(args, robot, "goal", zone)
     duration_s = args.duration
     if duration_s is None and not args.free_time and args.objective in NEEDS_DURATION:
-        from zonetraj.study.comparison import DURATION_FACTOR, pair_duration  # imports the laws: only when needed
+        from zonetraj.study import DURATION_FACTOR, pair_duration  # imports the laws: only when needed
 
         duration_s = pair_duration(robot, start, goal, limits)
         print(f"plan: T = {duration_s:.6g} s, the study's rule ({DURATION_FACTOR:g}× the shortest T at which the "
@@ -136,7 +136,7 @@ def handle(args: argparse.Namespace) -> int:
     transcription = transcription_of(args)
     # Timing (toppra) and drawing (matplotlib) load only now, after every argument was checked.
     from zonetraj.laws import plan_law
-    from zonetraj.study.outputs import write_law, write_plan
+    from zonetraj.study import write_law, write_plan
 
     print(f"plan: {args.mode} / {args.objective}, {transcription.representation} …", file=sys.stderr, flush=True)
     with output_folder(args.out, "--out", PLAN_FILE) as out:

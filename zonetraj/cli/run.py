@@ -33,11 +33,10 @@ from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, 
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot
-from zonetraj.planning import MODES, TranscriptionOptions
-from zonetraj.study import Pair, default_endpoints, draw_pairs, read_pairs
-from zonetraj.study.pairs import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, default_pair_count,
-                                  drawn_source, pair_names)
-from zonetraj.study.observer import StageTimes, StudyObserver, StudyStage, stage_label
+from zonetraj.planning import MODES
+from zonetraj.study import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, Pair, StageTimes,
+                            StudyObserver, StudyOptions, StudyStage, default_endpoints, default_pair_count, draw_pairs,
+                            drawn_source, pair_names, read_pairs, stage_label)
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, ZoneOptions, analyze
 from zonetraj.zones.outputs import write_analysis
 
@@ -138,24 +137,25 @@ def handle(args: argparse.Namespace) -> int:
     # Everything the options name is checked before the analysis, so bad input writes nothing.
     robot = robot_of(args)
     choose_pairs = pairs_option(args, robot)
-    transcription = transcription_of(args)
+    options = StudyOptions(timings=tuple(dict.fromkeys(("nlp", args.timing))), transcription=transcription_of(args),
+                           solver=solver_options(args), duration_s=args.duration,
+                           ruckig_tolerance=args.ruckig_tolerance)
     with output_folder(args.out, "--out", STUDY_FILE) as out:
-        status = _study(args, robot, choose_pairs, transcription, out)
+        status = _study(args, robot, choose_pairs, options, out)
     print(f"wrote {args.out}/: report.html, report.md, metrics.csv, pairs.csv, study.json, timings.json, pairs/, "
           "zone.json, figures/")
     return status
 
 
 def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone], tuple[list[Pair], str]],
-           transcription: TranscriptionOptions, out: Path) -> int:
-    """The study of ``args`` written into the folder ``out``; its exit status."""
+           options: StudyOptions, out: Path) -> int:
+    """The study of ``args`` with ``options`` written into the folder ``out``; its exit status."""
     from tqdm import tqdm
     from tqdm.contrib.logging import logging_redirect_tqdm
 
     # The study's stages (toppra, MuJoCo replay) and its figures' matplotlib load only now,
     # after every argument was checked.
-    from zonetraj.study import run_study, summarize, verdicts
-    from zonetraj.study.outputs import write_study
+    from zonetraj.study import run_study, summarize, verdicts, write_study
 
     def say(message: str) -> None:
         tqdm.write(f"run: {message}", file=sys.stderr)
@@ -168,14 +168,12 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
         write_analysis(analysis, out, progress=say)
         print(analysis.summary())
         pairs, source = choose_pairs(analysis.zone)
-    timings = tuple(dict.fromkeys(("nlp", args.timing)))
-    print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(timings)}")
+    print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(options.timings)}")
     # The library's notices (compiling, …) go through tqdm.write, each on its own line above the bar.
     with (tqdm(desc="study", unit="stage", file=sys.stderr, dynamic_ncols=True) as bar,
           logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
-        study = run_study(robot, analysis.zone, pairs, pairs_source=source, duration_s=args.duration, timings=timings,
-                          transcription=transcription, observers=(BarObserver(bar), StageTimes(clock)),
-                          ruckig_tolerance=args.ruckig_tolerance, solver=solver_options(args))
+        study = run_study(robot, analysis.zone, pairs, pairs_source=source, options=options,
+                          observers=(BarObserver(bar), StageTimes(clock)))
     write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")

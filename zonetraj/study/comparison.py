@@ -28,20 +28,16 @@ from zonetraj.laws.options import Timing
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning.options import MODES, Mode, SolverOptions, TranscriptionOptions
+from zonetraj.planning.options import MODES, Mode
 from zonetraj.planning.planner import plan, shortest_naive_duration
 from zonetraj.planning.result import Plan
 from zonetraj.replay.inverse import inverse_replay
 from zonetraj.replay.results import InverseReplay, TrackReplay
 from zonetraj.replay.track import track_replay
 from zonetraj.study.observer import Observers, Stage, StudyObserver, StudyStage, mode_stages
+from zonetraj.study.options import DURATION_FACTOR, StudyOptions
 from zonetraj.zones.zone import Zone
 
-# The study's T is this multiple of the shortest T at which the straight line keeps the limits:
-# slack enough for the longer inside/outside paths, tight enough that effort matters.
-DURATION_FACTOR = 2.0
-# The laws compared by energy (equal duration) and the time-optimal retiming compared by duration.
-DEFAULT_TIMINGS: tuple[Timing, ...] = ("nlp", "toppra")
 FREE_IS_INSIDE = ("the free solves ended in costlier local optima than the inside plan, a feasible free motion: "
                   "kept it")
 FREE_FROM_INSIDE = "the free solve warm-started from the inside plan was the cheapest: kept it"
@@ -183,10 +179,11 @@ def pair_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, limits: Lim
     return factor * shortest_naive_duration(robot, start, goal, limits)
 
 
-def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, duration_s: float, *,
-              transcription: TranscriptionOptions, limits: Limits, inside: Plan | None,
-              solver: SolverOptions = SolverOptions()) -> Plan:
-    """The cheapest free motion known, by the energy the study reports (J).
+def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, inside: Plan | None,
+              options: StudyOptions = StudyOptions()) -> Plan:
+    """The cheapest free motion known start → goal ((n,) each, rad or m) at ``options.duration_s``
+    (None: :func:`pair_duration` at ``options.duration_factor``), by the energy the study
+    reports (J); ``options``' limits, transcription and solver for every solve.
 
     ``free`` relaxes ``inside``, but IPOPT finds local optima: with an inside plan, the free plan
     is solved again from it, and the inside plan itself is a feasible free motion. Reporting a
@@ -197,9 +194,13 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, dur
     Raises:
         SolverError: the solve from the straight line failed and there is no inside plan.
     """
+    limits = options.limits_of(robot)
+    duration_s = (pair_duration(robot, start, goal, limits, options.duration_factor) if options.duration_s is None
+                  else options.duration_s)
+
     def solve(guess: Plan | None) -> Plan:
         return plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
-                    limits=limits, guess=guess, transcription=transcription, solver=solver)
+                    limits=limits, guess=guess, transcription=options.transcription, solver=options.solver)
 
     try:
         best: Plan | None = solve(None)
@@ -220,11 +221,10 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, dur
 
 
 @contextlib.contextmanager
-def _step(told: Observers, pair: str | None, mode: Mode | None, stage: StudyStage,
-          *failing: ModeResult | LawResult) -> Iterator[None]:
+def _step(told: Observers, mode: Mode | None, stage: StudyStage, *failing: ModeResult | LawResult) -> Iterator[None]:
     """The block as ``stage`` to the observers; a ZonetrajError in it becomes the ``failure`` of
     each of ``failing``."""
-    with told.stage(pair, mode, stage):
+    with told.stage(mode, stage):
         try:
             yield
         except ZonetrajError as exc:
@@ -232,97 +232,104 @@ def _step(told: Observers, pair: str | None, mode: Mode | None, stage: StudyStag
                 result.failure = Failure.of(exc, stage.kind)
 
 
-def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, duration_s: float, *,
-             timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
-             transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
-             inside: Plan | None = None, replay: bool = True, observers: Sequence[StudyObserver] | None = None,
-             pair: str | None = None, ruckig_tolerance: float | None = None,
-             solver: SolverOptions = SolverOptions()) -> ModeResult:
+def _at_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, options: StudyOptions, told: Observers,
+                 mode: Mode | None, *failing: ModeResult) -> StudyOptions:
+    """``options`` with the robot's limits where they give none and, without a T, the pair's own
+    (:func:`pair_duration`: the stage ``duration`` of ``mode``, whose failure is each of
+    ``failing``'s and leaves the T None)."""
+    limits = options.limits_of(robot)
+    options = dataclasses.replace(options, limits=limits)
+    if options.duration_s is None:
+        with _step(told, mode, StudyStage("duration"), *failing):
+            options = dataclasses.replace(options, duration_s=pair_duration(robot, start, goal, limits,
+                                                                            options.duration_factor))
+    return options
+
+
+def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, *,
+             options: StudyOptions = StudyOptions(), inside: Plan | None = None,
+             observers: Sequence[StudyObserver] | None = None) -> ModeResult:
     """One mode of one pair: start → goal ((n,) each, rad or m) planned for minimum energy at
-    ``duration_s`` (s), timed by every one of ``timings`` and, with ``replay``, each law replayed
-    in MuJoCo. ``inside`` is the pair's inside plan, which the ``free`` mode starts from and
-    keeps when cheaper (:func:`free_plan`); other modes ignore it. A failed step is the result's
-    or its law's ``failure``, never raised. The ``observers`` are told each stage of ``pair``
-    (its name, or None) and the stages a failed plan skips, not the study's start and end;
-    ``solver`` and ``ruckig_tolerance`` as in :func:`compare_modes`."""
-    told = Observers(observers)
-    law_options = {} if ruckig_tolerance is None else {"ruckig_tolerance": ruckig_tolerance}
-    limits = limits or Limits.for_robot(robot)
-    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    ``options.duration_s`` (s; None: :func:`pair_duration` at ``options.duration_factor``, a
+    stage of its own), timed by every one of ``options.timings`` and, with ``options.replay``,
+    each law replayed in MuJoCo. ``inside`` is the pair's inside plan, which the ``free`` mode
+    starts from and keeps when cheaper (:func:`free_plan`); other modes ignore it. A failed
+    step is the result's or its law's ``failure``, never raised. The ``observers`` are told each
+    stage (pair None) and the stages a failure skips, not the study's start and end."""
+    return _run_mode(robot, zone, mode, np.asarray(start, float), np.asarray(goal, float), options, inside,
+                     Observers(observers))
+
+
+def _run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, options: StudyOptions,
+              inside: Plan | None, told: Observers) -> ModeResult:
+    """:func:`run_mode`, its stages told as those of the pair ``told.pair``."""
     result = ModeResult(mode)
-    with _step(told, pair, mode, StudyStage("planning"), result):
+    options = _at_duration(robot, start, goal, options, told, mode, result)
+    if result.failure is not None:  # no T: nothing to plan
+        told.skipped(mode, mode_stages(options.timings, options.replay))
+        return result
+    with _step(told, mode, StudyStage("planning"), result):
         if mode == "free":
-            result.plan = free_plan(robot, zone, start, goal, duration_s, transcription=transcription, limits=limits,
-                                    inside=inside, solver=solver)
+            result.plan = free_plan(robot, zone, start, goal, inside=inside, options=options)
         else:
-            result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy", duration_s=duration_s,
-                               limits=limits, transcription=transcription, solver=solver)
+            result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
+                               duration_s=options.duration_s, limits=options.limits,
+                               transcription=options.transcription, solver=options.solver)
     if result.plan is None:
-        told.skipped(pair, mode, mode_stages(timings, replay) - 1)
-    for timing in timings if result.plan is not None else ():
+        told.skipped(mode, mode_stages(options.timings, options.replay) - 1)
+    for timing in options.timings if result.plan is not None else ():
         law = LawResult(timing)
         result.laws.append(law)
-        with _step(told, pair, mode, StudyStage("timing", timing), law):
-            law.law = plan_law(robot, result.plan, timing, limits=limits, zone=zone, **law_options)
-        if replay and law.law is not None:
-            with _step(told, pair, mode, StudyStage("replay", timing), law):
+        with _step(told, mode, StudyStage("timing", timing), law):
+            law.law = plan_law(robot, result.plan, timing, limits=options.limits, zone=zone,
+                               ruckig_tolerance=options.ruckig_tolerance)
+        if options.replay and law.law is not None:
+            with _step(told, mode, StudyStage("replay", timing), law):
                 law.inverse = inverse_replay(robot, law.law)
                 law.track = track_replay(robot, law.law, zone=zone)  # the zone: the track's time in it
-        elif replay:
-            told.skipped(pair, mode, 1)
+        elif options.replay:
+            told.skipped(mode, 1)
     return result
 
 
-def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None = None,
-                  timings: tuple[Timing, ...] = DEFAULT_TIMINGS,
-                  transcription: TranscriptionOptions = TranscriptionOptions(), limits: Limits | None = None,
-                  replay: bool = True, observers: Sequence[StudyObserver] | None = None,
-                  ruckig_tolerance: float | None = None, solver: SolverOptions = SolverOptions()) -> Comparison:
-    """Plan start → goal (each (n,), rad or m) in every mode for minimum energy at one T (s;
-    default DURATION_FACTOR × the straight line's shortest feasible T), time each plan by every
-    one of ``timings`` (``ruckig_tolerance``: a Ruckig law's largest deviation from the path,
-    rad or m) and, with ``replay``, replay each law in MuJoCo (inverse and computed-torque
-    tracking at the model's timestep): :func:`run_mode` per mode, the free mode given the
-    inside plan. The ``observers`` (:mod:`zonetraj.study.observer`; default: one that logs to
-    ``zonetraj.study``) are told the start, each stage with its wall time, and the end;
-    ``solver`` caps each IPOPT solve's time (and passes IPOPT options). Nothing is written
-    (:mod:`zonetraj.study.outputs` writes).
+def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *,
+                  options: StudyOptions = StudyOptions(), observers: Sequence[StudyObserver] | None = None
+                  ) -> Comparison:
+    """Plan start → goal (each (n,), rad or m) in every mode for minimum energy at one T (s:
+    ``options.duration_s``, default ``duration_factor`` × the straight line's shortest feasible
+    T), time each plan by every one of ``options.timings`` and, with ``options.replay``, replay
+    each law in MuJoCo (inverse and computed-torque tracking at the model's timestep):
+    :func:`run_mode` per mode, the free mode given the inside plan (:class:`StudyOptions` for
+    the rest). The ``observers`` (:mod:`zonetraj.study.observer`; default: one that logs to
+    ``zonetraj.study``) are told the start, each stage with its wall time, and the end. Nothing
+    is written (:mod:`zonetraj.study.outputs` writes).
     """
     told = Observers(observers)
-    with told.study(comparison_stages(duration_s is None, timings, replay)):
-        return compare_pair(robot, zone, start, goal, duration_s=duration_s, timings=timings,
-                            transcription=transcription, limits=limits, replay=replay, observers=told.observers,
-                            pair=None, ruckig_tolerance=ruckig_tolerance, solver=solver)
+    with told.study(comparison_stages(options)):
+        return compare_pair(robot, zone, start, goal, options=options, observers=told.observers)
 
 
-def comparison_stages(find_duration: bool, timings: Sequence[str], replay: bool) -> int:
+def comparison_stages(options: StudyOptions) -> int:
     """How many stages one pair's comparison runs: every mode's, and its duration's when
-    ``find_duration``."""
-    return int(find_duration) + len(MODES) * mode_stages(timings, replay)
+    ``options`` give no T."""
+    return int(options.duration_s is None) + len(MODES) * mode_stages(options.timings, options.replay)
 
 
-def compare_pair(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, duration_s: float | None,
-                 timings: tuple[Timing, ...], transcription: TranscriptionOptions, limits: Limits | None,
-                 replay: bool, observers: Sequence[StudyObserver], pair: str | None, ruckig_tolerance: float | None,
-                 solver: SolverOptions) -> Comparison:
+def compare_pair(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *,
+                 options: StudyOptions = StudyOptions(), observers: Sequence[StudyObserver] | None = None,
+                 pair: str | None = None) -> Comparison:
     """:func:`compare_modes` as one pair (named ``pair``, or None) of a larger study: the
     ``observers`` are told its stages, not the study's start and end."""
-    told = Observers(observers)
-    limits = limits or Limits.for_robot(robot)
+    told = Observers(observers, pair)
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     results = [ModeResult(mode) for mode in MODES]
-    if duration_s is None:
-        with _step(told, pair, None, StudyStage("duration"), *results):
-            duration_s = pair_duration(robot, start, goal, limits)
+    options = _at_duration(robot, start, goal, options, told, None, *results)
     for k, mode in enumerate(MODES):
         if results[k].failure is None:
             inside = next((r.plan for r in results if r.mode == "inside"), None)
-            results[k] = run_mode(robot, zone, mode, start, goal, duration_s, timings=timings,
-                                  transcription=transcription, limits=limits, inside=inside, replay=replay,
-                                  observers=told.observers, pair=pair, ruckig_tolerance=ruckig_tolerance,
-                                  solver=solver)
+            results[k] = _run_mode(robot, zone, mode, start, goal, options, inside, told)
         else:
-            told.skipped(pair, mode, mode_stages(timings, replay))
+            told.skipped(mode, mode_stages(options.timings, options.replay))
     return Comparison(robot=robot, zone=zone, start=start, goal=goal,
-                      duration_s=float("nan") if duration_s is None else float(duration_s),
-                      timings=tuple(timings), limits=limits, results=results)
+                      duration_s=float("nan") if options.duration_s is None else options.duration_s,
+                      timings=options.timings, limits=options.limits_of(robot), results=results)

@@ -111,36 +111,39 @@ def mode_stages(timings: Sequence[str], replay: bool) -> int:
 
 
 class Observers:
-    """The observers of one study, told in turn (each event to each observer, in order)."""
+    """The observers of one study, told in turn (each event to each observer, in order), each
+    stage as one of the pair named ``pair`` (None: :func:`~zonetraj.study.compare_modes` or
+    :func:`~zonetraj.study.run_mode` called alone)."""
 
-    def __init__(self, observers: Sequence[StudyObserver] | None) -> None:
+    def __init__(self, observers: Sequence[StudyObserver] | None, pair: str | None = None) -> None:
         self.observers = tuple((LoggingObserver(),) if observers is None else observers)
+        self.pair = pair
 
     def started(self, total: int) -> None:
         for observer in self.observers:
             observer.started(total)
 
-    def skipped(self, pair: str | None, mode: str | None, count: int) -> None:
+    def skipped(self, mode: str | None, count: int) -> None:
         for observer in self.observers if count else ():
-            observer.skipped(pair, mode, count)
+            observer.skipped(self.pair, mode, count)
 
     def finished(self) -> None:
         for observer in self.observers:
             observer.finished()
 
     @contextlib.contextmanager
-    def stage(self, pair: str | None, mode: str | None, stage: StudyStage) -> Iterator[None]:
+    def stage(self, mode: str | None, stage: StudyStage) -> Iterator[None]:
         """Tell every observer that ``stage`` starts, run the block, and tell its wall time when it
         ends (also when it raises)."""
         for observer in self.observers:
-            observer.stage_started(pair, mode, stage)
+            observer.stage_started(self.pair, mode, stage)
         started = time.perf_counter()
         try:
             yield
         finally:
             seconds = time.perf_counter() - started
             for observer in self.observers:
-                observer.stage_finished(pair, mode, stage, seconds)
+                observer.stage_finished(self.pair, mode, stage, seconds)
 
     @contextlib.contextmanager
     def study(self, total: int) -> Iterator[None]:

@@ -131,6 +131,20 @@ def test_batch_and_the_cli_use_the_study_through_its_package():
                 for line, module, _ in imported_modules(path) if module.startswith("zonetraj.study.")]
 
 
+@pytest.mark.parametrize("init", [PACKAGE / "__init__.py", PACKAGE / "study" / "__init__.py"],
+                         ids=lambda p: str(p.relative_to(ROOT)))
+def test_the_type_checkers_names_are_the_lazy_exports(init):
+    """A lazily exported name is Any to a type checker but for its import under TYPE_CHECKING:
+    that block imports every name of __all__, each the object the package gives."""
+    block = next(node for node in ast.parse(init.read_text()).body
+                 if isinstance(node, ast.If) and ast.unparse(node.test) == "TYPE_CHECKING")
+    typed = [(node.module, alias.name) for node in block.body if isinstance(node, ast.ImportFrom)
+             for alias in node.names]
+    package = importlib.import_module(module_name(init))
+    assert sorted(name for _, name in typed) == sorted(package.__all__)
+    assert all(getattr(importlib.import_module(module), name) is getattr(package, name) for module, name in typed)
+
+
 # Parameters one public function may take (self and cls not counted): more, and the settings that
 # travel together belong in an options object (zonetraj.study.StudyOptions, SolverOptions, …).
 MAX_PARAMETERS = 8

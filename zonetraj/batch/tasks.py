@@ -83,8 +83,8 @@ def make_tasks(study: StudySpec, prepared: PreparedVariant) -> list[Task]:
     options = dataclasses.replace(study.options, limits=Limits.from_dict(prepared.limits),
                                   duration_factor=variant.value("duration_factor"),
                                   duration_s=variant.value("duration_s"))
-    common = dict(variant=prepared.name, model=prepared.model, zone=prepared.zone, options=options,
-                  params=tuple((k, variant.value(k)) for k in study.varied))
+    common: dict[str, Any] = dict(variant=prepared.name, model=prepared.model, zone=prepared.zone, options=options,
+                                  params=tuple((k, variant.value(k)) for k in study.varied))
     tasks = []
     for pair in prepared.pairs:
         by_mode: dict[str, Task] = {}

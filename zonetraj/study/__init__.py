@@ -5,7 +5,26 @@ MuJoCo; the rows of metrics.csv, their summary and verdicts, and the report. The
 share: :class:`StudyOptions`. Writing the results with their figures (``write_study``, from
 :mod:`zonetraj.study.outputs`) imports matplotlib, on first use only."""
 
+# ruff: noqa: F401 — the imports under TYPE_CHECKING are the exports' types, used through __all__
+from typing import TYPE_CHECKING
+
 from zonetraj._core.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getattr__ returns Any)
+    from zonetraj.study.comparison import (Comparison, Failure, LawResult, ModeResult, compare_modes, free_plan,
+                                           metrics_row, pair_duration, run_mode)
+    from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table, html_document, markdown
+    from zonetraj.study.metrics import metrics_csv, read_metrics, rows_csv
+    from zonetraj.study.observer import LoggingObserver, StageTimes, StudyObserver, StudyStage, stage_label
+    from zonetraj.study.options import DEFAULT_TIMINGS, DURATION_FACTOR, StudyOptions
+    from zonetraj.study.outputs import write_law, write_plan, write_study
+    from zonetraj.study.pairs import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, MIN_PAIR_DISTANCE,
+                                      Pair, default_endpoints, default_pair_count, draw_pairs, drawn_source,
+                                      pair_names, pairs_csv, read_pairs)
+    from zonetraj.study.report import failure_table, report_blocks, spread_cell
+    from zonetraj.study.study import COLUMNS, Study, run_study
+    from zonetraj.study.summary import (Ratio, Spread, StudySummary, energy_sentence, representative_pair, summarize,
+                                        verdicts)
 
 # Imported on first use, so reading a pairs file does not wait for the planner, the laws and MuJoCo.
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {

@@ -79,5 +79,6 @@ class StudyOptions:
         """Every field, JSON-ready: the nested options as dicts, the limits as
         :meth:`Limits.to_dict` (a batch task's digest, which must follow every setting)."""
         return {f.name: (value.to_dict() if isinstance(value, Limits)
-                         else dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value)
+                         else dataclasses.asdict(value) if dataclasses.is_dataclass(value) and not isinstance(value, type)
+                         else value)
                 for f in dataclasses.fields(self) for value in [getattr(self, f.name)]}

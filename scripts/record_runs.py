@@ -31,7 +31,7 @@ import sys
 import tempfile
 import textwrap
 import tomllib
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -102,7 +102,7 @@ def _cpu_model() -> str:
 
 def machine_record() -> dict[str, Any]:
     """This machine and the versions of the project's packages (machine.json)."""
-    return {"date": datetime.now(timezone.utc).strftime("%Y-%m-%d"), "cpu": _cpu_model(), "cores": os.cpu_count(),
+    return {"date": datetime.now(UTC).strftime("%Y-%m-%d"), "cpu": _cpu_model(), "cores": os.cpu_count(),
             "os": platform.platform(), "python": platform.python_version(),
             "blas_threads": {v: os.environ.get(v) for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")},
             "packages": {name: importlib.metadata.version(name) for name in project_packages() if _installed(name)}}
@@ -113,7 +113,8 @@ def record_default_run() -> None:
     runs it; its rows, pairs and settings kept in docs/runs/default/."""
     with tempfile.TemporaryDirectory() as scratch:
         out = Path(scratch) / "run"
-        done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "run", "--out", str(out)], stdout=subprocess.DEVNULL)
+        done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "run", "--out", str(out)],
+                              stdout=subprocess.DEVNULL)
         if done.returncode not in (0, 1):  # 1: a step failed, which the verdict reports
             raise SystemExit(f"`zonetraj run` exited {done.returncode}")
         DEFAULT_RUN.mkdir(parents=True, exist_ok=True)
@@ -262,7 +263,7 @@ def _block_end(lines: list[str], start: int) -> int:
         line = lines[end]
         if first.startswith("|") and not line.startswith("|"):
             break
-        if first.startswith("- ") and not (line.startswith("- ") or line.startswith("  ")):
+        if first.startswith("- ") and not line.startswith(("- ", "  ")):
             break
         end += 1
     return end

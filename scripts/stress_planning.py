@@ -81,7 +81,7 @@ def dense_problems(robot: Robot, zone: Zone, limits: Limits, case: Case, duratio
     """What ``result`` of ``case`` at T = ``duration_s`` (None: free) breaks on samples 10× denser
     than the planner's dense check (empty: nothing)."""
     per_interval = DENSER * result.dense_per_interval
-    t, q, qd, qdd = result.motion.sample(per_interval)
+    _, q, qd, qdd = result.motion.sample(per_interval)
     tau = robot.dynamics.inverse(q, qd, qdd)
     problems = []
     if duration_s is not None and abs(result.duration_s - duration_s) > 1e-9 * duration_s:
@@ -152,7 +152,7 @@ def main() -> int:
                 clean[f"SolverError {exc.status or exc.violated}"] += 1
             except InputError as exc:
                 clean[f"InputError {str(exc).split(':')[0]}"] += 1
-            except Exception as exc:  # noqa: BLE001 — exactly what this script is here to count
+            except Exception as exc:  # exactly what this script is here to count
                 last = traceback.format_exception(exc)[-1].strip()
                 unexpected.append(f"{describe(case)}: {last}")
             else:

@@ -27,7 +27,7 @@ import numpy as np
 from scipy.stats import spearmanr
 
 from zonetraj import load_robot
-from zonetraj.model.energy import mechanical_energy_J
+from zonetraj.model import mechanical_energy_J
 from zonetraj.zones import AUTO_SHARE, ZoneOptions, analyze, build_zone, list_elements
 
 ARMS = ("rpr3", "ur5", "ur10", "kinova", "panda", "xarm7")
@@ -64,7 +64,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("arms", nargs="*", default=ARMS)
     arms = parser.parse_args().arms
-    print(f"{'arm':<8}{'candidate':<24}{'terms':>6}{'alpha':>9}{'share':>8}{'rho':>7}{'E in/out':>10}  (in/out motions)")
+    print(f"{'arm':<8}{'candidate':<24}{'terms':>6}{'alpha':>9}{'share':>8}{'rho':>7}{'E in/out':>10}"
+          "  (in/out motions)")
     for arm in arms:
         robot = load_robot(arm)
         started = time.perf_counter()

@@ -15,8 +15,9 @@ For each arm, two fresh processes:
   dense M (``mj_kinematics``, ``mj_comPos``, ``mj_crb``, ``mj_fullM``) and ``mj_inverse``, the
   best of 7 loops of ``--calls`` calls each; then one inside/energy plan on the zone ``analyze``
   returned, as ``zonetraj run`` plans (the first pair it draws from seed 0, T =
-  ``DURATION_FACTOR`` (2) × the straight line's shortest feasible duration): the first plan (which compiles the planner's stages for that zone) and the same plan again,
-  in a third process (stopped after ``--plan-timeout`` s).
+  ``DURATION_FACTOR`` (2) × the straight line's shortest feasible duration): the first plan
+  (which compiles the planner's stages for that zone) and the same plan again, in a third
+  process (stopped after ``--plan-timeout`` s).
 
 The issue's targets, each against rpr3 in the same run: the Panda's cold analysis ≤ 25× and
 warm ≤ 10× rpr3's; M, G and the inverse per call ≤ 3× Pinocchio's (every arm); the Panda's plan
@@ -152,8 +153,7 @@ def plan_child(arm: str) -> dict:
     from zonetraj.errors import ZonetrajError
     from zonetraj.model import Limits, load_robot
     from zonetraj.planning import plan, shortest_naive_duration
-    from zonetraj.study.comparison import DURATION_FACTOR
-    from zonetraj.study.pairs import draw_pairs
+    from zonetraj.study import DURATION_FACTOR, draw_pairs
     from zonetraj.zones import analyze
 
     out: dict = {}

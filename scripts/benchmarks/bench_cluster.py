@@ -31,8 +31,7 @@ from pathlib import Path  # noqa: E402
 
 from dask.distributed import LocalCluster  # noqa: E402
 
-from zonetraj.batch.runner import run_batch  # noqa: E402
-from zonetraj.batch.spec import read_study  # noqa: E402
+from zonetraj.batch import read_study, run_batch  # noqa: E402
 
 STUDY = """
 [study]

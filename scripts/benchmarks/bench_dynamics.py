@@ -105,7 +105,8 @@ def main() -> None:
     ratio = ours_us / theirs_us
     print("(c) rpr3 inverse dynamics, one call from Python")
     print(f"  zonetraj inverse   {ours_us:6.2f} µs")
-    print(f"  MuJoCo mj_inverse  {theirs_us:6.2f} µs   ratio = {ratio:.2f} (target ≤ 2: {'met' if ratio <= 2 else 'MISSED'})")
+    print(f"  MuJoCo mj_inverse  {theirs_us:6.2f} µs   ratio = {ratio:.2f} "
+          f"(target ≤ 2: {'met' if ratio <= 2 else 'MISSED'})")
 
 
 if __name__ == "__main__":

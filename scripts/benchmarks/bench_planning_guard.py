@@ -66,7 +66,7 @@ def main() -> int:
             print(f"T = {factor:g} × shortest, {mode}: B-spline ({' and '.join(solver.starts)}) energy vs "
                   "Hermite–Simpson N = 50 per pair")
             changes = {k: [] for k in args.spans}
-            times = {k: 0.0 for k in args.spans}
+            times = dict.fromkeys(args.spans, 0.0)
             reference_time = 0.0
             for i, pair in enumerate(pairs):
                 print(f"bench: factor {factor:g} {mode} pair {i}", file=sys.stderr, flush=True)

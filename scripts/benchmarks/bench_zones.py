@@ -20,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import timeit
+
 import numpy as np
 
 CHILD = """

@@ -6,9 +6,9 @@
 Shows the planning stage: one zone, then the same motion planned in every mode of
 zonetraj.planning.MODES (in that order: inside the zone, free of it, outside it, the naive
 straight line, and the straight line with optimized timing). For each pair and each of the
-objectives energy and effort (fixed duration), prints every mode's objective value, its energy ∫Σ|τq̇|dt on the dense samples, and the fraction
-of the time spent inside the zone; then the minimum time of each mode. About 15 s with a warm
-compile cache, a few minutes without.
+objectives energy and effort (fixed duration), prints every mode's objective value, its energy
+∫Σ|τq̇|dt on the dense samples, and the fraction of the time spent inside the zone; then the
+minimum time of each mode. About 15 s with a warm compile cache, a few minutes without.
 """
 
 from __future__ import annotations

@@ -34,8 +34,15 @@ import numpy as np
 from zonetraj.laws import plan_law, toppra_law
 from zonetraj.model import Limits, Robot, load_robot
 from zonetraj.planning import TranscriptionOptions, plan
-from zonetraj.replay import (REPLAY_FRICTIONS, Actuation, TrackingGains, TrackReplay, inverse_replay, replay_model,
-                             track_replay)
+from zonetraj.replay import (
+    REPLAY_FRICTIONS,
+    Actuation,
+    TrackingGains,
+    TrackReplay,
+    inverse_replay,
+    replay_model,
+    track_replay,
+)
 
 MOVING = 1e-3  # rad/s or m/s: steps where the joint slides
 

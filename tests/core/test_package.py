@@ -128,10 +128,12 @@ def test_every_package_is_installed():
 
 def test_the_public_api_resolves_and_import_stays_light():
     """Every name of zonetraj.__all__ and of each stage's __all__ exists; ``import zonetraj``
-    imports no stage until a name is used."""
+    imports no stage until a name is used; zonetraj.__all__ names exactly its lazy exports (ruff
+    holds it to the TYPE_CHECKING imports)."""
     code = """
 import sys, importlib
 import zonetraj
+lazy = sorted(set(dir(zonetraj)) - set(vars(zonetraj))) == sorted(zonetraj.__all__)
 light = not any(m.startswith(("zonetraj.model", "zonetraj.laws", "casadi", "toppra")) for m in sys.modules)
 for name in zonetraj.__all__:
     getattr(zonetraj, name)
@@ -139,10 +141,10 @@ for stage in ("model", "zones", "planning", "laws", "replay", "study", "batch"):
     module = importlib.import_module("zonetraj." + stage)
     for name in module.__all__:
         getattr(module, name)
-print(light, sorted(set(zonetraj.__all__) - set(dir(zonetraj))))
+print(lazy, light, sorted(set(zonetraj.__all__) - set(dir(zonetraj))))
 """
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert done.stdout.split() == ["True", "[]"], done.stderr
+    assert done.stdout.split() == ["True", "True", "[]"], done.stderr
 
 
 @pytest.mark.parametrize("argv", [

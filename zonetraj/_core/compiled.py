@@ -93,7 +93,7 @@ def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | 
     compiled as soon as it is made, one C compiler per core."""
     compiler = _compiler()
     if compiler is None:
-        return {key: None for key in sources}
+        return dict.fromkeys(sources)
     tag = hashlib.sha256(compiler.encode()).hexdigest()[:8]
     libraries: dict[str, Path | None] = {key: cache_dir() / f"{key}_{tag}.so" for key in sources}
     missing = {key: library for key, library in libraries.items() if not library.exists()}
@@ -214,7 +214,8 @@ class _SingleCallBuffers:
     A matrix output's buffer is a Fortran-ordered (rows, cols) array, CasADi's own layout, so
     a copy of it is the result (no reshaping per call)."""
 
-    def __init__(self, in_sizes: list[int], out_shapes: list[tuple[int, int]], vector_outputs: tuple[bool, ...]) -> None:
+    def __init__(self, in_sizes: list[int], out_shapes: list[tuple[int, int]],
+                 vector_outputs: tuple[bool, ...]) -> None:
         self.inputs = [np.zeros(s) for s in in_sizes]
         self.outputs = [np.zeros(r * c) if vector else np.zeros((r, c), order="F")
                         for (r, c), vector in zip(out_shapes, vector_outputs)]

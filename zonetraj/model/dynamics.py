@@ -33,8 +33,7 @@ import casadi as ca
 import numpy as np
 
 from zonetraj._core.compiled import NumericFunction
-from zonetraj.model.passive import (coulomb_friction, linear_passive_expr, smooth_friction_expr,
-                                    sticking_accelerations)
+from zonetraj.model.passive import coulomb_friction, linear_passive_expr, smooth_friction_expr, sticking_accelerations
 from zonetraj.model.robot import Joint, Robot
 
 # Identity testing: an element is taken not to depend on q_s when it does not contain q_s at all
@@ -409,7 +408,7 @@ class Dynamics:
         rhs = rhs - self.frictionloss * np.sign(qd)
         qdd = np.linalg.solve(mass, rhs[..., None])[..., 0]
         resting = ((qd == 0) & (self.frictionloss > 0)).reshape(-1, self.n)
-        masses = np.broadcast_to(mass, rhs.shape + (self.n,)).reshape(-1, self.n, self.n)
+        masses = np.broadcast_to(mass, (*rhs.shape, self.n)).reshape(-1, self.n, self.n)
         flat_qdd, flat_rhs = qdd.reshape(-1, self.n), rhs.reshape(-1, self.n)  # flat_qdd is a view of qdd
         for k in np.flatnonzero(resting.any(axis=1)):
             flat_qdd[k] = sticking_accelerations(masses[k], flat_rhs[k], self.frictionloss * resting[k])

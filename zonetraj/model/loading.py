@@ -12,6 +12,7 @@ torques in N·m; the configuration q is the vector of MuJoCo's ``qpos`` for the 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import logging
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -228,14 +229,15 @@ def _check_serial(model: mujoco.MjModel, body_name) -> None:
     cut a chain out of the tree.
     """
     moving = [b for b in range(1, model.nbody) if model.body_jntnum[b] > 0]
-    for parent_body, child_body in zip(moving, moving[1:]):
+    for parent_body, child_body in itertools.pairwise(moving):
         ancestors = _ancestors(model, parent_body)
         if parent_body in _ancestors(model, child_body):
             continue
         fork = next(b for b in _ancestors(model, child_body) if b in ancestors)
         sides = [_joints_below(model, b, fork) for b in (parent_body, child_body)]
         raise ModelError(f"body {body_name(child_body)!r} branches off the chain at {body_name(fork)!r} "
-                         f"(it is not a descendant of {body_name(parent_body)!r}; joints {', '.join(sides[0])} on one side, {', '.join(sides[1])} on the other): "
+                         f"(it is not a descendant of {body_name(parent_body)!r}; joints {', '.join(sides[0])} on one "
+                         f"side, {', '.join(sides[1])} on the other): "
                          f"zonetraj supports serial arms only; lock one side (--lock {','.join(sides[1])}, Python: "
                          "load_robot(..., lock={...})) or cut a serial chain out of the tree (--chain BASE:TIP, "
                          "Python: load_robot(..., chain=(base, tip)))")

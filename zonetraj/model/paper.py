@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from zonetraj.model.rpr3_generator import RPR3Parameters
 from zonetraj.model.robot import Robot
+from zonetraj.model.rpr3_generator import RPR3Parameters
 
 Closed = Callable[[np.ndarray, np.ndarray, RPR3Parameters], np.ndarray]
 

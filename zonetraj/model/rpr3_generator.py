@@ -53,6 +53,7 @@ def rpr3_mjcf(params: RPR3Parameters = RPR3Parameters()) -> str:
     p = params
     i_cyl_axial = p.m1 * p.r1**2
     i_cyl_transverse = p.m1 * (p.r1**2 / 2 + p.l1**2 / 12)
+    link1_inertia = f"{i_cyl_transverse!r} {i_cyl_transverse!r} {i_cyl_axial!r}"
     i_rod = p.m2 * (2 * p.l2) ** 2 / 12
     q3_max = 3 * math.pi / 4
     e = POINT_MASS_INERTIA
@@ -67,7 +68,7 @@ def rpr3_mjcf(params: RPR3Parameters = RPR3Parameters()) -> str:
     <geom name="floor" type="plane" size="2 2 0.01"/>
     <body name="link1">
       <joint name="q1" type="hinge" axis="0 0 1" range="0 {2 * math.pi!r}"/>
-      <inertial pos="0 0 {p.l1 / 2!r}" mass="{p.m1!r}" diaginertia="{i_cyl_transverse!r} {i_cyl_transverse!r} {i_cyl_axial!r}"/>
+      <inertial pos="0 0 {p.l1 / 2!r}" mass="{p.m1!r}" diaginertia="{link1_inertia}"/>
       <geom type="cylinder" fromto="0 0 0 0 0 {p.l1!r}" size="{p.r1!r}"/>
       <body name="link2" pos="0 0 {p.l1!r}">
         <joint name="q2" type="slide" axis="1 0 0" range="{-p.l2!r} {p.l2!r}"/>

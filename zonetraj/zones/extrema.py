@@ -105,7 +105,7 @@ def _starts(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     return lower + sobol(d, _SOBOL_STARTS_LOG2) * (upper - lower)
 
 
-@functools.lru_cache(maxsize=None)  # every element with d joints starts from the same points
+@functools.cache  # every element with d joints starts from the same points
 def sobol(d: int, log2_count: int) -> np.ndarray:
     """(2**log2_count, d) scrambled Sobol points in the unit cube, fixed seed (deterministic;
     read-only: the same array is returned to every caller)."""

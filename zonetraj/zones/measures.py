@@ -86,7 +86,8 @@ class InertiaMeasures:
         lines = [f"inertia measures (tool {self.tool}, {self.rank} directions): "
                  f"{'min':>11}{'median':>11}{'max':>11}  better"]
         for m in self.measures:
-            lines.append(f"  {m.name:<12}{m.unit:<14}{m.min:>11.5g}{m.percentiles[50]:>11.5g}{m.max:>11.5g}  {m.better}")
+            lines.append(f"  {m.name:<12}{m.unit:<14}{m.min:>11.5g}{m.percentiles[50]:>11.5g}{m.max:>11.5g}"
+                         f"  {m.better}")
         return "\n".join(lines)
 
 
@@ -142,7 +143,7 @@ def _generic_rank(robot: Robot, tool: str, q: np.ndarray) -> int:
 
 def _units(robot: Robot, rank: int) -> dict[str, str]:
     if set(robot.joint_types) != {"hinge"}:
-        return {name: "(mixed)" for name in MEASURES}  # slides make M's entries kg, kg·m and kg·m²
+        return dict.fromkeys(MEASURES, "(mixed)")  # slides make M's entries kg, kg·m and kg·m²
     return {"eig_min": "kg·m²", "eig_max": "kg·m²", "condition": "1", "condition_f": "1",
             "gie": f"kg^-{rank / 2:g}", "yoshikawa": f"(kg·m)^-{rank}"}
 

@@ -6,11 +6,11 @@ lines and the zone — the paper's Figs. 2–13 for rpr3 — drawn from a :class
 from __future__ import annotations
 
 import matplotlib
+import numpy as np
 from matplotlib.cm import ScalarMappable
 from matplotlib.colors import LinearSegmentedColormap, ListedColormap, Normalize
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
-import numpy as np
 
 from zonetraj.errors import InputError
 from zonetraj.zones.results import ZoneAnalysis

@@ -16,7 +16,15 @@ from zonetraj.errors import InputError
 from zonetraj.zones.elements import Element, find_element
 from zonetraj.zones.extrema import ElementExtrema, StationaryPoint
 from zonetraj.zones.measures import InertiaMeasures, MeasureExtremes
-from zonetraj.zones.zone import COMBINATIONS, DEFAULT_SHARPNESS, DEFAULT_SMOOTHING, Zone, ZoneGrid, ZoneSamples, ZoneTerm
+from zonetraj.zones.zone import (
+    COMBINATIONS,
+    DEFAULT_SHARPNESS,
+    DEFAULT_SMOOTHING,
+    Zone,
+    ZoneGrid,
+    ZoneSamples,
+    ZoneTerm,
+)
 
 FORMAT = "zonetraj.zone/1"
 _AT_BOUND = 1e-9  # a coordinate this close to a bound (relative to the range) is on it

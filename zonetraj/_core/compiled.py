@@ -95,8 +95,9 @@ def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | 
     if compiler is None:
         return dict.fromkeys(sources)
     tag = hashlib.sha256(compiler.encode()).hexdigest()[:8]
-    libraries: dict[str, Path | None] = {key: cache_dir() / f"{key}_{tag}.so" for key in sources}
-    missing = {key: library for key, library in libraries.items() if not library.exists()}
+    paths = {key: cache_dir() / f"{key}_{tag}.so" for key in sources}
+    libraries: dict[str, Path | None] = dict(paths)
+    missing = {key: library for key, library in paths.items() if not library.exists()}
     if not missing:
         return libraries
     # The compiler runs outside the GIL: threads keep every core busy.

@@ -246,8 +246,8 @@ class Dynamics:
     def _identity_box(self) -> tuple[np.ndarray, np.ndarray]:
         """(centre, width), each (n,), of the box the identity test samples: about each joint's
         ref, 2π wide for a hinge (rad) and twice the chain's length for a slide (m)."""
-        length = sum(np.linalg.norm(link.pos) + np.linalg.norm(link.com) for link in self.robot.links)
-        length += sum(np.linalg.norm(joint.anchor) for joint in self.robot.joints)
+        length = float(sum(np.linalg.norm(link.pos) + np.linalg.norm(link.com) for link in self.robot.links))
+        length += float(sum(np.linalg.norm(joint.anchor) for joint in self.robot.joints))
         slide = np.array([joint.type == "slide" for joint in self.robot.joints])
         width = np.where(slide, 2 * (length or 1.0), 2 * np.pi)
         return np.array([joint.ref for joint in self.robot.joints]), width
@@ -356,7 +356,8 @@ class Dynamics:
 
     def matrices(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(M, S, K, G) at q: shapes (n, n), (n, n), (n, n(n−1)/2), (n,) — with a leading N for a batch."""
-        return self._numeric_matrices(q)
+        M, S, K, G = self._numeric_matrices(q)
+        return M, S, K, G
 
     def M(self, q: np.ndarray) -> np.ndarray:
         """Mass matrix (n, n) or (N, n, n), with the armature on its diagonal."""

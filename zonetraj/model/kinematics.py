@@ -78,10 +78,18 @@ def solve_ik(robot: Robot, target: np.ndarray, name: str) -> IKResult:
     lo, hi = robot.bounds.T
     starts = np.vstack([(lo + hi) / 2, lo + qmc.Halton(d=robot.n, scramble=False).random(2**STARTS_LOG2 + 1)[1:]
                         * (hi - lo)])
-    found, nearest = [], (np.inf, None)
+
+    def offset(q: np.ndarray) -> np.ndarray:
+        return point(q)[0] - target
+
+    def jacobian(q: np.ndarray) -> np.ndarray:
+        return point(q)[1]
+
+    found: list[np.ndarray] = []
+    nearest = (np.inf, starts[0])  # (distance, the fit's q) of the nearest fit so far
     for start in starts:
-        fit = least_squares(lambda q: point(q)[0] - target, start, jac=lambda q: point(q)[1],
-                            bounds=(lo, hi), method="trf", xtol=1e-14, ftol=1e-14, gtol=1e-14)
+        fit = least_squares(offset, start, jac=jacobian, bounds=(lo, hi), method="trf", xtol=1e-14, ftol=1e-14,
+                            gtol=1e-14)
         distance = float(np.linalg.norm(fit.fun))
         if distance < nearest[0]:
             nearest = (distance, fit.x)

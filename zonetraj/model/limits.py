@@ -59,7 +59,7 @@ class Limits:
         return cls(velocity=pick(velocity, defaults[0]), acceleration=pick(acceleration, defaults[1]),
                    jerk=pick(jerk, defaults[2]), effort=pick(effort, robot.effort_limits))
 
-    def to_dict(self) -> dict[str, list[float]]:
+    def to_dict(self) -> dict[str, list[float | None]]:
         """JSON-ready form (inf is written as null)."""
         return {name: [None if np.isinf(v) else float(v) for v in getattr(self, name)]
                 for name in ("velocity", "acceleration", "jerk", "effort")}

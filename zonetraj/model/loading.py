@@ -25,7 +25,7 @@ from zonetraj.errors import ModelError
 from zonetraj.model.builtin import builtin_model_path, builtin_models
 from zonetraj.model.locking import chain_locks, lock_joints, lock_values
 from zonetraj.model.real_arms import REAL_ARMS, real_arm_path
-from zonetraj.model.robot import Joint, Link, Robot
+from zonetraj.model.robot import Joint, JointType, Link, Robot
 from zonetraj.model.unmodelled import check_modelled
 from zonetraj.model.urdf import is_urdf, read_urdf
 from zonetraj.model.validation import check_numbers
@@ -154,7 +154,7 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path, *, velocity_limits: Ma
     if model.njnt == 0:
         raise ModelError(f"model {path} has no joints: an arm needs at least one hinge or slide joint")
     check_numbers(model, path)
-    types = {int(mujoco.mjtJoint.mjJNT_HINGE): "hinge", int(mujoco.mjtJoint.mjJNT_SLIDE): "slide"}
+    types: dict[int, JointType] = {int(mujoco.mjtJoint.mjJNT_HINGE): "hinge", int(mujoco.mjtJoint.mjJNT_SLIDE): "slide"}
     for j in range(model.njnt):
         if int(model.jnt_type[j]) not in types:
             kind = mujoco.mjtJoint(model.jnt_type[j]).name.removeprefix("mjJNT_").lower()
@@ -183,13 +183,13 @@ def robot_from_mjmodel(model: mujoco.MjModel, path: Path, *, velocity_limits: Ma
         mujoco.mju_quat2Mat(rot, model.body_quat[b])
         irot = np.empty(9)
         mujoco.mju_quat2Mat(irot, model.body_iquat[b])
-        irot = irot.reshape(3, 3)
+        principal = irot.reshape(3, 3)  # the inertia's principal axes in the body frame
         link_of_body[b] = len(links)
         links.append(Link(name=body_name(b), parent=link_of_body[int(model.body_parentid[b])],
                           pos=model.body_pos[b].copy(), rot=rot.reshape(3, 3),
                           joints=tuple(range(first, len(joints))), mass=float(model.body_mass[b]),
                           com=model.body_ipos[b].copy(),
-                          inertia=irot @ np.diag(model.body_inertia[b]) @ irot.T))
+                          inertia=principal @ np.diag(model.body_inertia[b]) @ principal.T))
     name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_MODEL, 0) or path.stem
     gravity = np.zeros(3) if _disabled(model, mujoco.mjtDisableBit.mjDSBL_GRAVITY) else model.opt.gravity.copy()
     velocity = np.array([(velocity_limits or {}).get(j.name, np.inf) for j in joints])

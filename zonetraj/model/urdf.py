@@ -47,13 +47,14 @@ def is_urdf(path: Path) -> bool:
     # A pull parser fed by hand, not iterparse: iterparse's generator, left after the first
     # event, closes its file whenever the garbage collector gets to it, and a Ctrl-C arriving
     # then is swallowed as an exception in a finalizer.
-    parser = ET.XMLPullParser(events=("start",))
+    parser: ET.XMLPullParser[ET.Element] = ET.XMLPullParser(events=("start",))
     with open(path, "rb") as source:
         for chunk in iter(lambda: source.read(1 << 16), b""):
             try:
                 parser.feed(chunk)
-                for _, element in parser.read_events():  # raises the ParseError feed() held back
-                    return element.tag == "robot"
+                for event in parser.read_events():  # raises the ParseError feed() held back
+                    element = event[-1]  # a "start" event's element (the only events asked for)
+                    return isinstance(element, ET.Element) and element.tag == "robot"
             except ET.ParseError:
                 return False  # MuJoCo's parser reports the error with its line
     return False
@@ -104,7 +105,7 @@ def _mass(link: ET.Element) -> float:
 def _check_tree(root: ET.Element) -> None:
     """What MuJoCo's URDF import would reject, said in URDF terms with the fix: unknown joint
     types, joints naming missing links, links with two parents (a loop), moving links without mass."""
-    links = {link.get("name"): link for link in root.findall("link")}
+    links = {name: link for link in root.findall("link") if (name := link.get("name")) is not None}
     parent_joint: dict[str, ET.Element] = {}
     children: dict[str, list[tuple[str, str]]] = {}
     for joint in root.findall("joint"):  # not the <joint> references inside <transmission>
@@ -115,13 +116,14 @@ def _check_tree(root: ET.Element) -> None:
         if kind not in _JOINT_TYPES:
             raise ModelError(f"joint {name!r} has type {kind!r}, which URDF does not define: use one of "
                              f"{', '.join(_JOINT_TYPES)}")
-        ends = {}
+        ends: dict[str, str] = {}
         for end in ("parent", "child"):
             element = joint.find(end)
-            ends[end] = element.get("link") if element is not None else None
-            if ends[end] not in links:
-                raise ModelError(f"joint {name!r} names {end} link {ends[end]!r}, which the file does not define: "
+            link = element.get("link") if element is not None else None
+            if link not in links:
+                raise ModelError(f"joint {name!r} names {end} link {link!r}, which the file does not define: "
                                  "add the link or correct the name")
+            ends[end] = link
         child = ends["child"]
         if child in parent_joint:
             raise ModelError(f"link {child!r} is the child of two joints ({parent_joint[child].get('name')!r} and "

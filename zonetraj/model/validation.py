@@ -58,18 +58,19 @@ def _problem(owner: str, field: str, values: np.ndarray, unit: str, bound: float
 
 def _problems(model: mujoco.MjModel) -> Iterator[str]:
     obj = mujoco.mjtObj
+    fields: list[tuple[str, np.ndarray, str, float | None, str]]  # _problem's arguments after the owner
     gravity = _problem("option", "gravity", model.opt.gravity, "m/s²", GRAVITY_MAX_M_S2, 'gravity="x y z"')
     if gravity:
         yield gravity
     for b in range(1, model.nbody):
         owner = f"body {mujoco.mj_id2name(model, obj.mjOBJ_BODY, b) or f'body#{b}'!r}"
-        fields = (("pos", model.body_pos[b], "m", POSITION_MAX, 'pos="x y z"'),
+        fields = [("pos", model.body_pos[b], "m", POSITION_MAX, 'pos="x y z"'),
                   ("orientation (quat)", model.body_quat[b], "", None, "quat=, euler=, axisangle= or xyaxes="),
                   ("centre of mass", model.body_ipos[b], "m", POSITION_MAX, '<inertial pos="x y z">'),
                   ("inertia orientation (quat)", model.body_iquat[b], "", None, "<inertial quat=> or fullinertia="),
                   ("mass", model.body_mass[b], "kg", MASS_MAX_KG, "<inertial mass=> (or its geoms' density)"),
                   ("principal inertia", model.body_inertia[b], "kg·m²", INERTIA_MAX,
-                   "<inertial diaginertia=> or fullinertia="))
+                   "<inertial diaginertia=> or fullinertia=")]
         yield from filter(None, (_problem(owner, *field) for field in fields))
     for j in range(model.njnt):
         owner = f"joint {mujoco.mj_id2name(model, obj.mjOBJ_JOINT, j) or f'joint#{j}'!r}"

@@ -55,7 +55,7 @@ class ReplayMetrics:
         limits = np.where(np.isfinite(effort_limits), effort_limits, np.nan)
         inside = None if zone is None else time_integral(t, np.asarray(zone.contains(q), dtype=float)) / duration
         return cls(duration_s=duration, rms_effort=rms, peak_effort=peak, rms_effort_fraction=rms / limits,
-                   peak_effort_fraction=peak / limits, effort_integral=time_integral(t, (tau**2).sum(axis=1)),
+                   peak_effort_fraction=peak / limits, effort_integral=float(time_integral(t, (tau**2).sum(axis=1))),
                    energy_J=mechanical_energy_J(t, tau, qd), positive_work_J=positive_work_J(t, tau, qd),
                    max_tracking_error=np.abs(tracking_error).max(axis=0), zone_time_fraction=inside)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib
 from matplotlib.figure import Figure
 
-from zonetraj.replay.results import InverseReplay, ReplaySeries
+from zonetraj.replay.results import InverseReplay, ReplaySeries, TrackReplay
 
 
 def replay_figure(result: ReplaySeries) -> Figure:
@@ -13,7 +13,7 @@ def replay_figure(result: ReplaySeries) -> Figure:
     them the difference that judges the replay: τ_MuJoCo − τ_law for an inverse replay, the
     tracking error q_law − q for a track replay (with the effort limits dashed in the τ panel)."""
     inverse = isinstance(result, InverseReplay)
-    what = "mj_inverse" if inverse else f"mj_step, {result.controller}"
+    what = f"mj_step, {result.controller}" if isinstance(result, TrackReplay) else "mj_inverse"
     error, error_label = ((result.tau - result.tau_ref, "τ_MuJoCo − τ_law") if inverse
                           else (result.q_ref - result.q, "q_law − q"))
     panels = [("q", result.q_ref, result.q, "q"), ("τ", result.tau_ref, result.tau, "tau"),

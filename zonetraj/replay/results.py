@@ -237,7 +237,7 @@ class TrackReplay(ReplaySeries):
         (rad or m), saturated actuators, and not ending at the goal at rest."""
         found = []
         error = np.abs(self.tracking_error)
-        k, j = np.unravel_index(int(np.argmax(error)), error.shape)
+        k, j = (int(i) for i in np.unravel_index(int(np.argmax(error)), error.shape))
         if error[k, j] > track_tol:
             found.append(f"track replay: the arm ran {error[k, j]:.4g} {self.unit(j, 'q')} from the law (tolerance "
                          f"{track_tol:g}) {self._where(k, j, 'step')}")

@@ -17,6 +17,7 @@ loads it without differentiating anything.
 from __future__ import annotations
 
 import ctypes
+import functools
 import hashlib
 from pathlib import Path
 
@@ -31,7 +32,8 @@ from zonetraj.zones.elements import Element
 _ELEMENTS_PER_LIBRARY = 32
 _OPTIMIZATION = "-O0"
 # What turns expressions into a library besides the expressions: CasADi and the two modules.
-_GENERATOR = hashlib.sha256(b"".join([ca.__version__.encode(), Path(__file__).read_bytes(),
+_GENERATOR = hashlib.sha256(b"".join([ca.__version__.encode(),  # type: ignore[attr-defined]  # casadi's stubs omit it
+                                      Path(__file__).read_bytes(),
                                       Path(compiled.__file__).read_bytes()])).hexdigest()
 
 
@@ -52,8 +54,8 @@ class ElementDerivatives:
         chunks = [range(start, min(start + _ELEMENTS_PER_LIBRARY, len(elements)))
                   for start in range(0, len(elements), _ELEMENTS_PER_LIBRARY)]
         keys = [f"zt_elements_{self._digest(chunk)}" for chunk in chunks]
-        libraries = cached_libraries({key: lambda chunk=chunk: batch_source(self._functions(chunk), "zt_elements")
-                                      for key, chunk in zip(keys, chunks)}, _OPTIMIZATION)
+        libraries = cached_libraries({key: functools.partial(self._source, chunk) for key, chunk in zip(keys, chunks)},
+                                     _OPTIMIZATION)
         self._evaluators: list[BatchEntry | NumericFunction] = []
         for key, chunk in zip(keys, chunks):
             library = libraries[key]
@@ -67,6 +69,10 @@ class ElementDerivatives:
     def _digest(self, chunk: range) -> str:
         expressions = ca.Function("zt_chunk", [self.q], [self.elements[i].expr for i in chunk]).serialize()
         return hashlib.sha256((_GENERATOR + expressions).encode()).hexdigest()[:20]
+
+    def _source(self, chunk: range) -> str:
+        """The C source of the chunk's library (made only when the cache lacks it)."""
+        return batch_source(self._functions(chunk), "zt_elements")
 
     def _functions(self, chunk: range) -> list[ca.Function]:
         """The chunk's element functions, named by their place in it (the library depends only

@@ -113,7 +113,7 @@ def stationary_points(evaluate: Evaluate, starts: np.ndarray, lower: np.ndarray,
         status[left] = LEFT_BOX
         active[idx[done]] = False
         active[left] = False
-        if record:
+        if history is not None:  # recording
             snapshot = np.full_like(x, np.nan)
             snapshot[moving] = x[moving]
             history.append(snapshot)

@@ -16,6 +16,7 @@ the candidates, that score ranked equal-length straight motions by their energy 
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -256,7 +257,7 @@ def _element_reports(robot: Robot, listed: list[Element], varying: list[Element]
         i = varying.index(element)
         say(f"extrema of {element.name} ({i + 1}/{len(varying)}, joints "
             f"{', '.join(robot.joint_names[s] for s in element.depends_on)})")
-        found = element_extrema(lambda q, i=i: derivatives.evaluate(i, q), robot.bounds, element.depends_on)
+        found = element_extrema(functools.partial(derivatives.evaluate, i), robot.bounds, element.depends_on)
         reports.append(ElementReport.of(element, unit, found))
     return reports
 
@@ -264,13 +265,16 @@ def _element_reports(robot: Robot, listed: list[Element], varying: list[Element]
 def _solve(robot: Robot, options: ZoneOptions, chosen: list[Element], reports: list[ElementReport],
            say: Progress) -> tuple[Zone, str, InertiaMeasures | None]:
     """The zone on the measures or the ``chosen`` elements, what it is built on, and the measures if asked."""
-    inertia = None
-    if options.measures or options.report_measures:
+
+    def measured() -> InertiaMeasures:
         say("inertia measures over the workspace")
-        inertia = inertia_measures(robot, options.tool)
+        return inertia_measures(robot, options.tool)
+
     if not options.measures:
+        reported = measured() if options.report_measures else None
         zone, selection = _element_zone(robot, options, chosen, {r.name: r for r in reports}, say)
-        return zone, selection, inertia
+        return zone, selection, reported
+    inertia = measured()
     measures, combination = list(options.measures), options.combination
     function, ranges = measure_badness(robot, inertia, measures)
     terms = [ZoneTerm(name, low, high, _weight(options.weights, name)) for name, low, high in ranges]

@@ -151,10 +151,13 @@ def _units(robot: Robot, rank: int) -> dict[str, str]:
 def _refine(evaluate, column: int, start: np.ndarray, bounds: np.ndarray, sign: float) -> tuple[np.ndarray, float]:
     """The measure's local minimum (sign +1) or maximum (−1) from ``start`` in the box (L-BFGS-B,
     finite-difference gradient: κ₂ and the eigenvalues are not smooth where eigenvalues cross)."""
-    from scipy.optimize import minimize  # scipy.optimize is slow to import; only the analysis needs it
+    from scipy.optimize import Bounds, minimize  # scipy.optimize is slow to import; only the analysis needs it
 
-    result = minimize(lambda x: sign * evaluate(x[None])[0, column], start, method="L-BFGS-B",
-                      bounds=bounds, options={"maxiter": 200})
+
+    def objective(x: np.ndarray) -> float:
+        return sign * evaluate(x[None])[0, column]
+
+    result = minimize(objective, start, method="L-BFGS-B", bounds=Bounds(*bounds.T), options={"maxiter": 200})
     return result.x, float(evaluate(result.x[None])[0, column])
 
 

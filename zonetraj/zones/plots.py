@@ -14,6 +14,7 @@ from matplotlib.patches import Patch
 
 from zonetraj.errors import InputError
 from zonetraj.zones.results import ZoneAnalysis
+from zonetraj.zones.zone import ZoneGrid
 
 _GRID = 121  # points per axis of the surfaces and maps
 # The zone's colour in every figure (zone.png, plan.png, the study's figures): a pale green fill
@@ -35,7 +36,7 @@ def _label(analysis: ZoneAnalysis, joint: int) -> str:
 def _plane(analysis: ZoneAnalysis, joints: tuple[int, int], points: int = _GRID):
     """Axes and full configurations (points², n) over two joints, the others mid-range."""
     ranges = np.array([j["range"] for j in analysis.joints], dtype=float)
-    axes = [np.linspace(*ranges[j], points) for j in joints]
+    axes = [np.linspace(ranges[j, 0], ranges[j, 1], points) for j in joints]
     mesh = np.meshgrid(*axes, indexing="ij")
     q = np.tile(ranges.mean(axis=1), (mesh[0].size, 1))
     for j, m in zip(joints, mesh):
@@ -159,7 +160,7 @@ def zone_figure(analysis: ZoneAnalysis, title: str = "") -> Figure:
     fig = Figure(figsize=(7.2, 5.4))
     ax = fig.subplots()
     ax.pcolormesh(a0, a1, inside.T, cmap=ListedColormap(["white", ZONE_COLOUR]), vmin=0, vmax=1, shading="auto")
-    colors = [c for k, c in enumerate(matplotlib.colormaps["tab10"].colors) if k != 2]  # no green: the zone's
+    colors = [c for k, c in enumerate(matplotlib.color_sequences["tab10"]) if k != 2]  # no green: the zone's
     for k, (term, color) in enumerate(zip(zone.terms, colors * len(zone.terms))):
         field = normalized[:, k].reshape(len(a0), len(a1))
         if field.min() <= zone.alpha <= field.max():
@@ -179,7 +180,7 @@ def _line_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
     zone = analysis.zone
     joint = zone.joints[0]
     ranges = np.array([j["range"] for j in analysis.joints], dtype=float)
-    axis = np.linspace(*ranges[joint], 4 * _GRID)
+    axis = np.linspace(ranges[joint, 0], ranges[joint, 1], 4 * _GRID)
     q = np.tile(ranges.mean(axis=1), (len(axis), 1))
     q[:, joint] = axis
     fig = Figure(figsize=(7.2, 4.4))
@@ -205,10 +206,8 @@ def _projected_zone_figure(analysis: ZoneAnalysis, title: str) -> Figure:
     """A zone over three joints or more: for each pair of its joints (the first six pairs), the
     share of the other zone joints' box inside, per cell — a projection, not a slice."""
     zone = analysis.zone
-    if zone.grid is not None:
-        points, inside = zone.grid.points(), zone.grid.mask.ravel()
-    else:
-        points, inside = zone.samples.points, zone.samples.inside
+    held = zone.measured_on
+    points, inside = (held.points(), held.mask.ravel()) if isinstance(held, ZoneGrid) else (held.points, held.inside)
     every = [(a, b) for a in range(len(zone.joints)) for b in range(a + 1, len(zone.joints))]
     pairs = every[:6]
     columns = min(3, len(pairs))

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -163,7 +164,9 @@ class ZoneAnalysis:
 
 def _list(points: np.ndarray) -> list:
     """Array → nested lists with NaN as None (JSON null: any value)."""
-    return np.where(np.isnan(points), None, points).tolist() if np.size(points) else np.asarray(points).tolist()
+    if not np.size(points):
+        return np.asarray(points).tolist()
+    return np.where(np.isnan(points), np.array(None), points).tolist()
 
 
 def _array(data: list, n: int | None = None) -> np.ndarray:
@@ -190,13 +193,15 @@ def _element_to_dict(e: ElementReport, bounds: np.ndarray, names: list[str], zon
 
 
 def _element_from_dict(d: dict, n: int) -> ElementReport:
-    points = {k: _array(d[k], n) for k in ("argmin_points", "argmax_points", "abs_argmin_points", "abs_argmax_points")}
     stationary = [StationaryPoint(_array(p["q"]), p["value"], p["kind"], _array(p["hessian_eigenvalues"]))
                   for p in d["stationary_points"]]
     scalars = {k: d[k] for k in ("name", "matrix", "unit", "constant", "min", "max", "abs_min", "abs_max",
                                  "abs_min_on_zero_set", "failed_starts")}
-    return ElementReport(**scalars, **points, index=tuple(d["index"]), depends_on=tuple(d["depends_on"]),
-                         stationary_points=stationary)
+    return ElementReport(**scalars, argmin_points=_array(d["argmin_points"], n),
+                         argmax_points=_array(d["argmax_points"], n),
+                         abs_argmin_points=_array(d["abs_argmin_points"], n),
+                         abs_argmax_points=_array(d["abs_argmax_points"], n), index=tuple(d["index"]),
+                         depends_on=tuple(d["depends_on"]), stationary_points=stationary)
 
 
 def _measures_to_dict(inertia: InertiaMeasures) -> dict:
@@ -213,17 +218,19 @@ def _measures_from_dict(d: dict) -> InertiaMeasures:
 
 
 def _zone_to_dict(zone: Zone) -> dict:
-    out = {"alpha": zone.alpha, "combine": zone.combine, "joints": zone.joints, "fraction": zone.fraction,
-           "sharpness": zone.sharpness, "smoothing": zone.smoothing, "band": zone.band,
-           "terms": [{"name": t.name, "abs_min": t.abs_min, "abs_max": t.abs_max, "weight": t.weight}
-                     for t in zone.terms]}
-    if zone.grid is not None:
+    out: dict[str, Any] = {"alpha": zone.alpha, "combine": zone.combine, "joints": zone.joints,
+                           "fraction": zone.fraction, "sharpness": zone.sharpness, "smoothing": zone.smoothing,
+                           "band": zone.band,
+                           "terms": [{"name": t.name, "abs_min": t.abs_min, "abs_max": t.abs_max, "weight": t.weight}
+                                     for t in zone.terms]}
+    held = zone.measured_on
+    if isinstance(held, ZoneGrid):
         out["representation"] = "grid"
-        out["axes"] = [a.tolist() for a in zone.grid.axes]
-        out["mask"] = zone.grid.mask.astype(int).tolist()
+        out["axes"] = [a.tolist() for a in held.axes]
+        out["mask"] = held.mask.astype(int).tolist()
     else:
         out["representation"] = "samples"
-        out["samples"] = {"points": zone.samples.points.tolist(), "inside": zone.samples.inside.astype(int).tolist()}
+        out["samples"] = {"points": held.points.tolist(), "inside": held.inside.astype(int).tolist()}
     out["elements_function"] = zone.elements_function.serialize()
     return out
 

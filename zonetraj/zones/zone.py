@@ -32,7 +32,7 @@ from __future__ import annotations
 import functools
 import hashlib
 from dataclasses import dataclass
-from typing import Literal, Protocol, get_args
+from typing import Literal, Protocol, TypeVar, get_args
 
 import casadi as ca
 import numpy as np
@@ -43,6 +43,7 @@ from zonetraj.errors import InputError
 
 Combination = Literal["union", "intersection", "score"]
 COMBINATIONS: tuple[Combination, ...] = get_args(Combination)
+Symbolic = TypeVar("Symbolic", ca.SX, ca.MX)  # g's expression is of its argument's kind
 DEFAULT_SHARPNESS = 100.0  # β of the smooth min/max, per unit of normalized modulus
 DEFAULT_SMOOTHING = 0.01  # ε of the smooth modulus, as a fraction of b_e − a_e
 
@@ -132,6 +133,15 @@ class Zone(PicklesWithoutCaches):
         self._weights = np.array([t.weight for t in terms])
 
     @property
+    def measured_on(self) -> ZoneGrid | ZoneSamples:
+        """The grid or the samples the fraction was measured on (ValueError for a zone still
+        being built, which has neither)."""
+        held = self.grid if self.grid is not None else self.samples
+        if held is None:
+            raise ValueError("the zone has neither its grid nor its samples yet")
+        return held
+
+    @property
     def band(self) -> float:
         """Largest g(q) − (score(q) − α), in normalized-modulus units (see the module docstring)."""
         if self.combine == "score":
@@ -198,8 +208,9 @@ class Zone(PicklesWithoutCaches):
         spans = np.array([axis[-1] - axis[0] for axis in self.grid.axes])
         return labels.ravel()[inside], self.grid.points()[inside], np.where(spans > 0, spans, 1.0)
 
-    def _nearest_inside(self, q: np.ndarray, part: int | None = None) -> int:
-        labels, points, spans = self._parts
+    def _nearest_inside(self, parts: tuple[np.ndarray, np.ndarray, np.ndarray], q: np.ndarray,
+                        part: int | None = None) -> int:
+        labels, points, spans = parts
         distance = (((points - np.asarray(q, dtype=float)[self.joints]) / spans) ** 2).sum(axis=1)
         if part is not None:
             distance = np.where(labels == part, distance, np.inf)
@@ -211,23 +222,25 @@ class Zone(PicklesWithoutCaches):
 
         A motion that stays inside the zone cannot leave its part, so endpoints in different
         parts make ``inside`` planning infeasible."""
-        if self._parts is None:
+        parts = self._parts
+        if parts is None:
             return None
-        return int(self._parts[0][self._nearest_inside(q)])
+        return int(parts[0][self._nearest_inside(parts, q)])
 
     def nearest_in_part(self, part: int, q: np.ndarray) -> np.ndarray:
         """q (n,) with the zone's joints moved to the grid point of ``part`` nearest to it
         (range-normalized distance); the other joints are kept."""
-        if self._parts is None:
+        parts = self._parts
+        if parts is None:
             raise InputError("the zone is held as samples, which have no grid parts: use a zone on a grid "
                              "(fewer zone joints or a smaller --grid)")
         moved = np.array(q, dtype=float)
-        moved[self.joints] = self._parts[1][self._nearest_inside(q, part)]
+        moved[self.joints] = parts[1][self._nearest_inside(parts, q, part)]
         return moved
 
     # --- the smooth constraint -------------------------------------------------------------
 
-    def g_expr(self, q: ca.SX | ca.MX) -> ca.SX | ca.MX:
+    def g_expr(self, q: Symbolic) -> Symbolic:
         """Smooth scalar g(q), ≤ 0 only inside the zone; q is the full (n, 1) configuration (SX or MX)."""
         values = self.elements_function(q)
         smooth_abs = ca.sqrt(values**2 + ca.DM((self.smoothing * self._range) ** 2))

@@ -68,7 +68,7 @@ class TraceDerivatives:
         self.dynamics = dynamics
         self._massive = [(k, link.pseudo_inertia) for k, link in enumerate(dynamics.robot.links) if link.mass > 0]
 
-    @functools.lru_cache(maxsize=None)
+    @functools.cache  # noqa: B019 — the reference lives for one test module
     def derivative(self, link: int, multi_index: tuple[int, ...]) -> ca.SX:
         """∂^|a| A_{0,link} / ∂q_a (4×4) for a sorted multi-index a (cached; () gives A itself)."""
         if not multi_index:

@@ -6,11 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tests.reference import mujoco_reference
 from zonetraj.errors import ModelError
 from zonetraj.model import builtin_model_path, load_robot
 from zonetraj.model.validation import POSITION_MAX
-
-from tests.reference import mujoco_reference
 
 RANGES = [10.0**k for k in range(0, 13, 2)]
 # rpr3's slide q2 and its last hinge q3, as written in models/rpr3.xml.

@@ -9,12 +9,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.profiles import examples
+from tests.reference import mujoco_reference, random_states
 from zonetraj._core.compiled import NumericFunction
 from zonetraj.errors import InputError
 from zonetraj.model import load_robot
-
-from tests.profiles import examples
-from tests.reference import mujoco_reference, random_states
 
 
 def test_mass_matrix_symmetric_positive_definite_over_workspace(arm):

@@ -10,10 +10,9 @@ import mujoco
 import numpy as np
 import pytest
 
+from tests.reference import random_states
 from zonetraj import load_robot
 from zonetraj.errors import ModelError
-
-from tests.reference import random_states
 
 GRIPPER_ARM = Path(__file__).parents[1] / "data" / "gripper_arm.xml"
 FINGERS = {"finger_joint1": None, "finger_joint2": None}

@@ -8,11 +8,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from zonetraj.model import load_robot
-from zonetraj.model.passive import FRICTION_SMOOTHING_VELOCITY, coulomb_friction
-
 from tests.conftest import PASSIVE3
 from tests.reference import mujoco_reference, random_states
+from zonetraj.model import load_robot
+from zonetraj.model.passive import FRICTION_SMOOTHING_VELOCITY, coulomb_friction
 
 
 def rest_states(robot, count, seed):

@@ -57,7 +57,7 @@ def test_generated_rpr3_follows_its_parameters(tmp_path):
 
 
 def test_generator_rejects_nonpositive_parameters():
-    with pytest.raises(InputError, match="l3 = -1.0 must be a positive"):
+    with pytest.raises(InputError, match=r"l3 = -1.0 must be a positive"):
         RPR3Parameters(l3=-1.0)
 
 
@@ -92,7 +92,7 @@ def test_branch_deeper_in_the_tree_is_rejected(tmp_path):
     body = ('<body name="root"><joint name="j0"/><geom size="0.1"/>'
             '<body name="left"><joint name="j1"/><geom size="0.1"/></body>'
             '<body name="right"><joint name="j2"/><geom size="0.1"/></body></body>')
-    with pytest.raises(ModelError, match="body 'right' branches off the chain .* 'left'.*--lock j2.*--chain BASE:TIP"):
+    with pytest.raises(ModelError, match=r"body 'right' branches off the chain .* 'left'.*--lock j2.*--chain BASE:TIP"):
         load_robot(write(tmp_path, body))
 
 
@@ -106,7 +106,7 @@ def test_welded_side_bodies_are_allowed(tmp_path):
 def test_unparseable_file_and_missing_file(tmp_path):
     broken = tmp_path / "broken.xml"
     broken.write_text("<mujoco><worldbody><body></mujoco>")
-    with pytest.raises(ModelError, match="cannot read model .*broken.xml"):
+    with pytest.raises(ModelError, match=r"cannot read model .*broken.xml"):
         load_robot(broken)
     names = r"\(chain7, planar2r, rpr3, skew5, panda, ur5, ur10, xarm7, kinova\)"
     with pytest.raises(ModelError, match=r"not found: give an MJCF or URDF file path or a model name " + names):

@@ -24,7 +24,8 @@ def _urdf(first_inertial: str = _INERTIAL.format(mass=1), first_geometry: str = 
   <link name="a">{first_inertial}{first_geometry}</link>
   <link name="b">{_INERTIAL.format(mass=second_mass)}</link>
   <joint name="j1" type="{first_type}"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>{_LIMIT}</joint>
-  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.3 0 0"/><axis xyz="0 1 0"/>{_LIMIT}</joint>
+  <joint name="j2" type="revolute"><parent link="a"/><child link="b"/>
+    <origin xyz="0.3 0 0"/><axis xyz="0 1 0"/>{_LIMIT}</joint>
   {extra}
   <transmission name="t1"><joint name="j1"/></transmission>
 </robot>

@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tests.laws.ellipse_zone import CURVED
 from zonetraj.laws import plan_law, toppra_law
 from zonetraj.model import Limits
 from zonetraj.planning import TranscriptionOptions, plan
-
-from tests.laws.ellipse_zone import CURVED
 
 START, GOAL = np.array([0.5, -0.3, -1.0]), np.array([2.5, 0.3, 1.0])
 

@@ -8,9 +8,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from zonetraj.replay import assert_replays
-
 from tests.reference import mujoco_reference
+from zonetraj.replay import assert_replays
 
 
 def worst(robot, law):
@@ -38,7 +37,7 @@ def test_a_corrupted_law_fails_naming_the_worst_sample_and_joint(rpr3, rpr3_topp
         assert_replays(rpr3, law)
     message = str(caught.value)
     assert message.startswith("the toppra law does not replay on rpr3:\ninverse replay:")
-    assert f"at t = {t:.4f} s (sample {int(round(t / law.dt))}) on joint {joint!r}" in message
+    assert f"at t = {t:.4f} s (sample {round(t / law.dt)}) on joint {joint!r}" in message
 
 
 def test_a_law_the_arm_cannot_follow_closely_enough_fails_naming_the_step_and_joint(rpr3, rpr3_toppra):

@@ -7,11 +7,10 @@ import mujoco
 import numpy as np
 import pytest
 
+from tests.replay.conftest import toppra
 from zonetraj.errors import InputError
 from zonetraj.model import load_robot
 from zonetraj.replay import Actuation, replay_model, track_replay
-
-from tests.replay.conftest import toppra
 
 BODY = ('<body><joint name="a" axis="0 1 0"/><inertial pos="0.3 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>'
         '<body pos="0.5 0 0"><joint name="b" axis="0 1 0"/><inertial pos="0.2 0 0" mass="0.5" '

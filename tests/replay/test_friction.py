@@ -11,13 +11,18 @@ import mujoco
 import numpy as np
 import pytest
 
+from tests.replay.conftest import toppra
 from zonetraj.errors import InputError
 from zonetraj.model import load_robot
-from zonetraj.replay import (DEFAULT_GOAL_TOLERANCE, DEFAULT_TORQUE_RTOL, DEFAULT_TRACK_TOL, inverse_replay,
-                             replay_model, track_replay)
+from zonetraj.replay import (
+    DEFAULT_GOAL_TOLERANCE,
+    DEFAULT_TORQUE_RTOL,
+    DEFAULT_TRACK_TOL,
+    inverse_replay,
+    replay_model,
+    track_replay,
+)
 from zonetraj.replay.engine import COULOMB_SOLIMP, COULOMB_SOLREF
-
-from tests.replay.conftest import toppra
 
 
 def straight_toppra(robot):

@@ -7,14 +7,13 @@ import mujoco
 import numpy as np
 import pytest
 
+from tests.reference import mujoco_reference
+from tests.replay.conftest import nlp, toppra
 from zonetraj.errors import InputError
 from zonetraj.laws import plan_law
 from zonetraj.model import load_robot, mechanical_energy_J
 from zonetraj.planning import TranscriptionOptions, plan
 from zonetraj.replay import inverse_replay, replay_model
-
-from tests.reference import mujoco_reference
-from tests.replay.conftest import nlp, toppra
 
 TOLERANCE = 1e-6  # of each joint's effort limit
 

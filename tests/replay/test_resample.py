@@ -18,7 +18,7 @@ def test_a_cubic_motion_is_resampled_exactly_and_samples_come_back(rpr3):
     t = np.linspace(0.0, 1.2, 13)
     law = MotionLaw.from_samples(rpr3, t, *motion(t), method="test")
     times = np.linspace(-0.1, 1.3, 301)
-    q, qd, qdd, tau = resample_law(law, times)
+    q, qd, qdd, _ = resample_law(law, times)
     expected = motion(np.clip(times, 0.0, 1.2))
     for got, want in zip((q, qd, qdd), expected):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)

@@ -3,17 +3,17 @@ more than the actuators give, and its energy converges to the law's as the times
 
 from __future__ import annotations
 
+import itertools
 import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from tests.replay.conftest import nlp, toppra
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model import load_robot, mechanical_energy_J
 from zonetraj.replay import TrackingGains, resample_law, track_replay
-
-from tests.replay.conftest import nlp, toppra
 
 FOLLOWS = 2e-4  # rad or m: the stated tracking accuracy at the arms' 1 ms timestep (measured ≤ 6e-5)
 
@@ -81,7 +81,7 @@ def test_replay_energy_converges_to_the_laws_as_the_timestep_shrinks(rpr3):
         replay = track_replay(rpr3, law, timestep_s=h)
         _, qd, _, tau = resample_law(law, replay.t)
         gaps.append(abs(replay.metrics.energy_J - mechanical_energy_J(replay.t, tau, qd)))
-    assert all(finer < 0.6 * coarser for coarser, finer in zip(gaps, gaps[1:])), gaps
+    assert all(finer < 0.6 * coarser for coarser, finer in itertools.pairwise(gaps)), gaps
     assert gaps[-1] <= 1.2e-4 * law.energy_J
     assert replay.metrics.energy_J == pytest.approx(law.energy_J, rel=2e-4)
 

@@ -9,14 +9,27 @@ import casadi as ca
 import numpy as np
 import pytest
 
+import zonetraj.zones.analysis as analysis_module
 from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj._core.files import save_png
 from zonetraj.errors import InputError, ModelError
 from zonetraj.model import load_robot
-from zonetraj.zones import (COMBINATIONS, ElementReport, Zone, ZoneAnalysis, ZoneOptions, ZoneTerm, analyze, build_zone,
-                            element_extrema, element_unit, list_elements, load_zone, load_zone_analysis)
+from zonetraj.zones import (
+    COMBINATIONS,
+    ElementReport,
+    Zone,
+    ZoneAnalysis,
+    ZoneOptions,
+    ZoneTerm,
+    analyze,
+    build_zone,
+    element_extrema,
+    element_unit,
+    list_elements,
+    load_zone,
+    load_zone_analysis,
+)
 from zonetraj.zones._derivatives import ElementDerivatives
-import zonetraj.zones.analysis as analysis_module
 from zonetraj.zones.plots import zone_figure
 
 GRID = 61
@@ -294,7 +307,7 @@ def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
         <body name="y"><joint name="y" type="slide" axis="0 1 0" range="-1 1"/>
           <inertial pos="0.1 0.2 0" mass="1" diaginertia="0.01 0.01 0.01"/>
         </body></body></worldbody></mujoco>""")
-    with pytest.raises(ModelError, match="no element .* varies with q"):
+    with pytest.raises(ModelError, match=r"no element .* varies with q"):
         analyze(load_robot(model), grid=GRID)
 
 

@@ -17,7 +17,6 @@ from zonetraj.zones import element_unit, find_element, list_elements
 from zonetraj.zones._derivatives import ElementDerivatives
 
 
-
 def _random_q(robot, count, seed=7):
     rng = np.random.default_rng(seed)
     b = robot.bounds
@@ -36,7 +35,7 @@ def test_rpr3_lists_the_papers_nonzero_elements_without_q1(rpr3):
     assert {e.name for e in elements if e.constant} == {"m22", "m33"}
     assert find_element(elements, "m23").depends_on == (2,)
     assert find_element(elements, "s21").depends_on == (1, 2)
-    with pytest.raises(InputError, match="no element 'm32': use one of .*m11"):
+    with pytest.raises(InputError, match=r"no element 'm32': use one of .*m11"):
         find_element(elements, "m32")
 
 

@@ -11,9 +11,9 @@ from zonetraj._core.compiled import NumericFunction
 from zonetraj.model import RPR3Parameters
 from zonetraj.model.rpr3_generator import POINT_MASS_INERTIA
 from zonetraj.zones import element_extrema, list_elements, moduli
-from zonetraj.zones.extrema import _SAME_POINT, _distinct
 from zonetraj.zones._derivatives import ElementDerivatives
 from zonetraj.zones._newton import MAXIMUM, MINIMUM
+from zonetraj.zones.extrema import _SAME_POINT, _distinct
 
 GRID_POINTS = {1: 20001, 2: 401, 3: 41, 4: 21, 5: 11}  # per axis, by the number of joints the element depends on
 RELATIVE = 1e-6

@@ -8,12 +8,11 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
+from tests.reference import random_states
 from zonetraj import load_robot
 from zonetraj.errors import InputError
 from zonetraj.zones import MEASURES, analyze, inertia_measures
 from zonetraj.zones.measures import _Evaluator
-
-from tests.reference import random_states
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +66,7 @@ def test_planar_2r_extremes_match_a_brute_force_search_over_the_elbow(planar2r):
             grid = sign * measure(m.name, elbow)
             best = elbow[np.argmin(grid)]
             step = elbow[1] - elbow[0]
-            polished = minimize_scalar(lambda x: sign * measure(m.name, x)[0], method="bounded",
+            polished = minimize_scalar(lambda x, sign=sign, name=m.name: sign * measure(name, x)[0], method="bounded",
                                        bounds=(max(lo, best - step), min(hi, best + step)),
                                        options={"xatol": 1e-12})
             reference = min(grid.min(), polished.fun) * sign

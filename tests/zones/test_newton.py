@@ -7,8 +7,19 @@ import pytest
 
 from zonetraj.zones import find_element, list_elements
 from zonetraj.zones._derivatives import ElementDerivatives
-from zonetraj.zones._newton import (CONVERGED, DEGENERATE, LEFT_BOX, MAXIMUM, MINIMUM, NOT_CONVERGED, SADDLE, STALLED,
-                             box_extremum, classify, stationary_points)
+from zonetraj.zones._newton import (
+    CONVERGED,
+    DEGENERATE,
+    LEFT_BOX,
+    MAXIMUM,
+    MINIMUM,
+    NOT_CONVERGED,
+    SADDLE,
+    STALLED,
+    box_extremum,
+    classify,
+    stationary_points,
+)
 
 LOWER, UPPER = np.array([-1.0, -1.0]), np.array([1.0, 1.0])
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from zonetraj._core.compiled import NumericFunction
-from zonetraj.model import point_function, solve_ik
 from zonetraj.errors import InputError
+from zonetraj.model import point_function, solve_ik
 from zonetraj.zones import pairs_in_zone, prefer_in_zone
 
 

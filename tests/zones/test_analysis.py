@@ -79,6 +79,15 @@ def test_zones_nest_intersection_in_score_in_union(rpr3):
     assert not (masks["score"] & ~masks["union"]).any()
 
 
+def test_a_zone_is_measured_on_its_grid_and_a_zone_being_built_on_nothing(rpr3_zone):
+    assert rpr3_zone.measured_on is rpr3_zone.grid
+    q = ca.SX.sym("q", 1)
+    bare = Zone(alpha=0.5, combine="union", joints=[0], fraction=0.0, n=1, terms=[ZoneTerm("e", 0.0, 1.0)],
+                elements_function=ca.Function("elements", [q], [q]))
+    with pytest.raises(ValueError, match="neither its grid nor its samples"):
+        _ = bare.measured_on
+
+
 @pytest.mark.parametrize("combine", COMBINATIONS)
 def test_a_point_whose_score_is_alpha_is_inside(combine):
     """The zone is score ≤ α, boundary included. Elements e = (q1, q2) with moduli ranges [0, 2]
@@ -193,6 +202,7 @@ def test_sample_representation_for_zones_a_grid_cannot_hold(rpr3, rpr3_analyses,
     result = analyze(rpr3, grid=GRID)
     zone = result.zone
     assert zone.grid is None and zone.samples.points.shape == (2**analysis_module.SAMPLES_LOG2, 2)
+    assert zone.measured_on is zone.samples
     assert zone.fraction == pytest.approx(rpr3_analyses["union"].zone.fraction, abs=0.02)
     q = np.tile(rpr3.bounds.mean(axis=1), (len(zone.samples.points), 1))
     q[:, zone.joints] = zone.samples.points

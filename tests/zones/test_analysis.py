@@ -9,14 +9,27 @@ import casadi as ca
 import numpy as np
 import pytest
 
+import zonetraj.zones.analysis as analysis_module
 from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj._core.files import save_png
 from zonetraj.errors import InputError, ModelError
 from zonetraj.model import load_robot
-from zonetraj.zones import (COMBINATIONS, ElementReport, Zone, ZoneAnalysis, ZoneOptions, ZoneTerm, analyze, build_zone,
-                            element_extrema, element_unit, list_elements, load_zone, load_zone_analysis)
+from zonetraj.zones import (
+    COMBINATIONS,
+    ElementReport,
+    Zone,
+    ZoneAnalysis,
+    ZoneOptions,
+    ZoneTerm,
+    analyze,
+    build_zone,
+    element_extrema,
+    element_unit,
+    list_elements,
+    load_zone,
+    load_zone_analysis,
+)
 from zonetraj.zones._derivatives import ElementDerivatives
-import zonetraj.zones.analysis as analysis_module
 from zonetraj.zones.plots import zone_figure
 
 GRID = 61
@@ -64,6 +77,15 @@ def test_zones_nest_intersection_in_score_in_union(rpr3):
     assert masks["intersection"].any()
     assert not (masks["intersection"] & ~masks["score"]).any()
     assert not (masks["score"] & ~masks["union"]).any()
+
+
+def test_a_zone_is_measured_on_its_grid_and_a_zone_being_built_on_nothing(rpr3_zone):
+    assert rpr3_zone.measured_on is rpr3_zone.grid
+    q = ca.SX.sym("q", 1)
+    bare = Zone(alpha=0.5, combine="union", joints=[0], fraction=0.0, n=1, terms=[ZoneTerm("e", 0.0, 1.0)],
+                elements_function=ca.Function("elements", [q], [q]))
+    with pytest.raises(ValueError, match="neither its grid nor its samples"):
+        _ = bare.measured_on
 
 
 @pytest.mark.parametrize("combine", COMBINATIONS)
@@ -180,6 +202,7 @@ def test_sample_representation_for_zones_a_grid_cannot_hold(rpr3, rpr3_analyses,
     result = analyze(rpr3, grid=GRID)
     zone = result.zone
     assert zone.grid is None and zone.samples.points.shape == (2**analysis_module.SAMPLES_LOG2, 2)
+    assert zone.measured_on is zone.samples
     assert zone.fraction == pytest.approx(rpr3_analyses["union"].zone.fraction, abs=0.02)
     q = np.tile(rpr3.bounds.mean(axis=1), (len(zone.samples.points), 1))
     q[:, zone.joints] = zone.samples.points
@@ -294,7 +317,7 @@ def test_an_arm_whose_dynamics_never_vary_has_no_zone(tmp_path):
         <body name="y"><joint name="y" type="slide" axis="0 1 0" range="-1 1"/>
           <inertial pos="0.1 0.2 0" mass="1" diaginertia="0.01 0.01 0.01"/>
         </body></body></worldbody></mujoco>""")
-    with pytest.raises(ModelError, match="no element .* varies with q"):
+    with pytest.raises(ModelError, match=r"no element .* varies with q"):
         analyze(load_robot(model), grid=GRID)
 
 

@@ -86,7 +86,8 @@ class InertiaMeasures:
         lines = [f"inertia measures (tool {self.tool}, {self.rank} directions): "
                  f"{'min':>11}{'median':>11}{'max':>11}  better"]
         for m in self.measures:
-            lines.append(f"  {m.name:<12}{m.unit:<14}{m.min:>11.5g}{m.percentiles[50]:>11.5g}{m.max:>11.5g}  {m.better}")
+            lines.append(f"  {m.name:<12}{m.unit:<14}{m.min:>11.5g}{m.percentiles[50]:>11.5g}{m.max:>11.5g}"
+                         f"  {m.better}")
         return "\n".join(lines)
 
 
@@ -142,7 +143,7 @@ def _generic_rank(robot: Robot, tool: str, q: np.ndarray) -> int:
 
 def _units(robot: Robot, rank: int) -> dict[str, str]:
     if set(robot.joint_types) != {"hinge"}:
-        return {name: "(mixed)" for name in MEASURES}  # slides make M's entries kg, kg·m and kg·m²
+        return dict.fromkeys(MEASURES, "(mixed)")  # slides make M's entries kg, kg·m and kg·m²
     return {"eig_min": "kg·m²", "eig_max": "kg·m²", "condition": "1", "condition_f": "1",
             "gie": f"kg^-{rank / 2:g}", "yoshikawa": f"(kg·m)^-{rank}"}
 
@@ -150,10 +151,13 @@ def _units(robot: Robot, rank: int) -> dict[str, str]:
 def _refine(evaluate, column: int, start: np.ndarray, bounds: np.ndarray, sign: float) -> tuple[np.ndarray, float]:
     """The measure's local minimum (sign +1) or maximum (−1) from ``start`` in the box (L-BFGS-B,
     finite-difference gradient: κ₂ and the eigenvalues are not smooth where eigenvalues cross)."""
-    from scipy.optimize import minimize  # scipy.optimize is slow to import; only the analysis needs it
+    from scipy.optimize import Bounds, minimize  # scipy.optimize is slow to import; only the analysis needs it
 
-    result = minimize(lambda x: sign * evaluate(x[None])[0, column], start, method="L-BFGS-B",
-                      bounds=bounds, options={"maxiter": 200})
+
+    def objective(x: np.ndarray) -> float:
+        return sign * evaluate(x[None])[0, column]
+
+    result = minimize(objective, start, method="L-BFGS-B", bounds=Bounds(*bounds.T), options={"maxiter": 200})
     return result.x, float(evaluate(result.x[None])[0, column])
 
 

@@ -40,8 +40,16 @@ import numpy as np
 from zonetraj import Limits, analyze, compare_modes, load_robot, plan, ruckig_law, toppra_law
 from zonetraj._core.files import write_atomically
 from zonetraj.laws import interpolate_path, toppra_timing
-from zonetraj.study import (Bullets, StudyOptions, Table, default_endpoints, markdown, read_metrics, report_blocks,
-                            summarize)
+from zonetraj.study import (
+    Bullets,
+    StudyOptions,
+    Table,
+    default_endpoints,
+    markdown,
+    read_metrics,
+    report_blocks,
+    summarize,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "docs" / "runs"

@@ -26,10 +26,10 @@ if TYPE_CHECKING:
 # Written out for linters, type checkers and ``import *`` (each is also imported above for them);
 # tests/core/test_package.py checks that it names exactly the lazy exports below.
 __all__ = ["Comparison", "InputError", "InverseReplay", "Limits", "ModelError", "MotionLaw", "Plan", "Robot",
-           "SolverError", "Study", "TrackReplay", "TrackingGains", "Zone", "ZoneAnalysis", "ZoneLike", "ZoneOptions",
-           "ZonetrajError", "analyze", "assert_replays", "compare_modes", "inverse_replay", "load_law", "load_robot",
-           "load_zone", "plan", "plan_law", "ruckig_law", "run_study", "save_png", "toppra_law", "track_replay",
-           "write_joint_trajectory"]
+           "SolverError", "Study", "StudyOptions", "TrackReplay", "TrackingGains", "Zone", "ZoneAnalysis", "ZoneLike",
+           "ZoneOptions", "ZonetrajError", "analyze", "assert_replays", "compare_modes", "inverse_replay", "load_law",
+           "load_robot", "load_zone", "plan", "plan_law", "ruckig_law", "run_study", "save_png", "toppra_law",
+           "track_replay", "write_joint_trajectory"]
 __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.errors": ("InputError", "ModelError", "SolverError", "ZonetrajError"),
     "zonetraj.model": ("Limits", "Robot", "load_robot"),

@@ -8,8 +8,7 @@ import pytest
 
 from zonetraj.errors import SolverError
 from zonetraj.planning import MODES, TranscriptionOptions, plan
-from zonetraj.study import (Failure, LawResult, ModeResult, StudyOptions, compare_modes, default_endpoints,
-                            metrics_row)
+from zonetraj.study import Failure, LawResult, ModeResult, StudyOptions, compare_modes, default_endpoints, metrics_row
 from zonetraj.study.comparison import FREE_FROM_INSIDE, FREE_IS_INSIDE
 from zonetraj.zones import analyze
 

@@ -19,8 +19,15 @@ import pytest
 from tests.documented import ROOT, assert_as_printed, bullets_after, markdown_table, numbers, record_runs, value_of
 from zonetraj.laws import interpolate_path, toppra_timing
 from zonetraj.laws.interpolation import MIN_SPACING_FRACTION
-from zonetraj.study import (StudyOptions, StudySummary, compare_modes, default_endpoints, read_metrics, summarize,
-                            verdicts)
+from zonetraj.study import (
+    StudyOptions,
+    StudySummary,
+    compare_modes,
+    default_endpoints,
+    read_metrics,
+    summarize,
+    verdicts,
+)
 
 DOCUMENTS = ("README.md", "docs/study.md")
 # The line above each document's verdict list and the header of its per-mode table.

@@ -13,8 +13,15 @@ import pytest
 from zonetraj.errors import InputError
 from zonetraj.model import Limits
 from zonetraj.planning import TranscriptionOptions
-from zonetraj.study import (StudyObserver, StudyOptions, compare_modes, default_endpoints, pair_duration, run_mode,
-                            run_study)
+from zonetraj.study import (
+    StudyObserver,
+    StudyOptions,
+    compare_modes,
+    default_endpoints,
+    pair_duration,
+    run_mode,
+    run_study,
+)
 
 # (setting, bad value, words the one-line message must hold)
 BAD = [

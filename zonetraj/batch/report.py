@@ -10,8 +10,20 @@ from dataclasses import dataclass
 from typing import Any
 
 from zonetraj.batch.spec import StudySpec
-from zonetraj.study import (Block, Bullets, Heading, Image, Paragraph, Ratio, StudySummary, Table, energy_sentence,
-                            failure_table, spread_cell, summarize)
+from zonetraj.study import (
+    Block,
+    Bullets,
+    Heading,
+    Image,
+    Paragraph,
+    Ratio,
+    StudySummary,
+    Table,
+    energy_sentence,
+    failure_table,
+    spread_cell,
+    summarize,
+)
 
 # The ratios the across-variant table and figures show: inside's energy over these modes'.
 AGAINST = ("outside", "naive")

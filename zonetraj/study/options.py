@@ -78,7 +78,11 @@ class StudyOptions:
     def to_dict(self) -> dict[str, Any]:
         """Every field, JSON-ready: the nested options as dicts, the limits as
         :meth:`Limits.to_dict` (a batch task's digest, which must follow every setting)."""
-        return {f.name: (value.to_dict() if isinstance(value, Limits)
-                         else dataclasses.asdict(value) if dataclasses.is_dataclass(value) and not isinstance(value, type)
-                         else value)
-                for f in dataclasses.fields(self) for value in [getattr(self, f.name)]}
+        def plain(value: Any) -> Any:
+            if isinstance(value, Limits):
+                return value.to_dict()
+            if dataclasses.is_dataclass(value) and not isinstance(value, type):
+                return dataclasses.asdict(value)
+            return value
+
+        return {f.name: plain(getattr(self, f.name)) for f in dataclasses.fields(self)}

@@ -40,6 +40,13 @@ def test_a_grid_is_every_combination_in_the_files_order(tmp_path):
     assert study.variants[0].value("combine") is None and study.variants[0].value("duration_factor") == 2.0
 
 
+def test_the_planner_table_caps_each_solve_by_iterations_and_cpu_time(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(VALID.replace("intervals = 12", "max_iterations = 300\nmax_cpu_time_s = 45.5"))
+    solver = read_study(path).options.solver
+    assert (solver.max_iterations, solver.max_cpu_time_s) == (300, 45.5)
+
+
 def test_the_shipped_example_studies_are_valid():
     studies = sorted((models_dir() / "studies").glob("*.toml"))
     assert len(studies) == 2
@@ -67,6 +74,9 @@ CORPUS = [
     ('modes = ["inside", "outside"]', 'modes = ["inside", "sideways"]', "[study] modes[1]"),
     ('modes = ["inside", "outside"]', 'timings = ["toppra"]', "[study] timings: must hold nlp"),
     ("intervals = 12", "intervals = 1", "[planner] intervals"),
+    ("intervals = 12", "max_time_s = 60", "[planner] max_time_s: was renamed: it caps CPU time, give max_cpu_time_s"),
+    ("intervals = 12", "max_iterations = 0", "[planner] max_iterations"),
+    ("intervals = 12", "max_cpu_time_s = -1", "[planner] max_cpu_time_s"),
     ('model = "rpr3"', 'model = "rpr3"\n[arm2]', "unknown table or key [arm2]"),
     ('model = "rpr3"', 'model = "arms/none.xml"', "[arm] model:"),
     ('model = "rpr3"', 'model = "planar2r"', "[variants] grid.m3: sets a parameter of the built-in arm rpr3"),

@@ -31,7 +31,7 @@ GENERATED_ARM = "rpr3"
 RPR3_FIELDS = tuple(f.name for f in fields(RPR3Parameters))
 # Planner defaults of a batch study: the single study's representation, and its intervals and
 # IPOPT time cap unless the file sets them.
-DEFAULT_MAX_TIME_S = 120.0
+DEFAULT_MAX_CPU_TIME_S = 120.0
 
 
 class _Key:
@@ -282,7 +282,7 @@ def read_study(path: str | Path) -> StudySpec:
     folder = path.resolve().parent
     top = {"study": "name, modes, timings", "arm": "model (and payload_body, payload_pos)",
            "variants": "a grid or a list of parameters", "motions": "the motions every variant runs",
-           "planner": "representation, intervals, max_time_s"}
+           "planner": "representation, intervals, max_iterations, max_cpu_time_s"}
     unknown = [name for name in data if name not in top]
     if unknown:
         raise InputError(f"{path}: unknown table or key [{unknown[0]}]; allowed: {', '.join(f'[{t}]' for t in top)}")
@@ -315,9 +315,13 @@ def read_study(path: str | Path) -> StudySpec:
     if len(timings) > 2:
         raise _Key(path, "study", "timings").error("holds two time-optimal retimings: give nlp and at most one of "
                                                    "toppra, ruckig")
-    planner = _table(data.get("planner", {}), _Key(path, "planner"), {
+    planner_data = data.get("planner", {})
+    if isinstance(planner_data, dict) and "max_time_s" in planner_data:
+        raise _Key(path, "planner", "max_time_s").error("was renamed: it caps CPU time, give max_cpu_time_s")
+    planner = _table(planner_data, _Key(path, "planner"), {
         "representation": f"one of {', '.join(REPRESENTATIONS)}", "intervals": "the motion's intervals, ≥ 2",
-        "max_time_s": "the CPU-time cap of one IPOPT solve, s"})
+        "max_iterations": "the iterations one IPOPT solve may take",
+        "max_cpu_time_s": "the CPU-time cap of one IPOPT solve, s"})
     name = (_string(study["name"], _Key(path, "study", "name"), "a title") if "name" in study else path.stem)
     return StudySpec(
         path=path, name=name, model=model, payload_body=payload_body, payload_pos=payload_pos,
@@ -330,5 +334,8 @@ def read_study(path: str | Path) -> StudySpec:
                                              str(_Key(path, "planner", "representation"))),
                 intervals=(checks.integer(planner["intervals"], str(_Key(path, "planner", "intervals")), minimum=2)
                            if "intervals" in planner else None)),
-            solver=SolverOptions(max_cpu_time_s=checks.real(planner.get("max_time_s", DEFAULT_MAX_TIME_S),
-                                                            str(_Key(path, "planner", "max_time_s")), positive=True))))
+            solver=SolverOptions(
+                max_iterations=checks.integer(planner.get("max_iterations", SolverOptions.max_iterations),
+                                              str(_Key(path, "planner", "max_iterations")), minimum=1),
+                max_cpu_time_s=checks.real(planner.get("max_cpu_time_s", DEFAULT_MAX_CPU_TIME_S),
+                                           str(_Key(path, "planner", "max_cpu_time_s")), positive=True))))

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     from zonetraj.errors import InputError, ModelError, SolverError, ZonetrajError
     from zonetraj.laws import MotionLaw, load_law, plan_law, ruckig_law, toppra_law, write_joint_trajectory
     from zonetraj.model import Limits, Robot, load_robot
-    from zonetraj.planning import Plan, plan
+    from zonetraj.planning import Plan, PlanOptions, plan
     from zonetraj.replay import InverseReplay, TrackingGains, TrackReplay, assert_replays, inverse_replay, track_replay
     from zonetraj.study import Comparison, Study, compare_modes, run_study
     from zonetraj.zones import Zone, ZoneAnalysis, ZoneLike, ZoneOptions, analyze, load_zone
@@ -27,7 +27,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.errors": ("InputError", "ModelError", "SolverError", "ZonetrajError"),
     "zonetraj.model": ("Limits", "Robot", "load_robot"),
     "zonetraj.zones": ("Zone", "ZoneAnalysis", "ZoneLike", "ZoneOptions", "analyze", "load_zone"),
-    "zonetraj.planning": ("Plan", "plan"),
+    "zonetraj.planning": ("Plan", "PlanOptions", "plan"),
     "zonetraj.laws": ("MotionLaw", "load_law", "plan_law", "ruckig_law", "toppra_law", "write_joint_trajectory"),
     "zonetraj.replay": ("InverseReplay", "TrackReplay", "TrackingGains", "assert_replays", "inverse_replay",
                         "track_replay"),

@@ -10,9 +10,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from zonetraj._core.files import check_output_file, save_png
+from zonetraj._core.files import check_output_file
 from zonetraj.cli.args import add_law_arguments, robot_of
 from zonetraj.laws import load_law
+from zonetraj.laws.outputs import write_law_figure
 from zonetraj.model import Limits
 from zonetraj.zones import load_zone
 
@@ -39,8 +40,6 @@ def handle(args: argparse.Namespace) -> int:
         print(f"note: the law was made for a zone ({law.zone}); pass --zone zone.json to check membership")
     print(report.summary())
     if args.plot is not None:
-        from zonetraj.laws.plots import law_figure  # matplotlib only when drawing
-
-        print(f"wrote {save_png(law_figure(law, robot, limits), args.plot)}")
+        print(f"wrote {write_law_figure(law, robot, args.plot, limits)}")
     print("all checks passed" if report.ok else f"{len(report.failures())} check(s) failed")
     return 0 if report.ok else 1

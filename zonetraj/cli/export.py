@@ -1,6 +1,6 @@
 """``zonetraj export law.csv --out FILE.yaml|FILE.json [--format joint-trajectory] [--dt S] [--meta law.json]``:
 write a motion law as ROS's JointTrajectory message (YAML or JSON by FILE's extension), for a
-controller's tooling; no ROS needed (:mod:`zonetraj.laws.export`).
+controller's tooling; no ROS needed (:mod:`zonetraj.laws.export`, written by :mod:`zonetraj.laws.outputs`).
 
 Exit status: 0 when written, 2 for bad input (nothing written then).
 """
@@ -13,8 +13,8 @@ from pathlib import Path
 from zonetraj._core.files import check_output_file
 from zonetraj.cli.args import positive_float
 from zonetraj.laws import load_law
-from zonetraj.laws.export import (DT_RANGE_S, EXTENSIONS, FORMATS, check_export_path, placeholder_joint_names,
-                                  write_joint_trajectory)
+from zonetraj.laws.export import DT_RANGE_S, FORMATS, placeholder_joint_names
+from zonetraj.laws.outputs import EXTENSIONS, check_export_path, write_joint_trajectory
 
 
 def configure(parser: argparse.ArgumentParser) -> None:

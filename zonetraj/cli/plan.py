@@ -12,23 +12,23 @@ written, says why, and exits 1."""
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from zonetraj._core.files import check_output_folder, output_folder, write_atomically
+from zonetraj._core.files import check_output_folder, output_folder
 from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, duration,
                                parse_configuration, parse_vector, positive_float, robot_of, solver_options,
                                transcription_of)
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import TIMINGS
+from zonetraj.laws.outputs import write_law
 from zonetraj.model import Limits, Robot, solve_ik
-from zonetraj.planning import MODES, NEEDS_DURATION, OBJECTIVES, ZONE_MODES, ObjectiveOptions, ZoneModeOptions, plan
+from zonetraj.planning import (MODES, NEEDS_DURATION, OBJECTIVES, ZONE_MODES, ObjectiveOptions, PlanOptions,
+                               ZoneModeOptions, plan)
+from zonetraj.planning.outputs import PLAN_FILE, write_plan, write_timings
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
-
-PLAN_FILE = "plan.json"  # what marks a folder as an earlier plan's output, which a plan may replace
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -134,17 +134,16 @@ def handle(args: argparse.Namespace) -> int:
         print(f"plan: T = {duration_s:.6g} s, the study's rule ({DURATION_FACTOR:g}× the shortest T at which the "
               "straight line keeps the limits; --duration T sets it)", file=sys.stderr)
     transcription = transcription_of(args)
-    # Timing (toppra) and drawing (matplotlib) load only now, after every argument was checked.
+    # Timing (toppra) loads only now, after every argument was checked.
     from zonetraj.laws import plan_law
-    from zonetraj.study.outputs import write_law, write_plan
 
     print(f"plan: {args.mode} / {args.objective}, {transcription.representation} …", file=sys.stderr, flush=True)
+    options = PlanOptions(limits=limits, objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
+                          zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
+                          transcription=transcription, solver=solver_options(args))
     with output_folder(args.out, "--out", PLAN_FILE) as out:
         result = plan(robot, start, goal, zone=zone, mode=args.mode, objective=args.objective,
-                      duration_s=duration_s, limits=limits,
-                      objective_options=ObjectiveOptions(energy_weight=args.energy_weight),
-                      zone_options=ZoneModeOptions(project_endpoints=args.project_endpoints),
-                      transcription=transcription, solver=solver_options(args))
+                      duration_s=duration_s, options=options)
         written = write_plan(result, robot, zone, out)
         law_failure = None
         if args.timing:
@@ -157,8 +156,7 @@ def handle(args: argparse.Namespace) -> int:
             else:
                 written += write_law(law, robot, out)
                 print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
-        # The wall time apart from plan.json, so identical runs give identical plans.
-        written.append(write_atomically(out / "timings.json", json.dumps({"solve_s": result.wall_time_s}) + "\n"))
+        written.append(write_timings(result, out))
     for note in result.notes:
         print(f"plan: {note}", file=sys.stderr)
     print(f"{result.mode} / {result.objective}: T = {result.duration_s:.4g} s, objective {result.objective_value:.6g}, "

@@ -1,5 +1,6 @@
 """Motion laws in the form robot controllers' tooling reads: ROS's ``trajectory_msgs/JointTrajectory``
-(ROS 2 field names) as YAML or JSON, without ROS.
+(ROS 2 field names), without ROS; :func:`zonetraj.laws.outputs.write_joint_trajectory` writes it as
+YAML or JSON.
 
 The document is the message: ``header`` {``stamp`` {sec, nanosec} zero — "start on receipt" —,
 ``frame_id`` empty}, ``joint_names``, and ``points``, each with ``positions``, ``velocities``,
@@ -11,19 +12,14 @@ law's last sample.
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from zonetraj._core.files import write_atomically
 from zonetraj.errors import InputError
 from zonetraj.laws.law import MotionLaw
 
 FORMATS = ("joint-trajectory",)
-# File extension → serialization (the CLI's --out picks it).
-EXTENSIONS = {".yaml": "yaml", ".yml": "yaml", ".json": "json"}
 # A controller period outside this range is a unit mistake (ms for s) or a file of 10⁹ points.
 DT_RANGE_S = (1e-6, 1.0)
 NS_PER_S = 10**9
@@ -73,34 +69,3 @@ def joint_trajectory(law: MotionLaw, dt: float | None = None) -> dict[str, Any]:
               for p, v, a, e, t in zip(q.tolist(), qd.tolist(), qdd.tolist(), tau.tolist(), ns.tolist())]
     names = list(law.joint_names) if law.joint_names is not None else placeholder_joint_names(law.n)
     return {"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""}, "joint_names": names, "points": points}
-
-
-def check_export_path(path: str | Path, what: str = "export file") -> str:
-    """The serialization of ``path`` by its extension (``"yaml"`` or ``"json"``; InputError naming
-    ``what`` otherwise)."""
-    kind = EXTENSIONS.get(Path(path).suffix.lower())
-    if kind is None:
-        raise InputError(f"{what} {path}: the file name must end in {', '.join(EXTENSIONS)} (YAML or JSON)")
-    return kind
-
-
-def write_joint_trajectory(law: MotionLaw, path: str | Path, dt: float | None = None) -> Path:
-    """Write :func:`joint_trajectory` ``(law, dt)`` to ``path`` atomically, as YAML (``.yaml``,
-    ``.yml``: block mappings, each list of n numbers on one line) or JSON (``.json``) by its
-    extension; numbers in shortest round-trip form. Returns the path.
-
-    Raises:
-        InputError: another extension, or :func:`joint_trajectory`'s.
-    """
-    kind = check_export_path(path)
-    message = joint_trajectory(law, dt)
-    if kind == "json":
-        text = json.dumps(message, indent=1, ensure_ascii=False) + "\n"
-    else:
-        import yaml  # only when writing YAML
-
-        # libyaml's emitter where PyYAML has it: the same bytes as the Python one, 3× faster.
-        dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-        text = yaml.dump(message, Dumper=dumper, sort_keys=False, default_flow_style=None, allow_unicode=True,
-                         width=1 << 30)  # no line wrapping: each list on its own line
-    return write_atomically(path, text)

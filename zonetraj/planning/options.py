@@ -7,19 +7,25 @@ knobs of one part of the planner, with the defaults documented in docs/planning.
 - :class:`ObjectiveOptions`: the objective's weights and the solver's regularization;
 - :class:`ZoneModeOptions`: how ``inside`` and ``outside`` use the zone;
 - :class:`TranscriptionOptions`: the number of intervals and of dense check samples;
-- :class:`SolverOptions`: options passed on to IPOPT and the B-spline's starts.
+- :class:`SolverOptions`: options passed on to IPOPT and the B-spline's starts;
+- :class:`PlanOptions`: all of the above for :func:`zonetraj.planning.plan`, with the limits and
+  a warm start.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal, get_args
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
 
 from zonetraj._core import checks
 from zonetraj.errors import InputError
+from zonetraj.model.limits import Limits
+
+if TYPE_CHECKING:
+    from zonetraj.planning.result import Plan
 
 Mode = Literal["inside", "free", "outside", "naive", "line"]
 MODES: tuple[Mode, ...] = get_args(Mode)
@@ -141,3 +147,39 @@ class SolverOptions:
         if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):
             raise InputError(f"starts {starts!r} must be distinct values of {', '.join(STARTS)} (at least one)")
         object.__setattr__(self, "starts", starts)
+
+
+@dataclass(frozen=True)
+class PlanOptions:
+    """How :func:`zonetraj.planning.plan` plans a task (start → goal in a mode for an objective
+    over T): everything with a default of its own.
+
+    Attributes:
+        limits: velocity/acceleration/effort limits; None: ``Limits.for_robot(robot)``.
+        guess: a Plan whose motion warm-starts the solver; None: the naive straight line. It
+            changes where IPOPT starts, not the problem.
+        objective_options: the objective's weights and the solver's regularization; not part
+            of ``objective_value``.
+        zone_options: the zone modes' margin, ``outside``'s ramps and penalty, and whether
+            ``inside`` projects endpoints outside the zone into it.
+        transcription: the representation, its intervals and the dense check's samples per interval.
+        solver: options passed on to IPOPT, and the B-spline's starts.
+    """
+
+    limits: Limits | None = None
+    guess: Plan | None = None
+    objective_options: ObjectiveOptions = ObjectiveOptions()
+    zone_options: ZoneModeOptions = ZoneModeOptions()
+    transcription: TranscriptionOptions = TranscriptionOptions()
+    solver: SolverOptions = SolverOptions()
+
+    def __post_init__(self) -> None:
+        from zonetraj.planning.result import Plan  # result.py imports this module
+
+        if self.limits is not None:
+            checks.instance(self.limits, Limits, "limits", "make them with zonetraj.Limits.for_robot(robot, effort=…)")
+        if self.guess is not None:
+            checks.instance(self.guess, Plan, "guess", "pass a Plan from an earlier plan() call, or None")
+        for name, kind in (("objective_options", ObjectiveOptions), ("zone_options", ZoneModeOptions),
+                           ("transcription", TranscriptionOptions), ("solver", SolverOptions)):
+            checks.instance(getattr(self, name), kind, name)

@@ -21,18 +21,17 @@ check, is retried with Hermite–Simpson (not in mode ``line``); ``Plan.start_fr
 from __future__ import annotations
 
 import dataclasses
-import functools
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
-from zonetraj._core import checks
 from zonetraj._core.periods import sample_times
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import mechanical_energy_J
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning._arguments import check_plan_arguments
+from zonetraj.planning._arguments import Task, check_task
 from zonetraj.planning._bspline_nlp import DEGREE
 from zonetraj.planning._bspline_starts import STRAIGHT_LINE, solve_bspline, solve_exact
 from zonetraj.planning._checks import at_limit, limit_excess, most_violated, violations
@@ -41,8 +40,7 @@ from zonetraj.planning._nlp import FREE_TIME_BOUNDS_S, NLPProblem, NLPSolution, 
 from zonetraj.planning.bspline import BSplineMotion
 from zonetraj.planning.hermite_simpson import Knots
 from zonetraj.planning.objectives import Objective
-from zonetraj.planning.options import (NEEDS_DURATION, ZONE_MODES, Mode, ObjectiveName, ObjectiveOptions,
-                                       Representation, SolverOptions, TranscriptionOptions, ZoneModeOptions)
+from zonetraj.planning.options import ZONE_MODES, Mode, ObjectiveName, PlanOptions, Representation
 from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint, inside_endpoints
 from zonetraj.zones.zone import Zone
@@ -73,16 +71,6 @@ HERMITE_SIMPSON_INTERVALS = 50
 BSPLINE_INTERVALS = 80
 # The straight line is checked on this many dense samples (Hermite–Simpson's 50 intervals × 10).
 LINE_SAMPLES = 501
-
-
-def _configuration(robot: Robot, value, what: str) -> np.ndarray:
-    q = checks.vector(value, what, robot.n, robot.joint_names)
-    lo, hi = robot.bounds.T
-    outside = [f"{name} = {v:.6g} not in [{a:.6g}, {b:.6g}]"
-               for name, v, a, b in zip(robot.joint_names, q, lo, hi) if not a - 1e-9 <= v <= b + 1e-9]
-    if outside:
-        raise InputError(f"{what} is outside the joint box: {'; '.join(outside)}; give a configuration within the ranges")
-    return np.clip(q, lo, hi)
 
 
 def straight_line_knots(start: np.ndarray, goal: np.ndarray, duration_s: float, intervals: int) -> Knots:
@@ -146,27 +134,27 @@ def default_intervals(representation: Representation) -> int:
     return HERMITE_SIMPSON_INTERVALS if representation == "hermite_simpson" else BSPLINE_INTERVALS
 
 
-def _zone_constraint(robot: Robot, zone: Zone | None, mode: Mode, start: np.ndarray, goal: np.ndarray,
-                     options: ZoneModeOptions,
-                     notes: list[str]) -> tuple[ZoneConstraint | None, np.ndarray, np.ndarray]:
-    """The zone constraint of ``mode`` (None for free/naive) and the endpoints, projected if asked."""
-    if mode not in ZONE_MODES:
-        return None, start, goal
-    if zone is None:
-        raise InputError(f"mode {mode!r} needs a zone: pass zone= (zonetraj.load_zone('DIR/zone.json')) "
-                         "or use mode 'free' or 'naive'")
-    if mode == "inside":
-        start, goal = inside_endpoints(robot, zone, start, goal, options, notes)
-    return ZoneConstraint.of(zone, mode, options, start, goal), start, goal
+@dataclass(frozen=True)
+class _Build:
+    """The build step's result: the task with its endpoints as planned (projected into the zone
+    if asked), its zone constraint, the straight line, and the settings and notes the Plan records."""
+
+    task: Task
+    constraint: ZoneConstraint | None
+    intervals: int
+    line: Motion
+    settings: dict
+    notes: list[str]
 
 
 def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = None, mode: Mode = "inside",
-         objective: ObjectiveName = "energy", *, duration_s: float | None = None, limits: Limits | None = None,
-         guess: Plan | None = None, objective_options: ObjectiveOptions = ObjectiveOptions(),
-         zone_options: ZoneModeOptions = ZoneModeOptions(),
-         transcription: TranscriptionOptions = TranscriptionOptions(),
-         solver: SolverOptions = SolverOptions()) -> Plan:
+         objective: ObjectiveName = "energy", *, duration_s: float | None = None,
+         options: PlanOptions = PlanOptions()) -> Plan:
     """Plan a rest-to-rest motion of ``robot`` from ``start`` to ``goal`` (each (n,), rad or m).
+
+    Three steps: the arguments are checked (:func:`zonetraj.planning._arguments.check_task`),
+    the problem built (:func:`_build`: the zone constraint and the straight line; :func:`_problem`:
+    the NLP), and solved and checked (:func:`_solve`; mode ``naive`` checks the straight line).
 
     Args:
         zone: the zone (:func:`zonetraj.zones.analyze`; needed for modes ``inside`` and ``outside``).
@@ -174,14 +162,8 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
         objective: ``energy`` | ``effort`` | ``time`` | ``time_energy`` (:mod:`zonetraj.planning.objectives`).
         duration_s: the final time T in s; None for a free final time (objectives ``time``,
             ``time_energy``, and ``naive``, which then takes the shortest feasible T).
-        limits: velocity/acceleration/effort limits (default ``Limits.for_robot(robot)``).
-        guess: a Plan whose motion warm-starts the solver (default: the naive straight line).
-        objective_options: weights of the objective and the solver's regularization; not part
-            of ``objective_value``.
-        zone_options: the zone modes' margin, ``outside``'s ramps and penalty, and whether
-            ``inside`` projects endpoints outside the zone into it.
-        transcription: N intervals and the dense check's samples per interval.
-        solver: options passed on to IPOPT, and the B-spline's starts.
+        options: the limits, a warm start, the objective's, zone modes', transcription's and
+            solver's options (:class:`~zonetraj.planning.options.PlanOptions`).
 
     Raises:
         InputError: an argument of the wrong type or shape (naming it: a path where a Zone is
@@ -191,85 +173,101 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
             the naive motion breaks a limit; with IPOPT's ``status``, its ``iterations`` and the
             most ``violated`` constraint group (also in the message).
     """
-    check_plan_arguments(robot, zone, mode, objective, limits, guess, objective_options, zone_options, transcription,
-                         solver)
-    if duration_s is not None:
-        duration_s = checks.duration(duration_s)
-    if mode == "line" and transcription.representation != "bspline":
-        raise InputError("mode 'line' holds the B-spline's control points on the straight segment: use "
-                         "representation 'bspline' (the default)")
-    representation, dense_per_interval = transcription.representation, transcription.dense_per_interval
-    intervals = transcription.intervals or default_intervals(representation)
-    limits = limits if limits is not None else Limits.for_robot(robot)
-    goal_objective = Objective.for_limits(objective, limits.effort, objective_options)
-    if duration_s is None and objective in NEEDS_DURATION and mode != "naive":
-        raise InputError(f"objective {objective!r} needs a fixed duration (it falls towards 0 as T grows): "
-                         "pass duration_s (--duration), or use objective 'time' or 'time_energy' for a free final time")
-    if duration_s is not None and objective == "time":
-        raise InputError("objective 'time' optimizes the duration: drop duration_s (use --free-time)")
-    start = _configuration(robot, start, "start")
-    goal = _configuration(robot, goal, "goal")
-    if zone is not None and zone.n != robot.n:
-        raise InputError(f"the zone is of an arm with {zone.n} joints, {robot.name} has {robot.n}: "
-                         f"analyze {robot.name} and use its zone")
+    built = _build(check_task(robot, start, goal, zone, mode, objective, duration_s, options))
+    return _naive(built) if mode == "naive" else _solve(built, _problem(built))
+
+
+def _zone_constraint(task: Task, notes: list[str]) -> tuple[ZoneConstraint | None, Task]:
+    """The zone constraint of the task's mode (None for free, naive and line) and the task with
+    its endpoints projected into the zone if its options ask (each move told in ``notes``)."""
+    if task.mode not in ZONE_MODES:
+        return None, task
+    options = task.options.zone_options  # check_task refused a zone mode without a zone
+    if task.mode == "inside":
+        start, goal = inside_endpoints(task.robot, task.zone, task.start, task.goal, options, notes)
+        task = dataclasses.replace(task, start=start, goal=goal)
+    return ZoneConstraint.of(task.zone, task.mode, options, task.start, task.goal), task
+
+
+def _build(task: Task) -> _Build:
+    """The build step: the zone constraint, the settings and the straight line (at T, or at the
+    shortest T that keeps the limits)."""
+    robot, options, objective = task.robot, task.options, task.objective
+    representation = options.transcription.representation
+    intervals = options.transcription.intervals or default_intervals(representation)
     notes: list[str] = []
-    constraint, start, goal = _zone_constraint(robot, zone, mode, start, goal, zone_options, notes)
-    settings = {"intervals": intervals, "free_time": duration_s is None, "limits": limits.to_dict(),
+    constraint, task = _zone_constraint(task, notes)
+    zone_options = options.zone_options
+    settings = {"intervals": intervals, "free_time": task.duration_s is None, "limits": task.limits.to_dict(),
                 "zone_margin": zone_options.margin, "exit_fraction": zone_options.exit_fraction,
                 "outside_penalty": zone_options.outside_penalty,
-                "effort_weights": goal_objective.effort_weights.tolist(), "energy_weight": goal_objective.energy_weight,
-                "regularization": goal_objective.regularization, "representation": representation,
+                "effort_weights": objective.effort_weights.tolist(), "energy_weight": objective.energy_weight,
+                "regularization": objective.regularization, "representation": representation,
                 "transcription": _TRANSCRIPTIONS[representation]}
+    naive_T = task.duration_s or shortest_naive_duration(robot, task.start, task.goal, task.limits)
+    line = straight_line(task.start, task.goal, naive_T, representation, intervals)
+    return _Build(task, constraint, intervals, line, settings, notes)
 
-    naive_T = duration_s or shortest_naive_duration(robot, start, goal, limits)
-    line = straight_line(start, goal, naive_T, representation, intervals)
-    if mode == "naive":
-        tau = robot.dynamics.inverse(*_law_points(line), friction="smooth")  # as the points are checked
-        naive = NLPSolution(motion=line, tau=tau, objective=np.nan, status="not optimized",
-                            success=True, iterations=0, wall_time_s=0.0, compiled=False)
-        return _finish(robot, mode, goal_objective, start, goal, naive, "the straight line, not optimized", zone=zone,
-                       constraint=None, limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
-    problem = NLPProblem(robot=robot, start=start, goal=goal, intervals=intervals, duration_s=duration_s,
-                         limits=_nlp_limits(robot, limits), objective=goal_objective, zone_constraint=constraint,
-                         guess=guess.motion if guess is not None else line,
-                         ipopt_options={"max_iter": int(solver.max_iterations),
-                                        "max_cpu_time": float(solver.max_cpu_time_s), **solver.ipopt},
-                         on_line=mode == "line")
-    started_from = "a guess plan" if guess is not None else STRAIGHT_LINE
-    finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
-                               limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
-    polish = functools.partial(_polish, robot, limits, per_interval=dense_per_interval, notes=notes)
-    if representation == "bspline":
-        solution, start_from = solve_bspline(problem, started_from, solver.starts)
+
+def _problem(built: _Build) -> NLPProblem:
+    """The NLP of the built task, from the guess plan's motion or the straight line."""
+    task, solver, guess = built.task, built.task.options.solver, built.task.options.guess
+    return NLPProblem(robot=task.robot, start=task.start, goal=task.goal, intervals=built.intervals,
+                      duration_s=task.duration_s, limits=_nlp_limits(task.robot, task.limits),
+                      objective=task.objective, zone_constraint=built.constraint,
+                      guess=guess.motion if guess is not None else built.line,
+                      ipopt_options={"max_iter": int(solver.max_iterations),
+                                     "max_cpu_time": float(solver.max_cpu_time_s), **solver.ipopt},
+                      on_line=task.mode == "line")
+
+
+def _naive(built: _Build) -> Plan:
+    """Mode ``naive``: the straight line, not optimized, checked as a plan."""
+    line = built.line
+    tau = built.task.robot.dynamics.inverse(*_law_points(line), friction="smooth")  # as the points are checked
+    naive = NLPSolution(motion=line, tau=tau, objective=np.nan, status="not optimized",
+                        success=True, iterations=0, wall_time_s=0.0, compiled=False)
+    return _finish(built, naive, "the straight line, not optimized")
+
+
+def _solve(built: _Build, problem: NLPProblem) -> Plan:
+    """The solve step: ``problem`` solved (the B-spline from its starts, or Hermite–Simpson), the
+    motion polished to keep the limits between its check points, checked, and packaged; a
+    B-spline that fails or fails its check is solved again with Hermite–Simpson (module docstring)."""
+    task = built.task
+    started_from = "a guess plan" if task.options.guess is not None else STRAIGHT_LINE
+    if task.options.transcription.representation == "bspline":
+        solution, start_from = solve_bspline(problem, started_from, task.options.solver.starts)
         # Hermite–Simpson cannot hold the path on the segment (mode line); a solve stopped by
         # the time cap would only spend another cap.
-        if mode == "line" or solution.status in TIME_CAPPED:
+        if task.mode == "line" or solution.status in TIME_CAPPED:
             if not solution.success:
-                _raise_failure(robot, limits, constraint, start, goal, solution)
-            return finish(polish(problem, solution, solve_exact), start_from)
+                _raise_failure(built, solution)
+            return _finish(built, _polish(built, problem, solution, solve_exact), start_from)
         if solution.success:
             try:
-                return finish(polish(problem, solution, solve_exact), start_from)
+                return _finish(built, _polish(built, problem, solution, solve_exact), start_from)
             except SolverError as exc:  # a check between the B-spline's check points: finer points may pass
                 failure = f"failed its check ({exc.violated})"
         else:
             failure = f"failed ({solution.status})"
-        settings.update(representation="hermite_simpson", transcription=_TRANSCRIPTIONS["hermite_simpson"])
-        notes.append(f"the B-spline solve {failure}; solved with Hermite–Simpson (N = {intervals}) instead")
+        built.settings.update(representation="hermite_simpson", transcription=_TRANSCRIPTIONS["hermite_simpson"])
+        built.notes.append(f"the B-spline solve {failure}; solved with Hermite–Simpson (N = {problem.intervals}) "
+                           "instead")
         started_from = f"{started_from} with Hermite–Simpson, after the B-spline {failure}"
     solution = _solve_hermite_simpson(problem)
     if not solution.success:
-        _raise_failure(robot, limits, constraint, start, goal, solution)
-    return finish(polish(problem, solution, _solve_hermite_simpson), started_from)
+        _raise_failure(built, solution)
+    return _finish(built, _polish(built, problem, solution, _solve_hermite_simpson), started_from)
 
 
 def _solve_hermite_simpson(problem: NLPProblem) -> NLPSolution:
     return HermiteSimpsonNLP.of(Structure.of(problem), problem.intervals, problem.ipopt_options).solve(problem)
 
 
-def _polish(robot: Robot, limits: Limits, problem: NLPProblem, solution: NLPSolution,
-            solve: Callable[[NLPProblem], NLPSolution], *, per_interval: int, notes: list[str]) -> NLPSolution:
-    """A successful ``solution`` of ``problem`` whose motion keeps ``limits`` over its whole
+def _polish(built: _Build, problem: NLPProblem, solution: NLPSolution,
+            solve: Callable[[NLPProblem], NLPSolution]) -> NLPSolution:
+    """A successful ``solution`` of ``problem`` whose motion keeps the task's limits over its whole
     length (:func:`_excess_by_joint`, within DENSE_TOLERANCE); when the rounds run out or a
     re-solve fails, the last successful solution, which then fails the plan's check.
 
@@ -277,7 +275,9 @@ def _polish(robot: Robot, limits: Limits, problem: NLPProblem, solution: NLPSolu
     q1's limit on README's example, an energy optimum riding its effort limit). Up to POLISH_ROUNDS times,
     the limits of each joint and kind that exceed theirs are lowered in the NLP by POLISH_SAFETY
     times the excess and the problem solved again by ``solve`` from the last motion; the
-    iterations and IPOPT time of every solve are summed into the result."""
+    iterations and IPOPT time of every solve are summed into the result; the notes say how many."""
+    robot, limits, notes = built.task.robot, built.task.limits, built.notes
+    per_interval = built.task.options.transcription.dense_per_interval
     nlp_limits, rounds, kept = problem.limits, 0, solution
     while True:
         excess = _excess_by_joint(robot, limits, kept.motion, per_interval)
@@ -350,13 +350,13 @@ def failure_advice(status: str) -> str:
     return _ADVICE.get(status, _NUMERICAL_ADVICE)
 
 
-def _raise_failure(robot: Robot, limits: Limits, constraint: ZoneConstraint | None, start: np.ndarray,
-                   goal: np.ndarray, solution: NLPSolution) -> None:
+def _raise_failure(built: _Build, solution: NLPSolution) -> None:
     """SolverError for a failed solve: IPOPT's status, iterations, the most violated group at
     the NLP's own points and the limits that are active there."""
+    robot, limits = built.task.robot, built.task.limits
     q, qd, qdd = _law_points(solution.motion)
-    groups = violations(robot, limits, solution.motion.law_fractions(), q, qd, qdd, solution.tau, constraint,
-                        start, goal, friction="smooth")
+    groups = violations(robot, limits, solution.motion.law_fractions(), q, qd, qdd, solution.tau, built.constraint,
+                        built.task.start, built.task.goal, friction="smooth")
     groups["continuity"] = solution.motion.continuity()
     group, amount = most_violated(groups)
     active = at_limit(robot, limits, qd, qdd, solution.tau)
@@ -379,10 +379,11 @@ def objective_value(robot: Robot, objective: Objective, motion: Motion) -> float
     return objective.value(motion.duration_s, robot.dynamics.inverse(q, qd, qdd), qd, weights)
 
 
-def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, goal: np.ndarray,
-            solution: NLPSolution, start_from: str, *, zone: Zone | None, constraint: ZoneConstraint | None,
-            limits: Limits, per_interval: int, settings: dict, notes: list[str]) -> Plan:
+def _finish(built: _Build, solution: NLPSolution, start_from: str) -> Plan:
     """Check the motion at its points and densely, and package it as a Plan (or raise SolverError)."""
+    task, constraint = built.task, built.constraint
+    robot, mode, objective, limits, start, goal = task.robot, task.mode, task.objective, task.limits, task.start, task.goal
+    per_interval = task.options.transcription.dense_per_interval
     motion, tau, status, iterations = solution.motion, solution.tau, solution.status, solution.iterations
     fractions = motion.law_fractions()
     q, qd, qdd = _law_points(motion)
@@ -422,5 +423,5 @@ def _finish(robot: Robot, mode: Mode, objective: Objective, start: np.ndarray, g
                 objective_value=objective_value(robot, objective, motion), energy_J=energy, solver_status=status,
                 iterations=iterations, wall_time_s=solution.wall_time_s, max_violation=max(groups.values()),
                 violations=groups, dense_violations=dense_groups,
-                zone_time_fraction=None if zone is None else float(np.mean(zone.contains(dq))),
-                settings=settings, notes=notes)
+                zone_time_fraction=None if task.zone is None else float(np.mean(task.zone.contains(dq))),
+                settings=built.settings, notes=built.notes)

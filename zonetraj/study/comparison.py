@@ -28,7 +28,7 @@ from zonetraj.laws.options import Timing
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning.options import MODES, Mode, SolverOptions, TranscriptionOptions
+from zonetraj.planning.options import MODES, Mode, PlanOptions, SolverOptions, TranscriptionOptions
 from zonetraj.planning.planner import plan, shortest_naive_duration
 from zonetraj.planning.result import Plan
 from zonetraj.replay.inverse import inverse_replay
@@ -199,7 +199,7 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, dur
     """
     def solve(guess: Plan | None) -> Plan:
         return plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
-                    limits=limits, guess=guess, transcription=transcription, solver=solver)
+                    options=PlanOptions(limits=limits, guess=guess, transcription=transcription, solver=solver))
 
     try:
         best: Plan | None = solve(None)
@@ -256,7 +256,7 @@ def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.n
                                     inside=inside, solver=solver)
         else:
             result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy", duration_s=duration_s,
-                               limits=limits, transcription=transcription, solver=solver)
+                               options=PlanOptions(limits=limits, transcription=transcription, solver=solver))
     if result.plan is None:
         told.skipped(pair, mode, mode_stages(timings, replay) - 1)
     for timing in timings if result.plan is not None else ():

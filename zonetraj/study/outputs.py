@@ -1,7 +1,7 @@
-"""Results written with their figures: a plan (``plan.json``, ``path.csv``, ``plan.png``), a
-motion law (``law.csv``, ``law.json``, ``law.png``) and the study (every plan, law and replay
-under ``DIR/pairs/``, ``metrics.csv``, ``pairs.csv``, ``study.json``, the figures, an optional
-video, ``report.md`` and ``report.html``). Every file is written atomically. Imports matplotlib.
+"""The study written with its figures: every plan, law and replay under ``DIR/pairs/`` (plans
+and laws by :mod:`zonetraj.planning.outputs` and :mod:`zonetraj.laws.outputs`), ``metrics.csv``,
+``pairs.csv``, ``study.json``, the figures, an optional video, ``report.md`` and ``report.html``.
+Every file is written atomically. Imports matplotlib.
 """
 
 from __future__ import annotations
@@ -14,12 +14,9 @@ from pathlib import Path
 import mujoco
 
 from zonetraj._core.clock import StageClock
-from zonetraj._core.files import png_bytes, save_png, write_atomically, write_bytes_atomically
-from zonetraj.laws.law import MotionLaw
-from zonetraj.laws.plots import law_figure
-from zonetraj.model.robot import Robot
-from zonetraj.planning.plots import plan_figure
-from zonetraj.planning.result import Plan
+from zonetraj._core.files import png_bytes, write_atomically, write_bytes_atomically
+from zonetraj.laws.outputs import write_law
+from zonetraj.planning.outputs import write_plan
 from zonetraj.study.comparison import Comparison, LawResult
 from zonetraj.study.document import Image, html_document, markdown
 from zonetraj.study.metrics import metrics_csv
@@ -29,25 +26,10 @@ from zonetraj.study.render import Overlay, marked_lowest, render_laws
 from zonetraj.study.report import report_blocks
 from zonetraj.study.study import Study, law_path
 from zonetraj.study.summary import EQUAL_DURATION, REFERENCE, representative_pair, summarize, verdicts
-from zonetraj.zones.zone import Zone
 
 FORMAT = "zonetraj.study/1"
 VIDEO = "figures/inside_outside.gif"
 VIDEO_MODES = (REFERENCE, "outside")
-
-
-def write_plan(plan: Plan, robot: Robot, zone: Zone | None, out_dir: str | Path, figure: bool = True) -> list[Path]:
-    """OUT/plan.json, OUT/path.csv and, with ``figure``, OUT/plan.png (the path over ``zone``, if given)."""
-    out_dir = Path(out_dir)
-    written = plan.write(out_dir)
-    return [*written, save_png(plan_figure(plan, robot.bounds, zone), out_dir / "plan.png")] if figure else written
-
-
-def write_law(law: MotionLaw, robot: Robot, out_dir: str | Path, figure: bool = True) -> list[Path]:
-    """OUT/law.csv, OUT/law.json and, with ``figure``, OUT/law.png."""
-    out_dir = Path(out_dir)
-    written = law.to_csv(out_dir / "law.csv")
-    return [*written, save_png(law_figure(law, robot), out_dir / "law.png")] if figure else written
 
 
 def _write_replays(result: LawResult, out_dir: Path) -> Path:

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from zonetraj import Limits, analyze, compare_modes, load_robot, plan, ruckig_law, toppra_law
+from zonetraj import Limits, PlanOptions, analyze, compare_modes, load_robot, plan, ruckig_law, toppra_law
 from zonetraj._core.files import write_atomically
 from zonetraj.laws import interpolate_path, toppra_timing
 from zonetraj.study import default_endpoints, read_metrics, summarize
@@ -149,7 +149,8 @@ def timing_plans() -> dict[str, Any]:
     limits, zone = Limits.for_robot(robot), analyze(robot).zone
     plans = {}
     for mode, (start, goal) in TIMING_PLANS.items():
-        result = plan(robot, np.array(start), np.array(goal), zone=zone, mode=mode, objective="time", limits=limits)
+        result = plan(robot, np.array(start), np.array(goal), zone=zone, mode=mode, objective="time",
+                      options=PlanOptions(limits=limits))
         law_zone = zone if mode == "inside" else None
         exact, default = (toppra_law(robot, result.path, limits, zone=law_zone, margin=m) for m in (0.0, 0.01))
         jerk_limited = ruckig_law(robot, result.path, limits, zone=law_zone)

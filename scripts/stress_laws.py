@@ -29,6 +29,7 @@ from tqdm import tqdm
 import zonetraj
 from zonetraj.errors import SolverError
 from zonetraj.model import Limits, Robot
+from zonetraj.planning import PlanOptions
 from zonetraj.study import Pair, draw_pairs, pair_duration
 from zonetraj.zones import Zone
 
@@ -54,7 +55,7 @@ def outcome(robot: Robot, zone: Zone, limits: Limits, pair: Pair, mode: str, fac
     duration = pair_duration(robot, pair.start, pair.goal, limits, factor)
     try:
         plan = zonetraj.plan(robot, pair.start, pair.goal, zone=zone, mode=mode, objective="energy",
-                             duration_s=duration, limits=limits)
+                             duration_s=duration, options=PlanOptions(limits=limits))
     except SolverError as exc:
         return Outcome(case, False, exc.status or type(exc).__name__, None)
     try:

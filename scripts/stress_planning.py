@@ -35,7 +35,7 @@ from tqdm import tqdm
 
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model import Limits, Robot, load_robot
-from zonetraj.planning import Plan, SolverOptions, TranscriptionOptions, plan, shortest_naive_duration
+from zonetraj.planning import Plan, PlanOptions, SolverOptions, TranscriptionOptions, plan, shortest_naive_duration
 from zonetraj.zones import Zone, analyze, pairs_in_zone
 
 MODES = ("inside", "free", "outside")
@@ -147,7 +147,8 @@ def main() -> int:
                 duration = (None if case.duration_factor is None
                             else case.duration_factor * shortest_naive_duration(robot, case.start, case.goal, limits))
                 result = plan(robot, case.start, case.goal, zone=zone, mode=case.mode, objective=case.objective,
-                              duration_s=duration, limits=limits, transcription=transcription, solver=solver)
+                              duration_s=duration,
+                              options=PlanOptions(limits=limits, transcription=transcription, solver=solver))
             except SolverError as exc:
                 clean[f"SolverError {exc.status or exc.violated}"] += 1
             except InputError as exc:

@@ -36,7 +36,7 @@ import numpy as np
 
 from zonetraj.errors import ZonetrajError
 from zonetraj.model import load_robot
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 from zonetraj.zones import analyze, load_zone
 
 RPR3_PAIR = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
@@ -61,7 +61,7 @@ def measure(robot, zone, pair, mode: str, objective: str, transcription: Transcr
         started = time.perf_counter()
         try:
             result = plan(robot, *pair, zone=zone, mode=mode, objective=objective, duration_s=duration_s,
-                          transcription=transcription)
+                          options=PlanOptions(transcription=transcription))
         except ZonetrajError as error:  # a failed row is reported, and the benchmark goes on
             print(f"{robot.name} {mode} {objective} {label(transcription)}: {error}", file=sys.stderr)
             return None

@@ -24,7 +24,7 @@ import sys
 
 from zonetraj.errors import ZonetrajError
 from zonetraj.model import Limits, load_robot
-from zonetraj.planning import STARTS, SolverOptions, TranscriptionOptions, plan, shortest_naive_duration
+from zonetraj.planning import STARTS, PlanOptions, SolverOptions, TranscriptionOptions, plan, shortest_naive_duration
 from zonetraj.zones import analyze, pairs_in_zone
 
 HERMITE_SIMPSON = TranscriptionOptions(representation="hermite_simpson", intervals=50)
@@ -38,8 +38,8 @@ def solve(robot, zone, pair, mode: str, duration_s: float, transcription: Transc
           solver: SolverOptions = SolverOptions()):
     """(dense energy J, IPOPT s, "BS" or "HS"), or None with the error printed."""
     try:
-        result = plan(robot, *pair, zone=zone, mode=mode, duration_s=duration_s, transcription=transcription,
-                      solver=solver)
+        result = plan(robot, *pair, zone=zone, mode=mode, duration_s=duration_s,
+                      options=PlanOptions(transcription=transcription, solver=solver))
     except ZonetrajError as error:
         print(f"  {mode} {transcription.representation} {transcription.intervals}: {error}", file=sys.stderr)
         return None

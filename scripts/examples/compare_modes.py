@@ -18,7 +18,8 @@ import sys
 
 from zonetraj import analyze, load_robot, plan
 from zonetraj.errors import ZonetrajError
-from zonetraj.planning import MODES, NEEDS_DURATION, REPRESENTATIONS, TranscriptionOptions, default_intervals
+from zonetraj.planning import (MODES, NEEDS_DURATION, REPRESENTATIONS, PlanOptions, TranscriptionOptions,
+                               default_intervals)
 
 PAIRS = {"A": ([0.5, 0.3, 0.0], [2.5, -0.22, 1.5]), "B": ([0.0, -0.2, -1.0], [3.0, -0.2, 1.0])}  # start, goal
 
@@ -49,7 +50,7 @@ def main() -> int:
                 print(f"compare: {name} {objective} {mode}", file=sys.stderr, flush=True)
                 try:
                     result = plan(robot, start, goal, zone=zone, mode=mode, objective=objective,
-                                  duration_s=args.duration, transcription=transcription)
+                                  duration_s=args.duration, options=PlanOptions(transcription=transcription))
                 except ZonetrajError as exc:  # e.g. mode line with Hermite–Simpson
                     cells.append(f"failed: {str(exc)[:14]}")
                     continue
@@ -63,7 +64,8 @@ def main() -> int:
         for mode in MODES:
             print(f"compare: {name} time {mode}", file=sys.stderr, flush=True)
             try:
-                result = plan(robot, start, goal, zone=zone, mode=mode, objective="time", transcription=transcription)
+                result = plan(robot, start, goal, zone=zone, mode=mode, objective="time",
+                              options=PlanOptions(transcription=transcription))
                 cells.append(f"{result.duration_s:9.4f} s")
             except ZonetrajError as exc:
                 cells.append(f"failed: {str(exc)[:14]}")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from zonetraj import Limits, analyze, load_robot, plan, ruckig_law, save_png, toppra_law
+from zonetraj import Limits, PlanOptions, analyze, load_robot, plan, ruckig_law, save_png, toppra_law
 from zonetraj.laws.plots import law_figure
 
 PLANS = {"free": ([0.5, -0.3, -1.0], [2.5, 0.3, 1.0]), "inside": ([0.5, -0.45, 0.0], [2.5, 0.45, 0.0])}  # start, goal
@@ -38,7 +38,7 @@ def main() -> int:
     for mode, (start, goal) in PLANS.items():
         # 2. The minimum-time plan in this mode, under the same limits the laws will keep.
         print(f"planning {mode} …", file=sys.stderr, flush=True)
-        result = plan(robot, start, goal, zone=zone, mode=mode, objective="time", limits=limits)
+        result = plan(robot, start, goal, zone=zone, mode=mode, objective="time", options=PlanOptions(limits=limits))
 
         # 3. Its path (the plan's dense samples of q) retimed at the default 1 ms period: by TOPPRA,
         #    time-optimal with the limits shrunk by 0 and by its default 1 %, and by Ruckig,

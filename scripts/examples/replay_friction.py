@@ -33,7 +33,7 @@ import numpy as np
 
 from zonetraj.laws import plan_law, toppra_law
 from zonetraj.model import Limits, Robot, load_robot
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 from zonetraj.replay import (REPLAY_FRICTIONS, Actuation, TrackingGains, TrackReplay, inverse_replay, replay_model,
                              track_replay)
 
@@ -54,7 +54,7 @@ def energy_law(robot: Robot):
     start, goal = low + 0.35 * (high - low), low + 0.65 * (high - low)
     duration = pair_duration(robot, start, goal, Limits.for_robot(robot))
     result = plan(robot, start, goal, mode="free", objective="energy", duration_s=duration,
-                  transcription=TranscriptionOptions(intervals=20))
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=20)))
     return plan_law(robot, result, "nlp")
 
 

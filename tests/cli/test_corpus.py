@@ -23,7 +23,7 @@ from zonetraj.cli.args import join_negative_values, parse_vector
 from zonetraj.errors import InputError
 from zonetraj.laws import MotionLaw, load_law
 from zonetraj.model import Limits, load_robot
-from zonetraj.planning import ObjectiveOptions
+from zonetraj.planning import ObjectiveOptions, PlanOptions
 from zonetraj.zones import analyze, load_zone_analysis
 
 START, GOAL = "0.5,0,0.5", "2.5,0,2"
@@ -297,13 +297,11 @@ API = [
     (dict(duration_s=math.inf), "duration_s = inf must be a positive finite number"),
     (dict(duration_s=True), "duration_s must be a number, got bool"),
     (dict(zone="zone.json"), "zone must be a Zone, got str 'zone.json': read a zone.json with zonetraj.load_zone"),
-    (dict(limits={}), "limits must be a Limits, got dict {}"),
     (dict(mode="sideways"), "mode 'sideways' is not one of inside, free"),
     (dict(objective="speed"), "objective 'speed' is not one of energy"),
-    (dict(objective="effort", objective_options=ObjectiveOptions(effort_weights=[1.0, 2.0])),
+    (dict(objective="effort", options=PlanOptions(objective_options=ObjectiveOptions(effort_weights=[1.0, 2.0]))),
      "objective_options.effort_weights must have 3 values"),
-    (dict(objective_options={"energy_weight": 2}), "objective_options must be a ObjectiveOptions"),
-    (dict(guess="plan.json"), "guess must be a Plan"),
+    (dict(options={"limits": None}), "options must be a PlanOptions, got dict"),
 ]
 
 
@@ -315,10 +313,24 @@ def test_bad_plan_arguments_raise_an_input_error_naming_them(rpr3, arguments, me
     assert message in str(error.value)
 
 
+@pytest.mark.parametrize("fields, message", [
+    (dict(limits={}), "limits must be a Limits, got dict {}"),
+    (dict(guess="plan.json"), "guess must be a Plan"),
+    (dict(objective_options={"energy_weight": 2}), "objective_options must be a ObjectiveOptions"),
+    (dict(zone_options=None), "zone_options must be a ZoneModeOptions, got NoneType"),
+    (dict(transcription="bspline"), "transcription must be a TranscriptionOptions"),
+    (dict(solver={"max_iterations": 3}), "solver must be a SolverOptions"),
+], ids=lambda value: ", ".join(value) if isinstance(value, dict) else None)
+def test_plan_options_of_the_wrong_type_are_refused_when_made(fields, message):
+    with pytest.raises(InputError) as error:
+        PlanOptions(**fields)
+    assert message in str(error.value)
+
+
 def test_a_limits_of_another_arm_is_refused(rpr3):
     with pytest.raises(InputError, match=r"limits.velocity has shape \(2,\), rpr3 has 3 joints"):
         zonetraj.plan(rpr3, [0.5, 0.0, 0.5], [2.5, 0.0, 2.0], mode="free", duration_s=2.0,
-                      limits=Limits.for_robot(load_robot("planar2r")))
+                      options=PlanOptions(limits=Limits.for_robot(load_robot("planar2r"))))
 
 
 # --- properties ----------------------------------------------------------------------------

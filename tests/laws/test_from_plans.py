@@ -17,7 +17,7 @@ from zonetraj.laws import plan_law, ruckig_law, toppra_law
 from zonetraj.laws.checks import LIMIT_RTOL
 from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE
 from zonetraj.model import Limits
-from zonetraj.planning import plan
+from zonetraj.planning import PlanOptions, plan
 from zonetraj.study import Pair, draw_pairs
 
 ENDPOINTS = {"free": ([0.5, -0.3, -1.0], [2.5, 0.3, 1.0]),
@@ -32,7 +32,7 @@ RUCKIG_RTOL = 0.05
 def min_time(robot, rpr3_zone, mode):
     start, goal = ENDPOINTS[mode]
     return plan(robot, np.array(start), np.array(goal), zone=rpr3_zone, mode=mode, objective="time",
-                limits=Limits.for_robot(robot))
+                options=PlanOptions(limits=Limits.for_robot(robot)))
 
 
 @pytest.fixture(scope="module")

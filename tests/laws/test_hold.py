@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from zonetraj.laws import plan_law
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 
 Q = np.array([0.5, 0.3, 0.4])
 DURATION_S = 2.0
@@ -16,7 +16,8 @@ DURATION_S = 2.0
 
 @pytest.fixture(scope="module")
 def hold_plan(rpr3):
-    return plan(rpr3, Q, Q, mode="free", duration_s=DURATION_S, transcription=TranscriptionOptions(intervals=30))
+    return plan(rpr3, Q, Q, mode="free", duration_s=DURATION_S,
+                options=PlanOptions(transcription=TranscriptionOptions(intervals=30)))
 
 
 def gravity(robot, q):

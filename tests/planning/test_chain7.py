@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from zonetraj.model import Limits, load_robot
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 from zonetraj.planning._checks import violations
 from zonetraj.zones import ElementReport, build_zone, element_extrema, element_unit, list_elements, pairs_in_zone
 from zonetraj.zones._derivatives import ElementDerivatives
@@ -84,7 +84,7 @@ def test_other_modes_and_objectives_keep_endpoints_and_limits(chain7, chain7_zon
     depend on the spans, and a quarter of the default 80 makes each solve several times cheaper."""
     duration_s = None if objective == "time_energy" else DURATION_S
     result = plan(chain7, *pair, zone=chain7_zone, mode=mode, objective=objective, duration_s=duration_s,
-                  transcription=TranscriptionOptions(intervals=OTHER_SPANS))
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=OTHER_SPANS)))
     _, q, qd, qdd = result.motion.sample(20)
     np.testing.assert_allclose(q[[0, -1]], np.array(pair), atol=1e-12)
     np.testing.assert_allclose(qd[[0, -1]], 0, atol=1e-12)

@@ -14,7 +14,7 @@ import pytest
 
 from zonetraj.errors import SolverError
 from zonetraj.model import Limits
-from zonetraj.planning import TranscriptionOptions, plan, shortest_naive_duration
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan, shortest_naive_duration
 from zonetraj.zones import pairs_in_zone
 
 PAIRS, SEED = 20, 7
@@ -30,10 +30,12 @@ def test_bspline_energy_is_within_the_guard_of_hermite_simpson(rpr3, rpr3_zone, 
     for index, (start, goal) in enumerate(pairs_in_zone(rpr3, rpr3_zone, PAIRS, SEED)):
         duration_s = 2 * shortest_naive_duration(rpr3, start, goal, limits)
         options = dict(zone=rpr3_zone, mode=mode, duration_s=duration_s)
-        bspline = plan(rpr3, start, goal, transcription=TranscriptionOptions(representation="bspline"), **options)
+        bspline = plan(rpr3, start, goal,
+                       options=PlanOptions(transcription=TranscriptionOptions(representation="bspline")), **options)
         try:
             reference = plan(rpr3, start, goal,
-                             transcription=TranscriptionOptions(representation="hermite_simpson"), **options)
+                             options=PlanOptions(transcription=TranscriptionOptions(representation="hermite_simpson")),
+                             **options)
         except SolverError:
             failed_references.append(index)
             continue

@@ -14,14 +14,14 @@ from tests.planning.interrupting import (in_ipopt, in_planning_solve, ipopt_iter
                                          sigint_at)
 from zonetraj.cli import main
 from zonetraj.errors import SolverError
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 
 START, GOAL = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])
 TRANSCRIPTION = TranscriptionOptions(intervals=30)
 
 
 def free_plan(rpr3):
-    return plan(rpr3, START, GOAL, mode="free", duration_s=2.0, transcription=TRANSCRIPTION)
+    return plan(rpr3, START, GOAL, mode="free", duration_s=2.0, options=PlanOptions(transcription=TRANSCRIPTION))
 
 
 def test_ctrl_c_during_a_solve_stops_ipopt_at_its_next_iteration(rpr3, monkeypatch):

@@ -9,14 +9,15 @@ import sys
 
 import numpy as np
 
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 
 START, GOAL = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])
 SPIN = "while True: pass"
 
 
 def planned_bytes(rpr3, folder) -> bytes:
-    result = plan(rpr3, START, GOAL, mode="free", duration_s=2.0, transcription=TranscriptionOptions(intervals=30))
+    result = plan(rpr3, START, GOAL, mode="free", duration_s=2.0,
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=30)))
     result.write(folder)
     return (folder / "plan.json").read_bytes()
 

@@ -9,7 +9,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 
 PAIRS = [(np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])),
          (np.array([0.0, -0.2, -1.0]), np.array([3.0, -0.2, 1.0]))]
@@ -17,7 +17,7 @@ PAIRS = [(np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])),
 
 def planned(robot, zone, pair) -> tuple[np.ndarray, int]:
     result = plan(robot, *pair, zone=zone, mode="inside", objective="energy", duration_s=2.0,
-                  transcription=TranscriptionOptions(intervals=30))
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=30)))
     return result.dense.q, result.iterations
 
 

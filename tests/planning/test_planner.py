@@ -16,7 +16,8 @@ import pytest
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import plan_law
 from zonetraj.model import Limits
-from zonetraj.planning import MODES, OBJECTIVES, ObjectiveOptions, TranscriptionOptions, ZoneModeOptions, plan
+from zonetraj.planning import (MODES, OBJECTIVES, ObjectiveOptions, PlanOptions, TranscriptionOptions, ZoneModeOptions,
+                               plan)
 from zonetraj.planning._nlp import IPOPT_OPTIONS
 
 PAIR_A = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
@@ -41,8 +42,8 @@ def in_range(q, robot):
 @pytest.fixture(scope="module")
 def plans(rpr3, rpr3_zone):
     """Energy-optimal plans of each mode for each pair, T = 2 s."""
-    return {(pair, mode): plan(rpr3, *PAIRS[pair], zone=rpr3_zone, mode=mode, objective="energy",
-                               duration_s=DURATION_S, transcription=TRANSCRIPTION)
+    return {(pair, mode): plan(rpr3, *PAIRS[pair], zone=rpr3_zone, mode=mode, objective="energy", duration_s=DURATION_S,
+                               options=PlanOptions(transcription=TRANSCRIPTION))
             for pair in PAIRS for mode in MODES}
 
 
@@ -113,7 +114,7 @@ def test_every_mode_and_objective_keeps_endpoints_limits_and_zone_densely(rpr3, 
     inside the zone there for mode inside."""
     duration_s = None if objective in ("time", "time_energy") else DURATION_S
     result = plan(rpr3, *PAIR_A, zone=rpr3_zone, mode=mode, objective=objective, duration_s=duration_s,
-                  transcription=TRANSCRIPTION)
+                  options=PlanOptions(transcription=TRANSCRIPTION))
     limits = Limits.for_robot(rpr3)
     _, q, qd, qdd = result.motion.sample(20)
     np.testing.assert_allclose(q[[0, -1]], np.array(PAIR_A), atol=1e-9)
@@ -160,7 +161,7 @@ def test_line_mode_needs_the_bspline(rpr3):
     with pytest.raises(InputError, match="mode 'line' holds the B-spline's control points .* use representation "
                                          "'bspline'"):
         plan(rpr3, *PAIR_A, mode="line", duration_s=DURATION_S,
-             transcription=TranscriptionOptions(representation="hermite_simpson"))
+             options=PlanOptions(transcription=TranscriptionOptions(representation="hermite_simpson")))
 
 
 def test_free_mode_is_no_worse_than_inside_or_outside(plans):
@@ -187,24 +188,26 @@ def test_nlp_tau_equals_inverse_dynamics_along_its_states(rpr3, plans, key):
 
 
 def test_minimum_time_is_no_slower_than_any_feasible_fixed_duration(rpr3, rpr3_zone):
-    fastest_free = plan(rpr3, *PAIR_A, mode="free", objective="time", transcription=TRANSCRIPTION)
+    fastest_free = plan(rpr3, *PAIR_A, mode="free", objective="time", options=PlanOptions(transcription=TRANSCRIPTION))
     # the shortest straight line within the limits is a feasible free-mode motion
-    naive_fastest = plan(rpr3, *PAIR_A, mode="naive", objective="energy", transcription=TRANSCRIPTION)
+    naive_fastest = plan(rpr3, *PAIR_A, mode="naive", objective="energy",
+                         options=PlanOptions(transcription=TRANSCRIPTION))
     assert fastest_free.duration_s <= naive_fastest.duration_s
     assert fastest_free.objective_value == pytest.approx(fastest_free.duration_s)
-    fastest = plan(rpr3, *PAIR_A, zone=rpr3_zone, mode="inside", objective="time", transcription=TRANSCRIPTION)
+    fastest = plan(rpr3, *PAIR_A, zone=rpr3_zone, mode="inside", objective="time",
+                   options=PlanOptions(transcription=TRANSCRIPTION))
     assert fastest_free.duration_s <= fastest.duration_s * (1 + 1e-6) <= DURATION_S  # T = 2 s is feasible
     # a fixed duration just above the minimum is feasible, one clearly below is not
     plan(rpr3, *PAIR_A, zone=rpr3_zone, mode="inside", objective="effort", duration_s=fastest.duration_s * 1.02,
-         transcription=TRANSCRIPTION)
+         options=PlanOptions(transcription=TRANSCRIPTION))
     with pytest.raises(SolverError, match="IPOPT failed"):
         plan(rpr3, *PAIR_A, zone=rpr3_zone, mode="inside", objective="effort", duration_s=fastest.duration_s * 0.8,
-             transcription=TRANSCRIPTION)
+             options=PlanOptions(transcription=TRANSCRIPTION))
 
 
 def test_effort_optimal_has_the_lowest_effort_integral(rpr3, rpr3_zone, plans):
     effort = plan(rpr3, *PAIR_B, zone=rpr3_zone, mode="inside", objective="effort", duration_s=DURATION_S,
-                  transcription=TRANSCRIPTION)
+                  options=PlanOptions(transcription=TRANSCRIPTION))
     weights = 1 / Limits.for_robot(rpr3).effort ** 2
 
     def integral(result) -> float:  # ∫ τᵀWτ dt on the dense samples, independent of the NLP's quadrature
@@ -217,7 +220,8 @@ def test_effort_optimal_has_the_lowest_effort_integral(rpr3, rpr3_zone, plans):
 def test_time_energy_trades_time_for_energy(rpr3, rpr3_zone):
     def weighing_energy(weight):
         return plan(rpr3, *PAIR_B, zone=rpr3_zone, mode="inside", objective="time_energy",
-                    objective_options=ObjectiveOptions(energy_weight=weight), transcription=TRANSCRIPTION)
+                    options=PlanOptions(objective_options=ObjectiveOptions(energy_weight=weight),
+                                        transcription=TRANSCRIPTION))
 
     cheap, hasty = weighing_energy(0.1), weighing_energy(0.01)
     assert hasty.duration_s <= cheap.duration_s
@@ -226,7 +230,7 @@ def test_time_energy_trades_time_for_energy(rpr3, rpr3_zone):
 
 def test_same_inputs_give_the_same_plan(rpr3, rpr3_zone, plans):
     again = plan(rpr3, *PAIR_A, zone=rpr3_zone, mode="inside", objective="energy", duration_s=DURATION_S,
-                 transcription=TRANSCRIPTION)
+                 options=PlanOptions(transcription=TRANSCRIPTION))
     first = plans["A", "inside"]
     np.testing.assert_array_equal(again.dense.q, first.dense.q)
     np.testing.assert_array_equal(again.time_law.tau, first.time_law.tau)
@@ -236,7 +240,7 @@ def test_same_inputs_give_the_same_plan(rpr3, rpr3_zone, plans):
 def test_warm_start_from_a_plan_converges_faster_to_the_same_optimum(rpr3, rpr3_zone, plans):
     first = plans["B", "free"]
     warm = plan(rpr3, *PAIR_B, zone=rpr3_zone, mode="free", objective="energy", duration_s=DURATION_S,
-                transcription=TRANSCRIPTION, guess=first)
+                options=PlanOptions(transcription=TRANSCRIPTION, guess=first))
     assert warm.iterations < first.iterations
     assert warm.objective_value == pytest.approx(first.objective_value, rel=1e-3)
 
@@ -247,13 +251,14 @@ def test_endpoint_outside_the_zone_is_refused_or_projected(rpr3, rpr3_zone):
     with pytest.raises(InputError, match=r"not inside the zone .*start \[0\.5, 0\.3, 0\.6\]: g = .*outside it; "
                                          r"move .*project_endpoints") as refused:
         plan(rpr3, outside, PAIR_A[1], zone=rpr3_zone, mode="inside", duration_s=DURATION_S,
-             transcription=TRANSCRIPTION)
+             options=PlanOptions(transcription=TRANSCRIPTION))
     assert "goal" not in str(refused.value)  # the goal is inside: only the start is reported
     with pytest.raises(InputError, match=r"start .*outside it; goal .*outside it"):
-        plan(rpr3, outside, np.array([0.6, 0.3, 0.5]), zone=rpr3_zone, mode="inside",
-             duration_s=DURATION_S, transcription=TRANSCRIPTION)
+        plan(rpr3, outside, np.array([0.6, 0.3, 0.5]), zone=rpr3_zone, mode="inside", duration_s=DURATION_S,
+             options=PlanOptions(transcription=TRANSCRIPTION))
     projected = plan(rpr3, outside, PAIR_A[1], zone=rpr3_zone, mode="inside", duration_s=DURATION_S,
-                     transcription=TRANSCRIPTION, zone_options=ZoneModeOptions(project_endpoints=True))
+                     options=PlanOptions(transcription=TRANSCRIPTION,
+                                         zone_options=ZoneModeOptions(project_endpoints=True)))
     assert rpr3_zone.contains(projected.start) and projected.start[0] == pytest.approx(outside[0], abs=1e-8)
     assert "start projected into the zone" in projected.notes[0]
     np.testing.assert_array_equal(projected.goal, PAIR_A[1])
@@ -300,13 +305,15 @@ def test_limits_that_make_the_problem_infeasible_raise_solver_error(rpr3):
     weak = Limits.for_robot(rpr3, effort=np.array([20.0, 50.0, 2.0]))
     message = r"IPOPT failed \(\w+\).*most violated constraint group.*effort of q3"
     with pytest.raises(SolverError, match=message) as failed:
-        plan(rpr3, *PAIR_A, mode="free", duration_s=DURATION_S, transcription=TRANSCRIPTION, limits=weak)
+        plan(rpr3, *PAIR_A, mode="free", duration_s=DURATION_S,
+             options=PlanOptions(transcription=TRANSCRIPTION, limits=weak))
     error = failed.value  # the report as data, for studies that keep it
     assert error.solver == "ipopt" and error.status in str(error) and error.status != "Solve_Succeeded"
     assert error.iterations > 0 and f"after {error.iterations} iterations" in str(error)
     assert f"most violated constraint group: {error.violated} " in str(error)
     with pytest.raises(SolverError, match="violates effort"):
-        plan(rpr3, *PAIR_A, mode="naive", duration_s=DURATION_S, transcription=TRANSCRIPTION, limits=weak)
+        plan(rpr3, *PAIR_A, mode="naive", duration_s=DURATION_S,
+             options=PlanOptions(transcription=TRANSCRIPTION, limits=weak))
 
 
 def test_disconnected_zone_parts_are_told_apart_and_refused_for_inside_plans(planar2r, planar2r_zone):
@@ -320,7 +327,7 @@ def test_disconnected_zone_parts_are_told_apart_and_refused_for_inside_plans(pla
     assert moved[0] == 1.0 and zone.part(moved) == zone.part(low_band)
     with pytest.raises(InputError, match="different connected parts of the zone"):
         plan(planar2r, low_band, high_band, zone=zone, mode="inside", duration_s=2.0,
-             transcription=TranscriptionOptions(intervals=10))
+             options=PlanOptions(transcription=TranscriptionOptions(intervals=10)))
 
 
 def test_an_arm_with_friction_plans_within_the_exact_effort_limits(passive3):
@@ -330,7 +337,7 @@ def test_an_arm_with_friction_plans_within_the_exact_effort_limits(passive3):
     energy-optimal motions put their largest efforts, the two differ by up to F)."""
     start, goal = np.array([0.5, -0.3, -1.0]), np.array([2.5, 0.3, 1.0])
     result = plan(passive3, start, goal, mode="free", objective="energy", duration_s=DURATION_S,
-                  transcription=TRANSCRIPTION)
+                  options=PlanOptions(transcription=TRANSCRIPTION))
     assert result.solver_status == "Solve_Succeeded" and result.violations["dynamics"] <= 1e-6
     limit, friction = Limits.for_robot(passive3).effort[0], passive3.dynamics.frictionloss[0]
     # At the limit less F, or below it by what the polish lowered it for τ's bulge between points.

@@ -8,7 +8,7 @@ import pytest
 from zonetraj.cli import main
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model import Limits
-from zonetraj.planning import SolverOptions, TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, SolverOptions, TranscriptionOptions, plan
 
 START, GOAL = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])
 TRANSCRIPTION = TranscriptionOptions(intervals=30)
@@ -17,7 +17,8 @@ TINY_CAP_S = 0.02  # a few IPOPT iterations of rpr3 at 30 spans
 
 def failure(rpr3, **options) -> SolverError:
     with pytest.raises(SolverError) as caught:
-        plan(rpr3, START, GOAL, mode="free", duration_s=2.0, transcription=TRANSCRIPTION, **options)
+        plan(rpr3, START, GOAL, mode="free", duration_s=2.0,
+             options=PlanOptions(transcription=TRANSCRIPTION, **options))
     return caught.value
 
 
@@ -28,8 +29,9 @@ def test_a_solve_stops_at_its_cpu_time_cap_with_that_status_and_advice(rpr3):
 
 
 def test_an_explicit_ipopt_max_cpu_time_wins_over_the_cap(rpr3):
-    result = plan(rpr3, START, GOAL, mode="free", duration_s=2.0, transcription=TRANSCRIPTION,
-                  solver=SolverOptions(max_cpu_time_s=TINY_CAP_S, ipopt={"max_cpu_time": 600.0}))
+    result = plan(rpr3, START, GOAL, mode="free", duration_s=2.0,
+                  options=PlanOptions(transcription=TRANSCRIPTION,
+                                      solver=SolverOptions(max_cpu_time_s=TINY_CAP_S, ipopt={"max_cpu_time": 600.0})))
     assert result.solver_status == "Solve_Succeeded"
 
 

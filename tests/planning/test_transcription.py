@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from zonetraj.model import Limits
-from zonetraj.planning import (Objective, ObjectiveOptions, TranscriptionOptions, ZoneConstraint, ZoneModeOptions,
-                               objective_value, plan, straight_line)
+from zonetraj.planning import (Objective, ObjectiveOptions, PlanOptions, TranscriptionOptions, ZoneConstraint,
+                               ZoneModeOptions, objective_value, plan, straight_line)
 from zonetraj.planning._bspline_nlp import BSplineNLP
 from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
 from zonetraj.planning._nlp import NLPProblem, Structure, parameters
@@ -68,10 +68,12 @@ def test_compiled_and_virtual_machine_nlps_give_the_same_plan(rpr3, rpr3_zone, m
     structure = Structure.of(_problem(rpr3, rpr3_zone, representation, "inside", "energy", 2.0))
     assert TRANSCRIPTIONS[representation].of(structure, 30, {}).compiled
     transcription = TranscriptionOptions(representation=representation, intervals=30)
-    compiled = plan(rpr3, START, GOAL, zone=rpr3_zone, mode="inside", duration_s=2.0, transcription=transcription)
+    compiled = plan(rpr3, START, GOAL, zone=rpr3_zone, mode="inside", duration_s=2.0,
+                    options=PlanOptions(transcription=transcription))
     monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
     assert not TRANSCRIPTIONS[representation].of(structure, 30, {}).compiled
-    interpreted = plan(rpr3, START, GOAL, zone=rpr3_zone, mode="inside", duration_s=2.0, transcription=transcription)
+    interpreted = plan(rpr3, START, GOAL, zone=rpr3_zone, mode="inside", duration_s=2.0,
+                       options=PlanOptions(transcription=transcription))
     assert interpreted.representation == compiled.representation
     assert interpreted.iterations == compiled.iterations
     np.testing.assert_allclose(interpreted.dense.q, compiled.dense.q, atol=1e-7)

@@ -7,7 +7,7 @@ import pytest
 
 from zonetraj.laws import plan_law, toppra_law
 from zonetraj.model import Limits
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 
 from tests.laws.ellipse_zone import CURVED
 
@@ -21,7 +21,7 @@ def toppra(robot, path=CURVED, **limits):
 def nlp(robot, mode="free"):
     """The energy-optimal plan's own time law (IPOPT), T = 2 s, N = 20."""
     result = plan(robot, START, GOAL, mode=mode, objective="energy", duration_s=2.0,
-                  transcription=TranscriptionOptions(intervals=20))
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=20)))
     return plan_law(robot, result, "nlp")
 
 

@@ -10,7 +10,7 @@ import pytest
 from zonetraj.errors import InputError
 from zonetraj.laws import plan_law
 from zonetraj.model import load_robot, mechanical_energy_J
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 from zonetraj.replay import inverse_replay, replay_model
 
 from tests.reference import mujoco_reference
@@ -30,7 +30,7 @@ def naive_law(robot):
     NLP takes minutes on a cold cache)."""
     low, high = robot.bounds.T
     result = plan(robot, low + 0.3 * (high - low), low + 0.7 * (high - low), mode="naive", duration_s=2.0,
-                  transcription=TranscriptionOptions(intervals=20))
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=20)))
     return plan_law(robot, result, "nlp")
 
 

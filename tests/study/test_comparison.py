@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from zonetraj.errors import SolverError
-from zonetraj.planning import MODES, TranscriptionOptions, plan
+from zonetraj.planning import MODES, PlanOptions, TranscriptionOptions, plan
 from zonetraj.study import Failure, LawResult, ModeResult, compare_modes, default_endpoints, metrics_row
 from zonetraj.study.comparison import FREE_FROM_INSIDE, FREE_IS_INSIDE
 from zonetraj.zones import analyze
@@ -118,7 +118,7 @@ def test_outside_plan_really_leaves_the_zone(planar2r, planar2r_zone):
     zone = planar2r_zone
     start, goal = default_endpoints(planar2r, zone)
     outside = plan(planar2r, start, goal, zone=zone, mode="outside", duration_s=3.0,
-                   transcription=TranscriptionOptions(intervals=20))
+                   options=PlanOptions(transcription=TranscriptionOptions(intervals=20)))
     t = outside.dense.t / outside.duration_s
     middle = (t > 0.3) & (t < 0.7)
     assert zone.contains(start) and zone.contains(goal)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from zonetraj.errors import InputError
-from zonetraj.planning import TranscriptionOptions, ZoneModeOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, ZoneModeOptions, plan
 from zonetraj.planning.zone_modes import BOUNDARY_REACH, endpoint_place, inside_endpoints
 
 OPTIONS = ZoneModeOptions()
@@ -92,7 +92,7 @@ def test_a_plan_between_edge_points_stays_inside(rpr3, rpr3_zone):
     start, goal = boundary_points(rpr3, rpr3_zone, 2, seed=11)[:2]
     assert rpr3_zone.contains(np.array([start, goal])).all()
     result = plan(rpr3, start, goal, zone=rpr3_zone, mode="inside", duration_s=2.0,
-                  transcription=TranscriptionOptions(intervals=20))
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=20)))
     assert result.solver_status == "Solve_Succeeded"
     assert [note.split(" ")[0] for note in result.notes if "projected" in note] == ["start", "goal"]
     assert rpr3_zone.contains_path(result.dense.q)

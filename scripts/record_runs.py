@@ -135,7 +135,7 @@ def smoothed_paths() -> dict[str, Any]:
         smoothed = interpolate_path(robot, waypoints, kept_zone)
         every = interpolate_path(robot, waypoints, kept_zone, spacing_fraction=0.0)
         smoothed_s, every_s = (toppra_timing(robot, path, comparison.limits, gridpoints=SMOOTHED_GRIDPOINTS,
-                                             margin=0.0).duration for path in (smoothed, every))
+                                             margin=0.0).duration_s for path in (smoothed, every))
         modes[result.mode] = {"waypoints": len(waypoints), "kept": len(smoothed.knots),
                               "waypoint_distance": smoothed.waypoint_distance(waypoints), "smoothed_s": smoothed_s,
                               "every_waypoint_s": every_s}
@@ -156,7 +156,7 @@ def timing_plans() -> dict[str, Any]:
         jerk_limited = ruckig_law(robot, result.path, limits, zone=law_zone)
         plans[mode] = {"start": start, "goal": goal, "nlp_s": result.duration_s,
                        "toppra_margin_0_s": exact.info["unrounded_duration"],
-                       "toppra_margin_1_s": default.info["unrounded_duration"], "ruckig_s": jerk_limited.duration,
+                       "toppra_margin_1_s": default.info["unrounded_duration"], "ruckig_s": jerk_limited.duration_s,
                        "ruckig_max_deviation": jerk_limited.info["max_deviation"]}
     return {"plans": plans}
 

@@ -77,12 +77,12 @@ def main() -> None:
                 ("track", "track (PD)", lambda: track_replay(robot, law, TrackingGains(controller="pd")),
                  lambda: plain_step_loop(model, law))]
         for kind, label, ours, baseline in rows:
-            speed = best_speed(ours, law.duration, args.repeats)
-            plain = best_speed(baseline, law.duration, args.repeats)
+            speed = best_speed(ours, law.duration_s, args.repeats)
+            plain = best_speed(baseline, law.duration_s, args.repeats)
             print(f"{name:<8}{label:<26}{speed:>11.0f}×{speed / TARGETS[kind]:>10.2f}×{plain:>11.0f}×"
                   f"{speed / plain:>12.2f}×")
     print(f"targets (rpr3): inverse ≥ {TARGETS['inverse']:g}× real time, track ≥ {TARGETS['track']:g}×; "
-          f"law lengths {law.duration:.3f} s (chain7), 1 ms samples")
+          f"law lengths {law.duration_s:.3f} s (chain7), 1 ms samples")
 
 
 if __name__ == "__main__":

@@ -72,7 +72,7 @@ def bench_toppra(robot, limits) -> None:
             ours = median_time(lambda: toppra_timing(robot, joint_path, limits, gridpoints=grid), 10)
             stock = median_time(lambda: stock_toppra(robot, joint_path, limits, grid), 10)
             whole = median_time(lambda: toppra_law(robot, path, limits, gridpoints=grid), 10)
-            duration = toppra_law(robot, path, limits, gridpoints=grid).duration
+            duration = toppra_law(robot, path, limits, gridpoints=grid).duration_s
             print(f"  {name:<9}{grid:>6}{ours * 1e3:>10.2f}{stock * 1e3:>10.2f}{stock / ours:>9.1f}×"
                   f"{whole * 1e3:>9.2f}{duration:>12.3f}")
     print("  (solve: grid + constraints + TOPPRA; law: interpolation, solve, 1 ms sampling, τ and the full check)")

@@ -63,7 +63,7 @@ def main() -> int:
         inside = zone.contains_path(toppra.q) and zone.contains_path(jerk_limited.q)
         route = f"{np.round(start, 2).tolist()} → {np.round(goal, 2).tolist()}"
         print(f"{mode:<8}{route:<40}{result.duration_s:>8.3f}{exact.info['unrounded_duration']:>12.3f}"
-              f"{toppra.info['unrounded_duration']:>11.3f}{jerk_limited.duration:>10.3f}"
+              f"{toppra.info['unrounded_duration']:>11.3f}{jerk_limited.duration_s:>10.3f}"
               f"{jerk_limited.info['max_deviation']:>12.1e}{'yes' if inside else 'no':>9}")
     print(f"(TOPPRA m=0 / 1%: limits shrunk by 0 / 1 % for TOPPRA; Ruckig dev: largest joint-space distance "
           f"from the path; figures in {args.out}/)")

@@ -127,12 +127,12 @@ def main() -> None:
         robot = load_robot(name)
         law = straight_law(robot)
         print(f"{robot.name}: friction loss F = {shown(robot.dynamics.frictionloss)}; TOPPRA law of "
-              f"{law.duration:.4g} s, travel {shown(np.abs(law.q[-1] - law.q[0]))}")
+              f"{law.duration_s:.4g} s, travel {shown(np.abs(law.q[-1] - law.q[0]))}")
         for key, values in friction_settings(robot, law).items():
             print(f"  {key}: {shown(values, 4)}")
         if args.energy:
             energy = energy_law(robot)
-            print(f"  the free energy law ({energy.duration:.4g} s):")
+            print(f"  the free energy law ({energy.duration_s:.4g} s):")
             for friction in REPLAY_FRICTIONS:
                 share = inverse_replay(robot, energy, friction=friction).friction_share
                 print(f"  friction {friction!r}: inverse share {shown(share)}")

@@ -50,7 +50,7 @@ def main() -> int:
 
         # 3. TOPPRA's minimum time along each under the study's limits, on the same fine grid
         #    and without the margin, so that only the path differs.
-        durations = [toppra_timing(robot, path, comparison.limits, gridpoints=args.gridpoints, margin=0.0).duration
+        durations = [toppra_timing(robot, path, comparison.limits, gridpoints=args.gridpoints, margin=0.0).duration_s
                      for path in (smoothed, faithful)]
         print(f"{result.mode:<9}{len(waypoints):>10}{len(smoothed.knots):>6}"
               f"{smoothed.waypoint_distance(waypoints):>10.1e}{durations[0]:>12.4f}{durations[1]:>15.4f}"

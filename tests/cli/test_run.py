@@ -77,7 +77,7 @@ def test_run_writes_every_file_with_consistent_rows(study, rows):
         assert law_csv.with_name("replay.json").is_file()
         assert (law_csv.parents[1] / "plan.json").is_file() and (law_csv.parents[1] / "path.csv").is_file()
         law = load_law(law_csv)
-        assert law.method == row["timing"] and law.duration == row["duration_s"]
+        assert law.method == row["timing"] and law.duration_s == row["duration_s"]
         assert law.energy_J == row["model_energy_J"]  # the file holds the law the row describes
     assert "wrote" in stdout and "report.html" in stdout
 

@@ -69,7 +69,7 @@ def test_resampling_every_dt_is_eval_at_the_points_times(rpr3, law):
     dt = 0.003  # 0.44 s is not a whole number of periods: the last point is the law's end
     message = joint_trajectory(law, dt)
     ns = nanoseconds(message)
-    end = round(law.duration * NS_PER_S)
+    end = round(law.duration_s * NS_PER_S)
     assert ns == [*range(0, end, 3_000_000), end]
     state = law.eval(np.minimum(np.array(ns) / NS_PER_S, law.t[-1]))
     for field, kind in zip(POINT_FIELDS, ("q", "qd", "qdd", "tau")):

@@ -72,7 +72,7 @@ def test_the_timing_table_of_laws_md_is_what_these_plans_give(rpr3, rpr3_zone, m
     for key, value, rtol in (("nlp_s", min_time_plan.duration_s, TIMING_RTOL),
                              ("toppra_margin_0_s", exact.info["unrounded_duration"], TIMING_RTOL),
                              ("toppra_margin_1_s", default.info["unrounded_duration"], TIMING_RTOL),
-                             ("ruckig_s", jerk_limited.duration, RUCKIG_RTOL)):
+                             ("ruckig_s", jerk_limited.duration_s, RUCKIG_RTOL)):
         assert value == pytest.approx(recorded[key], rel=rtol), f"{mode} {key}"
     # Ruckig's deviation is what its tolerance allows, not a number of the record.
     assert jerk_limited.info["max_deviation"] <= DEFAULT_DEVIATION_TOLERANCE
@@ -90,7 +90,7 @@ def test_laws_of_inside_plans_stay_inside_the_zone(rpr3, rpr3_zone, inside_plan)
 
 def test_nlp_law_samples_the_plans_own_motion(rpr3, rpr3_zone, inside_plan):
     law = plan_law(rpr3, inside_plan, "nlp", zone=rpr3_zone)
-    assert law.duration == pytest.approx(np.ceil(inside_plan.duration_s / 1e-3) * 1e-3, abs=1e-12)
+    assert law.duration_s == pytest.approx(np.ceil(inside_plan.duration_s / 1e-3) * 1e-3, abs=1e-12)
     _, q, _, _ = inside_plan.motion.evaluate(np.array([0.0, inside_plan.duration_s]))
     assert np.allclose(law.q[[0, -1]], q, atol=1e-12)
     report = law.check(rpr3, zone=rpr3_zone)

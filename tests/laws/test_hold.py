@@ -38,6 +38,6 @@ def test_the_plan_holds_the_configuration(rpr3, hold_plan):
 @pytest.mark.parametrize("timing", ["toppra", "ruckig", "nlp"])
 def test_every_timing_holds_for_the_plans_duration_with_the_gravity_torques(rpr3, hold_plan, timing):
     law = plan_law(rpr3, hold_plan, timing)
-    assert law.duration == pytest.approx(DURATION_S, abs=1e-3)
+    assert law.duration_s == pytest.approx(DURATION_S, abs=1e-3)
     np.testing.assert_allclose(law.q, np.tile(Q, (len(law.t), 1)), atol=1e-6)
     np.testing.assert_allclose(law.tau, np.tile(gravity(rpr3, Q), (len(law.t), 1)), atol=1e-4)

@@ -35,7 +35,7 @@ def test_ruckig_reports_its_true_deviation_and_is_slower_than_toppra(rpr3, limit
     joint_path = interpolate_path(rpr3, CURVED, EllipseZone())
     assert ruckig_curved.info["max_deviation"] == pytest.approx(joint_path.deviation(ruckig_curved.q).max())
     assert ruckig_curved.info["max_deviation"] <= 1e-3  # the default tolerance (laws.md)
-    assert ruckig_curved.duration > toppra_law(rpr3, CURVED, limits).duration
+    assert ruckig_curved.duration_s > toppra_law(rpr3, CURVED, limits).duration_s
 
 
 def test_ruckig_slows_down_until_efforts_fit(rpr3, limits):

@@ -86,6 +86,12 @@ def test_limit_zone_and_range_checks_report_where(rpr3, law):
     assert not shifted.check(rpr3)["joint ranges"].ok
 
 
+def test_a_finding_that_is_not_there_is_an_input_error_naming_those_that_are(rpr3, law):
+    report = law.check(rpr3)
+    with pytest.raises(InputError, match=r"no check named 'zone': the findings are 'model', 'joint ranges', "):
+        report["zone"]  # no zone given: no zone finding
+
+
 def test_jerk_is_checked_for_jerk_limited_methods_only(rpr3, law):
     assert "jerk limits" not in [f.name for f in law.check(rpr3).findings]
     forced = law.check(rpr3, check_jerk=True)["jerk limits"]
@@ -103,7 +109,7 @@ def test_csv_round_trip_is_exact(rpr3, law, tmp_path):
     assert (back.method, back.model_hash, back.zone, back.info) == (law.method, law.model_hash, law.zone, law.info)
     assert (back.robot_name, back.joint_names) == (rpr3.name, tuple(rpr3.joint_names))
     meta = json.loads(sidecar.read_text())
-    assert meta["duration"] == law.duration and meta["zone"]["alpha"] == EllipseZone.alpha
+    assert meta["duration"] == law.duration_s and meta["zone"]["alpha"] == EllipseZone.alpha
     assert back.check(rpr3, zone=EllipseZone()).ok
 
 

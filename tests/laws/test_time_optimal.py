@@ -42,6 +42,13 @@ def test_batched_torque_constraint_equals_toppras_per_point_one(rpr3, limits):
     np.testing.assert_allclose(rows[0], rows[1], rtol=1e-12, atol=1e-12)  # the same rows F(a u + b x + c) ≤ g
 
 
+def test_a_torque_constraint_of_another_arm_than_the_path_is_an_input_error(rpr3, limits):
+    spline = interpolate_path(rpr3, CURVED).spline
+    two_joints = BatchedJointTorqueConstraint(rpr3.dynamics.inverse, np.column_stack([-limits.effort, limits.effort])[:2])
+    with pytest.raises(InputError, match="the effort constraint has 2 joints, the path 3"):
+        two_joints.compute_constraint_params(spline, np.linspace(0, spline.path_interval[1], 5))
+
+
 def test_toppra_matches_the_closed_form_trapezoid_on_a_one_joint_move(rpr3):
     limits = Limits.for_robot(rpr3, effort=np.inf)
     path = np.array([[0.5, 0.1, 0.3], [2.5, 0.1, 0.3]])
@@ -50,7 +57,7 @@ def test_toppra_matches_the_closed_form_trapezoid_on_a_one_joint_move(rpr3):
     distance = 2.0
     assert distance > v ** 2 / a  # the velocity limit is reached: a trapezoid
     assert law.info["unrounded_duration"] == pytest.approx(distance / v + v / a, rel=2e-3)
-    assert law.duration == pytest.approx(np.ceil(law.info["unrounded_duration"] / 1e-3) * 1e-3, abs=1e-12)
+    assert law.duration_s == pytest.approx(np.ceil(law.info["unrounded_duration"] / 1e-3) * 1e-3, abs=1e-12)
 
 
 @pytest.mark.parametrize("path", [STRAIGHT, CURVED], ids=["straight", "curved"])
@@ -174,7 +181,7 @@ def test_toppra_rides_a_tightened_effort_limit(rpr3, limits, tight_shoulder):
     assert law.check(rpr3, tight_shoulder).ok
     ratio = np.abs(law.tau[:, 0]) / tight_shoulder.effort[0]
     assert 0.97 <= ratio.max() <= 1.0
-    assert law.duration > 1.1 * fast.duration
+    assert law.duration_s > 1.1 * fast.duration_s
     assert law.info["attempts"] <= 2  # no refinement is needed: seconds, not minutes
 
 

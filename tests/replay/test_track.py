@@ -25,7 +25,7 @@ def test_a_feasible_law_is_followed_and_ends_at_the_goal_at_rest(rpr3, rpr3_topp
     assert replay.at_goal and replay.final_position_error.max() <= 1e-5
     assert not replay.saturated.any() and replay.saturation_fraction == 0.0
     assert replay.failures(FOLLOWS) == []
-    assert replay.t[-1] == pytest.approx(rpr3_toppra.duration) and replay.timestep_s == 1e-3
+    assert replay.t[-1] == pytest.approx(rpr3_toppra.duration_s) and replay.timestep_s == 1e-3
 
 
 def test_armature_damping_springs_and_friction_are_followed_too(passive3, passive3_toppra):

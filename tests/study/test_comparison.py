@@ -41,7 +41,7 @@ def test_every_mode_plans_and_every_timing_is_replayed(comparison):
             assert law.inverse.max_torque_error_fraction < 1e-6  # MuJoCo agrees with the law's τ
             assert law.track.at_goal
         # the equal-duration law is the plan's own motion at T (rounded up to whole 1 ms periods)
-        assert 0 <= result.law("nlp").law.duration - comparison.duration_s < 1e-3
+        assert 0 <= result.law("nlp").law.duration_s - comparison.duration_s < 1e-3
 
 
 def test_energy_ordering_of_the_study(comparison):
@@ -78,7 +78,7 @@ def test_rows_hold_mujocos_numbers(comparison):
             row = rows[result.mode, law.timing]
             metrics = law.track.metrics
             assert row["energy_J"] == metrics.energy_J and row["positive_work_J"] == metrics.positive_work_J
-            assert row["duration_s"] == law.law.duration and row["model_energy_J"] == law.law.energy_J
+            assert row["duration_s"] == law.law.duration_s and row["model_energy_J"] == law.law.energy_J
             assert row["peak_effort_fraction"] == np.nanmax(metrics.peak_effort_fraction)
             assert row["model_torque_error"] == law.inverse.max_torque_error_fraction
             assert row["solver_status"] == result.plan.solver_status and row["error"] is None

@@ -157,7 +157,7 @@ def test_the_smoothed_path_table_of_laws_md_is_what_toppra_gives(rpr3, rpr3_zone
         zone = rpr3_zone if mode == "inside" else None
         smoothed = interpolate_path(rpr3, waypoints, zone)
         every = interpolate_path(rpr3, waypoints, zone, spacing_fraction=0.0)
-        durations = [toppra_timing(rpr3, path, default_pair.limits, gridpoints=4000, margin=0.0).duration
+        durations = [toppra_timing(rpr3, path, default_pair.limits, gridpoints=4000, margin=0.0).duration_s
                      for path in (smoothed, every)]
         assert len(every.knots) == len(waypoints)
         # Whatever the plan: a dropped waypoint lies within MIN_SPACING_FRACTION of the path's length

@@ -34,7 +34,7 @@ def handle(args: argparse.Namespace) -> int:
     zone = load_zone(args.zone) if args.zone is not None else None
     limits = law.limits if law.limits is not None else Limits.for_robot(robot)
     report = law.check(robot, limits, zone)
-    print(f"{law.method} law, {law.n} joints, {law.t.size} samples, duration {law.duration:.4f} s, "
+    print(f"{law.method} law, {law.n} joints, {law.t.size} samples, duration {law.duration_s:.4f} s, "
           f"limits from {'the sidecar' if law.limits is not None else 'the model defaults'}")
     if zone is None and law.zone is not None:
         print(f"note: the law was made for a zone ({law.zone}); pass --zone zone.json to check membership")

@@ -40,5 +40,5 @@ def handle(args: argparse.Namespace) -> int:
         names = placeholder_joint_names(law.n)
         print(f"note: {args.law} names no joints (a version-1 file): exported as {names[0]}..{names[-1]}")
     points = "its samples" if args.dt is None else f"every {args.dt:g} s"
-    print(f"wrote {path}: {law.method} law, {law.n} joints, {law.duration:.4f} s, {points}")
+    print(f"wrote {path}: {law.method} law, {law.n} joints, {law.duration_s:.4f} s, {points}")
     return 0

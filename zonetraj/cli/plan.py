@@ -155,7 +155,7 @@ def handle(args: argparse.Namespace) -> int:
                 law_failure = f"the {args.timing} law failed, none written: {exc}"
             else:
                 written += write_law(law, robot, out)
-                print(f"{args.timing} law: {law.duration:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
+                print(f"{args.timing} law: {law.duration_s:.4g} s at {law.dt * 1e3:.3g} ms, all checks passed")
         written.append(write_timings(result, out))
     for note in result.notes:
         print(f"plan: {note}", file=sys.stderr)

@@ -102,7 +102,7 @@ def handle(args: argparse.Namespace) -> int:
             result = track_replay(robot, law, gains, timestep_s=args.timestep, zone=zone)
             failures = result.failures(args.track_tol)
         print(f"{args.mode} replay of the {law.method} law ({law.n} joints, {law.t.size} samples, "
-              f"{law.duration:.4f} s) on {robot.name} in MuJoCo")
+              f"{law.duration_s:.4f} s) on {robot.name} in MuJoCo")
         print("\n".join(summary(result)))
         paths = write_replay(result, out, extra={"law": str(args.law), "failures": failures})
     print(f"wrote {', '.join(str(args.out / path.relative_to(out)) for path in paths)}")

@@ -59,10 +59,11 @@ class LawCheck:
         return [f for f in self.findings if not f.ok]
 
     def __getitem__(self, name: str) -> Finding:
+        """The finding named ``name`` (InputError naming the findings there are if none is)."""
         for f in self.findings:
             if f.name == name:
                 return f
-        raise KeyError(name)
+        raise InputError(f"no check named {name!r}: the findings are {', '.join(repr(f.name) for f in self.findings)}")
 
     def summary(self) -> str:
         return "\n".join(f.line() for f in self.findings)

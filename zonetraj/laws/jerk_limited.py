@@ -175,7 +175,7 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             deviation = float(faithful.deviation(q).max())
             law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
                                          zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
-                                                          "reference_duration": reference.duration,
+                                                          "reference_duration": reference.duration_s,
                                                           "smoothing_window": window, "attempts": attempt,
                                                           "unsynchronized_steps": fallbacks,
                                                           "gridpoints": len(reference.s),

@@ -181,8 +181,8 @@ class MotionLaw:
         return self.q.shape[1]
 
     @property
-    def duration(self) -> float:
-        """t at the last sample, s."""
+    def duration_s(self) -> float:
+        """The time from the first sample to the last, s."""
         return float(self.t[-1] - self.t[0])
 
     @property
@@ -249,7 +249,7 @@ class MotionLaw:
                 "robot": self.robot_name, "model_hash": self.model_hash, "joints": self.n,
                 "joint_names": list(self.joint_names) if self.joint_names is not None else None,
                 "samples": int(self.t.size),
-                "dt": self.dt, "duration": self.duration,
+                "dt": self.dt, "duration": self.duration_s,
                 "limits": self.limits.to_dict() if self.limits is not None else None,
                 "zone": self.zone, "info": self.info}
 

@@ -37,7 +37,7 @@ def law_figure(law: MotionLaw, robot: Robot, limits: Limits | None = None) -> Fi
         ax.set_ylabel(symbol)
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right", fontsize=7, ncol=law.n)
-    axes[0].set_title(f"{law.method} motion law, {law.duration:.3f} s, {law.t.size} samples "
+    axes[0].set_title(f"{law.method} motion law, {law.duration_s:.3f} s, {law.t.size} samples "
                       f"(dashed: joint ranges / ± limits)")
     axes[-1].set_xlabel("t [s]")
     fig.tight_layout()

@@ -88,7 +88,8 @@ class BatchedJointTorqueConstraint(toppra.constraint.JointTorqueConstraint):
 
     def compute_constraint_params(self, path, gridpoints):
         if path.dof != self.get_dof():
-            raise ValueError(f"constraint has {self.get_dof()} joints, the path {path.dof}")
+            raise InputError(f"the effort constraint has {self.get_dof()} joints, the path {path.dof}: make the "
+                             "constraint with one effort limit per joint of the path's arm")
         p, ps, pss = path(gridpoints), path(gridpoints, 1), path(gridpoints, 2)
         zero = np.zeros_like(p)
         c = self.inverse_batch(p, zero, zero)
@@ -144,14 +145,15 @@ class PathTiming:
         return cls(path=path, s=s, sd=sd, t=t, u=(sd[1:] ** 2 - sd[:-1] ** 2) / (2 * ds))
 
     @property
-    def duration(self) -> float:
+    def duration_s(self) -> float:
+        """The time at the last gridpoint, s."""
         return float(self.t[-1])
 
     def parameter(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """t, s, ṡ, s̈ (M,) at period dt, the duration rounded up to whole periods by slowing
         the whole motion uniformly (:func:`~zonetraj._core.periods.sample_times`)."""
-        t, slow = sample_times(self.duration, dt)
-        tau = np.minimum(t * slow, self.duration)  # time in the TOPPRA solution
+        t, slow = sample_times(self.duration_s, dt)
+        tau = np.minimum(t * slow, self.duration_s)  # time in the TOPPRA solution
         i = np.clip(np.searchsorted(self.t, tau, side="right") - 1, 0, len(self.u) - 1)
         h = tau - self.t[i]
         s = np.clip(self.s[i] + self.sd[i] * h + 0.5 * self.u[i] * h ** 2, self.s[i], self.s[i + 1])
@@ -307,7 +309,7 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
                                          info={"gridpoints": len(timing.s), "margin": used_margin,
                                                "attempts": solves, "knots_inserted": joint_path.inserted,
                                                "waypoint_distance": joint_path.waypoint_distance(path),
-                                               "unrounded_duration": timing.duration})
+                                               "unrounded_duration": timing.duration_s})
             report = law.check(robot, limits, zone)
             over = [f for f in report.findings if f.name in REFINED and not f.ok]
             if not over:

@@ -153,7 +153,7 @@ def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
     metrics = None if track is None else track.metrics
     return {
         "mode": result.mode, "timing": timing,
-        "duration_s": None if law is None else law.duration,
+        "duration_s": None if law is None else law.duration_s,
         "energy_J": None if metrics is None else metrics.energy_J,
         "positive_work_J": None if metrics is None else metrics.positive_work_J,
         "effort_integral": None if metrics is None else metrics.effort_integral,

@@ -189,7 +189,7 @@ def _frames(model: Any, laws: list[tuple[str, Path]], overlays: dict[str, Overla
     camera = mujoco.MjvCamera()
     mujoco.mjv_defaultFreeCamera(model, camera)
     camera.azimuth, camera.elevation, camera.distance = 135.0, -25.0, 1.6 * model.stat.extent
-    times = np.arange(0.0, max(law.duration for _, law in loaded) + 0.5 / FPS, 1.0 / FPS)
+    times = np.arange(0.0, max(law.duration_s for _, law in loaded) + 0.5 / FPS, 1.0 / FPS)
     frames = []
     with renderer:
         for t in times:
@@ -199,7 +199,7 @@ def _frames(model: Any, laws: list[tuple[str, Path]], overlays: dict[str, Overla
                 mujoco.mj_forward(model, data)
                 renderer.update_scene(data, camera)
                 image = Image.fromarray(renderer.render())
-                _caption(image, label, min(t, law.duration), overlays.get(label))
+                _caption(image, label, min(t, law.duration_s), overlays.get(label))
                 panels.append(np.asarray(image.convert("RGB")))
             frames.append(np.hstack(panels))
     return frames

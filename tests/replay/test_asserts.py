@@ -22,7 +22,7 @@ def worst(robot, law):
 
 
 def test_a_good_law_replays(rpr3, rpr3_toppra):
-    assert_replays(rpr3, rpr3_toppra, track_tol=1e-3)
+    assert_replays(rpr3, rpr3_toppra, track_tolerance=1e-3)
     assert_replays("rpr3", rpr3_toppra)  # a built-in name works too
 
 
@@ -44,4 +44,4 @@ def test_a_corrupted_law_fails_naming_the_worst_sample_and_joint(rpr3, rpr3_topp
 def test_a_law_the_arm_cannot_follow_closely_enough_fails_naming_the_step_and_joint(rpr3, rpr3_toppra):
     with pytest.raises(AssertionError, match=r"track replay: the arm ran .* rad from the law \(tolerance 1e-07\) "
                                              r"at t = \d\.\d{4} s \(step \d+\) on joint 'q\d'"):
-        assert_replays(rpr3, rpr3_toppra, track_tol=1e-7)
+        assert_replays(rpr3, rpr3_toppra, track_tolerance=1e-7)

@@ -13,7 +13,7 @@ import pytest
 
 from zonetraj.errors import InputError
 from zonetraj.model import load_robot
-from zonetraj.replay import (DEFAULT_GOAL_TOLERANCE, DEFAULT_TORQUE_RTOL, DEFAULT_TRACK_TOL, inverse_replay,
+from zonetraj.replay import (DEFAULT_GOAL_TOLERANCE, DEFAULT_TORQUE_TOLERANCE, DEFAULT_TRACK_TOLERANCE, inverse_replay,
                              replay_model, track_replay)
 from zonetraj.replay.engine import COULOMB_SOLIMP, COULOMB_SOLREF
 
@@ -68,8 +68,8 @@ def test_the_replay_model_gets_the_dynamics_friction_only_where_there_is_frictio
 
 def test_matched_friction_reproduces_the_models_tau_on_xarm7(xarm7, xarm7_law):
     replay = inverse_replay(xarm7, xarm7_law)
-    assert replay.friction == "coulomb" and replay.failures(DEFAULT_TORQUE_RTOL) == []
-    np.testing.assert_allclose(replay.friction_share, 1.0, atol=DEFAULT_TORQUE_RTOL)
+    assert replay.friction == "coulomb" and replay.failures(DEFAULT_TORQUE_TOLERANCE) == []
+    np.testing.assert_allclose(replay.friction_share, 1.0, atol=DEFAULT_TORQUE_TOLERANCE)
 
 
 def test_the_files_soft_friction_is_reported_as_the_difference(xarm7, xarm7_law):
@@ -79,16 +79,16 @@ def test_the_files_soft_friction_is_reported_as_the_difference(xarm7, xarm7_law)
     replay = inverse_replay(xarm7, xarm7_law, friction="file")
     applied = mujoco_friction(replay_model(xarm7, friction="file"), xarm7_law)
     np.testing.assert_allclose(replay.coulomb + replay.friction_error, applied, atol=1e-9)
-    assert (np.abs(replay.frictionless_error) / replay.torque_scale).max() <= DEFAULT_TORQUE_RTOL
+    assert (np.abs(replay.frictionless_error) / replay.torque_scale).max() <= DEFAULT_TORQUE_TOLERANCE
     assert replay.friction_share[-1] < 0.5  # joint 7: its inverse weight is 50x the others'
-    [line] = replay.failures(DEFAULT_TORQUE_RTOL)
+    [line] = replay.failures(DEFAULT_TORQUE_TOLERANCE)
     assert "dry friction" in line and "friction 'coulomb'" in line and "another model file" not in line
     assert replay.to_dict()["friction_share"] == pytest.approx(replay.friction_share.tolist())
 
 
 def test_an_edited_law_on_an_arm_with_friction_is_still_blamed_on_the_law(passive3, passive3_toppra):
     replay = inverse_replay(passive3, replace(passive3_toppra, tau=passive3_toppra.tau * 1.05))
-    [line] = replay.failures(DEFAULT_TORQUE_RTOL)
+    [line] = replay.failures(DEFAULT_TORQUE_TOLERANCE)
     assert "another model file, or its samples edited" in line and "dry friction" not in line
     np.testing.assert_allclose(replay.friction_error, 0.0, atol=1e-9)  # passive3 declares stiff friction
 
@@ -97,11 +97,11 @@ def test_the_track_replay_of_a_law_on_xarm7_holds_and_ends_at_the_goal(xarm7, xa
     """At 1 ms: the file's soft friction leaves joint 7 behind (its feed-forward carries the full
     1 N·m); matched to the model, the arm follows within the tolerance and ends at the goal."""
     held = track_replay(xarm7, xarm7_law, timestep_s=1e-3)
-    assert held.failures(DEFAULT_TRACK_TOL) == [] and held.at_goal and not held.saturated.any()
+    assert held.failures(DEFAULT_TRACK_TOLERANCE) == [] and held.at_goal and not held.saturated.any()
     assert held.final_position_error.max() <= DEFAULT_GOAL_TOLERANCE
     drifted = track_replay(xarm7, xarm7_law, timestep_s=1e-3, friction="file")
     assert drifted.friction == "file" and not drifted.at_goal
-    assert drifted.metrics.max_tracking_error[-1] > DEFAULT_TRACK_TOL
+    assert drifted.metrics.max_tracking_error[-1] > DEFAULT_TRACK_TOLERANCE
 
 
 def test_an_unknown_friction_setting_is_refused(rpr3):

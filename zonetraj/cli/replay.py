@@ -19,8 +19,8 @@ from zonetraj.cli.args import add_law_arguments, parse_vector, positive_float, r
 from zonetraj.errors import InputError
 from zonetraj.laws import load_law
 from zonetraj.model import Robot
-from zonetraj.replay import (CONTROLLERS, DEFAULT_TORQUE_RTOL, DEFAULT_TRACK_TOL, REPLAY_MODES, InverseReplay,
-                             ReplaySeries, TrackingGains, inverse_replay, track_replay)
+from zonetraj.replay import (CONTROLLERS, DEFAULT_TORQUE_TOLERANCE, DEFAULT_TRACK_TOLERANCE, REPLAY_MODES,
+                             InverseReplay, ReplaySeries, TrackingGains, inverse_replay, track_replay)
 from zonetraj.replay.outputs import write_replay
 from zonetraj.zones import load_zone
 
@@ -34,11 +34,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--zone", type=Path, help="zone.json from `zonetraj analyze`: report the time in the zone")
     parser.add_argument("--out", type=Path, default=Path("zonetraj-replay"),
                         help="output directory (default zonetraj-replay)")
-    parser.add_argument("--torque-rtol", type=positive_float, default=DEFAULT_TORQUE_RTOL,
+    parser.add_argument("--torque-rtol", type=positive_float, default=DEFAULT_TORQUE_TOLERANCE,
                         help="inverse: largest |τ_MuJoCo − τ_law| as a share of the effort limit "
-                             f"(default {DEFAULT_TORQUE_RTOL:g})")
-    parser.add_argument("--track-tol", type=positive_float, default=DEFAULT_TRACK_TOL,
-                        help=f"track: largest tracking error, rad or m (default {DEFAULT_TRACK_TOL:g})")
+                             f"(default {DEFAULT_TORQUE_TOLERANCE:g})")
+    parser.add_argument("--track-tol", type=positive_float, default=DEFAULT_TRACK_TOLERANCE,
+                        help=f"track: largest tracking error, rad or m (default {DEFAULT_TRACK_TOLERANCE:g})")
     parser.add_argument("--controller", choices=CONTROLLERS, default=TrackingGains.controller,
                         help=f"track: the feedback (default {TrackingGains.controller})")
     parser.add_argument("--bandwidth", type=positive_float, default=TrackingGains.bandwidth_hz,

@@ -70,7 +70,8 @@ def plan_law(robot: Robot, plan: Plan, timing: Timing, limits: Limits | None = N
     elif timing == "toppra":
         law = toppra_law(robot, plan.path, limits, zone=kept, dt=dt)
     elif timing == "ruckig":
-        law = ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, tolerance=ruckig_tolerance, progress=progress)
+        law = ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, deviation_tolerance=ruckig_tolerance,
+                         progress=progress)
     else:
         law = nlp_law(robot, plan, limits, zone=kept, dt=dt)
     report = law.check(robot, zone=kept)

@@ -131,7 +131,7 @@ def smoothest_path(robot: Robot, path: np.ndarray, zone: ZoneLike | None, faithf
 
 
 def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
-               gridpoints: int = DEFAULT_GRIDPOINTS, tolerance: float | None = DEFAULT_DEVIATION_TOLERANCE,
+               gridpoints: int = DEFAULT_GRIDPOINTS, deviation_tolerance: float | None = DEFAULT_DEVIATION_TOLERANCE,
                progress: Callable[[str], None] | None = None) -> MotionLaw:
     """A jerk-limited motion law following the waypoints ``path`` (K, n), rest to rest.
 
@@ -143,10 +143,10 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
     limits is followed to ~1e-6; one that is not makes the follower lag and cut corners, so
     the reference's jerk is checked before it is followed. Each failure — a reference jerk
     above the limit; a law over an effort limit, outside a joint range or the zone, or farther
-    than ``tolerance`` (rad and m mixed; None: any) from the path — changes one knob and the law
+    than ``deviation_tolerance`` (rad and m mixed; None: any) from the path — changes one knob and the law
     is made again: the window lengthens (× WINDOW_GROWTH, up to MAX_WIDENINGS times), then the
     reference slows (speed × RUCKIG_SLOWDOWN, or by the cube root of a jerk excess if that is
-    more: path-curvature jerk scales as speed³) and the window restarts. ``tolerance`` also
+    more: path-curvature jerk scales as speed³) and the window restarts. ``deviation_tolerance`` also
     bounds the path smoothing (:func:`smoothest_path`, half of it). The law's largest
     joint-space distance from the faithful path is ``info["max_deviation"]``.
 
@@ -160,7 +160,8 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         if not np.all(np.isfinite(getattr(limits, name))):
             raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
     faithful = interpolate_path(robot, path, zone)
-    joint_path = smoothest_path(robot, path, zone, faithful, 0.5 * tolerance if tolerance is not None else 0.0)
+    joint_path = smoothest_path(robot, path, zone, faithful,
+                                0.5 * deviation_tolerance if deviation_tolerance is not None else 0.0)
     speed, widen = 1.0, 0
     for attempt in range(1, RUCKIG_MAX_ATTEMPTS + 1):
         tracked = reference_limits(limits, speed)
@@ -185,8 +186,8 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             report = law.check(robot, limits, zone)
             overloaded = not report["effort limits"].ok
             problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
-            if tolerance is not None and deviation > tolerance:
-                problems.append(f"deviation from the path {deviation:.4g} > tolerance {tolerance:.4g}")
+            if deviation_tolerance is not None and deviation > deviation_tolerance:
+                problems.append(f"deviation from the path {deviation:.4g} > tolerance {deviation_tolerance:.4g}")
             if not problems:
                 return law
             problem = problems[0]

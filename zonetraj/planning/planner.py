@@ -329,11 +329,11 @@ TIME_CAPPED = ("Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")  # the s
 _ADVICE = {
     "Infeasible_Problem_Detected": "no motion keeps every constraint: relax the limits at their bounds, lengthen the "
                                    "duration or choose other endpoints",
-    "Maximum_Iterations_Exceeded": "IPOPT ran out of iterations: raise them (--max-iterations, "
-                                   "SolverOptions(max_iterations=…)), "
-                                   "or change the duration or the endpoints",
-    **dict.fromkeys(TIME_CAPPED, "the solve hit its time cap: raise it (--max-cpu-time, "
-                                 "SolverOptions(max_cpu_time_s=…)), "
+    "Maximum_Iterations_Exceeded": "IPOPT ran out of iterations: raise them (--max-iterations N on the command "
+                                   "line; solver=SolverOptions(max_iterations=N) in Python, in PlanOptions for "
+                                   "plan()), or change the duration or the endpoints",
+    **dict.fromkeys(TIME_CAPPED, "the solve hit its time cap: raise it (--max-cpu-time S on the command line; "
+                                 "solver=SolverOptions(max_cpu_time_s=S) in Python, in PlanOptions for plan()), "
                                  "use fewer intervals, or change the duration or the endpoints"),
     "Restoration_Failed": "IPOPT could not get back to feasible points: relax the limits at their bounds, lengthen "
                           "the duration or choose other endpoints",

@@ -77,8 +77,8 @@ def inside_endpoints(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarr
         described = "; ".join(f"{name} {np.round(q, 6).tolist()}: g = {float(zone.g(q)):.4g}, "
                               f"{float(zone.distance_outside(q)):.4g} outside it" for name, q in outside.items())
         raise InputError(f"not inside the zone (score above alpha): {described}; move the endpoint(s) into the "
-                         "zone or pass ZoneModeOptions(project_endpoints=True) (--project-endpoints) to use the "
-                         "nearest zone point")
+                         "zone, or pass PlanOptions(zone_options=ZoneModeOptions(project_endpoints=True)) "
+                         "(--project-endpoints) to use the nearest zone point")
     for name, q in endpoints.items():
         if places[name] == "inside":
             continue

@@ -9,12 +9,12 @@ from zonetraj.replay.engine import REPLAY_FRICTIONS, Actuation, ReplayFriction, 
 from zonetraj.replay.inverse import inverse_replay
 from zonetraj.replay.metrics import ReplayMetrics
 from zonetraj.replay.resample import resample_law
-from zonetraj.replay.results import (DEFAULT_GOAL_TOLERANCE, DEFAULT_REST_TOLERANCE, DEFAULT_TORQUE_RTOL,
-                                     DEFAULT_TRACK_TOL, REPLAY_MODES, InverseReplay, ReplayMode, ReplaySeries,
+from zonetraj.replay.results import (DEFAULT_GOAL_TOLERANCE, DEFAULT_REST_TOLERANCE, DEFAULT_TORQUE_TOLERANCE,
+                                     DEFAULT_TRACK_TOLERANCE, REPLAY_MODES, InverseReplay, ReplayMode, ReplaySeries,
                                      TrackReplay)
 from zonetraj.replay.track import CONTROLLERS, Controller, TrackingGains, track_replay
 
 __all__ = ["Actuation", "CONTROLLERS", "Controller", "DEFAULT_GOAL_TOLERANCE", "DEFAULT_REST_TOLERANCE",
-           "DEFAULT_TORQUE_RTOL", "DEFAULT_TRACK_TOL", "InverseReplay", "REPLAY_FRICTIONS", "REPLAY_MODES",
+           "DEFAULT_TORQUE_TOLERANCE", "DEFAULT_TRACK_TOLERANCE", "InverseReplay", "REPLAY_FRICTIONS", "REPLAY_MODES",
            "ReplayFriction", "ReplayMetrics", "ReplayMode", "ReplaySeries", "TrackReplay", "TrackingGains",
            "assert_replays", "inverse_replay", "replay_model", "resample_law", "track_replay"]

@@ -17,8 +17,8 @@ from zonetraj.replay.metrics import ReplayMetrics
 FORMAT = "zonetraj.replay/1"
 ReplayMode = Literal["inverse", "track"]
 REPLAY_MODES: tuple[str, ...] = get_args(ReplayMode)
-DEFAULT_TORQUE_RTOL = 1e-6
-DEFAULT_TRACK_TOL = 1e-2
+DEFAULT_TORQUE_TOLERANCE = 1e-6  # |τ_MuJoCo − τ_law| allowed, a fraction of each joint's effort limit
+DEFAULT_TRACK_TOLERANCE = 1e-2  # the tracking error allowed, rad or m
 DEFAULT_GOAL_TOLERANCE = 1e-3
 DEFAULT_REST_TOLERANCE = 5e-2  # a simulated stop ends at |q̈|·h/2 (zonetraj.replay.track)
 # Saturated: MuJoCo applied less than commanded by more than this share (clamping, not rounding).
@@ -141,18 +141,18 @@ class InverseReplay(ReplaySeries):
         share[counts > 0] = (applied * moving).sum(axis=0)[counts > 0] / counts[counts > 0]
         return share
 
-    def failures(self, torque_rtol: float = DEFAULT_TORQUE_RTOL) -> list[str]:
-        """[] when |τ_MuJoCo − τ_law| ≤ torque_rtol·(effort limit) everywhere, else the one line
+    def failures(self, torque_tolerance: float = DEFAULT_TORQUE_TOLERANCE) -> list[str]:
+        """[] when |τ_MuJoCo − τ_law| ≤ torque_tolerance·(effort limit) everywhere, else the one line
         that names the worst sample and joint, and the cause: dry friction when the rest of the
         difference is within the tolerance, the law's τ otherwise."""
-        if self.max_torque_error_fraction <= torque_rtol:
+        if self.max_torque_error_fraction <= torque_tolerance:
             return []
         k, j = self.worst
         unit, friction = self.unit(j, "tau"), self.friction_error[k, j]
         head = (f"inverse replay: MuJoCo's effort differs from the law's by {self.torque_error[k, j]:+.4g} {unit} "
-                f"({self.max_torque_error_fraction:.3g} of the effort limit, tolerance {torque_rtol:g}) "
+                f"({self.max_torque_error_fraction:.3g} of the effort limit, tolerance {torque_tolerance:g}) "
                 f"{self._where(k, j)}")
-        if (np.abs(self.frictionless_error) / self.torque_scale).max() <= torque_rtol:
+        if (np.abs(self.frictionless_error) / self.torque_scale).max() <= torque_tolerance:
             coulomb = self.coulomb[k, j]
             fix = ("a sample within ε = 1 µs of a stop or reversal, where MuJoCo's friction is not saturated yet "
                    "(docs/replay.md)"
@@ -161,7 +161,7 @@ class InverseReplay(ReplaySeries):
             return [f"{head}: the difference is dry friction: MuJoCo's soft friction loss gives "
                     f"{coulomb + friction:+.4g} {unit} there against the model's Coulomb {coulomb:+.4g} {unit} "
                     f"({self.friction_share[j]:.3g} of it on average on that joint, friction {self.friction!r}); {fix}"]
-        significant = abs(friction) > torque_rtol * self.torque_scale[j]
+        significant = abs(friction) > torque_tolerance * self.torque_scale[j]
         of_which = f" ({friction:+.4g} {unit} of it dry friction)" if significant else ""
         return [f"{head}{of_which}: the law's τ is not this arm's inverse dynamics (made for another model file, "
                 "or its samples edited)"]
@@ -232,15 +232,15 @@ class TrackReplay(ReplaySeries):
         return bool((self.final_position_error <= self.goal_tolerance).all()
                     and (self.final_speed <= self.rest_tolerance).all())
 
-    def failures(self, track_tol: float = DEFAULT_TRACK_TOL) -> list[str]:
-        """What failed, one line each naming the time and joint: tracking beyond ``track_tol``
+    def failures(self, track_tolerance: float = DEFAULT_TRACK_TOLERANCE) -> list[str]:
+        """What failed, one line each naming the time and joint: tracking beyond ``track_tolerance``
         (rad or m), saturated actuators, and not ending at the goal at rest."""
         found = []
         error = np.abs(self.tracking_error)
         k, j = np.unravel_index(int(np.argmax(error)), error.shape)
-        if error[k, j] > track_tol:
+        if error[k, j] > track_tolerance:
             found.append(f"track replay: the arm ran {error[k, j]:.4g} {self.unit(j, 'q')} from the law (tolerance "
-                         f"{track_tol:g}) {self._where(k, j, 'step')}")
+                         f"{track_tolerance:g}) {self._where(k, j, 'step')}")
         saturated = self.saturated[:-1]  # the last sample's effort is never applied
         if saturated.any():
             k, j = (int(i[0]) for i in np.nonzero(saturated))

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from zonetraj.replay.results import DEFAULT_TORQUE_RTOL
+from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
 from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table
 from zonetraj.study.summary import EQUAL_DURATION, Spread, StudySummary, percent, verdicts
 
@@ -123,7 +123,7 @@ def _zone_table(summary: StudySummary) -> Table:
 def _replay_table(rows: list[dict[str, Any]]) -> Table | None:
     """The laws MuJoCo did not replay cleanly: a model difference beyond replay's tolerance,
     saturated actuators, or an end away from the goal."""
-    flagged = [r for r in rows if r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_RTOL
+    flagged = [r for r in rows if r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_TOLERANCE
                                                                  or r["saturation_fraction"] or r["at_goal"] is False)]
     if not flagged:
         return None
@@ -183,8 +183,8 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
         "Largest |τ_MuJoCo − τ_law| over the effort limit, over every law: "
         f"{'—' if summary.model_torque_error is None else f'{summary.model_torque_error:.2e}'}; largest tracking "
         f"error: {'—' if summary.tracking_error is None else f'{summary.tracking_error:.2e}'} rad or m; laws "
-        f"replayed: {summary.replayed}; within {DEFAULT_TORQUE_RTOL:g} of MuJoCo's effort: {summary.model_agreeing}; "
-        f"saturated: {summary.saturated}; not at the goal at rest: {summary.off_goal}."
+        f"replayed: {summary.replayed}; within {DEFAULT_TORQUE_TOLERANCE:g} of MuJoCo's effort: "
+        f"{summary.model_agreeing}; saturated: {summary.saturated}; not at the goal at rest: {summary.off_goal}."
         + (" A law that reaches the end of a joint's range meets MuJoCo's joint-limit constraint there, which "
            "zonetraj's τ leaves out: compare the law's q with the joint ranges."
            if summary.model_agreeing < summary.replayed else "")))

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from zonetraj.replay.results import DEFAULT_TORQUE_RTOL
+from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
 from zonetraj.study.comparison import FREE_IS_INSIDE
 
 REFERENCE = "inside"
@@ -98,7 +98,7 @@ class StudySummary:
             line (equal-duration laws); free_is_inside: free optima that are the inside plan.
         zone_fraction: the zone's share of the joint box.
         model_torque_error: the largest |τ_MuJoCo − τ_law| / effort limit over every law;
-            model_agreeing: laws within DEFAULT_TORQUE_RTOL of it (replay's tolerance);
+            model_agreeing: laws within DEFAULT_TORQUE_TOLERANCE of it (replay's tolerance);
         tracking_error: the largest tracking error; saturated, off_goal: laws whose track
             replay saturated or did not end at the goal at rest; replayed: laws replayed.
     """
@@ -197,7 +197,7 @@ def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
         free_is_inside=sum(1 for r in free_rows if FREE_IS_INSIDE in (r["notes"] or "")),
         naive_zone_time=Spread.of(_by_pair(rows, "naive", EQUAL_DURATION, "zone_time_fraction").values()),
         zone_fraction=zone_fraction, model_torque_error=_largest(rows, "model_torque_error"),
-        model_agreeing=sum(1 for r in replayed if r["model_torque_error"] <= DEFAULT_TORQUE_RTOL),
+        model_agreeing=sum(1 for r in replayed if r["model_torque_error"] <= DEFAULT_TORQUE_TOLERANCE),
         tracking_error=_largest(rows, "max_tracking_error"),
         saturated=sum(1 for r in replayed if r["saturation_fraction"]),
         off_goal=sum(1 for r in replayed if r["at_goal"] is False), replayed=len(replayed))
@@ -266,7 +266,7 @@ def verdicts(summary: StudySummary) -> list[str]:
     if summary.replayed:
         sentences.append(
             f"In MuJoCo the effort of {summary.model_agreeing} of {summary.replayed} laws agreed with zonetraj's "
-            f"model within {DEFAULT_TORQUE_RTOL:g} of the effort limit (the largest difference "
+            f"model within {DEFAULT_TORQUE_TOLERANCE:g} of the effort limit (the largest difference "
             f"{summary.model_torque_error:.1e}); the tracking simulations followed within "
             f"{summary.tracking_error:.1e} rad or m, {summary.saturated} of {summary.replayed} laws saturated an "
             f"actuator and {summary.off_goal} did not end at the goal at rest.")

@@ -24,7 +24,7 @@ from zonetraj.errors import InputError
 from zonetraj.laws import MotionLaw, load_law
 from zonetraj.model import Limits, load_robot
 from zonetraj.planning import ObjectiveOptions, PlanOptions
-from zonetraj.zones import analyze, load_zone_analysis
+from zonetraj.zones import analyze, load_zone_analysis, pairs_in_zone
 
 START, GOAL = "0.5,0,0.5", "2.5,0,2"
 
@@ -324,6 +324,41 @@ def test_bad_plan_arguments_raise_an_input_error_naming_them(rpr3, arguments, me
 def test_plan_options_of_the_wrong_type_are_refused_when_made(fields, message):
     with pytest.raises(InputError) as error:
         PlanOptions(**fields)
+    assert message in str(error.value)
+
+
+def _resting_law(robot) -> MotionLaw:
+    t = np.linspace(0.0, 0.01, 11)
+    q = np.tile([0.5, 0.0, 0.5], (t.size, 1))
+    return MotionLaw.from_samples(robot, t, q, 0 * q, 0 * q, method="rest")
+
+
+STAGES_API = {
+    "limits a string": (lambda r: Limits.for_robot(r, velocity="abc"), "velocity limits 'abc' must be one number or 3"),
+    "limits of 2 joints": (lambda r: Limits.for_robot(r, effort=[1.0, 2.0]), "effort limits [1.0, 2.0] must be one"),
+    "model an int": (lambda r: load_robot(123), "a model is a file path or a name, got int 123"),
+    "zone of a name": (lambda r: analyze("rpr3"), "robot must be a Robot, got str 'rpr3'"),
+    "path a string": (lambda r: zonetraj.toppra_law(r, "path.csv", Limits.for_robot(r)),
+                      "a path is a (K, n) array of waypoints, got the string 'path.csv'"),
+    "gridpoints a string": (lambda r: zonetraj.toppra_law(r, [[0.5, 0, 0.5], [2.5, 0, 2]], Limits.for_robot(r),
+                                                          gridpoints="100"), "gridpoints must be an integer, got str"),
+    "dt a string": (lambda r: zonetraj.ruckig_law(r, [[0.5, 0, 0.5], [2.5, 0, 2]], Limits.for_robot(r), dt="1e-3"),
+                    "sample period dt must be a number, got str"),
+    "eval at a string": (lambda r: _resting_law(r).eval("0.5"), "eval takes a time in s or a 1-D array of them, got "
+                                                                "the string '0.5'"),
+    "check with a dict": (lambda r: _resting_law(r).check(r, {"velocity": 1.0}), "limits must be a Limits, got dict"),
+    "a finding not there": (lambda r: _resting_law(r).check(r)["zone"], "no check named 'zone': the findings are"),
+    "replay of a path": (lambda r: zonetraj.inverse_replay(r, "law.csv"), "law must be a MotionLaw, got str"),
+    "gains a string": (lambda r: zonetraj.TrackingGains(kp="100"), "kp = 100 (--kp) must be finite and ≥ 0"),
+    "pair count a string": (lambda r: pairs_in_zone(r, None, "3", 0), "count must be an integer, got str '3'"),
+}
+
+
+@pytest.mark.parametrize("case", STAGES_API)
+def test_bad_arguments_of_the_other_stages_raise_an_input_error_naming_them(rpr3, case):
+    call, message = STAGES_API[case]
+    with pytest.raises(InputError) as error:
+        call(rpr3)
     assert message in str(error.value)
 
 

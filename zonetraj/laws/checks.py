@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from zonetraj._core.checks import instance
 from zonetraj.errors import InputError
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
@@ -97,6 +98,7 @@ def check_law(law: MotionLaw, robot: Robot, limits: Limits | None = None, zone: 
     findings.append(_check_range(law, robot))
     limits = limits if limits is not None else law.limits
     if limits is not None:
+        instance(limits, Limits, "limits", "make them with zonetraj.Limits.for_robot(robot, …), or pass None")
         if limits.velocity.shape != (law.n,):
             raise InputError(f"limits are for {limits.velocity.size} joints, the law has {law.n}")
         findings.append(_limit_finding("velocity limits", np.abs(law.qd), limits.velocity, law.t))

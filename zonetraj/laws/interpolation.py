@@ -106,6 +106,9 @@ def _outside(robot: Robot, zone: ZoneLike | None, q: np.ndarray) -> tuple[np.nda
 def _distinct_waypoints(robot: Robot, path: np.ndarray, spacing_fraction: float) -> np.ndarray:
     """The waypoints checked for shape and thinned to ``spacing_fraction`` of the path's length
     (first and last kept exactly)."""
+    if isinstance(path, (str, bytes)):
+        raise InputError(f"a path is a (K, n) array of waypoints, got the string {path[:60]!r}: read the file first "
+                         "(e.g. a plan's Plan.path)")
     path = np.asarray(path, dtype=float)
     if path.ndim != 2 or path.shape[1] != robot.n:
         raise InputError(f"a path is a (K, n) array of waypoints with n = {robot.n} joints for {robot.name}, "

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj._core.files import write_atomically
 from zonetraj.errors import InputError
 from zonetraj.laws.checks import LawCheck, check_law
@@ -47,8 +48,8 @@ def zone_parameters(zone: ZoneLike | None) -> dict[str, Any] | None:
 
 
 def check_sample_period(dt: float) -> None:
-    """Raise InputError unless the sample period ``dt`` (s) is in (0, 0.1]."""
-    if not (np.isfinite(dt) and 0 < dt <= 0.1):
+    """Raise InputError unless the sample period ``dt`` (s) is a number in (0, 0.1]."""
+    if not 0 < checks.real(dt, "sample period dt") <= 0.1:
         raise InputError(f"sample period dt = {dt} s must be in (0, 0.1] (controllers run at 1–10 ms)")
 
 
@@ -214,6 +215,8 @@ class MotionLaw:
         Raises:
             InputError: ``t`` is not finite, not a float or 1-D, or outside the law's time range.
         """
+        if isinstance(t, (str, bytes)):
+            raise InputError(f"eval takes a time in s or a 1-D array of them, got the string {t!r}")
         times = np.asarray(t, dtype=float)
         if times.ndim > 1 or not np.all(np.isfinite(times)):
             raise InputError(f"eval takes a finite time or a 1-D array of them (s), got shape {times.shape}")

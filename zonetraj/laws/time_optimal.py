@@ -37,6 +37,7 @@ import toppra.algorithm
 import toppra.constraint
 from toppra.algorithm import ParameterizationReturnCode
 
+from zonetraj._core import checks
 from zonetraj._core.periods import sample_times
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.checks import LawCheck
@@ -243,7 +244,7 @@ def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: 
         raise InputError(f"limits are for {limits.velocity.size} joints, {robot.name} has {robot.n}")
     if not 0 <= margin < 1:
         raise InputError(f"margin {margin} must be in [0, 1): the share the limits given to TOPPRA are shrunk by")
-    n_grid = max(int(gridpoints), 2 * (len(path.s_knots) - 1) + 1)
+    n_grid = max(checks.integer(gridpoints, "gridpoints", minimum=2), 2 * (len(path.s_knots) - 1) + 1)
     grid = np.linspace(0.0, path.length, n_grid)
     if np.isfinite(limits.effort).any() and (problem := _static_effort_problem(robot, path, grid, limits)):
         raise SolverError(f"TOPPRA found no feasible timing: {problem}", solver="toppra", violated="effort")

@@ -51,13 +51,21 @@ class Limits:
         defaults = np.array([DEFAULT_RATES[t] for t in robot.joint_types]).T  # (3, n)
         defaults[0] = np.where(np.isfinite(robot.velocity_limits), robot.velocity_limits, defaults[0])
 
-        def pick(value, default):
+        def pick(value, default, kind: str) -> np.ndarray:
             if value is None:
                 return np.array(default, dtype=float)
-            return np.broadcast_to(np.asarray(value, dtype=float), (robot.n,)).copy()
+            try:
+                array = np.asarray(value, dtype=float) if not isinstance(value, (str, bytes)) else None
+            except (TypeError, ValueError):
+                array = None
+            if array is None or array.shape not in ((), (robot.n,)):
+                raise InputError(f"{kind} limits {value!r} must be one number or {robot.n} (one per joint of "
+                                 f"{robot.name}; inf: unlimited)")
+            return np.broadcast_to(array, (robot.n,)).copy()
 
-        return cls(velocity=pick(velocity, defaults[0]), acceleration=pick(acceleration, defaults[1]),
-                   jerk=pick(jerk, defaults[2]), effort=pick(effort, robot.effort_limits))
+        return cls(velocity=pick(velocity, defaults[0], "velocity"),
+                   acceleration=pick(acceleration, defaults[1], "acceleration"),
+                   jerk=pick(jerk, defaults[2], "jerk"), effort=pick(effort, robot.effort_limits, "effort"))
 
     def to_dict(self) -> dict[str, list[float]]:
         """JSON-ready form (inf is written as null)."""

@@ -20,7 +20,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from zonetraj.errors import ModelError
+from zonetraj.errors import InputError, ModelError
 from zonetraj.model.builtin import builtin_model_path, builtin_models
 from zonetraj.model.locking import chain_locks, lock_joints, lock_values
 from zonetraj.model.real_arms import REAL_ARMS, real_arm_path
@@ -36,8 +36,12 @@ def resolve_model_path(path_or_name: str | Path) -> Path:
     """The file behind a built-in name (``"rpr3"``), a named real arm (``"panda"``) or a path.
 
     Raises:
+        InputError: ``path_or_name`` is neither a str nor a Path.
         ModelError: there is no such file, or a real arm's package is not installed.
     """
+    if not isinstance(path_or_name, (str, Path)):
+        raise InputError(f"a model is a file path or a name, got {type(path_or_name).__name__} {path_or_name!r}: "
+                         f"give an MJCF or URDF path or one of {', '.join(builtin_models())}")
     name = str(path_or_name)
     if name in builtin_models():
         return builtin_model_path(name)
@@ -63,6 +67,7 @@ def load_robot(path_or_name: str | Path, *, lock: Mapping[str, float | None] | N
             locked at its default (``lock`` still sets values).
 
     Raises:
+        InputError: ``path_or_name`` is neither a str nor a Path.
         ModelError: the file does not parse, holds a non-finite or out-of-scale number
             (:mod:`zonetraj.model.validation`), or the model is not a serial chain of hinge and
             slide joints (free or ball joints, branching, no joints), or has parts the dynamics

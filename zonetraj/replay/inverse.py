@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.passive import coulomb_friction
@@ -16,7 +17,9 @@ from zonetraj.zones.zone import ZoneLike
 
 
 def check_law_fits(robot: Robot, law: MotionLaw) -> None:
-    """InputError unless ``law`` has one column per joint of ``robot``."""
+    """InputError unless ``robot`` is a Robot and ``law`` a MotionLaw with one column per joint of it."""
+    checks.instance(robot, Robot, "robot", "load one with zonetraj.load_robot(path_or_name)")
+    checks.instance(law, MotionLaw, "law", "read a law.csv with zonetraj.load_law(path)")
     if law.n != robot.n:
         raise InputError(f"the law has {law.n} joints but {robot.name} has {robot.n} ({', '.join(robot.joint_names)}): "
                          "replay it on the model it was made for")

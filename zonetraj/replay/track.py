@@ -72,7 +72,8 @@ class TrackingGains:
                 raise InputError(f"{name} = {value} must be a positive number")
         for name in ("kp", "kd"):
             value = getattr(self, name)
-            if value is not None and not (np.all(np.isfinite(value)) and np.all(np.asarray(value) >= 0)):
+            if value is not None and not (np.asarray(value).dtype.kind in "iuf" and np.all(np.isfinite(value))
+                                          and np.all(np.asarray(value) >= 0)):
                 raise InputError(f"{name} = {value} (--{name}) must be finite and ≥ 0")
 
     def resolve(self, mass_diagonal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

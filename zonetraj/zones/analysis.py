@@ -26,6 +26,7 @@ from typing import Any, Literal, get_args
 import casadi as ca
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError, ModelError
 from zonetraj.model.kinematics import point_function
 from zonetraj.model.robot import Robot
@@ -224,6 +225,7 @@ def _element_zone(robot: Robot, options: ZoneOptions, elements: list[Element], r
 
 def _check(robot: Robot, options: ZoneOptions) -> tuple[list[Element], list[Element], list[Element]]:
     """The checks of ``options`` against ``robot``; (every element, the varying ones, those the zone is on)."""
+    checks.instance(robot, Robot, "robot", "load one with zonetraj.load_robot(path_or_name)")
     listed = list_elements(robot.dynamics)
     varying = [e for e in listed if not e.constant]
     chosen = _diagonal(varying) if options.elements == "diagonal" else varying

@@ -9,6 +9,7 @@ import dataclasses
 import casadi as ca
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model.kinematics import IKResult
 from zonetraj.model.robot import Robot
@@ -61,7 +62,8 @@ def pairs_in_zone(robot: Robot, zone: Zone, count: int, seed: int, *, min_separa
         InputError: 100·count draws (1000·count without projection, which turns most draws down:
             about 94 % on rpr3) gave fewer pairs (the zone is too small or fragmented).
     """
-    rng = np.random.default_rng(seed)
+    count = checks.integer(count, "count", minimum=0)
+    rng = np.random.default_rng(checks.integer(seed, "seed", minimum=0))
     low, high = robot.bounds.T
     pairs: list[tuple[np.ndarray, np.ndarray]] = []
     tries = (100 if project else 1000) * count

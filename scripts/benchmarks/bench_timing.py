@@ -116,7 +116,7 @@ def bench_write(robot) -> None:
     t = np.arange(samples) * 1e-3
     q = np.column_stack([0.5 + 0.2 * np.sin(t), 0.1 * np.cos(t), 0.3 * np.sin(2 * t)])
     qd, qdd = np.gradient(q, 1e-3, axis=0), np.gradient(np.gradient(q, 1e-3, axis=0), 1e-3, axis=0)
-    law = MotionLaw.from_samples(robot, t, q, qd, qdd, method="bench", limits=Limits.for_robot(robot))
+    law = MotionLaw.from_samples(robot, (t, q, qd, qdd), method="bench", limits=Limits.for_robot(robot))
     with tempfile.TemporaryDirectory() as folder:
         target = Path(folder) / "law.csv"
         write = median_time(lambda: law.to_csv(target), 5)

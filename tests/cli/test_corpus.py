@@ -330,7 +330,7 @@ def test_plan_options_of_the_wrong_type_are_refused_when_made(fields, message):
 def _resting_law(robot) -> MotionLaw:
     t = np.linspace(0.0, 0.01, 11)
     q = np.tile([0.5, 0.0, 0.5], (t.size, 1))
-    return MotionLaw.from_samples(robot, t, q, 0 * q, 0 * q, method="rest")
+    return MotionLaw.from_samples(robot, (t, q, 0 * q, 0 * q), method="rest")
 
 
 STAGES_API = {

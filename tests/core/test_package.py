@@ -189,7 +189,7 @@ from zonetraj.model import load_robot
 robot = load_robot("rpr3")
 t = np.linspace(0, 1, 11)[:, None]
 q, qd, qdd = 0.1 + t * [1, 0.1, 0.2], np.tile([1, 0.1, 0.2], (11, 1)), np.zeros((11, 3))
-law = MotionLaw.from_samples(robot, t[:, 0], q, qd, qdd, method="test")
+law = MotionLaw.from_samples(robot, (t[:, 0], q, qd, qdd), method="test")
 written = save_png(law_figure(law, robot), sys.argv[1]).stat().st_size > 10_000
 import matplotlib.pyplot as plt
 print(written, matplotlib.get_backend(), plt.get_fignums())

@@ -44,7 +44,7 @@ def sines(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def quintic(rpr3):
-    return MotionLaw.from_samples(rpr3, T, *polynomial(COEFFS, T), method="test")
+    return MotionLaw.from_samples(rpr3, (T, *polynomial(COEFFS, T)), method="test")
 
 
 @pytest.fixture(scope="module")
@@ -89,7 +89,7 @@ def test_a_degree_5_motion_is_reproduced_between_samples(rpr3, quintic):
 
 
 def test_a_degree_6_motion_is_off_by_the_hermite_remainder(rpr3):
-    law = MotionLaw.from_samples(rpr3, T, *degree6(T), method="test")
+    law = MotionLaw.from_samples(rpr3, (T, *degree6(T)), method="test")
     t = between(law)
     k = np.minimum(np.searchsorted(T, t, side="right") - 1, T.size - 2)
     remainder = ((t - T[k]) ** 3 * (t - T[k + 1]) ** 3)[:, None] * SIXTH  # q⁽⁶⁾/6! = c
@@ -100,7 +100,7 @@ def test_a_degree_6_motion_is_off_by_the_hermite_remainder(rpr3):
 
 
 def test_a_smooth_motion_is_within_the_interpolation_bound(rpr3):
-    law = MotionLaw.from_samples(rpr3, T, *sines(T), method="test")
+    law = MotionLaw.from_samples(rpr3, (T, *sines(T)), method="test")
     t = between(law, 25)
     sixth = np.array([0.5 * 2.0 ** 6, 0.1 * 3.0 ** 6, 0.4 * 4.0 ** 6])  # max |a ω⁶ sin|
     bound = sixth * H ** 6 / 46080 + 1e3 * EPS * np.abs(law.q).max()
@@ -126,7 +126,7 @@ def test_finite_differences_of_q_and_qd_agree_with_qd_and_qdd(rpr3, motion):
     # (degree 5: exactly; sines: to ~36 h²·max|q⁽⁶⁾|/720, 0.2 % of them here), so the motion's
     # maxima with a 1.5 margin bound them. At times just beside a sample (t ± δ straddles it)
     # q is C² and its third derivative bounded, so the bound holds for q there too.
-    law = MotionLaw.from_samples(rpr3, T, *motion(T), method="test")
+    law = MotionLaw.from_samples(rpr3, (T, *motion(T)), method="test")
     rng = np.random.default_rng(7)
     delta = 1e-4
     inside = (T[:-1, None] + H * rng.uniform(0.1, 0.9, (T.size - 1, 10))).ravel()

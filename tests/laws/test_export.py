@@ -33,7 +33,7 @@ def millisecond_law(rpr3):
     q = np.outer(10 * s**3 - 15 * s**4 + 6 * s**5, shape) + 0.2
     qd = np.outer((30 * s**2 - 60 * s**3 + 30 * s**4) / t[-1], shape)
     qdd = np.outer((60 * s - 180 * s**2 + 120 * s**3) / t[-1] ** 2, shape)
-    return MotionLaw.from_samples(rpr3, t, q, qd, qdd, method="test")
+    return MotionLaw.from_samples(rpr3, (t, q, qd, qdd), method="test")
 
 
 def nanoseconds(message: dict) -> list[int]:

@@ -30,7 +30,7 @@ def bang_bang(rpr3, distance=1.3, accel=5.0, dt=DT):
     zeros = np.zeros_like(q)
     qd, qdd = zeros.copy(), zeros.copy()
     qd[:, 0], qdd[:, 0] = qd1, qdd1
-    return MotionLaw.from_samples(rpr3, t, q, qd, qdd, method="test")
+    return MotionLaw.from_samples(rpr3, (t, q, qd, qdd), method="test")
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +57,7 @@ def test_exact_analytic_law_passes_every_check_despite_acceleration_jumps(rpr3):
 def test_checks_catch_kinematically_inconsistent_laws(rpr3, law, corrupt, failing):
     assert law.check(rpr3).ok
     qd, qdd = corrupt(law)
-    report = MotionLaw.from_samples(rpr3, law.t, law.q, qd, qdd, method=law.method, limits=law.limits).check(rpr3)
+    report = MotionLaw.from_samples(rpr3, (law.t, law.q, qd, qdd), method=law.method, limits=law.limits).check(rpr3)
     assert [f.name for f in report.failures()] == [failing], report.summary()
 
 

@@ -55,7 +55,7 @@ def test_a_version_1_law_written_again_gets_the_new_format(rpr3, old, tmp_path):
 
 
 def test_laws_made_for_a_robot_carry_its_name_joints_and_digest(rpr3, old):
-    law = MotionLaw.from_samples(rpr3, old.t, old.q, old.qd, old.qdd, method="test")
+    law = MotionLaw.from_samples(rpr3, (old.t, old.q, old.qd, old.qdd), method="test")
     meta = law.metadata()
     assert (meta["robot"], meta["joint_names"], meta["model_hash"]) == (rpr3.name, rpr3.joint_names,
                                                                         rpr3.model_hash)

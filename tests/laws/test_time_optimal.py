@@ -74,7 +74,7 @@ def test_toppra_grid_is_doubled_until_the_law_keeps_the_limits(rpr3, limits):
     swinging = np.array([[0.5, -0.3, -1.0], [1.2, 0.3, 0.8], [1.8, -0.2, -0.5], [2.5, 0.3, 1.0]])
     coarse = toppra_timing(rpr3, interpolate_path(rpr3, swinging), limits, gridpoints=3, margin=0.0)
     assert len(coarse.s) == 7  # the grid rule: 2 points per knot interval
-    overshoot = MotionLaw.from_samples(rpr3, *coarse.sample(1e-3), method="toppra").check(rpr3, limits)
+    overshoot = MotionLaw.from_samples(rpr3, coarse.sample(1e-3), method="toppra").check(rpr3, limits)
     assert not overshoot["velocity limits"].ok  # between 7 gridpoints TOPPRA overshoots (by ~20 %)
     law = toppra_law(rpr3, swinging, limits, gridpoints=3, margin=0.0)
     assert law.info["gridpoints"] in {7 * 2 ** k for k in range(1, 10)}
@@ -99,10 +99,10 @@ def test_toppra_grid_is_doubled_until_qdd_is_consistent_with_qd(rpr3, rpr3_zone,
     assert law.check(rpr3, limits, rpr3_zone).ok, law.check(rpr3, limits, rpr3_zone).summary()
     coarse = toppra_timing(rpr3, interpolate_path(rpr3, seed5_p12, rpr3_zone), limits,
                            gridpoints=law.info["gridpoints"] // 2, margin=law.info["margin"])
-    aliased = MotionLaw.from_samples(rpr3, *coarse.sample(1e-3), method="toppra").check(rpr3, limits)
+    aliased = MotionLaw.from_samples(rpr3, coarse.sample(1e-3), method="toppra").check(rpr3, limits)
     assert all(aliased[name].ok for name in time_optimal.KINEMATIC_AND_EFFORT)  # the limits did not refine it
     assert not aliased["qdd consistent with qd"].ok
-    assert MotionLaw.from_samples(rpr3, *coarse.sample(1e-4), method="toppra").check(rpr3, limits).ok
+    assert MotionLaw.from_samples(rpr3, coarse.sample(1e-4), method="toppra").check(rpr3, limits).ok
 
 
 def test_a_qdd_inconsistency_the_refinement_does_not_cure_is_named(rpr3, limits, monkeypatch):

@@ -16,7 +16,7 @@ def test_a_cubic_motion_is_resampled_exactly_and_samples_come_back(rpr3):
                                  enumerate(zip(coefficients, derivative)) if k >= order)
                              for order, derivative in enumerate([[1, 1, 1, 1], [0, 1, 2, 3], [0, 0, 2, 6]]))
     t = np.linspace(0.0, 1.2, 13)
-    law = MotionLaw.from_samples(rpr3, t, *motion(t), method="test")
+    law = MotionLaw.from_samples(rpr3, (t, *motion(t)), method="test")
     times = np.linspace(-0.1, 1.3, 301)
     q, qd, qdd, tau = resample_law(law, times)
     expected = motion(np.clip(times, 0.0, 1.2))

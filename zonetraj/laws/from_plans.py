@@ -30,7 +30,7 @@ def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = No
     duration = plan.duration_s
     t, slow = sample_times(duration, dt)
     _, q, qd, qdd = plan.motion.evaluate(np.minimum(t * slow, duration))
-    return MotionLaw.from_samples(robot, t, q, qd * slow, qdd * slow ** 2, method="nlp", limits=limits, zone=zone,
+    return MotionLaw.from_samples(robot, (t, q, qd * slow, qdd * slow ** 2), method="nlp", limits=limits, zone=zone,
                                   info={"objective": plan.objective, "mode": plan.mode, "unrounded_duration": duration,
                                         "solver_status": plan.solver_status})
 
@@ -41,7 +41,7 @@ def hold_law(robot: Robot, q: np.ndarray, duration_s: float, timing: Timing, lim
     τ = G(q): the law of a plan whose goal is its start, for which a retiming has no path to time."""
     t, _ = sample_times(duration_s, dt)
     q = np.tile(np.asarray(q, float), (len(t), 1))
-    return MotionLaw.from_samples(robot, t, q, np.zeros_like(q), np.zeros_like(q), method=timing, limits=limits,
+    return MotionLaw.from_samples(robot, (t, q, np.zeros_like(q), np.zeros_like(q)), method=timing, limits=limits,
                                   zone=zone, info={"hold": True, "unrounded_duration": duration_s})
 
 

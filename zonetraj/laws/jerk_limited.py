@@ -174,7 +174,7 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         else:
             q, qd, qdd, fallbacks = follow_reference(q_ref, qd_ref, qdd_ref, limits, dt)
             deviation = float(faithful.deviation(q).max())
-            law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
+            law = MotionLaw.from_samples(robot, (np.arange(len(q)) * dt, q, qd, qdd), method="ruckig", limits=limits,
                                          zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
                                                           "reference_duration": reference.duration_s,
                                                           "smoothing_window": window, "attempts": attempt,

@@ -167,10 +167,13 @@ class MotionLaw:
             object.__setattr__(self, "joint_names", check_joint_names(self.joint_names, arrays["q"].shape[1]))
 
     @classmethod
-    def from_samples(cls, robot: Robot, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, *,
+    def from_samples(cls, robot: Robot, samples: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], *,
                      method: str, limits: Limits | None = None, zone: ZoneLike | None = None,
                      info: dict[str, Any] | None = None) -> MotionLaw:
-        """A law from kinematic samples, with τ from ``robot.dynamics.inverse`` (shapes as the class)."""
+        """A law from kinematic ``samples`` (t, q, q̇, q̈) — shapes as the class, what
+        :meth:`PathTiming.sample <zonetraj.laws.time_optimal.PathTiming.sample>` gives — with τ
+        from ``robot.dynamics.inverse``."""
+        t, q, qd, qdd = samples
         tau = robot.dynamics.inverse(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
         return cls(t=t, q=q, qd=qd, qdd=qdd, tau=tau, method=method, model_hash=robot.model_hash,
                    limits=limits, zone=zone_parameters(zone), info=dict(info or {}),

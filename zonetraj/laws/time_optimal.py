@@ -306,7 +306,7 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         while True:
             timing = toppra_timing(robot, joint_path, limits, gridpoints=n_grid, margin=used_margin)
             solves, total_gridpoints = solves + 1, total_gridpoints + len(timing.s)
-            law = MotionLaw.from_samples(robot, *timing.sample(dt), method="toppra", limits=limits, zone=zone,
+            law = MotionLaw.from_samples(robot, timing.sample(dt), method="toppra", limits=limits, zone=zone,
                                          info={"gridpoints": len(timing.s), "margin": used_margin,
                                                "attempts": solves, "knots_inserted": joint_path.inserted,
                                                "waypoint_distance": joint_path.waypoint_distance(path),

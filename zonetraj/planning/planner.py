@@ -137,7 +137,8 @@ def default_intervals(representation: Representation) -> int:
 @dataclass(frozen=True)
 class _Build:
     """The build step's result: the task with its endpoints as planned (projected into the zone
-    if asked), its zone constraint, the straight line, and the settings and notes the Plan records."""
+    if asked), its zone constraint, the straight line, and the settings and notes the Plan records
+    (the solve step adds to them when it falls back on Hermite–Simpson or polishes)."""
 
     task: Task
     constraint: ZoneConstraint | None

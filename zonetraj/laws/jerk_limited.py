@@ -130,6 +130,35 @@ def smoothest_path(robot: Robot, path: np.ndarray, zone: ZoneLike | None, faithf
     return best
 
 
+def _check_finite_rates(limits: Limits) -> None:
+    """InputError unless the velocity, acceleration and jerk limits are finite (Ruckig needs them)."""
+    for name in ("velocity", "acceleration", "jerk"):
+        if not np.all(np.isfinite(getattr(limits, name))):
+            raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
+
+
+def _problems(law: MotionLaw, robot: Robot, limits: Limits, zone: ZoneLike | None, deviation: float,
+              deviation_tolerance: float | None) -> tuple[list[str], bool]:
+    """What keeps ``law`` from being returned — an effort limit, a joint range, the zone, or a
+    ``deviation`` from the path over ``deviation_tolerance`` — and whether an effort limit is one."""
+    report = law.check(robot, limits, zone)
+    problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
+    if deviation_tolerance is not None and deviation > deviation_tolerance:
+        problems.append(f"deviation from the path {deviation:.4g} > tolerance {deviation_tolerance:.4g}")
+    return problems, not report["effort limits"].ok
+
+
+def _next_knobs(speed: float, widen: int, overloaded: bool, jerk_ratio: float) -> tuple[float, int]:
+    """The reference speed and window widenings of the next attempt. A longer window lowers the
+    reference's jumps in jerk and its peak accelerations (so efforts); past MAX_WIDENINGS the
+    speed drops: efforts fall with it, and the path-curvature jerk p‴ṡ³ + 3p″ṡs̈ as speed³."""
+    if widen < MAX_WIDENINGS:
+        return speed, widen + 1
+    if overloaded:
+        return speed * RUCKIG_SLOWDOWN, 0
+    return speed * min(RUCKIG_SLOWDOWN, 0.99 * max(jerk_ratio, 1.0) ** (-1 / 3)), 0
+
+
 def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
                gridpoints: int = DEFAULT_GRIDPOINTS, deviation_tolerance: float | None = DEFAULT_DEVIATION_TOLERANCE,
                progress: Callable[[str], None] | None = None) -> MotionLaw:
@@ -156,9 +185,7 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             what), or the reference itself is infeasible (e.g. gravity alone exceeds an effort limit).
     """
     check_sample_period(dt)
-    for name in ("velocity", "acceleration", "jerk"):
-        if not np.all(np.isfinite(getattr(limits, name))):
-            raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
+    _check_finite_rates(limits)
     faithful = interpolate_path(robot, path, zone)
     joint_path = smoothest_path(robot, path, zone, faithful,
                                 0.5 * deviation_tolerance if deviation_tolerance is not None else 0.0)
@@ -174,33 +201,17 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         else:
             q, qd, qdd, fallbacks = follow_reference(q_ref, qd_ref, qdd_ref, limits, dt)
             deviation = float(faithful.deviation(q).max())
+            info = {"max_deviation": deviation, "reference_speed": speed, "reference_duration": reference.duration_s,
+                    "smoothing_window": window, "attempts": attempt, "unsynchronized_steps": fallbacks,
+                    "gridpoints": len(reference.s), "knots_inserted": joint_path.inserted,
+                    "knots": len(joint_path.knots), "waypoint_distance": joint_path.waypoint_distance(path)}
             law = MotionLaw.from_samples(robot, (np.arange(len(q)) * dt, q, qd, qdd), method="ruckig", limits=limits,
-                                         zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
-                                                          "reference_duration": reference.duration_s,
-                                                          "smoothing_window": window, "attempts": attempt,
-                                                          "unsynchronized_steps": fallbacks,
-                                                          "gridpoints": len(reference.s),
-                                                          "knots_inserted": joint_path.inserted,
-                                                          "knots": len(joint_path.knots),
-                                                          "waypoint_distance": joint_path.waypoint_distance(path)})
-            report = law.check(robot, limits, zone)
-            overloaded = not report["effort limits"].ok
-            problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
-            if deviation_tolerance is not None and deviation > deviation_tolerance:
-                problems.append(f"deviation from the path {deviation:.4g} > tolerance {deviation_tolerance:.4g}")
+                                         zone=zone, info=info)
+            problems, overloaded = _problems(law, robot, limits, zone, deviation, deviation_tolerance)
             if not problems:
                 return law
             problem = problems[0]
-        # A longer window lowers the reference's jumps in jerk and its peak accelerations (so
-        # efforts); past MAX_WIDENINGS the speed drops: efforts fall with it, and the
-        # path-curvature jerk p‴ṡ³ + 3p″ṡs̈ as speed³.
-        if widen < MAX_WIDENINGS:
-            widen += 1
-        elif overloaded:
-            speed, widen = speed * RUCKIG_SLOWDOWN, 0
-        else:
-            speed *= min(RUCKIG_SLOWDOWN, 0.99 * max(jerk_ratio, 1.0) ** (-1 / 3))
-            widen = 0
+        speed, widen = _next_knobs(speed, widen, overloaded, jerk_ratio)
         if progress is not None:
             progress(f"ruckig: attempt {attempt}: {problem}; next: reference speed {speed:.3f}, "
                      f"window × {WINDOW_GROWTH ** widen:.3g}")

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from zonetraj import Limits, analyze, compare_modes, load_robot, plan, ruckig_law, toppra_law
+from zonetraj import Limits, PlanOptions, analyze, compare_modes, load_robot, plan, ruckig_law, toppra_law
 from zonetraj._core.files import write_atomically
 from zonetraj.laws import interpolate_path, toppra_timing
 from zonetraj.study import (
@@ -143,7 +143,7 @@ def smoothed_paths() -> dict[str, Any]:
         smoothed = interpolate_path(robot, waypoints, kept_zone)
         every = interpolate_path(robot, waypoints, kept_zone, spacing_fraction=0.0)
         smoothed_s, every_s = (toppra_timing(robot, path, comparison.limits, gridpoints=SMOOTHED_GRIDPOINTS,
-                                             margin=0.0).duration for path in (smoothed, every))
+                                             margin=0.0).duration_s for path in (smoothed, every))
         modes[result.mode] = {"waypoints": len(waypoints), "kept": len(smoothed.knots),
                               "waypoint_distance": smoothed.waypoint_distance(waypoints), "smoothed_s": smoothed_s,
                               "every_waypoint_s": every_s}
@@ -157,13 +157,14 @@ def timing_plans() -> dict[str, Any]:
     limits, zone = Limits.for_robot(robot), analyze(robot).zone
     plans = {}
     for mode, (start, goal) in TIMING_PLANS.items():
-        result = plan(robot, np.array(start), np.array(goal), zone=zone, mode=mode, objective="time", limits=limits)
+        result = plan(robot, np.array(start), np.array(goal), zone=zone, mode=mode, objective="time",
+                      options=PlanOptions(limits=limits))
         law_zone = zone if mode == "inside" else None
         exact, default = (toppra_law(robot, result.path, limits, zone=law_zone, margin=m) for m in (0.0, 0.01))
         jerk_limited = ruckig_law(robot, result.path, limits, zone=law_zone)
         plans[mode] = {"start": start, "goal": goal, "nlp_s": result.duration_s,
                        "toppra_margin_0_s": exact.info["unrounded_duration"],
-                       "toppra_margin_1_s": default.info["unrounded_duration"], "ruckig_s": jerk_limited.duration,
+                       "toppra_margin_1_s": default.info["unrounded_duration"], "ruckig_s": jerk_limited.duration_s,
                        "ruckig_max_deviation": jerk_limited.info["max_deviation"]}
     return {"plans": plans}
 

@@ -72,7 +72,7 @@ def bench_toppra(robot, limits) -> None:
             ours = median_time(lambda: toppra_timing(robot, joint_path, limits, gridpoints=grid), 10)
             stock = median_time(lambda: stock_toppra(robot, joint_path, limits, grid), 10)
             whole = median_time(lambda: toppra_law(robot, path, limits, gridpoints=grid), 10)
-            duration = toppra_law(robot, path, limits, gridpoints=grid).duration
+            duration = toppra_law(robot, path, limits, gridpoints=grid).duration_s
             print(f"  {name:<9}{grid:>6}{ours * 1e3:>10.2f}{stock * 1e3:>10.2f}{stock / ours:>9.1f}×"
                   f"{whole * 1e3:>9.2f}{duration:>12.3f}")
     print("  (solve: grid + constraints + TOPPRA; law: interpolation, solve, 1 ms sampling, τ and the full check)")
@@ -116,7 +116,7 @@ def bench_write(robot) -> None:
     t = np.arange(samples) * 1e-3
     q = np.column_stack([0.5 + 0.2 * np.sin(t), 0.1 * np.cos(t), 0.3 * np.sin(2 * t)])
     qd, qdd = np.gradient(q, 1e-3, axis=0), np.gradient(np.gradient(q, 1e-3, axis=0), 1e-3, axis=0)
-    law = MotionLaw.from_samples(robot, t, q, qd, qdd, method="bench", limits=Limits.for_robot(robot))
+    law = MotionLaw.from_samples(robot, (t, q, qd, qdd), method="bench", limits=Limits.for_robot(robot))
     with tempfile.TemporaryDirectory() as folder:
         target = Path(folder) / "law.csv"
         write = median_time(lambda: law.to_csv(target), 5)

@@ -33,7 +33,7 @@ import numpy as np
 
 from zonetraj.laws import plan_law, toppra_law
 from zonetraj.model import Limits, Robot, load_robot
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 from zonetraj.replay import (
     REPLAY_FRICTIONS,
     Actuation,
@@ -61,7 +61,7 @@ def energy_law(robot: Robot):
     start, goal = low + 0.35 * (high - low), low + 0.65 * (high - low)
     duration = pair_duration(robot, start, goal, Limits.for_robot(robot))
     result = plan(robot, start, goal, mode="free", objective="energy", duration_s=duration,
-                  transcription=TranscriptionOptions(intervals=20))
+                  options=PlanOptions(transcription=TranscriptionOptions(intervals=20)))
     return plan_law(robot, result, "nlp")
 
 
@@ -134,12 +134,12 @@ def main() -> None:
         robot = load_robot(name)
         law = straight_law(robot)
         print(f"{robot.name}: friction loss F = {shown(robot.dynamics.frictionloss)}; TOPPRA law of "
-              f"{law.duration:.4g} s, travel {shown(np.abs(law.q[-1] - law.q[0]))}")
+              f"{law.duration_s:.4g} s, travel {shown(np.abs(law.q[-1] - law.q[0]))}")
         for key, values in friction_settings(robot, law).items():
             print(f"  {key}: {shown(values, 4)}")
         if args.energy:
             energy = energy_law(robot)
-            print(f"  the free energy law ({energy.duration:.4g} s):")
+            print(f"  the free energy law ({energy.duration_s:.4g} s):")
             for friction in REPLAY_FRICTIONS:
                 share = inverse_replay(robot, energy, friction=friction).friction_share
                 print(f"  friction {friction!r}: inverse share {shown(share)}")

@@ -23,8 +23,8 @@ from zonetraj.cli.args import join_negative_values, parse_vector
 from zonetraj.errors import InputError
 from zonetraj.laws import MotionLaw, load_law
 from zonetraj.model import Limits, load_robot
-from zonetraj.planning import ObjectiveOptions
-from zonetraj.zones import analyze, load_zone_analysis
+from zonetraj.planning import ObjectiveOptions, PlanOptions
+from zonetraj.zones import analyze, load_zone_analysis, pairs_in_zone
 
 START, GOAL = "0.5,0,0.5", "2.5,0,2"
 
@@ -297,13 +297,11 @@ API = [
     (dict(duration_s=math.inf), "duration_s = inf must be a positive finite number"),
     (dict(duration_s=True), "duration_s must be a number, got bool"),
     (dict(zone="zone.json"), "zone must be a Zone, got str 'zone.json': read a zone.json with zonetraj.load_zone"),
-    (dict(limits={}), "limits must be a Limits, got dict {}"),
     (dict(mode="sideways"), "mode 'sideways' is not one of inside, free"),
     (dict(objective="speed"), "objective 'speed' is not one of energy"),
-    (dict(objective="effort", objective_options=ObjectiveOptions(effort_weights=[1.0, 2.0])),
+    (dict(objective="effort", options=PlanOptions(objective_options=ObjectiveOptions(effort_weights=[1.0, 2.0]))),
      "objective_options.effort_weights must have 3 values"),
-    (dict(objective_options={"energy_weight": 2}), "objective_options must be a ObjectiveOptions"),
-    (dict(guess="plan.json"), "guess must be a Plan"),
+    (dict(options={"limits": None}), "options must be a PlanOptions, got dict"),
 ]
 
 
@@ -315,10 +313,58 @@ def test_bad_plan_arguments_raise_an_input_error_naming_them(rpr3, arguments, me
     assert message in str(error.value)
 
 
+@pytest.mark.parametrize("fields, message", [
+    ({"limits": {}}, "limits must be a Limits, got dict {}"),
+    ({"guess": "plan.json"}, "guess must be a Plan"),
+    ({"objective_options": {"energy_weight": 2}}, "objective_options must be a ObjectiveOptions"),
+    ({"zone_options": None}, "zone_options must be a ZoneModeOptions, got NoneType"),
+    ({"transcription": "bspline"}, "transcription must be a TranscriptionOptions"),
+    ({"solver": {"max_iterations": 3}}, "solver must be a SolverOptions"),
+], ids=lambda value: ", ".join(value) if isinstance(value, dict) else None)
+def test_plan_options_of_the_wrong_type_are_refused_when_made(fields, message):
+    with pytest.raises(InputError) as error:
+        PlanOptions(**fields)
+    assert message in str(error.value)
+
+
+def _resting_law(robot) -> MotionLaw:
+    t = np.linspace(0.0, 0.01, 11)
+    q = np.tile([0.5, 0.0, 0.5], (t.size, 1))
+    return MotionLaw.from_samples(robot, (t, q, 0 * q, 0 * q), method="rest")
+
+
+STAGES_API = {
+    "limits a string": (lambda r: Limits.for_robot(r, velocity="abc"), "velocity limits 'abc' must be one number or 3"),
+    "limits of 2 joints": (lambda r: Limits.for_robot(r, effort=[1.0, 2.0]), "effort limits [1.0, 2.0] must be one"),
+    "model an int": (lambda r: load_robot(123), "a model is a file path or a name, got int 123"),
+    "zone of a name": (lambda r: analyze("rpr3"), "robot must be a Robot, got str 'rpr3'"),
+    "path a string": (lambda r: zonetraj.toppra_law(r, "path.csv", Limits.for_robot(r)),
+                      "a path is a (K, n) array of waypoints, got the string 'path.csv'"),
+    "gridpoints a string": (lambda r: zonetraj.toppra_law(r, [[0.5, 0, 0.5], [2.5, 0, 2]], Limits.for_robot(r),
+                                                          gridpoints="100"), "gridpoints must be an integer, got str"),
+    "dt a string": (lambda r: zonetraj.ruckig_law(r, [[0.5, 0, 0.5], [2.5, 0, 2]], Limits.for_robot(r), dt="1e-3"),
+                    "sample period dt must be a number, got str"),
+    "eval at a string": (lambda r: _resting_law(r).eval("0.5"), "eval takes a time in s or a 1-D array of them"),
+    "check with a dict": (lambda r: _resting_law(r).check(r, {"velocity": 1.0}), "limits must be a Limits, got dict"),
+    "a finding not there": (lambda r: _resting_law(r).check(r)["zone"], "no check named 'zone': the findings are"),
+    "replay of a path": (lambda r: zonetraj.inverse_replay(r, "law.csv"), "law must be a MotionLaw, got str"),
+    "gains a string": (lambda r: zonetraj.TrackingGains(kp="100"), "kp = 100 (--kp) must be finite and ≥ 0"),
+    "pair count a string": (lambda r: pairs_in_zone(r, None, "3", 0), "count must be an integer, got str '3'"),
+}
+
+
+@pytest.mark.parametrize("case", STAGES_API)
+def test_bad_arguments_of_the_other_stages_raise_an_input_error_naming_them(rpr3, case):
+    call, message = STAGES_API[case]
+    with pytest.raises(InputError) as error:
+        call(rpr3)
+    assert message in str(error.value)
+
+
 def test_a_limits_of_another_arm_is_refused(rpr3):
     with pytest.raises(InputError, match=r"limits.velocity has shape \(2,\), rpr3 has 3 joints"):
         zonetraj.plan(rpr3, [0.5, 0.0, 0.5], [2.5, 0.0, 2.0], mode="free", duration_s=2.0,
-                      limits=Limits.for_robot(load_robot("planar2r")))
+                      options=PlanOptions(limits=Limits.for_robot(load_robot("planar2r"))))
 
 
 # --- properties ----------------------------------------------------------------------------

@@ -33,7 +33,7 @@ def millisecond_law(rpr3):
     q = np.outer(10 * s**3 - 15 * s**4 + 6 * s**5, shape) + 0.2
     qd = np.outer((30 * s**2 - 60 * s**3 + 30 * s**4) / t[-1], shape)
     qdd = np.outer((60 * s - 180 * s**2 + 120 * s**3) / t[-1] ** 2, shape)
-    return MotionLaw.from_samples(rpr3, t, q, qd, qdd, method="test")
+    return MotionLaw.from_samples(rpr3, (t, q, qd, qdd), method="test")
 
 
 def nanoseconds(message: dict) -> list[int]:
@@ -69,7 +69,7 @@ def test_resampling_every_dt_is_eval_at_the_points_times(rpr3, law):
     dt = 0.003  # 0.44 s is not a whole number of periods: the last point is the law's end
     message = joint_trajectory(law, dt)
     ns = nanoseconds(message)
-    end = round(law.duration * NS_PER_S)
+    end = round(law.duration_s * NS_PER_S)
     assert ns == [*range(0, end, 3_000_000), end]
     state = law.eval(np.minimum(np.array(ns) / NS_PER_S, law.t[-1]))
     for field, kind in zip(POINT_FIELDS, ("q", "qd", "qdd", "tau")):

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from zonetraj.laws import plan_law
-from zonetraj.planning import TranscriptionOptions, plan
+from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
 
 Q = np.array([0.5, 0.3, 0.4])
 DURATION_S = 2.0
@@ -16,7 +16,8 @@ DURATION_S = 2.0
 
 @pytest.fixture(scope="module")
 def hold_plan(rpr3):
-    return plan(rpr3, Q, Q, mode="free", duration_s=DURATION_S, transcription=TranscriptionOptions(intervals=30))
+    return plan(rpr3, Q, Q, mode="free", duration_s=DURATION_S,
+                options=PlanOptions(transcription=TranscriptionOptions(intervals=30)))
 
 
 def gravity(robot, q):
@@ -37,6 +38,6 @@ def test_the_plan_holds_the_configuration(rpr3, hold_plan):
 @pytest.mark.parametrize("timing", ["toppra", "ruckig", "nlp"])
 def test_every_timing_holds_for_the_plans_duration_with_the_gravity_torques(rpr3, hold_plan, timing):
     law = plan_law(rpr3, hold_plan, timing)
-    assert law.duration == pytest.approx(DURATION_S, abs=1e-3)
+    assert law.duration_s == pytest.approx(DURATION_S, abs=1e-3)
     np.testing.assert_allclose(law.q, np.tile(Q, (len(law.t), 1)), atol=1e-6)
     np.testing.assert_allclose(law.tau, np.tile(gravity(rpr3, Q), (len(law.t), 1)), atol=1e-4)

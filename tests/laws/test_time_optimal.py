@@ -14,7 +14,7 @@ from zonetraj.laws import MotionLaw, checks, time_optimal, toppra_law, toppra_ti
 from zonetraj.laws.interpolation import interpolate_path
 from zonetraj.laws.time_optimal import BatchedJointTorqueConstraint
 from zonetraj.model import Limits
-from zonetraj.planning import plan
+from zonetraj.planning import PlanOptions, plan
 from zonetraj.study import draw_pairs, pair_duration
 
 STRAIGHT = np.linspace([0.5, -0.2, -1.0], [2.5, 0.2, 1.0], 4)
@@ -42,6 +42,14 @@ def test_batched_torque_constraint_equals_toppras_per_point_one(rpr3, limits):
     np.testing.assert_allclose(rows[0], rows[1], rtol=1e-12, atol=1e-12)  # the same rows F(a u + b x + c) ≤ g
 
 
+def test_a_torque_constraint_of_another_arm_than_the_path_is_an_input_error(rpr3, limits):
+    spline = interpolate_path(rpr3, CURVED).spline
+    bounds = np.column_stack([-limits.effort, limits.effort])[:2]
+    two_joints = BatchedJointTorqueConstraint(rpr3.dynamics.inverse, bounds)
+    with pytest.raises(InputError, match="the effort constraint has 2 joints, the path 3"):
+        two_joints.compute_constraint_params(spline, np.linspace(0, spline.path_interval[1], 5))
+
+
 def test_toppra_matches_the_closed_form_trapezoid_on_a_one_joint_move(rpr3):
     limits = Limits.for_robot(rpr3, effort=np.inf)
     path = np.array([[0.5, 0.1, 0.3], [2.5, 0.1, 0.3]])
@@ -50,7 +58,7 @@ def test_toppra_matches_the_closed_form_trapezoid_on_a_one_joint_move(rpr3):
     distance = 2.0
     assert distance > v ** 2 / a  # the velocity limit is reached: a trapezoid
     assert law.info["unrounded_duration"] == pytest.approx(distance / v + v / a, rel=2e-3)
-    assert law.duration == pytest.approx(np.ceil(law.info["unrounded_duration"] / 1e-3) * 1e-3, abs=1e-12)
+    assert law.duration_s == pytest.approx(np.ceil(law.info["unrounded_duration"] / 1e-3) * 1e-3, abs=1e-12)
 
 
 @pytest.mark.parametrize("path", [STRAIGHT, CURVED], ids=["straight", "curved"])
@@ -67,7 +75,7 @@ def test_toppra_grid_is_doubled_until_the_law_keeps_the_limits(rpr3, limits):
     swinging = np.array([[0.5, -0.3, -1.0], [1.2, 0.3, 0.8], [1.8, -0.2, -0.5], [2.5, 0.3, 1.0]])
     coarse = toppra_timing(rpr3, interpolate_path(rpr3, swinging), limits, gridpoints=3, margin=0.0)
     assert len(coarse.s) == 7  # the grid rule: 2 points per knot interval
-    overshoot = MotionLaw.from_samples(rpr3, *coarse.sample(1e-3), method="toppra").check(rpr3, limits)
+    overshoot = MotionLaw.from_samples(rpr3, coarse.sample(1e-3), method="toppra").check(rpr3, limits)
     assert not overshoot["velocity limits"].ok  # between 7 gridpoints TOPPRA overshoots (by ~20 %)
     law = toppra_law(rpr3, swinging, limits, gridpoints=3, margin=0.0)
     assert law.info["gridpoints"] in {7 * 2 ** k for k in range(1, 10)}
@@ -79,8 +87,8 @@ def seed5_p12(rpr3, rpr3_zone, limits):
     """The waypoints of the inside plan (energy, at the pair's T) of pair p12 of ``zonetraj run --seed 5``."""
     pair = next(p for p in draw_pairs(rpr3, rpr3_zone, 15, seed=5) if p.name == "p12")
     duration_s = pair_duration(rpr3, pair.start, pair.goal, limits)
-    return plan(rpr3, pair.start, pair.goal, zone=rpr3_zone, mode="inside", objective="energy",
-                duration_s=duration_s, limits=limits).path
+    return plan(rpr3, pair.start, pair.goal, zone=rpr3_zone, mode="inside", objective="energy", duration_s=duration_s,
+                options=PlanOptions(limits=limits)).path
 
 
 def test_toppra_grid_is_doubled_until_qdd_is_consistent_with_qd(rpr3, rpr3_zone, limits, seed5_p12):
@@ -92,10 +100,10 @@ def test_toppra_grid_is_doubled_until_qdd_is_consistent_with_qd(rpr3, rpr3_zone,
     assert law.check(rpr3, limits, rpr3_zone).ok, law.check(rpr3, limits, rpr3_zone).summary()
     coarse = toppra_timing(rpr3, interpolate_path(rpr3, seed5_p12, rpr3_zone), limits,
                            gridpoints=law.info["gridpoints"] // 2, margin=law.info["margin"])
-    aliased = MotionLaw.from_samples(rpr3, *coarse.sample(1e-3), method="toppra").check(rpr3, limits)
+    aliased = MotionLaw.from_samples(rpr3, coarse.sample(1e-3), method="toppra").check(rpr3, limits)
     assert all(aliased[name].ok for name in time_optimal.KINEMATIC_AND_EFFORT)  # the limits did not refine it
     assert not aliased["qdd consistent with qd"].ok
-    assert MotionLaw.from_samples(rpr3, *coarse.sample(1e-4), method="toppra").check(rpr3, limits).ok
+    assert MotionLaw.from_samples(rpr3, coarse.sample(1e-4), method="toppra").check(rpr3, limits).ok
 
 
 def test_a_qdd_inconsistency_the_refinement_does_not_cure_is_named(rpr3, limits, monkeypatch):
@@ -174,7 +182,7 @@ def test_toppra_rides_a_tightened_effort_limit(rpr3, limits, tight_shoulder):
     assert law.check(rpr3, tight_shoulder).ok
     ratio = np.abs(law.tau[:, 0]) / tight_shoulder.effort[0]
     assert 0.97 <= ratio.max() <= 1.0
-    assert law.duration > 1.1 * fast.duration
+    assert law.duration_s > 1.1 * fast.duration_s
     assert law.info["attempts"] <= 2  # no refinement is needed: seconds, not minutes
 
 

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from zonetraj._core.checks import instance
 from zonetraj.errors import InputError
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
@@ -59,10 +60,11 @@ class LawCheck:
         return [f for f in self.findings if not f.ok]
 
     def __getitem__(self, name: str) -> Finding:
+        """The finding named ``name`` (InputError naming the findings there are if none is)."""
         for f in self.findings:
             if f.name == name:
                 return f
-        raise KeyError(name)
+        raise InputError(f"no check named {name!r}: the findings are {', '.join(repr(f.name) for f in self.findings)}")
 
     def summary(self) -> str:
         return "\n".join(f.line() for f in self.findings)
@@ -96,6 +98,7 @@ def check_law(law: MotionLaw, robot: Robot, limits: Limits | None = None, zone: 
     findings.append(_check_range(law, robot))
     limits = limits if limits is not None else law.limits
     if limits is not None:
+        instance(limits, Limits, "limits", "make them with zonetraj.Limits.for_robot(robot, …), or pass None")
         if limits.velocity.shape != (law.n,):
             raise InputError(f"limits are for {limits.velocity.size} joints, the law has {law.n}")
         findings.append(_limit_finding("velocity limits", np.abs(law.qd), limits.velocity, law.t))

@@ -30,7 +30,7 @@ def nlp_law(robot: Robot, plan: Plan, limits: Limits, zone: ZoneLike | None = No
     duration = plan.duration_s
     t, slow = sample_times(duration, dt)
     _, q, qd, qdd = plan.motion.evaluate(np.minimum(t * slow, duration))
-    return MotionLaw.from_samples(robot, t, q, qd * slow, qdd * slow ** 2, method="nlp", limits=limits, zone=zone,
+    return MotionLaw.from_samples(robot, (t, q, qd * slow, qdd * slow ** 2), method="nlp", limits=limits, zone=zone,
                                   info={"objective": plan.objective, "mode": plan.mode, "unrounded_duration": duration,
                                         "solver_status": plan.solver_status})
 
@@ -41,7 +41,7 @@ def hold_law(robot: Robot, q: np.ndarray, duration_s: float, timing: Timing, lim
     τ = G(q): the law of a plan whose goal is its start, for which a retiming has no path to time."""
     t, _ = sample_times(duration_s, dt)
     q = np.tile(np.asarray(q, float), (len(t), 1))
-    return MotionLaw.from_samples(robot, t, q, np.zeros_like(q), np.zeros_like(q), method=timing, limits=limits,
+    return MotionLaw.from_samples(robot, (t, q, np.zeros_like(q), np.zeros_like(q)), method=timing, limits=limits,
                                   zone=zone, info={"hold": True, "unrounded_duration": duration_s})
 
 
@@ -70,7 +70,8 @@ def plan_law(robot: Robot, plan: Plan, timing: Timing, limits: Limits | None = N
     elif timing == "toppra":
         law = toppra_law(robot, plan.path, limits, zone=kept, dt=dt)
     elif timing == "ruckig":
-        law = ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, tolerance=ruckig_tolerance, progress=progress)
+        law = ruckig_law(robot, plan.path, limits, zone=kept, dt=dt, deviation_tolerance=ruckig_tolerance,
+                         progress=progress)
     else:
         law = nlp_law(robot, plan, limits, zone=kept, dt=dt)
     report = law.check(robot, zone=kept)

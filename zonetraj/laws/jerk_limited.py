@@ -130,8 +130,37 @@ def smoothest_path(robot: Robot, path: np.ndarray, zone: ZoneLike | None, faithf
     return best
 
 
+def _check_finite_rates(limits: Limits) -> None:
+    """InputError unless the velocity, acceleration and jerk limits are finite (Ruckig needs them)."""
+    for name in ("velocity", "acceleration", "jerk"):
+        if not np.all(np.isfinite(getattr(limits, name))):
+            raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
+
+
+def _problems(law: MotionLaw, robot: Robot, limits: Limits, zone: ZoneLike | None, deviation: float,
+              deviation_tolerance: float | None) -> tuple[list[str], bool]:
+    """What keeps ``law`` from being returned — an effort limit, a joint range, the zone, or a
+    ``deviation`` from the path over ``deviation_tolerance`` — and whether an effort limit is one."""
+    report = law.check(robot, limits, zone)
+    problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
+    if deviation_tolerance is not None and deviation > deviation_tolerance:
+        problems.append(f"deviation from the path {deviation:.4g} > tolerance {deviation_tolerance:.4g}")
+    return problems, not report["effort limits"].ok
+
+
+def _next_knobs(speed: float, widen: int, overloaded: bool, jerk_ratio: float) -> tuple[float, int]:
+    """The reference speed and window widenings of the next attempt. A longer window lowers the
+    reference's jumps in jerk and its peak accelerations (so efforts); past MAX_WIDENINGS the
+    speed drops: efforts fall with it, and the path-curvature jerk p‴ṡ³ + 3p″ṡs̈ as speed³."""
+    if widen < MAX_WIDENINGS:
+        return speed, widen + 1
+    if overloaded:
+        return speed * RUCKIG_SLOWDOWN, 0
+    return speed * min(RUCKIG_SLOWDOWN, 0.99 * max(jerk_ratio, 1.0) ** (-1 / 3)), 0
+
+
 def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | None = None, dt: float = 1e-3, *,
-               gridpoints: int = DEFAULT_GRIDPOINTS, tolerance: float | None = DEFAULT_DEVIATION_TOLERANCE,
+               gridpoints: int = DEFAULT_GRIDPOINTS, deviation_tolerance: float | None = DEFAULT_DEVIATION_TOLERANCE,
                progress: Callable[[str], None] | None = None) -> MotionLaw:
     """A jerk-limited motion law following the waypoints ``path`` (K, n), rest to rest.
 
@@ -143,10 +172,10 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
     limits is followed to ~1e-6; one that is not makes the follower lag and cut corners, so
     the reference's jerk is checked before it is followed. Each failure — a reference jerk
     above the limit; a law over an effort limit, outside a joint range or the zone, or farther
-    than ``tolerance`` (rad and m mixed; None: any) from the path — changes one knob and the law
+    than ``deviation_tolerance`` (rad and m mixed; None: any) from the path — changes one knob and the law
     is made again: the window lengthens (× WINDOW_GROWTH, up to MAX_WIDENINGS times), then the
     reference slows (speed × RUCKIG_SLOWDOWN, or by the cube root of a jerk excess if that is
-    more: path-curvature jerk scales as speed³) and the window restarts. ``tolerance`` also
+    more: path-curvature jerk scales as speed³) and the window restarts. ``deviation_tolerance`` also
     bounds the path smoothing (:func:`smoothest_path`, half of it). The law's largest
     joint-space distance from the faithful path is ``info["max_deviation"]``.
 
@@ -156,11 +185,10 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             what), or the reference itself is infeasible (e.g. gravity alone exceeds an effort limit).
     """
     check_sample_period(dt)
-    for name in ("velocity", "acceleration", "jerk"):
-        if not np.all(np.isfinite(getattr(limits, name))):
-            raise InputError(f"Ruckig needs finite {name} limits, got {getattr(limits, name)}: set them in Limits")
+    _check_finite_rates(limits)
     faithful = interpolate_path(robot, path, zone)
-    joint_path = smoothest_path(robot, path, zone, faithful, 0.5 * tolerance if tolerance is not None else 0.0)
+    joint_path = smoothest_path(robot, path, zone, faithful,
+                                0.5 * deviation_tolerance if deviation_tolerance is not None else 0.0)
     speed, widen = 1.0, 0
     for attempt in range(1, RUCKIG_MAX_ATTEMPTS + 1):
         tracked = reference_limits(limits, speed)
@@ -173,33 +201,17 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
         else:
             q, qd, qdd, fallbacks = follow_reference(q_ref, qd_ref, qdd_ref, limits, dt)
             deviation = float(faithful.deviation(q).max())
-            law = MotionLaw.from_samples(robot, np.arange(len(q)) * dt, q, qd, qdd, method="ruckig", limits=limits,
-                                         zone=zone, info={"max_deviation": deviation, "reference_speed": speed,
-                                                          "reference_duration": reference.duration,
-                                                          "smoothing_window": window, "attempts": attempt,
-                                                          "unsynchronized_steps": fallbacks,
-                                                          "gridpoints": len(reference.s),
-                                                          "knots_inserted": joint_path.inserted,
-                                                          "knots": len(joint_path.knots),
-                                                          "waypoint_distance": joint_path.waypoint_distance(path)})
-            report = law.check(robot, limits, zone)
-            overloaded = not report["effort limits"].ok
-            problems = [f.line() for f in report.failures() if f.name in ("effort limits", "joint ranges", "zone")]
-            if tolerance is not None and deviation > tolerance:
-                problems.append(f"deviation from the path {deviation:.4g} > tolerance {tolerance:.4g}")
+            info = {"max_deviation": deviation, "reference_speed": speed, "reference_duration": reference.duration_s,
+                    "smoothing_window": window, "attempts": attempt, "unsynchronized_steps": fallbacks,
+                    "gridpoints": len(reference.s), "knots_inserted": joint_path.inserted,
+                    "knots": len(joint_path.knots), "waypoint_distance": joint_path.waypoint_distance(path)}
+            law = MotionLaw.from_samples(robot, (np.arange(len(q)) * dt, q, qd, qdd), method="ruckig", limits=limits,
+                                         zone=zone, info=info)
+            problems, overloaded = _problems(law, robot, limits, zone, deviation, deviation_tolerance)
             if not problems:
                 return law
             problem = problems[0]
-        # A longer window lowers the reference's jumps in jerk and its peak accelerations (so
-        # efforts); past MAX_WIDENINGS the speed drops: efforts fall with it, and the
-        # path-curvature jerk p‴ṡ³ + 3p″ṡs̈ as speed³.
-        if widen < MAX_WIDENINGS:
-            widen += 1
-        elif overloaded:
-            speed, widen = speed * RUCKIG_SLOWDOWN, 0
-        else:
-            speed *= min(RUCKIG_SLOWDOWN, 0.99 * max(jerk_ratio, 1.0) ** (-1 / 3))
-            widen = 0
+        speed, widen = _next_knobs(speed, widen, overloaded, jerk_ratio)
         if progress is not None:
             progress(f"ruckig: attempt {attempt}: {problem}; next: reference speed {speed:.3f}, "
                      f"window × {WINDOW_GROWTH ** widen:.3g}")

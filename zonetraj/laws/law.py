@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj._core.files import write_atomically
 from zonetraj.errors import InputError
 from zonetraj.laws.checks import LawCheck, check_law
@@ -47,8 +48,8 @@ def zone_parameters(zone: ZoneLike | None) -> dict[str, Any] | None:
 
 
 def check_sample_period(dt: float) -> None:
-    """Raise InputError unless the sample period ``dt`` (s) is in (0, 0.1]."""
-    if not (np.isfinite(dt) and 0 < dt <= 0.1):
+    """Raise InputError unless the sample period ``dt`` (s) is a number in (0, 0.1]."""
+    if not 0 < checks.real(dt, "sample period dt") <= 0.1:
         raise InputError(f"sample period dt = {dt} s must be in (0, 0.1] (controllers run at 1–10 ms)")
 
 
@@ -166,10 +167,13 @@ class MotionLaw:
             object.__setattr__(self, "joint_names", check_joint_names(self.joint_names, arrays["q"].shape[1]))
 
     @classmethod
-    def from_samples(cls, robot: Robot, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, *,
+    def from_samples(cls, robot: Robot, samples: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], *,
                      method: str, limits: Limits | None = None, zone: ZoneLike | None = None,
                      info: dict[str, Any] | None = None) -> MotionLaw:
-        """A law from kinematic samples, with τ from ``robot.dynamics.inverse`` (shapes as the class)."""
+        """A law from kinematic ``samples`` (t, q, q̇, q̈) — shapes as the class, what
+        :meth:`PathTiming.sample <zonetraj.laws.time_optimal.PathTiming.sample>` gives — with τ
+        from ``robot.dynamics.inverse``."""
+        t, q, qd, qdd = samples
         tau = robot.dynamics.inverse(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
         return cls(t=t, q=q, qd=qd, qdd=qdd, tau=tau, method=method, model_hash=robot.model_hash,
                    limits=limits, zone=zone_parameters(zone), info=dict(info or {}),
@@ -181,8 +185,8 @@ class MotionLaw:
         return self.q.shape[1]
 
     @property
-    def duration(self) -> float:
-        """t at the last sample, s."""
+    def duration_s(self) -> float:
+        """The time from the first sample to the last, s."""
         return float(self.t[-1] - self.t[0])
 
     @property
@@ -214,6 +218,8 @@ class MotionLaw:
         Raises:
             InputError: ``t`` is not finite, not a float or 1-D, or outside the law's time range.
         """
+        if isinstance(t, (str, bytes)):
+            raise InputError(f"eval takes a time in s or a 1-D array of them, got the string {t!r}")
         times = np.asarray(t, dtype=float)
         if times.ndim > 1 or not np.all(np.isfinite(times)):
             raise InputError(f"eval takes a finite time or a 1-D array of them (s), got shape {times.shape}")
@@ -249,7 +255,7 @@ class MotionLaw:
                 "robot": self.robot_name, "model_hash": self.model_hash, "joints": self.n,
                 "joint_names": list(self.joint_names) if self.joint_names is not None else None,
                 "samples": int(self.t.size),
-                "dt": self.dt, "duration": self.duration,
+                "dt": self.dt, "duration": self.duration_s,
                 "limits": self.limits.to_dict() if self.limits is not None else None,
                 "zone": self.zone, "info": self.info}
 

@@ -12,8 +12,8 @@ from zonetraj.replay.resample import resample_law
 from zonetraj.replay.results import (
     DEFAULT_GOAL_TOLERANCE,
     DEFAULT_REST_TOLERANCE,
-    DEFAULT_TORQUE_RTOL,
-    DEFAULT_TRACK_TOL,
+    DEFAULT_TORQUE_TOLERANCE,
+    DEFAULT_TRACK_TOLERANCE,
     REPLAY_MODES,
     InverseReplay,
     ReplayMode,
@@ -22,7 +22,7 @@ from zonetraj.replay.results import (
 )
 from zonetraj.replay.track import CONTROLLERS, Controller, TrackingGains, track_replay
 
-__all__ = ["CONTROLLERS", "DEFAULT_GOAL_TOLERANCE", "DEFAULT_REST_TOLERANCE", "DEFAULT_TORQUE_RTOL",
-           "DEFAULT_TRACK_TOL", "REPLAY_FRICTIONS", "REPLAY_MODES", "Actuation", "Controller", "InverseReplay",
+__all__ = ["CONTROLLERS", "DEFAULT_GOAL_TOLERANCE", "DEFAULT_REST_TOLERANCE", "DEFAULT_TORQUE_TOLERANCE",
+           "DEFAULT_TRACK_TOLERANCE", "REPLAY_FRICTIONS", "REPLAY_MODES", "Actuation", "Controller", "InverseReplay",
            "ReplayFriction", "ReplayMetrics", "ReplayMode", "ReplaySeries", "TrackReplay", "TrackingGains",
            "assert_replays", "inverse_replay", "replay_model", "resample_law", "track_replay"]

@@ -72,7 +72,8 @@ class TrackingGains:
                 raise InputError(f"{name} = {value} must be a positive number")
         for name in ("kp", "kd"):
             value = getattr(self, name)
-            if value is not None and not (np.all(np.isfinite(value)) and np.all(np.asarray(value) >= 0)):
+            if value is not None and not (np.asarray(value).dtype.kind in "iuf" and np.all(np.isfinite(value))
+                                          and np.all(np.asarray(value) >= 0)):
                 raise InputError(f"{name} = {value} (--{name}) must be finite and ≥ 0")
 
     def resolve(self, mass_diagonal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -113,7 +114,7 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
                          "the state between them) do not support: set <option integrator=\"implicitfast\"/>")
     actuation = Actuation.of(robot, model)
     h = float(model.opt.timestep)
-    steps = max(1, round(law.duration / h))
+    steps = max(1, round(law.duration_s / h))
     t = law.t[0] + np.arange(steps + 1) * h
     q_ref, qd_ref, _, tau_ref = resample_law(law, t)
     qd_mean = resample_law(law, t - h / 2)[1]  # what the state's velocity is comparable with

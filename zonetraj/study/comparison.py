@@ -28,7 +28,7 @@ from zonetraj.laws.options import Timing
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning.options import MODES, Mode
+from zonetraj.planning.options import MODES, Mode, PlanOptions
 from zonetraj.planning.planner import plan, shortest_naive_duration
 from zonetraj.planning.result import Plan
 from zonetraj.replay.inverse import inverse_replay
@@ -149,7 +149,7 @@ def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
     metrics = None if track is None else track.metrics
     return {
         "mode": result.mode, "timing": timing,
-        "duration_s": None if law is None else law.duration,
+        "duration_s": None if law is None else law.duration_s,
         "energy_J": None if metrics is None else metrics.energy_J,
         "positive_work_J": None if metrics is None else metrics.positive_work_J,
         "effort_integral": None if metrics is None else metrics.effort_integral,
@@ -200,7 +200,8 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, 
 
     def solve(guess: Plan | None) -> Plan:
         return plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
-                    limits=limits, guess=guess, transcription=options.transcription, solver=options.solver)
+                    options=PlanOptions(limits=limits, guess=guess, transcription=options.transcription,
+                                        solver=options.solver))
 
     try:
         best: Plan | None = solve(None)
@@ -273,8 +274,9 @@ def _run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.
             result.plan = free_plan(robot, zone, start, goal, inside=inside, options=options)
         else:
             result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
-                               duration_s=options.duration_s, limits=options.limits,
-                               transcription=options.transcription, solver=options.solver)
+                               duration_s=options.duration_s,
+                               options=PlanOptions(limits=options.limits, transcription=options.transcription,
+                                                   solver=options.solver))
     if result.plan is None:
         told.skipped(mode, mode_stages(options.timings, options.replay) - 1)
     for timing in options.timings if result.plan is not None else ():

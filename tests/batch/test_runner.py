@@ -120,7 +120,7 @@ if os.environ.get("ZONETRAJ_TEST_GATE"):
 
 
 def test_killed_worker_then_killed_command_restart_loses_and_repeats_nothing(serial, tmp_path):
-    study, _, expected = serial
+    _, _, expected = serial
     (tmp_path / "s.toml").write_text(STUDY)
     out, gate, hook = tmp_path / "out", tmp_path / "gate", tmp_path / "hook"
     gate.mkdir()
@@ -150,7 +150,7 @@ def test_killed_worker_then_killed_command_restart_loses_and_repeats_nothing(ser
             task = next(a["task"] for a in held() if a["task"] != victim["task"]
                         or _attempts(out).get(victim["task"], 0) >= 2)
             (gate / task).touch()
-            _wait_for(lambda: store.result_path(task).exists())
+            _wait_for(store.result_path(task).exists)
         os.killpg(process.pid, signal.SIGKILL)  # then the whole command, the other tasks held
         process.wait(30)
     finally:
@@ -173,7 +173,9 @@ def test_a_failing_task_is_recorded_with_its_error_and_the_rest_complete(tmp_pat
     """The first motion plans in every mode (pair p01 of m3 = 2 kg drawn from seed 0); the
     second one's endpoints lie outside the zone: its inside plan fails with the
     planner's reason (and its free plan, without an inside plan to start from, still runs)."""
-    (tmp_path / "pairs.csv").write_text('pair,start,goal\nok,"2.111887353649888,-0.34972053310516094,-0.2340197753892328","5.0034566918264245,-0.26935779100625257,-2.1110458612900973"\n'
+    (tmp_path / "pairs.csv").write_text('pair,start,goal\n'
+                                        'ok,"2.111887353649888,-0.34972053310516094,-0.2340197753892328",'
+                                        '"5.0034566918264245,-0.26935779100625257,-2.1110458612900973"\n'
                                         'far,"0.1,0.1,0.1","0.2,0.2,0.2"\n')
     (tmp_path / "s.toml").write_text(STUDY.replace('kind = "random"\ncount = 3', 'kind = "file"\nfile = "pairs.csv"')
                                      .replace("m3 = [0.5, 2.0]", "m3 = [2.0]"))

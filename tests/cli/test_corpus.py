@@ -6,6 +6,7 @@ reader give a value or an InputError, and the argument parsers read back what th
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import shutil
@@ -15,9 +16,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tests.profiles import examples
-
 import zonetraj
+from tests.profiles import examples
 from zonetraj.cli import build_parser, main
 from zonetraj.cli.args import join_negative_values, parse_vector
 from zonetraj.errors import InputError
@@ -288,26 +288,26 @@ def test_a_bad_pairs_file_is_refused_before_the_analysis(tmp_path, capsys, case)
 # --- Python API arguments ------------------------------------------------------------------
 
 API = [
-    (dict(start="abc"), "start must be 3 numbers, got the string 'abc'"),
-    (dict(start=[0.5, 0.0]), "start must have 3 values (q1, q2, q3), got shape (2,)"),
-    (dict(goal=[0.5, math.nan, 1.0]), "goal [0.5, nan, 1.0] contains NaN or inf"),
-    (dict(goal=[[0.5, 0.0, 1.0]]), "goal must have 3 values"),
-    (dict(duration_s="3"), "duration_s must be a number, got str '3'"),
-    (dict(duration_s=1e300), "duration_s = 1e+300 is larger than 10000"),
-    (dict(duration_s=math.inf), "duration_s = inf must be a positive finite number"),
-    (dict(duration_s=True), "duration_s must be a number, got bool"),
-    (dict(zone="zone.json"), "zone must be a Zone, got str 'zone.json': read a zone.json with zonetraj.load_zone"),
-    (dict(mode="sideways"), "mode 'sideways' is not one of inside, free"),
-    (dict(objective="speed"), "objective 'speed' is not one of energy"),
-    (dict(objective="effort", options=PlanOptions(objective_options=ObjectiveOptions(effort_weights=[1.0, 2.0]))),
+    ({"start": "abc"}, "start must be 3 numbers, got the string 'abc'"),
+    ({"start": [0.5, 0.0]}, "start must have 3 values (q1, q2, q3), got shape (2,)"),
+    ({"goal": [0.5, math.nan, 1.0]}, "goal [0.5, nan, 1.0] contains NaN or inf"),
+    ({"goal": [[0.5, 0.0, 1.0]]}, "goal must have 3 values"),
+    ({"duration_s": "3"}, "duration_s must be a number, got str '3'"),
+    ({"duration_s": 1e300}, "duration_s = 1e+300 is larger than 10000"),
+    ({"duration_s": math.inf}, "duration_s = inf must be a positive finite number"),
+    ({"duration_s": True}, "duration_s must be a number, got bool"),
+    ({"zone": "zone.json"}, "zone must be a Zone, got str 'zone.json': read a zone.json with zonetraj.load_zone"),
+    ({"mode": "sideways"}, "mode 'sideways' is not one of inside, free"),
+    ({"objective": "speed"}, "objective 'speed' is not one of energy"),
+    ({"objective": "effort", "options": PlanOptions(objective_options=ObjectiveOptions(effort_weights=[1.0, 2.0]))},
      "objective_options.effort_weights must have 3 values"),
-    (dict(options={"limits": None}), "options must be a PlanOptions, got dict"),
+    ({"options": {"limits": None}}, "options must be a PlanOptions, got dict"),
 ]
 
 
 @pytest.mark.parametrize("arguments, message", API, ids=[", ".join(a) for a, _ in API])
 def test_bad_plan_arguments_raise_an_input_error_naming_them(rpr3, arguments, message):
-    call = dict(start=[0.5, 0.0, 0.5], goal=[2.5, 0.0, 2.0], mode="free", duration_s=2.0) | arguments
+    call = {"start": [0.5, 0.0, 0.5], "goal": [2.5, 0.0, 2.0], "mode": "free", "duration_s": 2.0} | arguments
     with pytest.raises(InputError) as error:
         zonetraj.plan(rpr3, call.pop("start"), call.pop("goal"), **call)
     assert message in str(error.value)
@@ -411,10 +411,8 @@ def test_a_zone_json_with_any_field_replaced_gives_a_zone_or_an_input_error(inpu
         node = node[key]
     node[key] = value
     (tmp_path / "zone.json").write_text(json.dumps(data))
-    try:
+    with contextlib.suppress(InputError):
         load_zone_analysis(tmp_path / "zone.json")
-    except InputError:
-        pass
 
 
 FINITE = st.floats(allow_nan=False, allow_infinity=False)

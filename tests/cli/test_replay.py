@@ -9,11 +9,10 @@ import json
 import numpy as np
 import pytest
 
+from tests.replay.conftest import toppra
 from zonetraj.cli import main
 from zonetraj.model import load_robot
 from zonetraj.zones import analyze
-
-from tests.replay.conftest import toppra
 
 
 @pytest.fixture(scope="module")

@@ -85,7 +85,7 @@ def test_run_writes_every_file_with_consistent_rows(study, rows):
 def test_the_reports_numbers_are_the_ones_in_metrics_csv(study, rows):
     out, _, stdout, _ = study
     report = str(out / "report.md")
-    spread = lambda v: np.percentile(v, [50, 25, 75])  # noqa: E731
+    spread = lambda v: np.percentile(v, [50, 25, 75])
     table = markdown_table(report, "| mode | pairs |")
     assert [line["mode"] for line in table] == list(MODES)
     for line in table:

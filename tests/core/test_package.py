@@ -245,12 +245,14 @@ def test_every_package_is_installed():
 
 def test_the_public_api_resolves_and_import_stays_light():
     """Every name of zonetraj.__all__ and of each stage's __all__ exists; ``import zonetraj``
-    imports no stage until a name is used; zonetraj.__all__ names exactly its lazy exports (ruff
-    holds it to the TYPE_CHECKING imports)."""
+    imports no stage until a name is used; zonetraj.__all__ and zonetraj.study.__all__, written
+    out, name exactly their lazy exports (ruff holds them to the TYPE_CHECKING imports)."""
     code = """
 import sys, importlib
 import zonetraj
 lazy = sorted(set(dir(zonetraj)) - set(vars(zonetraj))) == sorted(zonetraj.__all__)
+import zonetraj.study as study
+lazy = lazy and sorted(set(dir(study)) - set(vars(study))) == sorted(study.__all__)
 light = not any(m.startswith(("zonetraj.model", "zonetraj.laws", "casadi", "toppra")) for m in sys.modules)
 for name in zonetraj.__all__:
     getattr(zonetraj, name)

@@ -8,7 +8,7 @@ string there is almost always a path or a command-line value passed on unparsed.
 from __future__ import annotations
 
 from numbers import Integral, Real
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -17,6 +17,8 @@ from zonetraj.errors import InputError
 # The longest duration accepted, s: laws are sampled at 1 ms, so 1e4 s is 10⁷ samples (about
 # 1 GB for 3 joints), and the planner's free final time is bounded far below it.
 MAX_DURATION_S = 1e4
+
+Choice = TypeVar("Choice", bound=str)  # a Literal's values: choice() gives back that Literal
 
 
 def _shown(value: Any) -> str:
@@ -77,7 +79,7 @@ def instance(value: Any, kind: type | tuple[type, ...], what: str, hint: str = "
     return value
 
 
-def choice(value: Any, choices: tuple[str, ...], what: str) -> str:
+def choice(value: Any, choices: tuple[Choice, ...], what: str) -> Choice:
     """``value`` if it is one of ``choices``."""
     if not isinstance(value, str) or value not in choices:
         raise InputError(f"{what} {_shown(value)} is not one of {', '.join(choices)}")

@@ -12,12 +12,13 @@ from zonetraj.study import Spread
 
 
 def _errorbar(ax, x: np.ndarray, spreads: list[Spread | None], label: str, colour: str) -> None:
-    keep = [k for k, s in enumerate(spreads) if s is not None and s.count]
-    if not keep:
+    kept = [(k, s) for k, s in enumerate(spreads) if s is not None and s.count]
+    if not kept:
         return
-    median = np.array([spreads[k].median for k in keep])
-    low = median - np.array([spreads[k].q1 for k in keep])
-    high = np.array([spreads[k].q3 for k in keep]) - median
+    keep = [k for k, _ in kept]
+    median = np.array([s.median for _, s in kept])
+    low = median - np.array([s.q1 for _, s in kept])
+    high = np.array([s.q3 for _, s in kept]) - median
     ax.errorbar(x[keep], median, yerr=[low, high], fmt="o-", capsize=3, color=colour, label=label)
 
 

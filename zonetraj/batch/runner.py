@@ -13,9 +13,10 @@ retried silently forever. A progress bar on stderr counts the tasks done, failed
 from __future__ import annotations
 
 import contextlib
+import functools
 import logging
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,7 +48,14 @@ class BatchRun:
     def rows(self, out: str | Path) -> list[dict[str, Any]]:
         """Every task's rows from the store, in study order."""
         store = TaskStore(out)
-        return [row for task in self.tasks for row in store.read(task.id, task.key)["rows"]]
+        rows: list[dict[str, Any]] = []
+        for task in self.tasks:
+            result = store.read(task.id, task.key)
+            if result is None:  # every task of a run stores its rows, a failure's too: changed since
+                raise InputError(f"{store.result_path(task.id)}: no stored result of this task (deleted, or "
+                                 "written by another run): run the study again")
+            rows += result["rows"]
+        return rows
 
 
 class _Bar:
@@ -55,11 +63,14 @@ class _Bar:
     variants are prepared."""
 
     def __init__(self, show: bool) -> None:
-        self.bar = tqdm(total=0, desc="study", unit="task", file=sys.stderr, dynamic_ncols=True, disable=not show)
+        self.total = 0  # kept here: tqdm's total may be None
+        self.bar = tqdm(total=self.total, desc="study", unit="task", file=sys.stderr, dynamic_ncols=True,
+                        disable=not show)
         self.failed = 0
 
     def add(self, count: int) -> None:
-        self.bar.total += count
+        self.total += count
+        self.bar.total = self.total
         self.bar.refresh()
 
     def done(self, failed: bool, reused: bool = False) -> None:
@@ -76,7 +87,7 @@ class _Bar:
         self.bar.close()
 
 
-def _prepared(run: BatchRun, variant: Variant, prepare: Any) -> PreparedVariant | None:
+def _prepared(run: BatchRun, variant: Variant, prepare: Callable[[], PreparedVariant]) -> PreparedVariant | None:
     """``prepare()``'s variant, or None with its reason kept in ``run``."""
     try:
         prepared = prepare()
@@ -131,7 +142,7 @@ def _run_here(work: _Plan, out: Path, todo: list[Task]) -> None:
     for task in todo:
         work.finished(task, execute_task(task, str(out)))
     for variant in work.to_prepare:
-        prepared = _prepared(work.run, variant, lambda: prepare_variant(work.study, variant, out))
+        prepared = _prepared(work.run, variant, functools.partial(prepare_variant, work.study, variant, out))
         for task in [] if prepared is None else work.add(prepared):
             work.finished(task, execute_task(task, str(out)))
 
@@ -181,7 +192,7 @@ def _run_on_dask(work: _Plan, out: Path, todo: list[Task], workers: int, schedul
             task = running.pop(future)
             try:
                 failed = future.result()
-            except Exception as exc:  # noqa: BLE001 — KilledWorker, a lost task: stored as its failure
+            except Exception as exc:  # KilledWorker, a lost task: stored as its failure
                 _log.error("task %s: %s", task.id, exc)
                 work.store.write(task.id, task.key, failure_rows(task, f"{type(exc).__name__}: {exc}"), failed=True)
                 failed = True

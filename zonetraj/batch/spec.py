@@ -164,7 +164,7 @@ def _list(value: Any, key: _Key, what: str) -> list:
     return value
 
 
-def _choices(value: Any, key: _Key, allowed: tuple[str, ...]) -> tuple[str, ...]:
+def _choices(value: Any, key: _Key, allowed: tuple[checks.Choice, ...]) -> tuple[checks.Choice, ...]:
     items = _list(value, key, f"of {', '.join(allowed)}")
     chosen = tuple(checks.choice(item, allowed, str(key / k)) for k, item in enumerate(items))
     if len(set(chosen)) != len(chosen):
@@ -223,11 +223,12 @@ def _variants(data: Any, key: _Key, model: str, payload_body: str | None
     return tuple(variants), varied, base
 
 
-def _position(value: Any, key: _Key) -> tuple[float, ...]:
+def _position(value: Any, key: _Key) -> tuple[float, float, float]:
     items = _list(value, key, "x, y, z in m")
     if len(items) != 3:
         raise key.error(f"must be 3 numbers x, y, z in m, got {value!r}")
-    return tuple(checks.real(v, str(key / k)) for k, v in enumerate(items))
+    x, y, z = (checks.real(v, str(key / k)) for k, v in enumerate(items))
+    return x, y, z
 
 
 def _motions(data: Any, key: _Key, folder: Path) -> MotionSpec:

@@ -83,9 +83,9 @@ def make_tasks(study: StudySpec, prepared: PreparedVariant) -> list[Task]:
     options = dataclasses.replace(study.options, limits=Limits.from_dict(prepared.limits),
                                   duration_factor=variant.value("duration_factor"),
                                   duration_s=variant.value("duration_s"))
-    common: dict[str, Any] = dict(variant=prepared.name, model=prepared.model, zone=prepared.zone, options=options,
-                                  params=tuple((k, variant.value(k)) for k in study.varied))
-    tasks = []
+    common: dict[str, Any] = {"variant": prepared.name, "model": prepared.model, "zone": prepared.zone,
+                              "options": options, "params": tuple((k, variant.value(k)) for k in study.varied)}
+    tasks: list[Task] = []
     for pair in prepared.pairs:
         by_mode: dict[str, Task] = {}
         for mode in study.modes:
@@ -135,14 +135,15 @@ def _run(task: Task, store: TaskStore) -> ModeResult:
 def execute_task(task: Task, out: str, after: object = None) -> bool:
     """Run ``task`` and store its rows under ``out``/tasks/ (with an attempt record made at the
     start); returns whether a step failed. ``after`` is ignored: on Dask it is the inside
-    task's future, so that the free task runs once the inside plan is stored. A failed step is a row with its stage, status and
-    reason (:func:`~zonetraj.study.comparison.metrics_row`); an unexpected error is stored
-    too, as stage ``task`` with its traceback, so one broken motion never stops the study."""
+    task's future, so that the free task runs once the inside plan is stored. A failed step is
+    a row with its stage, status and reason (:func:`~zonetraj.study.comparison.metrics_row`);
+    an unexpected error is stored too, as stage ``task`` with its traceback, so one broken
+    motion never stops the study."""
     store = TaskStore(out)
     store.mark_attempt(task.id)
     try:
         result = _run(task, store)
-    except Exception as exc:  # noqa: BLE001 — recorded as the task's failure, with its traceback
+    except Exception as exc:  # recorded as the task's failure, with its traceback
         _log.exception("task %s failed unexpectedly", task.id)
         store.write(task.id, task.key, failure_rows(task, f"{type(exc).__name__}: {exc}"), failed=True,
                     traceback=traceback.format_exc())

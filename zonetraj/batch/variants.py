@@ -30,6 +30,7 @@ from zonetraj.model.rpr3_generator import RPR3Parameters, rpr3_mjcf
 from zonetraj.study import Pair, draw_pairs, pair_names, pairs_csv, read_pairs
 from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.results import load_zone
+from zonetraj.zones.zone import Zone
 
 FORMAT = "zonetraj.batch.variant/1"
 
@@ -59,9 +60,9 @@ def _with_payload(spec: mujoco.MjSpec, body: str, mass_kg: float, pos: np.ndarra
         raise InputError(f"[arm] payload_body {body!r} is not a body of the model: give one of "
                          + ", ".join(model.body(k).name for k in range(1, model.nbody)))
     mass, com = float(model.body_mass[index]), model.body_ipos[index].copy()
-    rotation = np.empty(9)
-    mujoco.mju_quat2Mat(rotation, model.body_iquat[index])
-    rotation = rotation.reshape(3, 3)
+    flat = np.empty(9)
+    mujoco.mju_quat2Mat(flat, model.body_iquat[index])
+    rotation = flat.reshape(3, 3)
     inertia = rotation @ np.diag(model.body_inertia[index]) @ rotation.T  # about com, body axes
     total = mass + mass_kg
     centre = (mass * com + mass_kg * pos) / total
@@ -95,6 +96,8 @@ def variant_model(study: StudySpec, variant: Variant, out: Path) -> Path:
             raise InputError(f"[arm] model {path} is a URDF: a payload variant needs an MJCF model")
         spec = mujoco.MjSpec.from_file(str(path))
     if payload:
+        if study.payload_body is None:  # read_study refuses it; a StudySpec made in Python may lack it
+            raise InputError("a payload variant needs the body it sits on: give StudySpec(payload_body=NAME)")
         _with_payload(spec, study.payload_body, payload, np.asarray(study.payload_pos, float))
     return write_atomically(variant_folder(out, variant) / "model.xml", spec.to_xml())
 
@@ -107,13 +110,18 @@ def variant_limits(robot: Robot, variant: Variant) -> Limits:
                   jerk=base.jerk, effort=base.effort * variant.value("effort_scale"))
 
 
-def _pairs(study: StudySpec, robot: Robot, zone) -> list[Pair]:
+def _pairs(study: StudySpec, robot: Robot, zone: Zone) -> list[Pair]:
     """The study's motions for this variant's robot and zone."""
     motions = study.motions
     if motions.kind == "random":
         return draw_pairs(robot, zone, motions.count, motions.seed, min_distance=motions.min_distance)
     if motions.kind == "file":
+        if motions.file is None:  # read_study refuses it; a MotionSpec made in Python may lack it
+            raise InputError("motions of kind 'file' need a pairs CSV: give MotionSpec(\"file\", file=PATH)")
         return read_pairs(motions.file, robot)
+    if motions.site is None:
+        raise InputError("motions of kind 'cartesian' need the site of their positions: give "
+                         "MotionSpec(\"cartesian\", site=NAME, ...)")
     pairs = []
     for name, (start, goal) in zip(pair_names(len(motions.positions)), motions.positions):
         ends = [solve_ik(robot, np.asarray(target), motions.site).q for target in (start, goal)]
@@ -124,10 +132,10 @@ def _pairs(study: StudySpec, robot: Robot, zone) -> list[Pair]:
 def _inputs_digest(study: StudySpec, variant: Variant, robot: Robot) -> str:
     """What the variant's zone and motions follow from: a changed input prepares it again."""
     motions = study.motions
+    file_hash = None if motions.file is None else hashlib.sha256(motions.file.read_bytes()).hexdigest()
     inputs = {"model_hash": robot.model_hash, "params": [[k, v] for k, v in variant.params],
               "motions": {"kind": motions.kind, "count": motions.count, "seed": motions.seed,
-                          "min_distance": motions.min_distance,
-                          "file": None if motions.file is None else hashlib.sha256(motions.file.read_bytes()).hexdigest(),
+                          "min_distance": motions.min_distance, "file": file_hash,
                           "site": motions.site, "positions": motions.positions}}
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
 

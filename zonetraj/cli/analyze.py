@@ -11,8 +11,17 @@ from pathlib import Path
 from zonetraj._core.files import output_folder
 from zonetraj.cli.args import add_model, finite_float, robot_of
 from zonetraj.errors import InputError
-from zonetraj.zones import (AUTO_SHARE, COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS,
-                            ZONE_MEASURES, ZoneOptions, analyze)
+from zonetraj.zones import (
+    AUTO_SHARE,
+    COMBINATIONS,
+    DEFAULT_ALPHA,
+    DEFAULT_COMBINE,
+    DEFAULT_GRID,
+    SELECTIONS,
+    ZONE_MEASURES,
+    ZoneOptions,
+    analyze,
+)
 from zonetraj.zones.outputs import FIGURES, ZONE_FILE, write_analysis
 
 

@@ -18,15 +18,33 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj._core.files import check_output_folder, output_folder
-from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, duration,
-                               parse_configuration, parse_vector, positive_float, robot_of, solver_options,
-                               transcription_of)
+from zonetraj.cli.args import (
+    add_model,
+    add_ruckig_tolerance,
+    add_solve_caps,
+    add_transcription,
+    duration,
+    parse_configuration,
+    parse_vector,
+    positive_float,
+    robot_of,
+    solver_options,
+    transcription_of,
+)
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import TIMINGS
 from zonetraj.laws.outputs import write_law
 from zonetraj.model import Limits, Robot, solve_ik
-from zonetraj.planning import (MODES, NEEDS_DURATION, OBJECTIVES, ZONE_MODES, ObjectiveOptions, PlanOptions,
-                               ZoneModeOptions, plan)
+from zonetraj.planning import (
+    MODES,
+    NEEDS_DURATION,
+    OBJECTIVES,
+    ZONE_MODES,
+    ObjectiveOptions,
+    PlanOptions,
+    ZoneModeOptions,
+    plan,
+)
 from zonetraj.planning.outputs import PLAN_FILE, write_plan, write_timings
 from zonetraj.zones import Zone, load_zone_analysis, prefer_in_zone
 

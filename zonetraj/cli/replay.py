@@ -19,8 +19,17 @@ from zonetraj.cli.args import add_law_arguments, parse_vector, positive_float, r
 from zonetraj.errors import InputError
 from zonetraj.laws import load_law
 from zonetraj.model import Robot
-from zonetraj.replay import (CONTROLLERS, DEFAULT_TORQUE_TOLERANCE, DEFAULT_TRACK_TOLERANCE, REPLAY_MODES,
-                             InverseReplay, ReplaySeries, TrackingGains, inverse_replay, track_replay)
+from zonetraj.replay import (
+    CONTROLLERS,
+    DEFAULT_TORQUE_TOLERANCE,
+    DEFAULT_TRACK_TOLERANCE,
+    REPLAY_MODES,
+    InverseReplay,
+    ReplaySeries,
+    TrackingGains,
+    inverse_replay,
+    track_replay,
+)
 from zonetraj.replay.outputs import write_replay
 from zonetraj.zones import load_zone
 

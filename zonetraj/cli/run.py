@@ -27,17 +27,51 @@ from typing import TYPE_CHECKING
 
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import output_folder, write_atomically
-from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, duration,
-                               finite_float, integer_from, parse_configuration, robot_of, solver_options,
-                               transcription_of)
+from zonetraj.cli.args import (
+    add_model,
+    add_ruckig_tolerance,
+    add_solve_caps,
+    add_transcription,
+    duration,
+    finite_float,
+    integer_from,
+    parse_configuration,
+    robot_of,
+    solver_options,
+    transcription_of,
+)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
 from zonetraj.model import Robot
 from zonetraj.planning import MODES
-from zonetraj.study import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, Pair, StageTimes,
-                            StudyObserver, StudyOptions, StudyStage, default_endpoints, default_pair_count, draw_pairs,
-                            drawn_source, pair_names, read_pairs, stage_label)
-from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, ZoneOptions, analyze
+from zonetraj.study import (
+    DEFAULT_PAIRS,
+    DEFAULT_SEED,
+    LONG_ARM_JOINTS,
+    LONG_ARM_PAIRS,
+    Pair,
+    StageTimes,
+    StudyObserver,
+    StudyOptions,
+    StudyStage,
+    default_endpoints,
+    default_pair_count,
+    draw_pairs,
+    drawn_source,
+    pair_names,
+    read_pairs,
+    stage_label,
+)
+from zonetraj.zones import (
+    COMBINATIONS,
+    DEFAULT_ALPHA,
+    DEFAULT_COMBINE,
+    DEFAULT_GRID,
+    SELECTIONS,
+    Zone,
+    ZoneOptions,
+    analyze,
+)
 from zonetraj.zones.outputs import write_analysis
 
 if TYPE_CHECKING:

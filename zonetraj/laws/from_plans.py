@@ -7,9 +7,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from zonetraj._core.periods import sample_times
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.jerk_limited import ruckig_law
-from zonetraj._core.periods import sample_times
 from zonetraj.laws.law import MotionLaw
 from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE, TIMINGS, Timing
 from zonetraj.laws.time_optimal import toppra_law

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import matplotlib
-from matplotlib.figure import Figure
 import numpy as np
+from matplotlib.figure import Figure
 
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.limits import Limits

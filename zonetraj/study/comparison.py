@@ -24,8 +24,8 @@ import numpy as np
 
 from zonetraj.errors import SolverError, ZonetrajError
 from zonetraj.laws.from_plans import plan_law
-from zonetraj.laws.options import Timing
 from zonetraj.laws.law import MotionLaw
+from zonetraj.laws.options import Timing
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.options import MODES, Mode, PlanOptions

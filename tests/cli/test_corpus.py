@@ -77,8 +77,10 @@ ARGUMENTS = [
     (["fly"], "argument COMMAND: invalid choice: 'fly'"),
     (["plan", "rpr3", "--start", START, "--goal", GOAL], "--mode inside needs a zone: give --zone DIR/zone.json"),
     (["plan", "rpr3", "--start", START, "--goal", GOAL, "--duration", "2", "--free-time"], "not allowed with"),
-    (["plan", "rpr3", "--mode", "free", "--start", START, "--goal", "0,-0.2", "--duration", "2"], "--goal has 2 values"),
-    (["plan", "rpr3", "--mode", "free", "--start", START, "--goal", "0,nan,1", "--duration", "2"], "must be finite numbers"),
+    (["plan", "rpr3", "--mode", "free", "--start", START, "--goal", "0,-0.2", "--duration", "2"],
+     "--goal has 2 values"),
+    (["plan", "rpr3", "--mode", "free", "--start", START, "--goal", "0,nan,1", "--duration", "2"],
+     "must be finite numbers"),
     (["plan", "rpr3", "--mode", "free", "--start", START, "--goal", GOAL, "--duration", "2", "--effort-limit", "1,2"],
      "--effort-limit needs 1 or 3 values"),
     (["plan", "rpr3", "--start", START, "--goal", GOAL, "--duration", "2", "--energy-weight", "inf"],
@@ -142,7 +144,8 @@ def _zone_variants(valid: dict) -> dict[str, bytes]:
 
     return {
         "a list": b"[1, 2, 3]", "a number": b"42", "null": b"null", "empty": b"", "binary": bytes(range(256)),
-        "latin-1": '{"format": "zonetraj.zone/1", "x": "é"}'.encode("latin-1"), "truncated": json.dumps(valid)[:500].encode(),
+        "latin-1": '{"format": "zonetraj.zone/1", "x": "é"}'.encode("latin-1"),
+        "truncated": json.dumps(valid)[:500].encode(),
         "no format": edited(lambda d: d.pop("format")),
         "no zone": edited(lambda d: d.pop("zone")),
         "no mask": edited(lambda d: d["zone"].pop("mask")),
@@ -369,7 +372,8 @@ def test_a_limits_of_another_arm_is_refused(rpr3):
 
 # --- properties ----------------------------------------------------------------------------
 
-READER_SETTINGS = settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+READER_SETTINGS = settings(max_examples=examples(150), deadline=None,
+                           suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 @READER_SETTINGS

@@ -173,7 +173,7 @@ def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(stud
     (["--pairs-file", "does-not-exist.csv"], "pairs file does-not-exist.csv: cannot read it"),
 ])
 def test_run_rejects_bad_input_in_one_line_before_any_work(tmp_path, argv, message):
-    status, stdout, stderr = run_captured(["run", *argv, "--out", str(tmp_path / "x")])
+    status, _, stderr = run_captured(["run", *argv, "--out", str(tmp_path / "x")])
     assert status == 2 and stderr.startswith("zonetraj: error: ") and message in stderr
     assert stderr.count("\n") == 1 and not (tmp_path / "x").exists()
 

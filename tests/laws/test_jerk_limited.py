@@ -47,7 +47,7 @@ def test_ruckig_slows_down_until_efforts_fit(rpr3, limits):
 
 
 def test_ruckig_deviation_tolerance_fails_when_unreachable(rpr3, limits):
-    with pytest.raises(SolverError, match="deviation from the path .* > tolerance 1e-12"):
+    with pytest.raises(SolverError, match=r"deviation from the path .* > tolerance 1e-12"):
         ruckig_law(rpr3, CURVED, limits, deviation_tolerance=1e-12)
 
 

@@ -139,7 +139,7 @@ def test_missing_or_foreign_sidecar_is_rejected(law, tmp_path):
     with pytest.raises(InputError, match="not a zonetraj motion-law sidecar"):
         load_law(csv_path)
     sidecar.unlink()
-    with pytest.raises(InputError, match="sidecar .* not found"):
+    with pytest.raises(InputError, match=r"sidecar .* not found"):
         load_law(csv_path)
 
 

@@ -21,7 +21,8 @@ def zone(rpr3):
 @pytest.fixture(scope="module")
 def comparison(rpr3, zone):
     start, goal = default_endpoints(rpr3, zone)
-    return compare_modes(rpr3, zone, start, goal, options=StudyOptions(transcription=TranscriptionOptions(intervals=25)))
+    return compare_modes(rpr3, zone, start, goal,
+                         options=StudyOptions(transcription=TranscriptionOptions(intervals=25)))
 
 
 def test_default_endpoints_lie_inside_the_zone(rpr3, zone):

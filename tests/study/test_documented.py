@@ -126,7 +126,8 @@ def assert_studies_agree(fresh: StudySummary, recorded: StudySummary) -> None:
         assert abs(ours.count - theirs.count) <= COUNT_SLACK
         assert np.allclose([ours.median, ours.q1, ours.q3], [theirs.median, theirs.q1, theirs.q3],
                            atol=ZONE_TIME_ATOL), name
-    assert fresh.zone_fraction == pytest.approx(recorded.zone_fraction, abs=1e-3)  # a grid point on the boundary may flip
+    # A grid point on the boundary may flip.
+    assert fresh.zone_fraction == pytest.approx(recorded.zone_fraction, abs=1e-3)
     for name in ("free_is_inside", "model_agreeing", "saturated", "off_goal", "replayed"):
         assert abs(getattr(fresh, name) - getattr(recorded, name)) <= COUNT_SLACK, name
 
@@ -172,9 +173,8 @@ def test_the_smoothed_path_table_of_laws_md_is_what_toppra_gives(rpr3, rpr3_zone
         # of a kept one, which the spline passes through.
         distance = smoothed.waypoint_distance(waypoints)
         assert distance <= MIN_SPACING_FRACTION * np.linalg.norm(np.diff(waypoints, axis=0), axis=1).sum(), mode
-        if line := printed.get(mode):
-            if line["waypoint distance"].startswith("<"):  # an upper bound: a straight line
-                assert distance < value_of(numbers(line["waypoint distance"])[0])[0], mode
+        if (line := printed.get(mode)) and line["waypoint distance"].startswith("<"):  # an upper bound: a straight line
+            assert distance < value_of(numbers(line["waypoint distance"])[0])[0], mode
         assert abs(len(smoothed.knots) - record[mode]["kept"]) <= 0.05 * record[mode]["kept"], mode
         assert durations == pytest.approx([record[mode]["smoothed_s"], record[mode]["every_waypoint_s"]],
                                           rel=PATH_DURATION_RTOL), mode

@@ -25,7 +25,7 @@ def failed(rpr3, rpr3_zone, tmp_path_factory):
 
 
 def test_a_failed_pair_is_reported_not_dropped(failed):
-    study, out, written = failed
+    study, out, _ = failed
     rows = read_metrics(out / "metrics.csv")
     assert len(rows) == 2 * len(MODES) * 2
     assert all(r["failed_stage"] == "duration" and r["law"] is None and r["energy_J"] is None for r in rows)

@@ -98,7 +98,8 @@ def test_saturated_laws_the_timing_shares_guard_and_time_optimal_duration_ratios
     assert summary.saturated == len(saturated) < summary.replayed
     assert f"{len(saturated)} of {summary.replayed} laws saturated an actuator" in verdicts(summary)[-2]
     energy = {**ENERGY, "p5": {**ENERGY["p1"], "naive": 4.0}}
-    shares = [(e["naive"] - e["line"]) / (e["naive"] - e["inside"]) for e in energy.values() if e["naive"] > e["inside"]]
+    shares = [(e["naive"] - e["line"]) / (e["naive"] - e["inside"]) for e in energy.values()
+              if e["naive"] > e["inside"]]
     assert summary.timing_share.count == len(shares) == len(energy) - 1
     assert summary.timing_share.median == pytest.approx(np.median(shares))
     for ratio in summary.duration_ratios:  # TOPPRA durations: DURATION[mode] × (1 + 0.1 k) in pair pk

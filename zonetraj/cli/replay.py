@@ -25,8 +25,8 @@ from zonetraj.replay import (
     DEFAULT_TRACK_TOLERANCE,
     REPLAY_MODES,
     InverseReplay,
-    ReplaySeries,
     TrackingGains,
+    TrackReplay,
     inverse_replay,
     track_replay,
 )
@@ -71,7 +71,7 @@ def _gains(args: argparse.Namespace, robot: Robot) -> TrackingGains:
                          kd=vector(args.kd, "--kd"))
 
 
-def summary(result: ReplaySeries) -> list[str]:
+def summary(result: InverseReplay | TrackReplay) -> list[str]:
     """The printed report of a replay (the numbers of replay.json that judge it)."""
     metrics = result.metrics
     per_joint = lambda values, fmt="{:.4g}": ", ".join(
@@ -104,6 +104,7 @@ def handle(args: argparse.Namespace) -> int:
         print(f"note: the law was made for model {law.model_hash[:12]}, replayed on {robot.name} "
               f"({robot.model_hash[:12]})")
     with output_folder(args.out, "--out", "replay.json") as out:
+        result: InverseReplay | TrackReplay
         if args.mode == "inverse":
             result = inverse_replay(robot, law, zone)
             failures = result.failures(args.torque_rtol)

@@ -83,10 +83,13 @@ STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, whi
 def configure(parser: argparse.ArgumentParser) -> None:
     """The arguments of this command."""
     add_model(parser, default='rpr3')
-    parser.add_argument("--out", type=Path, default=Path("zonetraj-run"), help="output directory (default: zonetraj-run)")
-    parser.add_argument("--pairs", type=integer_from(1), help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS}; "
+    parser.add_argument("--out", type=Path, default=Path("zonetraj-run"),
+                        help="output directory (default: zonetraj-run)")
+    parser.add_argument("--pairs", type=integer_from(1),
+                        help=f"start/goal pairs drawn inside the zone (default {DEFAULT_PAIRS}; "
                              f"{LONG_ARM_PAIRS} on arms of {LONG_ARM_JOINTS} or more joints)")
-    parser.add_argument("--seed", type=integer_from(0), help=f"the seed the pairs are drawn from (default {DEFAULT_SEED})")
+    parser.add_argument("--seed", type=integer_from(0),
+                        help=f"the seed the pairs are drawn from (default {DEFAULT_SEED})")
     parser.add_argument("--pairs-file", type=Path, help="a CSV of pairs instead: columns start,goal (optionally "
                                                         'pair), each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
     parser.add_argument("--start", help="one pair instead: its start q1,…,qn (default: 25%% of each range, moved "
@@ -100,7 +103,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help=f"how the elements' regions combine (default {DEFAULT_COMBINE})")
     parser.add_argument("--elements", choices=SELECTIONS, default="auto",
                         help="the elements that make the zone (default auto: see zonetraj analyze --help)")
-    parser.add_argument("--grid", type=int, default=DEFAULT_GRID, help=f"zone grid points per joint (default {DEFAULT_GRID})")
+    parser.add_argument("--grid", type=int, default=DEFAULT_GRID,
+                        help=f"zone grid points per joint (default {DEFAULT_GRID})")
     parser.add_argument("--duration", type=duration,
                         help="one duration T for every pair, s (default: each pair's own, 2× its straight line's "
                              "shortest feasible T)")

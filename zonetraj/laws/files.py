@@ -46,7 +46,8 @@ def load_law(path: str | Path, sidecar: str | Path | None = None) -> MotionLaw:
 
 
 # The sidecar's required fields: their type and, for counts, the least value.
-_SIDECAR_FIELDS = {"method": (str, None), "model_hash": (str, None), "joints": (int, 1), "samples": (int, 0)}
+_SIDECAR_FIELDS: dict[str, tuple[type[Any], int | None]] = {"method": (str, None), "model_hash": (str, None),
+                                                            "joints": (int, 1), "samples": (int, 0)}
 
 
 def _read_sidecar(sidecar: Path) -> dict[str, Any]:

@@ -165,19 +165,20 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
     """A jerk-limited motion law following the waypoints ``path`` (K, n), rest to rest.
 
     Scheme: a TOPPRA reference along the path (thinned by :func:`smoothest_path`) under
-    :func:`reference_limits` (and the effort limits) is smoothed by a moving average of its path motion (:func:`smoothed_reference`;
-    window max(a_ref/j_max), the time a joint needs to ramp up to the reference's acceleration)
-    and then tracked by Ruckig (:func:`follow_reference`) under the true velocity,
-    acceleration and jerk limits, so those hold exactly. A reference whose jerk is within the
-    limits is followed to ~1e-6; one that is not makes the follower lag and cut corners, so
-    the reference's jerk is checked before it is followed. Each failure — a reference jerk
-    above the limit; a law over an effort limit, outside a joint range or the zone, or farther
-    than ``deviation_tolerance`` (rad and m mixed; None: any) from the path — changes one knob and the law
-    is made again: the window lengthens (× WINDOW_GROWTH, up to MAX_WIDENINGS times), then the
-    reference slows (speed × RUCKIG_SLOWDOWN, or by the cube root of a jerk excess if that is
-    more: path-curvature jerk scales as speed³) and the window restarts. ``deviation_tolerance`` also
-    bounds the path smoothing (:func:`smoothest_path`, half of it). The law's largest
-    joint-space distance from the faithful path is ``info["max_deviation"]``.
+    :func:`reference_limits` (and the effort limits) is smoothed by a moving average of its path
+    motion (:func:`smoothed_reference`; window max(a_ref/j_max), the time a joint needs to ramp
+    up to the reference's acceleration) and then tracked by Ruckig (:func:`follow_reference`)
+    under the true velocity, acceleration and jerk limits, so those hold exactly. A reference
+    whose jerk is within the limits is followed to ~1e-6; one that is not makes the follower lag
+    and cut corners, so the reference's jerk is checked before it is followed. Each failure — a
+    reference jerk above the limit; a law over an effort limit, outside a joint range or the
+    zone, or farther than ``deviation_tolerance`` (rad and m mixed; None: any) from the path —
+    changes one knob and the law is made again: the window lengthens (× WINDOW_GROWTH, up to
+    MAX_WIDENINGS times), then the reference slows (speed × RUCKIG_SLOWDOWN, or by the cube root
+    of a jerk excess if that is more: path-curvature jerk scales as speed³) and the window
+    restarts. ``deviation_tolerance`` also bounds the path smoothing (:func:`smoothest_path`,
+    half of it). The law's largest joint-space distance from the faithful path is
+    ``info["max_deviation"]``.
 
     Raises:
         InputError: bad path or options, or non-finite velocity/acceleration/jerk limits.

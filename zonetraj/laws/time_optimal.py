@@ -105,7 +105,7 @@ class BatchedJointTorqueConstraint(toppra.constraint.JointTorqueConstraint):
         c = c + friction
         e = self.damping * ps  # damping effort D q̇ = e ṡ
         upper_b, upper_c, lower_b, lower_c = b.copy(), c.copy(), b.copy(), c.copy()
-        if e.any():
+        if self.tangent_x is not None and e.any():  # (without tangent_x the damping is zero)
             x0 = np.maximum(self.tangent_x(gridpoints), 1e-12)[:, None]
             with np.errstate(divide="ignore"):
                 x_max = np.min((self.velocity_limit / np.abs(ps)) ** 2, axis=1, keepdims=True)
@@ -217,7 +217,7 @@ def _static_effort_problem(robot: Robot, path: JointPath, grid: np.ndarray, limi
         return None
     i, j = np.unravel_index(int(np.argmax(over)), over.shape)
     return (f"effort limit of joint {j + 1} ({limits.effort[j]:.4g}) is below the static (gravity) effort "
-            f"{static[i, j]:.4g} {_where(path, grid, i)}: no speed can hold it; raise the limit or move the path")
+            f"{static[i, j]:.4g} {_where(path, grid, int(i))}: no speed can hold it; raise the limit or move the path")
 
 
 def _explain_uncontrollable(path: JointPath, constraints: dict, grid: np.ndarray, controllable: np.ndarray | None,
@@ -255,7 +255,8 @@ def toppra_timing(robot: Robot, path: JointPath, limits: Limits, *, gridpoints: 
     for _ in range(3 if damped else 1):
         constraints = _constraints(robot, limits, 1.0 - margin, tangent_x)
         timing = _solve(path, constraints, grid)
-        tangent_x = functools.partial(np.interp, xp=timing.s, fp=timing.sd**2)
+        # x₀(s) at the solve's gridpoints, an array of them → an array (np.interp's array overload)
+        tangent_x = functools.partial[np.ndarray](np.interp, xp=timing.s, fp=timing.sd**2)
     return timing
 
 

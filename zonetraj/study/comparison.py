@@ -203,15 +203,13 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, 
                     options=PlanOptions(limits=limits, guess=guess, transcription=options.transcription,
                                         solver=options.solver))
 
+    if inside is None:
+        return solve(None)
     try:
         best: Plan | None = solve(None)
         lost: list[str] = []
     except SolverError as exc:
-        if inside is None:
-            raise
         best, lost = None, [f"the free solve from the straight line failed ({exc.status}): {exc}"]
-    if inside is None:
-        return best
     with contextlib.suppress(SolverError):
         warm = solve(inside)
         if best is None or warm.energy_J < best.energy_J:

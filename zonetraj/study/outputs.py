@@ -16,8 +16,10 @@ import mujoco
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import png_bytes, write_atomically, write_bytes_atomically
 from zonetraj.laws.outputs import write_law
+from zonetraj.planning.options import Mode
 from zonetraj.planning.outputs import write_plan
-from zonetraj.study.comparison import Comparison, LawResult
+from zonetraj.replay.results import InverseReplay, TrackReplay
+from zonetraj.study.comparison import Comparison
 from zonetraj.study.document import Image, html_document, markdown
 from zonetraj.study.metrics import metrics_csv
 from zonetraj.study.pairs import pairs_csv
@@ -29,14 +31,14 @@ from zonetraj.study.summary import EQUAL_DURATION, REFERENCE, representative_pai
 
 FORMAT = "zonetraj.study/1"
 VIDEO = "figures/inside_outside.gif"
-VIDEO_MODES = (REFERENCE, "outside")
+VIDEO_MODES: tuple[Mode, ...] = (REFERENCE, "outside")
 
 
-def _write_replays(result: LawResult, out_dir: Path) -> Path:
+def _write_replays(inverse: InverseReplay, track: TrackReplay, out_dir: Path) -> Path:
     """OUT/replay.json: the inverse and the track replay's summaries, each with its failures at
     replay's default tolerances."""
-    summary = {"inverse": {**result.inverse.to_dict(), "failures": result.inverse.failures()},
-               "track": {**result.track.to_dict(), "failures": result.track.failures()}}
+    summary = {"inverse": {**inverse.to_dict(), "failures": inverse.failures()},
+               "track": {**track.to_dict(), "failures": track.failures()}}
     return write_atomically(out_dir / "replay.json", json.dumps(summary, indent=1, allow_nan=False) + "\n")
 
 
@@ -55,8 +57,8 @@ def write_pair(comparison: Comparison, pair: str, out_dir: str | Path, figures: 
                 continue
             folder = (out_dir / law_path(pair, result.mode, law.timing)).parent
             written += write_law(law.law, comparison.robot, folder, figures)
-            if law.track is not None:
-                written.append(_write_replays(law, folder))
+            if law.inverse is not None and law.track is not None:  # (the track replay runs second)
+                written.append(_write_replays(law.inverse, law.track, folder))
     return written
 
 
@@ -134,9 +136,11 @@ def _video(study: Study, representative: str | None, out_dir: Path,
             and r.law is not None}
     if not done:
         return None, f"No video: pair {representative} has no inside or outside law."
-    laws = [(mode, out_dir / law_path(representative, mode, EQUAL_DURATION)) for mode in done]
-    overlays = {mode: Overlay.of(r.track, study.zone, MODE_COLOURS[mode]) for mode, r in done.items()
-                if r.track is not None}
+    # Labelled by the modes' names (render_laws takes any labels).
+    laws: list[tuple[str, Path]] = [(mode, out_dir / law_path(representative, mode, EQUAL_DURATION))
+                                    for mode in done]
+    overlays: dict[str, Overlay] = {mode: Overlay.of(r.track, study.zone, MODE_COLOURS[mode])
+                                    for mode, r in done.items() if r.track is not None}
     say(f"rendering {', '.join(label for label, _ in laws)} of pair {representative}")
     result = render_laws(study.robot, laws, out_dir / VIDEO, marked_lowest(overlays) if overlays else None)
     if result.path is None:

@@ -16,9 +16,12 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from zonetraj.laws.options import Timing
 from zonetraj.model.robot import Robot
+from zonetraj.planning.options import Mode
 from zonetraj.planning.plots import map_joints, shade_zone
-from zonetraj.study.comparison import Comparison, ModeResult
+from zonetraj.planning.result import Plan
+from zonetraj.study.comparison import Comparison
 from zonetraj.study.summary import EQUAL_DURATION, REFERENCE
 from zonetraj.zones.plots import ZONE_COLOUR, ZONE_EDGE, zone_patch
 from zonetraj.zones.zone import Zone
@@ -67,15 +70,15 @@ def paths_figure(comparison: Comparison, title: str) -> Figure:
     each mode's distance to the zone's boundary over time (:func:`draw_margins`), which holds for
     a zone over any number of joints."""
     robot, zone = comparison.robot, comparison.zone
-    done = [r for r in comparison.results if r.plan is not None]
+    done = _planned(comparison)
     figure = Figure(figsize=(13, 5.5), layout="constrained")
     ax, margins = figure.subplots(1, 2)
     bounds = robot.bounds
     i, j = map_joints(zone, np.vstack([comparison.start, comparison.goal]))
     if done:
         shade_zone(ax, zone, bounds, i, j, comparison.start)
-    for result in done:
-        ax.plot(result.plan.path[:, i], result.plan.path[:, j], label=result.mode, **_style(result.mode))
+    for mode, plan in done:
+        ax.plot(plan.path[:, i], plan.path[:, j], label=mode, **_style(mode))
     ax.plot(*comparison.start[[i, j]], "o", color="k", label="start", zorder=4)
     ax.plot(*comparison.goal[[i, j]], "s", color="k", label="goal", zorder=4)
     ax.set(xlim=bounds[i], ylim=bounds[j], xlabel=axis_label(robot, i), ylabel=axis_label(robot, j),
@@ -95,10 +98,10 @@ def draw_margins(ax: Axes, comparison: Comparison) -> None:
     ax.axhspan(-1.0, 0.0, color=ZONE_COLOUR, zorder=0)
     ax.axhline(0.0, color=ZONE_EDGE, lw=1.0, zorder=1, label="boundary (score = α)")
     low, high = 0.0, 0.0
-    for result in (r for r in comparison.results if r.plan is not None):
-        margin = _margin(result, zone)
+    for mode, plan in _planned(comparison):
+        margin = _margin(plan, zone)
         low, high = min(low, margin.min()), max(high, margin.max())
-        ax.plot(result.plan.dense.t / result.plan.duration_s, margin, label=result.mode, **_style(result.mode))
+        ax.plot(plan.dense.t / plan.duration_s, margin, label=mode, **_style(mode))
     pad = 0.05 * max(high - low, zone.alpha)
     ax.set(xlim=(0.0, 1.0), ylim=(low - pad, high + pad), xlabel="t / T",
            ylabel="score(q(t)) − α (normalized modulus; ≤ 0: in the zone)",
@@ -108,12 +111,17 @@ def draw_margins(ax: Axes, comparison: Comparison) -> None:
     ax.legend(handles=[*ax.get_legend_handles_labels()[0], zone_patch("in the zone")], fontsize=8, loc="best")
 
 
-def _margin(result: ModeResult, zone: Zone) -> np.ndarray:
-    """(K,) score − α along the mode's plan's dense samples."""
-    return np.asarray(zone.score(result.plan.dense.q)) - zone.alpha
+def _planned(comparison: Comparison) -> list[tuple[Mode, Plan]]:
+    """(mode, plan) of every mode that has a plan, in the comparison's order."""
+    return [(r.mode, r.plan) for r in comparison.results if r.plan is not None]
 
 
-def motion_figure(comparison: Comparison, timing: str = EQUAL_DURATION) -> Figure:
+def _margin(plan: Plan, zone: Zone) -> np.ndarray:
+    """(K,) score − α along the plan's dense samples."""
+    return np.asarray(zone.score(plan.dense.q)) - zone.alpha
+
+
+def motion_figure(comparison: Comparison, timing: Timing = EQUAL_DURATION) -> Figure:
     """q(t) and the applied τ(t) of every mode's ``timing`` law as MuJoCo's track replay ran them,
     one row per joint."""
     robot = comparison.robot

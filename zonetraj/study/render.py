@@ -58,7 +58,7 @@ class Overlay:
         from scipy.integrate import cumulative_trapezoid
 
         power = np.abs(track.tau * track.qd).sum(axis=1)  # the trapezoid rule of mechanical_energy_J
-        return cls(colour, track.t.tolist(), cumulative_trapezoid(power, track.t, initial=0.0).tolist(),
+        return cls(colour, track.t.tolist(), cumulative_trapezoid(power, track.t, initial=0).tolist(),
                    np.asarray(zone.contains(track.q)).tolist())
 
     def at(self, t: float) -> tuple[float, bool]:

@@ -16,11 +16,13 @@ from typing import Any
 
 import numpy as np
 
+from zonetraj.laws.options import Timing
+from zonetraj.planning.options import Mode
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
 from zonetraj.study.comparison import FREE_IS_INSIDE
 
-REFERENCE = "inside"
-EQUAL_DURATION = "nlp"
+REFERENCE: Mode = "inside"
+EQUAL_DURATION: Timing = "nlp"
 # Two numbers within this relative difference are a tie: the free plan can be the inside plan or
 # all but it, and MuJoCo's tracked energy differs from a law's own by a median 0.05 % (up to
 # 0.6 %; docs/study.md), so a 0.01 % difference says nothing about which motion is cheaper.
@@ -47,6 +49,12 @@ class Spread:
             return cls(0, None, None, None)
         q1, median, q3 = np.percentile(data, [25, 50, 75])
         return cls(int(data.size), float(median), float(q1), float(q3))
+
+    def quartiles(self) -> tuple[float, float, float]:
+        """(median, q1, q3) of a spread with values (``count`` > 0)."""
+        if self.median is None or self.q1 is None or self.q3 is None:
+            raise ValueError("a spread of no values has no quartiles: check its count first")
+        return self.median, self.q1, self.q3
 
 
 @dataclass(frozen=True)
@@ -227,15 +235,14 @@ def energy_sentence(ratio: Ratio) -> str:
     if not ratio.pairs:
         return f"No pair has the energy of both inside and {who}."
     tied = f", as much in {ratio.ties}" if ratio.ties else ""
-    spread = ratio.ratio
+    median, q1, q3 = ratio.ratio.quartiles()
     return (f"At equal duration inside used less energy than {who} in {ratio.wins} of {_pairs(ratio.pairs)}{tied}, "
-            f"median {percent_change(spread.median)} (IQR {percent_change(spread.q1)} to "
-            f"{percent_change(spread.q3)}).")
+            f"median {percent_change(median)} (IQR {percent_change(q1)} to {percent_change(q3)}).")
 
 
 def _duration_sentence(summary: StudySummary) -> str | None:
     parts = [f"than {r.against}'s in {r.wins} of {_pairs(r.pairs)} ("
-             + (f"as long in {r.ties}; " if r.ties else "") + f"median {percent_change(r.ratio.median)})"
+             + (f"as long in {r.ties}; " if r.ties else "") + f"median {percent_change(r.ratio.quartiles()[0])})"
              for r in summary.duration_ratios if r.pairs]
     if not parts:
         return None
@@ -247,20 +254,22 @@ def verdicts(summary: StudySummary) -> list[str]:
     sentences = [energy_sentence(r) for r in summary.energy_ratios]
     share = summary.timing_share
     if share is not None and share.count:
+        median, q1, q3 = share.quartiles()
         sentences.append(
-            f"Energy-optimal timing on the straight path (line) recovers a median {percent(share.median)} "
-            f"(IQR {percent(share.q1)} to {percent(share.q3)}, {_pairs(share.count)}) of what inside saves over the "
+            f"Energy-optimal timing on the straight path (line) recovers a median {percent(median)} "
+            f"(IQR {percent(q1)} to {percent(q3)}, {_pairs(share.count)}) of what inside saves over the "
             "naive straight line; the path through the zone accounts for the rest.")
     if (duration := _duration_sentence(summary)) is not None:
         sentences.append(duration)
     free = summary.free_zone_time
     if free.count:
         naive = summary.naive_zone_time
-        between = (f"; the naive straight line between the same endpoints spent a median {percent(naive.median)}"
-                   if naive.count else "")
+        between = ("; the naive straight line between the same endpoints spent a median "
+                   f"{percent(naive.quartiles()[0])}" if naive.count else "")
+        median, q1, q3 = free.quartiles()
         sentences.append(
-            f"The free energy optimum spent a median {percent(free.median)} of its time in the zone (IQR "
-            f"{percent(free.q1)} to {percent(free.q3)}; in {summary.free_is_inside} of {_pairs(free.count)} it is the "
+            f"The free energy optimum spent a median {percent(median)} of its time in the zone (IQR "
+            f"{percent(q1)} to {percent(q3)}; in {summary.free_is_inside} of {_pairs(free.count)} it is the "
             f"inside plan itself, the free solves ending costlier), against the zone's "
             f"{percent(summary.zone_fraction)} share of the joint space{between}.")
     if summary.replayed:

@@ -84,11 +84,17 @@ class ZoneSamples:
 
 class ZoneLike(Protocol):
     """What a motion law needs of a zone: its parameters and exact membership (:class:`Zone`
-    provides it; so can any region a user defines)."""
+    provides it; so can any region a user defines). Its parameters are read only, so a Zone's
+    narrower ``combine`` (a :data:`Combination`) fits."""
 
-    alpha: float
-    combine: str
-    joints: list[int]
+    @property
+    def alpha(self) -> float: ...
+
+    @property
+    def combine(self) -> str: ...
+
+    @property
+    def joints(self) -> list[int]: ...
 
     def contains(self, q: np.ndarray) -> bool | np.ndarray:
         """Membership of q (n,) → bool or (N, n) → (N,) bool."""

@@ -148,14 +148,11 @@ def test_the_type_checkers_names_are_the_lazy_exports(init):
 # Parameters one public function may take (self and cls not counted): more, and the settings that
 # travel together belong in an options object (zonetraj.study.StudyOptions, SolverOptions, …).
 MAX_PARAMETERS = 8
-# The packages checked so far; the others join as their offenders are fixed.
-CHECKED_PACKAGES = ("zonetraj.study", "zonetraj.batch", "zonetraj.cli")
-# Known offenders outside the checked packages, to be emptied as each is fixed (the test fails on
-# an entry that no longer offends, once its package is checked).
+# Every subpackage of zonetraj, found on disk: a new one is checked without being listed here.
+CHECKED_PACKAGES = tuple(sorted(m.name for m in pkgutil.iter_modules([str(PACKAGE)], "zonetraj.") if m.ispkg))
+# Known offenders, to be emptied as each is fixed (the test fails on an entry that no longer offends).
 ALLOWED_LONG = {
-    "zonetraj.planning.planner.plan",  # 13: split by the planning work of issue 22
-    "zonetraj.zones.zone.Zone.__init__",  # 11
-    "zonetraj.laws.law.MotionLaw.from_samples",  # 9
+    "zonetraj.zones.zone.Zone.__init__",  # 11: being restructured (issue 22)
 }
 
 
@@ -195,6 +192,11 @@ def long_signatures(package: str) -> dict[str, int]:
     """Qualified name → parameter count of every public function of ``package`` over MAX_PARAMETERS."""
     return {name: count for module in public_modules(package) for name, function in public_functions(module)
             if (count := parameter_count(function)) > MAX_PARAMETERS}
+
+
+def test_the_signature_check_covers_every_stage():
+    """Every stage's package (all but the errors module) is among the checked packages."""
+    assert {stage_of(package) for package in CHECKED_PACKAGES} == set(STAGES) - {"errors"}
 
 
 @pytest.mark.parametrize("package", CHECKED_PACKAGES)

@@ -22,6 +22,15 @@ LONG_ARMS = ("chain7", "skew5")
 PASSIVE3 = Path(__file__).parent / "data" / "passive3.xml"
 
 
+@pytest.fixture(scope="session", autouse=True)
+def checkout_motor_table():
+    """The motor table of this checkout's models/ (zonetraj.model.energy), not the installed
+    package's: a worktree's tests see its own table."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr("zonetraj.model.energy.models_dir", lambda: Path(__file__).parents[1] / "models")
+        yield
+
+
 @pytest.fixture(scope="session")
 def rpr3() -> Robot:
     return load_robot("rpr3")

@@ -9,7 +9,8 @@ arm (default: the paper's rpr3).
    progress bar on stderr over every stage (pairs × modes × plan, laws, replays) naming the
    stage in progress, the library's log lines on their own lines above it;
 4. DIR/pairs/, metrics.csv, pairs.csv, study.json, the report (report.md, report.html), with
-   --render a GIF; the verdict on stdout; DIR/timings.json, the wall time by stage.
+   --render a GIF; the verdict on stdout (by the energy model of --energy; metrics.csv has every
+   model's); DIR/timings.json, the wall time by stage.
 
 Exit status 1 when a step of the study failed (the report lists it), 2 for bad input.
 """
@@ -32,7 +33,7 @@ from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, 
                                transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
-from zonetraj.model import Robot
+from zonetraj.model import ENERGY_MODELS, Robot, require_motor_data
 from zonetraj.planning import MODES
 from zonetraj.study import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_ARM_PAIRS, Pair, StageTimes,
                             StudyObserver, StudyOptions, StudyStage, default_endpoints, default_pair_count, draw_pairs,
@@ -76,6 +77,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="the time-optimal retiming compared by duration, beside every plan's own equal-duration "
                              "law (nlp) compared by energy (default toppra; nlp: only the plans' own laws)")
     add_ruckig_tolerance(parser)
+    parser.add_argument("--energy", choices=ENERGY_MODELS, default="mechanical",
+                        help="the energy model of the verdict and the tables (default mechanical ∫Σ|τq̇|; positive, "
+                             "bus, copper, electrical: docs/study.md, \"Energy models\"; copper and electrical need "
+                             "the arm's motor data)")
     parser.add_argument("--render", action="store_true", help="a GIF of the arm following the inside and the outside "
                                                               "law of the report's pair (needs an OpenGL backend)")
     parser.add_argument("--all-figures", action="store_true",
@@ -136,6 +141,7 @@ class BarObserver(StudyObserver):
 def handle(args: argparse.Namespace) -> int:
     # Everything the options name is checked before the analysis, so bad input writes nothing.
     robot = robot_of(args)
+    require_motor_data(robot, args.energy)
     choose_pairs = pairs_option(args, robot)
     options = StudyOptions(timings=tuple(dict.fromkeys(("nlp", args.timing))), transcription=transcription_of(args),
                            solver=solver_options(args), duration_s=args.duration,
@@ -174,8 +180,9 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
           logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, options=options,
                           observers=(BarObserver(bar), StageTimes(clock)))
-    write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
-    for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
+    write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock,
+                energy=args.energy)
+    for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction, args.energy)):
         print(f"- {sentence}")
     wall = time.perf_counter() - started
     write_atomically(out / "timings.json", json.dumps({"stages_s": clock.seconds, "total_s": wall}, indent=1)

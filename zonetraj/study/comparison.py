@@ -26,6 +26,8 @@ from zonetraj.errors import SolverError, ZonetrajError
 from zonetraj.laws.from_plans import plan_law
 from zonetraj.laws.options import Timing
 from zonetraj.laws.law import MotionLaw
+from zonetraj.model.energy import (ENERGY_MODELS, NEEDS_MOTORS, EnergyModel, MotorData, model_energy_J,
+                                   motor_data_of)
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.options import MODES, Mode, PlanOptions
@@ -124,7 +126,8 @@ class Comparison:
     def rows(self) -> list[dict[str, Any]]:
         """One dict per mode × timing (the columns of ``metrics.csv`` but ``pair`` and ``law``;
         :func:`metrics_row`), None where a number is missing."""
-        return [metrics_row(result, timing) for result in self.results for timing in self.timings]
+        motors = motor_data_of(self.robot)
+        return [metrics_row(result, timing, motors) for result in self.results for timing in self.timings]
 
     @property
     def failures(self) -> list[Failure]:
@@ -137,9 +140,25 @@ def _largest(values: np.ndarray) -> float | None:
     return float(finite.max()) if finite.size else None
 
 
-def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
+def energy_column(model: EnergyModel) -> str:
+    """metrics.csv's column of the energy model ``model``: ``energy_<model>_J``."""
+    return f"energy_{model}_J"
+
+
+ENERGY_COLUMNS = tuple(energy_column(model) for model in ENERGY_MODELS)
+
+
+def _model_energies(track: TrackReplay | None, motors: MotorData | None) -> dict[str, float | None]:
+    """Every energy model's energy of the track replay (J; :mod:`zonetraj.model.energy`), None
+    without a replay, or without ``motors`` for the models that need them."""
+    return {energy_column(model): None if track is None or (motors is None and model in NEEDS_MOTORS)
+            else model_energy_J(model, track.t, track.tau, track.qd, motors) for model in ENERGY_MODELS}
+
+
+def metrics_row(result: ModeResult, timing: Timing, motors: MotorData | None = None) -> dict[str, Any]:
     """The figures of one mode × timing, from MuJoCo's track replay (energy, work, effort,
-    tracking, saturation, time in the zone) and inverse replay (``model_torque_error``: the
+    tracking, saturation, time in the zone, and every energy model's energy, ``energy_<model>_J``,
+    those of ``motors`` None without them) and inverse replay (``model_torque_error``: the
     largest |τ_MuJoCo − τ_law| over the effort limit), beside the law's own energy by zonetraj's
     model (``model_energy_J``) and the plan's solver report. ``solver_status`` is the plan's, or
     the failure's :attr:`Failure.code` when a step failed. None where a number is missing."""
@@ -165,6 +184,7 @@ def metrics_row(result: ModeResult, timing: Timing) -> dict[str, Any]:
         "notes": None if plan is None or not plan.notes else "; ".join(plan.notes),
         "failed_stage": None if failure is None else failure.stage,
         "error": None if failure is None else failure.message,
+        **_model_energies(track, motors),
     }
 
 

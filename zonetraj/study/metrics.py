@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from zonetraj.errors import InputError
+from zonetraj.study.comparison import ENERGY_COLUMNS
 from zonetraj.study.study import COLUMNS
 
 _TEXT = ("pair", "mode", "timing", "law", "solver_status", "notes", "failed_stage", "error")
@@ -54,16 +55,17 @@ def _parsed(name: str, text: str) -> Any:
 
 
 def read_metrics(path: str | Path) -> list[dict[str, Any]]:
-    """The rows of a metrics.csv, typed as :meth:`Study.rows` gives them.
+    """The rows of a metrics.csv, typed as :meth:`Study.rows` gives them; a file written before
+    the energy models' columns (``energy_<model>_J``) has them None.
 
     Raises:
-        InputError: the file lacks a column of COLUMNS or a cell is not of its column's type.
+        InputError: the file lacks another column of COLUMNS or a cell is not of its column's type.
     """
     reader = csv.DictReader(io.StringIO(Path(path).read_text(encoding="utf-8")))
-    missing = [name for name in COLUMNS if name not in (reader.fieldnames or [])]
+    missing = [name for name in COLUMNS if name not in (reader.fieldnames or []) and name not in ENERGY_COLUMNS]
     if missing:
         raise InputError(f"{path} is not a study's metrics.csv: no column {', '.join(missing)}")
     try:
-        return [{name: _parsed(name, row[name]) for name in COLUMNS} for row in reader]
+        return [{name: _parsed(name, row.get(name, "")) for name in COLUMNS} for row in reader]
     except ValueError as exc:
         raise InputError(f"{path} line {reader.line_num}: {exc}") from None

@@ -16,6 +16,7 @@ import mujoco
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import png_bytes, write_atomically, write_bytes_atomically
 from zonetraj.laws.outputs import write_law
+from zonetraj.model.energy import EnergyModel
 from zonetraj.planning.outputs import write_plan
 from zonetraj.study.comparison import Comparison, LawResult
 from zonetraj.study.document import Image, html_document, markdown
@@ -61,20 +62,22 @@ def write_pair(comparison: Comparison, pair: str, out_dir: str | Path, figures: 
 
 
 def write_study(study: Study, out_dir: str | Path, *, all_figures: bool = False, render: bool = False,
-                progress: Callable[[str], None] | None = None, clock: StageClock | None = None) -> list[Path]:
+                progress: Callable[[str], None] | None = None, clock: StageClock | None = None,
+                energy: EnergyModel = "mechanical") -> list[Path]:
     """Write the study to OUT (docs/study.md, "Files") and return every path written.
 
     Plans and laws of every pair (their PNGs only with ``all_figures``: about 1 s a mode), then
     pairs.csv, metrics.csv, study.json, the report's figures in OUT/figures/, with ``render`` a
     GIF of the representative pair's inside and outside laws (none, and the reason in the
     report, without an OpenGL backend), and report.md, report.html.
-    ``clock`` gets the stages "report" and "render".
+    ``clock`` gets the stages "report" and "render". The verdict and the tables are by the
+    energy model ``energy`` (every model's energy is in metrics.csv).
     """
     out_dir = Path(out_dir)
     say = progress or (lambda message: None)
     clock = clock or StageClock()
     rows = study.rows()
-    summary = summarize(rows, study.zone.fraction)
+    summary = summarize(rows, study.zone.fraction, energy)
     representative = representative_pair(rows)
     written: list[Path] = []
     with clock.stage("report"):

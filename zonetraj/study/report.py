@@ -23,6 +23,14 @@ MODE_MEANINGS = {
     "naive": "the straight line in joint space with the cubic rest-to-rest time law, not optimized",
     "line": "the same straight line with its timing optimized for minimum energy",
 }
+# The energy models (zonetraj.model.energy), as the report names them; P = Στᵢq̇ᵢ, P_cu the copper loss.
+ENERGY_MEANINGS = {
+    "mechanical": "∫Σ|τᵢq̇ᵢ|dt, motoring and braking both cost",
+    "positive": "∫Σmax(τᵢq̇ᵢ, 0)dt, braking free",
+    "bus": "∫max(P, 0) − η·max(−P, 0)dt on a shared DC bus recovering η of the net braking power",
+    "copper": "∫ΣRᵢ(τᵢ/(k_t,ᵢGᵢ))²dt, the windings' heat",
+    "electrical": "copper loss plus mechanical power through the bus, ∫b(P_cu + P)dt",
+}
 TRACK_CONTROLLER = "computed torque at 10 Hz bandwidth, critically damped (zonetraj.replay.TrackingGains())"
 
 
@@ -69,6 +77,8 @@ def _inputs(settings: dict[str, Any], summary: StudySummary, mujoco_version: str
         f"({', '.join(zone['joints'])}), {percent(zone['fraction'])} of the joint box.",
         f"Pairs: {summary.pairs}, {settings['pairs_source']}.",
         duration,
+        f"Energy in the verdict and the tables: the `{summary.energy_model}` model, "
+        f"{ENERGY_MEANINGS[summary.energy_model]} (each model under \"The verdict under each energy model\").",
         "Modes, each planned for the energy ∫Σ|τᵢq̇ᵢ|dt at the pair's T: "
         + "; ".join(f"`{m.mode}` — {MODE_MEANINGS.get(m.mode, m.mode)}" for m in summary.modes) + ".",
         f"Planner: IPOPT on a `{settings['representation']}` motion of {settings['intervals']} intervals.",
@@ -111,6 +121,17 @@ def _ratio_table(summary: StudySummary) -> Table:
             d = durations[ratio.against]
             row += [f"{d.wins} of {d.pairs}", spread_cell(d.ratio)]
         rows.append(row)
+    return Table(header, rows)
+
+
+def _energy_model_table(summary: StudySummary) -> Table:
+    """Per energy model, inside against each of the modes of the model verdicts: wins of pairs and the
+    median ratio ("—" where the rows lack the model: no motor data)."""
+    against = [r.against for r in summary.energy_models[0].ratios] if summary.energy_models else []
+    header = ["energy model", *(f"inside/{m}: wins, median ratio" for m in against)]
+    rows = [[f"{v.model} (the report's)" if v.model == summary.energy_model else v.model,
+             *(f"{r.wins} of {r.pairs}, {r.ratio.median:.3f}" if r.pairs else "—" for r in v.ratios)]
+            for v in summary.energy_models]
     return Table(header, rows)
 
 
@@ -166,6 +187,12 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
         Heading("Inside against each mode"),
         Paragraph("Per pair, inside's number over the other mode's; pairs where both have it."),
         _ratio_table(summary),
+        Heading("The verdict under each energy model"),
+        Paragraph("Per pair, inside's energy over the other mode's at equal duration under each energy model "
+                  f"({'; '.join(f'`{m}` {meaning}' for m, meaning in ENERGY_MEANINGS.items())}); the copper and "
+                  "electrical models need the arm's motor data (zonetraj/models/motors.toml or a table beside the "
+                  "model), \"—\" without it."),
+        _energy_model_table(summary),
         Heading("The zone's predictive power"),
         Paragraph("If the zone marks where cheap motions run, the free energy optimum, which ignores the zone, should "
                   "spend much more of its time in it than the zone's share of the joint space."),

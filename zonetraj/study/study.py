@@ -19,7 +19,7 @@ import numpy as np
 from zonetraj.errors import InputError
 from zonetraj.model.robot import Robot
 from zonetraj.planning.planner import default_intervals
-from zonetraj.study.comparison import Comparison, Failure, compare_pair, comparison_stages
+from zonetraj.study.comparison import ENERGY_COLUMNS, Comparison, Failure, compare_pair, comparison_stages
 from zonetraj.study.observer import Observers, StudyObserver
 from zonetraj.study.options import StudyOptions
 from zonetraj.study.pairs import Pair
@@ -29,7 +29,8 @@ from zonetraj.zones.zone import Zone
 # same file.
 COLUMNS = ("pair", "mode", "timing", "law", "duration_s", "energy_J", "positive_work_J", "effort_integral",
            "peak_effort_fraction", "max_tracking_error", "saturation_fraction", "at_goal", "zone_time_fraction",
-           "model_torque_error", "model_energy_J", "solver_status", "iterations", "notes", "failed_stage", "error")
+           "model_torque_error", "model_energy_J", "solver_status", "iterations", "notes", "failed_stage", "error",
+           *ENERGY_COLUMNS)
 
 
 def law_path(pair: str, mode: str, timing: str) -> str:

@@ -11,13 +11,14 @@ plan's own motion at its pair's common T — and the time-optimal timing (``topp
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from zonetraj.model.energy import ENERGY_MODELS, EnergyModel
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
-from zonetraj.study.comparison import FREE_IS_INSIDE
+from zonetraj.study.comparison import FREE_IS_INSIDE, energy_column
 
 REFERENCE = "inside"
 EQUAL_DURATION = "nlp"
@@ -28,6 +29,8 @@ TIE_RTOL = 1e-4
 # How the sentences name the modes.
 DESCRIPTIONS = {"outside": "outside", "free": "the free optimum", "naive": "the naive straight line",
                 "line": "the straight line with energy-optimal timing (line)"}
+# The modes the table of the verdict under each energy model sets inside against.
+MODEL_AGAINST = ("outside", "naive", "line")
 
 
 @dataclass(frozen=True)
@@ -84,6 +87,15 @@ class Ratio:
 
 
 @dataclass(frozen=True)
+class ModelVerdict:
+    """inside against each of MODEL_AGAINST (those in the rows) under one energy model, by its
+    column ``energy_<model>_J``; no pairs where the rows lack that model (no motor data)."""
+
+    model: str
+    ratios: list[Ratio]
+
+
+@dataclass(frozen=True)
 class StudySummary:
     """The summary of a study's rows (module docstring).
 
@@ -101,6 +113,8 @@ class StudySummary:
             model_agreeing: laws within DEFAULT_TORQUE_TOLERANCE of it (replay's tolerance);
         tracking_error: the largest tracking error; saturated, off_goal: laws whose track
             replay saturated or did not end at the goal at rest; replayed: laws replayed.
+        energy_model: the energy model of every energy above (``energy_J`` is ``mechanical``);
+            energy_models: the verdict under each energy model (:class:`ModelVerdict`).
     """
 
     pairs: int
@@ -120,6 +134,8 @@ class StudySummary:
     saturated: int
     off_goal: int
     replayed: int
+    energy_model: str = "mechanical"
+    energy_models: list[ModelVerdict] = field(default_factory=list)
 
     def mode(self, name: str) -> ModeSummary:
         return next(m for m in self.modes if m.mode == name)
@@ -149,8 +165,8 @@ def _lowest_counts(rows: list[dict], modes: list[str], timing: str, column: str)
     return counts
 
 
-def _timing_share(rows: list[dict]) -> Spread | None:
-    energy = {m: _by_pair(rows, m, EQUAL_DURATION, "energy_J") for m in ("naive", "line", REFERENCE)}
+def _timing_share(rows: list[dict], column: str) -> Spread | None:
+    energy = {m: _by_pair(rows, m, EQUAL_DURATION, column) for m in ("naive", "line", REFERENCE)}
     if not energy["line"] or not energy["naive"]:
         return None
     shares = [(energy["naive"][p] - energy["line"][p]) / (energy["naive"][p] - energy[REFERENCE][p])
@@ -164,14 +180,29 @@ def _largest(rows: list[dict], column: str) -> float | None:
     return max(values) if values else None
 
 
-def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
+def model_column(model: EnergyModel) -> str:
+    """The column of metrics.csv with ``model``'s energy: ``energy_J`` for ``mechanical`` (the
+    same numbers as its ``energy_mechanical_J``, and in files older than the models), else
+    ``energy_<model>_J``."""
+    return "energy_J" if model == "mechanical" else energy_column(model)
+
+
+def model_verdicts(rows: list[dict[str, Any]]) -> list[ModelVerdict]:
+    """inside against each of MODEL_AGAINST the rows have, under every energy model (equal duration)."""
+    against = [m for m in MODEL_AGAINST if any(r["mode"] == m for r in rows)]
+    return [ModelVerdict(model, [_ratio(rows, m, EQUAL_DURATION, model_column(model)) for m in against])
+            for model in ENERGY_MODELS]
+
+
+def summarize(rows: list[dict[str, Any]], zone_fraction: float, energy: EnergyModel = "mechanical") -> StudySummary:
     """The summary of ``rows`` (the columns of metrics.csv) for a zone covering ``zone_fraction``
-    of the joint box."""
+    of the joint box, every energy by the energy model ``energy`` (:func:`model_column`)."""
+    column = model_column(energy)
     modes = list(dict.fromkeys(r["mode"] for r in rows))
     timings = list(dict.fromkeys(r["timing"] for r in rows))
     fast = next((t for t in timings if t != EQUAL_DURATION), None)
     others = [m for m in modes if m != REFERENCE]
-    lowest = _lowest_counts(rows, modes, EQUAL_DURATION, "energy_J")
+    lowest = _lowest_counts(rows, modes, EQUAL_DURATION, column)
     shortest = _lowest_counts(rows, modes, fast, "duration_s") if fast else {}
     mode_summaries = []
     for mode in modes:
@@ -179,10 +210,10 @@ def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
             return Spread.of(_by_pair(rows, mode, timing, column).values())
 
         mode_summaries.append(ModeSummary(
-            mode=mode, energy_J=spread(EQUAL_DURATION, "energy_J"),
+            mode=mode, energy_J=spread(EQUAL_DURATION, column),
             zone_time=spread(EQUAL_DURATION, "zone_time_fraction"),
             lowest_energy=lowest[mode], fast_duration_s=spread(fast, "duration_s") if fast else None,
-            fast_energy_J=spread(fast, "energy_J") if fast else None, shortest=shortest.get(mode),
+            fast_energy_J=spread(fast, column) if fast else None, shortest=shortest.get(mode),
             failed_rows=sum(1 for r in rows if r["mode"] == mode and r["error"] is not None)))
     free_rows = [r for r in rows if r["mode"] == "free" and r["timing"] == EQUAL_DURATION]
     replayed = [r for r in rows if r["energy_J"] is not None]
@@ -190,9 +221,9 @@ def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
         pairs=len(dict.fromkeys(r["pair"] for r in rows)),
         failed_pairs=len({r["pair"] for r in rows if r["error"] is not None}),
         fast_timing=fast, modes=mode_summaries,
-        energy_ratios=[_ratio(rows, m, EQUAL_DURATION, "energy_J") for m in others],
+        energy_ratios=[_ratio(rows, m, EQUAL_DURATION, column) for m in others],
         duration_ratios=[_ratio(rows, m, fast, "duration_s") for m in others] if fast else [],
-        timing_share=_timing_share(rows),
+        timing_share=_timing_share(rows, column),
         free_zone_time=Spread.of(r["zone_time_fraction"] for r in free_rows),
         free_is_inside=sum(1 for r in free_rows if FREE_IS_INSIDE in (r["notes"] or "")),
         naive_zone_time=Spread.of(_by_pair(rows, "naive", EQUAL_DURATION, "zone_time_fraction").values()),
@@ -200,7 +231,8 @@ def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
         model_agreeing=sum(1 for r in replayed if r["model_torque_error"] <= DEFAULT_TORQUE_TOLERANCE),
         tracking_error=_largest(rows, "max_tracking_error"),
         saturated=sum(1 for r in replayed if r["saturation_fraction"]),
-        off_goal=sum(1 for r in replayed if r["at_goal"] is False), replayed=len(replayed))
+        off_goal=sum(1 for r in replayed if r["at_goal"] is False), replayed=len(replayed),
+        energy_model=energy, energy_models=model_verdicts(rows))
 
 
 def percent_change(ratio: float) -> str:
@@ -222,13 +254,16 @@ def _describe(mode: str) -> str:
     return DESCRIPTIONS.get(mode, mode)
 
 
-def energy_sentence(ratio: Ratio) -> str:
+def energy_sentence(ratio: Ratio, energy: str = "mechanical") -> str:
+    """inside against ``ratio.against`` in a sentence; the energy named when it is not the
+    ``mechanical`` model's."""
     who = _describe(ratio.against)
+    what = "energy" if energy == "mechanical" else f"{energy} energy"
     if not ratio.pairs:
-        return f"No pair has the energy of both inside and {who}."
+        return f"No pair has the {what} of both inside and {who}."
     tied = f", as much in {ratio.ties}" if ratio.ties else ""
     spread = ratio.ratio
-    return (f"At equal duration inside used less energy than {who} in {ratio.wins} of {_pairs(ratio.pairs)}{tied}, "
+    return (f"At equal duration inside used less {what} than {who} in {ratio.wins} of {_pairs(ratio.pairs)}{tied}, "
             f"median {percent_change(spread.median)} (IQR {percent_change(spread.q1)} to "
             f"{percent_change(spread.q3)}).")
 
@@ -244,7 +279,7 @@ def _duration_sentence(summary: StudySummary) -> str | None:
 
 def verdicts(summary: StudySummary) -> list[str]:
     """The study's findings as sentences, every number computed from the summary."""
-    sentences = [energy_sentence(r) for r in summary.energy_ratios]
+    sentences = [energy_sentence(r, summary.energy_model) for r in summary.energy_ratios]
     share = summary.timing_share
     if share is not None and share.count:
         sentences.append(

@@ -17,6 +17,7 @@ import pytest
 from tests.documented import assert_as_printed, markdown_table, numbers
 from zonetraj.cli import main
 from zonetraj.laws import load_law
+from zonetraj.model import ENERGY_MODELS
 from zonetraj.planning import MODES
 from zonetraj.study import COLUMNS, read_metrics
 from zonetraj.study.summary import DESCRIPTIONS, TIE_RTOL
@@ -164,6 +165,27 @@ def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(stud
         assert law.with_name("law.png").is_file() and (law.parents[1] / "plan.png").is_file()
 
 
+def test_the_report_gives_the_verdict_under_every_energy_model_from_metrics_csv(study, rows):
+    """The report's per-model table: inside's wins and median ratio against outside, naive and
+    line, recomputed from each model's column of metrics.csv (rpr3 has motor data, so every
+    model has numbers); the mechanical column is energy_J."""
+    assert all(r["energy_mechanical_J"] == r["energy_J"] for r in rows)
+    table = markdown_table(str(study[0] / "report.md"), "| energy model |")
+    assert [row["energy model"].removesuffix(" (the report's)") for row in table] == list(ENERGY_MODELS)
+    for row in table:
+        column = f"energy_{row['energy model'].split()[0]}_J"
+
+        def energies(mode: str, column: str = column) -> dict[str, float]:
+            return {r["pair"]: r[column] for r in rows if r["mode"] == mode and r["timing"] == "nlp" and r[column] is not None}
+
+        ours = energies("inside")
+        for mode in ("outside", "naive", "line"):
+            theirs = energies(mode)
+            ratios = [ours[p] / theirs[p] for p in ours if theirs.get(p, 0) > 0]
+            wins = sum(r < 1 - TIE_RTOL for r in ratios)
+            assert row[f"inside/{mode}: wins, median ratio"] == f"{wins} of {len(ratios)}, {np.median(ratios):.3f}"
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--start", "1,2"], "--start has 2 values but rpr3 has 3 joints"),
     (["--pairs", "0"], "argument --pairs: 0 must be an integer ≥ 1"),
@@ -171,6 +193,7 @@ def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(stud
     (["--seed", "-1"], "argument --seed: -1 must be an integer ≥ 0"),
     (["--seed", "3", "--start", "1,0,0"], "choose the pairs one way"),
     (["--pairs-file", "does-not-exist.csv"], "pairs file does-not-exist.csv: cannot read it"),
+    (["chain7", "--energy", "copper"], "the copper energy needs motor data of the arm 'chain7': write "),
 ])
 def test_run_rejects_bad_input_in_one_line_before_any_work(tmp_path, argv, message):
     status, stdout, stderr = run_captured(["run", *argv, "--out", str(tmp_path / "x")])

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from zonetraj.errors import SolverError
+from zonetraj.model import motor_data_of
 from zonetraj.planning import MODES, PlanOptions, TranscriptionOptions, plan
 from zonetraj.study import Failure, LawResult, ModeResult, StudyOptions, compare_modes, default_endpoints, metrics_row
 from zonetraj.study.comparison import FREE_FROM_INSIDE, FREE_IS_INSIDE
@@ -84,6 +85,26 @@ def test_rows_hold_mujocos_numbers(comparison):
             assert row["solver_status"] == result.plan.solver_status and row["error"] is None
             # MuJoCo's tracked energy is the law's within the tracking's small difference
             assert row["energy_J"] == pytest.approx(law.law.energy_J, rel=5e-3)
+
+
+def test_rows_hold_every_energy_model_of_the_track_replay(rpr3, comparison):
+    """energy_<model>_J of the tracked τ and q̇: mechanical is energy_J; with η = 0 (rpr3's table)
+    the bus never costs more than positive work nor that more than the mechanical energy; copper
+    is ∫τᵀdiag(R/(k_t G)²)τ dt; the models needing motor data are None without them."""
+    motors = motor_data_of(rpr3)
+    assert motors is not None and motors.regeneration == 0
+    rows = {(row["mode"], row["timing"]): row for row in comparison.rows()}
+    for result in comparison.results:
+        for law in result.laws:
+            row, track = rows[result.mode, law.timing], law.track
+            assert row["energy_mechanical_J"] == row["energy_J"]
+            assert row["energy_bus_J"] <= row["energy_positive_J"] * (1 + 1e-12) <= row["energy_J"] * (1 + 1e-12)
+            heat = (track.tau**2 * motors.resistance / (motors.torque_constant * motors.gear_ratio) ** 2).sum(axis=1)
+            assert row["energy_copper_J"] == pytest.approx(np.trapezoid(heat, track.t), rel=1e-12)
+            assert row["energy_electrical_J"] >= row["energy_bus_J"]  # the bus b(x) is increasing, the heat ≥ 0
+            bare = metrics_row(result, law.timing)
+            assert bare["energy_copper_J"] is None and bare["energy_electrical_J"] is None
+            assert bare["energy_bus_J"] == row["energy_bus_J"]
 
 
 def test_a_failed_law_is_reported_with_its_reason_and_keeps_the_plan(comparison):

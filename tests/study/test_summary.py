@@ -131,3 +131,26 @@ def test_the_representative_pair_has_the_median_inside_outside_ratio():
 def test_a_spread_of_nothing_is_empty():
     assert Spread.of([]) == Spread(0, None, None, None)
     assert Spread.of([None, 2.0]) == Spread(1, 2.0, 2.0, 2.0)
+
+
+def test_the_verdict_under_each_energy_model_is_computed_from_that_models_column():
+    """Rows whose bus energy reverses the mechanical ordering against naive: the summary by the
+    bus model counts from ``energy_bus_J``, and the per-model table holds every model's ratios
+    (none where the rows lack a model)."""
+    rows = make_rows()
+    for row in rows:
+        if row["energy_J"] is not None:
+            row["energy_bus_J"] = row["energy_J"] * (2.0 if row["mode"] == "inside" else 1.0)
+    by_bus = summarize(rows, zone_fraction=0.4, energy="bus")
+    assert by_bus.energy_model == "bus"
+    ratios = {r.against: r for r in by_bus.energy_ratios}
+    expected = [2 * ENERGY[p]["inside"] / ENERGY[p]["naive"] for p in ENERGY]
+    assert ratios["naive"].wins == sum(r < 1 for r in expected)
+    assert ratios["naive"].ratio.median == pytest.approx(float(np.median(expected)))
+    assert verdicts(by_bus)[0].startswith("At equal duration inside used less bus energy than")
+    table = {v.model: {r.against: r for r in v.ratios} for v in by_bus.energy_models}
+    assert set(table["mechanical"]) == {"outside", "naive", "line"}
+    for mode in ("outside", "naive", "line"):
+        assert table["bus"][mode] == ratios[mode]
+        assert table["mechanical"][mode] == {r.against: r for r in summarize(rows, 0.4).energy_ratios}[mode]
+        assert table["copper"][mode].pairs == 0

@@ -117,29 +117,36 @@ def electrical_energy_J(t: np.ndarray, tau: np.ndarray, qd: np.ndarray, motors: 
     """∫ b(P_cu(t) + P(t)) dt with b(x) = max(x, 0) − η·max(−x, 0), P = Σᵢτᵢq̇ᵢ and P_cu = Σᵢ Rᵢ
     (τᵢ/(k_t,ᵢ Gᵢ))²: every motor's electrical power (its copper heat plus its mechanical power)
     summed on the shared bus, which supplies the net power and recovers η of a net return, in J."""
-    tau = np.asarray(tau, dtype=float)
-    return float(time_integral(t, through_bus(tau**2 @ motors.copper_weights + _power(tau, qd),
-                                              motors.regeneration)))
+    return model_energy_J("electrical", t, tau, qd, motors)
 
 
-def model_energy_J(model: EnergyModel, t: np.ndarray, tau: np.ndarray, qd: np.ndarray,
-                   motors: MotorData | None = None) -> float:
-    """The energy of ``model`` (module's ENERGY_MODELS) of samples t (K,) s, tau (K, n) and qd
-    (K, n), in J; the bus without ``motors`` has η = 0.
+def model_power_W(model: EnergyModel, tau: np.ndarray, qd: np.ndarray, motors: MotorData | None = None) -> np.ndarray:
+    """The integrand of the energy model ``model`` (module's ENERGY_MODELS) at K samples of tau and
+    qd (K, n), (K,) W: Σ|τᵢq̇ᵢ|, Σmax(τᵢq̇ᵢ, 0), b(P), P_cu or b(P_cu + P) (the functions above);
+    the bus without ``motors`` has η = 0.
 
     Raises:
         InputError: ``model`` is not one of ENERGY_MODELS, or needs ``motors`` and has none.
     """
     checks.choice(model, ENERGY_MODELS, "energy model")
+    tau, qd = np.asarray(tau, dtype=float), np.asarray(qd, dtype=float)
     if model == "mechanical":
-        return mechanical_energy_J(t, tau, qd)
+        return np.abs(tau * qd).sum(axis=1)
     if model == "positive":
-        return positive_work_J(t, tau, qd)
+        return np.maximum(tau * qd, 0).sum(axis=1)
     if model == "bus":
-        return bus_energy_J(t, tau, qd, 0.0 if motors is None else motors.regeneration)
+        return through_bus(_power(tau, qd), 0.0 if motors is None else motors.regeneration)
     if motors is None:
-        raise InputError(f"the {model} energy needs the arm's motor data: give MotorData (load_motor_data)")
-    return copper_loss_J(t, tau, motors) if model == "copper" else electrical_energy_J(t, tau, qd, motors)
+        raise InputError(f"the {model} energy needs the arm's motor data: give MotorData (motor_data_of)")
+    copper = tau**2 @ motors.copper_weights
+    return copper if model == "copper" else through_bus(copper + _power(tau, qd), motors.regeneration)
+
+
+def model_energy_J(model: EnergyModel, t: np.ndarray, tau: np.ndarray, qd: np.ndarray,
+                   motors: MotorData | None = None) -> float:
+    """∫ :func:`model_power_W` dt by the trapezoid rule over samples t (K,) s of tau and qd (K, n),
+    in J (errors as that function's)."""
+    return float(time_integral(t, model_power_W(model, tau, qd, motors)))
 
 
 def _table_entry(path: Path, robot: Robot) -> dict[str, Any] | None:

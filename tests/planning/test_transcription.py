@@ -1,13 +1,16 @@
 """The planner's two NLPs: assembled stage derivatives against CasADi's own AD, compiled = VM, and
-the NLP's cost is the objective it claims."""
+the NLP's cost is the objective it claims, under every energy model too."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import casadi as ca
 import numpy as np
 import pytest
 
-from zonetraj.model import Limits
+from zonetraj.errors import InputError
+from zonetraj.model import ENERGY_MODELS, Limits, model_power_W, motor_data_of
 from zonetraj.planning import (Objective, ObjectiveOptions, PlanOptions, TranscriptionOptions, ZoneConstraint,
                                ZoneModeOptions, objective_value, plan, straight_line)
 from zonetraj.planning._bspline_nlp import BSplineNLP
@@ -32,14 +35,17 @@ def _problem(robot, zone, representation: str, mode: str | None, objective: str,
                       on_line=mode == "line")
 
 
-@pytest.mark.parametrize("representation, mode, objective, duration_s, smoothing_W", [
-    (representation, *case) for representation in sorted(TRANSCRIPTIONS) for case in [
+@pytest.mark.parametrize("representation, mode, objective, duration_s, smoothing_W, model", [
+    (representation, *case, "mechanical") for representation in sorted(TRANSCRIPTIONS) for case in [
         ("inside", "energy", 2.0, None), ("outside", "time_energy", None, None), (None, "effort", 2.0, None),
-        ("inside", "energy", 2.0, 0.3)]] + [("bspline", "line", "energy", 2.0, None)])
+        ("inside", "energy", 2.0, 0.3)]] + [("bspline", "line", "energy", 2.0, None, "mechanical")] + [
+    (representation, "outside", "energy", 2.0, None, model) for representation in sorted(TRANSCRIPTIONS)
+    for model in ("bus", "electrical", "copper")])
 def test_assembled_derivatives_equal_casadi_ad_of_the_whole_nlp(rpr3, rpr3_zone, monkeypatch, representation, mode,
-                                                                objective, duration_s, smoothing_W):
+                                                                objective, duration_s, smoothing_W, model):
     monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")  # CasADi's AD needs the symbolic stage functions
-    problem = _problem(rpr3, rpr3_zone, representation, mode, objective, duration_s, smoothing_W)
+    problem = _problem(rpr3, rpr3_zone, representation, mode, objective, duration_s, smoothing_W,
+                       ObjectiveOptions(energy_model=model, motors=_motors(rpr3)))
     nlp = TRANSCRIPTIONS[representation](Structure.of(problem), INTERVALS, {})
     x, p, f, g = (nlp.nlp[k] for k in ("x", "p", "f", "g"))
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
@@ -121,3 +127,54 @@ def test_a_cached_stage_library_is_loaded_without_deriving_again(rpr3, rpr3_zone
 
     monkeypatch.setattr(StageFunctions, "of", classmethod(derive))
     assert TRANSCRIPTIONS[representation](Structure.of(problem), INTERVALS + 1, {}).compiled
+
+
+def _motors(robot):
+    """The arm's table with η = 0.4, so the bus's negative part counts."""
+    return dataclasses.replace(motor_data_of(robot), regeneration=0.4)
+
+
+@pytest.mark.parametrize("representation", sorted(TRANSCRIPTIONS))
+@pytest.mark.parametrize("model", ENERGY_MODELS)
+def test_nlp_cost_is_the_energy_model_it_claims(rpr3, monkeypatch, representation, model):
+    """At the straight line with the slacks at the positive and negative parts of their power
+    (per joint, or on the bus: Στq̇, plus the copper heat for electrical), the NLP's cost without
+    regularization is the model's integral on the check points (numpy's model_power_W)."""
+    monkeypatch.setenv("ZONETRAJ_NO_COMPILE", "1")
+    motors = _motors(rpr3)
+    problem = _problem(rpr3, None, representation, None, "energy", 2.0,
+                       options=ObjectiveOptions(regularization=0.0, energy_model=model, motors=motors))
+    nlp = TRANSCRIPTIONS[representation](Structure.of(problem), INTERVALS, {})
+    cost = ca.Function("f", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"]])
+    fractions, weights = problem.guess.quadrature()
+    _, q, qd, qdd = problem.guess.evaluate(fractions * 2.0)
+    integral = 2.0 * model_power_W(model, rpr3.dynamics.inverse(q, qd, qdd), qd, motors) @ weights
+    assert float(cost(nlp.initial(problem), parameters(problem))) == pytest.approx(integral, rel=1e-12)
+
+
+def test_each_energy_models_plan_is_the_cheapest_by_its_own_model(rpr3):
+    """One free pair planned for each model's energy: by every model, that model's own plan costs
+    no more than the others' (local optima within the regularization's share, under 0.2 % of the
+    energy: objectives.py) — the NLP minimizes the model it claims."""
+    motors = _motors(rpr3)
+    plans = {model: plan(rpr3, START, GOAL, mode="free", duration_s=2.0,
+                         options=PlanOptions(transcription=TranscriptionOptions(intervals=20),
+                                             objective_options=ObjectiveOptions(energy_model=model, motors=motors)))
+             for model in ENERGY_MODELS}
+
+    def cost(motion, model):
+        fractions, weights = motion.quadrature()
+        _, q, qd, qdd = motion.evaluate(fractions * motion.duration_s)
+        return motion.duration_s * model_power_W(model, rpr3.dynamics.inverse(q, qd, qdd), qd, motors) @ weights
+
+    for model, own in plans.items():
+        assert own.objective_value == pytest.approx(cost(own.motion, model), rel=1e-12)
+        for name, other in plans.items():
+            theirs = cost(other.motion, model)
+            assert own.objective_value <= theirs + 2e-3 * abs(theirs), (model, name)
+
+
+def test_the_models_needing_motor_data_refuse_an_objective_without_it(rpr3):
+    for model in ("copper", "electrical"):
+        with pytest.raises(InputError, match="motor data"):
+            Objective.for_limits("energy", Limits.for_robot(rpr3).effort, ObjectiveOptions(energy_model=model))

@@ -161,13 +161,15 @@ def _table_entry(path: Path, robot: Robot) -> dict[str, Any] | None:
 def motor_data_of(robot: Robot) -> MotorData | None:
     """The motor data of ``robot``: its entry in ``<model>.motors.toml`` beside its model file
     if that file exists, else in the package's table ``zonetraj/models/motors.toml`` (by the
-    arm's name, ``robot.name``); None when neither has the arm.
+    arm's name, ``robot.name``); None when neither has the arm (or there is no package table).
 
     Raises:
         InputError: the entry lacks a joint or a value, or a value is out of range.
     """
     beside = robot.path.with_name(robot.path.stem + BESIDE_SUFFIX)
     path = beside if beside.is_file() else models_dir() / MOTOR_TABLE
+    if not path.is_file():  # a source tree's package data seen from another checkout: no table
+        return None
     entry = _table_entry(path, robot)
     if entry is None:
         return None

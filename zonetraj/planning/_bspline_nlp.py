@@ -93,7 +93,7 @@ class BSplineNLP(PlanningNLP):
         self.structure, self.intervals, self.degree = structure, intervals, DEGREE
         n, p = structure.robot.n, DEGREE
         self.control_points = K = intervals + p
-        self.point, self.point_rows = point_layout(n, structure.power, structure.slack)
+        self.point, self.point_rows = point_layout(n, structure.power, structure.slack, structure.bus)
         template = BSplineMotion(1.0, p, np.zeros((K, n)))
         self.fractions, weights = template.quadrature()
         self.points = points = len(self.fractions)

@@ -52,10 +52,10 @@ class Layout:
     the midpoint's qdd (n); a check-point column tau (n), then p_plus, p_minus (n each) with
     power, then sigma (1) outside."""
 
-    def __init__(self, n: int, power: bool, slack: bool) -> None:
+    def __init__(self, n: int, power: bool, slack: bool, bus: bool = False) -> None:
         self.n = n
         self.knot = rows([("q", n), ("qd", n), ("qdd", n)])
-        self.point, self.point_rows = point_layout(n, power, slack)
+        self.point, self.point_rows = point_layout(n, power, slack, bus)
 
 
 def _interval_data(z: ca.SX, n: int, h: ca.SX, right_offset: int, mid_offset: int) -> list[ca.SX]:
@@ -123,7 +123,7 @@ class HermiteSimpsonNLP(PlanningNLP):
         self.structure, self.intervals = structure, intervals
         N = intervals
         n = structure.robot.n
-        self.layout = layout = Layout(n, structure.power, structure.slack)
+        self.layout = layout = Layout(n, structure.power, structure.slack, structure.bus)
         point_lift, point_core, self.point_blocks = _point_functions(structure, layout)
         interval_function, self.interval_blocks = _interval_function(structure)
         self.points = points = len(hs.check_fractions(N))

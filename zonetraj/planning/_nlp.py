@@ -6,9 +6,11 @@ subclass that builds its stage groups (:mod:`._stage_nlp`) for one :class:`Struc
 and maps a problem to IPOPT's bounds and initial point and IPOPT's solution back to a motion.
 
 The parameter vector w (:func:`parameters`): [w_T, w_power, w_effort (n), ρ_reg, 1/q̈_scale (n),
-ρ_out, ε, s]. The integrand (:func:`stage_cost`): (w_power/s) Σ(p⁺ + p⁻) with exact energy
-slacks, or w_power Σ(√((τᵢq̇ᵢ)² + ε²) − ε) for a smoothed energy without slacks; + Σ w_effort τ²
-+ ρ_reg Σ(q̈/q̈_scale)² + ρ_out σ.
+ρ_out, ε, s, a⁺, a⁻, w_bus (n)]. The integrand (:func:`stage_cost`): (w_power/s) Σ(a⁺p⁺ + a⁻p⁻)
+with exact energy slacks, or w_power Σ(√((τᵢq̇ᵢ)² + ε²) − ε) for a smoothed energy without
+slacks; + Σ w_effort τ² + ρ_reg Σ(q̈/q̈_scale)² + ρ_out σ. The energy model
+(:mod:`zonetraj.planning.objectives`) sets a± and w_effort (copper), and on the bus one slack
+pair on Στᵢq̇ᵢ + Σ w_bus τ² replaces the pair per joint.
 
 Long durations (:func:`duration_scale`). With s = max(1, T/REFERENCE_DURATION_S) the slacks are
 s times the power (s τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻) and ρ_reg is ρ·s³. The power falls like 1/T and the q̈
@@ -103,15 +105,17 @@ class Structure:
     power: bool  # the objective integrates |τᵢq̇ᵢ| exactly (slack variables p⁺, p⁻)
     smooth: bool  # the objective integrates the smoothed |τᵢq̇ᵢ| (no slacks)
     on_line: bool = False  # the path is held on the straight segment from start to goal
+    bus: bool = False  # with power: one slack pair on the bus's power instead of one per joint
 
     @classmethod
     def of(cls, problem: NLPProblem) -> Structure:
         constraint = problem.zone_constraint
-        energy = problem.objective.power_weight > 0
+        energy = problem.objective.slacked
+        power = energy and problem.smoothing_W is None
         return cls(robot=problem.robot, zone_mode=None if constraint is None else constraint.mode,
                    zone=None if constraint is None else constraint.zone,
-                   power=energy and problem.smoothing_W is None, smooth=energy and problem.smoothing_W is not None,
-                   on_line=problem.on_line)
+                   power=power, smooth=energy and problem.smoothing_W is not None,
+                   on_line=problem.on_line, bus=power and problem.objective.on_bus)
 
     @property
     def slack(self) -> bool:
@@ -120,7 +124,8 @@ class Structure:
 
     def key(self) -> str:
         """A digest of the structure (of the arm's dynamics and the zone's g, not their names)."""
-        parts = [self.robot.dynamics.digest, str(self.zone_mode), str(self.power), str(self.smooth), str(self.on_line)]
+        parts = [self.robot.dynamics.digest, str(self.zone_mode), str(self.power), str(self.smooth), str(self.on_line),
+                 *["bus"] * self.bus]
         if self.zone is not None:
             parts.append(self.zone.digest)
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:20]
@@ -137,7 +142,7 @@ def rows(sizes: list[tuple[str, int]]) -> dict[str, slice]:
 
 def parameter_count(n: int) -> int:
     """Size of the parameter vector (module docstring)."""
-    return 2 * n + 6
+    return 3 * n + 8
 
 
 def duration_scale(problem: NLPProblem) -> float:
@@ -152,11 +157,11 @@ def parameters(problem: NLPProblem) -> np.ndarray:
     p, objective = problem, problem.objective
     acc = np.where(np.isfinite(p.limits.acceleration), p.limits.acceleration, 1.0)
     penalty = p.zone_constraint.penalty if p.zone_constraint is not None else 0.0
-    effort = objective.effort_weights if objective.uses_effort else np.zeros_like(objective.effort_weights)
     smoothing = p.smoothing_W if p.smoothing_W is not None else 0.0
     scale = duration_scale(problem)
-    return np.concatenate([[objective.time_weight, objective.power_weight], effort,
-                           [objective.regularization * scale**3], 1 / acc, [penalty, smoothing, scale]])
+    return np.concatenate([[objective.time_weight, objective.power_weight], objective.quadratic_weights,
+                           [objective.regularization * scale**3], 1 / acc, [penalty, smoothing, scale],
+                           objective.slack_weights, objective.bus_copper_weights])
 
 
 def stage_cost(n: int, w: ca.SX, tau: ca.SX, qd: ca.SX, qdd: ca.SX, p_plus: ca.SX | None = None,
@@ -166,7 +171,8 @@ def stage_cost(n: int, w: ca.SX, tau: ca.SX, qd: ca.SX, qdd: ca.SX, p_plus: ca.S
     penalty, smoothing, scale = w[3 + 2 * n], w[4 + 2 * n], w[5 + 2 * n]
     cost = ca.dot(effort, tau**2) + regularization * ca.sumsqr(qdd * inverse_scale)
     if p_plus is not None:
-        cost += w[1] / scale * ca.sum1(p_plus + p_minus)
+        a_plus, a_minus = w[6 + 2 * n], w[7 + 2 * n]
+        cost += w[1] / scale * ca.sum1(a_plus * p_plus + a_minus * p_minus)
     if smooth:
         cost += w[1] * ca.sum1(ca.sqrt((tau * qd) ** 2 + smoothing**2) - smoothing)
     if sigma is not None:
@@ -188,7 +194,8 @@ def point_terms(structure: Structure, y: ca.SX, point: dict[str, slice],
     tau = column["tau"]
     residual = [("dynamics", structure.robot.dynamics.inverse_function(q, qd, qdd) - tau)]
     if structure.power:
-        residual.append(("power", w[5 + 2 * n] * tau * qd - (column["p_plus"] - column["p_minus"])))
+        power = ca.sum1(tau * qd) + ca.dot(w[8 + 2 * n:8 + 3 * n], tau**2) if structure.bus else tau * qd
+        residual.append(("power", w[5 + 2 * n] * power - (column["p_plus"] - column["p_minus"])))
     if structure.zone is not None:
         residual.append(("zone", structure.zone.g_function(q) + column.get("sigma", 0)))
     integrand = stage_cost(n, w, tau, qd, qdd, column.get("p_plus"), column.get("p_minus"), column.get("sigma"),
@@ -202,10 +209,11 @@ def duration_bounds(problem: NLPProblem) -> tuple[float, float]:
     return FREE_TIME_BOUNDS_S if T is None else (T, T)
 
 
-def point_layout(n: int, power: bool, slack: bool) -> tuple[dict[str, slice], int]:
+def point_layout(n: int, power: bool, slack: bool, bus: bool = False) -> tuple[dict[str, slice], int]:
     """The rows of a check point's column of variables and their count: τ (n), then p⁺, p⁻ (n
-    each) with the energy's power slacks, then σ (1) with outside mode's slack."""
-    point = rows([("tau", n)] + [("p_plus", n), ("p_minus", n)] * power + [("sigma", 1)] * slack)
+    each, 1 each on the ``bus``) with the energy's power slacks, then σ (1) with outside mode's slack."""
+    pair = 1 if bus else n
+    point = rows([("tau", n)] + [("p_plus", pair), ("p_minus", pair)] * power + [("sigma", 1)] * slack)
     return point, sum(s.stop - s.start for s in point.values())
 
 
@@ -218,7 +226,10 @@ def point_guess(problem: NLPProblem, structure: Structure, point: dict[str, slic
     column = np.zeros((point_rows, len(fractions)))
     column[point["tau"]] = tau.T
     if structure.power:
-        power = duration_scale(problem) * (tau * qd).T
+        objective = problem.objective
+        power = ((tau * qd).sum(axis=1) + tau**2 @ objective.bus_copper_weights)[None, :] if structure.bus \
+            else (tau * qd).T
+        power = duration_scale(problem) * power
         column[point["p_plus"]], column[point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
     if structure.slack:
         lower, _ = problem.zone_constraint.bounds(fractions)

@@ -3,7 +3,11 @@
 - ``energy``: mechanical energy of the actuators, ∫ Σᵢ |τᵢ q̇ᵢ| dt (J): motoring and braking both
   cost (no regeneration). Not smoothed: the NLP writes τᵢq̇ᵢ = pᵢ⁺ − pᵢ⁻ with slacks pᵢ^± ≥ 0
   and integrates Σ(pᵢ⁺ + pᵢ⁻), which equals Σ|τᵢq̇ᵢ| at the optimum (the standard exact
-  reformulation of |x|; IPOPT sees only smooth functions).
+  reformulation of |x|; IPOPT sees only smooth functions). With another ``energy_model``
+  (:mod:`zonetraj.model.energy`) it integrates that model: ``positive`` the same slacks with
+  only Σpᵢ⁺ counted (= Σmax(τᵢq̇ᵢ, 0) at the optimum); ``bus`` one slack pair on the bus power,
+  Στᵢq̇ᵢ = P⁺ − P⁻, counting P⁺ − ηP⁻ (= b(P) at the optimum for η < 1); ``copper`` the smooth
+  quadratic ΣRᵢ(τᵢ/(k_t,ᵢGᵢ))², no slacks; ``electrical`` the bus pair on P_cu + P.
 - ``effort``: ∫ τᵀ W τ dt with W = diag(``effort_weights``); the default weights are 1/τ_max,i²,
   so each joint's effort counts relative to its actuator (the value is in s), or 1 where
   τ_max is inf.
@@ -27,7 +31,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError
+from zonetraj.model.energy import ENERGY_MODELS, NEEDS_MOTORS, EnergyModel, MotorData, model_power_W
 from zonetraj.planning.options import OBJECTIVES, ObjectiveName, ObjectiveOptions
 
 DEFAULT_REGULARIZATION: dict[ObjectiveName, float] = {"energy": 1e-2, "time_energy": 1e-2, "effort": 1e-4,
@@ -42,6 +48,8 @@ class Objective:
     effort_weights: np.ndarray
     energy_weight: float = 1.0
     regularization: float | None = None
+    energy_model: EnergyModel = "mechanical"
+    motors: MotorData | None = None
 
     def __post_init__(self) -> None:
         if self.name not in OBJECTIVES:
@@ -52,6 +60,12 @@ class Objective:
         if not (np.isfinite(self.energy_weight) and self.energy_weight > 0):
             raise InputError(f"energy_weight = {self.energy_weight} must be a positive finite number (s/J)")
         object.__setattr__(self, "effort_weights", w)
+        checks.choice(self.energy_model, ENERGY_MODELS, "energy model")
+        if self.energy_model in NEEDS_MOTORS and self.motors is None:
+            raise InputError(f"the {self.energy_model} energy needs the arm's motor data: give "
+                             "ObjectiveOptions(motors=zonetraj.model.motor_data_of(robot))")
+        if self.motors is not None and self.motors.torque_constant.shape != w.shape:
+            raise InputError(f"motor data of {self.motors.torque_constant.size} joints for an arm of {w.size}")
         if self.regularization is None:
             object.__setattr__(self, "regularization", DEFAULT_REGULARIZATION[self.name])
         if not (np.isfinite(self.regularization) and self.regularization >= 0):
@@ -67,7 +81,7 @@ class Objective:
             limits = np.asarray(effort_limits, dtype=float)
             effort_weights = np.where(np.isfinite(limits), 1 / limits**2, 1.0)
         return cls(name=name, effort_weights=effort_weights, energy_weight=options.energy_weight,
-                   regularization=options.regularization)
+                   regularization=options.regularization, energy_model=options.energy_model, motors=options.motors)
 
     @property
     def time_weight(self) -> float:
@@ -83,10 +97,42 @@ class Objective:
     def uses_effort(self) -> bool:
         return self.name == "effort"
 
+    @property
+    def slacked(self) -> bool:
+        """The energy is integrated through slacks p⁺, p⁻ (every model but ``copper``)."""
+        return self.power_weight > 0 and self.energy_model != "copper"
+
+    @property
+    def on_bus(self) -> bool:
+        """One slack pair on the bus's power rather than a pair per joint (``bus``, ``electrical``)."""
+        return self.energy_model in ("bus", "electrical")
+
+    @property
+    def slack_weights(self) -> tuple[float, float]:
+        """(a⁺, a⁻) of the integrand a⁺p⁺ + a⁻p⁻: (1, 1) mechanical, (1, 0) positive, (1, −η) on the bus."""
+        if self.on_bus:
+            return 1.0, -(0.0 if self.motors is None else self.motors.regeneration)
+        return 1.0, 0.0 if self.energy_model == "positive" else 1.0
+
+    @property
+    def quadratic_weights(self) -> np.ndarray:
+        """(n,) w of the integrand's Σwᵢτᵢ²: the effort weights of ``effort``, w_power·R/(k_t G)²
+        of the ``copper`` energy, else 0."""
+        if self.uses_effort:
+            return self.effort_weights
+        if self.energy_model == "copper":
+            return self.power_weight * self.motors.copper_weights
+        return np.zeros_like(self.effort_weights)
+
+    @property
+    def bus_copper_weights(self) -> np.ndarray:
+        """(n,) R/(k_t G)² inside the bus's power of the ``electrical`` energy (P_cu + P), else 0."""
+        return self.motors.copper_weights if self.energy_model == "electrical" else np.zeros_like(self.effort_weights)
+
     def value(self, duration_s: float, tau: np.ndarray, qd: np.ndarray, weights: np.ndarray) -> float:
         """J of a motion of ``duration_s`` (s) from τ and q̇ (P, n) at P points with quadrature
         ``weights`` (P,): ∫₀ᵀ f dt ≈ T Σ wⱼ f(tⱼ) (the motion's ``quadrature()``)."""
-        stage = self.power_weight * np.abs(tau * qd).sum(axis=1)
+        stage = self.power_weight * model_power_W(self.energy_model, tau, qd, self.motors)
         if self.uses_effort:
             stage = stage + (self.effort_weights * tau**2).sum(axis=1)
         return float(self.time_weight * duration_s + duration_s * stage @ weights)

@@ -22,6 +22,7 @@ import numpy as np
 
 from zonetraj._core import checks
 from zonetraj.errors import InputError
+from zonetraj.model.energy import EnergyModel, MotorData
 from zonetraj.model.limits import Limits
 
 if TYPE_CHECKING:
@@ -44,11 +45,17 @@ class ObjectiveOptions:
         effort_weights: (n,) W of ``effort``'s ∫τᵀWτ dt; None: 1/τ_max,i² (1 where unlimited).
         energy_weight: w of ``time_energy``'s T + w·∫Σ|τᵢq̇ᵢ|dt, s/J.
         regularization: ρ of the solver's ρ·∫Σ(q̈ᵢ/q̈_max,i)² dt; None: the objective's default.
+        energy_model: the energy ``energy`` and ``time_energy`` integrate (:mod:`zonetraj.model.energy`;
+            default ∫Σ|τᵢq̇ᵢ|dt); ``copper`` and ``electrical`` need ``motors``.
+        motors: the arm's motor data (``zonetraj.model.motor_data_of(robot)``); the bus's η comes
+            from it (0 without).
     """
 
     effort_weights: np.ndarray | None = None
     energy_weight: float = 1.0
     regularization: float | None = None
+    energy_model: EnergyModel = "mechanical"
+    motors: MotorData | None = None
 
 
 @dataclass(frozen=True)

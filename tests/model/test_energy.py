@@ -10,9 +10,21 @@ import numpy as np
 import pytest
 
 from zonetraj.errors import InputError
-from zonetraj.model import (ENERGY_MODELS, MotorData, RPR3Parameters, bus_energy_J, copper_loss_J, electrical_energy_J,
-                            load_robot, mechanical_energy_J, model_energy_J, motor_data_of, positive_work_J,
-                            require_motor_data, rpr3_mjcf)
+from zonetraj.model import (
+    ENERGY_MODELS,
+    MotorData,
+    RPR3Parameters,
+    bus_energy_J,
+    copper_loss_J,
+    electrical_energy_J,
+    load_robot,
+    mechanical_energy_J,
+    model_energy_J,
+    motor_data_of,
+    positive_work_J,
+    require_motor_data,
+    rpr3_mjcf,
+)
 from zonetraj.model.energy import MOTOR_TABLE, NEEDS_MOTORS
 
 T = 2.0  # s; every motion switches its acceleration at T/2
@@ -118,10 +130,10 @@ def test_a_braking_drive_returns_its_power_less_its_copper_heat_and_the_bus_keep
         assert copper_loss_J(t, tau, motors) == pytest.approx(resistance * T, rel=1e-12)
 
 
-@pytest.mark.parametrize("values", [dict(torque_constant=[0.0, 1.0]), dict(resistance=[-1.0, 1.0]),
-                                    dict(gear_ratio=[1.0]), dict(regeneration=1.5)])
+@pytest.mark.parametrize("values", [{"torque_constant": [0.0, 1.0]}, {"resistance": [-1.0, 1.0]},
+                                    {"gear_ratio": [1.0]}, {"regeneration": 1.5}])
 def test_bad_motor_data_is_refused(values):
-    fields = dict(torque_constant=[1.0, 1.0], gear_ratio=[1.0, 1.0], resistance=[1.0, 1.0]) | values
+    fields = {"torque_constant": [1.0, 1.0], "gear_ratio": [1.0, 1.0], "resistance": [1.0, 1.0]} | values
     with pytest.raises(InputError, match="motor data"):
         MotorData(**fields)
 

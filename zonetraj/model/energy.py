@@ -178,7 +178,7 @@ def motor_data_of(robot: Robot) -> MotorData | None:
         raise InputError(f"motor table {path} [{robot.name}] has no joint {', '.join(missing)}: add a "
                          f"[{robot.name}.<joint>] table with torque_constant, gear_ratio, resistance each")
     try:
-        values = {key: [float(entry[name][key]) for name in robot.joint_names]
+        values = {key: np.array([float(entry[name][key]) for name in robot.joint_names])
                   for key in ("torque_constant", "gear_ratio", "resistance")}
         regeneration = float(entry.get("regeneration", 0.0))
     except (KeyError, TypeError, ValueError) as exc:

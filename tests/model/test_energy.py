@@ -175,7 +175,7 @@ def test_a_table_beside_the_model_takes_precedence_and_must_cover_every_joint(tm
     beside.write_text(f"[{robot.name}]\nregeneration = 0.25\n" + joints)
     motors = motor_data_of(robot)
     assert np.array_equal(motors.torque_constant, [0.1, 0.2, 0.3]) and motors.regeneration == 0.25
-    assert str(beside) in motors.source
+    assert motors.source == f"arm.motors.toml [{robot.name}]"
     beside.write_text(joints.split(f"[{robot.name}.{robot.joint_names[2]}]")[0])
     with pytest.raises(InputError, match=f"no joint {robot.joint_names[2]}"):
         motor_data_of(robot)

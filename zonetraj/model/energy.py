@@ -61,7 +61,7 @@ class MotorData:
         resistance: (n,) R of each winding, Ω (the phase resistance of the equivalent DC motor).
         regeneration: η ∈ [0, 1], the share of the power the motors return to the bus that it
             recovers (0: a braking resistor burns it all).
-        source: where the values come from (the table's ``source`` lines).
+        source: where the values come from: the table and the arm's entry in it.
     """
 
     torque_constant: np.ndarray
@@ -184,7 +184,8 @@ def motor_data_of(robot: Robot) -> MotorData | None:
     except (KeyError, TypeError, ValueError) as exc:
         raise InputError(f"motor table {path} [{robot.name}]: a joint lacks a number {exc}: give torque_constant "
                          "(N·m/A), gear_ratio and resistance (Ω) per joint") from None
-    return MotorData(**values, regeneration=regeneration, source=f"{path} [{robot.name}]")
+    shown = path.name if path == beside else f"zonetraj/models/{MOTOR_TABLE}"  # no machine's folders in a study
+    return MotorData(**values, regeneration=regeneration, source=f"{shown} [{robot.name}]")
 
 
 def require_motor_data(robot: Robot, model: EnergyModel) -> MotorData | None:

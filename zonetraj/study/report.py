@@ -78,7 +78,10 @@ def _inputs(settings: dict[str, Any], summary: StudySummary, mujoco_version: str
         f"Pairs: {summary.pairs}, {settings['pairs_source']}.",
         duration,
         f"Energy in the verdict and the tables: the `{summary.energy_model}` model, "
-        f"{ENERGY_MEANINGS[summary.energy_model]} (each model under \"The verdict under each energy model\").",
+        f"{ENERGY_MEANINGS[summary.energy_model]} (each model under \"The verdict under each energy model\"); "
+        + ("no motor data for the arm: the bus with η = 0, no copper or electrical energy."
+           if (motors := settings.get("motor_data")) is None
+           else f"motor data from {motors['source']}, the bus's η = {motors['regeneration']:g}."),
         "Modes, each planned for the energy ∫Σ|τᵢq̇ᵢ|dt at the pair's T: "
         + "; ".join(f"`{m.mode}` — {MODE_MEANINGS.get(m.mode, m.mode)}" for m in summary.modes) + ".",
         f"Planner: IPOPT on a `{settings['representation']}` motion of {settings['intervals']} intervals.",

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from zonetraj.errors import InputError
+from zonetraj.model.energy import motor_data_of
 from zonetraj.model.robot import Robot
 from zonetraj.planning.planner import default_intervals
 from zonetraj.study.comparison import ENERGY_COLUMNS, Comparison, Failure, compare_pair, comparison_stages
@@ -86,7 +87,9 @@ class Study:
                 "objective": "energy", "timings": list(options.timings),
                 "representation": transcription.representation,
                 "intervals": transcription.intervals or default_intervals(transcription.representation),
-                "starts": [p.start.tolist() for p in self.pairs], "goals": [p.goal.tolist() for p in self.pairs]}
+                "starts": [p.start.tolist() for p in self.pairs], "goals": [p.goal.tolist() for p in self.pairs],
+                "motor_data": None if (motors := motor_data_of(self.robot)) is None else {
+                    "source": motors.source, "regeneration": motors.regeneration}}
 
 
 def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str,

@@ -8,7 +8,7 @@ import pytest
 
 from zonetraj.study import COLUMNS, representative_pair, summarize, verdicts
 from zonetraj.study.comparison import FREE_IS_INSIDE
-from zonetraj.study.summary import Spread, percent_change
+from zonetraj.study.summary import Spread, energy_sentence, percent_change
 
 # Energy at T (nlp) and TOPPRA duration per pair and mode; pair p4's outside plan failed.
 ENERGY = {"p1": {"inside": 5.0, "free": 5.0, "outside": 8.0, "naive": 9.0, "line": 7.0},
@@ -154,3 +154,20 @@ def test_the_verdict_under_each_energy_model_is_computed_from_that_models_column
         assert table["bus"][mode] == ratios[mode]
         assert table["mechanical"][mode] == {r.against: r for r in summarize(rows, 0.4).energy_ratios}[mode]
         assert table["copper"][mode].pairs == 0
+
+
+def test_a_mode_that_drew_no_bus_energy_counts_by_the_difference_without_a_ratio():
+    """naive's bus energy 0 (a motion that only descends): inside loses where it drew some, ties
+    where it drew none, and the median ratio is over the other pairs, as the sentence says."""
+    rows = make_rows()
+    zero = {"p1": 0.0, "p2": 0.0}  # naive drew nothing; inside draws its energy in p1 and nothing in p2
+    for row in rows:
+        if row["energy_J"] is not None:
+            row["energy_bus_J"] = zero[row["pair"]] if row["mode"] == "naive" and row["pair"] in zero else row["energy_J"]
+            if (row["pair"], row["mode"]) == ("p2", "inside"):
+                row["energy_bus_J"] = 0.0
+    naive = {r.against: r for r in summarize(rows, 0.4, energy="bus").energy_ratios}["naive"]
+    rated = [ENERGY[p]["inside"] / ENERGY[p]["naive"] for p in ("p3", "p4")]
+    assert (naive.wins, naive.ties, naive.losses) == (sum(r < 1 for r in rated), 1, 1 + sum(r > 1 for r in rated))
+    assert naive.ratio.count == len(rated) and naive.ratio.median == pytest.approx(float(np.median(rated)))
+    assert "over the 2 with a ratio" in energy_sentence(naive, "bus")

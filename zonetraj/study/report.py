@@ -12,7 +12,7 @@ from typing import Any
 
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
 from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table
-from zonetraj.study.summary import EQUAL_DURATION, Spread, StudySummary, percent, verdicts
+from zonetraj.study.summary import EQUAL_DURATION, Ratio, Spread, StudySummary, percent, verdicts
 
 MODE_MEANINGS = {
     "inside": "minimum energy, every check point inside the zone",
@@ -127,13 +127,23 @@ def _ratio_table(summary: StudySummary) -> Table:
     return Table(header, rows)
 
 
+def _model_cell(ratio: Ratio) -> str:
+    """"wins of pairs, median ratio" (the ratio's pairs named when fewer: the others' energy was ≤ 0)."""
+    if not ratio.pairs:
+        return "—"
+    if not ratio.ratio.count:
+        return f"{ratio.wins} of {ratio.pairs}, no ratio"
+    rated = f" of {ratio.ratio.count}" if ratio.ratio.count < ratio.pairs else ""
+    return f"{ratio.wins} of {ratio.pairs}, {ratio.ratio.median:.3f}{rated}"
+
+
 def _energy_model_table(summary: StudySummary) -> Table:
     """Per energy model, inside against each of the modes of the model verdicts: wins of pairs and the
     median ratio ("—" where the rows lack the model: no motor data)."""
     against = [r.against for r in summary.energy_models[0].ratios] if summary.energy_models else []
     header = ["energy model", *(f"inside/{m}: wins, median ratio" for m in against)]
     rows = [[f"{v.model} (the report's)" if v.model == summary.energy_model else v.model,
-             *(f"{r.wins} of {r.pairs}, {r.ratio.median:.3f}" if r.pairs else "—" for r in v.ratios)]
+             *(_model_cell(r) for r in v.ratios)]
             for v in summary.energy_models]
     return Table(header, rows)
 

@@ -146,11 +146,17 @@ def _by_pair(rows: list[dict], mode: str, timing: str, column: str) -> dict[str,
 
 
 def _ratio(rows: list[dict], against: str, timing: str, column: str) -> Ratio:
+    """inside against ``against`` by ``column``, per pair where both have it. Where the other
+    mode's number is ≤ 0 (the bus's energy of a motion that only descends draws nothing from it)
+    there is no ratio: the pair counts by the difference, a tie within TIE_RTOL of the larger."""
     ours, theirs = _by_pair(rows, REFERENCE, timing, column), _by_pair(rows, against, timing, column)
-    ratios = [ours[p] / theirs[p] for p in ours if p in theirs and theirs[p] > 0]
-    ties = sum(abs(r - 1) <= TIE_RTOL for r in ratios)
-    wins = sum(r < 1 - TIE_RTOL for r in ratios)
-    return Ratio(against, wins, ties, len(ratios) - wins - ties, Spread.of(ratios))
+    both = [p for p in ours if p in theirs]
+    ratios = [ours[p] / theirs[p] for p in both if theirs[p] > 0]
+    signs = [0 if abs(ours[p] - theirs[p]) <= TIE_RTOL * max(abs(ours[p]), abs(theirs[p]))
+             else int(np.sign(ours[p] - theirs[p])) for p in both if theirs[p] <= 0]
+    ties = sum(abs(r - 1) <= TIE_RTOL for r in ratios) + signs.count(0)
+    wins = sum(r < 1 - TIE_RTOL for r in ratios) + signs.count(-1)
+    return Ratio(against, wins, ties, len(both) - wins - ties, Spread.of(ratios))
 
 
 def _lowest_counts(rows: list[dict], modes: list[str], timing: str, column: str) -> dict[str, int]:
@@ -263,9 +269,13 @@ def energy_sentence(ratio: Ratio, energy: str = "mechanical") -> str:
         return f"No pair has the {what} of both inside and {who}."
     tied = f", as much in {ratio.ties}" if ratio.ties else ""
     spread = ratio.ratio
+    rated = f" over the {spread.count} with a ratio ({who} drew no energy in the others)" \
+        if spread.count < ratio.pairs else ""
+    if not spread.count:
+        return f"At equal duration inside used less {what} than {who} in {ratio.wins} of {_pairs(ratio.pairs)}{tied}."
     return (f"At equal duration inside used less {what} than {who} in {ratio.wins} of {_pairs(ratio.pairs)}{tied}, "
             f"median {percent_change(spread.median)} (IQR {percent_change(spread.q1)} to "
-            f"{percent_change(spread.q3)}).")
+            f"{percent_change(spread.q3)}){rated}.")
 
 
 def _duration_sentence(summary: StudySummary) -> str | None:

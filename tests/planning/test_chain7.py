@@ -19,7 +19,10 @@ from zonetraj.zones._derivatives import ElementDerivatives
 
 pytestmark = pytest.mark.slow
 DURATION_S = 2.0
-OTHER_SPANS = 20
+# A quarter of the default 80 spans: what is checked (endpoints, limits between check points, the
+# zone, τ along the spline, time against duration) does not depend on the spans, and each solve
+# is several times cheaper.
+SPANS = TranscriptionOptions(intervals=20)
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +47,7 @@ def pair(chain7, chain7_zone):
 
 @pytest.fixture(scope="module")
 def inside(chain7, chain7_zone, pair):
-    return plan(chain7, *pair, zone=chain7_zone, mode="inside", duration_s=DURATION_S)
+    return plan(chain7, *pair, zone=chain7_zone, mode="inside", duration_s=DURATION_S, transcription=SPANS)
 
 
 def test_the_inside_energy_plan_is_a_bspline_at_rest_on_its_endpoints(inside, pair):
@@ -72,7 +75,7 @@ def test_the_plans_tau_is_the_inverse_dynamics_along_the_spline(chain7, inside):
 
 
 def test_minimum_time_is_no_slower_than_the_fixed_duration_plan(chain7, chain7_zone, pair, inside):
-    fastest = plan(chain7, *pair, zone=chain7_zone, mode="inside", objective="time")
+    fastest = plan(chain7, *pair, zone=chain7_zone, mode="inside", objective="time", transcription=SPANS)
     assert fastest.representation == "bspline"
     assert fastest.duration_s <= inside.duration_s
     np.testing.assert_allclose(fastest.dense.q[[0, -1]], np.array(pair), atol=1e-12)
@@ -80,11 +83,9 @@ def test_minimum_time_is_no_slower_than_the_fixed_duration_plan(chain7, chain7_z
 
 @pytest.mark.parametrize("mode, objective", [("outside", "effort"), ("line", "time_energy")])
 def test_other_modes_and_objectives_keep_endpoints_and_limits(chain7, chain7_zone, pair, mode, objective):
-    """On OTHER_SPANS spans: what is checked (endpoints, limits between check points) does not
-    depend on the spans, and a quarter of the default 80 makes each solve several times cheaper."""
     duration_s = None if objective == "time_energy" else DURATION_S
     result = plan(chain7, *pair, zone=chain7_zone, mode=mode, objective=objective, duration_s=duration_s,
-                  transcription=TranscriptionOptions(intervals=OTHER_SPANS))
+                  transcription=SPANS)
     _, q, qd, qdd = result.motion.sample(20)
     np.testing.assert_allclose(q[[0, -1]], np.array(pair), atol=1e-12)
     np.testing.assert_allclose(qd[[0, -1]], 0, atol=1e-12)

@@ -1,10 +1,12 @@
-"""The B-spline planner's energy guard (issue 12): on 20 seeded pairs inside rpr3's zone, its dense
-energy is within +0.5 % of Hermite–Simpson's (the planner before it, N = 50) in the median and
-+2 % at worst, in modes inside and free, at twice each pair's shortest straight-line duration.
+"""The B-spline planner's energy guard (issues 12 and 23): on seeded pairs inside rpr3's zone, its
+dense energy is within +0.5 % of Hermite–Simpson's at N = 100 (the accurate reference) in the
+median and +2 % at worst, in modes inside and free, at 1.3, 2 and 4 times each pair's shortest
+straight-line duration. A subset of scripts/benchmarks/bench_planning_guard.py (20 pairs per
+factor): its first pairs of the same seed, which no default was tuned on.
 
 A Hermite–Simpson reference that fails its own dense check (its knots can hold an effort limit that
 the samples between them cross by a hair; how often moves with the machine's floating point) has
-nothing to compare with and leaves the pair out; at most two may. The B-spline plan must succeed
+nothing to compare with and leaves the pair out; at most one may. The B-spline plan must succeed
 on every pair."""
 
 from __future__ import annotations
@@ -17,9 +19,10 @@ from zonetraj.model import Limits
 from zonetraj.planning import TranscriptionOptions, plan, shortest_naive_duration
 from zonetraj.zones import pairs_in_zone
 
-PAIRS, SEED = 20, 7
+PAIRS, SEED, FACTORS = 3, 29, (1.3, 2.0, 4.0)
+REFERENCE = TranscriptionOptions(representation="hermite_simpson", intervals=100)
 MEDIAN_EXCESS, WORST_EXCESS = 0.005, 0.02
-MOST_FAILED_REFERENCES = 2
+MOST_FAILED_REFERENCES = 1
 
 
 @pytest.mark.slow
@@ -28,16 +31,16 @@ def test_bspline_energy_is_within_the_guard_of_hermite_simpson(rpr3, rpr3_zone, 
     limits = Limits.for_robot(rpr3)
     excess, failed_references = [], []
     for index, (start, goal) in enumerate(pairs_in_zone(rpr3, rpr3_zone, PAIRS, SEED)):
-        duration_s = 2 * shortest_naive_duration(rpr3, start, goal, limits)
-        options = dict(zone=rpr3_zone, mode=mode, duration_s=duration_s)
-        bspline = plan(rpr3, start, goal, transcription=TranscriptionOptions(representation="bspline"), **options)
-        try:
-            reference = plan(rpr3, start, goal,
-                             transcription=TranscriptionOptions(representation="hermite_simpson"), **options)
-        except SolverError:
-            failed_references.append(index)
-            continue
-        excess.append(bspline.energy_J / reference.energy_J - 1)
-    assert len(failed_references) <= MOST_FAILED_REFERENCES, f"references failed on pairs {failed_references}"
+        for factor in FACTORS:
+            duration_s = factor * shortest_naive_duration(rpr3, start, goal, limits)
+            options = dict(zone=rpr3_zone, mode=mode, duration_s=duration_s)
+            bspline = plan(rpr3, start, goal, **options)
+            try:
+                reference = plan(rpr3, start, goal, transcription=REFERENCE, **options)
+            except SolverError:
+                failed_references.append((index, factor))
+                continue
+            excess.append(bspline.energy_J / reference.energy_J - 1)
+    assert len(failed_references) <= MOST_FAILED_REFERENCES, f"references failed on (pair, factor) {failed_references}"
     assert np.median(excess) <= MEDIAN_EXCESS, f"median excess {np.median(excess):+.2%}"
     assert max(excess) <= WORST_EXCESS, f"worst excess {max(excess):+.2%}"

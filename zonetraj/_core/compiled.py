@@ -62,9 +62,12 @@ def cache_dir() -> Path:
 
 # Generated code is straight-line arithmetic: on a 117 KB element of chain7, -O1 ran as fast as
 # -O2 (0.68 µs per point) and compiled in 64% of the time (-O0 was 4× slower to run). Beyond a
-# few MB, compile time dominates: chain7's 20 MB of planner stages took 150 s at -O1, 34 s at -O0.
+# few MB, compile time dominates: the Panda's 2.9 MB of B-spline stages compiled in 18.1 s of CPU
+# at -O1 and 4.6 s at -O0, and its warm 16-span inside plan (B-spline, then Hermite–Simpson's
+# 3.0 MB of stages) took 21.9 s of CPU at -O0 against 18.3 s at -O1 (2026-12-21, docs/planning.md,
+# "Speed"): a cold plan saves 27 s for 20 % more on each warm one.
 _LARGE_SOURCE_BYTES = 64_000
-_HUGE_SOURCE_BYTES = 8_000_000
+_HUGE_SOURCE_BYTES = 2_000_000
 
 
 def _optimization(source: str) -> str:

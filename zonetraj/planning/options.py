@@ -114,8 +114,9 @@ class SolverOptions:
         ipopt: IPOPT options over the planner's own (``tol``, ``max_iter``, …; see
             ``zonetraj.planning._nlp.IPOPT_OPTIONS``).
         starts: the B-spline's starts from the straight line, the lowest objective kept
-            (docs/planning.md, "Two starts"): ``direct`` (the exact NLP) and ``coarse`` (half
-            the spans, the energy smoothed, then refined). One start takes about half the time.
+            (docs/planning.md, "Two starts"): ``direct`` (the exact NLP; the default alone) and
+            ``coarse`` (half the spans, the energy smoothed, then refined). Both take about twice
+            the time of the direct one for no better energy on held-out pairs.
         max_iterations: the iterations one IPOPT solve may take (IPOPT's ``max_iter``; an
             explicit ``ipopt["max_iter"]`` wins): the cap, and deterministic — the same inputs
             stop at the same iterate on an idle and on a loaded machine.
@@ -128,7 +129,7 @@ class SolverOptions:
     """
 
     ipopt: Mapping[str, Any] = field(default_factory=dict)
-    starts: tuple[Start, ...] = STARTS
+    starts: tuple[Start, ...] = ("direct",)
     # The most a plan measured took: chain7 inside/energy, 55 s of IPOPT over its three solves
     # (docs/planning.md, "Speed"), under 1000 iterations each; rpr3's plans take at most 1.5 s.
     max_iterations: int = 1000

@@ -239,6 +239,7 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
     finish = functools.partial(_finish, robot, mode, goal_objective, start, goal, zone=zone, constraint=constraint,
                                limits=limits, per_interval=dense_per_interval, settings=settings, notes=notes)
     polish = functools.partial(_polish, robot, limits, per_interval=dense_per_interval, notes=notes)
+    spent: NLPSolution | None = None  # a failed B-spline's solves, counted into the fallback's
     if representation == "bspline":
         solution, start_from = solve_bspline(problem, started_from, solver.starts)
         # Hermite–Simpson cannot hold the path on the segment (mode line); a solve stopped by
@@ -248,8 +249,9 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
                 _raise_failure(robot, limits, constraint, start, goal, solution)
             return finish(polish(problem, solution, solve_exact), start_from)
         if solution.success:
+            solution = polish(problem, solution, solve_exact)
             try:
-                return finish(polish(problem, solution, solve_exact), start_from)
+                return finish(solution, start_from)
             except SolverError as exc:  # a check between the B-spline's check points: finer points may pass
                 failure = f"failed its check ({exc.violated})"
         else:
@@ -257,9 +259,13 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
         settings.update(representation="hermite_simpson", transcription=_TRANSCRIPTIONS["hermite_simpson"])
         notes.append(f"the B-spline solve {failure}; solved with Hermite–Simpson (N = {intervals}) instead")
         started_from = f"{started_from} with Hermite–Simpson, after the B-spline {failure}"
+        spent = solution
     solution = _solve_hermite_simpson(problem)
     if not solution.success:
         _raise_failure(robot, limits, constraint, start, goal, solution)
+    if spent is not None:
+        solution = dataclasses.replace(solution, iterations=spent.iterations + solution.iterations,
+                                       wall_time_s=spent.wall_time_s + solution.wall_time_s)
     return finish(polish(problem, solution, _solve_hermite_simpson), started_from)
 
 

@@ -1,6 +1,7 @@
 """Benchmark of the planner: the B-spline motion against Hermite–Simpson collocation, in one run.
 
     python scripts/benchmarks/bench_planning.py [--repeats 3] [--zone7 DIR/zone.json] [--rpr3-only]
+                                                [--target-only]
 
 Every row is ``zonetraj.planning.plan`` on the benchmark pair at T = 2 s (the straight-line
 start, the B-spline's smoothed first stage and any fallback included), repeated ``--repeats``
@@ -20,7 +21,8 @@ Tables:
 3. How the time grows with the joints n and the knot spans: rpr3, skew5 and chain7 free/energy
    at 40, 80 and 120 spans.
 Then the targets: rpr3 inside/energy ≤ 0.2× Hermite–Simpson N = 100 and ≤ 0.5 s; chain7
-inside/energy ≤ 1 s. Times depend on the machine's load (printed); the ratios are of one run.
+inside/energy ≤ 1 s. ``--target-only``: the rpr3 inside/energy row and its target only.
+Times depend on the machine's load (printed); the ratios are of one run.
 """
 
 from __future__ import annotations
@@ -134,6 +136,7 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=3, help="plans per row; the medians are shown (default 3)")
     parser.add_argument("--zone7", type=Path, help="zone.json of chain7 (else it is analyzed here)")
     parser.add_argument("--rpr3-only", action="store_true", help="only table 1")
+    parser.add_argument("--target-only", action="store_true", help="only rpr3 inside/energy and its target")
     args = parser.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; pair A at T = {DURATION_S} s "
           "(free final time for time and time_energy)")
@@ -141,14 +144,15 @@ def main() -> int:
     rpr3_zone = analyze(rpr3).zone
     print(HEADER)
     target = None
-    for mode in ("inside", "free", "outside", "line"):
-        for objective in ("energy", "effort", "time", "time_energy"):
-            rows = compare(rpr3, rpr3_zone, RPR3_PAIR, mode, objective, args.repeats,
-                           with_hs100=objective == "energy")
-            if (mode, objective) == ("inside", "energy"):
-                target = rows
+    rows_of_table_1 = ([("inside", "energy")] if args.target_only else
+                       [(mode, objective) for mode in ("inside", "free", "outside", "line")
+                        for objective in ("energy", "effort", "time", "time_energy")])
+    for mode, objective in rows_of_table_1:
+        rows = compare(rpr3, rpr3_zone, RPR3_PAIR, mode, objective, args.repeats, with_hs100=objective == "energy")
+        if (mode, objective) == ("inside", "energy"):
+            target = rows
     chain7_row = None
-    if not args.rpr3_only:
+    if not (args.rpr3_only or args.target_only):
         chain7, zone7 = load_robot("chain7"), chain7_zone(args.zone7)
         print()
         print(HEADER)

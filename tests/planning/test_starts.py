@@ -69,7 +69,13 @@ def test_a_guess_is_solved_once_from_the_guess(rpr3, rpr3_zone, monkeypatch):
     assert len(solves) == 1 and solves[0] is problem and how == "a guess plan"
 
 
-def test_a_plan_from_the_straight_line_says_which_start_won(rpr3, rpr3_zone):
+def test_the_default_runs_the_direct_start_alone(rpr3, rpr3_zone):
     result = plan(rpr3, START, GOAL, zone=rpr3_zone, mode="inside", duration_s=2.0)
+    assert result.representation == "bspline" and result.start_from == starts.STRAIGHT_LINE
+
+
+def test_a_plan_from_the_straight_line_says_which_start_won(rpr3, rpr3_zone):
+    result = plan(rpr3, START, GOAL, zone=rpr3_zone, mode="inside", duration_s=2.0,
+                  solver=SolverOptions(starts=("direct", "coarse")))
     assert result.representation == "bspline"
     assert result.start_from.startswith(("the straight line, the lower", f"a {starts.coarse_spans(SPANS)}-span plan"))

@@ -8,8 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from zonetraj.planning import TranscriptionOptions, plan
-from zonetraj.planning import planner
+from zonetraj.planning import TranscriptionOptions, plan, planner
 
 START, GOAL = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])
 

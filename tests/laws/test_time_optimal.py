@@ -14,7 +14,7 @@ from zonetraj.laws import MotionLaw, checks, time_optimal, toppra_law, toppra_ti
 from zonetraj.laws.interpolation import interpolate_path
 from zonetraj.laws.time_optimal import BatchedJointTorqueConstraint
 from zonetraj.model import Limits
-from zonetraj.planning import plan
+from zonetraj.planning import SolverOptions, plan
 from zonetraj.study import draw_pairs, pair_duration
 
 STRAIGHT = np.linspace([0.5, -0.2, -1.0], [2.5, 0.2, 1.0], 4)
@@ -76,11 +76,12 @@ def test_toppra_grid_is_doubled_until_the_law_keeps_the_limits(rpr3, limits):
 
 @pytest.fixture(scope="module")
 def seed5_p12(rpr3, rpr3_zone, limits):
-    """The waypoints of the inside plan (energy, at the pair's T) of pair p12 of ``zonetraj run --seed 5``."""
+    """The waypoints of the inside plan (energy, at the pair's T) of pair p12 of ``zonetraj run --seed 5``,
+    planned with both starts as it was then (the direct start alone, the default since, ends elsewhere)."""
     pair = next(p for p in draw_pairs(rpr3, rpr3_zone, 15, seed=5) if p.name == "p12")
     duration_s = pair_duration(rpr3, pair.start, pair.goal, limits)
     return plan(rpr3, pair.start, pair.goal, zone=rpr3_zone, mode="inside", objective="energy",
-                duration_s=duration_s, limits=limits).path
+                duration_s=duration_s, limits=limits, solver=SolverOptions(starts=("direct", "coarse"))).path
 
 
 def test_toppra_grid_is_doubled_until_qdd_is_consistent_with_qd(rpr3, rpr3_zone, limits, seed5_p12):

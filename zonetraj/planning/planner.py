@@ -237,6 +237,7 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
     B-spline that fails or fails its check is solved again with Hermite–Simpson (module docstring)."""
     task = built.task
     started_from = "a guess plan" if task.options.guess is not None else STRAIGHT_LINE
+    spent: NLPSolution | None = None  # a failed B-spline's solves, counted into the fallback's
     if task.options.transcription.representation == "bspline":
         solution, start_from = solve_bspline(problem, started_from, task.options.solver.starts)
         # Hermite–Simpson cannot hold the path on the segment (mode line); a solve stopped by
@@ -246,8 +247,9 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
                 _raise_failure(built, solution)
             return _finish(built, _polish(built, problem, solution, solve_exact), start_from)
         if solution.success:
+            solution = _polish(built, problem, solution, solve_exact)
             try:
-                return _finish(built, _polish(built, problem, solution, solve_exact), start_from)
+                return _finish(built, solution, start_from)
             except SolverError as exc:  # a check between the B-spline's check points: finer points may pass
                 failure = f"failed its check ({exc.violated})"
         else:
@@ -256,9 +258,13 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
         built.notes.append(f"the B-spline solve {failure}; solved with Hermite–Simpson (N = {problem.intervals}) "
                            "instead")
         started_from = f"{started_from} with Hermite–Simpson, after the B-spline {failure}"
+        spent = solution
     solution = _solve_hermite_simpson(problem)
     if not solution.success:
         _raise_failure(built, solution)
+    if spent is not None:
+        solution = dataclasses.replace(solution, iterations=spent.iterations + solution.iterations,
+                                       wall_time_s=spent.wall_time_s + solution.wall_time_s)
     return _finish(built, _polish(built, problem, solution, _solve_hermite_simpson), started_from)
 
 

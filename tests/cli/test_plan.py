@@ -40,6 +40,16 @@ def test_plan_writes_json_csv_and_figure(zone_file, tmp_path, capsys):
     assert "inside / energy" in capsys.readouterr().out
 
 
+def test_both_starts_are_run_when_asked(zone_file, tmp_path):
+    """--starts direct,coarse: the plan says which start won and the other's objective (the
+    default's direct start alone says neither)."""
+    code = main(["plan", "rpr3", "--zone", str(zone_file), "--start", "0,-0.2,-1", "--goal", "3,-0.2,1",
+                 "--duration", "2", "--intervals", "20", "--starts", "direct,coarse", "--out", str(tmp_path)])
+    assert code == 0
+    start_from = json.loads((tmp_path / "plan.json").read_text())["solver"]["start_from"]
+    assert "of two starts" in start_from, start_from
+
+
 def test_cartesian_endpoints_are_solved_and_reported(zone_file, tmp_path, capsys):
     # the tool at q = (0.7, -0.3, 1.2), whose other elbow solution lies in the zone
     code = main(["plan", "rpr3", "--zone", str(zone_file), "--start-xyz", "0.291542,0.245562,1.466020",
@@ -57,6 +67,8 @@ def test_cartesian_endpoints_are_solved_and_reported(zone_file, tmp_path, capsys
     (["--start", "0,-0.2,nan", "--goal", "3,-0.2,1", "--duration", "2"], "finite"),
     (["--start-xyz", "3,0,1", "--site", "tool", "--goal", "3,-0.2,1", "--duration", "2"], "cannot reach"),
     (["--goal", "3,-0.2,1", "--duration", "2"], "exactly one of --start"),
+    (["--start", "0,-0.2,-1", "--goal", "3,-0.2,1", "--duration", "2", "--starts", "direct,warm"],
+     "unknown start 'warm'"),
 ])
 def test_user_errors_exit_2_with_one_line(zone_file, tmp_path, capsys, arguments, message):
     code = main(["plan", "rpr3", "--zone", str(zone_file), *arguments, "--out", str(tmp_path / "never")])

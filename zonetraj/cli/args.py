@@ -129,8 +129,20 @@ def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
                              f"{DEFAULT_DEVIATION_TOLERANCE:g}; paths with sharp turns need more, e.g. 0.01)")
 
 
+def starts(text: str) -> tuple[str, ...]:
+    """A comma-separated list of the B-spline's starts (``direct``, ``coarse``)."""
+    from zonetraj.planning import STARTS
+
+    chosen = tuple(part.strip() for part in text.split(","))
+    unknown = [part for part in chosen if part not in STARTS]
+    if unknown or not chosen:
+        raise argparse.ArgumentTypeError(f"unknown start {unknown[0] if unknown else text!r}: give "
+                                         f"{' or '.join(STARTS)}, or both comma-separated")
+    return tuple(dict.fromkeys(chosen))
+
+
 def add_solve_caps(parser: argparse.ArgumentParser) -> None:
-    """--max-iterations and --max-cpu-time: the caps of one IPOPT solve (SolverOptions)."""
+    """--max-iterations, --max-cpu-time (the caps of one IPOPT solve) and --starts (SolverOptions)."""
     from zonetraj.planning import SolverOptions
 
     parser.add_argument("--max-iterations", type=integer_from(1), default=SolverOptions.max_iterations, metavar="N",
@@ -139,13 +151,16 @@ def add_solve_caps(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-cpu-time", type=positive_float, default=SolverOptions.max_cpu_time_s,
                         metavar="SECONDS", help="CPU-time cap of one IPOPT solve, s, a safety net (default "
                                                 f"{SolverOptions.max_cpu_time_s:g})")
+    parser.add_argument("--starts", type=starts, default=SolverOptions.starts, metavar="LIST",
+                        help="the B-spline's starts from the straight line, the lower energy kept: direct (default) "
+                             "or direct,coarse (about twice the time; docs/planning.md, \"Two starts\")")
 
 
 def solver_options(args: argparse.Namespace) -> SolverOptions:
     """The SolverOptions of :func:`add_solve_caps`'s flags."""
     from zonetraj.planning import SolverOptions
 
-    return SolverOptions(max_iterations=args.max_iterations, max_cpu_time_s=args.max_cpu_time)
+    return SolverOptions(max_iterations=args.max_iterations, max_cpu_time_s=args.max_cpu_time, starts=args.starts)
 
 
 def add_transcription(parser: argparse.ArgumentParser) -> None:

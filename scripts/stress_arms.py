@@ -1,12 +1,13 @@
 """Energy plans on a real arm: iterations, CPU time, energy and outcome of every case.
 
     python scripts/stress_arms.py --arm ur5 [--pairs 3] [--seed 0] [--modes inside,free,outside,line]
-        [--factor 2] [--intervals K] [--ipopt KEY=VALUE …] [--from-free] [--workers W]
+        [--factor 2] [--intervals K] [--starts direct,coarse] [--ipopt KEY=VALUE …] [--from-free] [--workers W]
 
 The pairs are the study's (``zonetraj.study.draw_pairs`` inside the arm's default zone,
 ``zonetraj.analyze``, as ``zonetraj run`` draws them) and each is planned for energy in each
 mode at the study's T (``zonetraj.study.pair_duration``: ``--factor`` × the straight line's
-shortest T within the limits) from the direct start (``SolverOptions(starts=("direct",))``).
+shortest T within the limits) from the direct start (``SolverOptions(starts=("direct",))``;
+``--starts`` chooses others).
 ``--from-free`` starts inside and outside from the pair's free plan (``plan(..., guess=free)``;
 free then runs first); their iterations and CPU time are their own solve's, without the free
 plan's. Printed per case: arm, pair, mode, status, IPOPT iterations (all solves of the plan),
@@ -128,6 +129,8 @@ def main() -> int:
     parser.add_argument("--intervals", type=int, help="the B-spline's knot spans (default: the planner's)")
     parser.add_argument("--ipopt", action="append", default=[], metavar="KEY=VALUE",
                         help="an IPOPT option over the planner's (repeatable)")
+    parser.add_argument("--starts", default="direct",
+                        help="the B-spline's starts from the straight line, comma-separated (default direct)")
     parser.add_argument("--from-free", action="store_true", help="start inside and outside from the free plan")
     parser.add_argument("--warm-up", action="store_true", help="plan the first pair once first, unmeasured")
     parser.add_argument("--workers", type=int, default=1, help="pairs planned in parallel processes (default 1)")
@@ -141,7 +144,7 @@ def main() -> int:
         parser.error("--ipopt takes KEY=VALUE")
     ipopt = {key: _ipopt_value(value) for key, value in (option.split("=", 1) for option in args.ipopt)}
     settings = Settings(args.factor, TranscriptionOptions(intervals=args.intervals),
-                        SolverOptions(ipopt=ipopt, starts=("direct",)), args.from_free)
+                        SolverOptions(ipopt=ipopt, starts=tuple(args.starts.split(","))), args.from_free)
 
     robot = zonetraj.load_robot(args.arm)
     zone = zonetraj.analyze(robot).zone
@@ -149,7 +152,8 @@ def main() -> int:
     pairs = draw_pairs(robot, zone, args.pairs, seed=args.seed)
     print(f"{robot.name}: {len(pairs)} pairs (seed {args.seed}) × {', '.join(modes)}, energy at T = "
           f"{args.factor:g}× the shortest; zone fraction {zone.fraction:.3f}; intervals "
-          f"{args.intervals or 'default'}; ipopt {ipopt or 'default'}; from free: {args.from_free}", flush=True)
+          f"{args.intervals or 'default'}; starts {args.starts}; ipopt {ipopt or 'default'}; "
+          f"from free: {args.from_free}", flush=True)
     if args.warm_up:
         pair_cases(robot, zone, limits, pairs[0], modes, settings)
     print(f"{'arm':7s} {'pair':4s} {'mode':8s} {'status':32s} {'its':>6s} {'CPU s':>8s} {'energy J':>12s}", flush=True)

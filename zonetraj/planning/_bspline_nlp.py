@@ -33,7 +33,7 @@ import casadi as ca
 import numpy as np
 
 from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    parameter_count, point_bounds, point_guess, point_layout, point_terms, residual_bounds)
+                                    parameter_count, point_guess, point_layout, point_terms, residual_bounds)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.bspline import BSplineMotion, basis_matrix, clamped_knots, derivative_matrix, span_of
 
@@ -135,7 +135,10 @@ class BSplineNLP(PlanningNLP):
         control_low, control_high = np.tile(lo, (K, 1)), np.tile(hi, (K, 1))
         control_low[:2] = control_high[:2] = problem.start  # at rest on the endpoints
         control_low[-2:] = control_high[-2:] = problem.goal
-        column_low, column_high = point_bounds(problem, self.point, self.point_rows, self.points)
+        column_low = np.zeros((self.point_rows, self.points))
+        column_high = np.full_like(column_low, np.inf)
+        effort = problem.limits.effort[:, None]
+        column_low[self.point["tau"]], column_high[self.point["tau"]] = -effort, effort
         T_bounds = duration_bounds(problem)
         points_low, points_high = residual_bounds(self.point_blocks, self.fractions, problem)
         segments_low, segments_high = residual_bounds(self.segment_blocks, np.zeros(K - 2), problem)

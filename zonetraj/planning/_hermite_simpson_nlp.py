@@ -42,8 +42,7 @@ import numpy as np
 
 from zonetraj.planning import hermite_simpson as hs
 from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    parameter_count, point_bounds, point_guess, point_layout, point_terms,
-                                    residual_bounds, rows)
+                                    parameter_count, point_guess, point_layout, point_terms, residual_bounds, rows)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.hermite_simpson import Knots
 
@@ -153,7 +152,9 @@ class HermiteSimpsonNLP(PlanningNLP):
                                ((lo, -limits.velocity, -limits.acceleration), (hi, limits.velocity, limits.acceleration)))
         for column, q in ((0, problem.start), (N, problem.goal)):  # rest to rest between the endpoints
             knot_low[:2 * n, column] = knot_high[:2 * n, column] = np.concatenate([q, np.zeros(n)])
-        point_low, point_high = point_bounds(problem, layout.point, layout.point_rows, self.points)
+        point_low = np.zeros((layout.point_rows, self.points))
+        point_high = np.full_like(point_low, np.inf)
+        point_low[layout.point["tau"]], point_high[layout.point["tau"]] = -limits.effort[:, None], limits.effort[:, None]
         T_bounds = duration_bounds(problem)
         flat = lambda *matrices: np.concatenate([m.ravel(order="F") for m in matrices])  # noqa: E731
         free_mids = np.full(n * N, np.inf)

@@ -52,9 +52,6 @@ REFERENCE_DURATION_S = 10.0
 # caps come from SolverOptions.
 IPOPT_OPTIONS = {"sb": "yes", "print_level": 0, "tol": 1e-8, "constr_viol_tol": 1e-8, "bound_relax_factor": 1e-8,
                  "mu_strategy": "adaptive"}
-# The energy slacks' bound over the largest |s τᵢq̇ᵢ| the limits allow (:func:`point_bounds`): 1 %
-# above it, far beyond the 1e-8 by which IPOPT may exceed the bounds of τ and q̇.
-SLACK_BOUND_FACTOR = 1.01
 ACCEPTED_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
@@ -227,23 +224,6 @@ def point_guess(problem: NLPProblem, structure: Structure, point: dict[str, slic
         lower, _ = problem.zone_constraint.bounds(fractions)
         column[point["sigma"]] = np.maximum(lower - problem.zone_constraint.zone.g(q), 0)
     return column
-
-
-def point_bounds(problem: NLPProblem, point: dict[str, slice], point_rows: int,
-                 points: int) -> tuple[np.ndarray, np.ndarray]:
-    """(lower, upper) of the check points' variables, each (point_rows, points): τ within the
-    effort limits, each energy slack p± within SLACK_BOUND_FACTOR·s·τ_max,i·q̇_max,i, σ ≥ 0.
-
-    Wherever τ and q̇ keep their limits, |s τᵢq̇ᵢ| ≤ s τ_max,i q̇_max,i, so the slacks' bound
-    cuts no feasible motion; without it the slacks may grow together, p⁺ − p⁻ fixed, and did so
-    without bound on Panda energy plans (docs/planning.md, "Real arms")."""
-    low, high = np.zeros((point_rows, points)), np.full((point_rows, points), np.inf)
-    effort = problem.limits.effort[:, None]
-    low[point["tau"]], high[point["tau"]] = -effort, effort
-    if "p_plus" in point:
-        slack = SLACK_BOUND_FACTOR * duration_scale(problem) * problem.limits.effort * problem.limits.velocity
-        high[point["p_plus"]] = high[point["p_minus"]] = slack[:, None]
-    return low, high
 
 
 def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) -> tuple[np.ndarray, np.ndarray]:

@@ -24,17 +24,18 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
 import zonetraj
 from zonetraj.errors import SolverError
 from zonetraj.model import Limits, Robot
-from zonetraj.planning import MODES, Plan, SolverOptions, TranscriptionOptions
+from zonetraj.planning import MODES, Mode, Plan, SolverOptions, TranscriptionOptions
 from zonetraj.study import Pair, draw_pairs, pair_duration
 from zonetraj.zones import Zone
 
-DEFAULT_MODES = ("inside", "free", "outside", "line")
+DEFAULT_MODES: tuple[Mode, ...] = ("inside", "free", "outside", "line")
 GUIDED_MODES = ("inside", "outside")  # what --from-free starts from the free plan
 
 
@@ -70,7 +71,7 @@ class Settings:
     from_free: bool
 
 
-def plan_case(robot: Robot, zone: Zone, limits: Limits, pair: Pair, mode: str, settings: Settings,
+def plan_case(robot: Robot, zone: Zone, limits: Limits, pair: Pair, mode: Mode, settings: Settings,
               guess: Plan | None = None) -> tuple[Case, Plan | None]:
     """Plan ``pair`` for energy in ``mode`` (from ``guess`` if given): its Case and the plan."""
     duration = pair_duration(robot, pair.start, pair.goal, limits, settings.factor)
@@ -87,10 +88,11 @@ def plan_case(robot: Robot, zone: Zone, limits: Limits, pair: Pair, mode: str, s
     return Case(robot.name, pair.name, mode, result.solver_status, result.iterations, cpu, result.energy_J), result
 
 
-def pair_cases(robot: Robot, zone: Zone, limits: Limits, pair: Pair, modes: tuple[str, ...],
+def pair_cases(robot: Robot, zone: Zone, limits: Limits, pair: Pair, modes: tuple[Mode, ...],
                settings: Settings) -> list[Case]:
     """Every mode of ``pair``, in ``modes``' order (free first with ``from_free``)."""
-    order = (("free",) + tuple(m for m in modes if m != "free")) if settings.from_free else modes
+    free_first: tuple[Mode, ...] = ("free", *(m for m in modes if m != "free"))
+    order = free_first if settings.from_free else modes
     free: Plan | None = None
     cases: dict[str, Case] = {}
     for mode in order:
@@ -135,7 +137,7 @@ def main() -> int:
     parser.add_argument("--warm-up", action="store_true", help="plan the first pair once first, unmeasured")
     parser.add_argument("--workers", type=int, default=1, help="pairs planned in parallel processes (default 1)")
     args = parser.parse_args()
-    modes = tuple(m for m in args.modes.split(",") if m)
+    modes = tuple(cast(Mode, m) for m in args.modes.split(",") if m)
     if args.pairs < 1 or args.workers < 1:
         parser.error("--pairs and --workers must be at least 1")
     if not modes or not set(modes) <= set(MODES) - {"naive"}:

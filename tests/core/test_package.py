@@ -154,7 +154,6 @@ CHECKED_PACKAGES = ("zonetraj.study", "zonetraj.batch", "zonetraj.cli")
 # an entry that no longer offends, once its package is checked).
 ALLOWED_LONG = {
     "zonetraj.planning.planner.plan",  # 13: split by the planning work of issue 22
-    "zonetraj.zones.zone.Zone.__init__",  # 11
     "zonetraj.laws.law.MotionLaw.from_samples",  # 9
 }
 

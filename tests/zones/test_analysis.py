@@ -82,7 +82,7 @@ def test_zones_nest_intersection_in_score_in_union(rpr3):
 def test_a_zone_is_measured_on_its_grid_and_a_zone_being_built_on_nothing(rpr3_zone):
     assert rpr3_zone.measured_on is rpr3_zone.grid
     q = ca.SX.sym("q", 1)
-    bare = Zone(alpha=0.5, combine="union", joints=[0], fraction=0.0, n=1, terms=[ZoneTerm("e", 0.0, 1.0)],
+    bare = Zone(alpha=0.5, combine="union", joints=[0], terms=[ZoneTerm("e", 0.0, 1.0)],
                 elements_function=ca.Function("elements", [q], [q]))
     with pytest.raises(ValueError, match="neither its grid nor its samples"):
         _ = bare.measured_on
@@ -93,7 +93,7 @@ def test_a_point_whose_score_is_alpha_is_inside(combine):
     """The zone is score ≤ α, boundary included. Elements e = (q1, q2) with moduli ranges [0, 2]
     and [0, 4] have n = (|q1|/2, |q2|/4), exactly (0.5, 0.5) at q = (1, 2) for every combination."""
     q = ca.SX.sym("q", 2)
-    zone = Zone(alpha=0.5, combine=combine, joints=[0, 1], fraction=1.0, n=2,
+    zone = Zone(alpha=0.5, combine=combine, joints=[0, 1],
                 terms=[ZoneTerm("e1", 0.0, 2.0), ZoneTerm("e2", 0.0, 4.0)],
                 elements_function=ca.Function("elements", [q], [q]))
     boundary = np.array([[1.0, 2.0], [-1.0, -2.0]])

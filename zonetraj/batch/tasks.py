@@ -37,7 +37,7 @@ from zonetraj.zones.zone import Zone
 _log = logging.getLogger(__name__)
 # The metrics of a row: metrics.csv's columns but the pair (before them) and the law's file (a
 # batch study keeps no laws).
-METRICS = tuple(c for c in COLUMNS if c not in ("pair", "law"))
+METRICS = tuple(c for c in COLUMNS if c not in ("region", "pair", "law"))  # a batch has no controls
 
 
 def study_columns(varied: tuple[str, ...]) -> tuple[str, ...]:

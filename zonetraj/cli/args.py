@@ -120,6 +120,19 @@ def integer_from(minimum: int):
     return parse
 
 
+def controls_list(text: str) -> tuple[str, ...]:
+    """argparse type: a list of control regions (:func:`zonetraj.zones.controls.parse_controls`)."""
+    from zonetraj.zones.controls import parse_controls  # the zone package only when the option is given
+
+    try:
+        return parse_controls(text)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+controls_list.__name__ = "control list"
+
+
 def add_ruckig_tolerance(parser: argparse.ArgumentParser) -> None:
     """--ruckig-tolerance: how far (rad or m) a Ruckig law may deviate from the planned path."""
     from zonetraj.laws import DEFAULT_DEVIATION_TOLERANCE

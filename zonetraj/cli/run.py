@@ -17,6 +17,7 @@ Exit status 1 when a step of the study failed (the report lists it), 2 for bad i
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import logging
 import sys
@@ -27,8 +28,8 @@ from typing import TYPE_CHECKING
 
 from zonetraj._core.clock import StageClock
 from zonetraj._core.files import output_folder, write_atomically
-from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, duration,
-                               finite_float, integer_from, parse_configuration, robot_of, solver_options,
+from zonetraj.cli.args import (add_model, add_ruckig_tolerance, add_solve_caps, add_transcription, controls_list,
+                               duration, finite_float, integer_from, parse_configuration, robot_of, solver_options,
                                transcription_of)
 from zonetraj.errors import InputError
 from zonetraj.laws import TIMINGS
@@ -38,10 +39,14 @@ from zonetraj.study import (DEFAULT_PAIRS, DEFAULT_SEED, LONG_ARM_JOINTS, LONG_A
                             StudyObserver, StudyOptions, StudyStage, default_endpoints, default_pair_count, draw_pairs,
                             drawn_source, pair_names, read_pairs, stage_label)
 from zonetraj.zones import COMBINATIONS, DEFAULT_ALPHA, DEFAULT_COMBINE, DEFAULT_GRID, SELECTIONS, Zone, ZoneOptions, analyze
+from zonetraj.zones.controls import CONTROLS, DEFAULT_CONTROLS, parse_controls
 from zonetraj.zones.outputs import write_analysis
 
 if TYPE_CHECKING:
     from tqdm import tqdm
+
+    from zonetraj.study.controls import ControlPairs
+    from zonetraj.zones import ZoneAnalysis
 
 STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
 
@@ -67,6 +72,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--elements", choices=SELECTIONS, default="auto",
                         help="the elements that make the zone (default auto: see zonetraj analyze --help)")
     parser.add_argument("--grid", type=int, default=DEFAULT_GRID, help=f"zone grid points per joint (default {DEFAULT_GRID})")
+    parser.add_argument("--controls", type=controls_list,
+                        help=f"the control regions the same study runs in, each with its own drawn pairs: a list of "
+                             f"{', '.join(CONTROLS)} (random<N>: N random regions), or none (default "
+                             f"{DEFAULT_CONTROLS} with drawn pairs, none with --pairs-file or --start/--goal)")
     parser.add_argument("--duration", type=duration,
                         help="one duration T for every pair, s (default: each pair's own, 2× its straight line's "
                              "shortest feasible T)")
@@ -105,9 +114,44 @@ def pairs_option(args: argparse.Namespace, robot: Robot) -> Callable[[Zone], tup
             return ([Pair(pair_names(1)[0], default_start if start is None else start,
                           default_goal if goal is None else goal)], "given by --start or --goal, the other the default")
         return given
-    count = default_pair_count(robot.n) if args.pairs is None else args.pairs
-    seed = DEFAULT_SEED if args.seed is None else args.seed
+    count, seed = drawn_count_and_seed(args, robot)
     return lambda zone: (draw_pairs(robot, zone, count, seed), drawn_source(seed))
+
+
+def drawn_count_and_seed(args: argparse.Namespace, robot: Robot) -> tuple[int, int]:
+    """How many pairs are drawn in the zone (and in each control region), and from which seed."""
+    return (default_pair_count(robot.n) if args.pairs is None else args.pairs,
+            DEFAULT_SEED if args.seed is None else args.seed)
+
+
+def controls_option(args: argparse.Namespace) -> tuple[str, ...]:
+    """The control regions of ``args``: --controls, by default complement and one random region
+    with drawn pairs and none with given pairs (a control needs pairs drawn in it)."""
+    given = args.pairs_file is not None or args.start is not None or args.goal is not None
+    if args.controls is None:
+        return () if given else parse_controls(DEFAULT_CONTROLS)
+    if args.controls and given:
+        raise InputError("--controls draws pairs in each control region, so it needs drawn pairs: drop "
+                         "--pairs-file/--start/--goal, or give --controls none")
+    return args.controls
+
+
+def _controls(args: argparse.Namespace, robot: Robot, analysis: ZoneAnalysis, out: Path,
+              say: Callable[[str], None]) -> list[ControlPairs]:
+    """The control regions of ``args.controls`` with their drawn pairs, each region's zone.json
+    written to OUT/regions/<name>/."""
+    from zonetraj.study.controls import draw_control_pairs
+    from zonetraj.zones.controls import control_regions
+
+    if not args.controls:
+        return []
+    count, seed = drawn_count_and_seed(args, robot)
+    say(f"control regions: {', '.join(args.controls)}")
+    regions = control_regions(robot, analysis.zone, args.controls, analysis.grid, seed)
+    for region in regions:
+        write_analysis(dataclasses.replace(analysis, zone=region.zone, selection=region.built),
+                       out / "regions" / region.name, figures=False)
+    return draw_control_pairs(robot, regions, count, seed)
 
 
 class BarObserver(StudyObserver):
@@ -137,6 +181,7 @@ def handle(args: argparse.Namespace) -> int:
     # Everything the options name is checked before the analysis, so bad input writes nothing.
     robot = robot_of(args)
     choose_pairs = pairs_option(args, robot)
+    args.controls = controls_option(args)
     options = StudyOptions(timings=tuple(dict.fromkeys(("nlp", args.timing))), transcription=transcription_of(args),
                            solver=solver_options(args), duration_s=args.duration,
                            ruckig_tolerance=args.ruckig_tolerance)
@@ -156,6 +201,7 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
     # The study's stages (toppra, MuJoCo replay) and its figures' matplotlib load only now,
     # after every argument was checked.
     from zonetraj.study import run_study, summarize, verdicts, write_study
+    from zonetraj.study.controls import control_verdicts, region_effects
 
     def say(message: str) -> None:
         tqdm.write(f"run: {message}", file=sys.stderr)
@@ -168,15 +214,19 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
         write_analysis(analysis, out, progress=say)
         print(analysis.summary())
         pairs, source = choose_pairs(analysis.zone)
-    print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(options.timings)}")
+        controls = _controls(args, robot, analysis, out, say)
+    print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(options.timings)}"
+          + "".join(f"; {len(c.pairs)} pairs in the control {c.region.name} ({c.region.built})" for c in controls))
     # The library's notices (compiling, …) go through tqdm.write, each on its own line above the bar.
     with (tqdm(desc="study", unit="stage", file=sys.stderr, dynamic_ncols=True) as bar,
           logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, options=options,
-                          observers=(BarObserver(bar), StageTimes(clock)))
+                          observers=(BarObserver(bar), StageTimes(clock)), controls=controls)
     write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")
+    for sentence in control_verdicts(region_effects(study.rows(), study.settings())) if controls else ():
+        print(f"- controls: {sentence}")
     wall = time.perf_counter() - started
     write_atomically(out / "timings.json", json.dumps({"stages_s": clock.seconds, "total_s": wall}, indent=1)
                      + "\n")

@@ -14,7 +14,7 @@ from typing import Any
 from zonetraj.errors import InputError
 from zonetraj.study.study import COLUMNS
 
-_TEXT = ("pair", "mode", "timing", "law", "solver_status", "notes", "failed_stage", "error")
+_TEXT = ("region", "pair", "mode", "timing", "law", "solver_status", "notes", "failed_stage", "error")
 
 
 def _cell(value: Any) -> str:

@@ -18,6 +18,7 @@ from zonetraj._core.files import png_bytes, write_atomically, write_bytes_atomic
 from zonetraj.laws.outputs import write_law
 from zonetraj.planning.outputs import write_plan
 from zonetraj.study.comparison import Comparison, LawResult
+from zonetraj.study.controls import control_verdicts, region_effects
 from zonetraj.study.document import Image, html_document, markdown
 from zonetraj.study.metrics import metrics_csv
 from zonetraj.study.pairs import pairs_csv
@@ -26,6 +27,7 @@ from zonetraj.study.render import Overlay, marked_lowest, render_laws
 from zonetraj.study.report import report_blocks
 from zonetraj.study.study import Study, law_path
 from zonetraj.study.summary import EQUAL_DURATION, REFERENCE, representative_pair, summarize, verdicts
+from zonetraj.zones.controls import ZONE
 
 FORMAT = "zonetraj.study/1"
 VIDEO = "figures/inside_outside.gif"
@@ -74,20 +76,25 @@ def write_study(study: Study, out_dir: str | Path, *, all_figures: bool = False,
     say = progress or (lambda message: None)
     clock = clock or StageClock()
     rows = study.rows()
+    zone_rows = [r for r in rows if r["region"] == ZONE]
     summary = summarize(rows, study.zone.fraction)
-    representative = representative_pair(rows)
+    representative = representative_pair(zone_rows)
     written: list[Path] = []
     with clock.stage("report"):
-        say(f"writing {len(study.pairs)} pairs' plans, laws and replays under {out_dir / 'pairs'}/")
-        for pair, comparison in zip(study.pairs, study.comparisons):
-            written += write_pair(comparison, pair.name, out_dir, all_figures)
-        written.append(write_atomically(out_dir / "pairs.csv", pairs_csv(study.pairs)))
+        for region, folder in [(study, out_dir), *((c, out_dir / "regions" / c.region_name) for c in study.controls)]:
+            say(f"writing {len(region.pairs)} pairs' plans, laws and replays under {folder / 'pairs'}/")
+            for pair, comparison in zip(region.pairs, region.comparisons):
+                written += write_pair(comparison, pair.name, folder, all_figures)
+            written.append(write_atomically(folder / "pairs.csv", pairs_csv(region.pairs)))
         written.append(write_atomically(out_dir / "metrics.csv", metrics_csv(rows)))
+        effects = region_effects(rows, study.settings()) if study.controls else []
         document = {"format": FORMAT, "settings": study.settings(), "representative_pair": representative,
-                    "summary": dataclasses.asdict(summary), "verdicts": verdicts(summary)}
+                    "summary": dataclasses.asdict(summary), "verdicts": verdicts(summary),
+                    "controls": {"effects": [dataclasses.asdict(e) for e in effects],
+                                 "verdicts": control_verdicts(effects) if effects else []}}
         written.append(write_atomically(out_dir / "study.json", json.dumps(document, indent=1, allow_nan=False) + "\n"))
         say("report figures")
-        images = _figures(study, rows, summary.fast_timing, representative)
+        images = _figures(study, zone_rows, summary.fast_timing, representative)
         written += [write_bytes_atomically(out_dir / image.path, image.data) for image in images]
     video_note = None
     if render:

@@ -11,8 +11,10 @@ from __future__ import annotations
 from typing import Any
 
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
+from zonetraj.study.controls import controls_blocks
 from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table
 from zonetraj.study.summary import EQUAL_DURATION, Spread, StudySummary, percent, verdicts
+from zonetraj.zones.controls import ZONE
 
 MODE_MEANINGS = {
     "inside": "minimum energy, every check point inside the zone",
@@ -121,9 +123,9 @@ def _zone_table(summary: StudySummary) -> Table:
 
 
 def _replay_table(rows: list[dict[str, Any]]) -> Table | None:
-    """The laws MuJoCo did not replay cleanly: a model difference beyond replay's tolerance,
+    """The zone's laws MuJoCo did not replay cleanly: a model difference beyond replay's tolerance,
     saturated actuators, or an end away from the goal."""
-    flagged = [r for r in rows if r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_TOLERANCE
+    flagged = [r for r in rows if r.get("region", ZONE) == ZONE and r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_TOLERANCE
                                                                  or r["saturation_fraction"] or r["at_goal"] is False)]
     if not flagged:
         return None
@@ -170,6 +172,7 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
         Paragraph("If the zone marks where cheap motions run, the free energy optimum, which ignores the zone, should "
                   "spend much more of its time in it than the zone's share of the joint space."),
         _zone_table(summary),
+        *controls_blocks(settings, rows),
         Heading("Figures"),
     ]
     if representative is not None:
@@ -191,7 +194,7 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
     if (flagged := _replay_table(rows)) is not None:
         blocks.append(flagged)
     blocks.append(Heading("Failures"))
-    failures = failure_table(rows)
+    failures = failure_table(rows, ("region", "pair") if settings.get("controls") else ("pair",))
     blocks.append(failures if failures is not None else Paragraph("None: every plan, law and replay succeeded."))
     blocks += [Heading("Files"), Bullets([
         "`metrics.csv`: one row per pair × mode × timing (the numbers above); `pairs.csv`: the pairs "

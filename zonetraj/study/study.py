@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -23,18 +23,20 @@ from zonetraj.study.comparison import Comparison, Failure, compare_pair, compari
 from zonetraj.study.observer import Observers, StudyObserver
 from zonetraj.study.options import StudyOptions
 from zonetraj.study.pairs import Pair
+from zonetraj.study.controls import ControlPairs
+from zonetraj.zones.controls import ZONE, ControlRegion, share_in
 from zonetraj.zones.zone import Zone
 
 # The columns of metrics.csv, in order (docs/study.md). No wall times: the same inputs give the
 # same file.
-COLUMNS = ("pair", "mode", "timing", "law", "duration_s", "energy_J", "positive_work_J", "effort_integral",
+COLUMNS = ("region", "pair", "mode", "timing", "law", "duration_s", "energy_J", "positive_work_J", "effort_integral",
            "peak_effort_fraction", "max_tracking_error", "saturation_fraction", "at_goal", "zone_time_fraction",
            "model_torque_error", "model_energy_J", "solver_status", "iterations", "notes", "failed_stage", "error")
 
 
-def law_path(pair: str, mode: str, timing: str) -> str:
-    """Where a law is written, relative to the study's folder."""
-    return f"pairs/{pair}/{mode}/{timing}/law.csv"
+def law_path(pair: str, mode: str, timing: str, region: str = ZONE) -> str:
+    """Where a law is written, relative to the study's folder (a control's under regions/<name>/)."""
+    return ("" if region == ZONE else f"regions/{region}/") + f"pairs/{pair}/{mode}/{timing}/law.csv"
 
 
 @dataclass
@@ -45,6 +47,8 @@ class Study:
         options: the settings every pair was compared with, their limits given (the robot's
             where the caller gave none).
         pairs_source: how the pairs were chosen, for the report ("drawn from seed 7", …).
+        region: the control region the study ran in (``zone`` is then its region), None for the zone.
+        controls: the same study in each control region (:mod:`zonetraj.study.controls`).
     """
 
     robot: Robot
@@ -53,21 +57,33 @@ class Study:
     comparisons: list[Comparison]
     options: StudyOptions
     pairs_source: str
+    region: ControlRegion | None = None
+    controls: list[Study] = field(default_factory=list)
+
+    @property
+    def region_name(self) -> str:
+        """``zone``, or the control region's name."""
+        return ZONE if self.region is None else self.region.name
 
     def rows(self) -> list[dict[str, Any]]:
-        """The rows of metrics.csv (:data:`COLUMNS`), pair by pair, mode by mode, timing by timing."""
-        rows = []
+        """The rows of metrics.csv (:data:`COLUMNS`), pair by pair, mode by mode, timing by timing,
+        then each control's."""
+        rows, region = [], self.region_name
         for pair, comparison in zip(self.pairs, self.comparisons):
             for row in comparison.rows():
-                path = law_path(pair.name, row["mode"], row["timing"]) if row["duration_s"] is not None else None
-                rows.append({name: {"pair": pair.name, "law": path}.get(name, row.get(name)) for name in COLUMNS})
-        return rows
+                path = (law_path(pair.name, row["mode"], row["timing"], region) if row["duration_s"] is not None
+                        else None)
+                given = {"region": region, "pair": pair.name, "law": path}
+                rows.append({name: given.get(name, row.get(name)) for name in COLUMNS})
+        return rows + [row for control in self.controls for row in control.rows()]
 
     @property
     def failures(self) -> list[tuple[str, str, Failure]]:
-        """(pair, mode, failure) of every failed step."""
-        return [(pair.name, result.mode, failure) for pair, comparison in zip(self.pairs, self.comparisons)
-                for result in comparison.results for failure in result.failures]
+        """(pair, mode, failure) of every failed step, the controls' pairs named region/pair."""
+        prefix = "" if self.region is None else f"{self.region.name}/"
+        return [(prefix + pair.name, result.mode, failure) for pair, comparison in zip(self.pairs, self.comparisons)
+                for result in comparison.results for failure in result.failures] + [
+            failure for control in self.controls for failure in control.failures]
 
     def settings(self) -> dict[str, Any]:
         """What was compared and how, JSON-ready (study.json's ``settings``)."""
@@ -85,16 +101,30 @@ class Study:
                 "objective": "energy", "timings": list(options.timings),
                 "representation": transcription.representation,
                 "intervals": transcription.intervals or default_intervals(transcription.representation),
+                "starts": [p.start.tolist() for p in self.pairs], "goals": [p.goal.tolist() for p in self.pairs],
+                "controls": [control.control_settings(self.zone) for control in self.controls]}
+
+    def control_settings(self, zone: Zone) -> dict[str, Any]:
+        """A control study's region and pairs, JSON-ready (an entry of study.json's ``controls``)."""
+        region = self.region_name
+        return {"region": region, "built": "" if self.region is None else self.region.built,
+                "alpha": self.zone.alpha, "combine": self.zone.combine, "complement": self.zone.complement,
+                "fraction": self.zone.fraction, "in_zone": share_in(self.zone, zone), "pairs": len(self.pairs),
+                "pairs_source": self.pairs_source,
+                "durations_s": [None if np.isnan(c.duration_s) else c.duration_s for c in self.comparisons],
                 "starts": [p.start.tolist() for p in self.pairs], "goals": [p.goal.tolist() for p in self.pairs]}
 
 
 def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str,
-              options: StudyOptions = StudyOptions(), observers: Sequence[StudyObserver] | None = None) -> Study:
+              options: StudyOptions = StudyOptions(), observers: Sequence[StudyObserver] | None = None,
+              controls: Sequence[ControlPairs] = ()) -> Study:
     """Compare every mode on every pair (:func:`compare_modes` with replays), each at its own T
     (s; or ``options.duration_s`` for all). The ``observers`` (:mod:`zonetraj.study.observer`;
     default: one that logs each stage at INFO to ``zonetraj.study``) are told the number of
     stages, each stage of each pair and mode as it starts and ends (with its wall time) and the
-    end. Writes nothing (:func:`zonetraj.study.outputs.write_study` does).
+    end. Writes nothing (:func:`zonetraj.study.outputs.write_study` does). The same for each of
+    ``controls`` (a control region with its own pairs; its stages named region/pair), as the
+    result's ``controls``.
 
     Raises:
         InputError: ``options.replay`` is False (the study's rows are the replays' figures).
@@ -104,10 +134,15 @@ def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str,
                          "call compare_modes for plans and laws without replays")
     options = dataclasses.replace(options, limits=options.limits_of(robot))
     told = Observers(observers)
-    comparisons = []
-    with told.study(len(pairs) * comparison_stages(options)):
-        for pair in pairs:
-            comparisons.append(compare_pair(robot, zone, pair.start, pair.goal, options=options,
-                                            observers=told.observers, pair=pair.name))
-    return Study(robot=robot, zone=zone, pairs=list(pairs), comparisons=comparisons, options=options,
-                 pairs_source=pairs_source)
+    regions = [(None, zone, list(pairs), pairs_source), *((c.region, c.region.zone, c.pairs, c.source)
+                                                           for c in controls)]
+    studies = []
+    with told.study(sum(len(drawn) for _, _, drawn, _ in regions) * comparison_stages(options)):
+        for region, where, drawn, source in regions:
+            prefix = "" if region is None else f"{region.name}/"
+            comparisons = [compare_pair(robot, where, pair.start, pair.goal, options=options,
+                                        observers=told.observers, pair=prefix + pair.name) for pair in drawn]
+            studies.append(Study(robot=robot, zone=where, pairs=drawn, comparisons=comparisons, options=options,
+                                 pairs_source=source, region=region))
+    studies[0].controls = studies[1:]
+    return studies[0]

@@ -18,6 +18,7 @@ import numpy as np
 
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
 from zonetraj.study.comparison import FREE_IS_INSIDE
+from zonetraj.zones.controls import ZONE
 
 REFERENCE = "inside"
 EQUAL_DURATION = "nlp"
@@ -164,9 +165,10 @@ def _largest(rows: list[dict], column: str) -> float | None:
     return max(values) if values else None
 
 
-def summarize(rows: list[dict[str, Any]], zone_fraction: float) -> StudySummary:
-    """The summary of ``rows`` (the columns of metrics.csv) for a zone covering ``zone_fraction``
-    of the joint box."""
+def summarize(rows: list[dict[str, Any]], zone_fraction: float, region: str = ZONE) -> StudySummary:
+    """The summary of the ``region``'s ``rows`` (the columns of metrics.csv; rows without a region
+    are the zone's) for a region covering ``zone_fraction`` of the joint box."""
+    rows = [r for r in rows if r.get("region", ZONE) == region]
     modes = list(dict.fromkeys(r["mode"] for r in rows))
     timings = list(dict.fromkeys(r["timing"] for r in rows))
     fast = next((t for t in timings if t != EQUAL_DURATION), None)

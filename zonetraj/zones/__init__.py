@@ -20,11 +20,11 @@ from zonetraj.zones.extrema import ElementExtrema, StationaryPoint, element_extr
 from zonetraj.zones.measures import MEASURES, ZONE_MEASURES, InertiaMeasures, MeasureExtremes, inertia_measures
 from zonetraj.zones.placement import pairs_in_zone, prefer_in_zone, project_into_zone
 from zonetraj.zones.results import ElementReport, ZoneAnalysis, load_zone, load_zone_analysis
-from zonetraj.zones.zone import COMBINATIONS, Combination, Zone, ZoneGrid, ZoneLike, ZoneSamples, ZoneTerm
+from zonetraj.zones.zone import COMBINATIONS, Combination, Smoothing, Zone, ZoneGrid, ZoneLike, ZoneSamples, ZoneTerm
 
 __all__ = ["AUTO_SHARE", "COMBINATIONS", "DEFAULT_ALPHA", "DEFAULT_COMBINE", "DEFAULT_GRID", "MEASURES", "SELECTIONS",
            "SELECTIVE_SHARE", "ZONE_MEASURES", "Combination", "Element", "ElementExtrema", "ElementReport",
-           "InertiaMeasures", "MeasureExtremes", "Selection", "StationaryPoint", "Zone", "ZoneAnalysis", "ZoneGrid",
+           "InertiaMeasures", "MeasureExtremes", "Selection", "Smoothing", "StationaryPoint", "Zone", "ZoneAnalysis", "ZoneGrid",
            "ZoneLike", "ZoneOptions", "ZoneSamples", "ZoneTerm", "analyze", "build_zone", "element_extrema",
            "element_name", "element_unit", "find_element", "inertia_measures", "list_elements", "load_zone",
            "load_zone_analysis", "moduli", "pairs_in_zone", "prefer_in_zone", "project_into_zone", "zone_on"]

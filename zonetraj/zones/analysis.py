@@ -161,8 +161,8 @@ def zone_on(robot: Robot, function: ca.Function, terms: list[ZoneTerm], alpha: f
     if (alpha is None) == (share is None):
         raise InputError(f"give the zone's level (alpha) or its share, one of them, not {alpha=} and {share=}")
     joints = sorted(set(function.jac_sparsity(0, 0).get_col()))  # structural: the elements are folded
-    zone = Zone(alpha=1.0 if alpha is None else alpha, combine=combine, joints=joints, fraction=0.0, terms=terms,
-                n=robot.n, elements_function=function)
+    zone = Zone(alpha=1.0 if alpha is None else alpha, combine=combine, joints=joints, terms=terms,
+                elements_function=function)
     q, zone_grid, local = _zone_points(robot, joints, grid)
     score = np.asarray(zone.score(q))
     if share is not None:
@@ -178,10 +178,9 @@ def zone_on(robot: Robot, function: ca.Function, terms: list[ZoneTerm], alpha: f
                          f"or larger{other}")
     if zone_grid is not None:
         zone_grid.mask = inside.reshape(zone_grid.mask.shape)
-        zone.grid = zone_grid
+        zone.measured = zone_grid
     else:
-        zone.samples = ZoneSamples(local, inside)
-    zone.fraction = float(inside.mean())
+        zone.measured = ZoneSamples(local, inside)
     return zone
 
 

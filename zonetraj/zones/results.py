@@ -4,6 +4,7 @@ every nonzero element with its extrema (:class:`ElementReport`), and the zone
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +22,7 @@ from zonetraj.zones.zone import (
     COMBINATIONS,
     DEFAULT_SHARPNESS,
     DEFAULT_SMOOTHING,
+    Smoothing,
     Zone,
     ZoneGrid,
     ZoneSamples,
@@ -218,11 +220,10 @@ def _measures_from_dict(d: dict) -> InertiaMeasures:
 
 
 def _zone_to_dict(zone: Zone) -> dict:
-    out: dict[str, Any] = {"alpha": zone.alpha, "combine": zone.combine, "joints": zone.joints,
-                           "fraction": zone.fraction, "sharpness": zone.sharpness, "smoothing": zone.smoothing,
-                           "band": zone.band,
-                           "terms": [{"name": t.name, "abs_min": t.abs_min, "abs_max": t.abs_max, "weight": t.weight}
-                                     for t in zone.terms]}
+    out: dict[str, Any] = {"alpha": zone.alpha, "combine": zone.combine, "complement": zone.complement,
+                           "joints": zone.joints, "fraction": zone.fraction, "sharpness": zone.smooth.sharpness,
+                           "smoothing": zone.smooth.modulus, "band": zone.band,
+                           "terms": [dataclasses.asdict(t) for t in zone.terms]}
     held = zone.measured_on
     if isinstance(held, ZoneGrid):
         out["representation"] = "grid"
@@ -242,15 +243,16 @@ def _zone_from_dict(d: dict, n: int) -> Zone:
     if d["combine"] not in COMBINATIONS or not 0 < float(d["alpha"]) <= 1:
         raise InputError(f"has a zone combine {d['combine']!r} or alpha {d['alpha']!r} that no zone has "
                          f"({', '.join(COMBINATIONS)}; alpha in (0, 1])")
-    grid = samples = None
+    measured: ZoneGrid | ZoneSamples
     if d["representation"] == "grid":
-        grid = ZoneGrid([np.array(a, dtype=float) for a in d["axes"]], np.array(d["mask"], dtype=bool))
+        measured = grid = ZoneGrid([np.array(a, dtype=float) for a in d["axes"]], np.array(d["mask"], dtype=bool))
         shape = tuple(len(a) for a in grid.axes)
         if len(grid.axes) != len(joints) or grid.mask.shape != shape:
             raise InputError(f"has a zone mask of shape {grid.mask.shape} where its {len(grid.axes)} axes (of "
                              f"{len(joints)} zone joints) give {shape}")
     elif d["representation"] == "samples":
-        samples = ZoneSamples(np.array(d["samples"]["points"], dtype=float), np.array(d["samples"]["inside"], bool))
+        measured = samples = ZoneSamples(np.array(d["samples"]["points"], dtype=float),
+                                         np.array(d["samples"]["inside"], bool))
         if samples.points.shape != (len(samples.inside), len(joints)) or samples.inside.ndim != 1:
             raise InputError(f"has zone samples with points of shape {samples.points.shape} and inside of shape "
                              f"{samples.inside.shape}: expected (N, {len(joints)}) and (N,)")
@@ -263,9 +265,9 @@ def _zone_from_dict(d: dict, n: int) -> Zone:
         raise InputError("has a zone elements_function that is not a serialized CasADi Function") from None
     if function.n_in() != 1 or function.size_in(0) != (n, 1) or function.numel_out(0) != len(terms):
         raise InputError(f"has a zone elements_function that does not map {n} joint values to the {len(terms)} terms")
-    return Zone(alpha=float(d["alpha"]), combine=d["combine"], joints=joints, fraction=d["fraction"], terms=terms,
-                n=n, elements_function=function, grid=grid, samples=samples,
-                sharpness=d.get("sharpness", DEFAULT_SHARPNESS), smoothing=d.get("smoothing", DEFAULT_SMOOTHING))
+    smooth = Smoothing(d.get("sharpness", DEFAULT_SHARPNESS), d.get("smoothing", DEFAULT_SMOOTHING))
+    return Zone(alpha=float(d["alpha"]), combine=d["combine"], joints=joints, terms=terms, elements_function=function,
+                measured=measured, smooth=smooth, complement=bool(d.get("complement", False)))
 
 
 def load_zone_analysis(path: str | Path) -> ZoneAnalysis:

@@ -25,6 +25,18 @@ inside but cannot carry that certificate, and the planner moves them (planning/z
 The zone is held as one of two representations of the same set: a boolean ``grid`` mask over
 the zone's joints (when the grid fits in memory), or a ``samples`` set (Sobol points with their
 membership, for long arms). Both derive from the exact score; g and ``contains`` need neither.
+
+The same class holds the study's control regions (:mod:`zonetraj.zones.controls`): a term may be
+``near_max`` (n_e = (b_e − |e|) / (b_e − a_e), 0 at the modulus's maximum; its smooth modulus is
+√(e² + (ε (b_e − a_e))²) − ε (b_e − a_e), which under-estimates |e| by at most ε (b_e − a_e), so
+n_e is again over-estimated by at most ε), and a zone may be a ``complement``: the set score > α,
+with the certificate
+
+    g_c(q) = band − g(q),     α − score(q)  ≤  g_c(q)  ≤  α − score(q) + band,
+
+the same bracket with the excess α − score: g_c ≤ 0 implies score ≥ α (outside the zone; a point
+of score exactly α, a set of measure zero, is the zone's), and the planner's outside constraint
+g_c ≥ margin + band implies g ≤ −margin, inside the zone.
 """
 
 from __future__ import annotations
@@ -51,12 +63,14 @@ DEFAULT_SMOOTHING = 0.01  # ε of the smooth modulus, as a fraction of b_e − a
 @dataclass(frozen=True)
 class ZoneTerm:
     """One element's part in the zone: its ``name``, min|e| ``abs_min``, max|e| ``abs_max`` (over
-    the box, in the element's units) and its ``weight`` in the ``score`` combination."""
+    the box, in the element's units), its ``weight`` in the ``score`` combination and whether it
+    marks the modulus's maximum instead of its minimum (``near_max``)."""
 
     name: str
     abs_min: float
     abs_max: float
     weight: float = 1.0
+    near_max: bool = False  # n_e measured from the maximum of |e| down (module docstring)
 
 
 @dataclass
@@ -82,6 +96,15 @@ class ZoneSamples:
     inside: np.ndarray
 
 
+@dataclass(frozen=True)
+class Smoothing:
+    """The smooth constraint's parameters (module docstring): ``sharpness`` β of the soft min/max,
+    per unit of normalized modulus, and ``modulus`` ε of the smooth |e|, a fraction of b_e − a_e."""
+
+    sharpness: float = DEFAULT_SHARPNESS
+    modulus: float = DEFAULT_SMOOTHING
+
+
 class ZoneLike(Protocol):
     """What a motion law needs of a zone: its parameters and exact membership (:class:`Zone`
     provides it; so can any region a user defines)."""
@@ -99,54 +122,69 @@ class ZoneLike(Protocol):
 
 
 class Zone(PicklesWithoutCaches):
-    """The zone of a robot (see the module docstring for the definition).
+    """The zone of a robot (see the module docstring for the definition), or a region built the
+    same way (a control of the study: other terms, or the complement).
 
     Attributes:
         alpha: the level α in (0, 1].
         combine: ``"union"``, ``"intersection"`` or ``"score"``.
         joints: 0-based indices of the joints the zone depends on (the others are free).
-        fraction: fraction of the workspace box inside the zone (from the grid or the samples).
         terms: the elements that make the zone, with their moduli ranges and weights.
-        n: the number of joints of the robot; q arguments are full configurations (n,) or (N, n).
         elements_function: CasADi Function q (n, 1) → the terms' element values (m, 1).
-        grid / samples: the representation the fraction was measured on (one is None).
-        sharpness, smoothing: β and ε of the smooth constraint.
+        measured: the grid or the samples the zone was measured on (None while it is built).
+        smooth: β and ε of the smooth constraint.
+        complement: the region is score > α, the box without the zone of the same terms and α.
+        n: the number of joints of the robot (the function's input); q arguments are full
+            configurations (n,) or (N, n).
     """
 
-    def __init__(self, *, alpha: float, combine: Combination, joints: list[int], fraction: float, terms: list[ZoneTerm],
-                 n: int, elements_function: ca.Function, grid: ZoneGrid | None = None,
-                 samples: ZoneSamples | None = None, sharpness: float = DEFAULT_SHARPNESS,
-                 smoothing: float = DEFAULT_SMOOTHING) -> None:
+    def __init__(self, *, alpha: float, combine: Combination, joints: list[int], terms: list[ZoneTerm],
+                 elements_function: ca.Function, measured: ZoneGrid | ZoneSamples | None = None,
+                 smooth: Smoothing = Smoothing(), complement: bool = False) -> None:
         self.alpha = alpha
         self.combine = combine
         self.joints = list(joints)
-        self.fraction = fraction
         self.terms = list(terms)
-        self.n = n
         self.elements_function = elements_function
-        self.grid = grid
-        self.samples = samples
-        self.sharpness = sharpness
-        self.smoothing = smoothing
-        self._low = np.array([t.abs_min for t in terms])
-        self._range = np.array([t.abs_max - t.abs_min for t in terms])
+        self.measured = measured
+        self.smooth = smooth
+        self.complement = complement
+        self.n = int(elements_function.size1_in(0))
+        near_max = np.array([t.near_max for t in terms], dtype=bool)
+        self._low = np.array([t.abs_max if t.near_max else t.abs_min for t in terms])
+        self._range = np.where(near_max, -1.0, 1.0) * np.array([t.abs_max - t.abs_min for t in terms])
         self._weights = np.array([t.weight for t in terms])
 
     @property
     def measured_on(self) -> ZoneGrid | ZoneSamples:
         """The grid or the samples the fraction was measured on (ValueError for a zone still
         being built, which has neither)."""
-        held = self.grid if self.grid is not None else self.samples
-        if held is None:
+        if self.measured is None:
             raise ValueError("the zone has neither its grid nor its samples yet")
-        return held
+        return self.measured
+
+    @property
+    def grid(self) -> ZoneGrid | None:
+        """The grid mask the zone was measured on, or None."""
+        return self.measured if isinstance(self.measured, ZoneGrid) else None
+
+    @property
+    def samples(self) -> ZoneSamples | None:
+        """The sample set the zone was measured on, or None."""
+        return self.measured if isinstance(self.measured, ZoneSamples) else None
+
+    @property
+    def fraction(self) -> float:
+        """Fraction of the workspace box inside the zone: of the grid's points or the samples."""
+        held = self.measured_on
+        return float(np.mean(held.mask if isinstance(held, ZoneGrid) else held.inside))
 
     @property
     def band(self) -> float:
         """Largest g(q) − (score(q) − α), in normalized-modulus units (see the module docstring)."""
         if self.combine == "score":
-            return self.smoothing
-        return self.smoothing + np.log(len(self.terms)) / self.sharpness
+            return self.smooth.modulus
+        return self.smooth.modulus + np.log(len(self.terms)) / self.smooth.sharpness
 
     # --- exact membership ------------------------------------------------------------------
 
@@ -160,7 +198,7 @@ class Zone(PicklesWithoutCaches):
 
     def normalized(self, q: np.ndarray) -> np.ndarray:
         """n_e(q) for each term: (m,) for q (n,), (N, m) for q (N, n)."""
-        return (np.abs(self.element_values(q)) - self._low) / self._range
+        return (np.abs(self.element_values(q)) - self._low) / self._range  # near_max: both signs flip
 
     def combined(self, normalized: np.ndarray) -> np.ndarray:
         """The combination of normalized moduli (…, m) → (…): min, max or weighted mean."""
@@ -176,16 +214,25 @@ class Zone(PicklesWithoutCaches):
         s = self.combined(self.normalized(q))
         return float(s) if np.ndim(s) == 0 else s
 
+    def excess(self, q: np.ndarray) -> float | np.ndarray:
+        """How far q lies beyond the region's level, ≤ 0 exactly inside: score − α, or for a
+        complement the next float above α minus the score (≤ 0 exactly where score > α); for q
+        (n,) → float or (N, n) → (N,)."""
+        score = np.asarray(self.score(q))
+        e = np.nextafter(self.alpha, np.inf) - score if self.complement else score - self.alpha
+        return float(e) if np.ndim(e) == 0 else e
+
     def contains(self, q: np.ndarray) -> bool | np.ndarray:
-        """Exact membership, score(q) ≤ α: bool for q (n,), (N,) bool array for q (N, n)."""
-        inside = np.asarray(self.score(q)) <= self.alpha
+        """Exact membership, score(q) ≤ α (a complement: > α): bool for q (n,), (N,) bool array
+        for q (N, n)."""
+        inside = np.asarray(self.excess(q)) <= 0
         return bool(inside) if inside.ndim == 0 else inside
 
     def distance_outside(self, q: np.ndarray) -> float | np.ndarray:
-        """max(score(q) − α, 0): how far the combined normalized modulus lies above the level,
-        for q (n,) → float or (N, n) → (N,). 0 exactly where ``contains`` is True (the same
+        """max(excess(q), 0): how far the combined normalized modulus lies beyond the level, for
+        q (n,) → float or (N, n) → (N,). 0 exactly where ``contains`` is True (the same
         comparison), positive exactly where it is False."""
-        d = np.maximum(np.asarray(self.score(q)) - self.alpha, 0.0)
+        d = np.maximum(np.asarray(self.excess(q)), 0.0)
         return float(d) if np.ndim(d) == 0 else d
 
     def contains_path(self, path: np.ndarray) -> bool:
@@ -241,11 +288,14 @@ class Zone(PicklesWithoutCaches):
     # --- the smooth constraint -------------------------------------------------------------
 
     def g_expr(self, q: Symbolic) -> Symbolic:
-        """Smooth scalar g(q), ≤ 0 only inside the zone; q is the full (n, 1) configuration (SX or MX)."""
+        """Smooth scalar g(q), ≤ 0 only inside the zone (a complement: g_c, module docstring); q is
+        the full (n, 1) configuration (SX or MX)."""
         values = self.elements_function(q)
-        smooth_abs = ca.sqrt(values**2 + ca.DM((self.smoothing * self._range) ** 2))
+        offset = self.smooth.modulus * np.abs(self._range)
+        # near_max terms (negative range) take √(e² + c²) − c ≤ |e|: n_e is over-estimated either way
+        smooth_abs = ca.sqrt(values**2 + ca.DM(offset**2)) - ca.DM(np.where(self._range < 0, offset, 0.0))
         normalized = (smooth_abs - ca.DM(self._low)) / ca.DM(self._range)
-        beta, m = self.sharpness, len(self.terms)
+        beta, m = self.smooth.sharpness, len(self.terms)
         if self.combine == "score":
             combined = ca.dot(ca.DM(self._weights / self._weights.sum()), normalized)
         elif self.combine == "union":
@@ -256,7 +306,8 @@ class Zone(PicklesWithoutCaches):
         else:
             high = ca.mmax(normalized)
             combined = high + ca.log(ca.sum1(ca.exp(beta * (normalized - high)))) / beta
-        return combined - self.alpha
+        g = combined - self.alpha
+        return self.band - g if self.complement else g
 
     @functools.cached_property
     def g_function(self) -> ca.Function:

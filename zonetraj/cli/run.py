@@ -45,7 +45,7 @@ from zonetraj.zones.outputs import write_analysis
 if TYPE_CHECKING:
     from tqdm import tqdm
 
-    from zonetraj.study.controls import ControlPairs
+    from zonetraj.study import ControlPairs
     from zonetraj.zones import ZoneAnalysis
 
 STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
@@ -140,7 +140,7 @@ def _controls(args: argparse.Namespace, robot: Robot, analysis: ZoneAnalysis, ou
               say: Callable[[str], None]) -> list[ControlPairs]:
     """The control regions of ``args.controls`` with their drawn pairs, each region's zone.json
     written to OUT/regions/<name>/."""
-    from zonetraj.study.controls import draw_control_pairs
+    from zonetraj.study import draw_control_pairs
     from zonetraj.zones.controls import control_regions
 
     if not args.controls:
@@ -200,8 +200,7 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
 
     # The study's stages (toppra, MuJoCo replay) and its figures' matplotlib load only now,
     # after every argument was checked.
-    from zonetraj.study import run_study, summarize, verdicts, write_study
-    from zonetraj.study.controls import control_verdicts, region_effects
+    from zonetraj.study import control_verdicts, region_effects, run_study, summarize, verdicts, write_study
 
     def say(message: str) -> None:
         tqdm.write(f"run: {message}", file=sys.stderr)

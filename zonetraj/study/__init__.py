@@ -13,6 +13,8 @@ from zonetraj._core.lazy import lazy_exports
 if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getattr__ returns Any)
     from zonetraj.study.comparison import (Comparison, Failure, LawResult, ModeResult, compare_modes, free_plan,
                                            metrics_row, pair_duration, run_mode)
+    from zonetraj.study.controls import (ControlPairs, RegionEffect, control_verdicts, draw_control_pairs,
+                                         region_effects)
     from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table, html_document, markdown
     from zonetraj.study.metrics import metrics_csv, read_metrics, rows_csv
     from zonetraj.study.observer import LoggingObserver, StageTimes, StudyObserver, StudyStage, stage_label
@@ -30,6 +32,8 @@ if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getatt
 __all__, __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.study.comparison": ("Comparison", "Failure", "LawResult", "ModeResult", "compare_modes", "free_plan",
                                   "metrics_row", "pair_duration", "run_mode"),
+    "zonetraj.study.controls": ("ControlPairs", "RegionEffect", "control_verdicts", "draw_control_pairs",
+                                "region_effects"),
     "zonetraj.study.document": ("Block", "Bullets", "Heading", "Image", "Paragraph", "Table", "html_document",
                                 "markdown"),
     "zonetraj.study.observer": ("LoggingObserver", "StageTimes", "StudyObserver", "StudyStage", "stage_label"),

@@ -125,7 +125,7 @@ def _zone_table(summary: StudySummary) -> Table:
 def _replay_table(rows: list[dict[str, Any]]) -> Table | None:
     """The zone's laws MuJoCo did not replay cleanly: a model difference beyond replay's tolerance,
     saturated actuators, or an end away from the goal."""
-    flagged = [r for r in rows if r.get("region", ZONE) == ZONE and r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_TOLERANCE
+    flagged = [r for r in rows if (r.get("region") or ZONE) == ZONE and r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_TOLERANCE
                                                                  or r["saturation_fraction"] or r["at_goal"] is False)]
     if not flagged:
         return None

@@ -168,7 +168,7 @@ def _largest(rows: list[dict], column: str) -> float | None:
 def summarize(rows: list[dict[str, Any]], zone_fraction: float, region: str = ZONE) -> StudySummary:
     """The summary of the ``region``'s ``rows`` (the columns of metrics.csv; rows without a region
     are the zone's) for a region covering ``zone_fraction`` of the joint box."""
-    rows = [r for r in rows if r.get("region", ZONE) == region]
+    rows = [r for r in rows if (r.get("region") or ZONE) == region]
     modes = list(dict.fromkeys(r["mode"] for r in rows))
     timings = list(dict.fromkeys(r["timing"] for r in rows))
     fast = next((t for t in timings if t != EQUAL_DURATION), None)

@@ -15,6 +15,7 @@ from zonetraj.zones.analysis import (
     build_zone,
     zone_on,
 )
+from zonetraj.zones.controls import CONTROLS, ControlRegion, complement_of, control_regions, parse_controls
 from zonetraj.zones.elements import Element, element_name, element_unit, find_element, list_elements
 from zonetraj.zones.extrema import ElementExtrema, StationaryPoint, element_extrema, moduli
 from zonetraj.zones.measures import MEASURES, ZONE_MEASURES, InertiaMeasures, MeasureExtremes, inertia_measures
@@ -22,7 +23,8 @@ from zonetraj.zones.placement import pairs_in_zone, prefer_in_zone, project_into
 from zonetraj.zones.results import ElementReport, ZoneAnalysis, load_zone, load_zone_analysis
 from zonetraj.zones.zone import COMBINATIONS, Combination, Smoothing, Zone, ZoneGrid, ZoneLike, ZoneSamples, ZoneTerm
 
-__all__ = ["AUTO_SHARE", "COMBINATIONS", "DEFAULT_ALPHA", "DEFAULT_COMBINE", "DEFAULT_GRID", "MEASURES", "SELECTIONS",
+__all__ = ["AUTO_SHARE", "COMBINATIONS", "CONTROLS", "ControlRegion", "complement_of", "control_regions",
+           "parse_controls", "DEFAULT_ALPHA", "DEFAULT_COMBINE", "DEFAULT_GRID", "MEASURES", "SELECTIONS",
            "SELECTIVE_SHARE", "ZONE_MEASURES", "Combination", "Element", "ElementExtrema", "ElementReport",
            "InertiaMeasures", "MeasureExtremes", "Selection", "Smoothing", "StationaryPoint", "Zone", "ZoneAnalysis", "ZoneGrid",
            "ZoneLike", "ZoneOptions", "ZoneSamples", "ZoneTerm", "analyze", "build_zone", "element_extrema",

@@ -24,7 +24,7 @@ from zonetraj.study.summary import DESCRIPTIONS, TIE_RTOL
 # The smallest study that still has every mode, both timings and a spread: 3 pairs on a coarse
 # zone grid with 20 B-spline spans.
 SMALL = ["--pairs", "3", "--seed", "7", "--grid", "41", "--intervals", "20"]
-REQUIRED = ["pair", "mode", "timing", "law", "duration_s", "energy_J", "positive_work_J", "effort_integral",
+REQUIRED = ["region", "pair", "mode", "timing", "law", "duration_s", "energy_J", "positive_work_J", "effort_integral",
             "peak_effort_fraction", "max_tracking_error", "saturation_fraction", "zone_time_fraction",
             "model_torque_error", "solver_status", "error"]
 
@@ -49,26 +49,40 @@ def study(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def rows(study):
+def all_rows(study):
     return read_metrics(study[0] / "metrics.csv")
+
+
+@pytest.fixture(scope="module")
+def rows(all_rows):
+    """The zone's rows (the controls' are the same study in other regions)."""
+    return [r for r in all_rows if r["region"] == "zone"]
 
 
 def values(rows, mode, timing, column):
     return [r[column] for r in rows if r["mode"] == mode and r["timing"] == timing and r[column] is not None]
 
 
-def test_run_writes_every_file_with_consistent_rows(study, rows):
+def test_run_writes_every_file_with_consistent_rows(study, rows, all_rows):
     out, status, stdout, _ = study
-    assert status == (1 if any(r["error"] for r in rows) else 0)
+    assert status == (1 if any(r["error"] for r in all_rows) else 0)
     for name in ("report.html", "report.md", "metrics.csv", "pairs.csv", "study.json", "timings.json", "zone.json",
                  "figures/zone.png", "figures/paths.png", "figures/motion.png", "figures/distributions.png",
                  "figures/ratios.png"):
         assert (out / name).is_file(), name
     header = (out / "metrics.csv").read_text().splitlines()[0].split(",")
     assert header == list(COLUMNS) and set(REQUIRED) <= set(header)
-    assert [(r["pair"], r["mode"], r["timing"]) for r in rows] == [
-        (p, m, t) for p in ("p01", "p02", "p03") for m in MODES for t in ("nlp", "toppra")]
-    for row in rows:
+    expected = [(p, m, t) for p in ("p01", "p02", "p03") for m in MODES for t in ("nlp", "toppra")]
+    regions = ("zone", "complement", "random1")  # the default controls
+    assert [(r["region"], r["pair"], r["mode"], r["timing"]) for r in all_rows] == [
+        (region, *row) for region in regions for row in expected]
+    settings = json.loads((out / "study.json").read_text())["settings"]
+    assert [c["region"] for c in settings["controls"]] == list(regions[1:])
+    for control in settings["controls"]:
+        folder = out / "regions" / control["region"]
+        assert (folder / "zone.json").is_file() and (folder / "pairs.csv").is_file()
+        assert len(control["starts"]) == control["pairs"] == 3
+    for row in all_rows:
         if row["law"] is None:
             assert row["error"], row
             continue
@@ -115,6 +129,31 @@ def test_the_reports_numbers_are_the_ones_in_metrics_csv(study, rows):
     assert all(cell in page for line in table for cell in line.values())  # the HTML carries the same table
     assert page.count("data:image/png;base64,") >= 4 and "<link" not in page
     assert json.loads((out / "study.json").read_text())["verdicts"] == [s[2:] for s in verdict]
+
+
+def test_the_controls_table_is_what_each_regions_rows_give(study, all_rows):
+    """Per region, inside over outside and over line per pair (nlp energies) as the report prints
+    them, and the verdict sentence from the printed medians."""
+    out, _, stdout, _ = study
+    table = markdown_table(str(out / "report.md"), "| region | built |")
+    assert [line["region"] for line in table] == ["zone", "complement", "random1"]
+    medians = {}
+    for line in table:
+        region = line["region"]
+        for against in ("outside", "line"):
+            energy = {m: {r["pair"]: r["energy_J"] for r in all_rows if r["region"] == region and r["mode"] == m
+                          and r["timing"] == "nlp" and r["energy_J"] is not None} for m in ("inside", against)}
+            ratios = [energy["inside"][p] / energy[against][p] for p in energy["inside"] if p in energy[against]]
+            printed = line[f"inside used less than {against}"]
+            assert printed.startswith(f"{sum(r < 1 - TIE_RTOL for r in ratios)} of {len(ratios)}"), region
+            for shown, value in zip(numbers(line[f"energy ratio inside/{against}: median (IQR)"]),
+                                    np.percentile(ratios, [50, 25, 75])):
+                assert_as_printed(value, shown, f"{region} inside/{against}")
+            medians[region, against] = np.median(ratios)
+    for against in ("outside", "line"):
+        exceeds = all(medians["zone", against] < medians[c, against] for c in ("complement", "random1"))
+        sentence = next(s for s in stdout.splitlines() if s.startswith(f"- controls: Inside against {against}:"))
+        assert sentence.endswith("exceeds its controls'." if exceeds else "does not exceed its controls'.")
 
 
 def test_render_embeds_a_video_of_inside_and_outside_or_says_why_not(study):
@@ -171,6 +210,10 @@ def test_a_pairs_file_is_run_and_without_gl_the_run_completes_without_video(stud
     (["--seed", "-1"], "argument --seed: -1 must be an integer ≥ 0"),
     (["--seed", "3", "--start", "1,0,0"], "choose the pairs one way"),
     (["--pairs-file", "does-not-exist.csv"], "pairs file does-not-exist.csv: cannot read it"),
+    (["--controls", "complement,bogus"], "argument --controls: unknown control 'bogus': give a comma-separated "
+                                         "list of complement, anti, random"),
+    (["--controls", "random", "--start", "1,0,0"], "--controls draws pairs in each control region, so it needs "
+                                                   "drawn pairs"),
 ])
 def test_run_rejects_bad_input_in_one_line_before_any_work(tmp_path, argv, message):
     status, stdout, stderr = run_captured(["run", *argv, "--out", str(tmp_path / "x")])

@@ -123,9 +123,9 @@ def _zone_table(summary: StudySummary) -> Table:
 
 
 def _replay_table(rows: list[dict[str, Any]]) -> Table | None:
-    """The zone's laws MuJoCo did not replay cleanly: a model difference beyond replay's tolerance,
+    """The laws MuJoCo did not replay cleanly: a model difference beyond replay's tolerance,
     saturated actuators, or an end away from the goal."""
-    flagged = [r for r in rows if (r.get("region") or ZONE) == ZONE and r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_TOLERANCE
+    flagged = [r for r in rows if r["energy_J"] is not None and (r["model_torque_error"] > DEFAULT_TORQUE_TOLERANCE
                                                                  or r["saturation_fraction"] or r["at_goal"] is False)]
     if not flagged:
         return None
@@ -191,7 +191,7 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
         + (" A law that reaches the end of a joint's range meets MuJoCo's joint-limit constraint there, which "
            "zonetraj's τ leaves out: compare the law's q with the joint ranges."
            if summary.model_agreeing < summary.replayed else "")))
-    if (flagged := _replay_table(rows)) is not None:
+    if (flagged := _replay_table([r for r in rows if (r.get("region") or ZONE) == ZONE])) is not None:
         blocks.append(flagged)
     blocks.append(Heading("Failures"))
     failures = failure_table(rows, ("region", "pair") if settings.get("controls") else ("pair",))

@@ -20,10 +20,10 @@ from zonetraj.errors import InputError
 from zonetraj.model.robot import Robot
 from zonetraj.planning.planner import default_intervals
 from zonetraj.study.comparison import Comparison, Failure, compare_pair, comparison_stages
+from zonetraj.study.controls import ControlPairs
 from zonetraj.study.observer import Observers, StudyObserver
 from zonetraj.study.options import StudyOptions
 from zonetraj.study.pairs import Pair
-from zonetraj.study.controls import ControlPairs
 from zonetraj.zones.controls import ZONE, ControlRegion, share_in
 from zonetraj.zones.zone import Zone
 

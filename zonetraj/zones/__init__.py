@@ -23,10 +23,10 @@ from zonetraj.zones.placement import pairs_in_zone, prefer_in_zone, project_into
 from zonetraj.zones.results import ElementReport, ZoneAnalysis, load_zone, load_zone_analysis
 from zonetraj.zones.zone import COMBINATIONS, Combination, Smoothing, Zone, ZoneGrid, ZoneLike, ZoneSamples, ZoneTerm
 
-__all__ = ["AUTO_SHARE", "COMBINATIONS", "CONTROLS", "ControlRegion", "complement_of", "control_regions",
-           "parse_controls", "DEFAULT_ALPHA", "DEFAULT_COMBINE", "DEFAULT_GRID", "MEASURES", "SELECTIONS",
-           "SELECTIVE_SHARE", "ZONE_MEASURES", "Combination", "Element", "ElementExtrema", "ElementReport",
-           "InertiaMeasures", "MeasureExtremes", "Selection", "Smoothing", "StationaryPoint", "Zone", "ZoneAnalysis", "ZoneGrid",
-           "ZoneLike", "ZoneOptions", "ZoneSamples", "ZoneTerm", "analyze", "build_zone", "element_extrema",
-           "element_name", "element_unit", "find_element", "inertia_measures", "list_elements", "load_zone",
-           "load_zone_analysis", "moduli", "pairs_in_zone", "prefer_in_zone", "project_into_zone", "zone_on"]
+__all__ = ["AUTO_SHARE", "COMBINATIONS", "CONTROLS", "DEFAULT_ALPHA", "DEFAULT_COMBINE", "DEFAULT_GRID", "MEASURES",
+           "SELECTIONS", "SELECTIVE_SHARE", "ZONE_MEASURES", "Combination", "ControlRegion", "Element",
+           "ElementExtrema", "ElementReport", "InertiaMeasures", "MeasureExtremes", "Selection", "Smoothing",
+           "StationaryPoint", "Zone", "ZoneAnalysis", "ZoneGrid", "ZoneLike", "ZoneOptions", "ZoneSamples", "ZoneTerm",
+           "analyze", "build_zone", "complement_of", "control_regions", "element_extrema", "element_name",
+           "element_unit", "find_element", "inertia_measures", "list_elements", "load_zone", "load_zone_analysis",
+           "moduli", "pairs_in_zone", "parse_controls", "prefer_in_zone", "project_into_zone", "zone_on"]

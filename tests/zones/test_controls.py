@@ -5,6 +5,7 @@ zone does (pairs, zone.json, the zone map)."""
 from __future__ import annotations
 
 import dataclasses
+import zlib
 
 import numpy as np
 import pytest
@@ -57,20 +58,21 @@ def test_a_control_has_the_zones_share_within_the_grids_resolution(rpr3, analysi
     assert region.joints == analysis.zone.joints and region.grid.mask.shape == analysis.zone.grid.mask.shape
 
 
-def test_random_regions_are_the_zones_score_moved_by_a_seeded_offset(rpr3, analysis, regions):
+def test_random_regions_are_the_zones_terms_moved_by_a_seeded_offset(rpr3, analysis, regions):
     again = control_regions(rpr3, analysis.zone, ("random1",), GRID, seed=0)[0]
     other = control_regions(rpr3, analysis.zone, ("random1",), GRID, seed=1)[0]
     assert again.built == regions["random1"].built and other.built != again.built
     np.testing.assert_array_equal(again.zone.grid.mask, regions["random1"].zone.grid.mask)
     assert not np.array_equal(regions["random1"].zone.grid.mask, regions["random2"].zone.grid.mask)
-    # the offset as printed moves the zone's score: the region's score at q is the zone's at q + δ
+    # the elements at q are the zone's at q + δ, δ from default_rng([seed, crc32(name)]) (documented)
+    rng = np.random.default_rng([0, zlib.crc32(b"random1")])
     offset = np.zeros(rpr3.n)
-    for part in again.built.split("(")[1].split(")")[0].split(", "):
-        joint, value = part.split()
-        offset[rpr3.joint_names.index(joint)] = float(value)
+    offset[analysis.zone.joints] = (rng.random(2) - 0.5) * np.diff(rpr3.bounds[analysis.zone.joints], axis=1).ravel()
     q = grid_configurations(rpr3, analysis.zone)
-    expected = analysis.zone.score(q + offset)
-    np.testing.assert_allclose(again.zone.score(q), expected, rtol=0, atol=5e-3)  # δ printed to 3 digits
+    np.testing.assert_allclose(again.zone.element_values(q), analysis.zone.element_values(q + offset), rtol=1e-14,
+                               atol=1e-14)
+    normalized = again.zone.normalized(q)  # renormalized over the grid: from 0 to 1 there
+    np.testing.assert_allclose([normalized.min(axis=0), normalized.max(axis=0)], [[0] * 7, [1] * 7], atol=1e-12)
 
 
 def test_the_anti_region_is_near_the_moduli_maxima(rpr3, analysis, regions):

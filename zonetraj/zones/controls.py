@@ -6,11 +6,13 @@ of any region that holds a motion's endpoints (docs/study.md, "Controls").
 - ``anti``: the same terms measured from their moduli's maxima down
   (n_e = (b_e − |e|) / (b_e − a_e)), the same combination, at the level that leaves the zone's
   share of the grid or samples inside: the region near the maxima, the paper's rule reversed.
-- ``random<k>``: the zone's own score translated in joint space by a seeded offset δ_k (each
-  zone joint by a uniform fraction in [−½, ½] of its range, from ``numpy.random.default_rng``
-  of the study seed and the region's name), i.e. the terms evaluated at q + δ_k — the elements
-  are the same analytic functions beyond the box — at the level that leaves the zone's share
-  inside: the zone's kind of shape and size, placed elsewhere.
+- ``random<k>``: the zone's construction on its elements translated in joint space by a seeded
+  offset δ_k (each zone joint by a uniform fraction in [−½, ½] of its range, from
+  ``numpy.random.default_rng`` of the study seed and the region's name): the terms evaluated at
+  q + δ_k — the elements are the same analytic functions beyond the box — each normalized by its
+  modulus's range over the zone's grid or samples (so the score lies in [0, 1] there, as the
+  zone's does), combined as the zone's, at the level that leaves the zone's share inside: the
+  zone's kind of shape and size, placed elsewhere.
 
 The anti and random regions keep the zone's smooth constraint relative to their own level
 (:func:`_of_share`): with the zone's absolute band, a region whose level is half the zone's would
@@ -114,16 +116,29 @@ def _anti(robot: Robot, zone: Zone, grid: int) -> tuple[Zone, str]:
     return _of_share(robot, zone, zone.elements_function, terms, grid), built
 
 
-def _random(robot: Robot, zone: Zone, grid: int, name: str, seed: int) -> tuple[Zone, str]:
+def _random_offset(robot: Robot, zone: Zone, name: str, seed: int) -> np.ndarray:
+    """The offset δ (n,) of the random region ``name``: each zone joint by a uniform fraction in
+    [−½, ½] of its range, from ``default_rng([seed, region_code(name)])``; 0 elsewhere."""
     rng = np.random.default_rng([seed, region_code(name)])
-    span = np.diff(robot.bounds[zone.joints], axis=1).ravel()
     offset = np.zeros(robot.n)
-    offset[zone.joints] = (rng.random(len(zone.joints)) - 0.5) * span
+    offset[zone.joints] = (rng.random(len(zone.joints)) - 0.5) * np.diff(robot.bounds[zone.joints], axis=1).ravel()
+    return offset
+
+
+def _random(robot: Robot, zone: Zone, grid: int, name: str, seed: int) -> tuple[Zone, str]:
+    offset = _random_offset(robot, zone, name, seed)
     q = ca.SX.sym("q", robot.n)
     shifted = ca.Function(f"zt_{name}_elements", [q], [zone.elements_function(q + ca.DM(offset))])
+    held = zone.measured_on
+    points = np.tile(robot.bounds.mean(axis=1), (len(_inside(held)), 1))
+    points[:, zone.joints] = held.points() if isinstance(held, ZoneGrid) else held.points
+    moduli = np.abs(Zone(alpha=1.0, combine=zone.combine, joints=zone.joints, terms=zone.terms,
+                         elements_function=shifted).element_values(points))
+    terms = [dataclasses.replace(t, abs_min=float(low), abs_max=float(high))
+             for t, low, high in zip(zone.terms, moduli.min(axis=0), moduli.max(axis=0))]
     moved = ", ".join(f"{robot.joint_names[j]} {offset[j]:+.3g}" for j in zone.joints)
-    built = f"the zone's score translated by ({moved}), at the level for the zone's share"
-    return _of_share(robot, zone, shifted, zone.terms, grid), built
+    built = f"the zone's terms translated by ({moved}), renormalized over the box, at the level for the zone's share"
+    return _of_share(robot, zone, shifted, terms, grid), built
 
 
 def control_regions(robot: Robot, zone: Zone, names: tuple[str, ...], grid: int, seed: int) -> list[ControlRegion]:

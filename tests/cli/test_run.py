@@ -124,7 +124,8 @@ def test_the_reports_numbers_are_the_ones_in_metrics_csv(study, rows):
         assert f"in {int(line['inside used less energy'])} of {len(ratios)} pairs" in sentence
     verdict = [line for line in Path(report).read_text().split("## Verdict")[1].split("##")[0].splitlines()
                if line.startswith("- ")]
-    assert verdict == [s for s in stdout.splitlines() if s.startswith("- ")]  # the same sentences everywhere
+    printed = [s for s in stdout.splitlines() if s.startswith("- ") and not s.startswith("- controls: ")]
+    assert verdict == printed  # the same sentences everywhere
     page = (out / "report.html").read_text()
     assert all(cell in page for line in table for cell in line.values())  # the HTML carries the same table
     assert page.count("data:image/png;base64,") >= 4 and "<link" not in page
@@ -154,6 +155,10 @@ def test_the_controls_table_is_what_each_regions_rows_give(study, all_rows):
         exceeds = all(medians["zone", against] < medians[c, against] for c in ("complement", "random1"))
         sentence = next(s for s in stdout.splitlines() if s.startswith(f"- controls: Inside against {against}:"))
         assert sentence.endswith("exceeds its controls'." if exceeds else "does not exceed its controls'.")
+    section = (out / "report.md").read_text().split("## Controls")[1].split("##")[0]
+    bullets = [line[2:] for line in section.splitlines() if line.startswith("- ")]
+    assert bullets == [s.removeprefix("- controls: ") for s in stdout.splitlines() if s.startswith("- controls: ")]
+    assert json.loads((out / "study.json").read_text())["controls"]["verdicts"] == bullets
 
 
 def test_render_embeds_a_video_of_inside_and_outside_or_says_why_not(study):

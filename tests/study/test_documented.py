@@ -137,10 +137,14 @@ def assert_studies_agree(fresh: StudySummary, recorded: StudySummary) -> None:
 @pytest.mark.slow
 @pytest.mark.timeout(1200)
 def test_a_fresh_default_study_agrees_with_the_record(tmp_path, recorded):
-    """README's first command, `zonetraj run` with every default, run as a user runs it: in a
-    fresh process."""
+    """README's first command, `zonetraj run` with every default, run as a user runs it (in a
+    fresh process) but without its control regions: the zone's rows do not depend on them (each
+    region draws its own pairs from its own seed; the zone's 150 rows came out byte-identical with
+    and without controls, 2026-12-21), the controls' rows are checked against the record by
+    test_the_docs_are_what_record_runs_writes_from_the_records, and the controls would take the
+    run from about 140 s to about 400 s on an idle machine."""
     out = tmp_path / "out"
-    done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "run", "--out", str(out)],
+    done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "run", "--controls", "none", "--out", str(out)],
                           capture_output=True, text=True)
     assert done.returncode in (0, 1), done.stderr  # 1: a step failed, which the verdict reports
     zone_fraction = json.loads((out / "study.json").read_text())["settings"]["zone"]["fraction"]

@@ -21,6 +21,7 @@ if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getatt
         pair_duration,
         run_mode,
     )
+    from zonetraj.study.controls import ControlPairs, RegionEffect, control_verdicts, draw_control_pairs, region_effects
     from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table, html_document, markdown
     from zonetraj.study.metrics import metrics_csv, read_metrics, rows_csv
     from zonetraj.study.observer import LoggingObserver, StageTimes, StudyObserver, StudyStage, stage_label
@@ -56,17 +57,21 @@ if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getatt
 # Written out for linters, type checkers and ``import *`` (each is also imported above for them);
 # tests/core/test_package.py checks that it names exactly the lazy exports below.
 __all__ = ["COLUMNS", "DEFAULT_PAIRS", "DEFAULT_SEED", "DEFAULT_TIMINGS", "DURATION_FACTOR", "LONG_ARM_JOINTS",
-           "LONG_ARM_PAIRS", "MIN_PAIR_DISTANCE", "Block", "Bullets", "Comparison", "Failure", "Heading", "Image",
-           "LawResult", "LoggingObserver", "ModeResult", "Pair", "Paragraph", "Ratio", "Spread", "StageTimes", "Study",
-           "StudyObserver", "StudyOptions", "StudyStage", "StudySummary", "Table", "compare_modes", "default_endpoints",
-           "default_pair_count", "draw_pairs", "drawn_source", "energy_sentence", "failure_table", "free_plan",
+           "LONG_ARM_PAIRS", "MIN_PAIR_DISTANCE", "Block", "Bullets", "Comparison", "ControlPairs", "Failure",
+           "Heading", "Image", "LawResult", "LoggingObserver", "ModeResult", "Pair", "Paragraph", "Ratio",
+           "RegionEffect", "Spread", "StageTimes", "Study", "StudyObserver", "StudyOptions", "StudyStage",
+           "StudySummary", "Table", "compare_modes", "control_verdicts", "default_endpoints", "default_pair_count",
+           "draw_control_pairs", "draw_pairs", "drawn_source", "energy_sentence", "failure_table", "free_plan",
            "html_document", "markdown", "metrics_csv", "metrics_row", "pair_duration", "pair_names", "pairs_csv",
-           "read_metrics", "read_pairs", "report_blocks", "representative_pair", "rows_csv", "run_mode", "run_study",
-           "spread_cell", "stage_label", "summarize", "verdicts", "write_law", "write_plan", "write_study"]
+           "read_metrics", "read_pairs", "region_effects", "report_blocks", "representative_pair", "rows_csv",
+           "run_mode", "run_study", "spread_cell", "stage_label", "summarize", "verdicts", "write_law", "write_plan",
+           "write_study"]
 # Imported on first use, so reading a pairs file does not wait for the planner, the laws and MuJoCo.
 __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.study.comparison": ("Comparison", "Failure", "LawResult", "ModeResult", "compare_modes", "free_plan",
                                   "metrics_row", "pair_duration", "run_mode"),
+    "zonetraj.study.controls": ("ControlPairs", "RegionEffect", "control_verdicts", "draw_control_pairs",
+                                "region_effects"),
     "zonetraj.study.document": ("Block", "Bullets", "Heading", "Image", "Paragraph", "Table", "html_document",
                                 "markdown"),
     "zonetraj.study.observer": ("LoggingObserver", "StageTimes", "StudyObserver", "StudyStage", "stage_label"),

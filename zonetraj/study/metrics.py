@@ -15,7 +15,7 @@ from zonetraj.errors import InputError
 from zonetraj.study.comparison import ENERGY_COLUMNS
 from zonetraj.study.study import COLUMNS
 
-_TEXT = ("pair", "mode", "timing", "law", "solver_status", "notes", "failed_stage", "error")
+_TEXT = ("region", "pair", "mode", "timing", "law", "solver_status", "notes", "failed_stage", "error")
 
 
 def _cell(value: Any) -> str:

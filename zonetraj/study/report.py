@@ -11,8 +11,10 @@ from __future__ import annotations
 from typing import Any
 
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
+from zonetraj.study.controls import controls_blocks
 from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table
 from zonetraj.study.summary import EQUAL_DURATION, Ratio, Spread, StudySummary, percent, verdicts
+from zonetraj.zones.controls import ZONE
 
 MODE_MEANINGS = {
     "inside": "minimum energy, every check point inside the zone",
@@ -210,6 +212,7 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
         Paragraph("If the zone marks where cheap motions run, the free energy optimum, which ignores the zone, should "
                   "spend much more of its time in it than the zone's share of the joint space."),
         _zone_table(summary),
+        *controls_blocks(settings, rows, summary.energy_model),
         Heading("Figures"),
     ]
     if representative is not None:
@@ -228,10 +231,10 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
         + (" A law that reaches the end of a joint's range meets MuJoCo's joint-limit constraint there, which "
            "zonetraj's τ leaves out: compare the law's q with the joint ranges."
            if summary.model_agreeing < summary.replayed else "")))
-    if (flagged := _replay_table(rows)) is not None:
+    if (flagged := _replay_table([r for r in rows if (r.get("region") or ZONE) == ZONE])) is not None:
         blocks.append(flagged)
     blocks.append(Heading("Failures"))
-    failures = failure_table(rows)
+    failures = failure_table(rows, ("region", "pair") if settings.get("controls") else ("pair",))
     blocks.append(failures if failures is not None else Paragraph("None: every plan, law and replay succeeded."))
     blocks += [Heading("Files"), Bullets([
         "`metrics.csv`: one row per pair × mode × timing (the numbers above); `pairs.csv`: the pairs "

@@ -21,6 +21,7 @@ from zonetraj.model.energy import ENERGY_MODELS, EnergyModel
 from zonetraj.planning.options import Mode
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
 from zonetraj.study.comparison import FREE_IS_INSIDE, energy_column
+from zonetraj.zones.controls import ZONE
 
 REFERENCE: Mode = "inside"
 EQUAL_DURATION: Timing = "nlp"
@@ -142,7 +143,7 @@ class StudySummary:
     saturated: int
     off_goal: int
     replayed: int
-    energy_model: str = "mechanical"
+    energy_model: EnergyModel = "mechanical"
     energy_models: list[ModelVerdict] = field(default_factory=list)
 
     def mode(self, name: str) -> ModeSummary:
@@ -208,9 +209,12 @@ def model_verdicts(rows: list[dict[str, Any]]) -> list[ModelVerdict]:
             for model in ENERGY_MODELS]
 
 
-def summarize(rows: list[dict[str, Any]], zone_fraction: float, energy: EnergyModel = "mechanical") -> StudySummary:
-    """The summary of ``rows`` (the columns of metrics.csv) for a zone covering ``zone_fraction``
-    of the joint box, every energy by the energy model ``energy`` (:func:`model_column`)."""
+def summarize(rows: list[dict[str, Any]], zone_fraction: float, energy: EnergyModel = "mechanical",
+              region: str = ZONE) -> StudySummary:
+    """The summary of the ``region``'s ``rows`` (the columns of metrics.csv; rows without a region
+    are the zone's) for a region covering ``zone_fraction`` of the joint box, every energy by the
+    energy model ``energy`` (:func:`model_column`)."""
+    rows = [r for r in rows if (r.get("region") or ZONE) == region]
     column = model_column(energy)
     modes = list(dict.fromkeys(r["mode"] for r in rows))
     timings = list(dict.fromkeys(r["timing"] for r in rows))

@@ -39,7 +39,7 @@ def test_bspline_energy_is_within_the_guard_of_hermite_simpson(rpr3, rpr3_zone, 
     for index, (start, goal) in enumerate(pairs_in_zone(rpr3, rpr3_zone, PAIRS, SEED)):
         for factor in FACTORS:
             duration_s = factor * shortest_naive_duration(rpr3, start, goal, limits)
-            options = dict(zone=rpr3_zone, mode=mode, duration_s=duration_s)
+            options = {"zone": rpr3_zone, "mode": mode, "duration_s": duration_s}
             bspline = plan(rpr3, start, goal, **options)
             try:
                 reference = plan(rpr3, start, goal, options=REFERENCE, **options)

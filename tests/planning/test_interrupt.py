@@ -10,8 +10,14 @@ import signal
 import numpy as np
 import pytest
 
-from tests.planning.interrupting import (in_ipopt, in_planning_solve, ipopt_iterations, last_ipopt_stats, raised_in,
-                                         sigint_at)
+from tests.planning.interrupting import (
+    in_ipopt,
+    in_planning_solve,
+    ipopt_iterations,
+    last_ipopt_stats,
+    raised_in,
+    sigint_at,
+)
 from zonetraj.cli import main
 from zonetraj.errors import SolverError
 from zonetraj.planning import PlanOptions, TranscriptionOptions, plan

@@ -16,8 +16,15 @@ import pytest
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import plan_law
 from zonetraj.model import Limits
-from zonetraj.planning import (MODES, OBJECTIVES, ObjectiveOptions, PlanOptions, TranscriptionOptions, ZoneModeOptions,
-                               plan)
+from zonetraj.planning import (
+    MODES,
+    OBJECTIVES,
+    ObjectiveOptions,
+    PlanOptions,
+    TranscriptionOptions,
+    ZoneModeOptions,
+    plan,
+)
 from zonetraj.planning._nlp import IPOPT_OPTIONS
 
 PAIR_A = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
@@ -158,8 +165,8 @@ def test_line_keeps_the_straight_path_and_times_it_no_worse_than_naive(plans, pa
 
 
 def test_line_mode_needs_the_bspline(rpr3):
-    with pytest.raises(InputError, match="mode 'line' holds the B-spline's control points .* use representation "
-                                         "'bspline'"):
+    with pytest.raises(InputError, match=r"mode 'line' holds the B-spline's control points .* use representation "
+                                         r"'bspline'"):
         plan(rpr3, *PAIR_A, mode="line", duration_s=DURATION_S,
              options=PlanOptions(transcription=TranscriptionOptions(representation="hermite_simpson")))
 

@@ -7,8 +7,15 @@ import pytest
 
 from zonetraj.errors import InputError
 from zonetraj.model import Limits
-from zonetraj.planning import (Objective, PlanOptions, SolverOptions, ZoneConstraint, ZoneModeOptions, plan,
-                               straight_line)
+from zonetraj.planning import (
+    Objective,
+    PlanOptions,
+    SolverOptions,
+    ZoneConstraint,
+    ZoneModeOptions,
+    plan,
+    straight_line,
+)
 from zonetraj.planning import _bspline_starts as starts
 from zonetraj.planning._nlp import NLPProblem
 

@@ -11,8 +11,17 @@ import pytest
 
 from zonetraj.errors import InputError
 from zonetraj.model import ENERGY_MODELS, Limits, model_power_W, motor_data_of
-from zonetraj.planning import (Objective, ObjectiveOptions, PlanOptions, TranscriptionOptions, ZoneConstraint,
-                               ZoneModeOptions, objective_value, plan, straight_line)
+from zonetraj.planning import (
+    Objective,
+    ObjectiveOptions,
+    PlanOptions,
+    TranscriptionOptions,
+    ZoneConstraint,
+    ZoneModeOptions,
+    objective_value,
+    plan,
+    straight_line,
+)
 from zonetraj.planning._bspline_nlp import BSplineNLP
 from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
 from zonetraj.planning._nlp import NLPProblem, Structure, parameters

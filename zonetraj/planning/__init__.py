@@ -5,15 +5,36 @@ outside the zone, optimal for energy, effort or time under the arm's limits; its
 from zonetraj.planning.bspline import BSplineMotion
 from zonetraj.planning.hermite_simpson import Knots
 from zonetraj.planning.objectives import Objective
-from zonetraj.planning.options import (MODES, NEEDS_DURATION, OBJECTIVES, REPRESENTATIONS, STARTS, ZONE_MODES, Mode,
-                                       ObjectiveName, ObjectiveOptions, PlanOptions, Representation, SolverOptions,
-                                       Start, TranscriptionOptions, ZoneModeOptions)
-from zonetraj.planning.planner import (default_intervals, objective_value, plan, shortest_naive_duration,
-                                       straight_line, straight_line_knots)
+from zonetraj.planning.options import (
+    MODES,
+    NEEDS_DURATION,
+    OBJECTIVES,
+    REPRESENTATIONS,
+    STARTS,
+    ZONE_MODES,
+    Mode,
+    ObjectiveName,
+    ObjectiveOptions,
+    PlanOptions,
+    Representation,
+    SolverOptions,
+    Start,
+    TranscriptionOptions,
+    ZoneModeOptions,
+)
+from zonetraj.planning.planner import (
+    default_intervals,
+    objective_value,
+    plan,
+    shortest_naive_duration,
+    straight_line,
+    straight_line_knots,
+)
 from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint
 
 __all__ = ["MODES", "NEEDS_DURATION", "OBJECTIVES", "REPRESENTATIONS", "STARTS", "ZONE_MODES", "BSplineMotion",
            "Knots", "Mode", "Motion", "Objective", "ObjectiveName", "ObjectiveOptions", "Plan", "PlanOptions",
            "Representation", "SolverOptions", "Start", "TimeLaw", "TranscriptionOptions", "ZoneConstraint",
-           "ZoneModeOptions", "default_intervals", "objective_value", "plan", "shortest_naive_duration", "straight_line", "straight_line_knots"]
+           "ZoneModeOptions", "default_intervals", "objective_value", "plan", "shortest_naive_duration",
+           "straight_line", "straight_line_knots"]

@@ -68,7 +68,8 @@ def _configuration(robot: Robot, value: object, what: str) -> np.ndarray:
     outside = [f"{name} = {v:.6g} not in [{a:.6g}, {b:.6g}]"
                for name, v, a, b in zip(robot.joint_names, q, lo, hi) if not a - 1e-9 <= v <= b + 1e-9]
     if outside:
-        raise InputError(f"{what} is outside the joint box: {'; '.join(outside)}; give a configuration within the ranges")
+        raise InputError(f"{what} is outside the joint box: {'; '.join(outside)}; "
+                         "give a configuration within the ranges")
     return np.clip(q, lo, hi)
 
 

@@ -32,8 +32,19 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    parameter_count, point_guess, point_layout, point_terms, residual_bounds)
+from zonetraj.planning._nlp import (
+    Blocks,
+    NLPProblem,
+    PlanningNLP,
+    Structure,
+    duration_bounds,
+    ipopt_solver,
+    parameter_count,
+    point_guess,
+    point_layout,
+    point_terms,
+    residual_bounds,
+)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.bspline import BSplineMotion, basis_matrix, clamped_knots, derivative_matrix, span_of
 
@@ -145,7 +156,7 @@ class BSplineNLP(PlanningNLP):
         residuals = [(points_low, points_high), (segments_low, segments_high)]
         if self.line_blocks:
             residuals.append(residual_bounds(self.line_blocks, np.zeros(self.alphas), problem))
-        flat = lambda matrices: np.concatenate([m.ravel(order="F") for m in matrices])  # noqa: E731
+        flat = lambda matrices: np.concatenate([m.ravel(order="F") for m in matrices])
         return {"lbx": np.concatenate([control_low.ravel(), column_low.ravel(order="F"), np.zeros(self.alphas),
                                        [T_bounds[0]]]),
                 "ubx": np.concatenate([control_high.ravel(), column_high.ravel(order="F"), np.ones(self.alphas),

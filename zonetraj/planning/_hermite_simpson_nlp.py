@@ -41,8 +41,20 @@ import casadi as ca
 import numpy as np
 
 from zonetraj.planning import hermite_simpson as hs
-from zonetraj.planning._nlp import (Blocks, NLPProblem, PlanningNLP, Structure, duration_bounds, ipopt_solver,
-                                    parameter_count, point_guess, point_layout, point_terms, residual_bounds, rows)
+from zonetraj.planning._nlp import (
+    Blocks,
+    NLPProblem,
+    PlanningNLP,
+    Structure,
+    duration_bounds,
+    ipopt_solver,
+    parameter_count,
+    point_guess,
+    point_layout,
+    point_terms,
+    residual_bounds,
+    rows,
+)
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.hermite_simpson import Knots
 
@@ -148,15 +160,17 @@ class HermiteSimpsonNLP(PlanningNLP):
         """lbx, ubx, lbg, ubg of ``problem`` in the NLP's variable and residual order."""
         n, N, limits, layout = problem.robot.n, self.intervals, problem.limits, self.layout
         lo, hi = problem.robot.bounds.T
-        knot_low, knot_high = (np.tile(np.concatenate(v)[:, None], N + 1) for v in
-                               ((lo, -limits.velocity, -limits.acceleration), (hi, limits.velocity, limits.acceleration)))
+        knot_low, knot_high = (np.tile(np.concatenate(v)[:, None], N + 1)
+                               for v in ((lo, -limits.velocity, -limits.acceleration),
+                                         (hi, limits.velocity, limits.acceleration)))
         for column, q in ((0, problem.start), (N, problem.goal)):  # rest to rest between the endpoints
             knot_low[:2 * n, column] = knot_high[:2 * n, column] = np.concatenate([q, np.zeros(n)])
         point_low = np.zeros((layout.point_rows, self.points))
         point_high = np.full_like(point_low, np.inf)
-        point_low[layout.point["tau"]], point_high[layout.point["tau"]] = -limits.effort[:, None], limits.effort[:, None]
+        point_low[layout.point["tau"]] = -limits.effort[:, None]
+        point_high[layout.point["tau"]] = limits.effort[:, None]
         T_bounds = duration_bounds(problem)
-        flat = lambda *matrices: np.concatenate([m.ravel(order="F") for m in matrices])  # noqa: E731
+        flat = lambda *matrices: np.concatenate([m.ravel(order="F") for m in matrices])
         free_mids = np.full(n * N, np.inf)
         points_low, points_high = residual_bounds(self.point_blocks, hs.check_fractions(N), problem)
         intervals_low, intervals_high = residual_bounds(self.interval_blocks, np.arange(N) / N, problem)

@@ -156,7 +156,7 @@ class Knots:
         """``motion`` (any with ``duration_s`` and ``evaluate``) at ``intervals`` uniform
         intervals, stretched in time to ``duration_s`` if given."""
         T = duration_s or motion.duration_s
-        if isinstance(motion, Knots) and motion.intervals == intervals and T == motion.duration_s:
+        if isinstance(motion, Knots) and motion.intervals == intervals and motion.duration_s == T:
             return motion
         _, q, qd, qdd = motion.evaluate(np.linspace(0, motion.duration_s, 2 * intervals + 1))
         ratio = motion.duration_s / T

@@ -389,7 +389,8 @@ def objective_value(robot: Robot, objective: Objective, motion: Motion) -> float
 def _finish(built: _Build, solution: NLPSolution, start_from: str) -> Plan:
     """Check the motion at its points and densely, and package it as a Plan (or raise SolverError)."""
     task, constraint = built.task, built.constraint
-    robot, mode, objective, limits, start, goal = task.robot, task.mode, task.objective, task.limits, task.start, task.goal
+    robot, mode, objective, limits = task.robot, task.mode, task.objective, task.limits
+    start, goal = task.start, task.goal
     per_interval = task.options.transcription.dense_per_interval
     motion, tau, status, iterations = solution.motion, solution.tau, solution.status, solution.iterations
     fractions = motion.law_fractions()

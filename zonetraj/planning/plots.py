@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
-import numpy as np
 
 from zonetraj.planning.result import Plan
 from zonetraj.zones.plots import ZONE_COLOUR, ZONE_EDGE

@@ -114,7 +114,8 @@ class Plan:
             "settings": self.settings, "notes": self.notes,
             "motion": self.motion.to_dict(),
             "time_law": self.time_law.to_dict(),
-            "path": {"dense_per_interval": self.dense_per_interval, "t": self.dense.t.tolist(), "q": self.path.tolist()},
+            "path": {"dense_per_interval": self.dense_per_interval, "t": self.dense.t.tolist(),
+                     "q": self.path.tolist()},
         }
 
     def write(self, out_dir: Path) -> list[Path]:

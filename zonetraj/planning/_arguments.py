@@ -42,9 +42,10 @@ class Task:
     options: PlanOptions
 
 
-def _check_types(robot: object, zone: object, mode: object, objective: object, options: object) -> None:
+def _check_types(robot: Robot, zone: Zone | None, mode: Mode, objective: ObjectiveName, options: PlanOptions) -> None:
     """InputError naming the first argument that is not of its documented type or shape (the
-    options' own fields are checked when the options are made)."""
+    options' own fields are checked when the options are made). The annotations are the documented
+    types; the checks are for callers of the public API who pass something else."""
     checks.instance(robot, Robot, "robot", "load one with zonetraj.load_robot(path_or_name)")
     checks.choice(mode, MODES, "mode")
     checks.choice(objective, OBJECTIVES, "objective")

@@ -50,8 +50,9 @@ def violations(robot: Robot, limits: Limits, fractions: np.ndarray, q: np.ndarra
     first, last = np.argmin(fractions), np.argmax(fractions)
     result["boundary"] = float(max(np.abs(q[first] - start).max(), np.abs(q[last] - goal).max(),
                                    np.abs(qd[first]).max(), np.abs(qd[last]).max()))
-    hard = zone_constraint is not None and zone_constraint.hard
-    result["zone"] = float(zone_constraint.violation(fractions, q).max()) if hard else 0.0
+    result["zone"] = 0.0
+    if zone_constraint is not None and zone_constraint.hard:
+        result["zone"] = float(zone_constraint.violation(fractions, q).max())
     return result
 
 
@@ -106,7 +107,7 @@ def limit_excess(robot: Robot, motion, limits: Limits, per_interval: int,
 
 def most_violated(groups: dict[str, float]) -> tuple[str, float]:
     """The group with the largest violation and its value."""
-    name = max(groups, key=groups.get)
+    name = max(groups, key=groups.__getitem__)
     return name, groups[name]
 
 

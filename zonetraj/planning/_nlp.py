@@ -159,6 +159,7 @@ def parameters(problem: NLPProblem) -> np.ndarray:
     penalty = p.zone_constraint.penalty if p.zone_constraint is not None else 0.0
     smoothing = p.smoothing_W if p.smoothing_W is not None else 0.0
     scale = duration_scale(problem)
+    assert objective.regularization is not None  # Objective.__post_init__ puts the default in place of None
     return np.concatenate([[objective.time_weight, objective.power_weight], objective.quadratic_weights,
                            [objective.regularization * scale**3], 1 / acc, [penalty, smoothing, scale],
                            objective.slack_weights, objective.bus_copper_weights])
@@ -170,7 +171,7 @@ def stage_cost(n: int, w: ca.SX, tau: ca.SX, qd: ca.SX, qdd: ca.SX, p_plus: ca.S
     effort, regularization, inverse_scale = w[2:2 + n], w[2 + n], w[3 + n:3 + 2 * n]
     penalty, smoothing, scale = w[3 + 2 * n], w[4 + 2 * n], w[5 + 2 * n]
     cost = ca.dot(effort, tau**2) + regularization * ca.sumsqr(qdd * inverse_scale)
-    if p_plus is not None:
+    if p_plus is not None and p_minus is not None:  # the slacks come in pairs
         a_plus, a_minus = w[6 + 2 * n], w[7 + 2 * n]
         cost += w[1] / scale * ca.sum1(a_plus * p_plus + a_minus * p_minus)
     if smooth:
@@ -232,6 +233,7 @@ def point_guess(problem: NLPProblem, structure: Structure, point: dict[str, slic
         power = duration_scale(problem) * power
         column[point["p_plus"]], column[point["p_minus"]] = np.maximum(power, 0), np.maximum(-power, 0)
     if structure.slack:
+        assert problem.zone_constraint is not None  # the structure's slack is that of the problem's outside mode
         lower, _ = problem.zone_constraint.bounds(fractions)
         column[point["sigma"]] = np.maximum(lower - problem.zone_constraint.zone.g(q), 0)
     return column
@@ -245,6 +247,7 @@ def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) 
     lower, upper = [], []
     for kind, size in blocks:
         if kind == "zone":
+            assert problem.zone_constraint is not None  # the zone's rows are made for its constraint only
             low, high = problem.zone_constraint.bounds(fractions)
         else:
             low, high = {"joint_range": (lo, hi), "velocity": (-limits.velocity, limits.velocity),
@@ -260,7 +263,8 @@ def ipopt_solver(nlp: dict, callbacks: dict, ipopt_options: dict) -> tuple[ca.Fu
     """IPOPT on ``nlp`` with the assembled derivative ``callbacks`` and the planner's options, and
     its iteration callback that stops it on Ctrl-C (which the solver's owner must keep alive)."""
     stop = StopOnInterrupt(nlp["x"].numel(), nlp["g"].numel(), nlp["p"].numel())
-    options = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options}, "iteration_callback": stop}
+    options: dict[str, Any] = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options},
+                               "iteration_callback": stop}
     return ca.nlpsol("zt_nlp", "ipopt", nlp, {**options, **callbacks}), stop
 
 
@@ -278,6 +282,10 @@ class PlanningNLP(abc.ABC):
     solver: ca.Function
     stop: StopOnInterrupt
     compiled: bool
+
+    @abc.abstractmethod
+    def __init__(self, structure: Structure, size: int, ipopt_options: dict) -> None:
+        """Build the solver of ``structure`` at ``size`` with ``ipopt_options`` (class docstring)."""
 
     @classmethod
     def of(cls, structure: Structure, size: int, ipopt_options: dict) -> PlanningNLP:

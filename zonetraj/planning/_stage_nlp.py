@@ -35,7 +35,7 @@ from zonetraj._core.compiled import cached_library, generated_source
 
 # The code that turns a group's core into compiled stages: part of every stage library's name.
 _DERIVATION_CODE = hashlib.sha256(Path(__file__).read_bytes() + Path(compiled.__file__).read_bytes()
-                                  + ca.__version__.encode()).hexdigest()
+                                  + ca.__version__.encode()).hexdigest()  # type: ignore[attr-defined]  # casadi's stubs omit it
 
 
 @dataclass(frozen=True)

@@ -66,10 +66,10 @@ class Objective:
                              "ObjectiveOptions(motors=zonetraj.model.motor_data_of(robot))")
         if self.motors is not None and self.motors.torque_constant.shape != w.shape:
             raise InputError(f"motor data of {self.motors.torque_constant.size} joints for an arm of {w.size}")
-        if self.regularization is None:
-            object.__setattr__(self, "regularization", DEFAULT_REGULARIZATION[self.name])
-        if not (np.isfinite(self.regularization) and self.regularization >= 0):
-            raise InputError(f"regularization = {self.regularization} must be a finite number ≥ 0")
+        regularization = DEFAULT_REGULARIZATION[self.name] if self.regularization is None else self.regularization
+        if not (np.isfinite(regularization) and regularization >= 0):
+            raise InputError(f"regularization = {regularization} must be a finite number ≥ 0")
+        object.__setattr__(self, "regularization", regularization)
 
     @classmethod
     def for_limits(cls, name: ObjectiveName, effort_limits: np.ndarray,
@@ -121,13 +121,17 @@ class Objective:
         if self.uses_effort:
             return self.effort_weights
         if self.energy_model == "copper":
+            assert self.motors is not None  # __post_init__ refuses the copper energy without motor data
             return self.power_weight * self.motors.copper_weights
         return np.zeros_like(self.effort_weights)
 
     @property
     def bus_copper_weights(self) -> np.ndarray:
         """(n,) R/(k_t G)² inside the bus's power of the ``electrical`` energy (P_cu + P), else 0."""
-        return self.motors.copper_weights if self.energy_model == "electrical" else np.zeros_like(self.effort_weights)
+        if self.energy_model == "electrical":
+            assert self.motors is not None  # __post_init__ refuses the electrical energy without motor data
+            return self.motors.copper_weights
+        return np.zeros_like(self.effort_weights)
 
     def value(self, duration_s: float, tau: np.ndarray, qd: np.ndarray, weights: np.ndarray) -> float:
         """J of a motion of ``duration_s`` (s) from τ and q̇ (P, n) at P points with quadrature

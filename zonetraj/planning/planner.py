@@ -181,13 +181,14 @@ def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = 
 def _zone_constraint(task: Task, notes: list[str]) -> tuple[ZoneConstraint | None, Task]:
     """The zone constraint of the task's mode (None for free, naive and line) and the task with
     its endpoints projected into the zone if its options ask (each move told in ``notes``)."""
-    if task.mode not in ZONE_MODES:
+    zone = task.zone
+    if task.mode not in ZONE_MODES or zone is None:  # check_task refused a zone mode without a zone
         return None, task
-    options = task.options.zone_options  # check_task refused a zone mode without a zone
+    options = task.options.zone_options
     if task.mode == "inside":
-        start, goal = inside_endpoints(task.robot, task.zone, task.start, task.goal, options, notes)
+        start, goal = inside_endpoints(task.robot, zone, task.start, task.goal, options, notes)
         task = dataclasses.replace(task, start=start, goal=goal)
-    return ZoneConstraint.of(task.zone, task.mode, options, task.start, task.goal), task
+    return ZoneConstraint.of(zone, task.mode, options, task.start, task.goal), task
 
 
 def _build(task: Task) -> _Build:

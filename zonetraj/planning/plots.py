@@ -26,7 +26,7 @@ def map_joints(zone: Zone | None, path: np.ndarray) -> tuple[int, int]:
 def shade_zone(ax: Axes, zone: Zone, bounds: np.ndarray, i: int, j: int, reference_q: np.ndarray) -> None:
     """Shade the zone (exact membership) on the (qᵢ, qⱼ) plane through ``reference_q`` (n,), the
     other joints held there; ``bounds`` (n, 2)."""
-    axes = [np.linspace(*bounds[k], MAP_RESOLUTION) for k in (i, j)]
+    axes = [np.linspace(bounds[k, 0], bounds[k, 1], MAP_RESOLUTION) for k in (i, j)]
     grid_i, grid_j = np.meshgrid(*axes, indexing="ij")
     q = np.tile(reference_q, (grid_i.size, 1))
     q[:, i], q[:, j] = grid_i.ravel(), grid_j.ravel()

@@ -77,9 +77,10 @@ def plan_case(robot: Robot, zone: Zone, limits: Limits, pair: Pair, mode: Mode, 
     duration = pair_duration(robot, pair.start, pair.goal, limits, settings.factor)
     started = time.process_time()
     try:
+        options = zonetraj.PlanOptions(limits=limits, guess=guess, transcription=settings.transcription,
+                                       solver=settings.solver)
         result = zonetraj.plan(robot, pair.start, pair.goal, zone=zone, mode=mode, objective="energy",
-                               duration_s=duration, limits=limits, guess=guess,
-                               transcription=settings.transcription, solver=settings.solver)
+                               duration_s=duration, options=options)
     except SolverError as exc:
         cpu = time.process_time() - started
         return Case(robot.name, pair.name, mode, exc.status or exc.violated or "SolverError",

@@ -241,7 +241,8 @@ def test_every_package_is_installed():
     found = {module_name(init) for init in PACKAGE.rglob("__init__.py")}
     assert set(setuptools["packages"]) == found | {"zonetraj.models", "zonetraj.models.studies"}
     assert setuptools["package-dir"] == {"zonetraj.models": "models", "zonetraj.models.studies": "models/studies"}
-    assert setuptools["package-data"] == {"zonetraj.models": ["*.xml"], "zonetraj.models.studies": ["*.toml"]}
+    assert setuptools["package-data"] == {"zonetraj.models": ["*.xml", "*.toml"],
+                                          "zonetraj.models.studies": ["*.toml"]}
 
 
 def test_the_public_api_resolves_and_import_stays_light():

@@ -33,7 +33,7 @@ def test_from_free_starts_the_zone_modes_from_the_free_plan_and_reports_each_pla
     real_plan = zonetraj.plan
 
     def recording(*args, **kwargs):
-        calls.append((kwargs["mode"], kwargs["guess"], real_plan(*args, **kwargs)))
+        calls.append((kwargs["mode"], kwargs["options"].guess, real_plan(*args, **kwargs)))
         return calls[-1][2]
 
     monkeypatch.setattr(zonetraj, "plan", recording)

@@ -9,7 +9,9 @@ arm (default: the paper's rpr3).
    progress bar on stderr over every stage (pairs × modes × plan, laws, replays) naming the
    stage in progress, the library's log lines on their own lines above it;
 4. DIR/pairs/, metrics.csv, pairs.csv, study.json, the report (report.md, report.html), with
-   --render a GIF; the verdict on stdout; DIR/timings.json, the wall time by stage.
+   --render a GIF; the verdict on stdout; DIR/timings.json, the wall time by stage;
+5. with --placements N, N motions each placed in the zone and in its complement and planned free
+   (zonetraj.study.placements) → DIR/placements.csv, figures/placements.png, a report section.
 
 Exit status 1 when a step of the study failed (the report lists it), 2 for bad input.
 """
@@ -42,6 +44,9 @@ from zonetraj.zones.outputs import write_analysis
 
 if TYPE_CHECKING:
     from tqdm import tqdm
+
+    from zonetraj.study.document import Block
+    from zonetraj.study.placements import MatchedMotion, PlacementStudy
 
 STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
 
@@ -76,6 +81,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="the time-optimal retiming compared by duration, beside every plan's own equal-duration "
                              "law (nlp) compared by energy (default toppra; nlp: only the plans' own laws)")
     add_ruckig_tolerance(parser)
+    # Off by default: N motions add 6N free plans (rpr3: about 8 s each on the 2-core machine of
+    # docs/study.md, several times the study's default 15 pairs at N = 12; minutes each on long arms).
+    parser.add_argument("--placements", type=integer_from(0), default=0, metavar="N",
+                        help="also N matched placements: N motions Δq drawn from the seed, each placed 3 times in the "
+                             "zone and 3 in its complement and planned free at one T → placements.csv and a report "
+                             "section (default 0: none; 6N plans)")
     parser.add_argument("--render", action="store_true", help="a GIF of the arm following the inside and the outside "
                                                               "law of the report's pair (needs an OpenGL backend)")
     parser.add_argument("--all-figures", action="store_true",
@@ -142,8 +153,8 @@ def handle(args: argparse.Namespace) -> int:
                            ruckig_tolerance=args.ruckig_tolerance)
     with output_folder(args.out, "--out", STUDY_FILE) as out:
         status = _study(args, robot, choose_pairs, options, out)
-    print(f"wrote {args.out}/: report.html, report.md, metrics.csv, pairs.csv, study.json, timings.json, pairs/, "
-          "zone.json, figures/")
+    print(f"wrote {args.out}/: report.html, report.md, metrics.csv, {'placements.csv, ' if args.placements else ''}"
+          "pairs.csv, study.json, timings.json, pairs/, zone.json, figures/")
     return status
 
 
@@ -156,6 +167,7 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
     # The study's stages (toppra, MuJoCo replay) and its figures' matplotlib load only now,
     # after every argument was checked.
     from zonetraj.study import run_study, summarize, verdicts, write_study
+    from zonetraj.study.placements import draw_motions
 
     def say(message: str) -> None:
         tqdm.write(f"run: {message}", file=sys.stderr)
@@ -168,13 +180,19 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
         write_analysis(analysis, out, progress=say)
         print(analysis.summary())
         pairs, source = choose_pairs(analysis.zone)
+        seed = DEFAULT_SEED if args.seed is None else args.seed
+        motions = draw_motions(robot, analysis.zone, args.placements, seed) if args.placements else []
     print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(options.timings)}")
     # The library's notices (compiling, …) go through tqdm.write, each on its own line above the bar.
     with (tqdm(desc="study", unit="stage", file=sys.stderr, dynamic_ncols=True) as bar,
           logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, options=options,
                           observers=(BarObserver(bar), StageTimes(clock)))
-    write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock)
+    placements, sections = None, []
+    if motions:
+        placements, sections = _placements(robot, analysis.zone, motions, seed, options, out, clock)
+    write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock,
+                sections=sections)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction)):
         print(f"- {sentence}")
     wall = time.perf_counter() - started
@@ -182,4 +200,28 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
                      + "\n")
     print("wall time by stage: " + ", ".join(f"{name} {seconds:.1f} s" for name, seconds in clock.seconds.items())
           + f"; total {wall:.1f} s", file=sys.stderr)
-    return 1 if study.failures else 0
+    return 1 if study.failures or (placements is not None and placements.failures) else 0
+
+
+def _placements(robot: Robot, zone: Zone, motions: list[MatchedMotion], seed: int, options: StudyOptions, out: Path,
+                clock: StageClock) -> tuple[PlacementStudy, list[Block]]:
+    """The matched placements of ``motions`` planned with ``options`` (a bar over the plans),
+    placements.csv and its figure written into ``out``; the study and the report's section."""
+    from tqdm import tqdm
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    from zonetraj.study.placement_outputs import write_placements
+    from zonetraj.study.placements import run_placements
+
+    total = sum(len(m.placements) for m in motions)
+    with (clock.stage("placements"), tqdm(total=total, desc="placements", unit="plan", file=sys.stderr,
+                                          dynamic_ncols=True) as bar,
+          logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
+        def told(label: str) -> None:  # before each plan: the bar counts the plans started
+            bar.set_description_str(f"placements: {label}")
+            bar.update(1)
+
+        placements = run_placements(robot, zone, motions, seed=seed, options=options, progress=told)
+        bar.update(total - bar.n)  # the plans a failed duration skipped
+        _, sections = write_placements(placements, out)
+    return placements, sections

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import mujoco
@@ -18,7 +18,7 @@ from zonetraj._core.files import png_bytes, write_atomically, write_bytes_atomic
 from zonetraj.laws.outputs import write_law
 from zonetraj.planning.outputs import write_plan
 from zonetraj.study.comparison import Comparison, LawResult
-from zonetraj.study.document import Image, html_document, markdown
+from zonetraj.study.document import Block, Image, html_document, markdown
 from zonetraj.study.metrics import metrics_csv
 from zonetraj.study.pairs import pairs_csv
 from zonetraj.study.plots import MODE_COLOURS, distributions_figure, motion_figure, paths_figure, ratios_figure
@@ -61,14 +61,16 @@ def write_pair(comparison: Comparison, pair: str, out_dir: str | Path, figures: 
 
 
 def write_study(study: Study, out_dir: str | Path, *, all_figures: bool = False, render: bool = False,
-                progress: Callable[[str], None] | None = None, clock: StageClock | None = None) -> list[Path]:
+                progress: Callable[[str], None] | None = None, clock: StageClock | None = None,
+                sections: Sequence[Block] = ()) -> list[Path]:
     """Write the study to OUT (docs/study.md, "Files") and return every path written.
 
     Plans and laws of every pair (their PNGs only with ``all_figures``: about 1 s a mode), then
     pairs.csv, metrics.csv, study.json, the report's figures in OUT/figures/, with ``render`` a
     GIF of the representative pair's inside and outside laws (none, and the reason in the
     report, without an OpenGL backend), and report.md, report.html.
-    ``clock`` gets the stages "report" and "render".
+    ``clock`` gets the stages "report" and "render". ``sections``: further report sections
+    (e.g. :func:`zonetraj.study.placement_outputs.write_placements`), before its failures.
     """
     out_dir = Path(out_dir)
     say = progress or (lambda message: None)
@@ -98,7 +100,7 @@ def write_study(study: Study, out_dir: str | Path, *, all_figures: bool = False,
             written.append(out_dir / video.path)
     with clock.stage("report"):
         blocks = report_blocks(study.settings(), rows, summary, representative, images, video_note,
-                               mujoco.__version__)
+                               mujoco.__version__, sections)
         written.append(write_atomically(out_dir / "report.md", markdown(blocks)))
         title = f"zonetraj study: {study.robot.name}, {summary.pairs} pairs"
         written.append(write_atomically(out_dir / "report.html", html_document(blocks, title)))

@@ -8,6 +8,7 @@ Every number comes from the rows of metrics.csv through :func:`~zonetraj.study.s
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 from zonetraj.replay.results import DEFAULT_TORQUE_TOLERANCE
@@ -147,10 +148,11 @@ def failure_table(rows: list[dict[str, Any]], lead: tuple[str, ...] = ("pair",))
 
 def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary: StudySummary,
                   representative: str | None, figures: list[Image], video_note: str | None,
-                  mujoco_version: str) -> list[Block]:
+                  mujoco_version: str, sections: Sequence[Block] = ()) -> list[Block]:
     """The report: ``settings`` (:meth:`Study.settings`), ``rows`` (metrics.csv), their
     ``summary``, the ``representative`` pair the per-pair figures show, the ``figures`` (and
-    video) in order, and ``video_note`` (why there is no video, or None)."""
+    video) in order, ``video_note`` (why there is no video, or None), and further ``sections``
+    (e.g. the matched placements) before the failures."""
     blocks: list[Block] = [
         Heading(f"zonetraj study: {settings['robot']}, {summary.pairs} start/goal pairs", 1),
         Paragraph("The claim tested (Krakhmalev & Petreshin 2014): motions planned inside the zone of the inertia "
@@ -190,6 +192,7 @@ def report_blocks(settings: dict[str, Any], rows: list[dict[str, Any]], summary:
            if summary.model_agreeing < summary.replayed else "")))
     if (flagged := _replay_table(rows)) is not None:
         blocks.append(flagged)
+    blocks += sections
     blocks.append(Heading("Failures"))
     failures = failure_table(rows)
     blocks.append(failures if failures is not None else Paragraph("None: every plan, law and replay succeeded."))

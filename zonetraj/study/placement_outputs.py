@@ -57,7 +57,7 @@ def placements_figure(rows: list[dict[str, Any]]) -> Figure:
     figure = Figure(figsize=(10, 4.2), layout="constrained")
     axes = figure.subplots(1, 2)
     for ax, column, label in zip(axes, ("energy_J", "energy_above_gravity_J"),
-                                 ("energy, J", "energy − max(0, V_goal − V_start), J")):
+                                 ("energy, J", "energy above the gravity bound, J")):
         for region in REGIONS:
             done = [r for r in rows if r["region"] == region and r[column] is not None]
             ax.scatter([r["inertia_predictor"] for r in done], [r[column] for r in done], s=18,

@@ -24,7 +24,7 @@ BOOTSTRAP_RESAMPLES = 2000
 CONFIDENCE = 0.90
 # A partial rank correlation this small says the zone score adds nothing the predictor does not.
 NEGLIGIBLE_RHO = 0.1
-# The energies compared: the plan's, and the plan's above the gravity bound max(0, V_goal − V_start).
+# The energies compared: the plan's, and the plan's above the gravity bound (placements.gravity_bound_J).
 ENERGIES = {"energy_J": "energy", "energy_above_gravity_J": "energy above the gravity bound"}
 # The zone scores correlated: along the straight segment (known before planning, like the
 # predictor) and along the planned path.
@@ -164,11 +164,17 @@ def _ratio_sentence(ratio: PairedRatio, what: str) -> str:
         return f"By {what}, no motion has a placement with an energy in both regions."
     interval = ("" if ratio.low is None else
                 f", {CONFIDENCE:.0%} bootstrap interval {ratio.low:.2f}–{ratio.high:.2f}")
-    cheaper = "cheaper" if ratio.median is not None and ratio.median < 1 else "not cheaper"
+    if ratio.low is None:
+        verdict = "too few motions for an interval"
+    elif ratio.high < 1:
+        verdict = "the zone is cheaper (the interval lies below 1)"
+    elif ratio.low > 1:
+        verdict = "the zone is dearer (the interval lies above 1)"
+    else:
+        verdict = "the interval holds 1: no difference shown"
     return (f"By {what}, the same motion placed in the zone cost less than placed in the complement in {ratio.wins} "
             f"of {ratio.motions} motions ({ratio.ties} ties, {ratio.losses} dearer); median ratio zone/complement "
-            f"{'—' if ratio.median is None else f'{ratio.median:.2f}'}{interval}: on the median the zone is "
-            f"{cheaper}.")
+            f"{'—' if ratio.median is None else f'{ratio.median:.2f}'}{interval}: {verdict}.")
 
 
 def _zone_adds(partial: float | None) -> str:
@@ -229,9 +235,11 @@ def placement_blocks(summary: PlacementSummary, settings: dict[str, Any], figure
                   "placement planned `free` (the zone ignored) for minimum energy at one T per motion: the "
                   f"largest of its placements' own T ({settings['duration']}), so every placement's straight "
                   "line keeps the limits at it. Energy: ∫Σ|τᵢq̇ᵢ|dt by zonetraj's model on each plan's dense "
-                  "samples. The gravity bound is max(0, V_goal − V_start): a rest-to-rest motion's ∫Σ|τᵢq̇ᵢ|dt "
-                  "is at least ∫Στᵢq̇ᵢdt, which is the potential's rise plus the passive losses. Partial ρ: the "
-                  "partial-correlation formula on Spearman's ρs. Every number is computed from `placements.csv`."),
+                  "samples. The gravity bound: a rest-to-rest motion's ∫Σ|τᵢq̇ᵢ|dt is at least |∫Στᵢq̇ᵢdt|, "
+                  "and ∫Στᵢq̇ᵢdt is the potential's rise V_goal − V_start plus the damping and friction losses; "
+                  "so the bound is |V_goal − V_start| on an arm without such losses, max(0, V_goal − V_start) "
+                  "with them. Partial ρ: the partial-correlation formula on Spearman's ρs. Every number is "
+                  "computed from `placements.csv`."),
         *(Paragraph(s) for s in placement_sentences(summary)),
         Table(["energy", "motions", "zone cheaper", "ties", "zone dearer", "median ratio zone/complement",
                f"{CONFIDENCE:.0%} bootstrap interval"], ratio_rows),

@@ -9,7 +9,7 @@ the placements' own :func:`~zonetraj.study.comparison.pair_duration`, so that th
 every placement keeps the limits at it. Beside each plan's energy, each row holds what a designer
 could compute without planning, along the straight segment s → s + Δq: the inertia predictor (the
 mean of ΔqᵀM(q)Δq) and the mean zone score, and the potential climbed, which bounds any
-rest-to-rest energy from below (:func:`potential_rise_J`). :mod:`zonetraj.study.placement_summary`
+rest-to-rest energy from below (:func:`gravity_bound_J`). :mod:`zonetraj.study.placement_summary`
 says what the rows show.
 """
 
@@ -148,9 +148,7 @@ def potential_rise_J(robot: Robot, start: np.ndarray, goal: np.ndarray) -> float
     line integral of the conservative generalized force G(q) + Kₛ(q − q_s) along the straight
     segment (exact for any path: it is a gradient).
 
-    Any rest-to-rest motion start → goal costs ∫Σ|τᵢq̇ᵢ|dt ≥ ∫Στᵢq̇ᵢdt = V(goal) − V(start) +
-    (damping and friction losses, ≥ 0), its kinetic energy being 0 at both ends: so
-    max(0, V(goal) − V(start)) bounds the study's energy from below, whatever the path.
+    :func:`gravity_bound_J` turns it into a lower bound of any rest-to-rest motion's energy.
     """
     dynamics, delta = robot.dynamics, goal - start
 
@@ -159,6 +157,17 @@ def potential_rise_J(robot: Robot, start: np.ndarray, goal: np.ndarray) -> float
         return (dynamics.G(q) + dynamics.passive(q, rest, rest)) @ delta  # passive at rest: the springs alone
 
     return segment_mean(force, start, goal)
+
+
+def gravity_bound_J(robot: Robot, rise_J: float) -> float:
+    """The least ∫Σ|τᵢq̇ᵢ|dt, J, of any rest-to-rest motion whose potential rises by ``rise_J``
+    (:func:`potential_rise_J`), whatever its path: its kinetic energy is 0 at both ends, so
+    ∫Στᵢq̇ᵢdt = rise + the damping and friction losses (≥ 0), and ∫Σ|τᵢq̇ᵢ|dt ≥ |∫Στᵢq̇ᵢdt|. That
+    is |rise| for an arm without damping and friction loss (descending costs the braking), and
+    max(0, rise) with them (the losses may take up a descent)."""
+    dynamics = robot.dynamics
+    lossless = not (dynamics.damping.any() or dynamics.frictionloss.any())
+    return abs(rise_J) if lossless else max(0.0, rise_J)
 
 
 @dataclass
@@ -191,7 +200,7 @@ def placement_row(robot: Robot, zone: Zone, result: PlacementResult) -> dict[str
         "zone_score": None if plan is None else float(np.mean(zone.score(plan.path))),
         "line_zone_score": segment_mean(zone.score, p.start, p.goal),
         "inertia_predictor": inertia_predictor(robot, p.start, p.goal), "potential_rise_J": rise,
-        "energy_above_gravity_J": None if plan is None else plan.energy_J - max(0.0, rise),
+        "energy_above_gravity_J": None if plan is None else plan.energy_J - gravity_bound_J(robot, rise),
         "solver_status": failure.code if failure else (None if plan is None else plan.solver_status),
         "iterations": None if plan is None else plan.iterations,
         "failed_stage": None if failure is None else failure.stage,

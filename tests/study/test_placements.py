@@ -25,6 +25,7 @@ from zonetraj.study.placements import (
     COLUMNS,
     REGIONS,
     draw_motions,
+    gravity_bound_J,
     inertia_predictor,
     potential_rise_J,
     run_placements,
@@ -116,6 +117,12 @@ def test_the_potential_rise_is_mujocos_potential_energy_difference(name, request
     assert potential_rise_J(robot, start, goal) == pytest.approx(potential[1] - potential[0], abs=1e-10 * scale)
 
 
+def test_the_gravity_bound_counts_a_descent_only_on_an_arm_without_losses(rpr3, passive3):
+    assert not rpr3.dynamics.damping.any() and passive3.dynamics.damping.all()
+    assert gravity_bound_J(rpr3, -2.0) == 2.0 and gravity_bound_J(rpr3, 3.0) == 3.0
+    assert gravity_bound_J(passive3, -2.0) == 0.0 and gravity_bound_J(passive3, 3.0) == 3.0
+
+
 @pytest.fixture(scope="module")
 def planned(rpr3, rpr3_zone):
     """One motion placed once per region, planned at 20 spans."""
@@ -139,10 +146,10 @@ def test_the_rows_hold_the_plans_figures_and_read_back_from_the_csv(planned, rpr
         plan = result.plan
         assert row["energy_J"] == plan.energy_J and row["region"] == result.placement.region
         assert row["zone_share"] == np.mean(rpr3_zone.contains(plan.path))
-        # the energy balance: no rest-to-rest motion costs less than the potential it climbs
-        # (up to the trapezoid rule's and the solver's error: 1e-3 of the energy)
+        # the energy balance: on rpr3 (no damping, no friction) no rest-to-rest motion costs less
+        # than |ΔV|, up or down (up to the trapezoid rule's and the solver's error: 1e-3 of the energy)
         assert row["energy_above_gravity_J"] >= -1e-3 * row["energy_J"]
-        assert row["energy_J"] - row["energy_above_gravity_J"] == pytest.approx(max(0.0, row["potential_rise_J"]))
+        assert row["energy_J"] - row["energy_above_gravity_J"] == pytest.approx(abs(row["potential_rise_J"]))
     path = tmp_path / "placements.csv"
     path.write_text(placements_csv(rows))
     assert read_placements(path) == rows

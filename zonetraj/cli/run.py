@@ -10,7 +10,9 @@ arm (default: the paper's rpr3).
    stage in progress, the library's log lines on their own lines above it;
 4. DIR/pairs/, metrics.csv, pairs.csv, study.json, the report (report.md, report.html), with
    --render a GIF; the verdict on stdout (by the energy model of --energy; metrics.csv has every
-   model's); DIR/timings.json, the wall time by stage.
+   model's); DIR/timings.json, the wall time by stage;
+5. with --placements N, N motions each placed in the zone and in its complement and planned free
+   (zonetraj.study.placements) → DIR/placements.csv, figures/placements.png, a report section.
 
 Exit status 1 when a step of the study failed (the report lists it), 2 for bad input.
 """
@@ -81,7 +83,7 @@ from zonetraj.zones.outputs import write_analysis
 if TYPE_CHECKING:
     from tqdm import tqdm
 
-    from zonetraj.study import ControlPairs
+    from zonetraj.study import Block, ControlPairs, MatchedMotion, PlacementStudy
     from zonetraj.zones import ZoneAnalysis
 
 STUDY_FILE = "study.json"  # what marks a folder as an earlier run's output, which a run may replace
@@ -129,6 +131,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="the energy model of the verdict and the tables (default mechanical ∫Σ|τq̇|; positive, "
                              "bus, copper, electrical: docs/study.md, \"Energy models\"; copper and electrical need "
                              "the arm's motor data)")
+    # Off by default: N motions add 6N free plans (rpr3: about 8 s each on the 2-core machine of
+    # docs/study.md, several times the study's default 15 pairs at N = 12; minutes each on long arms).
+    parser.add_argument("--placements", type=integer_from(0), default=0, metavar="N",
+                        help="also N matched placements: N motions Δq drawn from the seed, each placed 3 times in the "
+                             "zone and 3 in its complement and planned free at one T → placements.csv and a report "
+                             "section (default 0: none; 6N plans)")
     parser.add_argument("--render", action="store_true", help="a GIF of the arm following the inside and the outside "
                                                               "law of the report's pair (needs an OpenGL backend)")
     parser.add_argument("--all-figures", action="store_true",
@@ -232,8 +240,8 @@ def handle(args: argparse.Namespace) -> int:
                            ruckig_tolerance=args.ruckig_tolerance)
     with output_folder(args.out, "--out", STUDY_FILE) as out:
         status = _study(args, robot, choose_pairs, options, out)
-    print(f"wrote {args.out}/: report.html, report.md, metrics.csv, pairs.csv, study.json, timings.json, pairs/, "
-          "zone.json, figures/")
+    print(f"wrote {args.out}/: report.html, report.md, metrics.csv, {'placements.csv, ' if args.placements else ''}"
+          "pairs.csv, study.json, timings.json, pairs/, zone.json, figures/")
     return status
 
 
@@ -245,7 +253,15 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
 
     # The study's stages (toppra, MuJoCo replay) and its figures' matplotlib load only now,
     # after every argument was checked.
-    from zonetraj.study import control_verdicts, region_effects, run_study, summarize, verdicts, write_study
+    from zonetraj.study import (
+        control_verdicts,
+        draw_motions,
+        region_effects,
+        run_study,
+        summarize,
+        verdicts,
+        write_study,
+    )
 
     def say(message: str) -> None:
         tqdm.write(f"run: {message}", file=sys.stderr)
@@ -259,6 +275,8 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
         print(analysis.summary())
         pairs, source = choose_pairs(analysis.zone)
         controls = _controls(args, robot, analysis, out, say)
+        seed = DEFAULT_SEED if args.seed is None else args.seed
+        motions = draw_motions(robot, analysis.zone, args.placements, seed) if args.placements else []
     print(f"{len(pairs)} pairs, {source}; modes {', '.join(MODES)}; timings {', '.join(options.timings)}"
           + "".join(f"; {len(c.pairs)} pairs in the control {c.region.name} ({c.region.built})" for c in controls))
     # The library's notices (compiling, …) go through tqdm.write, each on its own line above the bar.
@@ -266,8 +284,12 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
           logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
         study = run_study(robot, analysis.zone, pairs, pairs_source=source, options=options,
                           observers=(BarObserver(bar), StageTimes(clock)), controls=controls)
+    placements: PlacementStudy | None = None
+    sections: list[Block] = []
+    if motions:
+        placements, sections = _placements(robot, analysis.zone, motions, seed, options, out, clock)
     write_study(study, out, all_figures=args.all_figures, render=args.render, progress=say, clock=clock,
-                energy=args.energy)
+                energy=args.energy, sections=sections)
     for sentence in verdicts(summarize(study.rows(), analysis.zone.fraction, args.energy)):
         print(f"- {sentence}")
     for sentence in control_verdicts(region_effects(study.rows(), study.settings(), args.energy)) if controls else ():
@@ -277,4 +299,27 @@ def _study(args: argparse.Namespace, robot: Robot, choose_pairs: Callable[[Zone]
                      + "\n")
     print("wall time by stage: " + ", ".join(f"{name} {seconds:.1f} s" for name, seconds in clock.seconds.items())
           + f"; total {wall:.1f} s", file=sys.stderr)
-    return 1 if study.failures else 0
+    return 1 if study.failures or (placements is not None and placements.failures) else 0
+
+
+def _placements(robot: Robot, zone: Zone, motions: list[MatchedMotion], seed: int, options: StudyOptions, out: Path,
+                clock: StageClock) -> tuple[PlacementStudy, list[Block]]:
+    """The matched placements of ``motions`` planned with ``options`` (a bar over the plans),
+    placements.csv and its figure written into ``out``; the study and the report's section."""
+    from tqdm import tqdm
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    from zonetraj.study import run_placements, write_placements
+
+    total = sum(len(m.placements) for m in motions)
+    with (clock.stage("placements"), tqdm(total=total, desc="placements", unit="plan", file=sys.stderr,
+                                          dynamic_ncols=True) as bar,
+          logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
+        def told(label: str) -> None:  # before each plan: the bar counts the plans started
+            bar.set_description_str(f"placements: {label}")
+            bar.update(1)
+
+        placements = run_placements(robot, zone, motions, seed=seed, options=options, progress=told)
+        bar.update(total - bar.n)  # the plans a failed duration skipped
+        _, sections = write_placements(placements, out)
+    return placements, sections

@@ -42,6 +42,8 @@ if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getatt
         pairs_csv,
         read_pairs,
     )
+    from zonetraj.study.placement_outputs import write_placements
+    from zonetraj.study.placements import MatchedMotion, PlacementStudy, draw_motions, run_placements
     from zonetraj.study.report import failure_table, report_blocks, spread_cell
     from zonetraj.study.study import COLUMNS, Study, run_study
     from zonetraj.study.summary import (
@@ -58,14 +60,14 @@ if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getatt
 # tests/core/test_package.py checks that it names exactly the lazy exports below.
 __all__ = ["COLUMNS", "DEFAULT_PAIRS", "DEFAULT_SEED", "DEFAULT_TIMINGS", "DURATION_FACTOR", "LONG_ARM_JOINTS",
            "LONG_ARM_PAIRS", "MIN_PAIR_DISTANCE", "Block", "Bullets", "Comparison", "ControlPairs", "Failure",
-           "Heading", "Image", "LawResult", "LoggingObserver", "ModeResult", "Pair", "Paragraph", "Ratio",
-           "RegionEffect", "Spread", "StageTimes", "Study", "StudyObserver", "StudyOptions", "StudyStage",
-           "StudySummary", "Table", "compare_modes", "control_verdicts", "default_endpoints", "default_pair_count",
-           "draw_control_pairs", "draw_pairs", "drawn_source", "energy_sentence", "failure_table", "free_plan",
-           "html_document", "markdown", "metrics_csv", "metrics_row", "pair_duration", "pair_names", "pairs_csv",
-           "read_metrics", "read_pairs", "region_effects", "report_blocks", "representative_pair", "rows_csv",
-           "run_mode", "run_study", "spread_cell", "stage_label", "summarize", "verdicts", "write_law", "write_plan",
-           "write_study"]
+           "Heading", "Image", "LawResult", "LoggingObserver", "MatchedMotion", "ModeResult", "Pair", "Paragraph",
+           "PlacementStudy", "Ratio", "RegionEffect", "Spread", "StageTimes", "Study", "StudyObserver", "StudyOptions",
+           "StudyStage", "StudySummary", "Table", "compare_modes", "control_verdicts", "default_endpoints",
+           "default_pair_count", "draw_control_pairs", "draw_motions", "draw_pairs", "drawn_source", "energy_sentence",
+           "failure_table", "free_plan", "html_document", "markdown", "metrics_csv", "metrics_row", "pair_duration",
+           "pair_names", "pairs_csv", "read_metrics", "read_pairs", "region_effects", "report_blocks",
+           "representative_pair", "rows_csv", "run_mode", "run_placements", "run_study", "spread_cell", "stage_label",
+           "summarize", "verdicts", "write_law", "write_placements", "write_plan", "write_study"]
 # Imported on first use, so reading a pairs file does not wait for the planner, the laws and MuJoCo.
 __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.study.comparison": ("Comparison", "Failure", "LawResult", "ModeResult", "compare_modes", "free_plan",
@@ -81,6 +83,8 @@ __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.study.pairs": ("DEFAULT_PAIRS", "DEFAULT_SEED", "LONG_ARM_JOINTS", "LONG_ARM_PAIRS", "MIN_PAIR_DISTANCE",
                              "Pair", "default_endpoints", "default_pair_count", "draw_pairs", "drawn_source",
                              "pair_names", "pairs_csv", "read_pairs"),
+    "zonetraj.study.placements": ("MatchedMotion", "PlacementStudy", "draw_motions", "run_placements"),
+    "zonetraj.study.placement_outputs": ("write_placements",),
     "zonetraj.study.report": ("failure_table", "report_blocks", "spread_cell"),
     "zonetraj.study.study": ("COLUMNS", "Study", "run_study"),
     "zonetraj.study.summary": ("Ratio", "Spread", "StudySummary", "energy_sentence", "representative_pair",

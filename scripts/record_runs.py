@@ -11,7 +11,8 @@ scripts/examples/compare_timing.py (docs/runs/laws/timing.json). docs/runs/machi
 the CPU, OS, Python and package versions, docs/runs/constraints.txt the same versions for pip.
 
 Rewritten from the records: the verdict bullets and per-mode table of README.md and
-docs/study.md (as `zonetraj.study.verdicts` and the report print them), docs/laws.md's
+docs/study.md, the controls' sentences and table, docs/study.md's energy-model table (as
+`zonetraj.study.verdicts` and the report print them), docs/laws.md's
 smoothed-path and timing tables, and the "Recorded by" line above each, which names the date,
 machine and versions. tests/study/test_documented.py checks that the docs are what this script
 writes from docs/runs/ (quick) and that a fresh run agrees with the records within measured
@@ -44,9 +45,12 @@ from zonetraj.study import (
     Bullets,
     StudyOptions,
     Table,
+    control_verdicts,
+    controls_blocks,
     default_endpoints,
     markdown,
     read_metrics,
+    region_effects,
     report_blocks,
     summarize,
 )
@@ -68,6 +72,10 @@ NAMED_PACKAGES = ("numpy", "scipy", "casadi", "mujoco", "toppra", "ruckig")
 RECORDED = "Recorded by `python scripts/record_runs.py`"
 VERDICTS = "The verdict of `zonetraj run`"  # the line above the verdict list in README.md and docs/study.md
 MODE_TABLE = "| mode | pairs |"
+CONTROLS = "The controls of `zonetraj run`"  # the line above the controls' list and table
+CONTROLS_TABLE = "| region | built |"
+ENERGY_MODELS = "The verdict of `zonetraj run` under each energy model"  # docs/study.md, "Energy models"
+ENERGY_TABLE = "| energy model |"
 SMOOTHED_TABLE = "| plan | kept |"
 TIMING_TABLE = "| plan | NLP s |"
 VERDICT_DOCUMENTS = ("README.md", "docs/study.md")
@@ -255,6 +263,25 @@ def timing_table(record: dict[str, Any]) -> list[str]:
     return lines
 
 
+def default_energy_model_table() -> list[str]:
+    """The default run's table "The verdict under each energy model" (Markdown lines), as the
+    report prints it, from docs/runs/default/."""
+    document = load(DEFAULT_RUN / "study.json")
+    rows = read_metrics(DEFAULT_RUN / "metrics.csv")
+    summary = summarize(rows, document["settings"]["zone"]["fraction"])
+    blocks = report_blocks(document["settings"], rows, summary, None, [], None, "")
+    return markdown([next(b for b in blocks if isinstance(b, Table) and b.header[0] == "energy model")]).splitlines()
+
+
+def default_controls_blocks() -> tuple[list[str], list[str]]:
+    """The default run's controls verdict sentences and table (Markdown lines), as the report
+    prints them, from docs/runs/default/."""
+    document = load(DEFAULT_RUN / "study.json")
+    rows = read_metrics(DEFAULT_RUN / "metrics.csv")
+    table = next(b for b in controls_blocks(document["settings"], rows) if isinstance(b, Table))
+    return control_verdicts(region_effects(rows, document["settings"])), markdown([table]).splitlines()
+
+
 def bullet_lines(items: list[str]) -> list[str]:
     lines = []
     for item in items:
@@ -297,12 +324,17 @@ def rewritten() -> dict[str, str]:
     """Each documented page's text with the numbers of docs/runs/ (keyed by path from the root)."""
     machine = load(MACHINE)
     items, table = default_summary_blocks()
+    control_items, control_table = default_controls_blocks()
     texts = {}
     for document in VERDICT_DOCUMENTS:
         lines = (ROOT / document).read_text(encoding="utf-8").splitlines()
         recorded = recorded_line(machine, "docs/runs/default/")
         _replace(lines, document, VERDICTS, "- ", bullet_lines(items), recorded)
         _replace(lines, document, VERDICTS, MODE_TABLE, table, recorded)
+        _replace(lines, document, CONTROLS, "- ", bullet_lines(control_items), recorded)
+        _replace(lines, document, CONTROLS, CONTROLS_TABLE, control_table, recorded)
+        if document == "docs/study.md":
+            _replace(lines, document, ENERGY_MODELS, ENERGY_TABLE, default_energy_model_table(), recorded)
         texts[document] = "\n".join(lines) + "\n"
     lines = (ROOT / LAWS_DOCUMENT).read_text(encoding="utf-8").splitlines()
     _replace(lines, LAWS_DOCUMENT, SMOOTHED_TABLE, SMOOTHED_TABLE, smoothed_table(load(SMOOTHED)),

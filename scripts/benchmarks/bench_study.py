@@ -8,7 +8,7 @@ analysis (zone analysis, its files and figures, drawing the pairs), planning (th
 line's shortest duration and every plan), timing (every motion law), replay (MuJoCo's inverse
 and track replays), report (every file, the figures and the report). Against the baselines of
 the same run: each stage's share of the total, the time per pair and per law, and the total
-against the two-minute budget the default pair count is chosen for.
+against the budget the default pair count is chosen for (BUDGET_S).
 """
 
 from __future__ import annotations
@@ -25,7 +25,9 @@ from pathlib import Path
 from zonetraj.planning import MODES
 from zonetraj.study import DEFAULT_PAIRS
 
-BUDGET_S = 120.0  # docs/study.md: the default pair count is what runs in about two minutes on rpr3
+# The default pair count in the zone and its two default controls (1170 stages): 275 s of stages on
+# the idle 2-core machine of README's record; the budget leaves room for a slower machine.
+BUDGET_S = 360.0
 
 
 def main() -> None:

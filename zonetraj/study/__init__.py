@@ -21,7 +21,14 @@ if TYPE_CHECKING:  # the names' types, for type checkers (lazy_exports' __getatt
         pair_duration,
         run_mode,
     )
-    from zonetraj.study.controls import ControlPairs, RegionEffect, control_verdicts, draw_control_pairs, region_effects
+    from zonetraj.study.controls import (
+        ControlPairs,
+        RegionEffect,
+        control_verdicts,
+        controls_blocks,
+        draw_control_pairs,
+        region_effects,
+    )
     from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table, html_document, markdown
     from zonetraj.study.metrics import metrics_csv, read_metrics, rows_csv
     from zonetraj.study.observer import LoggingObserver, StageTimes, StudyObserver, StudyStage, stage_label
@@ -62,17 +69,18 @@ __all__ = ["COLUMNS", "DEFAULT_PAIRS", "DEFAULT_SEED", "DEFAULT_TIMINGS", "DURAT
            "LONG_ARM_PAIRS", "MIN_PAIR_DISTANCE", "Block", "Bullets", "Comparison", "ControlPairs", "Failure",
            "Heading", "Image", "LawResult", "LoggingObserver", "MatchedMotion", "ModeResult", "Pair", "Paragraph",
            "PlacementStudy", "Ratio", "RegionEffect", "Spread", "StageTimes", "Study", "StudyObserver", "StudyOptions",
-           "StudyStage", "StudySummary", "Table", "compare_modes", "control_verdicts", "default_endpoints",
-           "default_pair_count", "draw_control_pairs", "draw_motions", "draw_pairs", "drawn_source", "energy_sentence",
-           "failure_table", "free_plan", "html_document", "markdown", "metrics_csv", "metrics_row", "pair_duration",
-           "pair_names", "pairs_csv", "read_metrics", "read_pairs", "region_effects", "report_blocks",
-           "representative_pair", "rows_csv", "run_mode", "run_placements", "run_study", "spread_cell", "stage_label",
-           "summarize", "verdicts", "write_law", "write_placements", "write_plan", "write_study"]
+           "StudyStage", "StudySummary", "Table", "compare_modes", "control_verdicts", "controls_blocks",
+           "default_endpoints", "default_pair_count", "draw_control_pairs", "draw_motions", "draw_pairs",
+           "drawn_source", "energy_sentence", "failure_table", "free_plan", "html_document", "markdown", "metrics_csv",
+           "metrics_row", "pair_duration", "pair_names", "pairs_csv", "read_metrics", "read_pairs", "region_effects",
+           "report_blocks", "representative_pair", "rows_csv", "run_mode", "run_placements", "run_study", "spread_cell",
+           "stage_label", "summarize", "verdicts", "write_law", "write_placements", "write_plan", "write_study"]
 # Imported on first use, so reading a pairs file does not wait for the planner, the laws and MuJoCo.
 __getattr__, __dir__ = lazy_exports(__name__, {
     "zonetraj.study.comparison": ("Comparison", "Failure", "LawResult", "ModeResult", "compare_modes", "free_plan",
                                   "metrics_row", "pair_duration", "run_mode"),
-    "zonetraj.study.controls": ("ControlPairs", "RegionEffect", "control_verdicts", "draw_control_pairs",
+    "zonetraj.study.controls": ("ControlPairs", "RegionEffect", "control_verdicts", "controls_blocks",
+                                "draw_control_pairs",
                                 "region_effects"),
     "zonetraj.study.document": ("Block", "Bullets", "Heading", "Image", "Paragraph", "Table", "html_document",
                                 "markdown"),

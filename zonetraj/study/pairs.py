@@ -35,8 +35,9 @@ ENDPOINT_MARGIN = 1e-2
 # counts 1): a real motion, not a twitch. Random points in a 3-D unit box are 0.66 apart on
 # average.
 MIN_PAIR_DISTANCE = 0.5
-# `zonetraj run`'s pairs by default: about two minutes for rpr3 on the 2-core machine of
-# docs/study.md (about 7.4 s a pair there, nearly all of it planning), and at least 8.
+# `zonetraj run`'s pairs by default, in the zone and in each control region: about 275 s for rpr3
+# with the two default controls on the idle 2-core machine of README (about 6 s a pair and region,
+# nearly all of it planning), and at least 8.
 DEFAULT_PAIRS = 15
 # On longer arms a pair costs minutes (the Panda: about 5 min of planning for its five modes on
 # that machine, docs/study.md), so the default there is a small study that ends in about 15 min.

@@ -7,6 +7,7 @@ happens to run after a fixed delay."""
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import signal
 import sys
@@ -81,6 +82,21 @@ def last_ipopt_stats() -> dict:
     return next(reversed(PlanningNLP._local.cache.values())).solver.stats()
 
 
+def _main_frame(main: int | None) -> FrameType | None:
+    """The main thread's innermost frame, with the garbage collector off while
+    ``sys._current_frames()`` holds the interpreter's thread-list lock: a collection started by
+    its allocations can run a finalizer that takes the same lock, and the watcher and the main
+    thread then wait for each other forever (seen as an idle hang of this suite on Python 3.11.7:
+    the watcher in gc_collect_main under _PyThread_CurrentFrames, the main thread waiting for the GIL)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return sys._current_frames().get(main) if main is not None else None
+    finally:
+        if enabled:
+            gc.enable()
+
+
 @contextlib.contextmanager
 def sigint_at(moment: Moment, timeout_s: float = 60.0,
               snapshot: Callable[[], object] | None = None) -> Iterator[dict[str, object]]:
@@ -93,7 +109,7 @@ def sigint_at(moment: Moment, timeout_s: float = 60.0,
     def watch() -> None:
         deadline = time.monotonic() + timeout_s
         while not done.is_set() and time.monotonic() < deadline:
-            frame = sys._current_frames().get(main)
+            frame = _main_frame(main)
             if frame is not None and moment(frame):
                 record["sent"] = snapshot() if snapshot is not None else True
                 os.kill(os.getpid(), signal.SIGINT)

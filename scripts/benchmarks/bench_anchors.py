@@ -10,8 +10,11 @@ must not replace the Pinocchio other tools use; a venv that sees the system's pa
     /work/venv-anchors/bin/pip install --ignore-installed crocoddyl==3.2.1 pin==4.0.0 numpy==<the system's>
     PYTHONPATH=$PWD /work/venv-anchors/bin/python scripts/benchmarks/bench_anchors.py
 
-(``--ignore-installed``: Pinocchio's wheels find their shared libraries by a path relative to
-themselves, so the whole cmeel stack must sit in the venv, not half in the system's.)
+(the extra's pins, ``.[anchors]``. ``--ignore-installed``: Pinocchio's wheels find their shared
+libraries by a path relative to themselves and the system's cmeel path comes first on sys.path,
+so the whole cmeel stack (eigenpy, coal, boost, …) must sit in the venv, not half in the
+system's; numpy pinned to the system's so that the system's compiled packages keep theirs. The
+venv gets example-robot-data 5.0.0, whose UR5 and Panda URDFs are 6.0.0's byte for byte.)
 
 The problems are those of ``zonetraj run ARM --pairs 3``: the pairs ``zonetraj.study.draw_pairs``
 draws in the default zone from seed 0, each at the study's T (``zonetraj.study.pair_duration``),
@@ -49,6 +52,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from zonetraj.errors import ZonetrajError
 from zonetraj.model import Limits, Robot, load_robot
 from zonetraj.planning import plan, straight_line
 from zonetraj.planning.objectives import DEFAULT_REGULARIZATION
@@ -56,13 +60,14 @@ from zonetraj.replay.engine import replay_model
 from zonetraj.replay.inverse import mujoco_inverse
 from zonetraj.replay.metrics import ReplayMetrics
 from zonetraj.study import DEFAULT_SEED, draw_pairs, pair_duration
-from zonetraj.zones import analyze
+from zonetraj.zones import Zone, analyze
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_arms import _pinocchio  # the same Pinocchio model of the arm's file
 
 KINDS = ("range", "q̇", "q̈", "τ")
-MISSING = 'crocoddyl is not importable: pip install ".[anchors]" (crocoddyl 3.2.1 with pin 4.0.0; see this docstring)'
+MISSING = ('crocoddyl is not importable: pip install ".[anchors]" (crocoddyl 3.2.1, pin 4.0.0) into a venv of its own '
+           "(the docstring of scripts/benchmarks/bench_anchors.py)")
 
 
 @dataclass(frozen=True)
@@ -119,7 +124,7 @@ class Solution:
     evaluation: Evaluation
 
 
-def zonetraj_solution(robot: Robot, zone, start: np.ndarray, goal: np.ndarray, duration_s: float,
+def zonetraj_solution(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, duration_s: float,
                       grid: np.ndarray) -> Solution:
     """zonetraj's free/energy plan of the pair, evaluated on ``grid`` (its motion's exact q, q̇, q̈)."""
     started = time.process_time()
@@ -294,11 +299,13 @@ def _rollout(state, actuation, xs: np.ndarray, us: np.ndarray, dt: float, subste
     return t, samples[:, :n], samples[:, n:2 * n], samples[:, 2 * n:]
 
 
-def _row(pair: str, solution: Solution, reference: Solution) -> str:
+def _row(pair: str, solution: Solution, reference: Solution | None) -> str:
+    """One line of the table; the ratios are NaN without zonetraj's plan (``reference``)."""
     e = solution.evaluation
     uses = "".join(f"{e.use[kind]:>7.3f}" for kind in KINDS)
-    return (f"{pair:<5}{solution.solver:<10}{solution.cpu_s:>8.1f}{solution.cpu_s / reference.cpu_s:>7.2f}"
-            f"{solution.iterations:>6}{e.energy_J:>10.3f}{e.energy_J / reference.evaluation.energy_J:>8.4f}"
+    cpu, energy = (np.nan, np.nan) if reference is None else (reference.cpu_s, reference.evaluation.energy_J)
+    return (f"{pair:<5}{solution.solver:<10}{solution.cpu_s:>8.1f}{solution.cpu_s / cpu:>7.2f}"
+            f"{solution.iterations:>6}{e.energy_J:>10.3f}{e.energy_J / energy:>8.4f}"
             f"{uses}{e.worst_violation:>8.3f}{solution.end_error:>9.1e}  {solution.status}")
 
 
@@ -333,8 +340,12 @@ def main(argv: list[str] | None = None) -> int:
         for pair in draw_pairs(robot, zone, args.pairs, DEFAULT_SEED):
             duration_s = pair_duration(robot, pair.start, pair.goal, Limits.for_robot(robot))
             grid = knot_grid(duration_s, settings.knots, settings.substeps)
-            reference = zonetraj_solution(robot, zone, pair.start, pair.goal, duration_s, grid)
-            print(_row(pair.name, reference, reference), flush=True)
+            reference: Solution | None = None
+            try:
+                reference = zonetraj_solution(robot, zone, pair.start, pair.goal, duration_s, grid)
+                print(_row(pair.name, reference, reference), flush=True)
+            except ZonetrajError as error:
+                print(f"{pair.name:<5}{'zonetraj':<10}failed: {str(error).splitlines()[0]}", flush=True)
             for cap in caps:
                 anchor = crocoddyl_solution(robot, pair.start, pair.goal, duration_s,
                                             dataclasses.replace(settings, max_iterations=cap))

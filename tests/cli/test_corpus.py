@@ -277,6 +277,9 @@ PAIRS = {
     "other columns": (b"a,b\n1,2\n", "has no column start or goal"),
     "not numbers": (b'start,goal\n"0.5,0,0.5","2.5,x,2"\n', "is not a list of numbers"),
     "two values": (b'start,goal\n"0.5,0","2.5,0,2"\n', "must be 3 finite numbers"),
+    "a column twice": (b'start,goal,goal\n"0.5,0,0.5","2.5,0,2","1,0,1"\n', "has the column goal 2 times"),
+    "a name twice": (b'pair,start,goal\na,"0.5,0,0.5","2.5,0,2"\na,"0.6,0,0.5","2.5,0,2"\n',
+                     "line 3: pair name 'a' is the name of line 2 too"),
 }
 
 

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
 from zonetraj.errors import InputError
 from zonetraj.study import draw_pairs, pairs_csv, read_pairs
+from zonetraj.study import pairs as pairs_module
 from zonetraj.study.pairs import ENDPOINT_MARGIN, MIN_PAIR_DISTANCE
 
 
@@ -68,8 +71,10 @@ def test_a_pairs_file_without_names_gets_numbered_pairs(rpr3, tmp_path):
     ('start,goal\n"1,0,0","2,x,0"\n', "line 2, goal: '2,x,0' is not a list of numbers"),
     ('start,goal\n"1,0,0","2,0.7,0"\n', "line 2, goal: q2 = 0.7 not in [-0.5, 0.5]"),
     ('start,goal\n"1,0,0","1,0,0"\n', "line 2: start equals goal"),
-    ('pair,start,goal\na,"1,0,0","2,0,0"\na,"1,0,0","3,0,0"\n', "line 3: pair name 'a' is repeated"),
-    ('pair,start,goal\n../x,"1,0,0","2,0,0"\n', "pair name '../x' is repeated or not a plain name"),
+    ('pair,start,goal\na,"1,0,0","2,0,0"\na,"1,0,0","3,0,0"\n', "line 3: pair name 'a' is the name of line 2 too"),
+    ('pair,start,goal\n../x,"1,0,0","2,0,0"\n', "pair name '../x' is not a plain name"),
+    ('start,goal,goal\n"1,0,0","2,0,0","3,0,0"\n', "has the column goal 2 times"),
+    ('pair,pair,start,goal\na,b,"1,0,0","2,0,0"\n', "has the column pair 2 times"),
 ])
 def test_a_bad_pairs_file_is_one_clear_error(rpr3, tmp_path, text, message):
     path = tmp_path / "pairs.csv"
@@ -78,3 +83,54 @@ def test_a_bad_pairs_file_is_one_clear_error(rpr3, tmp_path, text, message):
     with pytest.raises(InputError) as raised:
         read_pairs(path, rpr3)
     assert message in str(raised.value) and "\n" not in str(raised.value)
+
+
+@pytest.mark.parametrize("names, expected", [
+    (["", "p01"], ["p02", "p01"]),  # the blank row's own name is given below: the first free one
+    (["p02", ""], ["p02", "p01"]),
+    (["", "p02", ""], ["p01", "p02", "p03"]),
+    (["a", "", ""], ["a", "p02", "p03"]),  # a blank row keeps its row's name when it is free
+], ids=str)
+def test_a_blank_name_beside_given_ones_gets_a_default_name_no_row_has(rpr3, tmp_path, names, expected):
+    path = tmp_path / "pairs.csv"
+    path.write_text("pair,start,goal\n" + "".join(f'{name},"1,0,0","{2 + k},0,0"\n' for k, name in enumerate(names)))
+    assert [p.name for p in read_pairs(path, rpr3)] == expected
+
+
+def test_a_pairs_file_of_more_than_max_pairs_rows_is_refused_before_its_rows_are_parsed(rpr3, tmp_path, monkeypatch):
+    monkeypatch.setattr(pairs_module, "MAX_PAIRS", 5)
+    path = tmp_path / "pairs.csv"
+    path.write_text("start,goal\n" + '"1,0,0","2,0,0"\n' * 5)
+    assert len(read_pairs(path, rpr3)) == 5
+    path.write_text("start,goal\n" + '"1,0,0","2,0,0"\n' * 5 + '"bad","row"\n')  # never parsed
+    with pytest.raises(InputError, match=r"has more than 5 pairs \(MAX_PAIRS\)"):
+        read_pairs(path, rpr3)
+
+
+def _lines_run(path, robot) -> int:
+    """How many lines of zonetraj.study.pairs run (Python's line events, loop iterations
+    included) while ``path`` is read: the reader's operation count, independent of the clock."""
+    events = 0
+
+    def local(frame, event, arg):
+        nonlocal events
+        events += event == "line"
+        return local
+
+    sys.settrace(lambda frame, event, arg: local if frame.f_code.co_filename == pairs_module.__file__ else None)
+    try:
+        read_pairs(path, robot)
+    finally:
+        sys.settrace(None)
+    return events
+
+
+def test_reading_a_pairs_file_takes_time_linear_in_its_rows(rpr3, tmp_path):
+    """A quadratic step (a set of the names so far, built at every row) made a 20k-row file take
+    40 s: the lines run per row must not grow with the rows (a quadratic reader's double)."""
+    counts = []
+    for rows in (400, 800):
+        path = tmp_path / f"{rows}.csv"
+        path.write_text("start,goal\n" + '"1,0,0","2,0,0"\n' * rows)
+        counts.append(_lines_run(path, rpr3))
+    assert counts[1] / counts[0] < 2.05, counts

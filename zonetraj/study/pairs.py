@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import csv
 import io
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,6 +46,9 @@ LONG_ARM_JOINTS = 4
 LONG_ARM_PAIRS = 3
 DEFAULT_SEED = 0
 COLUMNS = ("pair", "start", "goal")
+# The most rows a pairs file may hold: at seconds to minutes of planning a pair, more is a study of
+# weeks (and a file of millions of rows a mistake, refused before its rows are parsed).
+MAX_PAIRS = 10_000
 
 
 def default_pair_count(n: int) -> int:
@@ -124,14 +128,47 @@ def _configuration(text: str, robot: Robot, where: str) -> np.ndarray:
     return np.clip(q, low, high)
 
 
+def _names(rows: list[dict], header: list[str], path: Path) -> list[str]:
+    """Each row's pair name: its ``pair`` cell, or when blank its row's default name (p01, p02,
+    …), or the next default name no row gives when another row gives that one."""
+    given: dict[str, int] = {}  # name → line
+    for number, row in enumerate(rows, start=2):
+        where = f"pairs file {path} line {number}"
+        if None in row or any(row.get(name) is None for name in header):
+            raise InputError(f"{where}: expected {len(header)} cells ({','.join(header)}); quote each configuration")
+        name = (row.get("pair") or "").strip()
+        if not name:
+            continue
+        if not name.replace("-", "").replace("_", "").isalnum():
+            raise InputError(f"{where}: pair name {name!r} is not a plain name (letters, digits, - and _)")
+        if name in given:
+            raise InputError(f"{where}: pair name {name!r} is the name of line {given[name]} too: give each pair "
+                             "its own name")
+        given[name] = number
+    width = max(2, len(str(len(rows))))
+    defaults = (f"p{k:0{width}d}" for k in itertools.count(1))
+    names, taken = [], set(given)
+    for k, row in enumerate(rows, start=1):
+        name = (row.get("pair") or "").strip()
+        if not name:
+            name = f"p{k:0{width}d}"
+            while name in taken:
+                name = next(defaults)
+            taken.add(name)
+        names.append(name)
+    return names
+
+
 def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
-    """The pairs of a pairs file (module docstring) for ``robot``.
+    """The pairs of a pairs file (module docstring) for ``robot``, in time linear in its size.
+    A row without a name is named as :func:`pair_names` names its row (p01 for the first), or,
+    when another row gives that name, the first default name no row gives.
 
     Raises:
         InputError: the file is missing or unreadable, lacks a ``start`` or ``goal`` column, has
-            another column, a row whose configuration is not n finite numbers within the joint
-            ranges, a pair whose start equals its goal, a repeated name, or no rows; the message
-            names the file, the line and the fix.
+            another column or one twice, a row whose configuration is not n finite numbers within
+            the joint ranges, a pair whose start equals its goal, a repeated name, more than
+            MAX_PAIRS rows, or no rows; the message names the file, the line and the fix.
     """
     path = Path(path)
     try:
@@ -143,26 +180,25 @@ def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
     header = [name.strip() for name in reader.fieldnames or []]
     missing = [name for name in ("start", "goal") if name not in header]
     unknown = [name for name in header if name not in COLUMNS]
-    if missing or unknown:
+    repeated = [name for name in COLUMNS if header.count(name) > 1]
+    if missing or unknown or repeated:
         problem = (f"has no column {' or '.join(missing)}" if missing
-                   else f"has unknown column(s) {', '.join(unknown)}")
+                   else f"has unknown column(s) {', '.join(unknown)}" if unknown
+                   else f"has the column {repeated[0]} {header.count(repeated[0])} times")
         raise InputError(f"pairs file {path} {problem}: its header must be start,goal (or pair,start,goal), "
                          'each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
     reader.fieldnames = header
+    rows = list(itertools.islice(reader, MAX_PAIRS + 1))
+    if len(rows) > MAX_PAIRS:
+        raise InputError(f"pairs file {path} has more than {MAX_PAIRS} pairs (MAX_PAIRS), a study that would run "
+                         "for weeks: split it into files of fewer pairs")
     pairs: list[Pair] = []
-    rows = list(reader)
-    names = pair_names(len(rows))
-    for number, (row, default_name) in enumerate(zip(rows, names), start=2):
+    for number, (row, name) in enumerate(zip(rows, _names(rows, header, path)), start=2):
         where = f"pairs file {path} line {number}"
-        if None in row or any(row.get(name) is None for name in header):
-            raise InputError(f"{where}: expected {len(header)} cells ({','.join(header)}); quote each configuration")
         start = _configuration(row["start"], robot, f"{where}, start")
         goal = _configuration(row["goal"], robot, f"{where}, goal")
         if np.array_equal(start, goal):
             raise InputError(f"{where}: start equals goal, so there is no motion to compare; give distinct endpoints")
-        name = (row.get("pair") or "").strip() or default_name
-        if name in {p.name for p in pairs} or not name.replace("-", "").replace("_", "").isalnum():
-            raise InputError(f"{where}: pair name {name!r} is repeated or not a plain name (letters, digits, - and _)")
         pairs.append(Pair(name, start, goal))
     if not pairs:
         raise InputError(f"pairs file {path} has no pairs: add rows of start,goal under its header")

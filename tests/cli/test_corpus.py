@@ -92,6 +92,8 @@ ARGUMENTS = [
     (["analyze", "rpr3", "--grid", "many"], "argument --grid: invalid int value"),
     (["analyze", "rpr3", "--alpha", "0"], "alpha = 0.0 is outside (0, 1]"),
     (["info", "rpr3", "--q", "1,2"], "--q has 2 values but rpr3 has 3 joints"),
+    (["info", "rpr3", "--lock", "q1=100"], "cannot lock q1 at 100: outside its range [0, 6.28319]"),
+    (["info", "rpr3", "--lock", "q1=0,q1=1"], "argument --lock: q1 is given twice"),
     (["make-model", "rpr3", "--l3", "inf"], "argument --l3: inf must be a finite number"),
     (["replay", "rpr3", "missing.csv"], "law file missing.csv not found"),
     (["replay", "rpr3", "LAW", "--timestep", "0"], "argument --timestep: 0 must be a positive number"),

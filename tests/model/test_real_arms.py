@@ -153,13 +153,14 @@ def test_unlocked_panda_is_refused_naming_lock_and_chain():
 
 
 # A tree: a two-joint arm whose second body carries a finger (slide) and a welded side body
-# beside the next hinge; the locked joint follows a free one in body 'upper'.
+# beside the next hinge; the locked joint follows a free one in body 'upper'. Ranges are in degrees
+# (MJCF's default): twist's ±60° holds the values it is locked at below.
 TREE = """<mujoco model="tree"><worldbody>
 <body name="base" pos="0 0 0.1"><joint name="j0" axis="0 0 1" damping="0.2" armature="0.01"/>
   <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.03" mass="1.5"/>
   <body name="upper" pos="0.3 0 0" euler="0 20 0">
     <joint name="j1" axis="0 1 0" pos="0.01 0 0"/>
-    <joint name="twist" axis="1 0 0" pos="0 0.02 0" range="-1 1"/>
+    <joint name="twist" axis="1 0 0" pos="0 0.02 0" range="-60 60"/>
     <geom type="box" size="0.1 0.03 0.02" pos="0.1 0.01 0" mass="0.8"/>
     <body name="finger" pos="0.2 0 0.05"><joint name="slide" type="slide" axis="0 0 1" range="0.01 0.04"/>
       <geom type="box" size="0.01 0.01 0.03" mass="0.2"/></body>
@@ -214,7 +215,7 @@ def test_lock_at_zero_equals_the_hand_edited_file(tmp_path):
     path = tmp_path / "tree.xml"
     path.write_text(TREE)
     edited = tmp_path / "edited.xml"
-    edited.write_text(TREE.replace('<joint name="twist" axis="1 0 0" pos="0 0.02 0" range="-1 1"/>', "")
+    edited.write_text(TREE.replace('<joint name="twist" axis="1 0 0" pos="0 0.02 0" range="-60 60"/>', "")
                       .replace('<body name="finger" pos="0.2 0 0.05"><joint name="slide" type="slide" axis="0 0 1" '
                                'range="0.01 0.04"/>', '<body name="finger" pos="0.2 0 0.07">'))
     locked, welded = load_robot(path, lock={"twist": 0.0, "slide": 0.02}), load_robot(edited)

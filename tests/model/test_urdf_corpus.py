@@ -32,6 +32,11 @@ def _urdf(first_inertial: str = _INERTIAL.format(mass=1), first_geometry: str = 
 """
 
 
+def _limited(limit: str) -> str:
+    """The arm with its first joint's <limit> replaced."""
+    return _urdf().replace(_LIMIT, limit, 1)
+
+
 _LOOP = f'<joint name="j3" type="revolute"><parent link="b"/><child link="a"/><axis xyz="0 1 0"/>{_LIMIT}</joint>'
 CORPUS = {
     "missing inertial": (_urdf(first_inertial=""), "link 'a' moves (joint 'j1') but has no <inertial>: give it an "
@@ -46,6 +51,18 @@ CORPUS = {
                            "one of revolute, continuous, prismatic, fixed"),
     "floating joint": (_urdf(first_type="floating"), "joint 'j1' is floating: zonetraj models fixed-base serial arms; "
                        "make it fixed or remove it"),
+    "reversed range": (_limited('<limit lower="2" upper="-2" effort="10"/>'), 'joint \'j1\' has <limit lower="2" '
+                       'upper="-2">, an empty range: give lower < upper, or make the joint fixed'),
+    "equal range": (_limited('<limit lower="0.5" upper="0.5"/>'), 'joint \'j1\' has <limit lower="0.5" upper="0.5">, '
+                    'an empty range: give lower < upper, or make the joint fixed'),
+    "NaN lower": (_limited('<limit lower="nan" upper="1"/>'), 'joint \'j1\' has <limit lower="nan">: give a finite '
+                  'number'),
+    "a word as upper": (_limited('<limit lower="-1" upper="far"/>'), 'joint \'j1\' has <limit upper="far">: give a '
+                        'finite number'),
+    "negative effort": (_limited('<limit lower="-1" upper="1" effort="-5"/>'), 'joint \'j1\' has <limit '
+                        'effort="-5">: give a finite number ≥ 0'),
+    "infinite velocity": (_limited('<limit lower="-1" upper="1" velocity="inf"/>'), 'joint \'j1\' has <limit '
+                          'velocity="inf">: give a finite number ≥ 0'),
     "missing link": (_urdf(extra='<joint name="j3" type="fixed"><parent link="nowhere"/><child link="b"/></joint>'),
                      "joint 'j3' names parent link 'nowhere', which the file does not define: add the link or correct "
                      "the name"),

@@ -201,6 +201,8 @@ def parse_lock(text: str) -> dict[str, float | None]:
         name, _, value = item.partition("=")
         if not name:
             raise argparse.ArgumentTypeError(f"{item!r} has no joint name: give JOINT or JOINT=VALUE")
+        if name in lock:
+            raise argparse.ArgumentTypeError(f"{name} is given twice: give each joint once")
         lock[name] = _number(value) if value else None
     if not lock:
         raise argparse.ArgumentTypeError("give JOINT[=VALUE],… (e.g. finger1,finger2=0.02)")

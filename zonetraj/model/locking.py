@@ -15,7 +15,8 @@ from collections.abc import Mapping
 import mujoco
 import numpy as np
 
-from zonetraj.errors import ModelError
+from zonetraj._core import checks
+from zonetraj.errors import InputError, ModelError
 
 
 def lock_values(model: mujoco.MjModel, lock: Mapping[str, float | None]) -> dict[str, float]:
@@ -23,6 +24,7 @@ def lock_values(model: mujoco.MjModel, lock: Mapping[str, float | None]) -> dict
 
     Raises:
         ModelError: a name is not a joint of ``model`` (the message lists the joints).
+        InputError: a value is not a finite number, or lies outside its joint's range.
     """
     names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(model.njnt)]
     values: dict[str, float] = {}
@@ -30,10 +32,14 @@ def lock_values(model: mujoco.MjModel, lock: Mapping[str, float | None]) -> dict
         if name not in names:
             raise ModelError(f"cannot lock {name!r}: no such joint; the joints are {', '.join(map(str, names))}")
         j = names.index(name)
+        lo, hi = model.jnt_range[j]
         if value is None:
-            lo, hi = model.jnt_range[j]
             value = 0.0 if not model.jnt_limited[j] or lo <= 0.0 <= hi else 0.5 * (lo + hi)
-        values[name] = float(value)
+        value = checks.real(value, f"lock value of {name}")
+        if model.jnt_limited[j] and not lo <= value <= hi:
+            raise InputError(f"cannot lock {name} at {value:g}: outside its range [{lo:g}, {hi:g}]; give a value "
+                             "within it (a joint must never be frozen where it cannot go)")
+        values[name] = value
     return values
 
 

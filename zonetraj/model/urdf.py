@@ -17,6 +17,8 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from zonetraj.errors import ModelError
 
 _GEOMETRY = ("visual", "collision")
@@ -72,6 +74,7 @@ def read_urdf(path: Path) -> UrdfText:
         raise ModelError(f"cannot read URDF {path}: {exc}; fix the XML") from exc
     try:
         _check_tree(root)
+        _check_limits(root)
     except ModelError as exc:
         raise ModelError(f"URDF {path}: {exc}") from None
     dropped = 0
@@ -86,6 +89,33 @@ def read_urdf(path: Path) -> UrdfText:
         if value > 0:  # 0 (or absent) is the URDF default: no limit given
             velocity[joint.get("name", "")] = value
     return UrdfText(xml=ET.tostring(root, encoding="unicode"), dropped=dropped, velocity_limits=velocity)
+
+
+def _check_limits(root: ET.Element) -> None:
+    """Every ``<limit>`` number finite (effort and velocity ≥ 0), and a revolute or prismatic
+    joint's lower below its upper: MuJoCo's import reads a reversed, equal or NaN range as no
+    range at all, and the joint would move over [−π, π] unnoticed."""
+    for joint in root.findall("joint"):
+        limit = joint.find("limit")
+        if limit is None:
+            continue
+        name, values = joint.get("name"), {}
+        for attribute in ("lower", "upper", "effort", "velocity"):
+            text = limit.get(attribute)
+            if text is None:
+                continue
+            try:
+                values[attribute] = float(text)
+            except ValueError:
+                values[attribute] = float("nan")
+            if not np.isfinite(values[attribute]) or (attribute in ("effort", "velocity") and values[attribute] < 0):
+                kind = "a finite number ≥ 0" if attribute in ("effort", "velocity") else "a finite number"
+                raise ModelError(f"joint {name!r} has <limit {attribute}=\"{text}\">: give {kind}")
+        given = [attribute for attribute in ("lower", "upper") if attribute in values]
+        lower, upper = values.get("lower", 0.0), values.get("upper", 0.0)  # URDF's defaults
+        if joint.get("type") in ("revolute", "prismatic") and given and not lower < upper:
+            raise ModelError(f"joint {name!r} has <limit lower=\"{lower:g}\" upper=\"{upper:g}\">, an empty range: "
+                             "give lower < upper, or make the joint fixed")
 
 
 def _mass(link: ET.Element) -> float:

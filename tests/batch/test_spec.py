@@ -6,9 +6,13 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import mujoco
+import numpy as np
 import pytest
 
+from zonetraj.batch import spec as spec_module
 from zonetraj.batch.spec import read_study
+from zonetraj.batch.variants import variant_model
 from zonetraj.errors import InputError
 from zonetraj.model.builtin import models_dir
 
@@ -112,3 +116,51 @@ def test_the_command_prints_one_line_and_exits_2_writing_nothing(tmp_path):
     assert done.stderr.startswith("zonetraj: error: ") and done.stderr.count("\n") == 1, done.stderr
     assert "[motions] count" in done.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_a_study_file_with_a_utf8_byte_order_mark_reads_as_the_plain_one(tmp_path):
+    plain, marked = tmp_path / "plain.toml", tmp_path / "marked.toml"
+    plain.write_text(VALID)
+    marked.write_bytes(b"\xef\xbb\xbf" + VALID.encode())
+    assert read_study(marked).variants == read_study(plain).variants
+
+
+@pytest.mark.parametrize("table", ["grid = { m3 = [0.5, 1.0, 2.0] }",
+                                   "list = [{ m3 = 0.5 }, { m3 = 1.0 }, { m3 = 2.0 }]"])
+def test_max_variants_bounds_the_variants_and_raises_the_default_bound(tmp_path, monkeypatch, table):
+    path = tmp_path / "s.toml"
+    text = VALID.replace("grid = { m3 = [0.5, 2.0], effort_scale = [1.0, 0.8] }", table)
+    path.write_text(text.replace("base = ", "max_variants = 2\nbase = "))
+    with pytest.raises(InputError, match=r"makes 3 variants.*more than 2 \(MAX_VARIANTS, or \[variants\] max_variants"):
+        read_study(path)
+    monkeypatch.setattr(spec_module, "MAX_VARIANTS", 2)
+    path.write_text(text)
+    with pytest.raises(InputError, match="more than 2"):
+        read_study(path)
+    path.write_text(text.replace("base = ", "max_variants = 3\nbase = "))
+    assert len(read_study(path).variants) == 3
+
+
+def test_a_payload_variant_has_the_mass_matrix_of_the_arm_with_a_welded_point_mass(tmp_path):
+    """The payload folded into the body's inertia (mass, centre, inertia about it) against MuJoCo
+    fusing a welded body of that mass at payload_pos: M(q) alike at random configurations."""
+    path = tmp_path / "s.toml"
+    path.write_text('[arm]\nmodel = "planar2r"\npayload_body = "fore"\npayload_pos = [0.5, 0.02, -0.03]\n'
+                    '[variants]\ngrid = { payload = [1.5] }\n[motions]\nkind = "random"\ncount = 1\n')
+    study = read_study(path)
+    folded = mujoco.MjModel.from_xml_path(str(variant_model(study, study.variants[0], tmp_path / "out")))
+    welded_text = (models_dir() / "planar2r.xml").read_text().replace(
+        '<site name="tool"', '<body pos="0.5 0.02 -0.03"><inertial pos="0 0 0" mass="1.5" diaginertia="1e-12 1e-12 '
+        '1e-12"/></body><site name="tool"')
+    welded = mujoco.MjModel.from_xml_string(welded_text)
+    rng = np.random.default_rng(0)
+    for q in rng.uniform(-2.5, 2.5, (5, 2)):
+        mass = []
+        for model in (folded, welded):
+            data = mujoco.MjData(model)
+            data.qpos[:] = q
+            mujoco.mj_forward(model, data)
+            matrix = np.zeros((2, 2))
+            mujoco.mj_fullM(model, data, matrix)
+            mass.append(matrix)
+        np.testing.assert_allclose(mass[0], mass[1], rtol=1e-9, atol=1e-11)  # the welded body's 1e-12 inertia

@@ -10,6 +10,7 @@ import contextlib
 import json
 import math
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -291,6 +292,60 @@ def test_a_bad_pairs_file_is_refused_before_the_analysis(tmp_path, capsys, case)
     (tmp_path / "pairs.csv").write_bytes(data)
     refused(["run", "--pairs-file", str(tmp_path / "pairs.csv"), "--out", str(tmp_path / "out")], capsys, message)
     assert listing(tmp_path) == ["pairs.csv"]
+
+
+# --- study files -----------------------------------------------------------------------------
+
+STUDY = """[arm]
+model = "rpr3"
+[variants]
+grid = { m3 = [0.5, 2.0] }
+[motions]
+kind = "random"
+count = 2
+"""
+PAIRS_FILE = '[motions]\nkind = "file"\nfile = "pairs.csv"\n'
+PAYLOAD = '[arm]\nmodel = "planar2r"\npayload_body = "fore"\n[variants]\ngrid = { payload = [0.0, 1.0] }\n'
+# (the study file as replacements of STUDY's text, extra files, the refusal): each is found before any work.
+STUDIES = {
+    "unknown model name": ({'"rpr3"': '"rpr4"', "m3 = [0.5, 2.0]": "alpha = [0.2, 0.3]"}, {},
+                           "[arm] model: model 'rpr4' not found"),
+    "broken model file": ({'"rpr3"': '"arm.xml"', "m3 = [0.5, 2.0]": "alpha = [0.2, 0.3]"},
+                          {"arm.xml": "<mujoco><worldbody><body>"}, "[arm] model: cannot read model"),
+    "unknown payload body": ({STUDY.split("[motions]")[0]: PAYLOAD.replace('"fore"', '"nose"')}, {},
+                             "variant v02 (payload = 1.0): [arm] payload_body 'nose' is not a body of the model"),
+    "payload on a URDF": ({STUDY.split("[motions]")[0]: PAYLOAD.replace('"planar2r"', '"arm.urdf"')},
+                          {"arm.urdf": "two_link.urdf"}, "is a URDF: a payload variant needs an MJCF model"),
+    "unknown cartesian site": ({STUDY.split("[variants]")[1].split("[motions]")[1]: '\nkind = "cartesian"\n'
+                                'site = "nose"\npairs = [{ start = [0.5, 0, 0.5], goal = [0.4, 0, 0.5] }]\n'}, {},
+                               "variant v01 (m3 = 0.5): 'nose' is neither a site nor a moving body of rpr3"),
+    "pairs file of the wrong width": ({"[motions]\nkind = \"random\"\ncount = 2\n": PAIRS_FILE},
+                                      {"pairs.csv": 'start,goal\n"1,0","2,0"\n'}, "'1,0' must be 3 finite numbers"),
+    "pairs outside a variant's box": ({"[motions]\nkind = \"random\"\ncount = 2\n": PAIRS_FILE,
+                                       "m3 = [0.5, 2.0]": "l2 = [0.5, 0.3]"},
+                                      {"pairs.csv": 'start,goal\n"1,0.4,0","2,0,0"\n'},
+                                      "variant v02 (l2 = 0.3): pairs file"),
+    "a grid of 10⁶ variants": ({"grid = { m3 = [0.5, 2.0] }": "grid = { m3 = [%s], l3 = [%s], effort_scale = [%s] }"
+                                % ((", ".join(f"{k / 10}" for k in range(1, 101)),) * 3)}, {},
+                               "[variants] grid: makes 1000000 variants (100 × 100 × 100 values), more than 1000 "
+                               "(MAX_VARIANTS, or [variants] max_variants)"),
+}
+
+
+@pytest.mark.parametrize("case", STUDIES)
+def test_a_study_that_cannot_be_made_is_refused_before_any_work(tmp_path, capsys, case):
+    edits, files, message = STUDIES[case]
+    text = STUDY
+    for old, new in edits.items():
+        assert old in text
+        text = text.replace(old, new)
+    for name, content in files.items():
+        source = Path(__file__).parents[1] / "data" / content
+        (tmp_path / name).write_text(source.read_text() if source.is_file() else content)
+    (tmp_path / "s.toml").write_text(text)
+    before = listing(tmp_path)
+    refused(["study", str(tmp_path / "s.toml"), "--out", str(tmp_path / "out"), "--workers", "0"], capsys, message)
+    assert listing(tmp_path) == before
 
 
 # --- Python API arguments ------------------------------------------------------------------

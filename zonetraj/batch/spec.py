@@ -3,12 +3,14 @@
 
 Every key is checked before any work: a wrong type or value, a missing required key and an
 unknown key (a typo would otherwise be ignored silently) are each one :class:`InputError`
-naming the file, the key and what is allowed. Paths in the file are relative to the file.
+naming the file, the key and what is allowed; so is a variant whose model cannot be made. Paths
+in the file are relative to the file; a UTF-8 byte-order mark is skipped.
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field, fields
@@ -32,6 +34,10 @@ RPR3_FIELDS = tuple(f.name for f in fields(RPR3Parameters))
 # Planner defaults of a batch study: the single study's representation, and its intervals and
 # IPOPT time cap unless the file sets them.
 DEFAULT_MAX_CPU_TIME_S = 120.0
+# The most variants a study file makes unless its [variants] max_variants raises it: each variant's
+# zone is analysed and each of its motions planned in every mode, so a grid of 3 × 100 values
+# (10⁶ variants) is a typo, not a study.
+MAX_VARIANTS = 1000
 
 
 class _Key:
@@ -198,18 +204,29 @@ def _variants(data: Any, key: _Key, model: str, payload_body: str | None
     """The variants of [variants] (a ``grid`` or a ``list``, over a ``base``), the parameters
     they vary, and the base."""
     allowed = {"base": "parameters every variant has", "grid": "a table of parameter → array of values (every "
-               "combination)", "list": "an array of tables of parameters, one per variant"}
+               "combination)", "list": "an array of tables of parameters, one per variant",
+               "max_variants": f"the most variants the study may make (default {MAX_VARIANTS})"}
     table = _table(data, key, allowed)
     if ("grid" in table) == ("list" in table):
         raise key.error("give exactly one of grid (every combination of values) or list (one table per variant)")
+    limit = (checks.integer(table["max_variants"], str(key / "max_variants"), minimum=1) if "max_variants" in table
+             else MAX_VARIANTS)
     base = _parameters(table["base"], key / "base", model, payload_body, grid=False) if "base" in table else {}
     if "grid" in table:
         grid = _parameters(table["grid"], key / "grid", model, payload_body, grid=True)
+        count = math.prod(len(values) for values in grid.values())
+        if count > limit:  # before itertools.product makes them
+            raise (key / "grid").error(f"makes {count} variants ({' × '.join(str(len(v)) for v in grid.values())} "
+                                       f"values), more than {limit} (MAX_VARIANTS, or [variants] max_variants): give "
+                                       "fewer values, or raise max_variants")
         combos = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
         varied = tuple(grid)
     else:
-        combos = [_parameters(item, key / "list" / k, model, payload_body, grid=False)
-                  for k, item in enumerate(_list(table["list"], key / "list", "tables of parameters"))]
+        items = _list(table["list"], key / "list", "tables of parameters")
+        if len(items) > limit:
+            raise (key / "list").error(f"makes {len(items)} variants, more than {limit} (MAX_VARIANTS, or [variants] "
+                                       "max_variants): give fewer, or raise max_variants")
+        combos = [_parameters(item, key / "list" / k, model, payload_body, grid=False) for k, item in enumerate(items)]
         varied = tuple(dict.fromkeys(name for combo in combos for name in combo))
     width = max(2, len(str(len(combos))))
     variants = []
@@ -269,13 +286,19 @@ def _motions(data: Any, key: _Key, folder: Path) -> MotionSpec:
 def read_study(path: str | Path) -> StudySpec:
     """The checked study of the TOML file ``path`` (module docstring; docs/batch.md).
 
+    The study is checked whole before any work: every key, and every variant's model
+    (:func:`zonetraj.batch.variants.check_variants`: it loads, holds the payload body and the
+    cartesian site, and fits the pairs file).
+
     Raises:
-        InputError: the file cannot be read or parsed, or a key is unknown, missing, of the
-            wrong type or out of range (the message names the file, the key and what is allowed).
+        InputError: the file cannot be read or parsed, a key is unknown, missing, of the wrong
+            type or out of range, the grid makes more than MAX_VARIANTS variants (or [variants]
+            max_variants), or a variant's model cannot be made (the message names the file, the
+            key or variant and what is allowed).
     """
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(path.read_text(encoding="utf-8-sig"))  # a byte-order mark, as CSV readers
     except OSError as exc:
         raise InputError(f"{path}: cannot read the study file ({exc.strerror}): give a STUDY.toml") from None
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
@@ -324,7 +347,7 @@ def read_study(path: str | Path) -> StudySpec:
         "max_iterations": "the iterations one IPOPT solve may take",
         "max_cpu_time_s": "the CPU-time cap of one IPOPT solve, s"})
     name = (_string(study["name"], _Key(path, "study", "name"), "a title") if "name" in study else path.stem)
-    return StudySpec(
+    spec = StudySpec(
         path=path, name=name, model=model, payload_body=payload_body, payload_pos=payload_pos,
         variants=variants, varied=varied, base=tuple(base.items()),
         motions=_motions(data["motions"], _Key(path, "motions"), folder), modes=modes,
@@ -340,3 +363,7 @@ def read_study(path: str | Path) -> StudySpec:
                                               str(_Key(path, "planner", "max_iterations")), minimum=1),
                 max_cpu_time_s=checks.real(planner.get("max_cpu_time_s", DEFAULT_MAX_CPU_TIME_S),
                                            str(_Key(path, "planner", "max_cpu_time_s")), positive=True))))
+    from zonetraj.batch.variants import check_variants  # here: that module builds on this one
+
+    check_variants(spec)
+    return spec

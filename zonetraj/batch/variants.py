@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,11 +23,12 @@ import numpy as np
 from zonetraj._core.files import write_atomically
 from zonetraj.batch.spec import StudySpec, Variant
 from zonetraj.errors import InputError, ZonetrajError
-from zonetraj.model.kinematics import solve_ik
+from zonetraj.model.kinematics import find_point, solve_ik
 from zonetraj.model.limits import Limits
-from zonetraj.model.loading import load_robot, resolve_model_path
+from zonetraj.model.loading import load_robot, resolve_model_path, robot_from_mjmodel
 from zonetraj.model.robot import Robot
 from zonetraj.model.rpr3_generator import RPR3Parameters, rpr3_mjcf
+from zonetraj.model.urdf import is_urdf
 from zonetraj.study import Pair, draw_pairs, pair_names, pairs_csv, read_pairs
 from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.results import load_zone
@@ -52,9 +54,15 @@ def variant_folder(out: Path, variant: Variant) -> Path:
     return out / "variants" / variant.name
 
 
-def _with_payload(spec: mujoco.MjSpec, body: str, mass_kg: float, pos: np.ndarray) -> None:
-    """Fold a point mass ``mass_kg`` at ``pos`` (m, the body's frame) into ``body``'s inertia."""
-    model = spec.compile()
+def _numbers(values) -> str:
+    """Floats as MJCF text, in full (repr: they read back exactly; MjSpec.to_xml rounds to 6 digits)."""
+    return " ".join(repr(float(v)) for v in values)
+
+
+def _with_payload(text: str, model: mujoco.MjModel, body: str, mass_kg: float, pos: np.ndarray) -> str:
+    """MJCF ``text`` (compiled: ``model``) with a point mass ``mass_kg`` at ``pos`` (m, the body's
+    frame) folded into ``body``'s inertia: its ``<inertial>`` replaced by the compiled one's
+    with the point mass added, the rest of the text as it is."""
     index = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
     if index < 0:
         raise InputError(f"[arm] payload_body {body!r} is not a body of the model: give one of "
@@ -71,10 +79,37 @@ def _with_payload(spec: mujoco.MjSpec, body: str, mass_kg: float, pos: np.ndarra
         return m * (offset @ offset * np.eye(3) - np.outer(offset, offset))
 
     inertia = inertia + shifted(mass, com - centre) + shifted(mass_kg, pos - centre)
-    target = spec.body(body)
-    target.mass, target.ipos, target.iquat = total, centre, [1.0, 0.0, 0.0, 0.0]
-    target.fullinertia = [inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]
-    target.explicitinertial = True
+    root = ET.fromstring(text)
+    target = next((element for element in root.iter("body") if element.get("name") == body), None)
+    if target is None:
+        raise InputError(f"[arm] payload_body {body!r} is not in the model's own file (it comes from an "
+                         "<include>): give a body of the main file")
+    for inertial in target.findall("inertial"):
+        target.remove(inertial)
+    full = [inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]
+    target.insert(0, ET.Element("inertial", pos=_numbers(centre), mass=repr(total), fullinertia=_numbers(full)))
+    return ET.tostring(root, encoding="unicode")
+
+
+def _variant_text(study: StudySpec, variant: Variant) -> str | None:
+    """The MJCF text of ``variant``'s model (rpr3's generated text, its payload folded in), or
+    None when it is the study's model file unchanged."""
+    payload = variant.value("payload")
+    if not variant.rpr3 and not payload:
+        return None
+    if variant.rpr3:
+        text = rpr3_mjcf(RPR3Parameters(**variant.rpr3))
+        model = mujoco.MjModel.from_xml_string(text) if payload else None
+    else:
+        path = resolve_model_path(study.model)
+        if is_urdf(path):
+            raise InputError(f"[arm] model {path} is a URDF: a payload variant needs an MJCF model")
+        text, model = path.read_text(encoding="utf-8"), mujoco.MjModel.from_xml_path(str(path))
+    if payload and model is not None:
+        if study.payload_body is None:  # read_study refuses it; a StudySpec made in Python may lack it
+            raise InputError("a payload variant needs the body it sits on: give StudySpec(payload_body=NAME)")
+        text = _with_payload(text, model, study.payload_body, payload, np.asarray(study.payload_pos, float))
+    return text
 
 
 def variant_model(study: StudySpec, variant: Variant, out: Path) -> Path:
@@ -85,21 +120,44 @@ def variant_model(study: StudySpec, variant: Variant, out: Path) -> Path:
         InputError: the payload body is not in the model, or the model is a URDF (payloads
             are folded into MJCF only).
     """
-    payload = variant.value("payload")
-    if not variant.rpr3 and not payload:
+    text = _variant_text(study, variant)
+    if text is None:
         return resolve_model_path(study.model)
-    if variant.rpr3:
-        spec = mujoco.MjSpec.from_string(rpr3_mjcf(RPR3Parameters(**variant.rpr3)))
-    else:
-        path = resolve_model_path(study.model)
-        if path.suffix.lower() == ".urdf":
-            raise InputError(f"[arm] model {path} is a URDF: a payload variant needs an MJCF model")
-        spec = mujoco.MjSpec.from_file(str(path))
-    if payload:
-        if study.payload_body is None:  # read_study refuses it; a StudySpec made in Python may lack it
-            raise InputError("a payload variant needs the body it sits on: give StudySpec(payload_body=NAME)")
-        _with_payload(spec, study.payload_body, payload, np.asarray(study.payload_pos, float))
-    return write_atomically(variant_folder(out, variant) / "model.xml", spec.to_xml())
+    return write_atomically(variant_folder(out, variant) / "model.xml", text)
+
+
+def check_variants(study: StudySpec) -> None:
+    """Raise unless every variant of ``study`` can be made as far as is known before its zone is
+    analysed: its model loads (a payload on a body of it, a URDF without one), the cartesian
+    motions' site is a site or body of it, and the pairs file's pairs lie in its joint box.
+    Nothing is written; the models are compiled in memory.
+
+    Raises:
+        InputError: the model or a variant cannot be made (the message names the study file,
+            the variant and the reason).
+    """
+    try:
+        base = load_robot(study.model)
+        base_model = base.mujoco_model()
+    except ZonetrajError as exc:
+        raise InputError(f"{study.path}: [arm] model: {exc}") from None
+    checked: set[tuple[tuple[str, ...], bytes]] = set()  # the joints and boxes the pairs file fits
+    for variant in study.variants:
+        try:
+            text = _variant_text(study, variant)
+            # A payload changes no joint, site or body name: the study's own model shows them.
+            model = mujoco.MjModel.from_xml_string(text) if text is not None and variant.rpr3 else base_model
+            robot = robot_from_mjmodel(model, base.path) if model is not base_model else base
+            motions = study.motions
+            if motions.kind == "cartesian" and motions.site is not None:
+                find_point(model, motions.site, robot.name)
+            box = (tuple(robot.joint_names), robot.bounds.tobytes())
+            if motions.kind == "file" and motions.file is not None and box not in checked:
+                read_pairs(motions.file, robot)
+                checked.add(box)
+        except (ZonetrajError, ValueError) as exc:  # ValueError: MuJoCo's compiler
+            settings = ", ".join(f"{k} = {v}" for k, v in variant.params)
+            raise InputError(f"{study.path}: variant {variant.name} ({settings}): {exc}") from None
 
 
 def variant_limits(robot: Robot, variant: Variant) -> Limits:

@@ -15,7 +15,7 @@ import json
 import os
 from pathlib import Path
 
-from zonetraj._core.files import check_output_folder, write_atomically
+from zonetraj._core.files import check_output_folder, write_atomically, write_bytes_atomically
 from zonetraj.cli.args import integer_from
 from zonetraj.errors import InputError
 
@@ -43,7 +43,7 @@ def handle(args: argparse.Namespace) -> int:
 
     if args.scheduler is not None and args.workers is not None:
         raise InputError("give --workers or --scheduler, not both: a scheduler's cluster has its own workers")
-    study = read_study(args.study)
+    study = read_study(args.study)  # whole: every variant's model, payload, site and pairs, before any write
     out = check_output_folder(args.out, "--out", MARKER)
     workers = os.cpu_count() or 1 if args.workers is None else args.workers
     from zonetraj.batch.outputs import write_outputs
@@ -52,7 +52,7 @@ def handle(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     write_atomically(out / MARKER, json.dumps({"format": "zonetraj.batch/1", "study": str(args.study.resolve())},
                                               indent=1) + "\n")
-    write_atomically(out / "study.toml", args.study.read_text(encoding="utf-8"))  # what was run, for the record
+    write_bytes_atomically(out / "study.toml", args.study.read_bytes())  # what was run, for the record
     run = run_batch(study, out, workers=workers, scheduler=args.scheduler, retry_failed=args.retry_failed,
                     progress=True)
     for variant in write_outputs(study, run, out):

@@ -27,20 +27,29 @@ DISTINCT_FRACTION = 1e-3
 STARTS_LOG2 = 6
 
 
-def point_function(robot: Robot, name: str) -> ca.Function:
-    """CasADi Function q (n,1) → (p (3,1) in m, ∂p/∂q (3,n)) of site or body ``name``."""
-    model = robot.mujoco_model()
+def find_point(model: mujoco.MjModel, name: str, arm: str) -> tuple[int, int, np.ndarray]:
+    """(site id or −1, MuJoCo body id, offset (3,) in m in that body's frame) of the site or
+    body ``name`` of ``model`` (the model of the arm named ``arm``).
+
+    Raises:
+        InputError: ``name`` is neither a site nor a body other than the world (the message
+            lists them).
+    """
     site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
     if site >= 0:
-        body, offset = int(model.site_bodyid[site]), model.site_pos[site].copy()
-    elif body >= 1:
-        offset = np.zeros(3)
-    else:
-        sites = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SITE, i) for i in range(model.nsite)]
-        bodies = [link.name for link in robot.links]
-        raise InputError(f"{name!r} is neither a site nor a moving body of {robot.name}: use one of the sites "
-                         f"{sites} or bodies {bodies}")
+        return site, int(model.site_bodyid[site]), model.site_pos[site].copy()
+    if body >= 1:
+        return -1, body, np.zeros(3)
+    sites = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SITE, i) for i in range(model.nsite)]
+    bodies = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in range(1, model.nbody)]
+    raise InputError(f"{name!r} is neither a site nor a moving body of {arm}: use one of the sites {sites} or "
+                     f"bodies {bodies}")
+
+
+def point_function(robot: Robot, name: str) -> ca.Function:
+    """CasADi Function q (n,1) → (p (3,1) in m, ∂p/∂q (3,n)) of site or body ``name``."""
+    site, body, offset = find_point(robot.mujoco_model(), name, robot.name)
     dyn = robot.dynamics
     transform = dyn.transforms[body - 1]  # links are MuJoCo's bodies 1… in order
     p = transform[:3, :3] @ ca.DM(offset) + transform[:3, 3]

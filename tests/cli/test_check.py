@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
 from zonetraj.cli import main
-from zonetraj.laws import toppra_law
+from zonetraj.laws import MotionLaw, toppra_law
 from zonetraj.model import Limits
 from zonetraj.zones import analyze
 
@@ -34,12 +32,32 @@ def test_good_law_passes_with_zone_and_plot(files, capsys):
     assert (folder / "law.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_violating_law_exits_1_naming_the_check(files, tmp_path, capsys):
+def test_violating_given_limits_exits_1_naming_the_check(files, capsys):
+    folder, law = files
+    half = ",".join(map(repr, (law.limits.velocity * 0.5).tolist()))
+    assert main(["check", "rpr3", str(folder / "law.csv"), "--velocity-limit", half]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL velocity limits" in out and "limits the model's, with --velocity-limit" in out
+
+
+def test_the_limits_are_the_models_not_the_sidecars_which_differing_is_a_warning(rpr3, files, tmp_path, capsys):
+    """A law at twice rpr3's velocity limits (the TOPPRA law run twice as fast: q̇ × 2, q̈ × 4,
+    τ by inverse dynamics) whose sidecar claims 100× limits: it fails against the model's."""
     _, law = files
-    fast = replace(law, limits=replace(law.limits, velocity=law.limits.velocity * 0.5))
+    model = Limits.for_robot(rpr3)
+    claimed = Limits(**{kind: getattr(model, kind) * 100 for kind in ("velocity", "acceleration", "jerk", "effort")})
+    fast = MotionLaw.from_samples(rpr3, (law.t / 2, law.q, 2 * law.qd, 4 * law.qdd), method=law.method,
+                                  limits=claimed)
+    assert fast.check(rpr3, claimed).ok  # within what its sidecar says
     fast.to_csv(tmp_path / "law.csv")
     assert main(["check", "rpr3", str(tmp_path / "law.csv")]) == 1
-    assert "FAIL velocity limits" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "FAIL velocity limits" in out and "limits the model's" in out
+    warning = [line for line in out.splitlines() if line.startswith("warning: the sidecar's limits differ")]
+    assert len(warning) == 1 and f"velocity q1 {100 * model.velocity[0]:.4g} vs {model.velocity[0]:.4g}" in warning[0]
+    law.to_csv(tmp_path / "same.csv")  # the sidecar's limits are the model's: no warning
+    assert main(["check", "rpr3", str(tmp_path / "same.csv")]) == 0
+    assert "warning" not in capsys.readouterr().out
 
 
 def test_missing_file_is_a_one_line_error(tmp_path, capsys):

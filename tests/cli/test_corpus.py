@@ -100,6 +100,7 @@ ARGUMENTS = [
     (["replay", "rpr3", "LAW", "--timestep", "0"], "argument --timestep: 0 must be a positive number"),
     (["replay", "rpr3", "LAW", "--mode", "track", "--kp", "1,2"], "--kp has 2 values"),
     (["check", "rpr3", "LAW", "--plot", "OUT"], "--plot OUT is a folder"),
+    (["check", "rpr3", "LAW", "--velocity-limit", "1,2"], "--velocity-limit needs 1 or 3 values, got 2"),
 ]
 
 

@@ -17,7 +17,7 @@ from zonetraj._core.checks import MAX_DURATION_S
 from zonetraj.errors import InputError
 
 if TYPE_CHECKING:
-    from zonetraj.model import Robot
+    from zonetraj.model import Limits, Robot
     from zonetraj.planning import SolverOptions, TranscriptionOptions
 
 # A value that starts like a negative number ("-0.5,0", "-1e-3"): argparse would take it for an
@@ -215,6 +215,35 @@ def parse_chain(text: str) -> tuple[str, str]:
     if not base or not tip:
         raise argparse.ArgumentTypeError(f"{text!r} is not BASE:TIP (two body names, e.g. link0:link7)")
     return base, tip
+
+
+LIMIT_KINDS = ("velocity", "acceleration", "effort")
+
+
+def add_limits(parser: argparse.ArgumentParser, what: str) -> None:
+    """--velocity-limit, --acceleration-limit and --effort-limit: limits replacing the model's
+    (``what``: what they are for, in the help)."""
+    for kind in LIMIT_KINDS:
+        parser.add_argument(f"--{kind}-limit", help=f"{kind} limit {what}, one value or one per joint (default: the "
+                                                    "model's)")
+
+
+def limits_of(args: argparse.Namespace, robot: Robot) -> Limits:
+    """The robot's limits (:meth:`Limits.for_robot`) with those of --velocity-limit,
+    --acceleration-limit and --effort-limit in their place."""
+    from zonetraj.model import Limits
+
+    values = {}
+    for kind in LIMIT_KINDS:
+        text = getattr(args, f"{kind}_limit")
+        if text is not None:
+            vector = parse_vector(text, f"--{kind}-limit")
+            if vector.size not in (1, robot.n):
+                raise InputError(f"--{kind}-limit needs 1 or {robot.n} values, got {vector.size}")
+            if (vector <= 0).any():
+                raise InputError(f"--{kind}-limit {text} must be positive (inf: unlimited)")
+            values[kind] = vector
+    return Limits.for_robot(robot, **values)
 
 
 def add_model(parser: argparse.ArgumentParser, *, default: str | None = None) -> None:

@@ -19,11 +19,13 @@ import numpy as np
 
 from zonetraj._core.files import check_output_folder, output_folder
 from zonetraj.cli.args import (
+    add_limits,
     add_model,
     add_ruckig_tolerance,
     add_solve_caps,
     add_transcription,
     duration,
+    limits_of,
     parse_configuration,
     parse_vector,
     positive_float,
@@ -34,7 +36,7 @@ from zonetraj.cli.args import (
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws import TIMINGS
 from zonetraj.laws.outputs import write_law
-from zonetraj.model import Limits, Robot, solve_ik
+from zonetraj.model import Robot, solve_ik
 from zonetraj.planning import (
     MODES,
     NEEDS_DURATION,
@@ -71,8 +73,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="w of time_energy: T + w·E (s/J)")
     parser.add_argument("--project-endpoints", action="store_true",
                         help="inside mode: move endpoints outside the zone to the nearest zone point")
-    for kind in ("velocity", "acceleration", "effort"):
-        parser.add_argument(f"--{kind}-limit", help=f"{kind} limit, one value or one per joint (default: the model's)")
+    add_limits(parser, "of the motion")
     parser.add_argument("--out", required=True, type=Path, help="output directory")
     # The plan's path timed for a controller: DIR/law.csv + law.json + law.png.
     parser.add_argument("--timing", choices=TIMINGS,
@@ -114,20 +115,6 @@ def _check_flags(args: argparse.Namespace) -> None:
                          "or time_energy")
 
 
-def _limits(args: argparse.Namespace, robot: Robot) -> Limits:
-    values = {}
-    for kind in ("velocity", "acceleration", "effort"):
-        text = getattr(args, f"{kind}_limit")
-        if text is not None:
-            vector = parse_vector(text, f"--{kind}-limit")
-            if vector.size not in (1, robot.n):
-                raise InputError(f"--{kind}-limit needs 1 or {robot.n} values, got {vector.size}")
-            if (vector <= 0).any():
-                raise InputError(f"--{kind}-limit {text} must be positive (inf: unlimited)")
-            values[kind] = vector
-    return Limits.for_robot(robot, **values)
-
-
 def handle(args: argparse.Namespace) -> int:
     # Every argument, file and --out is checked before the solve, so bad input writes nothing.
     _check_flags(args)
@@ -141,7 +128,7 @@ def handle(args: argparse.Namespace) -> int:
                              f"{analysis.robot_hash[:12]}), not {robot.path} (sha256 {robot.model_hash[:12]}): "
                              f"run `zonetraj analyze {args.model} --out DIR` and pass DIR/zone.json")
         zone = analysis.zone
-    limits = _limits(args, robot)
+    limits = limits_of(args, robot)
     start = _endpoint(args, robot, "start", zone)
     goal = _endpoint(args, robot, "goal", zone)
     duration_s = args.duration

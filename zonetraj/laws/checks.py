@@ -117,6 +117,23 @@ def check_law(law: MotionLaw, robot: Robot, limits: Limits | None = None, zone: 
     findings.append(_check_dynamics(law, robot))
     return LawCheck(findings)
 
+def limit_differences(claimed: Limits, limits: Limits, joint_names: list[str]) -> list[str]:
+    """Where ``claimed`` (the limits a law's sidecar says it was made for) differ from
+    ``limits`` (those it is checked against) by more than LIMIT_RTOL: per kind, its first
+    joint that differs, as ``"velocity q1 314.2 vs 3.142"``; empty when they agree."""
+    differences = []
+    for kind in ("velocity", "acceleration", "jerk", "effort"):
+        said, actual = getattr(claimed, kind), getattr(limits, kind)
+        if said.shape != actual.shape:
+            differences.append(f"{kind} for {said.size} joints vs {actual.size}")
+            continue
+        alike = (said == actual) | (np.abs(said - actual) <= LIMIT_RTOL * np.abs(actual))  # inf == inf
+        if not alike.all():
+            j = int(np.argmin(alike))
+            differences.append(f"{kind} {joint_names[j]} {said[j]:.4g} vs {actual[j]:.4g}")
+    return differences
+
+
 def _check_model(law: MotionLaw, robot: Robot) -> Finding:
     same = law.model_hash == robot.model_hash and robot.n == law.n
     detail = "" if same else (f"law made for model {law.model_hash[:12]} with {law.n} joints, "

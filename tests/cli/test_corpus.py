@@ -99,6 +99,8 @@ ARGUMENTS = [
     (["replay", "rpr3", "missing.csv"], "law file missing.csv not found"),
     (["replay", "rpr3", "LAW", "--timestep", "0"], "argument --timestep: 0 must be a positive number"),
     (["replay", "rpr3", "LAW", "--mode", "track", "--kp", "1,2"], "--kp has 2 values"),
+    (["replay", "rpr3", "LAW", "--mode", "track", "--timestep", "1e-9"], "a timestep of 1e-09 s gives 1000000000 "
+     "steps over the law's 1 s, more than MAX_TRACK_STEPS = 1000000: give a timestep ≥ 1e-06 s"),
     (["check", "rpr3", "LAW", "--plot", "OUT"], "--plot OUT is a folder"),
     (["check", "rpr3", "LAW", "--velocity-limit", "1,2"], "--velocity-limit needs 1 or 3 values, got 2"),
 ]

@@ -14,6 +14,7 @@ from tests.replay.conftest import nlp, toppra
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model import load_robot, mechanical_energy_J
 from zonetraj.replay import TrackingGains, resample_law, track_replay
+from zonetraj.replay.track import MAX_TRACK_STEPS, track_steps
 
 FOLLOWS = 2e-4  # rad or m: the stated tracking accuracy at the arms' 1 ms timestep (measured ≤ 6e-5)
 
@@ -122,3 +123,14 @@ def test_a_diverging_simulation_is_a_solver_error_with_mujocos_status(tmp_path, 
 def test_bad_gains_are_input_errors(kwargs, message):
     with pytest.raises(InputError, match=re.escape(message)):
         TrackingGains(**kwargs)
+
+
+@pytest.mark.parametrize("timestep_s", [1e-9, 3.7e-7])
+def test_a_timestep_of_too_many_steps_is_refused_with_the_smallest_allowed(rpr3, rpr3_toppra, timestep_s):
+    steps = round(rpr3_toppra.duration_s / timestep_s)
+    with pytest.raises(InputError, match=rf"gives {steps} steps over the law's .* more than MAX_TRACK_STEPS = "
+                                         rf"{MAX_TRACK_STEPS}: give a timestep ≥ (\S+) s") as refused:
+        track_replay(rpr3, rpr3_toppra, timestep_s=timestep_s)
+    smallest = float(re.search(r"≥ (\S+) s", str(refused.value)).group(1))
+    assert track_steps(rpr3_toppra, smallest) <= MAX_TRACK_STEPS  # it is allowed, and within 1 % of the bound
+    assert smallest < 1.01 * rpr3_toppra.duration_s / MAX_TRACK_STEPS

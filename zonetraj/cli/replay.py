@@ -28,9 +28,11 @@ from zonetraj.replay import (
     TrackingGains,
     TrackReplay,
     inverse_replay,
+    replay_model,
     track_replay,
 )
 from zonetraj.replay.outputs import write_replay
+from zonetraj.replay.track import track_steps
 from zonetraj.zones import load_zone
 
 
@@ -100,6 +102,8 @@ def handle(args: argparse.Namespace) -> int:
         raise InputError(f"{args.zone} is the zone of an arm with {zone.n} joints, {robot.name} has {robot.n}: "
                          f"give {robot.name}'s zone.json")
     gains = _gains(args, robot)
+    if args.mode == "track":  # the step count bounded before --out is touched
+        track_steps(law, float(replay_model(robot, args.timestep).opt.timestep))
     if law.model_hash != robot.model_hash:
         print(f"note: the law was made for model {law.model_hash[:12]}, replayed on {robot.name} "
               f"({robot.model_hash[:12]})")

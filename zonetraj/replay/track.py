@@ -18,6 +18,7 @@ arm ends 1.7e-6 rad from the goal against 2.0e-4. Its last velocity is then abou
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal, get_args
 
@@ -36,6 +37,11 @@ from zonetraj.zones.zone import ZoneLike
 
 Controller = Literal["computed_torque", "pd"]
 CONTROLLERS: tuple[str, ...] = get_args(Controller)
+# The most steps a track replay simulates: 10⁶ (1000 s at MuJoCo's default 1 ms) take about 9 s
+# on rpr3 (9 µs a step: track_replay of a 1.185 s TOPPRA law at timestep_s=1e-4, 0.10 s of CPU,
+# on the idle 2-core machine of README) and about 0.7 GB of arrays for 7 joints; a timestep of
+# 1e-9 s would ask for 10⁹ steps.
+MAX_TRACK_STEPS = 10**6
 _DIVERGED = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
              mujoco.mjtWarning.mjWARN_BADCTRL)
 
@@ -85,6 +91,25 @@ class TrackingGains:
         return pick(self.kp, scale * omega**2), pick(self.kd, scale * 2 * self.damping_ratio * omega)
 
 
+def track_steps(law: MotionLaw, timestep_s: float) -> int:
+    """The steps of a track replay of ``law`` at ``timestep_s`` (s): its duration rounded to
+    whole steps, at least 1.
+
+    Raises:
+        InputError: more than MAX_TRACK_STEPS (the message gives the count and the smallest
+            timestep allowed).
+    """
+    steps = max(1, round(law.duration_s / timestep_s))
+    if steps > MAX_TRACK_STEPS:
+        smallest = law.duration_s / MAX_TRACK_STEPS
+        scale = 10.0 ** (math.floor(math.log10(smallest)) - 2)
+        shown = math.ceil(smallest / scale) * scale  # 3 digits, rounded up: it gives at most the bound
+        raise InputError(f"a timestep of {timestep_s:g} s gives {steps} steps over the law's {law.duration_s:g} s, "
+                         f"more than MAX_TRACK_STEPS = {MAX_TRACK_STEPS}: give a timestep ≥ {shown:.3g} s "
+                         "(--timestep, Python timestep_s)")
+    return steps
+
+
 def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGains(), *,
                  timestep_s: float | None = None, zone: ZoneLike | None = None,
                  goal_tolerance: float = DEFAULT_GOAL_TOLERANCE, rest_tolerance: float = DEFAULT_REST_TOLERANCE,
@@ -104,7 +129,8 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
 
     Raises:
         InputError: the law does not fit the arm, a joint has no actuator that maps efforts to
-            controls, or the model integrates with RK4 (which mj_step1/mj_step2 do not support).
+            controls, the model integrates with RK4 (which mj_step1/mj_step2 do not support), or
+            the timestep makes more than MAX_TRACK_STEPS steps (:func:`track_steps`).
         SolverError: MuJoCo's simulation diverged (``status`` names MuJoCo's warning).
     """
     check_law_fits(robot, law)
@@ -114,7 +140,7 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
                          "the state between them) do not support: set <option integrator=\"implicitfast\"/>")
     actuation = Actuation.of(robot, model)
     h = float(model.opt.timestep)
-    steps = max(1, round(law.duration_s / h))
+    steps = track_steps(law, h)
     t = law.t[0] + np.arange(steps + 1) * h
     q_ref, qd_ref, _, tau_ref = resample_law(law, t)
     qd_mean = resample_law(law, t - h / 2)[1]  # what the state's velocity is comparable with

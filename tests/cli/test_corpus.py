@@ -18,6 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import zonetraj
+import zonetraj.study as study
 from tests.profiles import examples
 from zonetraj.cli import build_parser, main
 from zonetraj.cli.args import join_negative_values, parse_vector
@@ -25,7 +26,7 @@ from zonetraj.errors import InputError
 from zonetraj.laws import MotionLaw, load_law
 from zonetraj.model import Limits, load_robot
 from zonetraj.planning import ObjectiveOptions, PlanOptions
-from zonetraj.zones import analyze, load_zone_analysis, pairs_in_zone
+from zonetraj.zones import analyze, load_zone, load_zone_analysis, pairs_in_zone
 
 START, GOAL = "0.5,0,0.5", "2.5,0,2"
 
@@ -424,6 +425,53 @@ def test_bad_arguments_of_the_other_stages_raise_an_input_error_naming_them(rpr3
     call, message = STAGES_API[case]
     with pytest.raises(InputError) as error:
         call(rpr3)
+    assert message in str(error.value)
+
+
+GOOD = ([0.5, 0.0, 0.5], [2.5, 0.0, 2.0])
+STUDY_API = {  # (a call of zonetraj.study given rpr3, its zone and its limits, the refusal)
+    "duration of a 2-value start": (lambda r, z, lim: study.pair_duration(r, [0.5, 0.0], GOOD[1], lim),
+                                    "start must have 3 values (q1, q2, q3), got shape (2,)"),
+    "duration to a NaN goal": (lambda r, z, lim: study.pair_duration(r, GOOD[0], [2.5, math.nan, 2.0], lim),
+                               "goal [2.5, nan, 2.0] contains NaN or inf"),
+    "duration from an inf start": (lambda r, z, lim: study.pair_duration(r, [math.inf, 0.0, 0.5], GOOD[1], lim),
+                                   "start [inf, 0.0, 0.5] contains NaN or inf"),
+    "duration beyond the box": (lambda r, z, lim: study.pair_duration(r, GOOD[0], [2.5, 0.9, 2.0], lim),
+                                "goal is outside the joint box: q2 = 0.9 not in [-0.5, 0.5]"),
+    "duration with dict limits": (lambda r, z, lim: study.pair_duration(r, *GOOD, {"velocity": 1.0}),
+                                  "limits must be a Limits, got dict"),
+    "duration factor a string": (lambda r, z, lim: study.pair_duration(r, *GOOD, lim, "2"),
+                                 "factor must be a number, got str '2'"),
+    "compare on a model name": (lambda r, z, lim: study.compare_modes("rpr3", z, *GOOD),
+                                "robot must be a Robot, got str 'rpr3'"),
+    "compare in a zone path": (lambda r, z, lim: study.compare_modes(r, "zone.json", *GOOD),
+                               "zone must be a Zone, got str 'zone.json'"),
+    "compare with dict options": (lambda r, z, lim: study.compare_modes(r, z, *GOOD, options={"replay": False}),
+                                  "options must be a StudyOptions, got dict"),
+    "a mode not there": (lambda r, z, lim: study.run_mode(r, z, "sideways", *GOOD), "mode 'sideways' is not one of"),
+    "free from a plan path": (lambda r, z, lim: study.free_plan(r, z, *GOOD, inside="plan.json"),
+                              "inside must be a Plan, got str 'plan.json'"),
+    "a study of tuples": (lambda r, z, lim: study.run_study(r, z, [GOOD], pairs_source="test"),
+                          "pairs[0] must be a Pair, got tuple"),
+    "a study pair of 2 values": (lambda r, z, lim: study.run_study(r, z, [study.Pair("p", [0.5, 0.0], GOOD[1])],
+                                                                   pairs_source="test"),
+                                 "pairs[0].start must have 3 values"),
+    "a draw count a string": (lambda r, z, lim: study.draw_pairs(r, z, "3", 0), "count must be an integer, got str"),
+    "a draw without a zone": (lambda r, z, lim: study.draw_pairs(r, None, 3, 0), "zone must be a Zone, got NoneType"),
+    "endpoints of no zone": (lambda r, z, lim: study.default_endpoints(r, "zone.json"), "zone must be a Zone"),
+    "names of a float": (lambda r, z, lim: study.pair_names(2.5), "count must be an integer, got float 2.5"),
+    "pair count of a string": (lambda r, z, lim: study.default_pair_count("3"), "n must be an integer, got str"),
+    "pairs of a number": (lambda r, z, lim: study.read_pairs(123, r), "path must be a str or Path, got int 123"),
+    "pairs for a name": (lambda r, z, lim: study.read_pairs("pairs.csv", "rpr3"), "robot must be a Robot, got str"),
+    "a pairs file of tuples": (lambda r, z, lim: study.pairs_csv([GOOD]), "pairs[0] must be a Pair, got tuple"),
+}
+
+
+@pytest.mark.parametrize("case", STUDY_API)
+def test_bad_arguments_of_the_study_raise_an_input_error_naming_them(rpr3, inputs, case):
+    call, message = STUDY_API[case]
+    with pytest.raises(InputError) as error:
+        call(rpr3, load_zone(inputs / "zone.json"), Limits.for_robot(rpr3))
     assert message in str(error.value)
 
 

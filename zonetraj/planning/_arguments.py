@@ -11,6 +11,7 @@ import numpy as np
 
 from zonetraj._core import checks
 from zonetraj.errors import InputError
+from zonetraj.model.arguments import configuration, robot_limits
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.objectives import Objective
@@ -53,25 +54,10 @@ def _check_types(robot: Robot, zone: Zone | None, mode: Mode, objective: Objecti
         checks.instance(zone, Zone, "zone", "read a zone.json with zonetraj.load_zone(path)")
     checks.instance(options, PlanOptions, "options", "make them with zonetraj.planning.PlanOptions(…)")
     if options.limits is not None:
-        for kind in ("velocity", "acceleration", "jerk", "effort"):
-            shape = np.shape(getattr(options.limits, kind))
-            if shape != (robot.n,):
-                raise InputError(f"limits.{kind} has shape {shape}, {robot.name} has {robot.n} joints: make the "
-                                 "limits with zonetraj.Limits.for_robot(robot, …)")
+        robot_limits(robot, options.limits)
     if options.objective_options.effort_weights is not None:
         checks.vector(options.objective_options.effort_weights, "objective_options.effort_weights", robot.n,
                       robot.joint_names)
-
-
-def _configuration(robot: Robot, value: object, what: str) -> np.ndarray:
-    q = checks.vector(value, what, robot.n, robot.joint_names)
-    lo, hi = robot.bounds.T
-    outside = [f"{name} = {v:.6g} not in [{a:.6g}, {b:.6g}]"
-               for name, v, a, b in zip(robot.joint_names, q, lo, hi) if not a - 1e-9 <= v <= b + 1e-9]
-    if outside:
-        raise InputError(f"{what} is outside the joint box: {'; '.join(outside)}; "
-                         "give a configuration within the ranges")
-    return np.clip(q, lo, hi)
 
 
 def check_task(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode,
@@ -91,8 +77,8 @@ def check_task(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | N
                          "pass duration_s (--duration), or use objective 'time' or 'time_energy' for a free final time")
     if duration_s is not None and objective == "time":
         raise InputError("objective 'time' optimizes the duration: drop duration_s (use --free-time)")
-    start = _configuration(robot, start, "start")
-    goal = _configuration(robot, goal, "goal")
+    start = configuration(robot, start, "start")
+    goal = configuration(robot, goal, "goal")
     if zone is not None and zone.n != robot.n:
         raise InputError(f"the zone is of an arm with {zone.n} joints, {robot.name} has {robot.n}: "
                          f"analyze {robot.name} and use its zone")

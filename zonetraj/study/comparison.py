@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import SolverError, ZonetrajError
 from zonetraj.laws.from_plans import plan_law
 from zonetraj.laws.law import MotionLaw
@@ -35,6 +36,7 @@ from zonetraj.planning.result import Plan
 from zonetraj.replay.inverse import inverse_replay
 from zonetraj.replay.results import InverseReplay, TrackReplay
 from zonetraj.replay.track import track_replay
+from zonetraj.study._arguments import arm, configuration, pair_arguments, robot_limits
 from zonetraj.study.observer import Observers, Stage, StudyObserver, StudyStage, mode_stages
 from zonetraj.study.options import DURATION_FACTOR, StudyOptions
 from zonetraj.zones.zone import Zone
@@ -193,9 +195,14 @@ def pair_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, limits: Lim
     goal ((n,) each, rad or m) keeps ``limits``.
 
     Raises:
+        InputError: an argument is not of its documented type and shape, an endpoint is not
+            finite or outside the joint box, or ``factor`` is not a positive number.
         SolverError: no T up to the free-time bound keeps the limits.
     """
-    return factor * shortest_naive_duration(robot, start, goal, limits)
+    arm(robot)
+    start, goal = configuration(robot, start, "start"), configuration(robot, goal, "goal")
+    robot_limits(robot, limits)
+    return checks.real(factor, "factor", positive=True) * shortest_naive_duration(robot, start, goal, limits)
 
 
 def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, inside: Plan | None,
@@ -211,8 +218,13 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, 
     solve is missing, if it failed).
 
     Raises:
+        InputError: an argument is not of its documented type and shape (the endpoints finite
+            and within the joint box).
         SolverError: the solve from the straight line failed and there is no inside plan.
     """
+    start, goal = pair_arguments(robot, zone, start, goal, options)
+    if inside is not None:
+        checks.instance(inside, Plan, "inside", "the pair's inside plan (zonetraj.plan(…, mode=\"inside\")), or None")
     limits = options.limits_of(robot)
     duration_s = (pair_duration(robot, start, goal, limits, options.duration_factor) if options.duration_s is None
                   else options.duration_s)
@@ -273,9 +285,17 @@ def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.n
     each law replayed in MuJoCo. ``inside`` is the pair's inside plan, which the ``free`` mode
     starts from and keeps when cheaper (:func:`free_plan`); other modes ignore it. A failed
     step is the result's or its law's ``failure``, never raised. The ``observers`` are told each
-    stage (pair None) and the stages a failure skips, not the study's start and end."""
-    return _run_mode(robot, zone, mode, np.asarray(start, float), np.asarray(goal, float), options, inside,
-                     Observers(observers))
+    stage (pair None) and the stages a failure skips, not the study's start and end.
+
+    Raises:
+        InputError: an argument is not of its documented type and shape (the endpoints finite
+            and within the joint box), before any work.
+    """
+    start, goal = pair_arguments(robot, zone, start, goal, options)
+    checks.choice(mode, MODES, "mode")
+    if inside is not None:
+        checks.instance(inside, Plan, "inside", "the pair's inside plan (zonetraj.plan(…, mode=\"inside\")), or None")
+    return _run_mode(robot, zone, mode, start, goal, options, inside, Observers(observers))
 
 
 def _run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, options: StudyOptions,
@@ -322,7 +342,12 @@ def compare_modes(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray,
     the rest). The ``observers`` (:mod:`zonetraj.study.observer`; default: one that logs to
     ``zonetraj.study``) are told the start, each stage with its wall time, and the end. Nothing
     is written (:mod:`zonetraj.study.outputs` writes).
+
+    Raises:
+        InputError: an argument is not of its documented type and shape (the endpoints finite
+            and within the joint box), before any work.
     """
+    start, goal = pair_arguments(robot, zone, start, goal, options)
     told = Observers(observers)
     with told.study(comparison_stages(options)):
         return compare_pair(robot, zone, start, goal, options=options, observers=told.observers)

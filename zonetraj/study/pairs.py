@@ -22,8 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError
 from zonetraj.model.robot import Robot
+from zonetraj.study._arguments import arm, robot_and_zone
 from zonetraj.zones.placement import pairs_in_zone, project_into_zone
 from zonetraj.zones.zone import Zone
 
@@ -53,7 +55,7 @@ MAX_PAIRS = 10_000
 
 def default_pair_count(n: int) -> int:
     """`zonetraj run`'s number of drawn pairs for an arm of ``n`` joints."""
-    return LONG_ARM_PAIRS if n >= LONG_ARM_JOINTS else DEFAULT_PAIRS
+    return LONG_ARM_PAIRS if checks.integer(n, "n", minimum=1) >= LONG_ARM_JOINTS else DEFAULT_PAIRS
 
 
 @dataclass(frozen=True)
@@ -68,6 +70,7 @@ class Pair:
 
 def pair_names(count: int) -> list[str]:
     """p01, p02, … (zero-padded to sort in order; at least two digits)."""
+    count = checks.integer(count, "count", minimum=0)
     width = max(2, len(str(count)))
     return [f"p{k:0{width}d}" for k in range(1, count + 1)]
 
@@ -76,6 +79,7 @@ def default_endpoints(robot: Robot, zone: Zone) -> tuple[np.ndarray, np.ndarray]
     """Start and goal (n,) each: the configurations at 25% and 75% of every joint range, moved to
     the nearest point inside the zone (range-normalized distance) — the goal within the start's
     connected part of the zone, so that an inside motion exists."""
+    robot_and_zone(robot, zone)
     low, high = robot.bounds.T
     start_target, goal_target = (low + f * (high - low) for f in DEFAULT_ENDPOINT_FRACTIONS)
     start = project_into_zone(robot, zone, start_target, ENDPOINT_MARGIN)
@@ -95,8 +99,12 @@ def draw_pairs(robot: Robot, zone: Zone, count: int, seed: int, *,
     over the zone). The first k pairs of a larger count are the k pairs of a smaller one.
 
     Raises:
-        InputError: count < 1, or too few pairs found (the zone is too small to draw from).
+        InputError: an argument is not of its type (count an integer ≥ 1, seed ≥ 0, min_distance
+            > 0), or too few pairs found (the zone is too small to draw from).
     """
+    robot_and_zone(robot, zone)
+    count = checks.integer(count, "count", minimum=0)
+    min_distance = checks.real(min_distance, "min_distance", positive=True)
     if count < 1:
         raise InputError(f"--pairs {count}: give at least one pair")
     drawn = pairs_in_zone(robot, zone, count, seed, min_separation=min_distance, margin=ENDPOINT_MARGIN,
@@ -106,6 +114,7 @@ def draw_pairs(robot: Robot, zone: Zone, count: int, seed: int, *,
 
 def drawn_source(seed: int, min_distance: float = MIN_PAIR_DISTANCE) -> str:
     """How :func:`draw_pairs` chose its pairs, in words (for the report)."""
+    seed, min_distance = checks.integer(seed, "seed", minimum=0), checks.real(min_distance, "min_distance")
     return (f"drawn from seed {seed} uniformly in the joint box and kept when both endpoints lie inside the zone "
             f"with g ≤ −{2 * ENDPOINT_MARGIN:g}, in one connected part of it, at least {min_distance:g} apart in "
             "range-normalized joint coordinates")
@@ -170,6 +179,8 @@ def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
             the joint ranges, a pair whose start equals its goal, a repeated name, more than
             MAX_PAIRS rows, or no rows; the message names the file, the line and the fix.
     """
+    checks.instance(path, (str, Path), "path", "the pairs CSV's path")
+    arm(robot)
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8-sig")
@@ -208,6 +219,8 @@ def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
 def pairs_csv(pairs: list[Pair]) -> str:
     """The pairs file of ``pairs`` (module docstring): shortest round-trip numbers, so reading it
     back gives the same configurations."""
+    for k, pair in enumerate(checks.instance(pairs, (list, tuple), "pairs", "a list of Pair")):
+        checks.instance(pair, Pair, f"pairs[{k}]", "Pair(name, start, goal)")
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(COLUMNS)

@@ -16,10 +16,12 @@ from typing import Any
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError
 from zonetraj.model.energy import motor_data_of
 from zonetraj.model.robot import Robot
 from zonetraj.planning.planner import default_intervals
+from zonetraj.study._arguments import configuration, robot_and_zone, study_options
 from zonetraj.study.comparison import ENERGY_COLUMNS, Comparison, Failure, compare_pair, comparison_stages
 from zonetraj.study.controls import ControlPairs
 from zonetraj.study.observer import Observers, StudyObserver
@@ -132,8 +134,21 @@ def run_study(robot: Robot, zone: Zone, pairs: list[Pair], *, pairs_source: str,
     result's ``controls``.
 
     Raises:
-        InputError: ``options.replay`` is False (the study's rows are the replays' figures).
+        InputError: an argument is not of its documented type and shape (every pair's
+            endpoints finite and within the joint box), before any work; or ``options.replay``
+            is False (the study's rows are the replays' figures).
     """
+    robot_and_zone(robot, zone)
+    study_options(robot, options)
+    checks.instance(pairs_source, str, "pairs_source", "say in words how the pairs were chosen")
+    for k, control in enumerate(controls):
+        checks.instance(control, ControlPairs, f"controls[{k}]", "draw them with zonetraj.study.draw_control_pairs")
+    for label, drawn in [("pairs", pairs), *((f"controls[{k}].pairs", c.pairs) for k, c in enumerate(controls))]:
+        checks.instance(drawn, (list, tuple), label, "a list of zonetraj.study.Pair")
+        for k, pair in enumerate(drawn):
+            checks.instance(pair, Pair, f"{label}[{k}]", "Pair(name, start, goal)")
+            configuration(robot, pair.start, f"{label}[{k}].start")
+            configuration(robot, pair.goal, f"{label}[{k}].goal")
     if not options.replay:
         raise InputError("run_study replays every law (its rows are the replays' figures): give replay=True, or "
                          "call compare_modes for plans and laws without replays")

@@ -400,6 +400,7 @@ def _resting_law(robot) -> MotionLaw:
     return MotionLaw.from_samples(robot, (t, q, 0 * q, 0 * q), method="rest")
 
 
+LINE = [[0.5, 0.0, 0.5], [2.5, 0.0, 2.0]]
 STAGES_API = {
     "limits a string": (lambda r: Limits.for_robot(r, velocity="abc"), "velocity limits 'abc' must be one number or 3"),
     "limits of 2 joints": (lambda r: Limits.for_robot(r, effort=[1.0, 2.0]), "effort limits [1.0, 2.0] must be one"),
@@ -417,6 +418,30 @@ STAGES_API = {
     "replay of a path": (lambda r: zonetraj.inverse_replay(r, "law.csv"), "law must be a MotionLaw, got str"),
     "gains a string": (lambda r: zonetraj.TrackingGains(kp="100"), "kp = 100 (--kp) must be finite and ≥ 0"),
     "pair count a string": (lambda r: pairs_in_zone(r, None, "3", 0), "count must be an integer, got str '3'"),
+    "toppra with dict limits": (lambda r: zonetraj.toppra_law(r, LINE, {"velocity": 1.0}),
+                                "limits must be a Limits, got dict"),
+    "toppra of a model name": (lambda r: zonetraj.toppra_law("rpr3", LINE, Limits.for_robot(r)),
+                               "robot must be a Robot, got str 'rpr3'"),
+    "ruckig with another arm's limits": (
+        lambda r: zonetraj.ruckig_law(r, LINE, Limits.for_robot(load_robot("planar2r"))),
+        "limits.velocity has shape (2,), rpr3 has 3 joints"),
+    "track timestep a string": (lambda r: zonetraj.track_replay(r, _resting_law(r), timestep_s="1e-3"),
+                                "timestep_s must be a number, got str '1e-3'"),
+    "track gains a dict": (lambda r: zonetraj.track_replay(r, _resting_law(r), {"kp": 1.0}),
+                           "gains must be a TrackingGains, got dict"),
+    "law of a plan path": (lambda r: zonetraj.plan_law(r, "plan.json", "toppra"), "plan must be a Plan, got str"),
+    "law file a number": (lambda r: load_law(123), "path must be a str or Path, got int 123"),
+    "zone file a number": (lambda r: zonetraj.load_zone(123), "path must be a str or Path, got int 123"),
+    "trajectory of a path": (lambda r: zonetraj.write_joint_trajectory("law.csv", "out.json"),
+                             "law must be a MotionLaw, got str 'law.csv'"),
+    "check on a model name": (lambda r: _resting_law(r).check("rpr3"), "robot must be a Robot, got str 'rpr3'"),
+    "law to a number": (lambda r: _resting_law(r).to_csv(123), "path must be a str or Path, got int 123"),
+    "samples a string": (lambda r: MotionLaw.from_samples(r, "samples", method="rest"),
+                         "samples must be the 4 arrays (t, q, q̇, q̈), got str"),
+    "analysis options a dict": (lambda r: analyze(r, {"grid": 5}), "options must be a ZoneOptions, got dict"),
+    "limits of a model name": (lambda r: Limits.for_robot("rpr3"), "robot must be a Robot, got str"),
+    "lock a list": (lambda r: load_robot("rpr3", lock=["q1"]), "lock must be a mapping joint name → value or None"),
+    "chain a string": (lambda r: load_robot("rpr3", chain="a:b"), "chain must be a (base body, tip body) tuple"),
 }
 
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from zonetraj._core.checks import instance
 from zonetraj.errors import InputError
+from zonetraj.model.arguments import check_robot
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.zones.zone import ZoneLike
@@ -94,6 +95,7 @@ def check_law(law: MotionLaw, robot: Robot, limits: Limits | None = None, zone: 
       its grid (:mod:`zonetraj.laws.time_optimal`).
     - ``τ = inverse dynamics``: |τ − ID(q, q̇, q̈)| ≤ TAU_RTOL·(1 + max|ID|) per joint.
     """
+    check_robot(robot)
     findings = [_check_model(law, robot)]
     findings.append(_check_range(law, robot))
     limits = limits if limits is not None else law.limits

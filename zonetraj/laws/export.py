@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError
 from zonetraj.laws.law import MotionLaw
 
@@ -58,6 +59,7 @@ def joint_trajectory(law: MotionLaw, dt: float | None = None) -> dict[str, Any]:
     Raises:
         InputError: ``dt`` out of range, or samples closer than 1 ns without ``dt``.
     """
+    checks.instance(law, MotionLaw, "law", "read one with zonetraj.load_law(path)")
     ns = _nanoseconds(law, dt)
     if dt is None:
         q, qd, qdd, tau = law.q, law.qd, law.qdd, law.tau

@@ -15,6 +15,7 @@ import numpy as np
 
 from zonetraj.errors import InputError
 from zonetraj.laws.law import FORMAT_VERSION, MotionLaw, check_joint_names, csv_header
+from zonetraj.model.arguments import check_path
 from zonetraj.model.limits import Limits
 
 
@@ -29,10 +30,10 @@ def load_law(path: str | Path, sidecar: str | Path | None = None) -> MotionLaw:
             columns, a value that is not a finite number, t not increasing, bytes that are not
             UTF-8) name the line.
     """
-    path = Path(path)
+    path = check_path(path)
     if not path.is_file():
         raise InputError(f"law file {path} not found")
-    sidecar = Path(sidecar) if sidecar is not None else path.with_suffix(".json")
+    sidecar = check_path(sidecar, "sidecar") if sidecar is not None else path.with_suffix(".json")
     meta = _read_sidecar(sidecar)
     n = meta["joints"]
     table = _read_table(path, csv_header(n, meta.get("joint_names")))

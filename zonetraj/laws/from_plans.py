@@ -7,12 +7,14 @@ from collections.abc import Callable
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj._core.periods import sample_times
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.jerk_limited import ruckig_law
 from zonetraj.laws.law import MotionLaw
 from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE, TIMINGS, Timing
 from zonetraj.laws.time_optimal import toppra_law
+from zonetraj.model.arguments import check_robot, robot_limits
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning.planner import LAW_PERIOD_S
@@ -62,6 +64,10 @@ def plan_law(robot: Robot, plan: Plan, timing: Timing, limits: Limits | None = N
     """
     if timing not in TIMINGS:
         raise InputError(f"timing {timing!r} is not one of {', '.join(TIMINGS)}")
+    check_robot(robot)
+    checks.instance(plan, Plan, "plan", "plan one with zonetraj.plan(…), or read a plan.json with Plan.from_json")
+    if limits is not None:
+        robot_limits(robot, limits)
     if limits is None:
         limits = Limits.from_dict(plan.settings["limits"]) if "limits" in plan.settings else Limits.for_robot(robot)
     kept = zone if plan.mode == "inside" else None

@@ -17,6 +17,7 @@ from zonetraj.laws.interpolation import MIN_SPACING_FRACTION, JointPath, interpo
 from zonetraj.laws.law import MotionLaw, check_sample_period
 from zonetraj.laws.options import DEFAULT_DEVIATION_TOLERANCE
 from zonetraj.laws.time_optimal import DEFAULT_GRIDPOINTS, PathTiming, joint_motion, toppra_timing
+from zonetraj.model.arguments import check_robot, robot_limits
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.zones.zone import ZoneLike
@@ -186,6 +187,7 @@ def ruckig_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             what), or the reference itself is infeasible (e.g. gravity alone exceeds an effort limit).
     """
     check_sample_period(dt)
+    robot_limits(check_robot(robot), limits)
     _check_finite_rates(limits)
     faithful = interpolate_path(robot, path, zone)
     joint_path = smoothest_path(robot, path, zone, faithful,

@@ -26,6 +26,7 @@ from zonetraj._core import checks
 from zonetraj._core.files import write_atomically
 from zonetraj.errors import InputError
 from zonetraj.laws.checks import LawCheck, check_law
+from zonetraj.model.arguments import check_path, check_robot
 from zonetraj.model.energy import mechanical_energy_J
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
@@ -173,6 +174,9 @@ class MotionLaw:
         """A law from kinematic ``samples`` (t, q, q̇, q̈) — shapes as the class, what
         :meth:`PathTiming.sample <zonetraj.laws.time_optimal.PathTiming.sample>` gives — with τ
         from ``robot.dynamics.inverse``."""
+        check_robot(robot)
+        if not isinstance(samples, (tuple, list)) or len(samples) != 4:
+            raise InputError(f"samples must be the 4 arrays (t, q, q̇, q̈), got {type(samples).__name__}")
         t, q, qd, qdd = samples
         tau = robot.dynamics.inverse(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
         return cls(t=t, q=q, qd=qd, qdd=qdd, tau=tau, method=method, model_hash=robot.model_hash,
@@ -261,7 +265,7 @@ class MotionLaw:
 
     def to_csv(self, path: str | Path) -> tuple[Path, Path]:
         """Write ``path`` (CSV) and its sidecar (same name, ``.json``), each atomically; returns both."""
-        path = Path(path)
+        path = check_path(path)
         sidecar = path.with_suffix(".json")
         table = np.column_stack([self.t, self.q, self.qd, self.qdd, self.tau])
         lines = [_csv_line(csv_header(self.n, self.joint_names))]

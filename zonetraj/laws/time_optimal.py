@@ -43,6 +43,7 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.checks import LawCheck
 from zonetraj.laws.interpolation import JointPath, interpolate_path
 from zonetraj.laws.law import MotionLaw, check_sample_period
+from zonetraj.model.arguments import check_robot, robot_limits
 from zonetraj.model.limits import Limits
 from zonetraj.model.passive import coulomb_friction
 from zonetraj.model.robot import Robot
@@ -300,6 +301,7 @@ def toppra_law(robot: Robot, path: np.ndarray, limits: Limits, zone: ZoneLike | 
             is used up.
     """
     check_sample_period(dt)
+    robot_limits(check_robot(robot), limits)
     joint_path = interpolate_path(robot, path, zone)
     solves = total_gridpoints = 0
     for used_margin in refinement_margins(margin):

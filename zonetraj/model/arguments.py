@@ -1,8 +1,11 @@
-"""Checks of the arguments that go with a robot, for the public functions of every stage: a
-configuration (n finite joint values within the joint box) and limits of the robot's joint
-count; each returns the value or raises an InputError naming the argument."""
+"""Checks of the arguments that go with a robot, for the public functions of every stage: the
+robot itself, a file path, a configuration (n finite joint values within the joint box) and
+limits of the robot's joint count; each returns the value or raises an InputError naming the
+argument."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -10,6 +13,17 @@ from zonetraj._core import checks
 from zonetraj.errors import InputError
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
+
+
+def check_robot(robot: Robot, what: str = "robot") -> Robot:
+    """``robot`` itself if it is a Robot, else an InputError naming ``what``."""
+    checked: Robot = checks.instance(robot, Robot, what, "load one with zonetraj.load_robot(path_or_name)")
+    return checked
+
+
+def check_path(path: str | Path, what: str = "path") -> Path:
+    """``path`` (a str or a Path) as a Path, else an InputError naming ``what``."""
+    return Path(checks.instance(path, (str, Path), what, "a file path"))
 
 
 def robot_limits(robot: Robot, limits: Limits, what: str = "limits") -> Limits:

@@ -48,6 +48,9 @@ class Limits:
                   effort: np.ndarray | float | None = None) -> Limits:
         """The robot's limits: effort from its actuators or URDF, velocity from its URDF, the rest
         of the rates from DEFAULT_RATES, each overridable by a scalar (all joints) or an (n,) array."""
+        if not isinstance(robot, Robot):
+            raise InputError(f"robot must be a Robot, got {type(robot).__name__}: load one with "
+                             "zonetraj.load_robot(path_or_name)")
         defaults = np.array([DEFAULT_RATES[t] for t in robot.joint_types]).T  # (3, n)
         defaults[0] = np.where(np.isfinite(robot.velocity_limits), robot.velocity_limits, defaults[0])
 

@@ -75,6 +75,11 @@ def load_robot(path_or_name: str | Path, *, lock: Mapping[str, float | None] | N
             do not model (:mod:`zonetraj.model.unmodelled`), or a locked joint or chain body
             does not exist; the message names the body or joint at fault.
     """
+    if lock is not None and not isinstance(lock, Mapping):
+        raise InputError(f"lock must be a mapping joint name → value or None, got {type(lock).__name__} {lock!r}")
+    if chain is not None and not (isinstance(chain, tuple) and len(chain) == 2 and all(isinstance(b, str)
+                                                                                       for b in chain)):
+        raise InputError(f"chain must be a (base body, tip body) tuple of names, got {chain!r}")
     path = resolve_model_path(path_or_name)
     arm = REAL_ARMS.get(str(path_or_name))
     wanted = {**dict.fromkeys(arm.locked if arm else ()), **(lock or {})}

@@ -25,6 +25,7 @@ from typing import Literal, get_args
 import mujoco
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError, SolverError
 from zonetraj.laws.law import MotionLaw
 from zonetraj.model.robot import Robot
@@ -134,6 +135,7 @@ def track_replay(robot: Robot, law: MotionLaw, gains: TrackingGains = TrackingGa
         SolverError: MuJoCo's simulation diverged (``status`` names MuJoCo's warning).
     """
     check_law_fits(robot, law)
+    checks.instance(gains, TrackingGains, "gains", "make them with zonetraj.TrackingGains(…)")
     model = replay_model(robot, timestep_s, friction=friction)
     if model.opt.integrator == int(mujoco.mjtIntegrator.mjINT_RK4):
         raise InputError(f"{robot.name} integrates with RK4, which MuJoCo's mj_step1/mj_step2 (the controller reads "

@@ -11,7 +11,7 @@ import numpy as np
 
 from zonetraj._core import checks
 from zonetraj.errors import InputError
-from zonetraj.model.arguments import configuration, robot_limits
+from zonetraj.model.arguments import check_robot, configuration, robot_limits
 from zonetraj.model.robot import Robot
 from zonetraj.zones.zone import Zone
 
@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 
 def arm(robot: Robot) -> None:
     """``robot`` a Robot."""
-    checks.instance(robot, Robot, "robot", "load one with zonetraj.load_robot(path_or_name)")
+    check_robot(robot)
 
 
 def robot_and_zone(robot: Robot, zone: Zone) -> None:

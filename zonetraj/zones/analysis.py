@@ -226,6 +226,7 @@ def _element_zone(robot: Robot, options: ZoneOptions, elements: list[Element], r
 def _check(robot: Robot, options: ZoneOptions) -> tuple[list[Element], list[Element], list[Element]]:
     """The checks of ``options`` against ``robot``; (every element, the varying ones, those the zone is on)."""
     checks.instance(robot, Robot, "robot", "load one with zonetraj.load_robot(path_or_name)")
+    checks.instance(options, ZoneOptions, "options", "make them with zonetraj.ZoneOptions(…)")
     listed = list_elements(robot.dynamics)
     varying = [e for e in listed if not e.constant]
     chosen = _diagonal(varying) if options.elements == "diagonal" else varying

@@ -15,6 +15,7 @@ import numpy as np
 
 from zonetraj._core.files import write_atomically
 from zonetraj.errors import InputError
+from zonetraj.model.arguments import check_path
 from zonetraj.zones.elements import Element, find_element
 from zonetraj.zones.extrema import ElementExtrema, StationaryPoint
 from zonetraj.zones.measures import InertiaMeasures, MeasureExtremes
@@ -277,7 +278,7 @@ def load_zone_analysis(path: str | Path) -> ZoneAnalysis:
         InputError: the file cannot be read, is not UTF-8 JSON, or is not a whole zone file
             (the message names the file and what is wrong).
     """
-    path = Path(path)
+    path = check_path(path)
     again = "write it again with `zonetraj analyze MODEL --out DIR`"
     try:
         data = json.loads(path.read_bytes().decode("utf-8"))

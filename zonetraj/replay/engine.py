@@ -52,7 +52,7 @@ def replay_model(robot: Robot, timestep_s: float | None = None, *,
         raise AssertionError(f"{robot.name}: nq = {model.nq}, nv = {model.nv} for {robot.n} joints")
     model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
     if timestep_s is not None:
-        if not 0 < checks.real(timestep_s, "timestep_s", positive=True) <= 0.1:
+        if not 0 < checks.real(timestep_s, "timestep_s") <= 0.1:
             raise InputError(f"timestep {timestep_s} s must be in (0, 0.1]")
         model.opt.timestep = timestep_s
     if friction == "coulomb":

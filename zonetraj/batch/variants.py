@@ -64,7 +64,7 @@ def _with_payload(text: str, model: mujoco.MjModel, body: str, mass_kg: float, p
     frame) folded into ``body``'s inertia: its ``<inertial>`` replaced by the compiled one's
     with the point mass added, the rest of the text as it is."""
     index = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
-    if index < 0:
+    if index < 1:  # 0: the world, which carries no payload
         raise InputError(f"[arm] payload_body {body!r} is not a body of the model: give one of "
                          + ", ".join(model.body(k).name for k in range(1, model.nbody)))
     mass, com = float(model.body_mass[index]), model.body_ipos[index].copy()

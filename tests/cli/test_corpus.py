@@ -10,6 +10,7 @@ import contextlib
 import json
 import math
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import zonetraj
+import zonetraj.study as study
 from tests.profiles import examples
 from zonetraj.cli import build_parser, main
 from zonetraj.cli.args import join_negative_values, parse_vector
@@ -24,7 +26,7 @@ from zonetraj.errors import InputError
 from zonetraj.laws import MotionLaw, load_law
 from zonetraj.model import Limits, load_robot
 from zonetraj.planning import ObjectiveOptions, PlanOptions
-from zonetraj.zones import analyze, load_zone_analysis, pairs_in_zone
+from zonetraj.zones import analyze, load_zone, load_zone_analysis, pairs_in_zone
 
 START, GOAL = "0.5,0,0.5", "2.5,0,2"
 
@@ -92,11 +94,16 @@ ARGUMENTS = [
     (["analyze", "rpr3", "--grid", "many"], "argument --grid: invalid int value"),
     (["analyze", "rpr3", "--alpha", "0"], "alpha = 0.0 is outside (0, 1]"),
     (["info", "rpr3", "--q", "1,2"], "--q has 2 values but rpr3 has 3 joints"),
+    (["info", "rpr3", "--lock", "q1=100"], "cannot lock q1 at 100: outside its range [0, 6.28319]"),
+    (["info", "rpr3", "--lock", "q1=0,q1=1"], "argument --lock: q1 is given twice"),
     (["make-model", "rpr3", "--l3", "inf"], "argument --l3: inf must be a finite number"),
     (["replay", "rpr3", "missing.csv"], "law file missing.csv not found"),
     (["replay", "rpr3", "LAW", "--timestep", "0"], "argument --timestep: 0 must be a positive number"),
     (["replay", "rpr3", "LAW", "--mode", "track", "--kp", "1,2"], "--kp has 2 values"),
+    (["replay", "rpr3", "LAW", "--mode", "track", "--timestep", "1e-9"], "a timestep of 1e-09 s gives 1000000000 "
+     "steps over the law's 1 s, more than MAX_TRACK_STEPS = 1000000: give a timestep ≥ 1e-06 s"),
     (["check", "rpr3", "LAW", "--plot", "OUT"], "--plot OUT is a folder"),
+    (["check", "rpr3", "LAW", "--velocity-limit", "1,2"], "--velocity-limit needs 1 or 3 values, got 2"),
 ]
 
 
@@ -277,6 +284,9 @@ PAIRS = {
     "other columns": (b"a,b\n1,2\n", "has no column start or goal"),
     "not numbers": (b'start,goal\n"0.5,0,0.5","2.5,x,2"\n', "is not a list of numbers"),
     "two values": (b'start,goal\n"0.5,0","2.5,0,2"\n', "must be 3 finite numbers"),
+    "a column twice": (b'start,goal,goal\n"0.5,0,0.5","2.5,0,2","1,0,1"\n', "has the column goal 2 times"),
+    "a name twice": (b'pair,start,goal\na,"0.5,0,0.5","2.5,0,2"\na,"0.6,0,0.5","2.5,0,2"\n',
+                     "line 3: pair name 'a' is the name of line 2 too"),
 }
 
 
@@ -286,6 +296,60 @@ def test_a_bad_pairs_file_is_refused_before_the_analysis(tmp_path, capsys, case)
     (tmp_path / "pairs.csv").write_bytes(data)
     refused(["run", "--pairs-file", str(tmp_path / "pairs.csv"), "--out", str(tmp_path / "out")], capsys, message)
     assert listing(tmp_path) == ["pairs.csv"]
+
+
+# --- study files -----------------------------------------------------------------------------
+
+STUDY = """[arm]
+model = "rpr3"
+[variants]
+grid = { m3 = [0.5, 2.0] }
+[motions]
+kind = "random"
+count = 2
+"""
+PAIRS_FILE = '[motions]\nkind = "file"\nfile = "pairs.csv"\n'
+PAYLOAD = '[arm]\nmodel = "planar2r"\npayload_body = "fore"\n[variants]\ngrid = { payload = [0.0, 1.0] }\n'
+# (the study file as replacements of STUDY's text, extra files, the refusal): each is found before any work.
+STUDIES = {
+    "unknown model name": ({'"rpr3"': '"rpr4"', "m3 = [0.5, 2.0]": "alpha = [0.2, 0.3]"}, {},
+                           "[arm] model: model 'rpr4' not found"),
+    "broken model file": ({'"rpr3"': '"arm.xml"', "m3 = [0.5, 2.0]": "alpha = [0.2, 0.3]"},
+                          {"arm.xml": "<mujoco><worldbody><body>"}, "[arm] model: cannot read model"),
+    "unknown payload body": ({STUDY.split("[motions]")[0]: PAYLOAD.replace('"fore"', '"nose"')}, {},
+                             "variant v02 (payload = 1.0): [arm] payload_body 'nose' is not a body of the model"),
+    "payload on a URDF": ({STUDY.split("[motions]")[0]: PAYLOAD.replace('"planar2r"', '"arm.urdf"')},
+                          {"arm.urdf": "two_link.urdf"}, "is a URDF: a payload variant needs an MJCF model"),
+    "unknown cartesian site": ({STUDY.split("[variants]")[1].split("[motions]")[1]: '\nkind = "cartesian"\n'
+                                'site = "nose"\npairs = [{ start = [0.5, 0, 0.5], goal = [0.4, 0, 0.5] }]\n'}, {},
+                               "variant v01 (m3 = 0.5): 'nose' is neither a site nor a moving body of rpr3"),
+    "pairs file of the wrong width": ({"[motions]\nkind = \"random\"\ncount = 2\n": PAIRS_FILE},
+                                      {"pairs.csv": 'start,goal\n"1,0","2,0"\n'}, "'1,0' must be 3 finite numbers"),
+    "pairs outside a variant's box": ({"[motions]\nkind = \"random\"\ncount = 2\n": PAIRS_FILE,
+                                       "m3 = [0.5, 2.0]": "l2 = [0.5, 0.3]"},
+                                      {"pairs.csv": 'start,goal\n"1,0.4,0","2,0,0"\n'},
+                                      "variant v02 (l2 = 0.3): pairs file"),
+    "a grid of 10⁶ variants": ({"grid = { m3 = [0.5, 2.0] }": "grid = { m3 = [%s], l3 = [%s], effort_scale = [%s] }"
+                                % ((", ".join(f"{k / 10}" for k in range(1, 101)),) * 3)}, {},
+                               "[variants] grid: makes 1000000 variants (100 × 100 × 100 values), more than 1000 "
+                               "(MAX_VARIANTS, or [variants] max_variants)"),
+}
+
+
+@pytest.mark.parametrize("case", STUDIES)
+def test_a_study_that_cannot_be_made_is_refused_before_any_work(tmp_path, capsys, case):
+    edits, files, message = STUDIES[case]
+    text = STUDY
+    for old, new in edits.items():
+        assert old in text
+        text = text.replace(old, new)
+    for name, content in files.items():
+        source = Path(__file__).parents[1] / "data" / content
+        (tmp_path / name).write_text(source.read_text() if source.is_file() else content)
+    (tmp_path / "s.toml").write_text(text)
+    before = listing(tmp_path)
+    refused(["study", str(tmp_path / "s.toml"), "--out", str(tmp_path / "out"), "--workers", "0"], capsys, message)
+    assert listing(tmp_path) == before
 
 
 # --- Python API arguments ------------------------------------------------------------------
@@ -336,6 +400,7 @@ def _resting_law(robot) -> MotionLaw:
     return MotionLaw.from_samples(robot, (t, q, 0 * q, 0 * q), method="rest")
 
 
+LINE = [[0.5, 0.0, 0.5], [2.5, 0.0, 2.0]]
 STAGES_API = {
     "limits a string": (lambda r: Limits.for_robot(r, velocity="abc"), "velocity limits 'abc' must be one number or 3"),
     "limits of 2 joints": (lambda r: Limits.for_robot(r, effort=[1.0, 2.0]), "effort limits [1.0, 2.0] must be one"),
@@ -353,6 +418,30 @@ STAGES_API = {
     "replay of a path": (lambda r: zonetraj.inverse_replay(r, "law.csv"), "law must be a MotionLaw, got str"),
     "gains a string": (lambda r: zonetraj.TrackingGains(kp="100"), "kp = 100 (--kp) must be finite and ≥ 0"),
     "pair count a string": (lambda r: pairs_in_zone(r, None, "3", 0), "count must be an integer, got str '3'"),
+    "toppra with dict limits": (lambda r: zonetraj.toppra_law(r, LINE, {"velocity": 1.0}),
+                                "limits must be a Limits, got dict"),
+    "toppra of a model name": (lambda r: zonetraj.toppra_law("rpr3", LINE, Limits.for_robot(r)),
+                               "robot must be a Robot, got str 'rpr3'"),
+    "ruckig with another arm's limits": (
+        lambda r: zonetraj.ruckig_law(r, LINE, Limits.for_robot(load_robot("planar2r"))),
+        "limits.velocity has shape (2,), rpr3 has 3 joints"),
+    "track timestep a string": (lambda r: zonetraj.track_replay(r, _resting_law(r), timestep_s="1e-3"),
+                                "timestep_s must be a number, got str '1e-3'"),
+    "track gains a dict": (lambda r: zonetraj.track_replay(r, _resting_law(r), {"kp": 1.0}),
+                           "gains must be a TrackingGains, got dict"),
+    "law of a plan path": (lambda r: zonetraj.plan_law(r, "plan.json", "toppra"), "plan must be a Plan, got str"),
+    "law file a number": (lambda r: load_law(123), "path must be a str or Path, got int 123"),
+    "zone file a number": (lambda r: zonetraj.load_zone(123), "path must be a str or Path, got int 123"),
+    "trajectory of a path": (lambda r: zonetraj.write_joint_trajectory("law.csv", "out.json"),
+                             "law must be a MotionLaw, got str 'law.csv'"),
+    "check on a model name": (lambda r: _resting_law(r).check("rpr3"), "robot must be a Robot, got str 'rpr3'"),
+    "law to a number": (lambda r: _resting_law(r).to_csv(123), "path must be a str or Path, got int 123"),
+    "samples a string": (lambda r: MotionLaw.from_samples(r, "samples", method="rest"),
+                         "samples must be the 4 arrays (t, q, q̇, q̈), got str"),
+    "analysis options a dict": (lambda r: analyze(r, {"grid": 5}), "options must be a ZoneOptions, got dict"),
+    "limits of a model name": (lambda r: Limits.for_robot("rpr3"), "robot must be a Robot, got str"),
+    "lock a list": (lambda r: load_robot("rpr3", lock=["q1"]), "lock must be a mapping joint name → value or None"),
+    "chain a string": (lambda r: load_robot("rpr3", chain="a:b"), "chain must be a (base body, tip body) tuple"),
 }
 
 
@@ -361,6 +450,53 @@ def test_bad_arguments_of_the_other_stages_raise_an_input_error_naming_them(rpr3
     call, message = STAGES_API[case]
     with pytest.raises(InputError) as error:
         call(rpr3)
+    assert message in str(error.value)
+
+
+GOOD = ([0.5, 0.0, 0.5], [2.5, 0.0, 2.0])
+STUDY_API = {  # (a call of zonetraj.study given rpr3, its zone and its limits, the refusal)
+    "duration of a 2-value start": (lambda r, z, lim: study.pair_duration(r, [0.5, 0.0], GOOD[1], lim),
+                                    "start must have 3 values (q1, q2, q3), got shape (2,)"),
+    "duration to a NaN goal": (lambda r, z, lim: study.pair_duration(r, GOOD[0], [2.5, math.nan, 2.0], lim),
+                               "goal [2.5, nan, 2.0] contains NaN or inf"),
+    "duration from an inf start": (lambda r, z, lim: study.pair_duration(r, [math.inf, 0.0, 0.5], GOOD[1], lim),
+                                   "start [inf, 0.0, 0.5] contains NaN or inf"),
+    "duration beyond the box": (lambda r, z, lim: study.pair_duration(r, GOOD[0], [2.5, 0.9, 2.0], lim),
+                                "goal is outside the joint box: q2 = 0.9 not in [-0.5, 0.5]"),
+    "duration with dict limits": (lambda r, z, lim: study.pair_duration(r, *GOOD, {"velocity": 1.0}),
+                                  "limits must be a Limits, got dict"),
+    "duration factor a string": (lambda r, z, lim: study.pair_duration(r, *GOOD, lim, "2"),
+                                 "factor must be a number, got str '2'"),
+    "compare on a model name": (lambda r, z, lim: study.compare_modes("rpr3", z, *GOOD),
+                                "robot must be a Robot, got str 'rpr3'"),
+    "compare in a zone path": (lambda r, z, lim: study.compare_modes(r, "zone.json", *GOOD),
+                               "zone must be a Zone, got str 'zone.json'"),
+    "compare with dict options": (lambda r, z, lim: study.compare_modes(r, z, *GOOD, options={"replay": False}),
+                                  "options must be a StudyOptions, got dict"),
+    "a mode not there": (lambda r, z, lim: study.run_mode(r, z, "sideways", *GOOD), "mode 'sideways' is not one of"),
+    "free from a plan path": (lambda r, z, lim: study.free_plan(r, z, *GOOD, inside="plan.json"),
+                              "inside must be a Plan, got str 'plan.json'"),
+    "a study of tuples": (lambda r, z, lim: study.run_study(r, z, [GOOD], pairs_source="test"),
+                          "pairs[0] must be a Pair, got tuple"),
+    "a study pair of 2 values": (lambda r, z, lim: study.run_study(r, z, [study.Pair("p", [0.5, 0.0], GOOD[1])],
+                                                                   pairs_source="test"),
+                                 "pairs[0].start must have 3 values"),
+    "a draw count a string": (lambda r, z, lim: study.draw_pairs(r, z, "3", 0), "count must be an integer, got str"),
+    "a draw without a zone": (lambda r, z, lim: study.draw_pairs(r, None, 3, 0), "zone must be a Zone, got NoneType"),
+    "endpoints of no zone": (lambda r, z, lim: study.default_endpoints(r, "zone.json"), "zone must be a Zone"),
+    "names of a float": (lambda r, z, lim: study.pair_names(2.5), "count must be an integer, got float 2.5"),
+    "pair count of a string": (lambda r, z, lim: study.default_pair_count("3"), "n must be an integer, got str"),
+    "pairs of a number": (lambda r, z, lim: study.read_pairs(123, r), "path must be a str or Path, got int 123"),
+    "pairs for a name": (lambda r, z, lim: study.read_pairs("pairs.csv", "rpr3"), "robot must be a Robot, got str"),
+    "a pairs file of tuples": (lambda r, z, lim: study.pairs_csv([GOOD]), "pairs[0] must be a Pair, got tuple"),
+}
+
+
+@pytest.mark.parametrize("case", STUDY_API)
+def test_bad_arguments_of_the_study_raise_an_input_error_naming_them(rpr3, inputs, case):
+    call, message = STUDY_API[case]
+    with pytest.raises(InputError) as error:
+        call(rpr3, load_zone(inputs / "zone.json"), Limits.for_robot(rpr3))
     assert message in str(error.value)
 
 

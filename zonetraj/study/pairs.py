@@ -16,13 +16,16 @@ from __future__ import annotations
 
 import csv
 import io
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from zonetraj._core import checks
 from zonetraj.errors import InputError
 from zonetraj.model.robot import Robot
+from zonetraj.study._arguments import arm, robot_and_zone
 from zonetraj.zones.placement import pairs_in_zone, project_into_zone
 from zonetraj.zones.zone import Zone
 
@@ -45,11 +48,14 @@ LONG_ARM_JOINTS = 4
 LONG_ARM_PAIRS = 3
 DEFAULT_SEED = 0
 COLUMNS = ("pair", "start", "goal")
+# The most rows a pairs file may hold: at seconds to minutes of planning a pair, more is a study of
+# weeks (and a file of millions of rows a mistake, refused before its rows are parsed).
+MAX_PAIRS = 10_000
 
 
 def default_pair_count(n: int) -> int:
     """`zonetraj run`'s number of drawn pairs for an arm of ``n`` joints."""
-    return LONG_ARM_PAIRS if n >= LONG_ARM_JOINTS else DEFAULT_PAIRS
+    return LONG_ARM_PAIRS if checks.integer(n, "n", minimum=1) >= LONG_ARM_JOINTS else DEFAULT_PAIRS
 
 
 @dataclass(frozen=True)
@@ -64,6 +70,7 @@ class Pair:
 
 def pair_names(count: int) -> list[str]:
     """p01, p02, … (zero-padded to sort in order; at least two digits)."""
+    count = checks.integer(count, "count", minimum=0)
     width = max(2, len(str(count)))
     return [f"p{k:0{width}d}" for k in range(1, count + 1)]
 
@@ -72,6 +79,7 @@ def default_endpoints(robot: Robot, zone: Zone) -> tuple[np.ndarray, np.ndarray]
     """Start and goal (n,) each: the configurations at 25% and 75% of every joint range, moved to
     the nearest point inside the zone (range-normalized distance) — the goal within the start's
     connected part of the zone, so that an inside motion exists."""
+    robot_and_zone(robot, zone)
     low, high = robot.bounds.T
     start_target, goal_target = (low + f * (high - low) for f in DEFAULT_ENDPOINT_FRACTIONS)
     start = project_into_zone(robot, zone, start_target, ENDPOINT_MARGIN)
@@ -91,8 +99,12 @@ def draw_pairs(robot: Robot, zone: Zone, count: int, seed: int, *,
     over the zone). The first k pairs of a larger count are the k pairs of a smaller one.
 
     Raises:
-        InputError: count < 1, or too few pairs found (the zone is too small to draw from).
+        InputError: an argument is not of its type (count an integer ≥ 1, seed ≥ 0, min_distance
+            > 0), or too few pairs found (the zone is too small to draw from).
     """
+    robot_and_zone(robot, zone)
+    count = checks.integer(count, "count", minimum=0)
+    min_distance = checks.real(min_distance, "min_distance", positive=True)
     if count < 1:
         raise InputError(f"--pairs {count}: give at least one pair")
     drawn = pairs_in_zone(robot, zone, count, seed, min_separation=min_distance, margin=ENDPOINT_MARGIN,
@@ -102,6 +114,7 @@ def draw_pairs(robot: Robot, zone: Zone, count: int, seed: int, *,
 
 def drawn_source(seed: int, min_distance: float = MIN_PAIR_DISTANCE) -> str:
     """How :func:`draw_pairs` chose its pairs, in words (for the report)."""
+    seed, min_distance = checks.integer(seed, "seed", minimum=0), checks.real(min_distance, "min_distance")
     return (f"drawn from seed {seed} uniformly in the joint box and kept when both endpoints lie inside the zone "
             f"with g ≤ −{2 * ENDPOINT_MARGIN:g}, in one connected part of it, at least {min_distance:g} apart in "
             "range-normalized joint coordinates")
@@ -124,15 +137,50 @@ def _configuration(text: str, robot: Robot, where: str) -> np.ndarray:
     return np.clip(q, low, high)
 
 
+def _names(rows: list[dict], header: list[str], path: Path) -> list[str]:
+    """Each row's pair name: its ``pair`` cell, or when blank its row's default name (p01, p02,
+    …), or the next default name no row gives when another row gives that one."""
+    given: dict[str, int] = {}  # name → line
+    for number, row in enumerate(rows, start=2):
+        where = f"pairs file {path} line {number}"
+        if None in row or any(row.get(name) is None for name in header):
+            raise InputError(f"{where}: expected {len(header)} cells ({','.join(header)}); quote each configuration")
+        name = (row.get("pair") or "").strip()
+        if not name:
+            continue
+        if not name.replace("-", "").replace("_", "").isalnum():
+            raise InputError(f"{where}: pair name {name!r} is not a plain name (letters, digits, - and _)")
+        if name in given:
+            raise InputError(f"{where}: pair name {name!r} is the name of line {given[name]} too: give each pair "
+                             "its own name")
+        given[name] = number
+    width = max(2, len(str(len(rows))))
+    defaults = (f"p{k:0{width}d}" for k in itertools.count(1))
+    names, taken = [], set(given)
+    for k, row in enumerate(rows, start=1):
+        name = (row.get("pair") or "").strip()
+        if not name:
+            name = f"p{k:0{width}d}"
+            while name in taken:
+                name = next(defaults)
+            taken.add(name)
+        names.append(name)
+    return names
+
+
 def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
-    """The pairs of a pairs file (module docstring) for ``robot``.
+    """The pairs of a pairs file (module docstring) for ``robot``, in time linear in its size.
+    A row without a name is named as :func:`pair_names` names its row (p01 for the first), or,
+    when another row gives that name, the first default name no row gives.
 
     Raises:
         InputError: the file is missing or unreadable, lacks a ``start`` or ``goal`` column, has
-            another column, a row whose configuration is not n finite numbers within the joint
-            ranges, a pair whose start equals its goal, a repeated name, or no rows; the message
-            names the file, the line and the fix.
+            another column or one twice, a row whose configuration is not n finite numbers within
+            the joint ranges, a pair whose start equals its goal, a repeated name, more than
+            MAX_PAIRS rows, or no rows; the message names the file, the line and the fix.
     """
+    checks.instance(path, (str, Path), "path", "the pairs CSV's path")
+    arm(robot)
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8-sig")
@@ -143,26 +191,25 @@ def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
     header = [name.strip() for name in reader.fieldnames or []]
     missing = [name for name in ("start", "goal") if name not in header]
     unknown = [name for name in header if name not in COLUMNS]
-    if missing or unknown:
+    repeated = [name for name in COLUMNS if header.count(name) > 1]
+    if missing or unknown or repeated:
         problem = (f"has no column {' or '.join(missing)}" if missing
-                   else f"has unknown column(s) {', '.join(unknown)}")
+                   else f"has unknown column(s) {', '.join(unknown)}" if unknown
+                   else f"has the column {repeated[0]} {header.count(repeated[0])} times")
         raise InputError(f"pairs file {path} {problem}: its header must be start,goal (or pair,start,goal), "
                          'each cell q1,…,qn in quotes, e.g. "0.1,0.2,0.3"')
     reader.fieldnames = header
+    rows = list(itertools.islice(reader, MAX_PAIRS + 1))
+    if len(rows) > MAX_PAIRS:
+        raise InputError(f"pairs file {path} has more than {MAX_PAIRS} pairs (MAX_PAIRS), a study that would run "
+                         "for weeks: split it into files of fewer pairs")
     pairs: list[Pair] = []
-    rows = list(reader)
-    names = pair_names(len(rows))
-    for number, (row, default_name) in enumerate(zip(rows, names), start=2):
+    for number, (row, name) in enumerate(zip(rows, _names(rows, header, path)), start=2):
         where = f"pairs file {path} line {number}"
-        if None in row or any(row.get(name) is None for name in header):
-            raise InputError(f"{where}: expected {len(header)} cells ({','.join(header)}); quote each configuration")
         start = _configuration(row["start"], robot, f"{where}, start")
         goal = _configuration(row["goal"], robot, f"{where}, goal")
         if np.array_equal(start, goal):
             raise InputError(f"{where}: start equals goal, so there is no motion to compare; give distinct endpoints")
-        name = (row.get("pair") or "").strip() or default_name
-        if name in {p.name for p in pairs} or not name.replace("-", "").replace("_", "").isalnum():
-            raise InputError(f"{where}: pair name {name!r} is repeated or not a plain name (letters, digits, - and _)")
         pairs.append(Pair(name, start, goal))
     if not pairs:
         raise InputError(f"pairs file {path} has no pairs: add rows of start,goal under its header")
@@ -172,6 +219,8 @@ def read_pairs(path: str | Path, robot: Robot) -> list[Pair]:
 def pairs_csv(pairs: list[Pair]) -> str:
     """The pairs file of ``pairs`` (module docstring): shortest round-trip numbers, so reading it
     back gives the same configurations."""
+    for k, pair in enumerate(checks.instance(pairs, (list, tuple), "pairs", "a list of Pair")):
+        checks.instance(pair, Pair, f"pairs[{k}]", "Pair(name, start, goal)")
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(COLUMNS)

@@ -179,11 +179,16 @@ def test_render_embeds_a_video_of_inside_and_outside_or_says_why_not(study):
 
 @pytest.mark.slow
 def test_the_same_seed_gives_the_same_metrics_csv(study, tmp_path):
-    """In a fresh process: the same options give the same file, byte for byte."""
+    """In a fresh process: the same options give the same file, byte for byte — the zone's study
+    alone: each control region draws its pairs from its own seed, fixed by the study's
+    (tests/study/test_controls.py), so the zone's rows are the same with and without them."""
     out = study[0]
-    again = run_process(["run", *SMALL, "--out", str(tmp_path)])
+    again = run_process(["run", *SMALL, "--controls", "none", "--out", str(tmp_path)])
     assert again.returncode == study[1], again.stderr
-    assert (tmp_path / "metrics.csv").read_bytes() == (out / "metrics.csv").read_bytes()
+    header, *lines = (out / "metrics.csv").read_text().splitlines(keepends=True)
+    region = header.split(",").index("region")
+    zone_lines = "".join([header, *(line for line in lines if line.split(",")[region] == "zone")])
+    assert (tmp_path / "metrics.csv").read_text() == zone_lines
     assert (tmp_path / "pairs.csv").read_bytes() == (out / "pairs.csv").read_bytes()
 
 
@@ -268,8 +273,7 @@ def test_the_bar_names_the_stage_in_progress_and_log_lines_stand_on_their_own(tm
 
     monkeypatch.setattr(comparison, "plan_law", noisy)
     status, _, stderr = run_captured(["run", "planar2r", "--pairs", "1", "--grid", "41", "--intervals", "12",
-                                      "--timing", "nlp",
-                                      "--out", str(tmp_path / "out")])
+                                      "--timing", "nlp", "--controls", "none", "--out", str(tmp_path / "out")])
     assert status == 0, stderr
     before, _, after = stderr.partition(notice + "\n")
     assert after, stderr

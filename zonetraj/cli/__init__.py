@@ -7,16 +7,21 @@ Only the module of the command being run is imported (it imports its pipeline st
 Exit statuses: 0 all done; 1 a solve, law, replay or check failed (a :class:`SolverError`, or a
 command's own list of failures), one line each; 2 bad input only (:class:`InputError`,
 :class:`ModelError`, argparse's errors), one line; Ctrl-C one line and status 130 (128 + SIGINT,
-as shells report it). Nothing else is caught, so bugs keep their traceback.
+as shells report it). An OSError of the machine, not of the code (a full disk, a read-only or
+forbidden place, too many open files: :data:`ENVIRONMENT_ERRORS`), is one line naming the file
+and the error, status 1 (the run failed) or 2 (a place the user gave). Nothing else is caught,
+so bugs (a missing file of zonetraj's own, a TypeError) keep their traceback.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import errno
 import importlib
 import importlib.metadata
 import logging
+import os
 import sys
 import tomllib
 from collections.abc import Iterator
@@ -38,6 +43,18 @@ COMMANDS = {
     "check": "validate a motion law (law.csv + law.json) against the arm, its limits and a zone",
     "replay": "replay a motion law in MuJoCo: its inverse dynamics at every sample, or a simulation that tracks it",
     "export": "write a motion law as ROS's JointTrajectory message (YAML or JSON) for a controller's tooling",
+}
+
+
+# errno → (exit status, what to do): the OSErrors the CLI reports as one line.
+_SPACE = "free some space or write elsewhere"
+_PLACE = "give a place you may write"
+ENVIRONMENT_ERRORS = {
+    errno.ENOSPC: (1, _SPACE), errno.EDQUOT: (1, _SPACE), errno.EFBIG: (1, _SPACE),
+    errno.EIO: (1, "check the device"), errno.EMFILE: (1, "raise the limit of open files (ulimit -n)"),
+    errno.ENFILE: (1, "close other programs' files"),
+    errno.EROFS: (2, _PLACE), errno.EACCES: (2, _PLACE), errno.EPERM: (2, _PLACE),
+    errno.ENAMETOOLONG: (2, "give a shorter path"), errno.ELOOP: (2, "give a path without a loop of links"),
 }
 
 
@@ -122,3 +139,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("zonetraj: interrupted", file=sys.stderr)
         return 130
+    except OSError as exc:
+        if exc.errno not in ENVIRONMENT_ERRORS:
+            raise
+        status, fix = ENVIRONMENT_ERRORS[exc.errno]
+        names = " → ".join(str(name) for name in (exc.filename, exc.filename2) if name is not None)
+        text = exc.strerror or os.strerror(exc.errno)
+        print(f"zonetraj: error: {names or 'a file'}: {text} ({errno.errorcode[exc.errno]}): {fix}", file=sys.stderr)
+        return status

@@ -8,11 +8,14 @@ same interface falls back to CasADi's virtual machine (``Function.map``), with i
 results up to rounding.
 
 Environment: ``ZONETRAJ_CACHE_DIR`` (default ``~/.cache/zonetraj``) holds the compiled
-libraries; ``ZONETRAJ_NO_COMPILE=1`` forces the fallback; ``CC`` names the compiler.
+libraries; ``ZONETRAJ_NO_COMPILE=1`` forces the fallback; ``CC`` names the compiler. A cache
+that cannot be written (read-only, full, under a file) gives way, with a warning, to a temporary
+one of the process's own, deleted when it exits.
 """
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import hashlib
 import logging
@@ -57,7 +60,26 @@ _log = logging.getLogger(__name__)
 
 
 def cache_dir() -> Path:
-    return Path(os.environ.get("ZONETRAJ_CACHE_DIR", Path.home() / ".cache" / "zonetraj"))
+    """The cache of compiled libraries: ``ZONETRAJ_CACHE_DIR``'s, or the temporary one that
+    replaced it in this process when it could not be written."""
+    configured = Path(os.environ.get("ZONETRAJ_CACHE_DIR", Path.home() / ".cache" / "zonetraj"))
+    return _temporary_caches.get(configured, configured)
+
+
+_temporary_caches: dict[Path, Path] = {}  # a cache that could not be written → this process's own
+_temporary_caches_lock = threading.Lock()
+
+
+def _temporary_cache(unwritable: Path, error: OSError) -> Path:
+    """This process's temporary cache instead of ``unwritable`` (made, and warned about, once)."""
+    with _temporary_caches_lock:
+        if unwritable not in _temporary_caches:
+            folder = _temporary_caches[unwritable] = Path(tempfile.mkdtemp(prefix="zonetraj-cache-"))
+            atexit.register(shutil.rmtree, folder, ignore_errors=True)
+            _log.warning("cannot write the cache of compiled code %s (%s); compiling into %s, deleted at exit, "
+                         "instead: set ZONETRAJ_CACHE_DIR to a writable folder to keep them", unwritable,
+                         error.strerror or error, folder)
+        return _temporary_caches[unwritable]
 
 
 # Generated code is straight-line arithmetic: on a 117 KB element of chain7, -O1 ran as fast as
@@ -110,13 +132,27 @@ def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | 
             _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
             builds[key] = pool.submit(_build, compiler, key, library, sources[key](), optimization)
         for key, build in builds.items():
-            if not build.result():
-                libraries[key] = None
+            libraries[key] = build.result()
     return libraries
 
 
-def _build(compiler: str, key: str, library: Path, source: str, optimization: str | None) -> bool:
-    """Compile ``source`` into ``library``; False (with a warning) when the compiler fails."""
+def _build(compiler: str, key: str, library: Path, source: str, optimization: str | None) -> Path | None:
+    """Compile ``source`` into ``library``, or into the same name in a temporary cache when
+    ``library``'s folder cannot be written; the library, or None (with a warning) when the
+    compiler fails or neither cache can be written."""
+    try:
+        return library if _compiled_into(compiler, key, library, source, optimization) else None
+    except OSError as exc:
+        if library.parent in _temporary_caches.values():
+            _log.warning("cannot write the temporary cache %s either (%s); evaluating %s in CasADi's virtual "
+                         "machine instead", library.parent, exc.strerror or exc, key)
+            return None
+        return _build(compiler, key, _temporary_cache(library.parent, exc) / library.name, source, optimization)
+
+
+def _compiled_into(compiler: str, key: str, library: Path, source: str, optimization: str | None) -> bool:
+    """Compile ``source`` into ``library``; False (with a warning) when the compiler fails,
+    OSError when the cache cannot be written."""
     started = time.perf_counter()
     library.parent.mkdir(parents=True, exist_ok=True)
     # A private build directory beside the cache: processes and threads compiling the same key

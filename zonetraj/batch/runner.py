@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import logging
+import socket
 import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -145,6 +146,38 @@ def _run_here(work: _Plan, out: Path, todo: list[Task]) -> None:
         prepared = _prepared(work.run, variant, functools.partial(prepare_variant, work.study, variant, out))
         for task in [] if prepared is None else work.add(prepared):
             work.finished(task, execute_task(task, str(out)))
+
+
+# Connecting to a live scheduler takes milliseconds; Dask's own timeout (30 s) is for the
+# whole handshake of a loaded one, after which the study's folder would already be written.
+SCHEDULER_CONNECT_TIMEOUT_S = 5.0
+
+
+def check_scheduler(address: str, timeout_s: float = SCHEDULER_CONNECT_TIMEOUT_S) -> None:
+    """Check that a TCP or TLS Dask scheduler listens at ``address`` (``tcp://host:port``; other
+    schemes are left to Dask), with a connect timeout of ``timeout_s``: a study checks it before it
+    writes anything.
+
+    Raises:
+        InputError: the address is malformed, or nothing accepts a connection there.
+    """
+    try:
+        from distributed.comm.addressing import parse_address, parse_host_port
+    except ImportError:
+        return  # _client says what to install
+    try:
+        scheme, location = parse_address(address)
+        host, port = parse_host_port(location) if scheme in ("tcp", "tls") else (None, None)
+    except ValueError as exc:
+        raise InputError(f"--scheduler {address}: not an address ({exc}): give e.g. tcp://host:8786") from None
+    if host is None:
+        return
+    try:
+        socket.create_connection((host, port), timeout=timeout_s).close()
+    except OSError as exc:
+        reason = "timed out" if isinstance(exc, TimeoutError) else exc.strerror or str(exc)
+        raise InputError(f"--scheduler {address}: cannot connect ({reason}): start the scheduler there, or give "
+                         "its address (dask scheduler prints it)") from None
 
 
 @contextlib.contextmanager

@@ -47,8 +47,10 @@ def handle(args: argparse.Namespace) -> int:
     out = check_output_folder(args.out, "--out", MARKER)
     workers = os.cpu_count() or 1 if args.workers is None else args.workers
     from zonetraj.batch.outputs import write_outputs
-    from zonetraj.batch.runner import run_batch
+    from zonetraj.batch.runner import check_scheduler, run_batch
 
+    if args.scheduler is not None:
+        check_scheduler(args.scheduler)  # before anything is written
     out.mkdir(parents=True, exist_ok=True)
     write_atomically(out / MARKER, json.dumps({"format": "zonetraj.batch/1", "study": str(args.study.resolve())},
                                               indent=1) + "\n")

@@ -20,6 +20,7 @@ import contextlib
 import errno
 import importlib
 import importlib.metadata
+import io
 import logging
 import os
 import sys
@@ -131,6 +132,10 @@ def _run(argv: list[str]) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line ``argv`` (default: the process's); returns the exit status."""
+    # A path that is not UTF-8 (its bytes read as lone surrogates) prints as its own bytes, as
+    # stderr's backslashreplace prints it readably, under any locale: never an error after the work.
+    if isinstance(sys.stdout, io.TextIOWrapper):
+        sys.stdout.reconfigure(errors="surrogateescape")
     try:
         return _run(sys.argv[1:] if argv is None else list(argv))
     except ZonetrajError as exc:

@@ -38,7 +38,8 @@ def resolve_model_path(path_or_name: str | Path) -> Path:
 
     Raises:
         InputError: ``path_or_name`` is neither a str nor a Path.
-        ModelError: there is no such file, or a real arm's package is not installed.
+        ModelError: there is no such file, a real arm's package is not installed, or the path of
+            an MJCF file is not UTF-8 (MuJoCo reads only UTF-8 paths; a URDF is read by Python).
     """
     if not isinstance(path_or_name, (str, Path)):
         raise InputError(f"a model is a file path or a name, got {type(path_or_name).__name__} {path_or_name!r}: "
@@ -52,6 +53,12 @@ def resolve_model_path(path_or_name: str | Path) -> Path:
     if not path.is_file():
         names = ", ".join([*builtin_models(), *REAL_ARMS])
         raise ModelError(f"model {name!r} not found: give an MJCF or URDF file path or a model name ({names})")
+    if not name.isascii() and not is_urdf(path):
+        try:
+            name.encode("utf-8")  # a byte that is not UTF-8 reads as a lone surrogate, which this refuses
+        except UnicodeEncodeError:
+            raise ModelError(f"model path {name!r} is not UTF-8, which MuJoCo needs to open an MJCF file: rename "
+                             "the file (or its folder) in UTF-8") from None
     return path
 
 

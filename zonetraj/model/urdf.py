@@ -131,13 +131,34 @@ def _check_tree(root: ET.Element) -> None:
         parent_joint[child] = joint
         children.setdefault(ends["parent"], []).append((child, kind))
 
-    def carried_mass(link: str) -> float:
-        """The link's mass with everything welded to it by fixed joints (what MuJoCo fuses)."""
-        return _mass(links[link]) + sum(carried_mass(c) for c, kind in children.get(link, []) if kind == "fixed")
-
+    carried = _carried_masses(links, children)
     for link, joint in parent_joint.items():
-        if joint.get("type") != "fixed" and carried_mass(link) <= 0:
+        if joint.get("type") != "fixed" and carried[link] <= 0:
             missing = links[link].find("inertial") is None
             raise ModelError(f"link {link!r} moves (joint {joint.get('name')!r}) but has "
                              f"{'no <inertial>' if missing else 'mass 0'}: give it an <inertial> with a positive "
                              "<mass value> and its <inertia>")
+
+
+def _carried_masses(links: dict[str, ET.Element], children: dict[str, list[tuple[str, str]]]) -> dict[str, float]:
+    """Each link's mass with everything welded to it by fixed joints (what MuJoCo fuses), by a
+    walk with a stack of its own: a chain of thousands of links would overflow Python's recursion.
+    ModelError for joints that loop (each link has one parent, so a link met again before its
+    mass is known is its own ancestor)."""
+    carried: dict[str, float] = {}
+    entered: set[str] = set()
+    for top in links:
+        stack = [(top, False)]
+        while stack:
+            link, expanded = stack.pop()
+            welded = [child for child, kind in children.get(link, []) if kind == "fixed"]
+            if expanded:
+                carried[link] = _mass(links[link]) + sum(carried[child] for child in welded)
+            elif link not in carried:
+                if link in entered:
+                    raise ModelError(f"link {link!r} is its own ancestor: the joints form a loop, which a serial "
+                                     "arm cannot have; remove one of them")
+                entered.add(link)
+                stack.append((link, True))
+                stack.extend((child, False) for child in welded)
+    return carried

@@ -195,7 +195,26 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
     # processes, not threads, put every core to work on Python-heavy tasks.
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        yield client
+        try:
+            yield client
+        except BaseException:  # Ctrl-C, or an error: stop now, not after the tasks under way
+            _kill_workers(cluster)
+            raise
+
+
+# A nanny's close asks its worker to finish the task under way and kills it only after 0.8 of its
+# timeout (distributed's WorkerProcess.kill; 4 s by default): Ctrl-C took 5.1 s on a loaded machine.
+# Killing loses nothing: a task stores its result atomically when it ends, and a restart redoes it.
+_KILL_AFTER_S = 0.1
+
+
+def _kill_workers(cluster: Any) -> None:
+    """Stop the local ``cluster``'s worker processes at once: each nanny closes (so it does not
+    start its worker again) and kills its worker after :data:`_KILL_AFTER_S`."""
+    for nanny in list(cluster.workers.values()):
+        # TimeoutError: the killed process was not reaped within the timeout; it was sent SIGKILL.
+        with contextlib.suppress(TimeoutError):
+            cluster.sync(nanny.close, timeout=_KILL_AFTER_S)
 
 
 def _run_on_dask(work: _Plan, out: Path, todo: list[Task], workers: int, scheduler: str | None) -> None:
@@ -217,19 +236,24 @@ def _run_on_dask(work: _Plan, out: Path, todo: list[Task], workers: int, schedul
                 pending.add(future)
 
         submit(todo)
-        for future in pending:
-            if future in preparing:
-                prepared = _prepared(work.run, preparing[future], future.result)
-                submit([] if prepared is None else work.add(prepared))
-                continue
-            task = running.pop(future)
-            try:
-                failed = future.result()
-            except Exception as exc:  # KilledWorker, a lost task: stored as its failure
-                _log.error("task %s: %s", task.id, exc)
-                work.store.write(task.id, task.key, failure_rows(task, f"{type(exc).__name__}: {exc}"), failed=True)
-                failed = True
-            work.finished(task, failed)
+        try:
+            for future in pending:
+                if future in preparing:
+                    prepared = _prepared(work.run, preparing[future], future.result)
+                    submit([] if prepared is None else work.add(prepared))
+                    continue
+                task = running.pop(future)
+                try:
+                    failed = future.result()
+                except Exception as exc:  # KilledWorker, a lost task: stored as its failure
+                    _log.error("task %s: %s", task.id, exc)
+                    work.store.write(task.id, task.key, failure_rows(task, f"{type(exc).__name__}: {exc}"),
+                                     failed=True)
+                    failed = True
+                work.finished(task, failed)
+        except BaseException:  # Ctrl-C, or an error: nothing more of this study runs on the cluster
+            client.cancel([*preparing, *running], force=True)
+            raise
 
 
 def run_batch(study: StudySpec, out: str | Path, *, workers: int = 0, scheduler: str | None = None,

@@ -132,9 +132,10 @@ def _run(argv: list[str]) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line ``argv`` (default: the process's); returns the exit status."""
-    # A path that is not UTF-8 (its bytes read as lone surrogates) prints as its own bytes, as
-    # stderr's backslashreplace prints it readably, under any locale: never an error after the work.
-    if isinstance(sys.stdout, io.TextIOWrapper):
+    # A path that is not UTF-8 (its bytes read as lone surrogates) prints as its own bytes (on
+    # stderr, backslashreplace: readably) under any locale, never an error after the work. Only
+    # the process's own stdout: a caller's stream (a test's capture) keeps its settings.
+    if sys.stdout is sys.__stdout__ and isinstance(sys.stdout, io.TextIOWrapper):
         sys.stdout.reconfigure(errors="surrogateescape")
     try:
         return _run(sys.argv[1:] if argv is None else list(argv))

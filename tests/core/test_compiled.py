@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import ctypes
+import errno
 import logging
+import os
+import pathlib
 import subprocess
 import threading
 from concurrent.futures import ThreadPoolExecutor
@@ -112,3 +115,34 @@ def test_several_libraries_compile_at_once_and_come_from_the_cache_next_time(tmp
     made = []
     assert cached_libraries({key: (lambda key=key: made.append(key) or "") for key in sources}) == libraries
     assert made == [] and not caplog.records  # found in the cache: no source made, nothing compiled
+
+
+def _twice(library) -> float:
+    twice = ctypes.CDLL(str(library)).zt_twice
+    twice.restype, twice.argtypes = ctypes.c_double, [ctypes.c_double]
+    return twice(1.25)
+
+
+@pytest.mark.parametrize("fault", ["under a file", "full"])
+def test_an_unwritable_cache_gives_way_to_a_temporary_one_with_one_warning(tmp_path, monkeypatch, caplog, fault):
+    # Read-only by chmod does not stop root; a path under a regular file fails as it would, and a
+    # full disk is a write that raises ENOSPC.
+    (tmp_path / "file").write_text("")
+    cache = tmp_path / "file" / "cache" if fault == "under a file" else tmp_path / "cache"
+    monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(cache))
+    if fault == "full":
+        write_text = pathlib.Path.write_text
+
+        def full(self, *args, **kwargs):
+            if cache in self.parents:
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            return write_text(self, *args, **kwargs)
+
+        monkeypatch.setattr(pathlib.Path, "write_text", full)
+    caplog.set_level(logging.INFO, logger="zonetraj")
+    libraries = [cached_library(f"zt_test_fallback{k}", lambda: SOURCE) for k in range(2)]
+    assert all(library.parent == cache_dir() != cache for library in libraries)
+    assert [_twice(library) for library in libraries] == [2.5, 2.5]
+    warnings = [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING]
+    assert len(warnings) == 1 and warnings[0].startswith(f"cannot write the cache of compiled code {cache}")
+    assert not cache.exists() or list(cache.iterdir()) == []

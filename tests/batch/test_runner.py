@@ -187,3 +187,40 @@ def test_a_failing_task_is_recorded_with_its_error_and_the_rest_complete(tmp_pat
     assert failed["failed_stage"] == "planning" and failed["error"] and failed["energy_J"] is None
     assert run.failed >= 1
     assert all(r["error"] is None and r["energy_J"] > 0 for (pair, _, _), r in rows.items() if pair == "ok")
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie (dead, not yet reaped)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def test_ctrl_c_with_a_task_under_way_stops_the_command_and_its_worker(tmp_path):
+    # Promptness as events: SIGINT while the one worker runs a task that would never end by
+    # itself (held at the gate) stops the command with status 130 and kills the worker, rather
+    # than waiting for the task (distributed's graceful close waits 4 s, then kills).
+    (tmp_path / "s.toml").write_text(STUDY)
+    out, gate, hook = tmp_path / "out", tmp_path / "gate", tmp_path / "hook"
+    gate.mkdir()
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(GATE)
+    env = {**os.environ, "ZONETRAJ_TEST_GATE": str(gate),
+           "PYTHONPATH": os.pathsep.join(filter(None, [str(hook), os.environ.get("PYTHONPATH")]))}
+    process = subprocess.Popen([sys.executable, "-m", "zonetraj.cli", "study", str(tmp_path / "s.toml"), "--out",
+                                str(out), "--workers", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               text=True, start_new_session=True, env=env)
+    store = TaskStore(out)
+    try:
+        _wait_for(lambda: store.attempts.is_dir() and any(store.attempts.glob("*.json")))
+        held = json.loads(next(store.attempts.glob("*.json")).read_text())
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=120)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+    assert process.returncode == 130, stderr
+    assert stderr.splitlines()[-1] == "zonetraj: interrupted" and "Traceback" not in stderr
+    assert not _running(held["pid"])
+    assert not store.result_path(held["task"]).exists()  # stopped, not finished

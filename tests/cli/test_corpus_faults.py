@@ -225,6 +225,13 @@ def test_an_mjcf_path_that_is_not_utf8_is_refused_before_any_work(tmp_path, caps
     assert listing(tmp_path) == [model.name]
 
 
+def test_a_study_out_that_is_not_utf8_is_refused_before_anything_is_written(tmp_path, capsys):
+    (tmp_path / "s.toml").write_text(STUDY)  # rpr3 variants: MJCF files MuJoCo opens from --out
+    refused(["study", str(tmp_path / "s.toml"), "--workers", "0", "--out", str(tmp_path / f"out{NOT_UTF8}")], capsys,
+            "is not UTF-8, which MuJoCo needs to open the variants' models")
+    assert listing(tmp_path) == ["s.toml"]
+
+
 def test_a_urdf_path_that_is_not_utf8_loads_as_python_reads_it():
     source = pathlib.Path(__file__).parents[1] / "data" / "two_link.urdf"
     copy = pathlib.Path(os.fsdecode(os.fsencode(source.with_name(f"arm{NOT_UTF8}.urdf"))))

@@ -40,11 +40,15 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def handle(args: argparse.Namespace) -> int:
     from zonetraj.batch.spec import read_study
+    from zonetraj.model.loading import mujoco_can_open
 
     if args.scheduler is not None and args.workers is not None:
         raise InputError("give --workers or --scheduler, not both: a scheduler's cluster has its own workers")
     study = read_study(args.study)
     out = check_output_folder(args.out, "--out", MARKER)
+    if not mujoco_can_open(out.resolve()):
+        raise InputError(f"--out {str(out)!r} is not UTF-8, which MuJoCo needs to open the variants' models "
+                         "written there: give a folder whose path is UTF-8")
     workers = os.cpu_count() or 1 if args.workers is None else args.workers
     from zonetraj.batch.outputs import write_outputs
     from zonetraj.batch.runner import check_scheduler, run_batch

@@ -53,13 +53,20 @@ def resolve_model_path(path_or_name: str | Path) -> Path:
     if not path.is_file():
         names = ", ".join([*builtin_models(), *REAL_ARMS])
         raise ModelError(f"model {name!r} not found: give an MJCF or URDF file path or a model name ({names})")
-    if not name.isascii() and not is_urdf(path):
-        try:
-            name.encode("utf-8")  # a byte that is not UTF-8 reads as a lone surrogate, which this refuses
-        except UnicodeEncodeError:
-            raise ModelError(f"model path {name!r} is not UTF-8, which MuJoCo needs to open an MJCF file: rename "
-                             "the file (or its folder) in UTF-8") from None
+    if not mujoco_can_open(path) and not is_urdf(path):
+        raise ModelError(f"model path {name!r} is not UTF-8, which MuJoCo needs to open an MJCF file: rename the "
+                         "file (or its folder) in UTF-8")
     return path
+
+
+def mujoco_can_open(path: str | Path) -> bool:
+    """Whether MuJoCo can open ``path`` by name: the name is UTF-8 (Python reads a byte that is
+    not as a lone surrogate, which MuJoCo's bindings cannot pass on)."""
+    try:
+        str(path).encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
 
 
 def load_robot(path_or_name: str | Path, *, lock: Mapping[str, float | None] | None = None,

@@ -22,7 +22,7 @@ from tests.cli.test_corpus import listing, refused
 from tests.reference import mujoco_reference
 from zonetraj._core.files import output_folder, write_atomically
 from zonetraj.cli import main
-from zonetraj.errors import ModelError
+from zonetraj.errors import InputError, ModelError
 from zonetraj.model import load_robot
 
 
@@ -211,6 +211,22 @@ def test_an_unreachable_scheduler_is_refused_before_anything_is_written(tmp_path
     refused(["study", str(tmp_path / "s.toml"), "--scheduler", f"tcp://127.0.0.1:{port}", "--out",
              str(tmp_path / "out")], capsys, f"--scheduler tcp://127.0.0.1:{port}: cannot connect (Connection refused)")
     assert listing(tmp_path) == ["s.toml"]
+
+
+def test_a_scheduler_that_fails_dasks_handshake_after_the_check_is_an_input_error(monkeypatch):
+    # Something else listening there, or a scheduler gone since the check: Dask's Client raises
+    # an OSError (a reset connection, "Timed out trying to connect … after 30 s").
+    import distributed
+
+    from zonetraj.batch.runner import _client
+
+    def unreachable(address, timeout):
+        raise OSError(f"Timed out trying to connect to {address} after {timeout}")
+
+    monkeypatch.setattr(distributed, "Client", unreachable)
+    message = r"^--scheduler tcp://127.0.0.1:1: Timed out trying to connect to tcp://127.0.0.1:1 after 30s: start a"
+    with pytest.raises(InputError, match=message), _client(0, "tcp://127.0.0.1:1"):
+        pass
 
 
 # --- paths that are not UTF-8 ----------------------------------------------------------------

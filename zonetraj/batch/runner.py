@@ -188,7 +188,12 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
         raise InputError("running on Dask needs dask.distributed: pip install 'zonetraj[cluster]', or give "
                          "--workers 0 to run in this process") from None
     if scheduler is not None:
-        with Client(scheduler, timeout="30s") as client:
+        try:
+            client = Client(scheduler, timeout="30s")
+        except OSError as exc:  # it listened when checked (check_scheduler), but no Dask handshake came
+            raise InputError(f"--scheduler {scheduler}: {exc}: start a Dask scheduler there, or give its address "
+                             "(dask scheduler prints it)") from None
+        with client:
             yield client
         return
     # One thread per worker process: the planner keeps a solver cache per thread, and

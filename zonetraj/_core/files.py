@@ -199,6 +199,7 @@ def _writing(path: Path, what: str) -> Iterator[None]:
         raise InputError(f"{what} {path} is being written by another zonetraj command ({holder}); wait for it or "
                          f"choose another {what}") from None
     try:
+        os.ftruncate(fd, 0)  # a killed command's lock file holds its id
         os.write(fd, f"{os.getpid()}\n".encode())
         yield
     finally:

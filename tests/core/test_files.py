@@ -77,6 +77,7 @@ def test_a_write_under_way_survives_the_clean_up_of_the_next_write_to_the_same_n
 
 
 def test_a_second_output_folder_into_one_being_written_is_refused_and_the_lock_goes_with_the_first(tmp_path):
+    (tmp_path / ".out.lock").write_text(f"{'9' * 20}\n")  # the lock file a killed command left, unlocked
     with output_folder(tmp_path / "out", "--out", "a.txt") as out:
         write_atomically(out / "a.txt", "first")
         busy = rf"is being written by another zonetraj command \(pid {os.getpid()}\)"

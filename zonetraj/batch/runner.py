@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import logging
+import socket
 import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -147,6 +148,38 @@ def _run_here(work: _Plan, out: Path, todo: list[Task]) -> None:
             work.finished(task, execute_task(task, str(out)))
 
 
+# Connecting to a live scheduler takes milliseconds; Dask's own timeout (30 s) is for the
+# whole handshake of a loaded one, after which the study's folder would already be written.
+SCHEDULER_CONNECT_TIMEOUT_S = 5.0
+
+
+def check_scheduler(address: str, timeout_s: float = SCHEDULER_CONNECT_TIMEOUT_S) -> None:
+    """Check that a TCP or TLS Dask scheduler listens at ``address`` (``tcp://host:port``; other
+    schemes are left to Dask), with a connect timeout of ``timeout_s``: a study checks it before it
+    writes anything.
+
+    Raises:
+        InputError: the address is malformed, or nothing accepts a connection there.
+    """
+    try:
+        from distributed.comm.addressing import parse_address, parse_host_port
+    except ImportError:
+        return  # _client says what to install
+    try:
+        scheme, location = parse_address(address)
+        host, port = parse_host_port(location) if scheme in ("tcp", "tls") else (None, None)
+    except ValueError as exc:
+        raise InputError(f"--scheduler {address}: not an address ({exc}): give e.g. tcp://host:8786") from None
+    if host is None:
+        return
+    try:
+        socket.create_connection((host, port), timeout=timeout_s).close()
+    except OSError as exc:
+        reason = "timed out" if isinstance(exc, TimeoutError) else exc.strerror or str(exc)
+        raise InputError(f"--scheduler {address}: cannot connect ({reason}): start the scheduler there, or give "
+                         "its address (dask scheduler prints it)") from None
+
+
 @contextlib.contextmanager
 def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
     try:
@@ -155,14 +188,38 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
         raise InputError("running on Dask needs dask.distributed: pip install 'zonetraj[cluster]', or give "
                          "--workers 0 to run in this process") from None
     if scheduler is not None:
-        with Client(scheduler, timeout="30s") as client:
+        try:
+            client = Client(scheduler, timeout="30s")
+        except OSError as exc:  # it listened when checked (check_scheduler), but no Dask handshake came
+            raise InputError(f"--scheduler {scheduler}: {exc}: start a Dask scheduler there, or give its address "
+                             "(dask scheduler prints it)") from None
+        with client:
             yield client
         return
     # One thread per worker process: the planner keeps a solver cache per thread, and
     # processes, not threads, put every core to work on Python-heavy tasks.
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
-        yield client
+        try:
+            yield client
+        except BaseException:  # Ctrl-C, or an error: stop now, not after the tasks under way
+            _kill_workers(cluster)
+            raise
+
+
+# A nanny's close asks its worker to finish the task under way and kills it only after 0.8 of its
+# timeout (distributed's WorkerProcess.kill; 4 s by default): Ctrl-C took 5.1 s on a loaded machine.
+# Killing loses nothing: a task stores its result atomically when it ends, and a restart redoes it.
+_KILL_AFTER_S = 0.1
+
+
+def _kill_workers(cluster: Any) -> None:
+    """Stop the local ``cluster``'s worker processes at once: each nanny closes (so it does not
+    start its worker again) and kills its worker after :data:`_KILL_AFTER_S`."""
+    for nanny in list(cluster.workers.values()):
+        # TimeoutError: the killed process was not reaped within the timeout; it was sent SIGKILL.
+        with contextlib.suppress(TimeoutError):
+            cluster.sync(nanny.close, timeout=_KILL_AFTER_S)
 
 
 def _run_on_dask(work: _Plan, out: Path, todo: list[Task], workers: int, scheduler: str | None) -> None:
@@ -184,19 +241,24 @@ def _run_on_dask(work: _Plan, out: Path, todo: list[Task], workers: int, schedul
                 pending.add(future)
 
         submit(todo)
-        for future in pending:
-            if future in preparing:
-                prepared = _prepared(work.run, preparing[future], future.result)
-                submit([] if prepared is None else work.add(prepared))
-                continue
-            task = running.pop(future)
-            try:
-                failed = future.result()
-            except Exception as exc:  # KilledWorker, a lost task: stored as its failure
-                _log.error("task %s: %s", task.id, exc)
-                work.store.write(task.id, task.key, failure_rows(task, f"{type(exc).__name__}: {exc}"), failed=True)
-                failed = True
-            work.finished(task, failed)
+        try:
+            for future in pending:
+                if future in preparing:
+                    prepared = _prepared(work.run, preparing[future], future.result)
+                    submit([] if prepared is None else work.add(prepared))
+                    continue
+                task = running.pop(future)
+                try:
+                    failed = future.result()
+                except Exception as exc:  # KilledWorker, a lost task: stored as its failure
+                    _log.error("task %s: %s", task.id, exc)
+                    work.store.write(task.id, task.key, failure_rows(task, f"{type(exc).__name__}: {exc}"),
+                                     failed=True)
+                    failed = True
+                work.finished(task, failed)
+        except BaseException:  # Ctrl-C, or an error: nothing more of this study runs on the cluster
+            client.cancel([*preparing, *running], force=True)
+            raise
 
 
 def run_batch(study: StudySpec, out: str | Path, *, workers: int = 0, scheduler: str | None = None,

@@ -10,7 +10,8 @@ from zonetraj.errors import SolverError
 from zonetraj.model import motor_data_of
 from zonetraj.planning import MODES, PlanOptions, TranscriptionOptions, plan
 from zonetraj.study import Failure, LawResult, ModeResult, StudyOptions, compare_modes, default_endpoints, metrics_row
-from zonetraj.study.comparison import FREE_FROM_INSIDE, FREE_IS_INSIDE
+from zonetraj.study import comparison as comparison_module
+from zonetraj.study.comparison import FREE_FROM_INSIDE, FREE_IS_INSIDE, FROM_FREE, FROM_FREE_FAILED
 from zonetraj.zones import analyze
 
 
@@ -164,3 +165,56 @@ def test_energy_optimal_beats_the_straight_line_on_the_dense_samples_too(planar2
     assert optimal.energy_J <= naive.energy_J * (1 + 1e-3)
     # The check-point quadrature still sees a little less than the dense samples (0.4 % here).
     assert optimal.objective_value == pytest.approx(optimal.energy_J, rel=5e-3)
+
+
+def _recording_plan(monkeypatch, fail_free_from_line: bool = False) -> list[tuple]:
+    """The study's plan() calls as (mode, guess, plan); with ``fail_free_from_line`` the free
+    solve from the straight line raises the SolverError IPOPT would."""
+    calls: list[tuple] = []
+
+    def recording(*args, **kwargs):
+        mode, guess = kwargs["mode"], kwargs["options"].guess
+        if fail_free_from_line and mode == "free" and guess is None:
+            raise SolverError("IPOPT failed (Maximum_Iterations_Exceeded): test", solver="ipopt",
+                              status="Maximum_Iterations_Exceeded")
+        calls.append((mode, guess, plan(*args, **kwargs)))
+        return calls[-1][2]
+
+    monkeypatch.setattr(comparison_module, "plan", recording)
+    return calls
+
+
+def test_the_zone_modes_of_a_large_arm_start_from_the_free_solve_which_runs_once(rpr3, zone, monkeypatch):
+    """from_free_joints at rpr3's 3 joints makes it a large arm: the free solve from the straight
+    line runs first and once, inside and outside start from that very plan and say so, and the
+    free mode still keeps the cheapest of its candidates."""
+    calls = _recording_plan(monkeypatch)
+    start, goal = default_endpoints(rpr3, zone)
+    options = StudyOptions(timings=(), replay=False, transcription=TranscriptionOptions(intervals=25),
+                           from_free_joints=rpr3.n)
+    compared = compare_modes(rpr3, zone, start, goal, options=options)
+    assert not compared.failures, compared.failures
+    from_line = [result for mode, guess, result in calls if mode == "free" and guess is None]
+    assert len(from_line) == 1
+    guesses = {mode: guess for mode, guess, _ in calls if mode != "free"}
+    assert guesses["inside"] is from_line[0] and guesses["outside"] is from_line[0]
+    assert guesses["naive"] is None and guesses["line"] is None
+    for mode in ("inside", "outside"):
+        planned = compared.result(mode).plan
+        assert planned.start_from.startswith("a guess plan") and FROM_FREE in planned.notes
+    energies = [result.energy_J for mode, _, result in calls if mode in ("free", "inside")]
+    assert compared.result("free").plan.energy_J == min(energies)
+
+
+def test_the_zone_modes_start_from_the_straight_line_when_the_free_solve_fails(rpr3, zone, monkeypatch):
+    calls = _recording_plan(monkeypatch, fail_free_from_line=True)
+    start, goal = default_endpoints(rpr3, zone)
+    options = StudyOptions(timings=(), replay=False, transcription=TranscriptionOptions(intervals=25),
+                           from_free_joints=rpr3.n)
+    compared = compare_modes(rpr3, zone, start, goal, options=options)
+    assert {mode: guess for mode, guess, _ in calls if mode in ("inside", "outside")} == {"inside": None,
+                                                                                        "outside": None}
+    for mode in ("inside", "outside"):
+        assert any(note.startswith(FROM_FREE_FAILED) and "Maximum_Iterations_Exceeded" in note
+                   for note in compared.result(mode).plan.notes)
+    assert compared.result("free").plan is not None  # from the inside plan, as without the rule

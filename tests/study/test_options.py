@@ -36,6 +36,8 @@ BAD = [
     ("duration_factor", -2.0, "duration_factor = -2.0 must be a positive"),
     ("replay", "yes", "replay must be a bool"),
     ("ruckig_tolerance", float("inf"), "ruckig_tolerance = inf must be a positive finite number"),
+    ("from_free_joints", 0, "from_free_joints = 0 must be an integer ≥ 1"),
+    ("from_free_joints", 6.0, "from_free_joints must be an integer"),
 ]
 
 
@@ -49,6 +51,12 @@ def test_a_bad_setting_is_one_line_naming_it(name, value, words):
 
 def test_a_list_of_timings_is_kept_as_a_tuple():
     assert StudyOptions(timings=["nlp"]).timings == ("nlp",)
+
+
+def test_the_zone_modes_start_from_the_free_plan_on_arms_of_from_free_joints_or_more(rpr3):
+    assert [StudyOptions(from_free_joints=k).from_free(rpr3) for k in (rpr3.n, rpr3.n + 1)] == [True, False]
+    assert not StudyOptions(from_free_joints=None).from_free(rpr3)
+    assert not StudyOptions().from_free(rpr3)  # the default rule leaves the 3-joint arms as they were
 
 
 def test_to_dict_is_json_ready_and_keeps_the_limits(planar2r):

@@ -7,7 +7,9 @@ retiming such as ``toppra``, compared by duration — and each law is replayed i
 (``mj_inverse`` at every sample: does MuJoCo agree on τ? and a tracking simulation: what the
 actuators apply, and so the energy, the study reports). The free plan is the cheapest of its
 solves from the straight line and from the inside plan and of the inside plan itself (free
-relaxes inside, so it should never cost more). Whatever fails keeps its error as a
+relaxes inside, so it should never cost more). On arms of 6 joints or more
+(``StudyOptions.from_free_joints``) inside and outside start from the free solve from the
+straight line, which then runs once for all three modes. Whatever fails keeps its error as a
 :class:`Failure` in the result instead of a number: a failed plan, law or replay never stops the
 other modes.
 """
@@ -29,7 +31,7 @@ from zonetraj.laws.options import Timing
 from zonetraj.model.energy import ENERGY_MODELS, NEEDS_MOTORS, EnergyModel, MotorData, model_energy_J, motor_data_of
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
-from zonetraj.planning.options import MODES, Mode, PlanOptions
+from zonetraj.planning.options import MODES, ZONE_MODES, Mode, PlanOptions
 from zonetraj.planning.planner import plan, shortest_naive_duration
 from zonetraj.planning.result import Plan
 from zonetraj.replay.inverse import inverse_replay
@@ -42,6 +44,8 @@ from zonetraj.zones.zone import Zone
 FREE_IS_INSIDE = ("the free solves ended in costlier local optima than the inside plan, a feasible free motion: "
                   "kept it")
 FREE_FROM_INSIDE = "the free solve warm-started from the inside plan was the cheapest: kept it"
+FROM_FREE = "started from the pair's free plan (its solve from the straight line)"
+FROM_FREE_FAILED = "started from the straight line: the pair's free solve from it failed"
 
 
 
@@ -198,6 +202,38 @@ def pair_duration(robot: Robot, start: np.ndarray, goal: np.ndarray, limits: Lim
     return factor * shortest_naive_duration(robot, start, goal, limits)
 
 
+class _FreeSolves:
+    """The free solves of one pair at one T (``options.duration_s``, None: :func:`pair_duration`
+    at ``options.duration_factor``) with ``options``' limits, transcription and solver; the solve
+    from the straight line runs once however often it is asked for (the free mode's first
+    candidate, and where the zone modes start on large arms)."""
+
+    def __init__(self, robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, options: StudyOptions) -> None:
+        self.robot, self.zone, self.start, self.goal, self.options = robot, zone, start, goal, options
+        self.limits = options.limits_of(robot)
+        self.duration_s = (pair_duration(robot, start, goal, self.limits, options.duration_factor)
+                           if options.duration_s is None else options.duration_s)
+        self._line: Plan | SolverError | None = None
+
+    def solve(self, guess: Plan | None) -> Plan:
+        options = self.options
+        return plan(self.robot, self.start, self.goal, zone=self.zone, mode="free", objective="energy",
+                    duration_s=self.duration_s, options=PlanOptions(limits=self.limits, guess=guess,
+                                                                    transcription=options.transcription,
+                                                                    solver=options.solver))
+
+    def from_line(self) -> Plan:
+        """The solve from the straight line (raises its SolverError, every time it is asked for)."""
+        if self._line is None:
+            try:
+                self._line = self.solve(None)
+            except SolverError as exc:
+                self._line = exc
+        if isinstance(self._line, SolverError):
+            raise self._line
+        return self._line
+
+
 def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, inside: Plan | None,
               options: StudyOptions = StudyOptions()) -> Plan:
     """The cheapest free motion known start → goal ((n,) each, rad or m) at ``options.duration_s``
@@ -213,29 +249,35 @@ def free_plan(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, *, 
     Raises:
         SolverError: the solve from the straight line failed and there is no inside plan.
     """
-    limits = options.limits_of(robot)
-    duration_s = (pair_duration(robot, start, goal, limits, options.duration_factor) if options.duration_s is None
-                  else options.duration_s)
+    return _cheapest_free(_FreeSolves(robot, zone, start, goal, options), inside)
 
-    def solve(guess: Plan | None) -> Plan:
-        return plan(robot, start, goal, zone=zone, mode="free", objective="energy", duration_s=duration_s,
-                    options=PlanOptions(limits=limits, guess=guess, transcription=options.transcription,
-                                        solver=options.solver))
 
+def _cheapest_free(solves: _FreeSolves, inside: Plan | None) -> Plan:
+    """:func:`free_plan` of the pair of ``solves``."""
     if inside is None:
-        return solve(None)
+        return solves.from_line()
     try:
-        best: Plan | None = solve(None)
+        best: Plan | None = solves.from_line()
         lost: list[str] = []
     except SolverError as exc:
         best, lost = None, [f"the free solve from the straight line failed ({exc.status}): {exc}"]
     with contextlib.suppress(SolverError):
-        warm = solve(inside)
+        warm = solves.solve(inside)
         if best is None or warm.energy_J < best.energy_J:
             best = dataclasses.replace(warm, notes=[*warm.notes, *lost, FREE_FROM_INSIDE])
     if best is None or inside.energy_J <= best.energy_J:  # a tie is the inside motion itself
         return dataclasses.replace(inside, mode="free", notes=[*inside.notes, *lost, FREE_IS_INSIDE])
     return best
+
+
+def _zone_mode_guess(solves: _FreeSolves) -> tuple[Plan | None, list[str]]:
+    """Where a zone mode of a large arm starts (:meth:`StudyOptions.from_free`): the pair's free
+    solve from the straight line, or the straight line (None) when that solve failed; and the
+    note saying which."""
+    try:
+        return solves.from_line(), [FROM_FREE]
+    except SolverError as exc:
+        return None, [f"{FROM_FREE_FAILED} ({exc.status})"]
 
 
 @contextlib.contextmanager
@@ -271,29 +313,36 @@ def run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.n
     ``options.duration_s`` (s; None: :func:`pair_duration` at ``options.duration_factor``, a
     stage of its own), timed by every one of ``options.timings`` and, with ``options.replay``,
     each law replayed in MuJoCo. ``inside`` is the pair's inside plan, which the ``free`` mode
-    starts from and keeps when cheaper (:func:`free_plan`); other modes ignore it. A failed
+    starts from and keeps when cheaper (:func:`free_plan`); other modes ignore it. On arms of
+    ``options.from_free_joints`` joints or more, ``inside`` and ``outside`` start from the
+    pair's free solve from the straight line, solved first (in their planning stage). A failed
     step is the result's or its law's ``failure``, never raised. The ``observers`` are told each
     stage (pair None) and the stages a failure skips, not the study's start and end."""
     return _run_mode(robot, zone, mode, np.asarray(start, float), np.asarray(goal, float), options, inside,
-                     Observers(observers))
+                     Observers(observers), None)
 
 
 def _run_mode(robot: Robot, zone: Zone, mode: Mode, start: np.ndarray, goal: np.ndarray, options: StudyOptions,
-              inside: Plan | None, told: Observers) -> ModeResult:
-    """:func:`run_mode`, its stages told as those of the pair ``told.pair``."""
+              inside: Plan | None, told: Observers, solves: _FreeSolves | None) -> ModeResult:
+    """:func:`run_mode`, its stages told as those of the pair ``told.pair``; ``solves``: the
+    pair's free solves shared between its modes (None: this mode's own)."""
     result = ModeResult(mode)
     options = _at_duration(robot, start, goal, options, told, mode, result)
     if result.failure is not None:  # no T: nothing to plan
         told.skipped(mode, mode_stages(options.timings, options.replay))
         return result
     with _step(told, mode, StudyStage("planning"), result):
+        solves = solves or _FreeSolves(robot, zone, start, goal, options)
         if mode == "free":
-            result.plan = free_plan(robot, zone, start, goal, inside=inside, options=options)
+            result.plan = _cheapest_free(solves, inside)
         else:
-            result.plan = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
-                               duration_s=options.duration_s,
-                               options=PlanOptions(limits=options.limits, transcription=options.transcription,
-                                                   solver=options.solver))
+            guess, notes = (_zone_mode_guess(solves) if mode in ZONE_MODES and options.from_free(robot)
+                            else (None, []))
+            planned = plan(robot, start, goal, zone=zone, mode=mode, objective="energy",
+                           duration_s=options.duration_s,
+                           options=PlanOptions(limits=options.limits, guess=guess, transcription=options.transcription,
+                                               solver=options.solver))
+            result.plan = dataclasses.replace(planned, notes=[*planned.notes, *notes]) if notes else planned
     if result.plan is None:
         told.skipped(mode, mode_stages(options.timings, options.replay) - 1)
     for timing in options.timings if result.plan is not None else ():
@@ -343,10 +392,11 @@ def compare_pair(robot: Robot, zone: Zone, start: np.ndarray, goal: np.ndarray, 
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     results = [ModeResult(mode) for mode in MODES]
     options = _at_duration(robot, start, goal, options, told, None, *results)
+    solves = None if options.duration_s is None else _FreeSolves(robot, zone, start, goal, options)
     for k, mode in enumerate(MODES):
         if results[k].failure is None:
             inside = next((r.plan for r in results if r.mode == "inside"), None)
-            results[k] = _run_mode(robot, zone, mode, start, goal, options, inside, told)
+            results[k] = _run_mode(robot, zone, mode, start, goal, options, inside, told, solves)
         else:
             told.skipped(mode, mode_stages(options.timings, options.replay))
     return Comparison(robot=robot, zone=zone, start=start, goal=goal,

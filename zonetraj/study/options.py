@@ -22,6 +22,10 @@ from zonetraj.planning.options import SolverOptions, TranscriptionOptions
 DURATION_FACTOR = 2.0
 # The laws compared by energy (equal duration) and the time-optimal retiming compared by duration.
 DEFAULT_TIMINGS: tuple[Timing, ...] = ("nlp", "toppra")
+# Inside and outside start from the pair's free plan on arms of at least this many joints: on
+# UR5 (3 pairs) inside reached −2.7, −10.5 and −1.1 % lower energies from it in half the CPU
+# time, outside 2 of 3 lower; on rpr3 it cost +7.7 % (docs/planning.md, "Real arms").
+FROM_FREE_JOINTS = 6
 
 
 @dataclass(frozen=True)
@@ -39,6 +43,9 @@ class StudyOptions:
         duration_factor: that multiple (used only when ``duration_s`` is None).
         replay: replay every law in MuJoCo (inverse and tracking); a study's rows need it.
         ruckig_tolerance: the largest deviation of a Ruckig law from the path, rad or m.
+        from_free_joints: on arms of at least this many joints the ``inside`` and ``outside``
+            plans start from the pair's free solve from the straight line (the ``free`` mode's
+            first candidate), else from the straight line; None: always from the straight line.
     """
 
     timings: tuple[Timing, ...] = DEFAULT_TIMINGS
@@ -49,6 +56,7 @@ class StudyOptions:
     duration_factor: float = DURATION_FACTOR
     replay: bool = True
     ruckig_tolerance: float = DEFAULT_DEVIATION_TOLERANCE
+    from_free_joints: int | None = FROM_FREE_JOINTS
 
     def __post_init__(self) -> None:
         if isinstance(self.timings, str):
@@ -70,6 +78,14 @@ class StudyOptions:
         checks.instance(self.replay, bool, "replay", "give True or False")
         object.__setattr__(self, "ruckig_tolerance", checks.real(self.ruckig_tolerance, "ruckig_tolerance",
                                                                  positive=True))
+        if self.from_free_joints is not None:
+            object.__setattr__(self, "from_free_joints", checks.integer(self.from_free_joints, "from_free_joints",
+                                                                        minimum=1))
+
+    def from_free(self, robot: Robot) -> bool:
+        """Whether ``robot``'s inside and outside plans start from the pair's free plan
+        (:attr:`from_free_joints`)."""
+        return self.from_free_joints is not None and robot.n >= self.from_free_joints
 
     def limits_of(self, robot: Robot) -> Limits:
         """:attr:`limits`, or ``robot``'s where they are None."""

@@ -16,12 +16,15 @@ objective for the others.
 Tables:
 1. rpr3, the modes inside, free, outside (and line, B-spline only) × the objectives energy,
    effort, time (free final time) and time_energy (free final time).
-2. chain7 (7 joints) free and inside for energy; its zone from ``--zone7`` (``zonetraj analyze
-   chain7``) or analyzed here (about a minute).
+2. chain7 (7 joints) free and inside for energy on the study's first pair in its default zone
+   (``zonetraj.study.draw_pairs``, seed 0) at the study's T (``pair_duration``: 2× the straight
+   line's shortest); its zone from ``--zone7`` (``zonetraj analyze chain7``) or analyzed here
+   (about a minute).
 3. How the time grows with the joints n and the knot spans: rpr3, skew5 and chain7 free/energy
    at 40, 80 and 120 spans.
 Then the targets: rpr3 inside/energy ≤ 0.2× Hermite–Simpson N = 100 and ≤ 0.5 s; chain7
-inside/energy ≤ 1 s. ``--target-only``: the rpr3 inside/energy row and its target only.
+inside/energy ≤ 1.5× free/energy's CPU time (``time.process_time`` of the ``plan`` call, the
+"CPU s" column) in the same run. ``--target-only``: the rpr3 inside/energy row and its target only.
 Times depend on the machine's load (printed); the ratios are of one run.
 """
 
@@ -37,8 +40,9 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj.errors import ZonetrajError
-from zonetraj.model import load_robot
+from zonetraj.model import Limits, load_robot
 from zonetraj.planning import PlanOptions, TranscriptionOptions, plan
+from zonetraj.study import draw_pairs, pair_duration
 from zonetraj.zones import analyze, load_zone
 
 RPR3_PAIR = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
@@ -48,19 +52,20 @@ DURATION_S = 2.0
 FREE_TIME = ("time", "time_energy")  # objectives solved with a free final time
 BSPLINE = TranscriptionOptions()
 HERMITE_SIMPSON = {N: TranscriptionOptions(representation="hermite_simpson", intervals=N) for N in (50, 100)}
-RATIO_TARGET, TIME_TARGET_S, CHAIN7_TARGET_S = 0.2, 0.5, 1.0
+RATIO_TARGET, TIME_TARGET_S, CHAIN7_TARGET = 0.2, 0.5, 1.5  # the last: inside's CPU time over free's
 
 HEADER = (f"{'arm':<7}{'mode':<8}{'objective':<12}{'motion':<9}{'won':<5}{'iter':>6}{'IPOPT s':>9}{'ms/it':>7}"
-          f"{'plan s':>8}{'objective':>11}{'energy J':>10}{'÷HS50':>7}{'÷HS100':>8}{'Δ HS50':>9}")
+          f"{'plan s':>8}{'CPU s':>8}{'objective':>11}{'energy J':>10}{'÷HS50':>7}{'÷HS100':>8}{'Δ HS50':>9}")
 
 
 def measure(robot, zone, pair, mode: str, objective: str, transcription: TranscriptionOptions,
-            repeats: int) -> dict | None:
-    """The medians of ``repeats`` plans (None if the plan fails: the error is printed)."""
-    duration_s = None if objective in FREE_TIME else DURATION_S
-    ipopt, total, result = [], [], None
+            repeats: int, duration_s: float = DURATION_S) -> dict | None:
+    """The medians of ``repeats`` plans at ``duration_s`` (s; a free final time for FREE_TIME),
+    None if the plan fails (the error is printed)."""
+    duration_s = None if objective in FREE_TIME else duration_s
+    ipopt, total, cpu, result = [], [], [], None
     for _ in range(repeats):
-        started = time.perf_counter()
+        started, started_cpu = time.perf_counter(), time.process_time()
         try:
             result = plan(robot, *pair, zone=zone, mode=mode, objective=objective, duration_s=duration_s,
                           options=PlanOptions(transcription=transcription))
@@ -68,10 +73,12 @@ def measure(robot, zone, pair, mode: str, objective: str, transcription: Transcr
             print(f"{robot.name} {mode} {objective} {label(transcription)}: {error}", file=sys.stderr)
             return None
         total.append(time.perf_counter() - started)
+        cpu.append(time.process_time() - started_cpu)
         ipopt.append(result.wall_time_s)
     median = statistics.median(ipopt)
     return {"iterations": result.iterations, "ipopt_s": median, "ms_per_iteration": 1e3 * median / result.iterations,
-            "plan_s": statistics.median(total), "objective": result.objective_value, "energy": result.energy_J,
+            "plan_s": statistics.median(total), "cpu_s": statistics.median(cpu), "objective": result.objective_value,
+            "energy": result.energy_J,
             "won": "BS" if result.representation == "bspline" else "HS"}
 
 
@@ -88,17 +95,20 @@ def row_line(robot, mode: str, objective: str, transcription, row: dict, referen
     reference, key = references.get(50), "energy" if objective == "energy" else "objective"
     change = (f"{100 * (row[key] / reference[key] - 1):+.2f}%" if reference and transcription is BSPLINE else "—")
     return (f"{robot.name:<7}{mode:<8}{objective:<12}{label(transcription):<9}{row['won']:<5}{row['iterations']:>6}"
-            f"{row['ipopt_s']:>9.3f}{row['ms_per_iteration']:>7.2f}{row['plan_s']:>8.3f}{row['objective']:>11.4g}"
+            f"{row['ipopt_s']:>9.3f}{row['ms_per_iteration']:>7.2f}{row['plan_s']:>8.3f}{row['cpu_s']:>8.3f}"
+            f"{row['objective']:>11.4g}"
             f"{row['energy']:>10.4f}{ratio(50):>7}{ratio(100):>8}{change:>9}")
 
 
-def compare(robot, zone, pair, mode: str, objective: str, repeats: int, with_hs100: bool) -> dict:
-    """Hermite–Simpson (N = 50, and 100 if asked) then the B-spline, printed; the rows by label."""
+def compare(robot, zone, pair, mode: str, objective: str, repeats: int, with_hs100: bool,
+            duration_s: float = DURATION_S) -> dict:
+    """Hermite–Simpson (N = 50, and 100 if asked) then the B-spline at ``duration_s`` (s),
+    printed; the rows by label."""
     print(f"bench: {robot.name} {mode} {objective}", file=sys.stderr, flush=True)
     rows, references = {}, {}
     schemes = [] if mode == "line" else [HERMITE_SIMPSON[50], *([HERMITE_SIMPSON[100]] if with_hs100 else [])]
     for transcription in [*schemes, BSPLINE]:
-        row = measure(robot, zone, pair, mode, objective, transcription, repeats)
+        row = measure(robot, zone, pair, mode, objective, transcription, repeats, duration_s)
         if row is None:
             continue
         if transcription is not BSPLINE:
@@ -113,6 +123,13 @@ def chain7_zone(path: Path | None):
         return load_zone(path)
     print("bench: analyzing chain7 (about a minute; pass --zone7 to reuse a zone)", file=sys.stderr, flush=True)
     return analyze(load_robot("chain7")).zone
+
+
+def chain7_pair(robot, zone) -> tuple[tuple[np.ndarray, np.ndarray], float]:
+    """The study's first pair of ``robot`` in ``zone`` (seed 0: both ends inside it) and its T, s
+    (the study's, 2× the straight line's shortest within the robot's limits)."""
+    pair = draw_pairs(robot, zone, 1, seed=0)[0]
+    return (pair.start, pair.goal), pair_duration(robot, pair.start, pair.goal, Limits.for_robot(robot))
 
 
 def scaling(repeats: int) -> None:
@@ -151,14 +168,17 @@ def main() -> int:
         rows = compare(rpr3, rpr3_zone, RPR3_PAIR, mode, objective, args.repeats, with_hs100=objective == "energy")
         if (mode, objective) == ("inside", "energy"):
             target = rows
-    chain7_row = None
+    chain7_rows: dict[str, dict] = {}
     if not (args.rpr3_only or args.target_only):
         chain7, zone7 = load_robot("chain7"), chain7_zone(args.zone7)
-        print()
+        pair7, duration7 = chain7_pair(chain7, zone7)
+        print(f"\nchain7: zone fraction {zone7.fraction:.3f}, {len(zone7.terms)} elements; the study's first pair "
+              f"{np.round(pair7[0], 3).tolist()} → {np.round(pair7[1], 3).tolist()} at T = {duration7:.3f} s")
         print(HEADER)
         for mode in ("free", "inside"):
-            rows = compare(chain7, zone7, CHAIN7_PAIR, mode, "energy", 1, with_hs100=False)
-            chain7_row = rows.get("BS") if mode == "inside" else chain7_row
+            rows = compare(chain7, zone7, pair7, mode, "energy", 1, with_hs100=False, duration_s=duration7)
+            if "BS" in rows:
+                chain7_rows[mode] = rows["BS"]
         scaling(1)
     print()
     bspline, reference = target.get("BS"), target.get("HS100")
@@ -168,10 +188,12 @@ def main() -> int:
               f"{'met' if ratio <= RATIO_TARGET else 'NOT met'} ({ratio:.2f}×); ≤ {TIME_TARGET_S} s: "
               f"{'met' if bspline['ipopt_s'] <= TIME_TARGET_S else 'NOT met'} ({bspline['ipopt_s']:.2f} s, "
               f"{bspline['iterations']} iterations)")
-    if chain7_row:
-        print(f"target chain7 inside/energy ≤ {CHAIN7_TARGET_S} s: "
-              f"{'met' if chain7_row['ipopt_s'] <= CHAIN7_TARGET_S else 'NOT met'} ({chain7_row['ipopt_s']:.1f} s, "
-              f"{chain7_row['iterations']} iterations × {chain7_row['ms_per_iteration']:.0f} ms)")
+    if len(chain7_rows) == 2:
+        inside, free = chain7_rows["inside"], chain7_rows["free"]
+        ratio = inside["cpu_s"] / free["cpu_s"]
+        print(f"target chain7 inside/energy ≤ {CHAIN7_TARGET}× free/energy's CPU time: "
+              f"{'met' if ratio <= CHAIN7_TARGET else 'NOT met'} ({ratio:.2f}×: inside {inside['cpu_s']:.1f} s, "
+              f"{inside['iterations']} iterations; free {free['cpu_s']:.1f} s, {free['iterations']} iterations)")
     return 0
 
 

@@ -1,7 +1,7 @@
 """Benchmark of the pipeline on real 6–7-joint arms against rpr3, every ratio within one run.
 
     python scripts/benchmarks/bench_arms.py [--arms rpr3,ur5,panda] [--chain7] [--calls 2000]
-                                            [--plan-timeout 1200]
+                                            [--plan-timeout 1200] [--cache DIR]
 
 For each arm, two fresh processes:
 
@@ -17,11 +17,15 @@ For each arm, two fresh processes:
   returned, as ``zonetraj run`` plans (the first pair it draws from seed 0, T =
   ``DURATION_FACTOR`` (2) × the straight line's shortest feasible duration): the first plan
   (which compiles the planner's stages for that zone) and the same plan again, in a third
-  process (stopped after ``--plan-timeout`` s).
+  process (stopped after ``--plan-timeout`` s); each plan's wall time and CPU time
+  (``time.process_time``, compiles in the process included).
+
+``--cache DIR`` runs the warm processes on that cache (e.g. ``~/.cache/zonetraj``, filled by
+earlier runs) and no cold one: the warm parts only, where the cold ones would not fit.
 
 The issue's targets, each against rpr3 in the same run: the Panda's cold analysis ≤ 25× and
 warm ≤ 10× rpr3's; M, G and the inverse per call ≤ 3× Pinocchio's (every arm); the Panda's plan
-(the second, warm one) ≤ 10× rpr3's. Times depend on the machine's load: it is printed.
+(the second, warm one) ≤ 10× rpr3's by wall time, and by CPU time. Times depend on the machine's load: it is printed.
 """
 
 from __future__ import annotations
@@ -142,6 +146,7 @@ def child(stage: str, arm: str, calls: int) -> dict:
     robot.dynamics.M(q)
     runs = [_timed(lambda: analyze(robot)) for _ in range(2)]
     out["analyze warm"], analysis = min(runs, key=lambda run: run[0])
+    out["elements"] = sum(not e.constant for e in analysis.elements)
     zone = analysis.zone
     out["zone elements"], out["zone fraction"] = len(zone.terms), zone.fraction
     out.update(per_call(robot, calls))
@@ -163,10 +168,12 @@ def plan_child(arm: str) -> dict:
     duration_s = DURATION_FACTOR * shortest_naive_duration(robot, pair.start, pair.goal, Limits.for_robot(robot))
     out["plan T"] = duration_s
     for key in ("plan first", "plan"):
+        started = time.process_time()
         try:
             out[key], result = _timed(lambda: plan(robot, pair.start, pair.goal, zone, "inside", "energy",
                                                    duration_s=duration_s))
-            out[f"{key} ipopt"] = result.wall_time_s
+            out[f"{key} cpu"] = time.process_time() - started
+            out[f"{key} ipopt"], out[f"{key} iterations"] = result.wall_time_s, result.iterations
         except ZonetrajError as error:
             out[key], out[f"{key} error"] = float("nan"), str(error).splitlines()[0][:100]
     return out
@@ -189,10 +196,11 @@ def _verdict(ratio: float, target: float) -> str:
 
 
 def report(results: dict[str, dict]) -> None:
-    base = results["rpr3"]
+    base, nan = results["rpr3"], float("nan")
     print(f"\nload average before/after: {results['_load']}")
     print(f"{'arm':<8}{'n':>3}{'elem':>6}{'build s':>9}{'1st call s':>11}{'cold s':>9}{'÷rpr3':>7}{'warm s':>9}"
-          f"{'÷rpr3':>7}{'plan 1st s':>11}{'plan s':>9}{'÷rpr3':>7}{'IPOPT s':>9}{'T s':>7}{'zone %':>8}")
+          f"{'÷rpr3':>7}{'plan 1st s':>11}{'plan s':>9}{'÷rpr3':>7}{'IPOPT s':>9}{'T s':>7}{'zone %':>8}"
+          f"{'1st CPU s':>10}{'CPU s':>8}{'÷rpr3':>7}{'its':>6}")
     for arm, r in results.items():
         if arm.startswith("_"):
             continue
@@ -200,7 +208,9 @@ def report(results: dict[str, dict]) -> None:
               f"{r['analyze cold']:>9.2f}{r['analyze cold'] / base['analyze cold']:>7.1f}"
               f"{r['analyze warm']:>9.2f}{r['analyze warm'] / base['analyze warm']:>7.1f}"
               f"{r['plan first']:>11.2f}{r['plan']:>9.2f}{r['plan'] / base['plan']:>7.1f}"
-              f"{r.get('plan ipopt', float('nan')):>9.2f}{r['plan T']:>7.2f}{100 * r['zone fraction']:>8.1f}")
+              f"{r.get('plan ipopt', float('nan')):>9.2f}{r['plan T']:>7.2f}{100 * r['zone fraction']:>8.1f}"
+              f"{r.get('plan first cpu', nan):>10.2f}{r.get('plan cpu', nan):>8.2f}"
+              f"{r.get('plan cpu', nan) / base.get('plan cpu', nan):>7.1f}{r.get('plan iterations', 0):>6}")
         for key in ("plan first error", "plan error"):
             if key in r:
                 print(f"    {key}: {r[key]}")
@@ -217,10 +227,10 @@ def report(results: dict[str, dict]) -> None:
     if "panda" in results:
         panda = results["panda"]
         print("\ntargets (the Panda ÷ rpr3, this run):")
-        for key, target in TARGETS.items():
-            ratio = panda[key] / base[key]
-            print(f"  {key:<13} {panda[key]:8.2f} s ÷ {base[key]:6.2f} s = {ratio:6.1f}  (≤ {target:g})  "
-                  f"{_verdict(ratio, target)}")
+        for key, target in {**TARGETS, "plan cpu": TARGETS["plan"]}.items():
+            ratio = panda.get(key, nan) / base.get(key, nan)
+            print(f"  {key:<13} {panda.get(key, nan):8.2f} s ÷ {base.get(key, nan):6.2f} s = {ratio:6.1f}  "
+                  f"(≤ {target:g})  {_verdict(ratio, target)}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -230,6 +240,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--calls", type=int, default=2000, help="calls per timing loop of M, G, inverse")
     parser.add_argument("--plan-timeout", type=float, default=1200.0,
                         help="seconds before an arm's two plans are stopped and reported as such")
+    parser.add_argument("--cache", help="run the warm processes on this compile cache, and no cold one")
     parser.add_argument("--child", nargs=2, metavar=("STAGE", "ARM"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child:
@@ -239,8 +250,10 @@ def main(argv: list[str] | None = None) -> int:
     arms = ["rpr3"] + [a for a in args.arms.split(",") if a and a != "rpr3"] + (["chain7"] if args.chain7 else [])
     results: dict[str, dict] = {"_load": [round(x, 2) for x in os.getloadavg()]}
     for arm in arms:
-        with tempfile.TemporaryDirectory(prefix="zt-bench-") as cache:
-            cold = run_child("cold", arm, cache, args.calls)
+        with tempfile.TemporaryDirectory(prefix="zt-bench-") as fresh:
+            cache = args.cache or fresh
+            cold = (dict.fromkeys(("build", "first call", "analyze cold"), float("nan")) if args.cache
+                    else run_child("cold", arm, cache, args.calls))
             warm = run_child("warm", arm, cache, args.calls)
             planned = run_child("plan", arm, cache, args.calls, args.plan_timeout)
         results[arm] = {**cold, **warm, **planned}

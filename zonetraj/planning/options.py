@@ -69,12 +69,18 @@ class ZoneModeOptions:
         outside_penalty: ρ of ``outside``'s exact penalty (objective units per unit of g per s).
         project_endpoints: in ``inside`` mode, replace an endpoint outside the zone by the
             nearest zone point (range-normalized joint coordinates) instead of refusing it.
+        path_start_joints: on arms of at least this many joints, ``inside`` without a guess
+            plan starts from a path through the zone where the straight line leaves it
+            (:mod:`zonetraj.planning.zone_path`); None: always from the straight line.
     """
 
     margin: float = 5e-3
     exit_fraction: float = 0.25
     outside_penalty: float = 1000.0
     project_endpoints: bool = False
+    # The Panda's first study pair failed from the straight line and converged from such a path
+    # (docs/planning.md, "Real arms"); rpr3's documented plans keep the straight line.
+    path_start_joints: int | None = 6
 
     def __post_init__(self) -> None:
         if not 0 < self.exit_fraction <= 0.5:
@@ -83,6 +89,8 @@ class ZoneModeOptions:
             raise InputError(f"zone margin {self.margin} must be a finite number ≥ 0")
         if not (np.isfinite(self.outside_penalty) and self.outside_penalty > 0):
             raise InputError(f"outside penalty {self.outside_penalty} must be a positive finite number")
+        if self.path_start_joints is not None:
+            checks.integer(self.path_start_joints, "path_start_joints", minimum=1)
 
 
 Representation = Literal["bspline", "hermite_simpson"]

@@ -43,6 +43,7 @@ from zonetraj.planning.objectives import Objective
 from zonetraj.planning.options import ZONE_MODES, Mode, ObjectiveName, PlanOptions, Representation
 from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint, inside_endpoints
+from zonetraj.planning.zone_path import line_leaves_zone, waypoint_motion, zone_waypoints
 from zonetraj.zones.zone import Zone
 
 # Violations (fractions of each constraint's scale, see _checks) accepted at the collocation
@@ -146,6 +147,8 @@ class _Build:
     line: Motion
     settings: dict
     notes: list[str]
+    start: Motion  # where the solver starts without a guess plan: the line, or a path through the zone
+    started_from: str
 
 
 def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = None, mode: Mode = "inside",
@@ -208,16 +211,38 @@ def _build(task: Task) -> _Build:
                 "transcription": _TRANSCRIPTIONS[representation]}
     naive_T = task.duration_s or shortest_naive_duration(robot, task.start, task.goal, task.limits)
     line = straight_line(task.start, task.goal, naive_T, representation, intervals)
-    return _Build(task, constraint, intervals, line, settings, notes)
+    start, started_from = _start(task, line, intervals, notes)
+    return _Build(task, constraint, intervals, line, settings, notes, start, started_from)
+
+
+def _start(task: Task, line: Motion, intervals: int, notes: list[str]) -> tuple[Motion, str]:
+    """Where the solver starts and how that is told: the guess plan's motion; in mode
+    ``inside`` on arms of ``zone_options.path_start_joints`` joints or more whose straight line
+    leaves the zone, a path through it (:mod:`zonetraj.planning.zone_path`; a note when none
+    joins the endpoints); else the straight line."""
+    if task.options.guess is not None:
+        return task.options.guess.motion, "a guess plan"
+    joints, margin = task.options.zone_options.path_start_joints, task.options.zone_options.margin
+    if (task.mode != "inside" or task.zone is None or joints is None or task.robot.n < joints
+            or not line_leaves_zone(task.zone, task.start, task.goal, margin)):
+        return line, STRAIGHT_LINE
+    waypoints = zone_waypoints(task.robot, task.zone, task.start, task.goal, margin)
+    if waypoints is None:
+        notes.append("the straight line leaves the zone and no roadmap path through it joins the endpoints: "
+                     "started from the straight line")
+        return line, STRAIGHT_LINE
+    return (waypoint_motion(waypoints, line.duration_s, intervals + DEGREE, DEGREE),
+            f"a path through the zone ({len(waypoints)} waypoints; the straight line leaves it)")
 
 
 def _problem(built: _Build) -> NLPProblem:
-    """The NLP of the built task, from the guess plan's motion or the straight line."""
-    task, solver, guess = built.task, built.task.options.solver, built.task.options.guess
+    """The NLP of the built task, from its start (the guess plan's motion, a path through the
+    zone or the straight line)."""
+    task, solver = built.task, built.task.options.solver
     return NLPProblem(robot=task.robot, start=task.start, goal=task.goal, intervals=built.intervals,
                       duration_s=task.duration_s, limits=_nlp_limits(task.robot, task.limits),
                       objective=task.objective, zone_constraint=built.constraint,
-                      guess=guess.motion if guess is not None else built.line,
+                      guess=built.start,
                       ipopt_options={"max_iter": int(solver.max_iterations),
                                      "max_cpu_time": float(solver.max_cpu_time_s), **solver.ipopt},
                       on_line=task.mode == "line")
@@ -236,8 +261,7 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
     """The solve step: ``problem`` solved (the B-spline from its starts, or Hermite–Simpson), the
     motion polished to keep the limits between its check points, checked, and packaged; a
     B-spline that fails or fails its check is solved again with Hermite–Simpson (module docstring)."""
-    task = built.task
-    started_from = "a guess plan" if task.options.guess is not None else STRAIGHT_LINE
+    task, started_from = built.task, built.started_from
     spent: NLPSolution | None = None  # a failed B-spline's solves, counted into the fallback's
     if task.options.transcription.representation == "bspline":
         solution, start_from = solve_bspline(problem, started_from, task.options.solver.starts)

@@ -1,7 +1,7 @@
 """Benchmark of the planner: the B-spline motion against Hermite–Simpson collocation, in one run.
 
     python scripts/benchmarks/bench_planning.py [--repeats 3] [--zone7 DIR/zone.json] [--rpr3-only]
-                                                [--target-only]
+                                                [--target-only] [--chain7-only]
 
 Every row is ``zonetraj.planning.plan`` on the benchmark pair at T = 2 s (the straight-line
 start, the B-spline's smoothed first stage and any fallback included), repeated ``--repeats``
@@ -24,7 +24,8 @@ Tables:
    at 40, 80 and 120 spans.
 Then the targets: rpr3 inside/energy ≤ 0.2× Hermite–Simpson N = 100 and ≤ 0.5 s; chain7
 inside/energy ≤ 1.5× free/energy's CPU time (``time.process_time`` of the ``plan`` call, the
-"CPU s" column) in the same run. ``--target-only``: the rpr3 inside/energy row and its target only.
+"CPU s" column) in the same run. ``--target-only``: the rpr3 inside/energy row and its target
+only; ``--chain7-only``: table 2 and its target only.
 Times depend on the machine's load (printed); the ratios are of one run.
 """
 
@@ -154,16 +155,18 @@ def main() -> int:
     parser.add_argument("--zone7", type=Path, help="zone.json of chain7 (else it is analyzed here)")
     parser.add_argument("--rpr3-only", action="store_true", help="only table 1")
     parser.add_argument("--target-only", action="store_true", help="only rpr3 inside/energy and its target")
+    parser.add_argument("--chain7-only", action="store_true", help="only table 2 (chain7) and its target")
     args = parser.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; pair A at T = {DURATION_S} s "
           "(free final time for time and time_energy)")
-    rpr3 = load_robot("rpr3")
-    rpr3_zone = analyze(rpr3).zone
-    print(HEADER)
-    target = None
-    rows_of_table_1 = ([("inside", "energy")] if args.target_only else
+    target: dict = {}
+    rows_of_table_1 = ([] if args.chain7_only else [("inside", "energy")] if args.target_only else
                        [(mode, objective) for mode in ("inside", "free", "outside", "line")
                         for objective in ("energy", "effort", "time", "time_energy")])
+    if rows_of_table_1:
+        rpr3 = load_robot("rpr3")
+        rpr3_zone = analyze(rpr3).zone
+        print(HEADER)
     for mode, objective in rows_of_table_1:
         rows = compare(rpr3, rpr3_zone, RPR3_PAIR, mode, objective, args.repeats, with_hs100=objective == "energy")
         if (mode, objective) == ("inside", "energy"):
@@ -179,7 +182,8 @@ def main() -> int:
             rows = compare(chain7, zone7, pair7, mode, "energy", 1, with_hs100=False, duration_s=duration7)
             if "BS" in rows:
                 chain7_rows[mode] = rows["BS"]
-        scaling(1)
+        if not args.chain7_only:
+            scaling(1)
     print()
     bspline, reference = target.get("BS"), target.get("HS100")
     if bspline and reference:

@@ -1,15 +1,17 @@
-"""The inside start through the zone (zonetraj.planning.zone_path) on rpr3, whose default
+"""The inside retry through the zone (zonetraj.planning.zone_path) on rpr3, whose default
 endpoints' straight line leaves its zone: the waypoints join the endpoints inside the zone, the
-motion through them rests on the endpoints, an inside plan from it keeps the zone, and the
-default leaves 3-joint arms on the straight line."""
+motion through them rests on the endpoints, a failed inside solve solved again from it keeps the
+zone and counts both solves, and the default leaves 3-joint arms to Hermite–Simpson."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
 
 from zonetraj.errors import InputError
-from zonetraj.planning import PlanOptions, TranscriptionOptions, ZoneModeOptions, plan, zone_path
+from zonetraj.planning import PlanOptions, TranscriptionOptions, ZoneModeOptions, plan, planner, zone_path
 from zonetraj.planning._bspline_starts import STRAIGHT_LINE
 from zonetraj.study import default_endpoints
 
@@ -45,25 +47,47 @@ def test_the_motion_through_the_waypoints_rests_on_the_endpoints(rpr3, rpr3_zone
     np.testing.assert_allclose(qd, 0.0, atol=1e-12)
 
 
-def test_an_inside_plan_starts_from_the_path_when_the_arm_is_large_enough(rpr3, rpr3_zone, endpoints):
-    options = PlanOptions(transcription=SPANS, zone_options=ZoneModeOptions(path_start_joints=rpr3.n))
+def _failing_first_solve(monkeypatch) -> list:
+    """The planner's B-spline solve from its start made to fail as IPOPT's iteration cap does
+    (its motion and counts kept); the retry's solve_exact is the real one. Returns the
+    failed solutions."""
+    failed = []
+    real = planner.solve_bspline
+
+    def failing(problem, started_from, starts):
+        solution, how = real(problem, started_from, starts)
+        failed.append(dataclasses.replace(solution, success=False, status="Maximum_Iterations_Exceeded"))
+        return failed[-1], how
+
+    monkeypatch.setattr(planner, "solve_bspline", failing)
+    return failed
+
+
+def test_a_failed_inside_solve_is_solved_again_from_the_path_on_a_large_enough_arm(rpr3, rpr3_zone, endpoints,
+                                                                                   monkeypatch):
+    failed = _failing_first_solve(monkeypatch)
+    options = PlanOptions(transcription=SPANS, zone_options=ZoneModeOptions(path_retry_joints=rpr3.n))
     through = plan(rpr3, *endpoints, zone=rpr3_zone, mode="inside", duration_s=2.0, options=options)
-    assert through.start_from.startswith("a path through the zone")
+    assert through.start_from.startswith("a path through the zone") and through.representation == "bspline"
+    assert through.start_from.endswith(f"after the solve from {STRAIGHT_LINE} failed")
     assert through.zone_time_fraction == 1.0
+    assert through.iterations > failed[0].iterations  # both solves counted
+    assert any("solved again from a path through the zone" in note for note in through.notes)
     default = plan(rpr3, *endpoints, zone=rpr3_zone, mode="inside", duration_s=2.0,
                    options=PlanOptions(transcription=SPANS))
-    assert default.start_from == STRAIGHT_LINE  # 3 joints < the default 6
+    assert "Hermite–Simpson" in default.start_from  # 3 joints < the default 6: straight to the fallback
 
 
-def test_no_roadmap_path_leaves_the_straight_line_and_says_so(rpr3, rpr3_zone, endpoints, monkeypatch):
+def test_no_roadmap_path_leaves_the_failure_to_the_fallback_and_says_so(rpr3, rpr3_zone, endpoints, monkeypatch):
+    _failing_first_solve(monkeypatch)
     monkeypatch.setattr(zone_path, "ROADMAP_SAMPLES", 0)  # the endpoints alone: their segment leaves the zone
     assert zone_path.zone_waypoints(rpr3, rpr3_zone, *endpoints, MARGIN) is None
-    options = PlanOptions(transcription=SPANS, zone_options=ZoneModeOptions(path_start_joints=rpr3.n))
+    options = PlanOptions(transcription=SPANS, zone_options=ZoneModeOptions(path_retry_joints=rpr3.n))
     result = plan(rpr3, *endpoints, zone=rpr3_zone, mode="inside", duration_s=2.0, options=options)
-    assert result.start_from == STRAIGHT_LINE
+    assert "Hermite–Simpson" in result.start_from
     assert any("no roadmap path" in note for note in result.notes)
 
 
-def test_a_bad_path_start_setting_is_one_line_naming_it():
-    with pytest.raises(InputError, match="path_start_joints = 0 must be an integer ≥ 1"):
-        ZoneModeOptions(path_start_joints=0)
+def test_a_bad_path_retry_setting_is_one_line_naming_it():
+    with pytest.raises(InputError, match="path_retry_joints = 0 must be an integer ≥ 1"):
+        ZoneModeOptions(path_retry_joints=0)

@@ -69,18 +69,19 @@ class ZoneModeOptions:
         outside_penalty: ρ of ``outside``'s exact penalty (objective units per unit of g per s).
         project_endpoints: in ``inside`` mode, replace an endpoint outside the zone by the
             nearest zone point (range-normalized joint coordinates) instead of refusing it.
-        path_start_joints: on arms of at least this many joints, ``inside`` without a guess
-            plan starts from a path through the zone where the straight line leaves it
-            (:mod:`zonetraj.planning.zone_path`); None: always from the straight line.
+        path_retry_joints: on arms of at least this many joints whose straight line leaves the
+            zone, a failed ``inside`` B-spline solve is solved again from a path through the
+            zone (:mod:`zonetraj.planning.zone_path`) before Hermite–Simpson; None: never.
     """
 
     margin: float = 5e-3
     exit_fraction: float = 0.25
     outside_penalty: float = 1000.0
     project_endpoints: bool = False
-    # The Panda's first study pair failed from the straight line and converged from such a path
-    # (docs/planning.md, "Real arms"); rpr3's documented plans keep the straight line.
-    path_start_joints: int | None = 6
+    # The Panda's first study pair failed from the straight line and from the free plan and
+    # converged from such a path; on UR5 the path start was no better than the line, so it is a
+    # retry (docs/planning.md, "Real arms"). rpr3's documented plans are untouched.
+    path_retry_joints: int | None = 6
 
     def __post_init__(self) -> None:
         if not 0 < self.exit_fraction <= 0.5:
@@ -89,8 +90,8 @@ class ZoneModeOptions:
             raise InputError(f"zone margin {self.margin} must be a finite number ≥ 0")
         if not (np.isfinite(self.outside_penalty) and self.outside_penalty > 0):
             raise InputError(f"outside penalty {self.outside_penalty} must be a positive finite number")
-        if self.path_start_joints is not None:
-            checks.integer(self.path_start_joints, "path_start_joints", minimum=1)
+        if self.path_retry_joints is not None:
+            checks.integer(self.path_retry_joints, "path_retry_joints", minimum=1)
 
 
 Representation = Literal["bspline", "hermite_simpson"]

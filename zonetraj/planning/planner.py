@@ -147,8 +147,6 @@ class _Build:
     line: Motion
     settings: dict
     notes: list[str]
-    start: Motion  # where the solver starts without a guess plan: the line, or a path through the zone
-    started_from: str
 
 
 def plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None = None, mode: Mode = "inside",
@@ -211,38 +209,16 @@ def _build(task: Task) -> _Build:
                 "transcription": _TRANSCRIPTIONS[representation]}
     naive_T = task.duration_s or shortest_naive_duration(robot, task.start, task.goal, task.limits)
     line = straight_line(task.start, task.goal, naive_T, representation, intervals)
-    start, started_from = _start(task, line, intervals, notes)
-    return _Build(task, constraint, intervals, line, settings, notes, start, started_from)
-
-
-def _start(task: Task, line: Motion, intervals: int, notes: list[str]) -> tuple[Motion, str]:
-    """Where the solver starts and how that is told: the guess plan's motion; in mode
-    ``inside`` on arms of ``zone_options.path_start_joints`` joints or more whose straight line
-    leaves the zone, a path through it (:mod:`zonetraj.planning.zone_path`; a note when none
-    joins the endpoints); else the straight line."""
-    if task.options.guess is not None:
-        return task.options.guess.motion, "a guess plan"
-    joints, margin = task.options.zone_options.path_start_joints, task.options.zone_options.margin
-    if (task.mode != "inside" or task.zone is None or joints is None or task.robot.n < joints
-            or not line_leaves_zone(task.zone, task.start, task.goal, margin)):
-        return line, STRAIGHT_LINE
-    waypoints = zone_waypoints(task.robot, task.zone, task.start, task.goal, margin)
-    if waypoints is None:
-        notes.append("the straight line leaves the zone and no roadmap path through it joins the endpoints: "
-                     "started from the straight line")
-        return line, STRAIGHT_LINE
-    return (waypoint_motion(waypoints, line.duration_s, intervals + DEGREE, DEGREE),
-            f"a path through the zone ({len(waypoints)} waypoints; the straight line leaves it)")
+    return _Build(task, constraint, intervals, line, settings, notes)
 
 
 def _problem(built: _Build) -> NLPProblem:
-    """The NLP of the built task, from its start (the guess plan's motion, a path through the
-    zone or the straight line)."""
-    task, solver = built.task, built.task.options.solver
+    """The NLP of the built task, from the guess plan's motion or the straight line."""
+    task, solver, guess = built.task, built.task.options.solver, built.task.options.guess
     return NLPProblem(robot=task.robot, start=task.start, goal=task.goal, intervals=built.intervals,
                       duration_s=task.duration_s, limits=_nlp_limits(task.robot, task.limits),
                       objective=task.objective, zone_constraint=built.constraint,
-                      guess=built.start,
+                      guess=guess.motion if guess is not None else built.line,
                       ipopt_options={"max_iter": int(solver.max_iterations),
                                      "max_cpu_time": float(solver.max_cpu_time_s), **solver.ipopt},
                       on_line=task.mode == "line")
@@ -261,10 +237,13 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
     """The solve step: ``problem`` solved (the B-spline from its starts, or Hermite–Simpson), the
     motion polished to keep the limits between its check points, checked, and packaged; a
     B-spline that fails or fails its check is solved again with Hermite–Simpson (module docstring)."""
-    task, started_from = built.task, built.started_from
+    task = built.task
+    started_from = "a guess plan" if task.options.guess is not None else STRAIGHT_LINE
     spent: NLPSolution | None = None  # a failed B-spline's solves, counted into the fallback's
     if task.options.transcription.representation == "bspline":
         solution, start_from = solve_bspline(problem, started_from, task.options.solver.starts)
+        if not solution.success and solution.status not in TIME_CAPPED:
+            solution, start_from = _through_zone(built, problem, solution, start_from)
         # Hermite–Simpson cannot hold the path on the segment (mode line); a solve stopped by
         # the time cap would only spend another cap.
         if task.mode == "line" or solution.status in TIME_CAPPED:
@@ -291,6 +270,33 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
         solution = dataclasses.replace(solution, iterations=spent.iterations + solution.iterations,
                                        wall_time_s=spent.wall_time_s + solution.wall_time_s)
     return _finish(built, _polish(built, problem, solution, _solve_hermite_simpson), started_from)
+
+
+def _through_zone(built: _Build, problem: NLPProblem, failed: NLPSolution, start_from: str
+                  ) -> tuple[NLPSolution, str]:
+    """After a ``failed`` inside B-spline solve on an arm of ``path_retry_joints`` joints or
+    more whose straight line leaves the zone: the B-spline solved again from a path through the
+    zone (:mod:`zonetraj.planning.zone_path`), the iterations and IPOPT time of both counted; else,
+    or when no roadmap path joins the endpoints (noted), ``failed`` as it is."""
+    task = built.task
+    joints, margin = task.options.zone_options.path_retry_joints, task.options.zone_options.margin
+    if (task.mode != "inside" or task.zone is None or joints is None or task.robot.n < joints
+            or not line_leaves_zone(task.zone, task.start, task.goal, margin)):
+        return failed, start_from
+    waypoints = zone_waypoints(task.robot, task.zone, task.start, task.goal, margin)
+    if waypoints is None:
+        built.notes.append(f"the B-spline solve failed ({failed.status}) and no roadmap path through the zone joins "
+                           "the endpoints")
+        return failed, start_from
+    path = waypoint_motion(waypoints, problem.guess.duration_s, problem.intervals + DEGREE, DEGREE)
+    retry = solve_exact(dataclasses.replace(problem, guess=path))
+    retry = dataclasses.replace(retry, iterations=failed.iterations + retry.iterations,
+                                wall_time_s=failed.wall_time_s + retry.wall_time_s)
+    built.notes.append(f"the B-spline solve from {start_from} failed ({failed.status}); solved again from a path "
+                       f"through the zone ({len(waypoints)} waypoints)")
+    if not retry.success:
+        return retry, start_from
+    return retry, f"a path through the zone ({len(waypoints)} waypoints), after the solve from {start_from} failed"
 
 
 def _solve_hermite_simpson(problem: NLPProblem) -> NLPSolution:

@@ -1,10 +1,13 @@
-"""Where ``inside`` starts when the straight line leaves the zone: a path through the zone.
+"""Where a failed ``inside`` solve starts again when the straight line leaves the zone: a path
+through the zone.
 
 From the straight line, an inside plan must first bring the motion into the zone. On the
 Panda's first study pair the line is outside the zone for 69 % of its length (g up to 0.18)
 and IPOPT, from it, never reached a feasible point: the adaptive μ rose to 8, the energy slacks
 grew under the barrier and the dual infeasibility to 10⁶–10¹² (docs/planning.md, "Real
-arms"). A path that is inside the zone from the start removes that phase.
+arms"). A path that is inside the zone from the start removes that phase; where the line
+works (UR5) it was no better, so the planner uses the path after a failed solve only
+(``ZoneModeOptions.path_retry_joints``).
 
 The path is found on a roadmap in the zone's joints (the other joints do not change g): up to
 ROADMAP_SAMPLES configurations drawn uniformly in the box (seed 0, so a plan is deterministic),

@@ -20,7 +20,8 @@ LIMITS = Limits(velocity=np.ones(3), acceleration=np.ones(3), jerk=np.full(3, np
 # Per setting of StudyOptions, a value other than the task's: the digest must follow each.
 CHANGED = {"timings": ("nlp", "toppra"), "transcription": TranscriptionOptions(intervals=20),
            "solver": SolverOptions(max_cpu_time_s=30.0), "limits": dataclasses.replace(LIMITS, effort=np.full(3, 2.0)),
-           "duration_s": 2.0, "duration_factor": 3.0, "replay": False, "ruckig_tolerance": 1e-2}
+           "duration_s": 2.0, "duration_factor": 3.0, "replay": False, "ruckig_tolerance": 1e-2,
+           "from_free_joints": 3}
 
 
 def make_task(tmp_path) -> Task:

@@ -25,7 +25,7 @@ Tables:
 Then the targets: rpr3 inside/energy ≤ 0.2× Hermite–Simpson N = 100 and ≤ 0.5 s; chain7
 inside/energy ≤ 1.5× free/energy's CPU time (``time.process_time`` of the ``plan`` call, the
 "CPU s" column) in the same run. ``--target-only``: the rpr3 inside/energy row and its target
-only; ``--chain7-only``: table 2 and its target only.
+only; ``--chain7-only``: table 2's B-spline rows and its target only.
 Times depend on the machine's load (printed); the ratios are of one run.
 """
 
@@ -102,12 +102,13 @@ def row_line(robot, mode: str, objective: str, transcription, row: dict, referen
 
 
 def compare(robot, zone, pair, mode: str, objective: str, repeats: int, with_hs100: bool,
-            duration_s: float = DURATION_S) -> dict:
-    """Hermite–Simpson (N = 50, and 100 if asked) then the B-spline at ``duration_s`` (s),
-    printed; the rows by label."""
+            duration_s: float = DURATION_S, with_hs50: bool = True) -> dict:
+    """Hermite–Simpson (N = 50 if asked, and 100 if asked) then the B-spline at ``duration_s``
+    (s), printed; the rows by label."""
     print(f"bench: {robot.name} {mode} {objective}", file=sys.stderr, flush=True)
     rows, references = {}, {}
-    schemes = [] if mode == "line" else [HERMITE_SIMPSON[50], *([HERMITE_SIMPSON[100]] if with_hs100 else [])]
+    schemes = [] if mode == "line" else [*([HERMITE_SIMPSON[50]] if with_hs50 else []),
+                                         *([HERMITE_SIMPSON[100]] if with_hs100 else [])]
     for transcription in [*schemes, BSPLINE]:
         row = measure(robot, zone, pair, mode, objective, transcription, repeats, duration_s)
         if row is None:
@@ -179,7 +180,8 @@ def main() -> int:
               f"{np.round(pair7[0], 3).tolist()} → {np.round(pair7[1], 3).tolist()} at T = {duration7:.3f} s")
         print(HEADER)
         for mode in ("free", "inside"):
-            rows = compare(chain7, zone7, pair7, mode, "energy", 1, with_hs100=False, duration_s=duration7)
+            rows = compare(chain7, zone7, pair7, mode, "energy", 1, with_hs100=False, duration_s=duration7,
+                           with_hs50=not args.chain7_only)
             if "BS" in rows:
                 chain7_rows[mode] = rows["BS"]
         if not args.chain7_only:

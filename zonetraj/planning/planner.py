@@ -14,7 +14,9 @@ Objectives: :mod:`zonetraj.planning.objectives`. Transcriptions: the B-spline
 (:mod:`zonetraj.planning._hermite_simpson_nlp`).
 
 From the straight line the B-spline planner runs two starts and keeps the better
-(:mod:`zonetraj.planning._bspline_starts`). A B-spline solve that fails, or whose motion fails a
+(:mod:`zonetraj.planning._bspline_starts`). A failed ``inside`` B-spline solve on an arm of 6
+joints or more whose straight line leaves the zone is solved again from a path through the zone
+(:mod:`zonetraj.planning.zone_path`). A B-spline solve that still fails, or whose motion fails a
 check, is retried with Hermite–Simpson (not in mode ``line``); ``Plan.start_from`` says what ran.
 """
 

@@ -208,7 +208,7 @@ def report(results: dict[str, dict]) -> None:
               f"{r['analyze cold']:>9.2f}{r['analyze cold'] / base['analyze cold']:>7.1f}"
               f"{r['analyze warm']:>9.2f}{r['analyze warm'] / base['analyze warm']:>7.1f}"
               f"{r['plan first']:>11.2f}{r['plan']:>9.2f}{r['plan'] / base['plan']:>7.1f}"
-              f"{r.get('plan ipopt', float('nan')):>9.2f}{r['plan T']:>7.2f}{100 * r['zone fraction']:>8.1f}"
+              f"{r.get('plan ipopt', float('nan')):>9.2f}{r.get('plan T', nan):>7.2f}{100 * r['zone fraction']:>8.1f}"
               f"{r.get('plan first cpu', nan):>10.2f}{r.get('plan cpu', nan):>8.2f}"
               f"{r.get('plan cpu', nan) / base.get('plan cpu', nan):>7.1f}{r.get('plan iterations', 0):>6}")
         for key in ("plan first error", "plan error"):

@@ -14,7 +14,9 @@ Objectives: :mod:`zonetraj.planning.objectives`. Transcriptions: the B-spline
 (:mod:`zonetraj.planning._hermite_simpson_nlp`).
 
 From the straight line the B-spline planner runs two starts and keeps the better
-(:mod:`zonetraj.planning._bspline_starts`). A B-spline solve that fails, or whose motion fails a
+(:mod:`zonetraj.planning._bspline_starts`). A failed ``inside`` B-spline solve on an arm of 6
+joints or more whose straight line leaves the zone is solved again from a path through the zone
+(:mod:`zonetraj.planning.zone_path`). A B-spline solve that still fails, or whose motion fails a
 check, is retried with Hermite–Simpson (not in mode ``line``); ``Plan.start_from`` says what ran.
 """
 
@@ -43,6 +45,7 @@ from zonetraj.planning.objectives import Objective
 from zonetraj.planning.options import ZONE_MODES, Mode, ObjectiveName, PlanOptions, Representation
 from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint, inside_endpoints
+from zonetraj.planning.zone_path import line_leaves_zone, waypoint_motion, zone_waypoints
 from zonetraj.zones.zone import Zone
 
 # Violations (fractions of each constraint's scale, see _checks) accepted at the collocation
@@ -241,6 +244,8 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
     spent: NLPSolution | None = None  # a failed B-spline's solves, counted into the fallback's
     if task.options.transcription.representation == "bspline":
         solution, start_from = solve_bspline(problem, started_from, task.options.solver.starts)
+        if not solution.success and solution.status not in TIME_CAPPED:
+            solution, start_from = _through_zone(built, problem, solution, start_from)
         # Hermite–Simpson cannot hold the path on the segment (mode line); a solve stopped by
         # the time cap would only spend another cap.
         if task.mode == "line" or solution.status in TIME_CAPPED:
@@ -267,6 +272,33 @@ def _solve(built: _Build, problem: NLPProblem) -> Plan:
         solution = dataclasses.replace(solution, iterations=spent.iterations + solution.iterations,
                                        wall_time_s=spent.wall_time_s + solution.wall_time_s)
     return _finish(built, _polish(built, problem, solution, _solve_hermite_simpson), started_from)
+
+
+def _through_zone(built: _Build, problem: NLPProblem, failed: NLPSolution, start_from: str
+                  ) -> tuple[NLPSolution, str]:
+    """After a ``failed`` inside B-spline solve on an arm of ``path_retry_joints`` joints or
+    more whose straight line leaves the zone: the B-spline solved again from a path through the
+    zone (:mod:`zonetraj.planning.zone_path`), the iterations and IPOPT time of both counted; else,
+    or when no roadmap path joins the endpoints (noted), ``failed`` as it is."""
+    task = built.task
+    joints, margin = task.options.zone_options.path_retry_joints, task.options.zone_options.margin
+    if (task.mode != "inside" or task.zone is None or joints is None or task.robot.n < joints
+            or not line_leaves_zone(task.zone, task.start, task.goal, margin)):
+        return failed, start_from
+    waypoints = zone_waypoints(task.robot, task.zone, task.start, task.goal, margin)
+    if waypoints is None:
+        built.notes.append(f"the B-spline solve failed ({failed.status}) and no roadmap path through the zone joins "
+                           "the endpoints")
+        return failed, start_from
+    path = waypoint_motion(waypoints, problem.guess.duration_s, problem.intervals + DEGREE, DEGREE)
+    retry = solve_exact(dataclasses.replace(problem, guess=path))
+    retry = dataclasses.replace(retry, iterations=failed.iterations + retry.iterations,
+                                wall_time_s=failed.wall_time_s + retry.wall_time_s)
+    built.notes.append(f"the B-spline solve from {start_from} failed ({failed.status}); solved again from a path "
+                       f"through the zone ({len(waypoints)} waypoints)")
+    if not retry.success:
+        return retry, start_from
+    return retry, f"a path through the zone ({len(waypoints)} waypoints), after the solve from {start_from} failed"
 
 
 def _solve_hermite_simpson(problem: NLPProblem) -> NLPSolution:

@@ -25,6 +25,7 @@ from zonetraj.errors import InputError, ZonetrajError
 from zonetraj.model.kinematics import solve_ik
 from zonetraj.model.limits import Limits
 from zonetraj.model.loading import load_robot, resolve_model_path
+from zonetraj.model.mounting import fold_payload
 from zonetraj.model.robot import Robot
 from zonetraj.model.rpr3_generator import RPR3Parameters, rpr3_mjcf
 from zonetraj.study import Pair, draw_pairs, pair_names, pairs_csv, read_pairs
@@ -52,31 +53,6 @@ def variant_folder(out: Path, variant: Variant) -> Path:
     return out / "variants" / variant.name
 
 
-def _with_payload(spec: mujoco.MjSpec, body: str, mass_kg: float, pos: np.ndarray) -> None:
-    """Fold a point mass ``mass_kg`` at ``pos`` (m, the body's frame) into ``body``'s inertia."""
-    model = spec.compile()
-    index = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
-    if index < 0:
-        raise InputError(f"[arm] payload_body {body!r} is not a body of the model: give one of "
-                         + ", ".join(model.body(k).name for k in range(1, model.nbody)))
-    mass, com = float(model.body_mass[index]), model.body_ipos[index].copy()
-    flat = np.empty(9)
-    mujoco.mju_quat2Mat(flat, model.body_iquat[index])
-    rotation = flat.reshape(3, 3)
-    inertia = rotation @ np.diag(model.body_inertia[index]) @ rotation.T  # about com, body axes
-    total = mass + mass_kg
-    centre = (mass * com + mass_kg * pos) / total
-
-    def shifted(m: float, offset: np.ndarray) -> np.ndarray:  # parallel-axis term of a point mass
-        return m * (offset @ offset * np.eye(3) - np.outer(offset, offset))
-
-    inertia = inertia + shifted(mass, com - centre) + shifted(mass_kg, pos - centre)
-    target = spec.body(body)
-    target.mass, target.ipos, target.iquat = total, centre, [1.0, 0.0, 0.0, 0.0]
-    target.fullinertia = [inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]
-    target.explicitinertial = True
-
-
 def variant_model(study: StudySpec, variant: Variant, out: Path) -> Path:
     """The model file of ``variant`` (module docstring): the study's own, or one written under
     ``out``/variants/<name>/model.xml.
@@ -98,7 +74,7 @@ def variant_model(study: StudySpec, variant: Variant, out: Path) -> Path:
     if payload:
         if study.payload_body is None:  # read_study refuses it; a StudySpec made in Python may lack it
             raise InputError("a payload variant needs the body it sits on: give StudySpec(payload_body=NAME)")
-        _with_payload(spec, study.payload_body, payload, np.asarray(study.payload_pos, float))
+        fold_payload(spec, study.payload_body, payload, np.asarray(study.payload_pos, float))
     return write_atomically(variant_folder(out, variant) / "model.xml", spec.to_xml())
 
 

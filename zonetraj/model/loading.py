@@ -14,7 +14,7 @@ from __future__ import annotations
 import contextlib
 import itertools
 import logging
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -94,16 +94,20 @@ class CompiledModel:
     locked: dict[str, float]
     velocity_limits: dict[str, float]
     dropped: int
+    spec: mujoco.MjSpec | None = None  # the edited spec it was compiled from (compile_model's ``edit``)
 
 
-def compile_model(path: Path, lock: Mapping[str, float | None], chain: tuple[str, str] | None = None) -> CompiledModel:
+def compile_model(path: Path, lock: Mapping[str, float | None], chain: tuple[str, str] | None = None, *,
+                  edit: Callable[[mujoco.MjSpec], None] | None = None) -> CompiledModel:
     """Compile ``path`` (MJCF, or URDF without its geometry) with the joints of ``lock`` and
-    those off ``chain`` frozen (values: :func:`load_robot`); raises ModelError if MuJoCo cannot."""
+    those off ``chain`` frozen (values: :func:`load_robot`), then changed by ``edit`` (which
+    edits the spec in place; the result keeps the spec, e.g. to write it as MJCF); raises
+    ModelError if MuJoCo cannot."""
     try:
         with _mujoco_warnings_logged(path):
             urdf = read_urdf(path) if is_urdf(path) else None
             values: dict[str, float] = {}
-            if urdf is None and not (lock or chain):
+            if urdf is None and not (lock or chain or edit):
                 # MjModel reads any file name; MjSpec.from_file picks its decoder by the extension.
                 return CompiledModel(model=mujoco.MjModel.from_xml_path(str(path)), locked=values,
                                      velocity_limits={}, dropped=0)
@@ -117,12 +121,14 @@ def compile_model(path: Path, lock: Mapping[str, float | None], chain: tuple[str
                 spec.compiler.fusestatic = fuse
                 values = lock_values(unlocked, {**(chain_locks(unlocked, *chain) if chain else {}), **lock})
                 lock_joints(spec, unlocked, values)
+            if edit is not None:
+                edit(spec)
             model = spec.compile()
     except ValueError as exc:
         detail = " ".join(str(exc).split())
         raise ModelError(f"cannot read model {path}: {detail}") from exc
     return CompiledModel(model=model, locked=values, velocity_limits=urdf.velocity_limits if urdf else {},
-                     dropped=urdf.dropped if urdf else 0)
+                         dropped=urdf.dropped if urdf else 0, spec=spec if edit is not None else None)
 
 
 def _add_motors(spec: mujoco.MjSpec) -> None:

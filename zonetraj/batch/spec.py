@@ -9,13 +9,18 @@ naming the file, the key and what is allowed. Paths in the file are relative to 
 from __future__ import annotations
 
 import itertools
-import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Literal
 
 from zonetraj._core import checks
+from zonetraj._core.tables import Key as _Key
+from zonetraj._core.tables import array as _list
+from zonetraj._core.tables import position as _position
+from zonetraj._core.tables import read_toml
+from zonetraj._core.tables import string as _string
+from zonetraj._core.tables import table as _table
 from zonetraj.errors import InputError
 from zonetraj.laws.options import TIMINGS
 from zonetraj.model.rpr3_generator import RPR3Parameters
@@ -32,24 +37,6 @@ RPR3_FIELDS = tuple(f.name for f in fields(RPR3Parameters))
 # Planner defaults of a batch study: the single study's representation, and its intervals and
 # IPOPT time cap unless the file sets them.
 DEFAULT_MAX_CPU_TIME_S = 120.0
-
-
-class _Key:
-    """A key's place in the file, for messages: ``study.toml: [variants] grid.payload``."""
-
-    def __init__(self, path: Path, table: str, key: str = "") -> None:
-        self.path, self.table, self.key = path, table, key
-
-    def __truediv__(self, key: str | int) -> _Key:
-        """The key ``key`` (a name, or an array index) inside this one."""
-        sub = f"{self.key}[{key}]" if isinstance(key, int) else (f"{self.key}.{key}" if self.key else key)
-        return _Key(self.path, self.table, sub)
-
-    def __str__(self) -> str:
-        return f"{self.path}: [{self.table}]" + (f" {self.key}" if self.key else "")
-
-    def error(self, problem: str) -> InputError:
-        return InputError(f"{self}: {problem}")
 
 
 def _fraction(value: Any, key: _Key) -> float:
@@ -138,32 +125,6 @@ class StudySpec:
     base: tuple[tuple[str, Any], ...] = field(default=())
 
 
-def _table(data: dict, key: _Key, allowed: dict[str, str], required: tuple[str, ...] = ()) -> dict:
-    """``data`` checked to be a table with only ``allowed`` keys (name → what it is) and every
-    ``required`` one."""
-    if not isinstance(data, dict):
-        raise key.error(f"must be a table, got {type(data).__name__} {data!r}")
-    unknown = [name for name in data if name not in allowed]
-    if unknown:
-        raise (key / unknown[0]).error(f"unknown key; allowed: {', '.join(allowed)}")
-    missing = [name for name in required if name not in data]
-    if missing:
-        raise (key / missing[0]).error(f"missing: give {allowed[missing[0]]}")
-    return data
-
-
-def _string(value: Any, key: _Key, what: str) -> str:
-    if not isinstance(value, str) or not value:
-        raise key.error(f"must be a non-empty string ({what}), got {value!r}")
-    return value
-
-
-def _list(value: Any, key: _Key, what: str) -> list:
-    if not isinstance(value, list) or not value:
-        raise key.error(f"must be a non-empty array ({what}), got {value!r}")
-    return value
-
-
 def _choices(value: Any, key: _Key, allowed: tuple[checks.Choice, ...]) -> tuple[checks.Choice, ...]:
     items = _list(value, key, f"of {', '.join(allowed)}")
     chosen = tuple(checks.choice(item, allowed, str(key / k)) for k, item in enumerate(items))
@@ -223,14 +184,6 @@ def _variants(data: Any, key: _Key, model: str, payload_body: str | None
     return tuple(variants), varied, base
 
 
-def _position(value: Any, key: _Key) -> tuple[float, float, float]:
-    items = _list(value, key, "x, y, z in m")
-    if len(items) != 3:
-        raise key.error(f"must be 3 numbers x, y, z in m, got {value!r}")
-    x, y, z = (checks.real(v, str(key / k)) for k, v in enumerate(items))
-    return x, y, z
-
-
 def _motions(data: Any, key: _Key, folder: Path) -> MotionSpec:
     allowed = {"kind": f"one of {', '.join(MOTION_KINDS)}", "count": "how many pairs to draw (random)",
                "seed": "the draw's seed (random)", "min_distance": "the pairs' least range-normalized distance "
@@ -274,12 +227,7 @@ def read_study(path: str | Path) -> StudySpec:
             wrong type or out of range (the message names the file, the key and what is allowed).
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read the study file ({exc.strerror}): give a STUDY.toml") from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(f"{path}: not valid TOML ({exc}): fix its syntax") from None
+    data = read_toml(path, "the study file", "a STUDY.toml")
     folder = path.resolve().parent
     top = {"study": "name, modes, timings", "arm": "model (and payload_body, payload_pos)",
            "variants": "a grid or a list of parameters", "motions": "the motions every variant runs",

@@ -38,6 +38,8 @@ COMMANDS = {
     "check": "validate a motion law (law.csv + law.json) against the arm, its limits and a zone",
     "replay": "replay a motion law in MuJoCo: its inverse dynamics at every sample, or a simulation that tracks it",
     "export": "write a motion law as ROS's JointTrajectory message (YAML or JSON) for a controller's tooling",
+    "cell": "a cell's cycle under a takt time from a CELL.toml: energy-time fronts, the takt split, the cycle as "
+            "one law replayed in MuJoCo",
 }
 
 

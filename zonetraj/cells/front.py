@@ -1,0 +1,332 @@
+"""A move's energy–time front: the least energy E(T) of a rest-to-rest move as a function of its
+duration T, from its time-optimal duration T_min up to ``span``·T_min, and the cycle's front
+from its moves' fronts.
+
+T_min is the planner's own minimum time (``plan(..., objective="time")``) in the move's mode:
+the same NLP, limits, zone constraint and transcription as the energy plans, so every energy
+plan above T_min is feasible for the same problem (TOPPRA on the straight line would time a
+path the energy plans do not keep, and in ``inside`` mode a path that may leave the zone).
+Each point is an energy optimum at its T by warm-started continuation: the first from the
+time-optimal plan stretched to its T (slowing a motion keeps its velocity and acceleration
+limits), each next from its neighbour's plan. At ``recheck`` points a cold solve (from the
+straight line) is run as well; the lower of the two is kept and both energies are reported.
+
+The fit is the lower convex hull of the points and of (T_min, energy of the time-optimal plan),
+cut at its lowest point (flat after it): piecewise linear, exact at its vertices (measured
+plans), convex and non-increasing by construction with no model of E(T) assumed, so the
+equal-marginal-cost split (:mod:`zonetraj.cells.takt`) has one answer and lands on measured
+durations except for one move. Non-increasing is exact for the energy models where holding
+still costs nothing (``mechanical``, ``positive``, ``bus``): a move of duration T done in
+T' < T and then held at the goal costs E(T'), so E*(T) ≤ E*(T'). Under ``copper`` and
+``electrical`` holding costs P_hold (``Front.hold_power_W``) and the same argument gives only
+E*(T) ≤ E*(T') + P_hold·(T − T'). At T_min the feasible motions shrink to the time-optimal
+one, so its energy is the front's value there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from zonetraj._core import checks
+from zonetraj.errors import InputError, SolverError
+from zonetraj.model.energy import EnergyModel, model_energy_J, model_power_W
+from zonetraj.model.robot import Robot
+from zonetraj.planning import Mode, Plan, PlanOptions, plan
+from zonetraj.zones.zone import Zone
+
+# The first point's T is (1 + FIRST_POINT_LEAD)·T_min: at T_min itself the energy NLP's feasible
+# set is (nearly) the time-optimal motion alone, where IPOPT converges badly.
+FIRST_POINT_LEAD = 0.05
+
+
+@dataclass(frozen=True)
+class FrontPoint:
+    """One point of a front: an energy-optimal plan at a fixed duration.
+
+    Attributes:
+        duration_s: T, s.
+        energy_J: the kept plan's energy under the front's energy model, J (dense samples,
+            trapezoid rule: :func:`zonetraj.model.energy.model_energy_J`).
+        plan: the kept plan (the warm solve's, or the cold one's where that was lower).
+        iterations: IPOPT iterations of the warm solve (of the cold retry if the warm one failed).
+        warm: the kept plan was warm-started from its neighbour (the first point: from the
+            time-optimal plan).
+        cold_energy_J: a cold solve's energy at the re-check points (J), else None.
+        warm_energy_J: the warm solve's energy (J); None where it failed and a cold retry ran.
+        cpu_time_s: CPU time of this point's warm solve and any cold retry, s (``time.process_time``).
+        cold_cpu_time_s: CPU time of the re-check's cold solve, s; None where none ran.
+    """
+
+    duration_s: float
+    energy_J: float
+    plan: Plan
+    iterations: int
+    warm: bool
+    cold_energy_J: float | None = None
+    warm_energy_J: float | None = None
+    cpu_time_s: float = 0.0
+    cold_cpu_time_s: float | None = None
+
+
+@dataclass(frozen=True)
+class Front:
+    """A move's energy–time front (module docstring).
+
+    Attributes:
+        mode: the planning mode of every plan of the front.
+        start, goal: (n,) the move's endpoints, rad or m (the plans', after any projection).
+        minimum_duration_s: T_min, the move's time-optimal duration, s.
+        points: the energy optima, T ascending, all above T_min.
+        knee_index: the index in ``points`` of the knee: the hull point farthest below the chord
+            from the first point to the last, T and E each scaled to [0, 1] by their ranges.
+        time_optimal: the time-optimal plan (its duration is T_min).
+        time_optimal_energy_J: its energy under ``energy_model``, J: the front's value at T_min.
+        hold_power_W: the power of holding still at ``goal`` under ``energy_model`` (τ = G(q)
+            and the springs; q̇ = 0), W: 0 for the mechanical models, the copper loss of the
+            holding currents for ``copper`` and ``electrical``.
+        energy_model: the model of every energy above (the options' ``energy_model``).
+    """
+
+    mode: Mode
+    start: np.ndarray
+    goal: np.ndarray
+    minimum_duration_s: float
+    points: tuple[FrontPoint, ...]
+    knee_index: int
+    time_optimal: Plan
+    time_optimal_energy_J: float
+    hold_power_W: float
+    energy_model: EnergyModel = "mechanical"
+
+    @cached_property
+    def hull(self) -> tuple[np.ndarray, np.ndarray]:
+        """The fit's vertices (T (V,) s ascending from T_min, E (V,) J non-increasing): the lower
+        convex hull of (T_min, time-optimal energy) and the points, up to its lowest vertex."""
+        durations = np.array([self.minimum_duration_s, *(p.duration_s for p in self.points)])
+        energies = np.array([self.time_optimal_energy_J, *(p.energy_J for p in self.points)])
+        keep = lower_hull(durations, energies)
+        lowest = int(np.argmin(energies[keep]))
+        keep = keep[:lowest + 1]
+        return durations[keep], energies[keep]
+
+    @property
+    def slopes(self) -> np.ndarray:
+        """(V−1,) dE/dT of the fit's segments, J/s: negative, ascending (convexity)."""
+        durations, energies = self.hull
+        return np.diff(energies) / np.diff(durations)
+
+    def _check_duration(self, duration_s: float) -> float:
+        T = checks.real(duration_s, "duration_s", positive=True)
+        if self.minimum_duration_s * (1 - 1e-12) > T:
+            raise InputError(f"duration {T:g} s is below the move's time-optimal duration "
+                             f"{self.minimum_duration_s:g} s: give at least that")
+        return T
+
+    def energy_at(self, duration_s: float) -> float:
+        """E(T) on the fit, J, at T ≥ T_min (s): linear between the hull's vertices, the last
+        vertex's energy beyond it (an upper bound there when holding is free: module docstring).
+
+        Raises:
+            InputError: T below T_min or not a positive number.
+        """
+        durations, energies = self.hull
+        return float(np.interp(self._check_duration(duration_s), durations, energies))
+
+    def marginal_J_per_s(self, duration_s: float) -> float:
+        """dE/dT on the fit at T (s), J/s, ≤ 0: the slope of the hull segment holding T (at a
+        vertex the segment to its right: the derivative from the right), 0 beyond the last vertex.
+
+        Raises:
+            InputError: T below T_min or not a positive number.
+        """
+        durations, _ = self.hull
+        T = self._check_duration(duration_s)
+        segment = int(np.searchsorted(durations, T, side="right")) - 1
+        return float(self.slopes[segment]) if segment < len(durations) - 1 else 0.0
+
+    def rows(self, move_name: str) -> list[dict]:
+        """pareto.csv's rows of this front: move, mode, duration_s (s), energy_J (J), one per
+        point in T order."""
+        return [{"move": move_name, "mode": self.mode, "duration_s": p.duration_s, "energy_J": p.energy_J}
+                for p in self.points]
+
+
+def lower_hull(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Indices of the lower convex hull's vertices of the points (x, y) (K,), x ascending
+    (Andrew's monotone chain; points on a hull edge are not vertices)."""
+    order = np.argsort(x, kind="stable")
+    kept: list[int] = []
+    for i in order:
+        while len(kept) >= 2:
+            a, b = kept[-2], kept[-1]
+            cross = (x[b] - x[a]) * (y[i] - y[a]) - (y[b] - y[a]) * (x[i] - x[a])
+            if cross > 0:  # a → b → i turns left: b is a vertex
+                break
+            kept.pop()
+        kept.append(int(i))
+    return np.array(kept, dtype=int)
+
+
+def knee_index(durations: np.ndarray, energies: np.ndarray) -> int:
+    """The index of the knee of the points (T (K,), E (K,)): the point farthest below the chord
+    from the first to the last, each axis scaled to [0, 1] by its range (0 for fewer than 3 points
+    or a flat front)."""
+    if len(durations) < 3 or np.ptp(energies) == 0:
+        return 0
+    x = (durations - durations[0]) / np.ptp(durations)
+    y = (energies - energies.min()) / np.ptp(energies)
+    chord = y[0] + (y[-1] - y[0]) * (x - x[0]) / (x[-1] - x[0])
+    return int(np.argmax(chord - y))
+
+
+def plan_energy_J(plan_: Plan, options: PlanOptions) -> float:
+    """The plan's energy under the options' energy model, J, on its dense samples."""
+    objective = options.objective_options
+    dense = plan_.dense
+    return model_energy_J(objective.energy_model, dense.t, dense.tau, dense.qd, objective.motors)
+
+
+def hold_power_W(robot: Robot, q: np.ndarray, options: PlanOptions) -> float:
+    """The power of holding ``robot`` still at q (n,) under the options' energy model, W
+    (τ = inverse dynamics at rest: gravity and springs)."""
+    objective = options.objective_options
+    rest = np.zeros((1, robot.n))
+    tau = robot.dynamics.inverse(np.asarray(q, dtype=float)[None, :], rest, rest)
+    return float(model_power_W(objective.energy_model, tau, rest, objective.motors)[0])
+
+
+def durations_of(minimum_duration_s: float, points: int, span: float) -> np.ndarray:
+    """The front's durations (points,), s: geometric from (1 + FIRST_POINT_LEAD)·T_min to
+    span·T_min, denser where E(T) falls fastest."""
+    return np.geomspace((1 + FIRST_POINT_LEAD) * minimum_duration_s, span * minimum_duration_s, points)
+
+
+def recheck_indices(points: int, recheck: int) -> set[int]:
+    """The points re-checked by a cold solve: ``recheck`` of them spread over the continuation,
+    the last one included (the farthest from where it started), the first not (it starts from
+    the time-optimal plan, not from a neighbour)."""
+    if recheck == 0:
+        return set()
+    return {round(float(i)) for i in np.linspace(0, points - 1, recheck + 1)[1:]}
+
+
+def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, *,
+                      points: int = 8, span: float = 3.0, options: PlanOptions = PlanOptions(), recheck: int = 2,
+                      on_point: Callable[[int, int], None] | None = None) -> Front:
+    """The energy–time front of the move start → goal ((n,) each, rad or m) in ``mode``.
+
+    T_min is the planner's minimum time in ``mode`` (module docstring); then ``points`` energy
+    optima at T from (1 + FIRST_POINT_LEAD)·T_min to span·T_min (:func:`durations_of`), each
+    warm-started from the one before; at ``recheck`` of them (:func:`recheck_indices`) a cold
+    solve too, the lower energy kept.
+
+    Args:
+        zone: the zone (modes ``inside`` and ``outside``).
+        options: the plans' options (limits, energy model and motors, transcription, solver);
+            their ``guess`` is replaced by the continuation's.
+        on_point: called as on_point(i, total) after point i (1-based) of total = ``points``.
+
+    Raises:
+        InputError: bad arguments (as :func:`zonetraj.planning.plan`'s), points < 2, span ≤ 1 + lead,
+            recheck outside [0, points].
+        SolverError: the time-optimal plan failed, or a point failed warm and again cold (IPOPT's
+            status; the message names the point and its T).
+    """
+    checks.integer(points, "points", minimum=2)
+    if checks.real(span, "span", positive=True) <= 1 + FIRST_POINT_LEAD:
+        raise InputError(f"span {span:g} must exceed {1 + FIRST_POINT_LEAD:g}: the front runs from "
+                         f"{1 + FIRST_POINT_LEAD:g}·T_min to span·T_min")
+    if checks.integer(recheck, "recheck", minimum=0) > points:
+        raise InputError(f"recheck {recheck} must be at most points = {points}")
+    fastest = plan(robot, start, goal, zone, mode, "time", options=dataclasses.replace(options, guess=None))
+    cold_options = dataclasses.replace(options, guess=None)
+    rechecked = recheck_indices(points, recheck)
+    durations = durations_of(fastest.duration_s, points, span)
+    found: list[FrontPoint] = []
+    previous = fastest
+    for i, T in enumerate(durations):
+        found.append(_point(robot, start, goal, zone, mode, float(T), options, previous, i in rechecked, cold_options))
+        previous = found[-1].plan
+        if on_point is not None:
+            on_point(i + 1, points)
+    energies = np.array([p.energy_J for p in found])
+    return Front(mode=mode, start=fastest.start, goal=fastest.goal, minimum_duration_s=fastest.duration_s,
+                 points=tuple(found), knee_index=knee_index(durations, energies), time_optimal=fastest,
+                 time_optimal_energy_J=plan_energy_J(fastest, options),
+                 hold_power_W=hold_power_W(robot, fastest.goal, options),
+                 energy_model=options.objective_options.energy_model)
+
+
+def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, duration_s: float,
+           options: PlanOptions, previous: Plan, recheck: bool, cold_options: PlanOptions) -> FrontPoint:
+    """One point at ``duration_s``: warm from ``previous`` (cold once more if that fails), and a
+    cold re-check if asked; the lower-energy plan kept."""
+    def solve(guess_options: PlanOptions) -> Plan:
+        return plan(robot, start, goal, zone, mode, "energy", duration_s=duration_s, options=guess_options)
+
+    started = time.process_time()
+    warm: Plan | None
+    try:
+        warm = solve(dataclasses.replace(options, guess=previous))
+    except SolverError:
+        warm = None
+    cold = cold_cpu = None
+    if warm is None or recheck:
+        cold_started = time.process_time()
+        try:
+            cold = solve(cold_options)
+        except SolverError as exc:
+            if warm is None:
+                raise SolverError(f"the front's point at T = {duration_s:.4g} s failed warm and cold: {exc}",
+                                  solver=exc.solver, status=exc.status, iterations=exc.iterations,
+                                  violated=exc.violated) from exc
+        cold_cpu = time.process_time() - cold_started
+    spent = time.process_time() - started - (cold_cpu if warm is not None and cold_cpu is not None else 0.0)
+    warm_energy = None if warm is None else plan_energy_J(warm, options)
+    cold_energy = None if cold is None else plan_energy_J(cold, options)
+    candidates = [(energy, kept, is_warm) for energy, kept, is_warm in ((warm_energy, warm, True),
+                                                                      (cold_energy, cold, False))
+                  if energy is not None and kept is not None]
+    energy, kept, keep_warm = min(candidates, key=lambda c: c[0])  # the warm one on a tie (min keeps the first)
+    return FrontPoint(duration_s=kept.duration_s, energy_J=energy, plan=kept,
+                      iterations=(warm or kept).iterations, warm=keep_warm,
+                      cold_energy_J=cold_energy if recheck else None, warm_energy_J=warm_energy,
+                      cpu_time_s=spent, cold_cpu_time_s=cold_cpu if recheck else None)
+
+
+def cycle_front(fronts: list[Front], dwell_s: float) -> list[tuple[float, float]]:
+    """The cycle's front: (cycle time Σ T_i + dwell in s, least Σ E_i(T_i) in J) at every vertex
+    of the sum of the moves' fits, from every move at T_min to every move at its fit's last
+    vertex. The sum of convex piecewise-linear fits minimized under Σ T_i = C is convex and
+    piecewise linear, with vertices where the moves' segments, taken steepest first, end
+    (:func:`zonetraj.cells.takt.split_takt` picks the point at one C); exact on the fits.
+    Energies of the moves only: dwelling at the same points costs the same at any cycle time."""
+    time_s = sum(f.minimum_duration_s for f in fronts) + check_dwell(dwell_s)
+    energy = sum(f.time_optimal_energy_J for f in fronts)
+    result = [(time_s, energy)]
+    for _, length, slope in steepest_segments(fronts):
+        time_s, energy = time_s + length, energy + slope * length
+        result.append((time_s, energy))
+    return result
+
+
+def check_dwell(dwell_s: float) -> float:
+    """``dwell_s`` as a number of s ≥ 0 (InputError otherwise)."""
+    dwell = checks.real(dwell_s, "dwell_s")
+    if dwell < 0:
+        raise InputError(f"dwell_s = {dwell:g} must be ≥ 0 (s): the dwells' total time")
+    return dwell
+
+
+def steepest_segments(fronts: list[Front]) -> list[tuple[int, float, float]]:
+    """Every segment of the moves' fits as (move index, length in s, slope in J/s), steepest
+    first (ties by move, then by position in the fit, so the order is deterministic)."""
+    segments = [(slope, i, k, float(length)) for i, front in enumerate(fronts)
+                for k, (length, slope) in enumerate(zip(np.diff(front.hull[0]), front.slopes))]
+    return [(i, length, float(slope)) for slope, i, k, length in sorted(segments)]

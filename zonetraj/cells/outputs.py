@@ -73,8 +73,8 @@ def cell_summary(run: CellRun) -> dict[str, Any]:
         moves.append({"name": name, "from": a, "to": b, "front": _front(run.fronts[name]),
                       "energy_optimal": {"duration_s": float(T),
                                          "front_energy_J": run.fronts[name].energy_at(float(T)),
-                                         "replanned_energy_J": [s.energy_J for s in optimal.cycle.segments
-                                                                if s.kind == "move" and s.name == name][0],
+                                         "replanned_energy_J": next(s.energy_J for s in optimal.cycle.segments
+                                                                 if s.kind == "move" and s.name == name),
                                          "solver_status": run.replans[name].solver_status}})
     return {
         "format": FORMAT, "name": spec.name, "cell_file": str(spec.path.resolve()),
@@ -119,7 +119,8 @@ def sentences(summary: dict[str, Any]) -> list[str]:
     found.append(f"MuJoCo tracked the energy-optimal cycle within {replay['max_tracking_error']:.3g} rad or m, "
                  f"saturated {100 * replay['saturation_fraction']:.3g} % of the time, and "
                  + ("ended where it started" if replay["closes"] else "did not end where it started")
-                 + f" (largest closure error {max(replay['closure_error']):.3g}, tolerance {replay['goal_tolerance']:g}).")
+                 + f" (largest closure error {max(replay['closure_error']):.3g}, tolerance "
+                 f"{replay['goal_tolerance']:g}).")
     comparison = summary["mode_comparison"]
     if comparison["run"]:
         verdict = "changes" if comparison["changes_the_answer"] else "does not change"

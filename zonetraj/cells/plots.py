@@ -22,7 +22,7 @@ def gantt_figure(run: CellRun) -> Figure:
     """One row per strategy: its cycle's moves, dwells and wait over time, the takt marked."""
     figure = Figure(figsize=(11, 0.9 * len(run.strategies) + 1.4), layout="constrained")
     ax = figure.add_subplot()
-    for row, (name, strategy) in enumerate(run.strategies.items()):
+    for row, strategy in enumerate(run.strategies.values()):
         for segment in strategy.cycle.segments:
             ax.broken_barh([(segment.start_s, segment.duration_s)], (row - 0.35, 0.7),
                            facecolors=SEGMENT_COLOURS[segment.kind], edgecolors="white")
@@ -65,8 +65,8 @@ def fronts_figure(run: CellRun) -> Figure:
         index = list(run.fronts).index(name)
         for strategy, result in run.strategies.items():
             measured = [s.energy_J for s in result.cycle.segments if s.kind == "move"][index]
-            ax.plot([result.split.durations_s[index]], [measured], "D", color=STRATEGY_COLOURS[strategy], markersize=6, label=STRATEGY_LABELS[strategy],
-                    fillstyle="none", markeredgewidth=1.6)
+            ax.plot([result.split.durations_s[index]], [measured], "D", color=STRATEGY_COLOURS[strategy],
+                    markersize=6, label=STRATEGY_LABELS[strategy], fillstyle="none", markeredgewidth=1.6)
         ax.set_title(name, fontsize=9)
         ax.set_xlabel("duration T, s")
         ax.set_ylabel(f"{run.spec.energy} energy, J")

@@ -193,7 +193,7 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
         step(f"{name}: re-planned at T = {T:.3f} s")
         front = fronts[name]
         nearest = min(front.points, key=lambda p: abs(p.duration_s - T))
-        guess = front.time_optimal if T < front.points[0].duration_s else nearest.plan
+        guess = front.time_optimal if front.points[0].duration_s > T else nearest.plan
         replans[name] = plan(robot, points[a].q, points[b].q, zone, spec.mode, "energy", duration_s=float(T),
                              options=dataclasses.replace(options, guess=guess))
         optimal_laws[name] = nlp_law(robot, replans[name], limits, zone=kept, dt=LAW_PERIOD_S)

@@ -16,6 +16,7 @@ from typing import Any, Literal, get_args
 
 from zonetraj._core import checks
 from zonetraj._core.tables import Key, array, position, read_toml, string, table
+from zonetraj.errors import InputError
 from zonetraj.model.energy import ENERGY_MODELS, EnergyModel
 from zonetraj.model.mounting import TOOL_SITE, Mounting
 
@@ -193,9 +194,11 @@ def read_cell(path: str | Path) -> CellSpec:
     path = Path(path)
     data = read_toml(path, "the cell file", "a CELL.toml")
     top = {"name": "the cell's name (the report's title)", "takt_s": 'the takt time, s, or "minimum"',
-           "mode": f"the planning mode: {', '.join(CELL_MODES)}", "energy": f"the energy model: {', '.join(ENERGY_MODELS)}",
-           "ik_choice": f"how IK branches are chosen: {', '.join(IK_CHOICES)}", "arm": "[arm]: model, base pose, tool, "
-           "payload", "points": "[points.NAME]: q or xyz", "cycle": "[cycle]: moves and dwell_s"}
+           "mode": f"the planning mode: {', '.join(CELL_MODES)}",
+           "energy": f"the energy model: {', '.join(ENERGY_MODELS)}",
+           "ik_choice": f"how IK branches are chosen: {', '.join(IK_CHOICES)}",
+           "arm": "[arm]: model, base pose, tool, payload", "points": "[points.NAME]: q or xyz",
+           "cycle": "[cycle]: moves and dwell_s"}
     unknown = [name for name in data if name not in top]
     if unknown:
         raise InputError(f"{path}: unknown table or key {unknown[0]!r}; allowed: {', '.join(top)}")

@@ -236,13 +236,14 @@ class Record:
 
 def test_every_package_is_installed():
     """pyproject.toml lists the packages (models/ as zonetraj.models with its MJCF files, and its
-    example studies as zonetraj.models.studies)."""
+    example studies and cells as zonetraj.models.studies and zonetraj.models.cells)."""
     setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     found = {module_name(init) for init in PACKAGE.rglob("__init__.py")}
-    assert set(setuptools["packages"]) == found | {"zonetraj.models", "zonetraj.models.studies"}
-    assert setuptools["package-dir"] == {"zonetraj.models": "models", "zonetraj.models.studies": "models/studies"}
+    assert set(setuptools["packages"]) == found | {"zonetraj.models", "zonetraj.models.studies", "zonetraj.models.cells"}
+    assert setuptools["package-dir"] == {"zonetraj.models": "models", "zonetraj.models.studies": "models/studies",
+                                         "zonetraj.models.cells": "models/cells"}
     assert setuptools["package-data"] == {"zonetraj.models": ["*.xml", "*.toml"],
-                                          "zonetraj.models.studies": ["*.toml"]}
+                                          "zonetraj.models.studies": ["*.toml"], "zonetraj.models.cells": ["*.toml"]}
 
 
 def test_the_public_api_resolves_and_import_stays_light():

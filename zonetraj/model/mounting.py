@@ -87,6 +87,7 @@ def fold_payload(spec: mujoco.MjSpec, body: str, mass_kg: float, pos: np.ndarray
     target = spec.body(body)
     target.mass, target.ipos, target.iquat = total, centre, [1.0, 0.0, 0.0, 0.0]
     target.fullinertia = [inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]
+    target.inertia = [0.0, 0.0, 0.0]  # the full inertia replaces it (MuJoCo refuses both; compiling fills it in)
     target.explicitinertial = True
 
 

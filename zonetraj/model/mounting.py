@@ -4,7 +4,9 @@ point added as a site, and a payload folded into a body's inertia, written as on
 Each change is made on the model's MjSpec (a URDF's or named arm's included, with its locked
 joints already frozen), and the result is written as MJCF and loaded from that file, so the
 dynamics, MuJoCo's replay and every law's model hash agree on the same arm. A URDF's velocity
-limits, which MJCF cannot hold, are carried over to the Robot.
+limits, which MJCF cannot hold, are carried over to the Robot. MjSpec.to_xml writes numbers to 6
+significant digits, so the mounted arm differs from its source file by up to ~1e-6 relative (its
+joint ranges, masses, the base's pose); everything downstream reads the written file.
 """
 
 from __future__ import annotations

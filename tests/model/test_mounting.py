@@ -1,0 +1,104 @@
+"""An arm mounted in a cell: the base pose moves and turns every frame as the rotation
+Rz(yaw)·Ry(pitch)·Rx(roll) does (scipy's extrinsic xyz Euler angles), the tool site sits at its
+offset, a payload adds its mass, and the dynamics of the written model agree with MuJoCo's
+mj_inverse and mj_fullM on it (gravity turned with a tilted base); a URDF's velocity limits carry over."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from zonetraj.errors import InputError
+from zonetraj.model import load_robot
+from zonetraj.model.kinematics import point_function
+from zonetraj.model.mounting import TOOL_SITE, Mounting, mounted_robot, rpy_quaternion
+
+RPY = (0.3, -0.2, 0.7)
+XYZ = (0.1, -0.2, 0.4)
+Q = [np.array([1.0, 0.1, 0.3]), np.array([4.0, -0.3, -1.2])]
+
+
+def _site(robot, q, name):
+    model = robot.mujoco_model()
+    data = mujoco.MjData(model)
+    data.qpos[:] = q
+    mujoco.mj_kinematics(model, data)
+    return data.site(name).xpos.copy()
+
+
+def test_rpy_is_extrinsic_xyz():
+    expected = Rotation.from_euler("xyz", RPY).as_quat(scalar_first=True)
+    assert np.allclose(np.abs(rpy_quaternion(RPY) @ expected), 1.0, atol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def mounted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mounted") / "model.xml"
+    return mounted_robot("rpr3", Mounting(base_xyz=XYZ, base_rpy=RPY, tool_body="link3", tool_offset=(0.5, 0.0, 0.1),
+                                          payload_body="link3", payload_kg=2.0, payload_pos=(0.5, 0.0, 0.0)), out)
+
+
+def test_the_base_pose_moves_the_tool(rpr3, mounted):
+    rotation = Rotation.from_euler("xyz", RPY).as_matrix()
+    for q in Q:  # MjSpec.to_xml writes 6 significant digits: the base's quaternion to ~1e-6
+        assert np.allclose(_site(mounted, q, "tool"), rotation @ _site(rpr3, q, "tool") + XYZ, atol=1e-5)
+
+
+def test_the_tool_site_is_at_its_offset(mounted):
+    model = mounted.mujoco_model()
+    data = mujoco.MjData(model)
+    point = point_function(mounted, TOOL_SITE)
+    for q in Q:
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        body = data.body("link3")
+        assert np.allclose(data.site(TOOL_SITE).xpos, body.xpos + body.xmat.reshape(3, 3) @ [0.5, 0.0, 0.1],
+                           atol=1e-12)
+        assert np.allclose(np.asarray(point(q)[0]).ravel(), data.site(TOOL_SITE).xpos, atol=1e-12)
+
+
+def test_the_payload_adds_its_mass(rpr3, mounted):
+    assert sum(link.mass for link in mounted.links) == pytest.approx(sum(link.mass for link in rpr3.links) + 2.0)
+
+
+def test_the_dynamics_agree_with_mujoco_on_the_mounted_arm(mounted):
+    model = mounted.mujoco_model()
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(0)
+    for q in Q:
+        qd, qdd = rng.normal(size=3), rng.normal(size=3)
+        data.qpos[:], data.qvel[:] = q, qd
+        mujoco.mj_forward(model, data)
+        data.qacc[:] = qdd
+        mujoco.mj_inverse(model, data)
+        tau = mounted.dynamics.inverse(q[None], qd[None], qdd[None])[0]
+        assert np.allclose(tau, data.qfrc_inverse, rtol=1e-9, atol=1e-9)
+        mass = np.zeros((3, 3))
+        mujoco.mj_fullM(model, data, mass)
+        assert np.allclose(mounted.dynamics.M(q), mass, rtol=1e-9, atol=1e-12)
+
+
+def test_a_tilted_base_turns_gravity(rpr3, tmp_path):
+    tilted = mounted_robot("rpr3", Mounting(base_rpy=(np.pi / 2, 0.0, 0.0)), tmp_path / "model.xml")
+    rest = np.zeros((1, 3))
+    q = Q[0][None]
+    assert not np.allclose(tilted.dynamics.inverse(q, rest, rest), rpr3.dynamics.inverse(q, rest, rest))
+
+
+def test_nothing_to_mount_loads_the_model_itself(rpr3, tmp_path):
+    robot = mounted_robot("rpr3", Mounting(), tmp_path / "model.xml")
+    assert robot.model_hash == rpr3.model_hash and not (tmp_path / "model.xml").exists()
+
+
+def test_a_missing_body_is_named(tmp_path):
+    with pytest.raises(InputError, match=r"tool_body .hand. is not a body of the model: give one of .*link3"):
+        mounted_robot("rpr3", Mounting(tool_body="hand"), tmp_path / "model.xml")
+
+
+def test_a_urdf_arm_keeps_its_velocity_limits(tmp_path):
+    pytest.importorskip("cmeel")  # the named arms come with example-robot-data
+    ur5 = load_robot("ur5")
+    mounted = mounted_robot("ur5", Mounting(base_xyz=(0.0, 0.0, 0.5)), tmp_path / "model.xml")
+    assert np.array_equal(mounted.velocity_limits, ur5.velocity_limits) and np.isfinite(ur5.velocity_limits).all()

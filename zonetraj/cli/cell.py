@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 from zonetraj.cli.args import integer_from, positive_float
+from zonetraj.errors import InputError
 
 MARKER = "cell.json"  # zonetraj.cells.outputs.MARKER: what marks DIR as a cell's output
 
@@ -42,6 +43,11 @@ def handle(args: argparse.Namespace) -> int:
 
     spec = read_cell(args.cell)
     check_output_folder(args.out, "--out", MARKER)
+    from zonetraj.cells.front import FIRST_POINT_LEAD
+
+    if args.span <= 1 + FIRST_POINT_LEAD:
+        raise InputError(f"--span {args.span:g} must exceed {1 + FIRST_POINT_LEAD:g}: a front runs from "
+                         f"{1 + FIRST_POINT_LEAD:g}·T_min to SPAN·T_min")
     from tqdm import tqdm
     from tqdm.contrib.logging import logging_redirect_tqdm
 

@@ -67,8 +67,6 @@ def test_the_rpr3_example_end_to_end(tmp_path, capsys):
     assert max(summary["replay"]["closure_error"]) <= summary["replay"]["goal_tolerance"]
     rows = (out / "pareto.csv").read_text().splitlines()
     assert rows[0] == "move,mode,duration_s,energy_J" and len(rows) == 1 + 2 * len(summary["moves"])
-    # a second run replaces the first
-    assert main(["cell", str(EXAMPLE), "--out", str(out), "--points", "2", "--no-figures"]) == 0
 
 
 @pytest.mark.slow

@@ -239,7 +239,8 @@ def test_every_package_is_installed():
     example studies and cells as zonetraj.models.studies and zonetraj.models.cells)."""
     setuptools = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     found = {module_name(init) for init in PACKAGE.rglob("__init__.py")}
-    assert set(setuptools["packages"]) == found | {"zonetraj.models", "zonetraj.models.studies", "zonetraj.models.cells"}
+    assert set(setuptools["packages"]) == found | {"zonetraj.models", "zonetraj.models.studies",
+                                                   "zonetraj.models.cells"}
     assert setuptools["package-dir"] == {"zonetraj.models": "models", "zonetraj.models.studies": "models/studies",
                                          "zonetraj.models.cells": "models/cells"}
     assert setuptools["package-data"] == {"zonetraj.models": ["*.xml", "*.toml"],

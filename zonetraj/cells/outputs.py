@@ -168,7 +168,7 @@ def write_cell(run: CellRun, out: str | Path, *, figures: bool = True) -> dict[s
 def _write_report(run: CellRun, summary: dict[str, Any], out: Path) -> dict[str, Any]:
     """figures/*.png, cycle.gif and report.html; what was drawn and how the GIF was made."""
     from zonetraj.cells.plots import energy_figure, fronts_figure, gantt_figure, tool_path_figure
-    from zonetraj.study.document import Bullets, Heading, Image, Paragraph, html_document
+    from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, html_document
     from zonetraj.study.render import Overlay, render_laws
 
     drawn = {"gantt": gantt_figure(run), "fronts": fronts_figure(run), "energy": energy_figure(run),
@@ -189,7 +189,7 @@ def _write_report(run: CellRun, summary: dict[str, Any], out: Path) -> dict[str,
                            {"energy-optimal cycle": overlay})
     gif = {"written": rendered.path is not None, "how": f"MuJoCo offscreen, MUJOCO_GL={rendered.backend}"
            if rendered.path else None, "why_not": rendered.reason}
-    blocks = [Heading(f"zonetraj cell: {run.spec.name}", 1), Bullets(sentences(summary)), *images[:1],
+    blocks: list[Block] = [Heading(f"zonetraj cell: {run.spec.name}", 1), Bullets(sentences(summary)), *images[:1],
               Heading("Fronts and strategies"), *images[1:]]
     if rendered.path is not None:
         blocks += [Heading("The cycle in MuJoCo"),

@@ -142,9 +142,12 @@ def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[
     fronts = {}
     for name, a, b in moves:
         step(f"{name} {mode}: time-optimal plan")
-        fronts[name] = energy_time_front(
-            robot, points[a].q, points[b].q, zone, mode, points=front_points, span=span, options=options,
-            on_point=lambda i, total, name=name: step(f"{name} {mode}: front point {i}/{total}"))
+
+        def told(i: int, total: int, name: str = name) -> None:
+            step(f"{name} {mode}: front point {i}/{total}")
+
+        fronts[name] = energy_time_front(robot, points[a].q, points[b].q, zone, mode, points=front_points, span=span,
+                                         options=options, on_point=told)
     return fronts
 
 

@@ -77,6 +77,11 @@ def test_a_dwell_holds_mujocos_gravity_torque(rpr3, cycle):
             assert np.allclose(law.tau[k], data.qfrc_inverse, rtol=1e-9, atol=1e-9)
 
 
+def test_the_cycle_law_passes_the_laws_check(rpr3, cycle):
+    report = cycle.law.check(rpr3)
+    assert report.ok, [f.line() for f in report.failures()]
+
+
 def test_the_segment_energies_add_up_to_the_cycles(cycle):
     law = cycle.law
     assert cycle.energy_J == pytest.approx(mechanical_energy_J(law.t, law.tau, law.qd), rel=1e-12)

@@ -95,6 +95,8 @@ BAD = [
     (("dwell_s = [0.2, 0.3]", "dwell = 0.1"), "[cycle] dwell: unknown key"),
     (("[points.pick]\nxyz = [0.44, 0.26, 0.54]", "[points.pick]\nxyz = [0.44, 0.26, 0.54]\n[points.spare]\n"
                                                   "q = [1, 0, 0]"), "[points.spare]: is not in [cycle] moves"),
+    (("xyz = [0.44, 0.26, 0.54]", "xyz = [0.44, 0.26, 0.54]\nrpy = [0, 0, 1]"),
+     "[points.pick] rpy: tool orientations are not solved"),
     (("[cycle]", "[cycles]"), "unknown table or key 'cycles'"),
     (("takt_s = 6.0\n", ""), "missing 'takt_s'"),
 ]

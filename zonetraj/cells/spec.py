@@ -135,6 +135,10 @@ def _points(data: Any, key: Key, default_choice: IKChoice, tool: str | None) -> 
     points = {}
     for name, entry in data.items():
         at = Key(key.path, f"points.{name}")
+        for given in ("rpy", "orientation", "quat"):
+            if isinstance(entry, dict) and given in entry:
+                raise (at / given).error("tool orientations are not solved (the IK is position-only): give xyz "
+                                         "alone, or q for this point")
         point = table(entry, at, allowed)
         if ("q" in point) == ("xyz" in point):
             raise at.error("give exactly one of q (joint values) or xyz (a tool position solved by IK)")

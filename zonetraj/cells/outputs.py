@@ -167,8 +167,8 @@ def write_cell(run: CellRun, out: str | Path, *, figures: bool = True) -> dict[s
 
 def _write_report(run: CellRun, summary: dict[str, Any], out: Path) -> dict[str, Any]:
     """figures/*.png, cycle.gif and report.html; what was drawn and how the GIF was made."""
-    from zonetraj.cells.plots import energy_figure, fronts_figure, gantt_figure, tool_path_figure
-    from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, html_document
+    from zonetraj.cells.plots import STRATEGY_LABELS, energy_figure, fronts_figure, gantt_figure, tool_path_figure
+    from zonetraj.study.document import Block, Bullets, Heading, Image, Paragraph, Table, html_document
     from zonetraj.study.render import Overlay, render_laws
 
     drawn = {"gantt": gantt_figure(run), "fronts": fronts_figure(run), "energy": energy_figure(run),
@@ -189,7 +189,13 @@ def _write_report(run: CellRun, summary: dict[str, Any], out: Path) -> dict[str,
                            {"energy-optimal cycle": overlay})
     gif = {"written": rendered.path is not None, "how": f"MuJoCo offscreen, MUJOCO_GL={rendered.backend}"
            if rendered.path else None, "why_not": rendered.reason}
-    blocks: list[Block] = [Heading(f"zonetraj cell: {run.spec.name}", 1), Bullets(sentences(summary)), *images[:1],
+    rows = [[STRATEGY_LABELS[name], ", ".join(f"{T:.3f}" for T in s["move_durations_s"]),
+             ", ".join(f"{E:.4g}" for E in s["move_energies_J"]), f"{s['cycle_energy_J']:.4g}",
+             f"{s['predicted_energy_J']:.4g}", f"{s['idle_s']:.3f}"] for name, s in summary["strategies"].items()]
+    table = Table(["strategy", "move durations, s", "move energies, J", "cycle energy, J",
+                   "predicted from the fronts, J", "wait, s"], rows)
+    blocks: list[Block] = [Heading(f"zonetraj cell: {run.spec.name}", 1), Bullets(sentences(summary)), table,
+                           *images[:1],
               Heading("Fronts and strategies"), *images[1:]]
     if rendered.path is not None:
         blocks += [Heading("The cycle in MuJoCo"),

@@ -102,3 +102,19 @@ def test_a_urdf_arm_keeps_its_velocity_limits(tmp_path):
     ur5 = load_robot("ur5")
     mounted = mounted_robot("ur5", Mounting(base_xyz=(0.0, 0.0, 0.5)), tmp_path / "model.xml")
     assert np.array_equal(mounted.velocity_limits, ur5.velocity_limits) and np.isfinite(ur5.velocity_limits).all()
+
+
+def test_a_payload_at_the_point_mass_is_a_heavier_point_mass(tmp_path):
+    """rpr3's link3 is a point mass m3 at its tip: 2 kg more there is the generator's arm with m3 + 2."""
+    from zonetraj.model import RPR3Parameters, rpr3_mjcf
+
+    heavier = tmp_path / "heavier.xml"
+    heavier.write_text(rpr3_mjcf(RPR3Parameters(m3=RPR3Parameters.m3 + 2.0)))
+    expected = load_robot(heavier)
+    mounted = mounted_robot("rpr3", Mounting(payload_body="link3", payload_kg=2.0, payload_pos=(0.5, 0.0, 0.0)),
+                            tmp_path / "model.xml")
+    rest = np.zeros((1, 3))
+    for q in Q:  # to_xml's 6 significant digits
+        assert np.allclose(mounted.dynamics.M(q), expected.dynamics.M(q), rtol=1e-5, atol=1e-6)
+        gravity = [robot.dynamics.inverse(q[None], rest, rest) for robot in (mounted, expected)]
+        assert np.allclose(*gravity, rtol=1e-5, atol=1e-6)

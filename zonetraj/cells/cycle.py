@@ -83,12 +83,12 @@ def join_laws(robot: Robot, parts: Sequence[tuple[SegmentKind, str, MotionLaw]],
     dt = parts[0][2].dt
     pieces: list[dict[str, np.ndarray]] = []
     segments: list[Segment] = []
-    offset = 0.0
+    samples = 0  # the joined law's samples before this part's first (its start is samples·dt)
     for k, (kind, name, law) in enumerate(parts):
         if not np.allclose(np.diff(law.t), dt, rtol=0, atol=1e-9 * dt + 1e-12):
             raise InputError(f"the law of {kind} {name!r} is not sampled at the cycle's period {dt:g} s: resample it")
         energy = model_energy_J(energy_model, law.t, law.tau, law.qd, motors)
-        piece = {"t": law.t + offset, "q": law.q, "qd": law.qd, "qdd": law.qdd, "tau": law.tau}
+        piece = {"q": law.q, "qd": law.qd, "qdd": law.qdd, "tau": law.tau}
         if pieces:
             before, (previous_kind, previous_name, _) = pieces[-1], parts[k - 1]
             jump = max(float(np.max(np.abs(before["q"][-1] - law.q[0]))),
@@ -101,9 +101,11 @@ def join_laws(robot: Robot, parts: Sequence[tuple[SegmentKind, str, MotionLaw]],
             else:
                 pieces[-1] = {key: values[:-1] for key, values in before.items()}
         pieces.append(piece)
-        segments.append(Segment(kind, name, offset, offset + law.duration_s, energy))
-        offset += law.duration_s
+        periods = len(law.t) - 1
+        segments.append(Segment(kind, name, samples * dt, (samples + periods) * dt, energy))
+        samples += periods
     joined = {key: np.concatenate([p[key] for p in pieces]) for key in pieces[0]}
+    joined["t"] = np.arange(len(joined["q"])) * dt  # one clock: no sums of offsets drifting
     info = {"segments": [s.to_dict() for s in segments], "energy_model": energy_model}
     law = MotionLaw(t=joined["t"], q=joined["q"], qd=joined["qd"], qdd=joined["qdd"], tau=joined["tau"],
                     method="cycle", model_hash=robot.model_hash, limits=limits, info=info,

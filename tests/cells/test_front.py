@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -91,7 +93,7 @@ def test_the_fit_is_a_convex_non_increasing_hull_below_every_point(front):
 
 def test_the_marginal_cost_is_the_fits_slope(front):
     durations, _ = front.hull
-    for left, right in zip(durations[:-1], durations[1:]):
+    for left, right in itertools.pairwise(durations):
         T, h = (2 * left + right) / 3, (right - left) / 10
         difference = (front.energy_at(T + h) - front.energy_at(T - h)) / (2 * h)
         assert front.marginal_J_per_s(T) == pytest.approx(difference, rel=1e-9)
@@ -164,12 +166,12 @@ def test_bad_arguments(rpr3, kwargs, message):
         energy_time_front(rpr3, *PAIR_A, None, "free", **kwargs)
 
 
-def _failing(monkeypatch, fail_cold: bool):
-    """front.plan failing every warm energy solve (and the cold ones if ``fail_cold``)."""
+def _failing(monkeypatch, warm: bool, cold: bool):
+    """front.plan failing the warm energy solves (those with a guess) and/or the cold ones."""
     real = front_module.plan
 
     def plan(robot, start, goal, zone, mode, objective, *, duration_s=None, options=PlanOptions()):
-        if objective == "energy" and (options.guess is not None or fail_cold):
+        if objective == "energy" and (warm if options.guess is not None else cold):
             raise SolverError("IPOPT failed (Restoration_Failed)", solver="ipopt", status="Restoration_Failed")
         return real(robot, start, goal, zone, mode, objective, duration_s=duration_s, options=options)
 
@@ -177,14 +179,25 @@ def _failing(monkeypatch, fail_cold: bool):
 
 
 def test_a_failed_warm_point_is_solved_cold(rpr3, monkeypatch):
-    _failing(monkeypatch, fail_cold=False)
-    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=0)
-    assert all(not p.warm and p.warm_energy_J is None and p.cold_energy_J is None for p in front.points)
+    _failing(monkeypatch, warm=True, cold=False)
+    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=1)
+    assert all(not p.warm and p.warm_energy_J is None for p in front.points)
     assert all(p.plan.start_from == STRAIGHT_LINE for p in front.points)
+    rechecked = front.points[-1]  # the retry is the re-check: its time is the point's
+    assert rechecked.cold_energy_J == rechecked.energy_J and rechecked.cold_cpu_time_s is None
+    assert rechecked.cold_status == rechecked.plan.solver_status
+
+
+def test_a_failed_recheck_is_recorded(rpr3, monkeypatch):
+    _failing(monkeypatch, warm=False, cold=True)
+    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=1)
+    rechecked = front.points[-1]
+    assert rechecked.warm and rechecked.cold_energy_J is None and rechecked.cold_status == "Restoration_Failed"
+    assert front.points[0].cold_status is None
 
 
 def test_a_point_failing_warm_and_cold_raises_with_its_status(rpr3, monkeypatch):
-    _failing(monkeypatch, fail_cold=True)
+    _failing(monkeypatch, warm=True, cold=True)
     with pytest.raises(SolverError, match=r"point at T = [\d.]+ s failed warm and cold: IPOPT failed") as failed:
         energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=0)
     assert failed.value.status == "Restoration_Failed" and failed.value.solver == "ipopt"

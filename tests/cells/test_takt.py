@@ -147,24 +147,29 @@ def test_the_split_equalizes_marginal_costs_on_real_fronts(moves, share):
     assert energy == pytest.approx(np.interp(takt, cycle[:, 0], cycle[:, 1]), rel=1e-9)
 
 
+def _cubic(start: np.ndarray, goal: np.ndarray, duration: float, t: np.ndarray):
+    """q, q̇, q̈ (K, n) at t (K,) of the cubic rest-to-rest law from start to goal in ``duration`` s."""
+    sigma, delta = (t / duration)[:, None], goal - start
+    return (start + delta * (3 * sigma**2 - 2 * sigma**3), delta * (6 * sigma - 6 * sigma**2) / duration,
+            delta * (6 - 12 * sigma) / duration**2)
+
+
+PAIR = (np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]))
+
+
 def test_slowed_law_scales_time_velocity_and_acceleration(rpr3):
     """A cubic rest-to-rest law slowed k times: t·k, q̇/k, q̈/k², q the same, τ MuJoCo's mj_inverse
     of the slowed state (the same model, up to rounding)."""
-    start, goal, duration = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5]), 1.0
+    duration, k = 1.0, 2.5
     t = np.linspace(0.0, duration, 201)
-    sigma = (t / duration)[:, None]
-    q = start + (goal - start) * (3 * sigma**2 - 2 * sigma**3)
-    qd = (goal - start) * (6 * sigma - 6 * sigma**2) / duration
-    qdd = (goal - start) * (6 - 12 * sigma) / duration**2
-    law = MotionLaw.from_samples(rpr3, (t, q, qd, qdd), method="test")
-    k = 2.5
+    law = MotionLaw.from_samples(rpr3, (t, *_cubic(*PAIR, duration, t)), method="test")
     slow = slowed_law(law, k, rpr3)
     np.testing.assert_array_equal(slow.q, law.q)
     np.testing.assert_allclose(slow.t, k * t, rtol=1e-15)
-    np.testing.assert_allclose(slow.qd, qd / k, rtol=1e-15)
-    np.testing.assert_allclose(slow.qdd, qdd / k**2, rtol=1e-15)
+    np.testing.assert_allclose(slow.qd, law.qd / k, rtol=1e-15)
+    np.testing.assert_allclose(slow.qdd, law.qdd / k**2, rtol=1e-15)
     # q̇ is the derivative in the slowed time: central differences err by h²/6·|q⃛| at most
-    h, jerk = slow.t[1] - slow.t[0], 12 * np.abs(goal - start).max() / (k * duration) ** 3
+    h, jerk = slow.t[1] - slow.t[0], 12 * np.abs(PAIR[1] - PAIR[0]).max() / (k * duration) ** 3
     np.testing.assert_allclose(np.gradient(slow.q, slow.t, axis=0)[1:-1], slow.qd[1:-1], atol=h**2 / 6 * jerk * 1.01)
     reference = mujoco_inverse(replay_model(rpr3), slow.q, slow.qd, slow.qdd)
     np.testing.assert_allclose(slow.tau, reference, atol=1e-9 * np.abs(reference).max())
@@ -173,11 +178,29 @@ def test_slowed_law_scales_time_velocity_and_acceleration(rpr3):
     assert slowed_law(law, 1.0, rpr3).energy_J == pytest.approx(law.energy_J, rel=1e-12)
 
 
+def test_slowed_law_at_a_period_ends_on_whole_periods(rpr3):
+    """Resampled at dt: k·T rounded up to whole periods, the factor grown to match, and the
+    samples those of the cubic of that duration (the law's quintic interpolation is exact for it)."""
+    duration, k, dt = 1.0, 2.3456, 1e-3
+    t = np.linspace(0.0, duration, 201)
+    law = MotionLaw.from_samples(rpr3, (t, *_cubic(*PAIR, duration, t)), method="test")
+    slow = slowed_law(law, k, rpr3, dt=dt)
+    periods = int(np.ceil(k * duration / dt))
+    assert len(slow.t) == periods + 1 and slow.t[-1] == pytest.approx(periods * dt, rel=1e-12)
+    assert slow.info["slowed_by"] == pytest.approx(periods * dt / duration, rel=1e-12) and slow.info["slowed_by"] >= k
+    for got, expected in zip((slow.q, slow.qd, slow.qdd), _cubic(*PAIR, periods * dt, slow.t)):
+        np.testing.assert_allclose(got, expected, atol=1e-9)
+    np.testing.assert_allclose(slow.tau, rpr3.dynamics.inverse(*_cubic(*PAIR, periods * dt, slow.t)), atol=1e-8)
+    np.testing.assert_array_equal(slow.q[-1], law.q[-1])
+    with pytest.raises(InputError, match="sample period"):
+        slowed_law(law, k, rpr3, dt=0.5)
+
+
 def test_slowed_law_refuses_speeding_up_and_other_arms(rpr3, planar2r):
     t = np.linspace(0.0, 1.0, 11)
     zeros = np.zeros((11, 3))
     law = MotionLaw.from_samples(rpr3, (t, zeros + 0.5, zeros, zeros), method="test")
-    with pytest.raises(InputError, match="speed factor 0.5 must be ≥ 1"):
+    with pytest.raises(InputError, match=r"speed factor 0\.5 must be ≥ 1"):
         slowed_law(law, 0.5, rpr3)
     with pytest.raises(InputError, match="not planar2r's"):
         slowed_law(law, 2.0, planar2r)

@@ -57,10 +57,13 @@ class FrontPoint:
         iterations: IPOPT iterations of the warm solve (of the cold retry if the warm one failed).
         warm: the kept plan was warm-started from its neighbour (the first point: from the
             time-optimal plan).
-        cold_energy_J: a cold solve's energy at the re-check points (J), else None.
+        cold_energy_J: a cold solve's energy at the re-check points (J), else None (also where
+            the re-check's solve failed: ``cold_status`` says why).
         warm_energy_J: the warm solve's energy (J); None where it failed and a cold retry ran.
         cpu_time_s: CPU time of this point's warm solve and any cold retry, s (``time.process_time``).
-        cold_cpu_time_s: CPU time of the re-check's cold solve, s; None where none ran.
+        cold_cpu_time_s: CPU time of the re-check's cold solve, s; None where none ran or where it
+            was the retry of a failed warm solve (its time is then in ``cpu_time_s``).
+        cold_status: IPOPT's status of the re-check's cold solve (a failed one's too), else None.
     """
 
     duration_s: float
@@ -72,6 +75,7 @@ class FrontPoint:
     warm_energy_J: float | None = None
     cpu_time_s: float = 0.0
     cold_cpu_time_s: float | None = None
+    cold_status: str | None = None
 
 
 @dataclass(frozen=True)
@@ -83,8 +87,8 @@ class Front:
         start, goal: (n,) the move's endpoints, rad or m (the plans', after any projection).
         minimum_duration_s: T_min, the move's time-optimal duration, s.
         points: the energy optima, T ascending, all above T_min.
-        knee_index: the index in ``points`` of the knee: the hull point farthest below the chord
-            from the first point to the last, T and E each scaled to [0, 1] by their ranges.
+        knee_index: the index in ``points`` of the knee (:func:`knee_index`): the point farthest
+            below the chord from the first point to the last, T and E each scaled to [0, 1].
         time_optimal: the time-optimal plan (its duration is T_min).
         time_optimal_energy_J: its energy under ``energy_model``, J: the front's value at T_min.
         hold_power_W: the power of holding still at ``goal`` under ``energy_model`` (τ = G(q)
@@ -276,18 +280,21 @@ def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None,
         warm = solve(dataclasses.replace(options, guess=previous))
     except SolverError:
         warm = None
-    cold = cold_cpu = None
+    cold = cold_cpu = cold_status = None
     if warm is None or recheck:
         cold_started = time.process_time()
         try:
             cold = solve(cold_options)
+            cold_status = cold.solver_status
         except SolverError as exc:
             if warm is None:
                 raise SolverError(f"the front's point at T = {duration_s:.4g} s failed warm and cold: {exc}",
                                   solver=exc.solver, status=exc.status, iterations=exc.iterations,
                                   violated=exc.violated) from exc
-        cold_cpu = time.process_time() - cold_started
-    spent = time.process_time() - started - (cold_cpu if warm is not None and cold_cpu is not None else 0.0)
+            cold_status = exc.status
+        if warm is not None:
+            cold_cpu = time.process_time() - cold_started
+    spent = time.process_time() - started - (cold_cpu or 0.0)
     warm_energy = None if warm is None else plan_energy_J(warm, options)
     cold_energy = None if cold is None else plan_energy_J(cold, options)
     candidates = [(energy, kept, is_warm) for energy, kept, is_warm in ((warm_energy, warm, True),
@@ -297,8 +304,8 @@ def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None,
     return FrontPoint(duration_s=kept.duration_s, energy_J=energy, plan=kept,
                       iterations=(warm or kept).iterations, warm=keep_warm,
                       cold_energy_J=cold_energy if recheck else None, warm_energy_J=warm_energy,
-                      cpu_time_s=spent, cold_cpu_time_s=cold_cpu if recheck else None)
-
+                      cpu_time_s=spent, cold_cpu_time_s=cold_cpu if recheck else None,
+                      cold_status=cold_status if recheck else None)
 
 def cycle_front(fronts: list[Front], dwell_s: float) -> list[tuple[float, float]]:
     """The cycle's front: (cycle time Σ T_i + dwell in s, least Σ E_i(T_i) in J) at every vertex

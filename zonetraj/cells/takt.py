@@ -24,16 +24,19 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import Literal, get_args
 
 import numpy as np
 
 from zonetraj._core import checks
+from zonetraj._core.periods import sample_times
 from zonetraj.cells.front import Front, check_dwell, steepest_segments
 from zonetraj.errors import InputError
-from zonetraj.laws.law import MotionLaw
+from zonetraj.laws.law import MotionLaw, check_sample_period
 from zonetraj.model.robot import Robot
 
-STRATEGIES = ("energy_optimal", "speed_override", "time_optimal_wait")
+Strategy = Literal["energy_optimal", "speed_override", "time_optimal_wait"]
+STRATEGIES: tuple[Strategy, ...] = get_args(Strategy)
 
 
 @dataclass(frozen=True)
@@ -50,7 +53,7 @@ class TaktSplit:
         takt_s: the takt, s (Σ T_min + dwell for the minimum).
     """
 
-    strategy: str
+    strategy: Strategy
     durations_s: np.ndarray
     predicted_energy_J: float
     idle_s: float
@@ -122,13 +125,18 @@ def time_optimal_wait_split(fronts: list[Front], dwell_s: float, takt_s: float |
                      None, takt)
 
 
-def slowed_law(law: MotionLaw, factor: float, robot: Robot) -> MotionLaw:
-    """``law`` played ``factor`` (≥ 1) times slower: t' = k·t, q' = q, q̇' = q̇/k, q̈' = q̈/k², τ'
-    recomputed by ``robot.dynamics.inverse`` (gravity does not slow down). The samples stay the
-    same ones, so the period becomes k·dt; resample for a controller of a fixed period.
+def slowed_law(law: MotionLaw, factor: float, robot: Robot, *, dt: float | None = None) -> MotionLaw:
+    """``law`` played ``factor`` = k (≥ 1) times slower: t' = k·t, q'(t') = q(t'/k), q̇' = q̇/k,
+    q̈' = q̈/k², τ' recomputed by ``robot.dynamics.inverse`` (gravity does not slow down).
+
+    Args:
+        dt: None keeps the law's samples, at k times their period; a period (s) samples the slowed
+            law at it instead, over k·T rounded up to whole periods (the factor grows by at most
+            dt/(k·T) so that the last sample is the goal: ``info["slowed_by"]`` is the one used),
+            q, q̇, q̈ between the law's samples by :meth:`MotionLaw.eval` (exact for a law of degree ≤ 5).
 
     Raises:
-        InputError: factor not a number ≥ 1, or the law of another arm.
+        InputError: factor not a number ≥ 1, a bad dt, or the law of another arm.
     """
     k = checks.real(factor, "speed factor", positive=True)
     if k < 1:
@@ -136,7 +144,15 @@ def slowed_law(law: MotionLaw, factor: float, robot: Robot) -> MotionLaw:
     if law.model_hash != robot.model_hash:
         raise InputError(f"the law was made for the model {law.model_hash[:12]}, not {robot.name}'s "
                          f"({robot.model_hash[:12]}): slow it with the arm it was made for")
-    qd, qdd = law.qd / k, law.qdd / k**2
-    tau = robot.dynamics.inverse(law.q, qd, qdd)
+    if dt is None:
+        t, q, qd, qdd = law.t * k, law.q, law.qd, law.qdd
+    else:
+        check_sample_period(dt)
+        t, rounding = sample_times(k * law.duration_s, dt)
+        k /= rounding
+        state = law.eval(np.minimum(law.t[0] + t / k, law.t[-1]))
+        q, qd, qdd = state.q, state.qd, state.qdd
+    qd, qdd = qd / k, qdd / k**2
+    tau = robot.dynamics.inverse(q, qd, qdd)
     info = {**law.info, "slowed_by": k, "slowed_from": law.method}
-    return dataclasses.replace(law, t=law.t * k, qd=qd, qdd=qdd, tau=tau, info=info)
+    return dataclasses.replace(law, t=t, q=q, qd=qd, qdd=qdd, tau=tau, info=info)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 
 import numpy as np
@@ -12,6 +13,7 @@ from zonetraj.cells.front import (
     FIRST_POINT_LEAD,
     cycle_front,
     energy_time_front,
+    held_guess,
     hold_power_W,
     lower_hull,
     recheck_indices,
@@ -68,7 +70,34 @@ def test_warm_and_cold_solves_agree_at_the_rechecks(front):
         assert point.warm_energy_J <= point.cold_energy_J * (1 + REGULARIZATION_SHARE)
         assert point.energy_J == min(point.warm_energy_J, point.cold_energy_J)
         assert point.cold_cpu_time_s > 0
-    assert all(p.warm and p.energy_J == p.warm_energy_J for i, p in enumerate(front.points) if i not in checked)
+    assert all(p.warm for i, p in enumerate(front.points) if i not in checked)
+
+
+def test_each_point_keeps_its_lowest_solve_and_repairs_rises(front):
+    """The kept energy is the lowest of the point's solves; the solve from the neighbour held at
+    the goal ran exactly where the others rose above the neighbour's energy."""
+    before = front.time_optimal_energy_J
+    for point in front.points:
+        solved = [e for e in (point.warm_energy_J, point.cold_energy_J, point.held_energy_J) if e is not None]
+        assert point.energy_J == min(solved)
+        first = min(e for e in (point.warm_energy_J, point.cold_energy_J) if e is not None)
+        assert point.held_energy_J is None or first > before
+        assert point.held == (point.held_energy_J is not None and point.energy_J == point.held_energy_J < first)
+        before = point.energy_J
+
+
+def test_the_held_guess_is_the_neighbour_then_its_goal(front):
+    neighbour = front.points[2].plan
+    longer = 1.4 * neighbour.duration_s
+    guess = held_guess(neighbour, longer)
+    assert guess.duration_s == longer
+    t = np.linspace(0.0, longer, 400)
+    _, q, qd, _ = guess.motion.evaluate(t)
+    expected = neighbour.motion.evaluate(np.minimum(t, neighbour.duration_s))[1]
+    span = np.ptp(expected, axis=0).max()
+    np.testing.assert_allclose(q, expected, atol=1e-3 * span)  # a fit of as many spans: close, not exact
+    np.testing.assert_array_equal(q[[0, -1]], expected[[0, -1]])
+    np.testing.assert_allclose(qd[[0, -1]], 0.0, atol=1e-12)
 
 
 def test_energies_are_the_plans_energies_under_the_model(front):
@@ -194,6 +223,27 @@ def test_a_failed_recheck_is_recorded(rpr3, monkeypatch):
     rechecked = front.points[-1]
     assert rechecked.warm and rechecked.cold_energy_J is None and rechecked.cold_status == "Restoration_Failed"
     assert front.points[0].cold_status is None
+
+
+def test_a_warm_solve_rising_above_its_neighbour_is_solved_again_from_the_hold(rpr3, monkeypatch):
+    """The stretched warm solves made three times costlier (their dense τ tripled): each rises
+    above its neighbour, the solve from the held neighbour runs and is kept."""
+    real = front_module.plan
+
+    def plan(robot, start, goal, zone, mode, objective, *, duration_s=None, options=PlanOptions()):
+        result = real(robot, start, goal, zone, mode, objective, duration_s=duration_s, options=options)
+        guess = options.guess
+        if objective == "energy" and guess is not None and guess.duration_s != duration_s:  # stretched, not held
+            result = dataclasses.replace(result, dense=dataclasses.replace(result.dense, tau=3 * result.dense.tau))
+        return result
+
+    monkeypatch.setattr(front_module, "plan", plan)
+    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=3, recheck=0)
+    before = front.time_optimal_energy_J
+    for point in front.points:
+        assert point.warm_energy_J > before and point.held and point.warm
+        assert point.energy_J == point.held_energy_J < point.warm_energy_J
+        before = point.energy_J
 
 
 def test_a_point_failing_warm_and_cold_raises_with_its_status(rpr3, monkeypatch):

@@ -8,8 +8,11 @@ plan above T_min is feasible for the same problem (TOPPRA on the straight line w
 path the energy plans do not keep, and in ``inside`` mode a path that may leave the zone).
 Each point is an energy optimum at its T by warm-started continuation: the first from the
 time-optimal plan stretched to its T (slowing a motion keeps its velocity and acceleration
-limits), each next from its neighbour's plan. At ``recheck`` points a cold solve (from the
-straight line) is run as well; the lower of the two is kept and both energies are reported.
+limits), each next from its neighbour's plan. Since E*(T) does not rise (below), a point whose
+energy rises above its neighbour's is a worse local optimum: it is solved once more from the
+neighbour's plan held at the goal for the extra time (a motion of the new T with the
+neighbour's energy), the lower kept. At ``recheck`` points a cold solve (from the straight
+line) is run as well; the lowest is kept and every energy is reported.
 
 The fit is the lower convex hull of the points and of (T_min, energy of the time-optimal plan),
 cut at its lowest point (flat after it): piecewise linear, exact at its vertices (measured
@@ -37,7 +40,8 @@ from zonetraj._core import checks
 from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import EnergyModel, model_energy_J, model_power_W
 from zonetraj.model.robot import Robot
-from zonetraj.planning import Mode, Plan, PlanOptions, plan
+from zonetraj.planning import BSplineMotion, Mode, Plan, PlanOptions, plan
+from zonetraj.planning._bspline_nlp import DEGREE
 from zonetraj.zones.zone import Zone
 
 # The first point's T is (1 + FIRST_POINT_LEAD)·T_min: at T_min itself the energy NLP's feasible
@@ -56,7 +60,7 @@ class FrontPoint:
         plan: the kept plan (the warm solve's, or the cold one's where that was lower).
         iterations: IPOPT iterations of the warm solve (of the cold retry if the warm one failed).
         warm: the kept plan was warm-started from its neighbour (the first point: from the
-            time-optimal plan).
+            time-optimal plan), stretched or ``held``.
         cold_energy_J: a cold solve's energy at the re-check points (J), else None (also where
             the re-check's solve failed: ``cold_status`` says why).
         warm_energy_J: the warm solve's energy (J); None where it failed and a cold retry ran.
@@ -64,6 +68,9 @@ class FrontPoint:
         cold_cpu_time_s: CPU time of the re-check's cold solve, s; None where none ran or where it
             was the retry of a failed warm solve (its time is then in ``cpu_time_s``).
         cold_status: IPOPT's status of the re-check's cold solve (a failed one's too), else None.
+        held_energy_J: the energy of the solve from the neighbour held at the goal (J), where the
+            first solve's rose above the neighbour's; else None (also where that solve failed).
+        held: the kept plan is that solve's.
     """
 
     duration_s: float
@@ -76,6 +83,8 @@ class FrontPoint:
     cpu_time_s: float = 0.0
     cold_cpu_time_s: float | None = None
     cold_status: str | None = None
+    held_energy_J: float | None = None
+    held: bool = False
 
 
 @dataclass(frozen=True)
@@ -253,10 +262,11 @@ def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Z
     rechecked = recheck_indices(points, recheck)
     durations = durations_of(fastest.duration_s, points, span)
     found: list[FrontPoint] = []
-    previous = fastest
+    previous, previous_energy = fastest, plan_energy_J(fastest, options)
     for i, T in enumerate(durations):
-        found.append(_point(robot, start, goal, zone, mode, float(T), options, previous, i in rechecked, cold_options))
-        previous = found[-1].plan
+        found.append(_point(robot, start, goal, zone, mode, float(T), options, (previous, previous_energy),
+                            i in rechecked, cold_options))
+        previous, previous_energy = found[-1].plan, found[-1].energy_J
         if on_point is not None:
             on_point(i + 1, points)
     energies = np.array([p.energy_J for p in found])
@@ -267,17 +277,29 @@ def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Z
                  energy_model=options.objective_options.energy_model)
 
 
+def held_guess(previous: Plan, duration_s: float) -> Plan:
+    """``previous`` followed by a hold at its goal up to ``duration_s`` (s, ≥ its duration), as a
+    guess Plan: a B-spline fit of as many spans as its motion (the guess is refitted by the NLP)."""
+    motion = previous.motion
+    control_points = motion.intervals + 3
+    t = np.linspace(0.0, duration_s, 8 * control_points)
+    q = motion.evaluate(np.minimum(t, motion.duration_s))[1]
+    return dataclasses.replace(previous, motion=BSplineMotion.fit(t, q, duration_s, control_points, DEGREE))
+
+
 def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, duration_s: float,
-           options: PlanOptions, previous: Plan, recheck: bool, cold_options: PlanOptions) -> FrontPoint:
-    """One point at ``duration_s``: warm from ``previous`` (cold once more if that fails), and a
-    cold re-check if asked; the lower-energy plan kept."""
+           options: PlanOptions, previous: tuple[Plan, float], recheck: bool, cold_options: PlanOptions) -> FrontPoint:
+    """One point at ``duration_s``: warm from the ``previous`` (plan, energy) (cold once more if that
+    fails), again from it held at the goal if the energy rose above it, and a cold re-check if
+    asked; the lowest-energy plan kept."""
     def solve(guess_options: PlanOptions) -> Plan:
         return plan(robot, start, goal, zone, mode, "energy", duration_s=duration_s, options=guess_options)
 
+    neighbour, neighbour_energy = previous
     started = time.process_time()
     warm: Plan | None
     try:
-        warm = solve(dataclasses.replace(options, guess=previous))
+        warm = solve(dataclasses.replace(options, guess=neighbour))
     except SolverError:
         warm = None
     cold = cold_cpu = cold_status = None
@@ -294,18 +316,26 @@ def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None,
             cold_status = exc.status
         if warm is not None:
             cold_cpu = time.process_time() - cold_started
-    spent = time.process_time() - started - (cold_cpu or 0.0)
     warm_energy = None if warm is None else plan_energy_J(warm, options)
     cold_energy = None if cold is None else plan_energy_J(cold, options)
-    candidates = [(energy, kept, is_warm) for energy, kept, is_warm in ((warm_energy, warm, True),
-                                                                      (cold_energy, cold, False))
+    held = held_energy = None
+    if min(e for e in (warm_energy, cold_energy) if e is not None) > neighbour_energy:
+        try:
+            held = solve(dataclasses.replace(options, guess=held_guess(neighbour, duration_s)))
+            held_energy = plan_energy_J(held, options)
+        except SolverError:
+            pass  # the first solve's plan stands
+    spent = time.process_time() - started - (cold_cpu or 0.0)
+    candidates = [(energy, kept, kind) for energy, kept, kind in ((warm_energy, warm, "warm"),
+                                                                (held_energy, held, "held"),
+                                                                (cold_energy, cold, "cold"))
                   if energy is not None and kept is not None]
-    energy, kept, keep_warm = min(candidates, key=lambda c: c[0])  # the warm one on a tie (min keeps the first)
+    energy, kept, kind = min(candidates, key=lambda c: c[0])  # on a tie the first (min keeps it)
     return FrontPoint(duration_s=kept.duration_s, energy_J=energy, plan=kept,
-                      iterations=(warm or kept).iterations, warm=keep_warm,
+                      iterations=(warm or kept).iterations, warm=kind != "cold",
                       cold_energy_J=cold_energy if recheck else None, warm_energy_J=warm_energy,
                       cpu_time_s=spent, cold_cpu_time_s=cold_cpu if recheck else None,
-                      cold_status=cold_status if recheck else None)
+                      cold_status=cold_status if recheck else None, held_energy_J=held_energy, held=kind == "held")
 
 def cycle_front(fronts: list[Front], dwell_s: float) -> list[tuple[float, float]]:
     """The cycle's front: (cycle time Σ T_i + dwell in s, least Σ E_i(T_i) in J) at every vertex

@@ -8,10 +8,11 @@ the analysis defaults). After a warm-up (one time-optimal and one energy plan on
 which compiles the planner's stages for the zone and the mode), each move's front by
 ``zonetraj.cells.front.energy_time_front`` (``--points`` points, span 3, ``--recheck`` cold
 re-checks), CPU time by ``time.process_time``: the whole cycle's fronts (the issue's target:
-≤ 30 s), the time-optimal plans, the points (warm continuation) and the re-checks, and the
-share of one point. The baseline: a cold plan (from the straight line) at every point's
-duration, the same ``moves × points`` plans: its CPU time and the ratio warm continuation ÷
-cold, with the largest energy difference between the two. Then the takt split at
+≤ 30 s), the time-optimal plans, the points (warm continuation, with any solve from the held
+neighbour) and the re-checks, and the share of one point. The baseline: a cold plan (from the
+straight line) at every point's duration, the same ``moves × points`` plans: its CPU time, the
+ratio warm continuation ÷ cold, and the range of the energy differences (the first warm solve's
+and the front's point's, against the cold plan's). Then the takt split at
 Σ T_min + dwell + ``--takt-share`` of the fronts' range, by the three strategies.
 Times depend on the machine's load (printed); the ratios are of one run.
 """
@@ -79,7 +80,8 @@ def main() -> None:
           f"({point_s / len(points):.3f} s a point, {point_s / len(points) / total:.1%} of the total each), "
           f"re-checks {recheck_s:.2f} s")
     print(f"  iterations a point: {np.mean([p.iterations for p in points]):.1f} (warm), kept a cold plan at "
-          f"{sum(not p.warm for p in points)} of {len(points)} points")
+          f"{sum(not p.warm for p in points)} of {len(points)} points, solved again from the held neighbour at "
+          f"{sum(p.held_energy_J is not None for p in points)} (kept at {sum(p.held for p in points)})")
 
     started = time.process_time()
     cold_energies, cold_iterations = [], []
@@ -91,11 +93,13 @@ def main() -> None:
     cold_s = time.process_time() - started
     warm_energies = np.array([p.warm_energy_J if p.warm_energy_J is not None else np.nan for p in points])
     difference = (warm_energies - np.array(cold_energies)) / np.array(cold_energies)
+    kept = (np.array([p.energy_J for p in points]) - np.array(cold_energies)) / np.array(cold_energies)
     print(f"\nbaseline: {len(points)} cold plans at the same durations: {cold_s:.2f} s CPU, "
           f"{np.mean(cold_iterations):.1f} iterations a plan")
     print(f"  warm continuation ÷ cold (the points): {point_s / cold_s:.3f}; whole fronts ÷ cold: {total / cold_s:.3f}")
-    print(f"  warm − cold energy: {np.nanmin(difference):+.2%} … {np.nanmax(difference):+.2%} "
-          f"(warm lower at {int(np.sum(difference < 0))} of {len(points)})")
+    print(f"  first warm solve − cold energy: {np.nanmin(difference):+.2%} … {np.nanmax(difference):+.2%} "
+          f"(warm lower at {int(np.sum(difference < 0))} of {len(points)}); the front's point − cold: "
+          f"{kept.min():+.2%} … {kept.max():+.2%} (lower at {int(np.sum(kept < 0))})")
 
     minimum = sum(f.minimum_duration_s for f in fronts)
     longest = sum(f.hull[0][-1] for f in fronts)

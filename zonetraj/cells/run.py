@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 
-from zonetraj._core.periods import sample_times
 from zonetraj.cells.cycle import CycleLaw, cycle_parts, join_laws
 from zonetraj.cells.front import Front, energy_time_front
 from zonetraj.cells.points import CellPoint, resolve_points
@@ -47,7 +46,7 @@ MODEL_FILE = "model.xml"  # the mounted arm, when the cell changes the model
 
 
 @dataclass(frozen=True)
-class Strategy:
+class StrategyResult:
     """One way of filling the takt: its ``split`` (durations, predicted energy), the moves'
     ``laws`` (name → law at the split's durations) and the ``cycle`` they make."""
 
@@ -77,7 +76,7 @@ class CellRun:
     points: dict[str, CellPoint]
     point_notes: dict[str, str]
     fronts: dict[str, Front]
-    strategies: dict[str, Strategy]
+    strategies: dict[str, StrategyResult]
     replans: dict[str, Plan]
     replay: TrackReplay
     comparison: ModeComparison | None
@@ -125,15 +124,6 @@ def _placed_in_zone(robot: Robot, zone: Zone, points: dict[str, CellPoint], wher
         if moved:
             notes[name] = "; ".join(moved)
     return placed, notes
-
-
-def _on_period(law: MotionLaw, robot: Robot, dt: float) -> MotionLaw:
-    """``law`` sampled at period dt (its duration rounded up to whole periods, slowed to fit,
-    as :func:`zonetraj.laws.from_plans.nlp_law` does)."""
-    t, slow = sample_times(law.duration_s, dt)
-    state = law.eval(np.minimum(t * slow, law.duration_s))
-    return MotionLaw.from_samples(robot, (t, state.q, state.qd * slow, state.qdd * slow**2), method=law.method,
-                                  limits=law.limits, info={**law.info, "resampled_dt": dt})
 
 
 def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[tuple[str, str, str]],
@@ -203,7 +193,7 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
     fastest = {name: nlp_law(robot, fronts[name].time_optimal, limits, zone=kept, dt=LAW_PERIOD_S)
                for name, _, _ in moves}
     factor = float(splits["speed_override"].durations_s[0] / ordered[0].minimum_duration_s)
-    slowed = {name: _on_period(slowed_law(law, factor, robot), robot, LAW_PERIOD_S) if factor > 1 else law
+    slowed = {name: slowed_law(law, factor, robot, dt=LAW_PERIOD_S) if factor > 1 else law
               for name, law in fastest.items()}
     timed("replans", started)
 
@@ -212,10 +202,10 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
                          spec.energy, options.objective_options.motors)
 
     strategies = {
-        "energy_optimal": Strategy(splits["energy_optimal"], optimal_laws,
+        "energy_optimal": StrategyResult(splits["energy_optimal"], optimal_laws,
                                    cycle(optimal_laws, splits["energy_optimal"].idle_s)),
-        "speed_override": Strategy(splits["speed_override"], slowed, cycle(slowed, 0.0)),
-        "time_optimal_wait": Strategy(splits["time_optimal_wait"], fastest,
+        "speed_override": StrategyResult(splits["speed_override"], slowed, cycle(slowed, 0.0)),
+        "time_optimal_wait": StrategyResult(splits["time_optimal_wait"], fastest,
                                       cycle(fastest, splits["time_optimal_wait"].idle_s))}
 
     started = time.process_time()

@@ -203,10 +203,10 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
 
     strategies = {
         "energy_optimal": StrategyResult(splits["energy_optimal"], optimal_laws,
-                                   cycle(optimal_laws, splits["energy_optimal"].idle_s)),
+                                         cycle(optimal_laws, splits["energy_optimal"].idle_s)),
         "speed_override": StrategyResult(splits["speed_override"], slowed, cycle(slowed, 0.0)),
         "time_optimal_wait": StrategyResult(splits["time_optimal_wait"], fastest,
-                                      cycle(fastest, splits["time_optimal_wait"].idle_s))}
+                                            cycle(fastest, splits["time_optimal_wait"].idle_s))}
 
     started = time.process_time()
     step("replay: tracking the energy-optimal cycle in MuJoCo")

@@ -41,7 +41,6 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import EnergyModel, model_energy_J, model_power_W
 from zonetraj.model.robot import Robot
 from zonetraj.planning import BSplineMotion, Mode, Plan, PlanOptions, plan
-from zonetraj.planning._bspline_nlp import DEGREE
 from zonetraj.zones.zone import Zone
 
 # The first point's T is (1 + FIRST_POINT_LEAD)·T_min: at T_min itself the energy NLP's feasible
@@ -279,12 +278,13 @@ def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Z
 
 def held_guess(previous: Plan, duration_s: float) -> Plan:
     """``previous`` followed by a hold at its goal up to ``duration_s`` (s, ≥ its duration), as a
-    guess Plan: a B-spline fit of as many spans as its motion (the guess is refitted by the NLP)."""
+    guess Plan: a cubic B-spline fit (ends at rest) of as many spans as its motion; the NLP refits
+    a guess to its own motion, so the fit need only be close."""
     motion = previous.motion
     control_points = motion.intervals + 3
     t = np.linspace(0.0, duration_s, 8 * control_points)
     q = motion.evaluate(np.minimum(t, motion.duration_s))[1]
-    return dataclasses.replace(previous, motion=BSplineMotion.fit(t, q, duration_s, control_points, DEGREE))
+    return dataclasses.replace(previous, motion=BSplineMotion.fit(t, q, duration_s, control_points, 3))
 
 
 def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, duration_s: float,

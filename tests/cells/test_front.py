@@ -258,3 +258,12 @@ def test_the_guess_of_the_options_is_not_used_for_the_first_plan(front, rpr3):
     options = PlanOptions(guess=front.points[-1].plan)
     again = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=0, options=options)
     assert again.minimum_duration_s == front.minimum_duration_s
+
+
+@pytest.mark.parametrize("points", [2, 3, 8, 9])
+def test_rechecks_are_distinct_and_include_the_last_point(points):
+    for recheck in range(points + 1):
+        chosen = recheck_indices(points, recheck)
+        assert len(chosen) == recheck and chosen <= set(range(points))
+        assert recheck == 0 or points - 1 in chosen
+        assert (0 in chosen) == (recheck == points)  # the first, warm from the time-optimal plan, last of all

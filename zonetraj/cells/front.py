@@ -56,7 +56,7 @@ class FrontPoint:
         duration_s: T, s.
         energy_J: the kept plan's energy under the front's energy model, J (dense samples,
             trapezoid rule: :func:`zonetraj.model.energy.model_energy_J`).
-        plan: the kept plan (the warm solve's, or the cold one's where that was lower).
+        plan: the kept plan: the lowest-energy solve of the point (warm, held or cold).
         iterations: IPOPT iterations of the warm solve (of the cold retry if the warm one failed).
         warm: the kept plan was warm-started from its neighbour (the first point: from the
             time-optimal plan), stretched or ``held``.
@@ -220,12 +220,11 @@ def durations_of(minimum_duration_s: float, points: int, span: float) -> np.ndar
 
 
 def recheck_indices(points: int, recheck: int) -> set[int]:
-    """The points re-checked by a cold solve: ``recheck`` of them spread over the continuation,
-    the last one included (the farthest from where it started), the first not (it starts from
-    the time-optimal plan, not from a neighbour)."""
-    if recheck == 0:
-        return set()
-    return {round(float(i)) for i in np.linspace(0, points - 1, recheck + 1)[1:]}
+    """The indices of the points re-checked by a cold solve (``recheck`` ≤ ``points`` of them,
+    distinct): every (points/recheck)-th from the last down (the farthest from where the
+    continuation started), so the first comes last (it starts from the time-optimal plan, not
+    from a neighbour): with 8 points, 2 re-checks are points 3 and 7."""
+    return {points - 1 - (k * points) // recheck for k in range(recheck)}
 
 
 def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, *,

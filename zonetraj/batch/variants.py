@@ -26,6 +26,7 @@ from zonetraj.errors import InputError, ZonetrajError
 from zonetraj.model.kinematics import find_point, solve_ik
 from zonetraj.model.limits import Limits
 from zonetraj.model.loading import load_robot, resolve_model_path, robot_from_mjmodel
+from zonetraj.model.mounting import with_point_mass
 from zonetraj.model.robot import Robot
 from zonetraj.model.rpr3_generator import RPR3Parameters, rpr3_mjcf
 from zonetraj.model.urdf import is_urdf
@@ -67,18 +68,7 @@ def _with_payload(text: str, model: mujoco.MjModel, body: str, mass_kg: float, p
     if index < 1:  # 0: the world, which carries no payload
         raise InputError(f"[arm] payload_body {body!r} is not a body of the model: give one of "
                          + ", ".join(model.body(k).name for k in range(1, model.nbody)))
-    mass, com = float(model.body_mass[index]), model.body_ipos[index].copy()
-    flat = np.empty(9)
-    mujoco.mju_quat2Mat(flat, model.body_iquat[index])
-    rotation = flat.reshape(3, 3)
-    inertia = rotation @ np.diag(model.body_inertia[index]) @ rotation.T  # about com, body axes
-    total = mass + mass_kg
-    centre = (mass * com + mass_kg * pos) / total
-
-    def shifted(m: float, offset: np.ndarray) -> np.ndarray:  # parallel-axis term of a point mass
-        return m * (offset @ offset * np.eye(3) - np.outer(offset, offset))
-
-    inertia = inertia + shifted(mass, com - centre) + shifted(mass_kg, pos - centre)
+    total, centre, inertia = with_point_mass(model, index, mass_kg, pos)
     root = ET.fromstring(text)
     target = next((element for element in root.iter("body") if element.get("name") == body), None)
     if target is None:

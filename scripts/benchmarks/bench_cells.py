@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from zonetraj.cells.front import energy_time_front, plan_energy_J
+from zonetraj.cells.front import FrontOptions, energy_time_front, plan_energy_J
 from zonetraj.cells.takt import speed_override_split, split_takt, time_optimal_wait_split
 from zonetraj.model import load_robot
 from zonetraj.planning import PlanOptions, plan
@@ -62,9 +62,10 @@ def main() -> None:
     started = time.process_time()
     for name, start, goal in moves:
         move_started = time.process_time()
-        front = energy_time_front(robot, start, goal, zone, args.mode, points=args.points, recheck=args.recheck,
-                                  options=options, on_point=lambda i, n, name=name: print(
-                                      f"  {name}: point {i}/{n}", end="\r", flush=True))
+        front = energy_time_front(robot, start, goal, zone, args.mode,
+                                  front=FrontOptions(points=args.points, recheck=args.recheck), options=options,
+                                  on_point=lambda i, n, name=name: print(f"  {name}: point {i}/{n}", end="\r",
+                                                                         flush=True))
         per_move.append(time.process_time() - move_started)
         fronts.append(front)
         print(f"{name}: T_min {front.minimum_duration_s:.4f} s, E {front.points[0].energy_J:.4f} → "

@@ -11,6 +11,7 @@ import pytest
 from zonetraj.cells import front as front_module
 from zonetraj.cells.front import (
     FIRST_POINT_LEAD,
+    FrontOptions,
     cycle_front,
     energy_time_front,
     held_guess,
@@ -180,7 +181,7 @@ def test_holding_costs_the_copper_loss_of_gravitys_currents(rpr3):
 def test_a_front_under_the_copper_model_measures_copper(rpr3):
     motors = motor_data_of(rpr3)
     options = PlanOptions(objective_options=ObjectiveOptions(energy_model="copper", motors=motors))
-    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=0, options=options)
+    front = energy_time_front(rpr3, *PAIR_A, None, "free", front=FrontOptions(points=2, recheck=0), options=options)
     for point in front.points:
         dense = point.plan.dense
         assert point.energy_J == pytest.approx(copper_loss_J(dense.t, dense.tau, motors), rel=1e-12)
@@ -190,9 +191,9 @@ def test_a_front_under_the_copper_model_measures_copper(rpr3):
 @pytest.mark.parametrize(("kwargs", "message"), [({"points": 1}, "points = 1 must be an integer ≥ 2"),
                                                   ({"span": 1.01}, "span 1.01 must exceed 1.05"),
                                                   ({"recheck": 9}, "recheck 9 must be at most points = 8")])
-def test_bad_arguments(rpr3, kwargs, message):
+def test_bad_arguments(kwargs, message):
     with pytest.raises(InputError, match=message):
-        energy_time_front(rpr3, *PAIR_A, None, "free", **kwargs)
+        FrontOptions(**kwargs)
 
 
 def _failing(monkeypatch, warm: bool, cold: bool):
@@ -209,7 +210,7 @@ def _failing(monkeypatch, warm: bool, cold: bool):
 
 def test_a_failed_warm_point_is_solved_cold(rpr3, monkeypatch):
     _failing(monkeypatch, warm=True, cold=False)
-    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=1)
+    front = energy_time_front(rpr3, *PAIR_A, None, "free", front=FrontOptions(points=2, recheck=1))
     assert all(not p.warm and p.warm_energy_J is None for p in front.points)
     assert all(p.plan.start_from == STRAIGHT_LINE for p in front.points)
     rechecked = front.points[-1]  # the retry is the re-check: its time is the point's
@@ -219,7 +220,7 @@ def test_a_failed_warm_point_is_solved_cold(rpr3, monkeypatch):
 
 def test_a_failed_recheck_is_recorded(rpr3, monkeypatch):
     _failing(monkeypatch, warm=False, cold=True)
-    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=1)
+    front = energy_time_front(rpr3, *PAIR_A, None, "free", front=FrontOptions(points=2, recheck=1))
     rechecked = front.points[-1]
     assert rechecked.warm and rechecked.cold_energy_J is None and rechecked.cold_status == "Restoration_Failed"
     assert front.points[0].cold_status is None
@@ -238,7 +239,7 @@ def test_a_warm_solve_rising_above_its_neighbour_is_solved_again_from_the_hold(r
         return result
 
     monkeypatch.setattr(front_module, "plan", plan)
-    front = energy_time_front(rpr3, *PAIR_A, None, "free", points=3, recheck=0)
+    front = energy_time_front(rpr3, *PAIR_A, None, "free", front=FrontOptions(points=3, recheck=0))
     before = front.time_optimal_energy_J
     for point in front.points:
         assert point.warm_energy_J > before and point.held and point.warm
@@ -249,14 +250,14 @@ def test_a_warm_solve_rising_above_its_neighbour_is_solved_again_from_the_hold(r
 def test_a_point_failing_warm_and_cold_raises_with_its_status(rpr3, monkeypatch):
     _failing(monkeypatch, warm=True, cold=True)
     with pytest.raises(SolverError, match=r"point at T = [\d.]+ s failed warm and cold: IPOPT failed") as failed:
-        energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=0)
+        energy_time_front(rpr3, *PAIR_A, None, "free", front=FrontOptions(points=2, recheck=0))
     assert failed.value.status == "Restoration_Failed" and failed.value.solver == "ipopt"
 
 
 def test_the_guess_of_the_options_is_not_used_for_the_first_plan(front, rpr3):
     """The continuation replaces the options' guess: a front with a guess gives the same T_min."""
     options = PlanOptions(guess=front.points[-1].plan)
-    again = energy_time_front(rpr3, *PAIR_A, None, "free", points=2, recheck=0, options=options)
+    again = energy_time_front(rpr3, *PAIR_A, None, "free", front=FrontOptions(points=2, recheck=0), options=options)
     assert again.minimum_duration_s == front.minimum_duration_s
 
 

@@ -9,7 +9,7 @@ import itertools
 import numpy as np
 import pytest
 
-from zonetraj.cells.front import Front, FrontPoint, cycle_front, energy_time_front, knee_index
+from zonetraj.cells.front import Front, FrontOptions, FrontPoint, cycle_front, energy_time_front, knee_index
 from zonetraj.cells.takt import slowed_law, speed_override_split, split_takt, time_optimal_wait_split
 from zonetraj.errors import InputError
 from zonetraj.laws.law import MotionLaw
@@ -108,7 +108,8 @@ def moves(rpr3):
     """Two rpr3 moves' free fronts of 5 points: PAIR_A and back along another way."""
     pairs = [(np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])),
              (np.array([2.5, -0.22, 1.5]), np.array([1.0, 0.2, -0.5]))]
-    return [energy_time_front(rpr3, start, goal, None, "free", points=5, recheck=0) for start, goal in pairs]
+    return [energy_time_front(rpr3, start, goal, None, "free", front=FrontOptions(points=5, recheck=0))
+            for start, goal in pairs]
 
 
 def _subgradient(front: Front, T: float) -> tuple[float, float]:

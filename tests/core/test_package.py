@@ -152,7 +152,6 @@ MAX_PARAMETERS = 8
 CHECKED_PACKAGES = tuple(sorted(m.name for m in pkgutil.iter_modules([str(PACKAGE)], "zonetraj.") if m.ispkg))
 # Known offenders, to be emptied as each is fixed (the test fails on an entry that no longer offends).
 ALLOWED_LONG = {
-    "zonetraj.cells.front.energy_time_front": 10,  # issue 26's contract: a move and the front's five knobs
 }
 
 

@@ -49,6 +49,29 @@ FIRST_POINT_LEAD = 0.05
 
 
 @dataclass(frozen=True)
+class FrontOptions:
+    """How a front is sampled.
+
+    Attributes:
+        points: energy optima on the front, ≥ 2.
+        span: the longest T over T_min, > 1 + FIRST_POINT_LEAD.
+        recheck: how many points are also solved cold (:func:`recheck_indices`), 0 … points.
+    """
+
+    points: int = 8
+    span: float = 3.0
+    recheck: int = 2
+
+    def __post_init__(self) -> None:
+        checks.integer(self.points, "points", minimum=2)
+        if checks.real(self.span, "span", positive=True) <= 1 + FIRST_POINT_LEAD:
+            raise InputError(f"span {self.span:g} must exceed {1 + FIRST_POINT_LEAD:g}: the front runs from "
+                             f"{1 + FIRST_POINT_LEAD:g}·T_min to span·T_min")
+        if checks.integer(self.recheck, "recheck", minimum=0) > self.points:
+            raise InputError(f"recheck {self.recheck} must be at most points = {self.points}")
+
+
+@dataclass(frozen=True)
 class FrontPoint:
     """One point of a front: an energy-optimal plan at a fixed duration.
 
@@ -228,37 +251,32 @@ def recheck_indices(points: int, recheck: int) -> set[int]:
 
 
 def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, *,
-                      points: int = 8, span: float = 3.0, options: PlanOptions = PlanOptions(), recheck: int = 2,
+                      front: FrontOptions = FrontOptions(), options: PlanOptions = PlanOptions(),
                       on_point: Callable[[int, int], None] | None = None) -> Front:
     """The energy–time front of the move start → goal ((n,) each, rad or m) in ``mode``.
 
-    T_min is the planner's minimum time in ``mode`` (module docstring); then ``points`` energy
-    optima at T from (1 + FIRST_POINT_LEAD)·T_min to span·T_min (:func:`durations_of`), each
-    warm-started from the one before; at ``recheck`` of them (:func:`recheck_indices`) a cold
-    solve too, the lower energy kept.
+    T_min is the planner's minimum time in ``mode`` (module docstring); then ``front.points``
+    energy optima at T from (1 + FIRST_POINT_LEAD)·T_min to front.span·T_min
+    (:func:`durations_of`), each warm-started from the one before; at ``front.recheck`` of them
+    (:func:`recheck_indices`) a cold solve too, the lower energy kept.
 
     Args:
         zone: the zone (modes ``inside`` and ``outside``).
         options: the plans' options (limits, energy model and motors, transcription, solver);
             their ``guess`` is replaced by the continuation's.
-        on_point: called as on_point(i, total) after point i (1-based) of total = ``points``.
+        on_point: called as on_point(i, total) after point i (1-based) of total = ``front.points``.
 
     Raises:
-        InputError: bad arguments (as :func:`zonetraj.planning.plan`'s), points < 2, span ≤ 1 + lead,
-            recheck outside [0, points].
+        InputError: bad arguments (as :func:`zonetraj.planning.plan`'s, ``front`` not FrontOptions).
         SolverError: the time-optimal plan failed, or a point failed warm and again cold (IPOPT's
             status; the message names the point and its T).
     """
-    checks.integer(points, "points", minimum=2)
-    if checks.real(span, "span", positive=True) <= 1 + FIRST_POINT_LEAD:
-        raise InputError(f"span {span:g} must exceed {1 + FIRST_POINT_LEAD:g}: the front runs from "
-                         f"{1 + FIRST_POINT_LEAD:g}·T_min to span·T_min")
-    if checks.integer(recheck, "recheck", minimum=0) > points:
-        raise InputError(f"recheck {recheck} must be at most points = {points}")
+    checks.instance(front, FrontOptions, "front", "pass FrontOptions(points=…, span=…, recheck=…)")
+    points = front.points
     fastest = plan(robot, start, goal, zone, mode, "time", options=dataclasses.replace(options, guess=None))
     cold_options = dataclasses.replace(options, guess=None)
-    rechecked = recheck_indices(points, recheck)
-    durations = durations_of(fastest.duration_s, points, span)
+    rechecked = recheck_indices(points, front.recheck)
+    durations = durations_of(fastest.duration_s, points, front.span)
     found: list[FrontPoint] = []
     previous, previous_energy = fastest, plan_energy_J(fastest, options)
     for i, T in enumerate(durations):

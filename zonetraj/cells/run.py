@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj.cells.cycle import CycleLaw, cycle_parts, join_laws
-from zonetraj.cells.front import Front, energy_time_front
+from zonetraj.cells.front import Front, FrontOptions, energy_time_front
 from zonetraj.cells.points import CellPoint, resolve_points
 from zonetraj.cells.spec import CellMode, CellSpec
 from zonetraj.cells.takt import TaktSplit, slowed_law, speed_override_split, split_takt, time_optimal_wait_split
@@ -136,8 +136,9 @@ def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[
         def told(i: int, total: int, name: str = name) -> None:
             step(f"{name} {mode}: front point {i}/{total}")
 
-        fronts[name] = energy_time_front(robot, points[a].q, points[b].q, zone, mode, points=front_points, span=span,
-                                         options=options, on_point=told)
+        fronts[name] = energy_time_front(robot, points[a].q, points[b].q, zone, mode,
+                                         front=FrontOptions(points=front_points, span=span), options=options,
+                                         on_point=told)
     return fronts
 
 

@@ -1,7 +1,7 @@
 """Stress test of the planner and its laws: many random start/goal pairs, every outcome accounted for.
 
     python scripts/stress_planning.py --pairs N --seed S [--model rpr3] [--range A:B] [--save FILE]
-        [--intervals K] [--max-cpu-time SECONDS]
+        [--workers K] [--intervals K] [--max-cpu-time SECONDS]
     python scripts/stress_planning.py --combine FILE [FILE …]
 
 Pair i gets a mode (inside, free, outside) and an objective (energy at a fixed T, or time with a
@@ -38,17 +38,21 @@ the nlp law's also g ≤ 1e-6 (it samples the plan's own motion). Then the CPU-t
 of the plan calls and of the laws (``time.process_time``, this process only). Ctrl-C stops the
 run and prints what ran so far.
 
-``--range A:B`` runs pairs A … B−1 of the N drawn (the corpus is the same for any range), and
-``--save FILE`` writes the outcomes as JSON; ``--combine`` prints the summary of saved ranges of
-one corpus. Exit status 1 on an unexpected exception, a false success or an interrupt.
+``--workers K`` plans K pairs at once in spawned processes (the outcomes, in the pairs' order, are
+the same for any K; the CPU times are each worker's). ``--range A:B`` runs pairs A … B−1 of the N
+drawn (the corpus is the same for any range), and ``--save FILE`` writes the outcomes as JSON;
+``--combine`` prints the summary of saved ranges of one corpus. Exit status 1 on an unexpected
+exception, a false success or an interrupt.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import concurrent.futures
 import dataclasses
 import json
+import multiprocessing
 import sys
 import time
 import traceback
@@ -261,6 +265,19 @@ def run_case(robot: Robot, zone: Zone, limits: Limits, case: Case, options: Plan
                    tuple(found[kind]) if kind in ("unexpected", "false") else (), stages, plan_cpu, laws_cpu)
 
 
+# A worker's arm, zone, limits and plan options (_start_worker).
+_WORKER: dict[str, object] = {}
+
+
+def _start_worker(model: str, options: PlanOptions) -> None:
+    robot = load_robot(model)
+    _WORKER.update(robot=robot, zone=analyze(robot).zone, limits=Limits.for_robot(robot), options=options)
+
+
+def _run_in_worker(case: Case) -> Outcome:
+    return run_case(_WORKER["robot"], _WORKER["zone"], _WORKER["limits"], case, _WORKER["options"])  # type: ignore[arg-type]
+
+
 def summary(outcomes: list[Outcome]) -> list[str]:
     """The report's lines: counts by outcome, the clean failures by status, each unexpected
     exception and false success, the stages' results and the CPU-time percentiles."""
@@ -325,14 +342,16 @@ def main() -> int:
     parser.add_argument("--range", help="run only pairs A … B−1 of the --pairs drawn, as A:B (default all)")
     parser.add_argument("--save", help="write the outcomes to this JSON file (for --combine)")
     parser.add_argument("--combine", nargs="+", metavar="FILE", help="print the summary of --save files and stop")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="processes planning pairs at once, each with its own arm and zone (default 1)")
     parser.add_argument("--intervals", type=int, help="the B-spline's knot spans (default: the planner's)")
     parser.add_argument("--max-cpu-time", type=float, default=SolverOptions.max_cpu_time_s,
                         help=f"CPU-time cap of one IPOPT solve, s (default {SolverOptions.max_cpu_time_s:g})")
     args = parser.parse_args()
     if args.combine:
         return combine(args.combine)
-    if args.pairs < 1:
-        parser.error("--pairs must be at least 1")
+    if args.pairs < 1 or args.workers < 1:
+        parser.error("--pairs and --workers must be at least 1")
     try:
         chosen = _parse_range(args.range, args.pairs) if args.range else range(args.pairs)
     except argparse.ArgumentTypeError as exc:
@@ -350,14 +369,23 @@ def main() -> int:
 
     outcomes: list[Outcome] = []
     interrupted = False
+    # Spawned workers (not forked: the parent's BLAS and CasADi threads do not survive a fork);
+    # map keeps the cases' order, so the outcomes are the same for any number of workers.
+    pool = (concurrent.futures.ProcessPoolExecutor(args.workers, multiprocessing.get_context("spawn"),
+                                                   initializer=_start_worker, initargs=(args.model, options))
+            if args.workers > 1 else None)
     try:
-        for case in tqdm(drawn, desc="stress", unit="pair", file=sys.stderr, dynamic_ncols=True):
-            outcomes.append(run_case(robot, zone, limits, case, options))
-            if outcomes[-1].kind in ("unexpected", "false"):
-                tqdm.write(f"{outcomes[-1].kind}: {outcomes[-1].case}: {'; '.join(outcomes[-1].details)}",
-                           file=sys.stderr)
+        ran = (pool.map(_run_in_worker, drawn) if pool is not None
+               else (run_case(robot, zone, limits, case, options) for case in drawn))
+        for outcome in tqdm(ran, total=len(drawn), desc="stress", unit="pair", file=sys.stderr, dynamic_ncols=True):
+            outcomes.append(outcome)
+            if outcome.kind in ("unexpected", "false"):
+                tqdm.write(f"{outcome.kind}: {outcome.case}: {'; '.join(outcome.details)}", file=sys.stderr)
     except KeyboardInterrupt:
         interrupted = True
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
 
     print(f"\n{len(outcomes)} of {len(drawn)} pairs run{' (interrupted)' if interrupted else ''}")
     print("\n".join(summary(outcomes)))

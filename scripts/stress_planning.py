@@ -49,10 +49,10 @@ from __future__ import annotations
 
 import argparse
 import collections
-import concurrent.futures
 import dataclasses
 import json
 import multiprocessing
+import signal
 import sys
 import time
 import traceback
@@ -270,6 +270,7 @@ _WORKER: dict[str, object] = {}
 
 
 def _start_worker(model: str, options: PlanOptions) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it ends the pool
     robot = load_robot(model)
     _WORKER.update(robot=robot, zone=analyze(robot).zone, limits=Limits.for_robot(robot), options=options)
 
@@ -370,12 +371,11 @@ def main() -> int:
     outcomes: list[Outcome] = []
     interrupted = False
     # Spawned workers (not forked: the parent's BLAS and CasADi threads do not survive a fork);
-    # map keeps the cases' order, so the outcomes are the same for any number of workers.
-    pool = (concurrent.futures.ProcessPoolExecutor(args.workers, multiprocessing.get_context("spawn"),
-                                                   initializer=_start_worker, initargs=(args.model, options))
+    # imap keeps the cases' order, so the outcomes are the same for any number of workers.
+    pool = (multiprocessing.get_context("spawn").Pool(args.workers, _start_worker, (args.model, options))
             if args.workers > 1 else None)
     try:
-        ran = (pool.map(_run_in_worker, drawn) if pool is not None
+        ran = (pool.imap(_run_in_worker, drawn) if pool is not None
                else (run_case(robot, zone, limits, case, options) for case in drawn))
         for outcome in tqdm(ran, total=len(drawn), desc="stress", unit="pair", file=sys.stderr, dynamic_ncols=True):
             outcomes.append(outcome)
@@ -384,8 +384,9 @@ def main() -> int:
     except KeyboardInterrupt:
         interrupted = True
     finally:
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
+        if pool is not None:  # the workers' pairs in progress are dropped, not waited for
+            pool.terminate()
+            pool.join()
 
     print(f"\n{len(outcomes)} of {len(drawn)} pairs run{' (interrupted)' if interrupted else ''}")
     print("\n".join(summary(outcomes)))

@@ -1,6 +1,7 @@
 """scripts/stress_planning.py on planar2r: every pair ends in exactly one outcome, and a law
 that breaks the model's limits, one that raises a clean error and one that raises anything
-else are each counted as what they are; saved ranges combine to the run of them all."""
+else are each counted as what they are; saved ranges combine to the run of them all on two
+workers."""
 
 from __future__ import annotations
 
@@ -98,7 +99,9 @@ def test_a_law_maker_s_errors_are_counted_by_their_class(stress, planar2r, plana
     assert (broken.kind, broken.details) == ("unexpected", ("toppra law: ValueError: a bug",))
 
 
-def test_saved_ranges_combine_to_the_whole_run(stress, tmp_path, monkeypatch, capsys):
+def test_saved_ranges_combine_to_the_whole_run_on_two_workers(stress, tmp_path, monkeypatch, capsys):
+    monkeypatch.syspath_prepend(str(ROOT / "scripts"))  # the spawned workers import the script by its name
+
     def run(*args: str) -> tuple[int, str]:
         monkeypatch.setattr(sys, "argv", ["stress_planning.py", "--model", "planar2r", *args])
         code = stress.main()
@@ -106,7 +109,7 @@ def test_saved_ranges_combine_to_the_whole_run(stress, tmp_path, monkeypatch, ca
 
     for part in ("0:1", "1:2"):
         assert run("--pairs", "2", "--seed", "2", "--range", part, "--save", str(tmp_path / f"{part[0]}.json"))[0] == 0
-    code, whole = run("--pairs", "2", "--seed", "2")
+    code, whole = run("--pairs", "2", "--seed", "2", "--workers", "2")
     combined_code, combined = run("--combine", str(tmp_path / "0.json"), str(tmp_path / "1.json"))
     assert code == combined_code == 0
 

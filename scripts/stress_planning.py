@@ -330,7 +330,7 @@ def combine(paths: list[str]) -> int:
         return 2
     model, _, seed, pairs = corpus.pop()
     print(f"{model}: {len(outcomes)} of the {pairs} pairs from seed {seed} in {len(runs)} files"
-          f"{' (one interrupted)' if any(run['interrupted'] for run in runs) else ''}")
+          + (f" ({cut} interrupted)" if (cut := sum(run["interrupted"] for run in runs)) else ""))
     print("\n".join(summary(outcomes)))
     return 1 if any(o.kind in ("unexpected", "false") for o in outcomes) else 0
 

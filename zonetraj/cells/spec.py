@@ -202,7 +202,8 @@ def read_cell(path: str | Path) -> CellSpec:
            "energy": f"the energy model: {', '.join(ENERGY_MODELS)}",
            "ik_choice": f"how IK branches are chosen: {', '.join(IK_CHOICES)}",
            "arm": "[arm]: model, base pose, tool, payload", "points": "[points.NAME]: q or xyz",
-           "cycle": "[cycle]: moves and dwell_s"}
+           "cycle": "[cycle]: moves and dwell_s",
+           "layout": "[layout]: the placement region of zonetraj layout (read by zonetraj.layout.spec)"}
     unknown = [name for name in data if name not in top]
     if unknown:
         raise InputError(f"{path}: unknown table or key {unknown[0]!r}; allowed: {', '.join(top)}")

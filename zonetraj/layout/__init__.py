@@ -1,0 +1,1 @@
+"""Where to put the arm: a cell's base placement searched by planned cycle energy, the zone as the cheap predictor (docs/layout.md)."""

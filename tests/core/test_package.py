@@ -22,7 +22,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "zonetraj"
 # The pipeline's order: a module may import from its own stage and the ones before it.
-STAGES = ("errors", "_core", "model", "zones", "planning", "laws", "replay", "study", "cells", "batch", "cli")
+STAGES = ("errors", "_core", "model", "zones", "planning", "laws", "replay", "study", "cells", "batch", "layout",
+          "cli")
 
 
 def module_name(path: Path, root: Path = ROOT) -> str:

@@ -40,6 +40,8 @@ COMMANDS = {
     "export": "write a motion law as ROS's JointTrajectory message (YAML or JSON) for a controller's tooling",
     "cell": "a cell's cycle under a takt time from a CELL.toml: energy-time fronts, the takt split, the cycle as "
             "one law replayed in MuJoCo",
+    "layout": "where to put the arm: a cell's base placement searched by planned cycle energy, the zone as the "
+              "cheap predictor",
 }
 
 

@@ -1,0 +1,60 @@
+"""``zonetraj layout CELL.toml --out DIR [--no-figures]``: where to put the arm (docs/layout.md).
+
+The cell file and its ``[layout]`` are checked whole before any work; the candidates of the
+placement region are assessed (reachability, the zone and inertia predictors) and the reachable
+ones planned (the cell's cycle at its takt, energy-optimal split), the grid first, then a local
+refinement within the budget. DIR is built in a staging folder and swapped in when the run ends
+(``layout.csv``, ``layout.json``, ``best_cell.toml``, ``figures/``, ``report.html``). Exit
+status 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+import time
+from pathlib import Path
+
+MARKER = "layout.json"  # zonetraj.layout.outputs.MARKER: what marks DIR as a layout's output
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """The arguments of this command."""
+    parser.add_argument("cell", type=Path, help="the cell file with a [layout] table (TOML; docs/layout.md)")
+    parser.add_argument("--out", type=Path, required=True, help="the output folder (new, empty, or an earlier "
+                                                                "layout run's, which is replaced)")
+    parser.add_argument("--no-figures", action="store_true", help="skip figures/ and report.html")
+    parser.set_defaults(handler=handle)
+
+
+def handle(args: argparse.Namespace) -> int:
+    from zonetraj._core.files import check_output_folder, output_folder
+    from zonetraj.layout.spec import read_layout
+
+    layout = read_layout(args.cell)
+    check_output_folder(args.out, "--out", MARKER)
+    from tqdm import tqdm
+    from tqdm.contrib.logging import logging_redirect_tqdm
+
+    from zonetraj.layout.candidates import LayoutContext
+    from zonetraj.layout.outputs import sentences, write_layout
+    from zonetraj.layout.search import search_layout
+
+    with output_folder(args.out, "--out", MARKER) as out:
+        started = time.process_time()
+        context = LayoutContext.build(layout, out / "model.xml")
+        with (tqdm(desc="layout", unit="step", file=sys.stderr, dynamic_ncols=True) as bar,
+              logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
+            def step(label: str) -> None:
+                bar.set_description_str(f"layout: {label}")
+                bar.update(1)
+
+            rows = search_layout(context, step=step)
+        summary = write_layout(layout, rows, out, figures=not args.no_figures,
+                               cpu_time_s={"search": time.process_time() - started})
+    for sentence in sentences(summary):
+        print(f"- {sentence}")
+    print(f"wrote {args.out}/: layout.csv, layout.json" + (", best_cell.toml" if summary["placements"]["best"] else "")
+          + ("" if args.no_figures else ", figures/heatmaps.png, report.html"))
+    return 0

@@ -1,0 +1,54 @@
+"""Heatmaps over the placement region's x, y: per grid cell the share of its yaws that reach
+every point, the best zone share over its yaws, and the lowest planned cycle energy over its
+yaws; the refinement's candidates, the best and the given placement marked."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+PANELS = {"reachable": "share of yaws reaching every point", "zone_share": "best share in the zone over yaw",
+          "cycle_energy_J": "lowest planned cycle energy over yaw, J"}
+
+
+def _cell_values(rows: list[dict[str, Any]], xs: np.ndarray, ys: np.ndarray, name: str) -> np.ndarray:
+    values = np.full((len(ys), len(xs)), np.nan)
+    for i, y in enumerate(ys):
+        for j, x in enumerate(xs):
+            here = [r for r in rows if np.isclose(r["x"], x) and np.isclose(r["y"], y)]
+            if name == "reachable":
+                values[i, j] = np.mean([r["reachable"] for r in here])
+                continue
+            found = [r[name] for r in here if r[name] is not None]
+            if found:
+                values[i, j] = max(found) if name == "zone_share" else min(found)
+    return values
+
+
+def heatmaps_figure(rows: list[dict[str, Any]], best: dict[str, Any] | None, given: dict[str, Any]) -> Figure:
+    """The three heatmaps (module docstring) of the grid's rows."""
+    grid = [r for r in rows if r["source"] == "grid"]
+    xs, ys = np.unique([r["x"] for r in grid]), np.unique([r["y"] for r in grid])
+    figure = Figure(figsize=(13, 4), layout="constrained")
+    for ax, (name, title) in zip(figure.subplots(1, 3), PANELS.items()):
+        values = _cell_values(grid, xs, ys, name)
+        extent = None
+        if len(xs) > 1 and len(ys) > 1:
+            dx, dy = np.diff(xs).min() / 2, np.diff(ys).min() / 2
+            extent = (xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy)
+        image = ax.imshow(values, origin="lower", extent=extent, aspect="auto", cmap="viridis_r"
+                          if name == "cycle_energy_J" else "viridis")
+        figure.colorbar(image, ax=ax)
+        if extent is not None:
+            refined = [r for r in rows if r["source"] == "refine"]
+            ax.plot([r["x"] for r in refined], [r["y"] for r in refined], ".", color="white", label="refinement")
+            ax.plot(given["x"], given["y"], "s", color="red", mfc="none", label="given")
+            if best is not None:
+                ax.plot(best["x"], best["y"], "*", color="orange", ms=12, label="best")
+            ax.set_xlabel("base x, m")
+            ax.set_ylabel("base y, m")
+        ax.set_title(title, fontsize=10)
+    figure.axes[0].legend(fontsize=8, loc="upper right")
+    return figure

@@ -1,0 +1,111 @@
+"""The search over the placement region: the cell's own placement, the coarse grid (every
+candidate assessed, the reachable ones planned), then a local refinement around the grid's best
+by Nelder–Mead (:func:`scipy.optimize.minimize`) on the free axes, within the budget.
+
+Why Nelder–Mead and not CMA-ES (``cma``): the search has 1–3 variables and a budget of tens of
+plans left after the grid; CMA-ES's default population in 3-D is 7 plans per generation and it
+needs several generations to adapt its covariance, while a Nelder–Mead simplex of 4 vertices
+moves from its first reflection. It is deterministic, takes bounds, and SciPy is already a
+dependency; ``cma`` is not. Each axis is scaled by the grid's spacing, so the first simplex is
+half a grid step around the best grid point. A candidate that cannot be planned scores a
+penalty (twice the grid's worst planned energy) so the simplex turns away from it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from zonetraj.layout.candidates import LayoutContext, assess, given_pose, plan_candidate
+
+Evaluate = Callable[[list[dict[str, Any]]], list[dict[str, Any]]]
+POSE_DIGITS = 9  # poses equal to this many decimals are the same candidate (planned once)
+
+
+class _BudgetSpent(Exception):
+    """The refinement needs a plan the budget has no room for."""
+
+
+def _pose_key(pose: np.ndarray) -> tuple[float, ...]:
+    return tuple(round(float(v), POSE_DIGITS) for v in pose)
+
+
+def _evaluate_serially(context: LayoutContext) -> Evaluate:
+    def evaluate(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+        return [plan_candidate(context, row) for row in rows]
+    return evaluate
+
+
+def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
+                  step: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
+    """Every candidate's row (:func:`zonetraj.layout.candidates.assess`, planned ones by
+    :func:`~zonetraj.layout.candidates.plan_candidate`) with its ``source``: ``given`` (the
+    cell's placement, planned besides the budget), ``grid`` or ``refine``. ``evaluate`` plans a
+    list of rows (default: one after the other here; the CLI may hand them to workers)."""
+    from scipy.optimize import minimize
+
+    layout = context.layout
+    evaluate = evaluate or _evaluate_serially(context)
+    step = step or (lambda label: None)
+    rows: list[dict[str, Any]] = []
+    seen: dict[tuple[float, ...], dict[str, Any]] = {}
+
+    def assessed(pose: np.ndarray, source: str) -> dict[str, Any]:
+        row = dict(assess(context, pose), source=source)
+        seen[_pose_key(pose)] = row
+        return row
+
+    step("the given placement")
+    given = assessed(given_pose(layout.cell), "given")
+    grid = []
+    for k, pose in enumerate(layout.grid_poses()):
+        step(f"grid {k + 1}/{int(np.prod(layout.grid))}: reachability and predictors")
+        grid.append(seen.get(_pose_key(pose)) or assessed(pose, "grid"))
+    grid = list({id(row): row for row in grid}.values())  # the given pose may be a grid point
+    step(f"planning {sum(r['reachable'] for r in grid) + given['reachable']} reachable candidates")
+    reachable = [row for row in [given, *grid] if row["reachable"]]
+    for row, planned in zip(reachable, evaluate(reachable)):
+        row.update(planned)
+    rows = [given, *(row for row in grid if row is not given)]
+    energies = [r["cycle_energy_J"] for r in rows if r["cycle_energy_J"] is not None and r["source"] == "grid"]
+    left = layout.budget - sum(r["planned"] for r in rows if r["source"] == "grid")
+    axes = layout.free_axes
+    if not energies or left <= 0 or not axes:
+        return rows
+    penalty = 2.0 * max(energies)
+    best = min((r for r in rows if r["cycle_energy_J"] is not None), key=lambda r: r["cycle_energy_J"])
+    centre = np.array([best["x"], best["y"], best["yaw_deg"]])
+    spacing = np.array([(hi - lo) / max(count - 1, 1) for (lo, hi), count in zip(layout.ranges, layout.grid)])
+
+    def pose_of(u: np.ndarray) -> np.ndarray:
+        pose = centre.copy()
+        pose[axes] = centre[axes] + u * spacing[axes]
+        return np.clip(pose, layout.ranges[:, 0], layout.ranges[:, 1])
+
+    def energy(u: np.ndarray) -> float:
+        nonlocal left
+        pose = pose_of(u)
+        row = seen.get(_pose_key(pose))
+        if row is None:
+            row = assessed(pose, "refine")
+            if row["reachable"] and left <= 0:
+                raise _BudgetSpent
+            rows.append(row)
+            if row["reachable"]:
+                step(f"refinement: {left} plans left")
+                left -= 1
+                row.update(evaluate([row])[0])
+        value = row["cycle_energy_J"]
+        return penalty if value is None else float(value)
+
+    bounds = [((lo - c) / h, (hi - c) / h) for (lo, hi), c, h in zip(layout.ranges[axes], centre[axes], spacing[axes])]
+    inward = np.array([0.5 if hi >= 0.5 else -0.5 for _, hi in bounds])  # half a step, into the region
+    simplex = np.vstack([np.zeros(len(axes)), np.diag(inward)])
+    try:
+        minimize(energy, np.zeros(len(axes)), method="Nelder-Mead", bounds=bounds,
+                 options={"initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6})
+    except _BudgetSpent:
+        pass  # the budget is spent: the plans made so far are the refinement
+    return rows

@@ -21,7 +21,7 @@ from zonetraj.layout.spec import LayoutSpec
 
 FORMAT = "zonetraj.layout/1"
 MARKER = "layout.json"  # what marks a folder as a layout's output, which a new run may replace
-COLUMNS = ("source", "x", "y", "yaw_deg", "z", "reachable", "reason", "zone_share", "zone_score", "inertia",
+COLUMNS = ("source", "on_grid", "x", "y", "yaw_deg", "z", "reachable", "reason", "zone_share", "zone_score", "inertia",
            "planned", "cycle_energy_J", "cycle_time_s")
 BEST_CELL = "best_cell.toml"
 

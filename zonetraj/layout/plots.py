@@ -29,7 +29,7 @@ def _cell_values(rows: list[dict[str, Any]], xs: np.ndarray, ys: np.ndarray, nam
 
 def heatmaps_figure(rows: list[dict[str, Any]], best: dict[str, Any] | None, given: dict[str, Any]) -> Figure:
     """The three heatmaps (module docstring) of the grid's rows."""
-    grid = [r for r in rows if r["source"] == "grid"]
+    grid = [r for r in rows if r["on_grid"]]
     xs, ys = np.unique([r["x"] for r in grid]), np.unique([r["y"] for r in grid])
     figure = Figure(figsize=(13, 4), layout="constrained")
     for ax, (name, title) in zip(figure.subplots(1, 3), PANELS.items()):
@@ -49,6 +49,9 @@ def heatmaps_figure(rows: list[dict[str, Any]], best: dict[str, Any] | None, giv
                 ax.plot(best["x"], best["y"], "*", color="orange", ms=12, label="best")
             ax.set_xlabel("base x, m")
             ax.set_ylabel("base y, m")
+        else:  # a line of the region (x or y fixed): the cells in grid order, no markers
+            ax.set_xlabel("grid cell")
         ax.set_title(title, fontsize=10)
-    figure.axes[0].legend(fontsize=8, loc="upper right")
+    if len(xs) > 1 and len(ys) > 1:
+        figure.axes[0].legend(fontsize=8, loc="upper right")
     return figure

@@ -78,7 +78,7 @@ def screening(rows: list[dict[str, Any]], top: int | None) -> dict[str, Any] | N
     """Planning only the zone predictor's top ``top`` (default a quarter, at least 1) of the
     planned grid candidates: the plans saved (share) and the best energy among them against the
     best of all of them (J and relative gap). None without planned grid candidates."""
-    grid = planned_rows([r for r in rows if r["source"] == "grid"])
+    grid = planned_rows([r for r in rows if r["on_grid"]])
     if not grid:
         return None
     k = min(top if top is not None else max(1, len(grid) // 4), len(grid))

@@ -42,18 +42,18 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
                   step: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
     """Every candidate's row (:func:`zonetraj.layout.candidates.assess`, planned ones by
     :func:`~zonetraj.layout.candidates.plan_candidate`) with its ``source``: ``given`` (the
-    cell's placement, planned besides the budget), ``grid`` or ``refine``. ``evaluate`` plans a
-    list of rows (default: one after the other here; the CLI may hand them to workers)."""
+    cell's placement, planned besides the budget unless it is a grid point), ``grid`` or
+    ``refine``, and ``on_grid``. ``evaluate`` plans a list of rows (default: one after the
+    other in this process)."""
     from scipy.optimize import minimize
 
     layout = context.layout
     evaluate = evaluate or _evaluate_serially(context)
     step = step or (lambda label: None)
-    rows: list[dict[str, Any]] = []
     seen: dict[tuple[float, ...], dict[str, Any]] = {}
 
     def assessed(pose: np.ndarray, source: str) -> dict[str, Any]:
-        row = dict(assess(context, pose), source=source)
+        row = dict(assess(context, pose), source=source, on_grid=source == "grid")
         seen[_pose_key(pose)] = row
         return row
 
@@ -63,14 +63,14 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
     for k, pose in enumerate(layout.grid_poses()):
         step(f"grid {k + 1}/{int(np.prod(layout.grid))}: reachability and predictors")
         grid.append(seen.get(_pose_key(pose)) or assessed(pose, "grid"))
-    grid = list({id(row): row for row in grid}.values())  # the given pose may be a grid point
-    step(f"planning {sum(r['reachable'] for r in grid) + given['reachable']} reachable candidates")
-    reachable = [row for row in [given, *grid] if row["reachable"]]
+        grid[-1]["on_grid"] = True  # the given pose may be a grid point
+    rows: list[dict[str, Any]] = [given, *(row for row in grid if row is not given)]
+    reachable = [row for row in rows if row["reachable"]]
+    step(f"planning {len(reachable)} reachable candidates")
     for row, planned in zip(reachable, evaluate(reachable)):
         row.update(planned)
-    rows = [given, *(row for row in grid if row is not given)]
-    energies = [r["cycle_energy_J"] for r in rows if r["cycle_energy_J"] is not None and r["source"] == "grid"]
-    left = layout.budget - sum(r["planned"] for r in rows if r["source"] == "grid")
+    energies = [r["cycle_energy_J"] for r in rows if r["cycle_energy_J"] is not None and r["on_grid"]]
+    left = layout.budget - sum(r["planned"] for r in rows if r["on_grid"])
     axes = layout.free_axes
     if not energies or left <= 0 or not axes:
         return rows

@@ -39,7 +39,7 @@ def spearman_interval(x: np.ndarray, y: np.ndarray, seed: int, *, resamples: int
     """Spearman's ρ of ``x`` and ``y`` (k,) and its bootstrap interval at ``level`` (pairs
     resampled with replacement, ``resamples`` times, rng seeded by ``seed``; resamples whose ρ
     is undefined, a constant side, are left out). (None, None, None) when ρ is undefined."""
-    from scipy.stats import spearmanr
+    from scipy.stats import rankdata, spearmanr
 
     x, y = np.asarray(x, float), np.asarray(y, float)
     if len(x) < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
@@ -47,8 +47,13 @@ def spearman_interval(x: np.ndarray, y: np.ndarray, seed: int, *, resamples: int
     rho = float(spearmanr(x, y).statistic)
     rng = np.random.default_rng(seed)
     draws = rng.integers(0, len(x), size=(resamples, len(x)))
-    kept = [float(spearmanr(x[d], y[d]).statistic) for d in draws if np.ptp(x[d]) > 0 and np.ptp(y[d]) > 0]
-    lo, hi = np.percentile(kept, [50 * (1 - level), 50 * (1 + level)])
+    # Spearman's ρ of each resample: Pearson's r of its ranks (ties averaged, as spearmanr does).
+    rx, ry = (rankdata(v[draws], axis=1) for v in (x, y))
+    rx, ry = rx - rx.mean(axis=1, keepdims=True), ry - ry.mean(axis=1, keepdims=True)
+    spread = np.sqrt(np.sum(rx ** 2, axis=1) * np.sum(ry ** 2, axis=1))
+    kept = spread > 0
+    rhos = np.sum(rx * ry, axis=1)[kept] / spread[kept]
+    lo, hi = np.percentile(rhos, [50 * (1 - level), 50 * (1 + level)])
     return rho, float(lo), float(hi)
 
 

@@ -5,19 +5,19 @@ against MuJoCo's mj_fullM."""
 
 from __future__ import annotations
 
-import dataclasses
+import itertools
 
 import mujoco
 import numpy as np
 import pytest
 
 from tests.reference import mujoco_reference
+from zonetraj.cells.points import resolve_points
 from zonetraj.cells.spec import CellSpec, PointSpec
 from zonetraj.layout.candidates import LayoutContext, assess, candidate_cell, predictors
 from zonetraj.layout.spec import LayoutSpec
-from zonetraj.cells.points import resolve_points
-from zonetraj.model.mounting import Mounting, mounted_robot
 from zonetraj.model.kinematics import REACH_TOLERANCE_M
+from zonetraj.model.mounting import Mounting, mounted_robot
 
 POSE = np.array([0.07, -0.04, 25.0])  # x m, y m, yaw deg
 Z = 0.03
@@ -96,7 +96,7 @@ def test_the_inertia_predictor_against_mujoco(context):
     q = [np.array(HOME), np.array([0.1, 0.2, -1.0]), np.array(HOME)]
     found = predictors(robot, context.zone, q)["inertia"]
     terms = []
-    for a, b in zip(q[:-1], q[1:]):
+    for a, b in itertools.pairwise(q):
         s = np.linspace(0.0, 1.0, 101)[:, None]
         path = a + s * (b - a)
         zeros = np.zeros_like(path)

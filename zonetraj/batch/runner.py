@@ -148,7 +148,8 @@ def _run_here(work: _Plan, out: Path, todo: list[Task]) -> None:
 
 
 @contextlib.contextmanager
-def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
+def dask_client(workers: int, scheduler: str | None) -> Iterator[Any]:
+    """A Dask client: of the cluster at ``scheduler``, else of a LocalCluster of ``workers`` processes."""
     try:
         from distributed import Client, LocalCluster
     except ImportError:
@@ -168,7 +169,7 @@ def _client(workers: int, scheduler: str | None) -> Iterator[Any]:
 def _run_on_dask(work: _Plan, out: Path, todo: list[Task], workers: int, scheduler: str | None) -> None:
     from distributed import as_completed
 
-    with _client(workers, scheduler) as client:
+    with dask_client(workers, scheduler) as client:
         preparing = {client.submit(prepare_variant, work.study, variant, str(out), pure=False): variant
                      for variant in work.to_prepare}
         running: dict[Any, Task] = {}

@@ -1,10 +1,12 @@
-"""``zonetraj layout CELL.toml --out DIR [--no-figures]``: where to put the arm (docs/layout.md).
+"""``zonetraj layout CELL.toml --out DIR [--workers K | --scheduler ADDRESS] [--no-figures]``:
+where to put the arm (docs/layout.md).
 
 The cell file and its ``[layout]`` are checked whole before any work; the candidates of the
 placement region are assessed (reachability, the zone and inertia predictors) and the reachable
 ones planned (the cell's cycle at its takt, energy-optimal split), the grid first, then a local
 refinement within the budget. DIR is built in a staging folder and swapped in when the run ends
-(``layout.csv``, ``layout.json``, ``best_cell.toml``, ``figures/``, ``report.html``). Exit
+(``layout.csv``, ``layout.json``, ``best_cell.toml``, ``figures/``, ``report.html``); each
+candidate's plan is a task stored in ``DIR.tasks/`` beside it, so a killed run resumes. Exit
 status 2 for bad input.
 """
 
@@ -16,6 +18,9 @@ import sys
 import time
 from pathlib import Path
 
+from zonetraj.cli.args import integer_from
+from zonetraj.errors import InputError
+
 MARKER = "layout.json"  # zonetraj.layout.outputs.MARKER: what marks DIR as a layout's output
 
 
@@ -24,6 +29,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("cell", type=Path, help="the cell file with a [layout] table (TOML; docs/layout.md)")
     parser.add_argument("--out", type=Path, required=True, help="the output folder (new, empty, or an earlier "
                                                                 "layout run's, which is replaced)")
+    parser.add_argument("--workers", type=integer_from(0), default=0,
+                        help="plan the candidates on a local Dask cluster of K worker processes (default 0: here)")
+    parser.add_argument("--scheduler", metavar="ADDRESS", help="plan them on the Dask cluster of this scheduler "
+                                                                "(e.g. tcp://host:8786) instead")
     parser.add_argument("--no-figures", action="store_true", help="skip figures/ and report.html")
     parser.set_defaults(handler=handle)
 
@@ -32,6 +41,8 @@ def handle(args: argparse.Namespace) -> int:
     from zonetraj._core.files import check_output_folder, output_folder
     from zonetraj.layout.spec import read_layout
 
+    if args.scheduler is not None and args.workers:
+        raise InputError("give --workers or --scheduler, not both: a scheduler's cluster has its own workers")
     layout = read_layout(args.cell)
     check_output_folder(args.out, "--out", MARKER)
     from tqdm import tqdm
@@ -40,6 +51,7 @@ def handle(args: argparse.Namespace) -> int:
     from zonetraj.layout.candidates import LayoutContext
     from zonetraj.layout.outputs import sentences, write_layout
     from zonetraj.layout.search import search_layout
+    from zonetraj.layout.workers import task_evaluator
 
     with output_folder(args.out, "--out", MARKER) as out:
         started = time.process_time()
@@ -50,9 +62,12 @@ def handle(args: argparse.Namespace) -> int:
                 bar.set_description_str(f"layout: {label}")
                 bar.update(1)
 
-            rows = search_layout(context, step=step)
+            with task_evaluator(layout, args.out, workers=args.workers, scheduler=args.scheduler,
+                                step=step) as evaluate:
+                rows = search_layout(context, evaluate=evaluate, step=step)
         summary = write_layout(layout, rows, out, figures=not args.no_figures,
-                               cpu_time_s={"search": time.process_time() - started})
+                               cpu_time_s={"this_process": time.process_time() - started,
+                                           "plans": sum(r.get("plan_cpu_s", 0.0) for r in rows)})
     for sentence in sentences(summary):
         print(f"- {sentence}")
     print(f"wrote {args.out}/: layout.csv, layout.json" + (", best_cell.toml" if summary["placements"]["best"] else "")

@@ -1,1 +1,2 @@
-"""Where to put the arm: a cell's base placement searched by planned cycle energy, the zone as the cheap predictor (docs/layout.md)."""
+"""Where to put the arm: a cell's base placement searched by planned cycle energy, with the
+zone as the cheap predictor (docs/layout.md)."""

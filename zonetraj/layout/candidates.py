@@ -78,9 +78,13 @@ def candidate_cell(layout: LayoutSpec, pose: np.ndarray) -> CellSpec:
     """The cell as the mounted arm sees it with its base at ``pose``: the reference mounting and
     every tool position mapped into the arm's frame (joint values unchanged)."""
     cell = layout.cell
-    points = {name: point if point.xyz is None else dataclasses.replace(
-        point, xyz=tuple(float(v) for v in to_arm_frame(np.array(point.xyz), pose, layout.z)))
-        for name, point in cell.points.items()}
+
+    def moved(xyz: tuple[float, float, float]) -> tuple[float, float, float]:
+        x, y, z = (float(v) for v in to_arm_frame(np.array(xyz), pose, layout.z))
+        return x, y, z
+
+    points = {name: point if point.xyz is None else dataclasses.replace(point, xyz=moved(point.xyz))
+              for name, point in cell.points.items()}
     return dataclasses.replace(cell, mounting=reference_mounting(cell.mounting), points=points)
 
 

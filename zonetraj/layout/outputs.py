@@ -89,7 +89,8 @@ def sentences(summary: dict[str, Any]) -> list[str]:
                     + (f"; {100 * saved:.1f} % less energy than the given one." if saved is not None else "."))
     for c in summary["correlations"]:
         if c["rho"] is None:
-            said.append(f"Spearman ρ of {c['predictor']} with the energy: undefined ({c['count']} planned, or constant).")
+            said.append(f"Spearman ρ of {c['predictor']} with the energy: undefined ({c['count']} planned, "
+                        "or constant).")
         else:
             said.append(f"Spearman ρ of {c['predictor']} with the energy: {c['rho']:+.2f} "
                         f"({100 * c['level']:.0f} % bootstrap interval [{c['lo']:+.2f}, {c['hi']:+.2f}], "

@@ -13,6 +13,7 @@ penalty (twice the grid's worst planned energy) so the simplex turns away from i
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from typing import Any
 
@@ -32,9 +33,13 @@ def _pose_key(pose: np.ndarray) -> tuple[float, ...]:
     return tuple(round(float(v), POSE_DIGITS) for v in pose)
 
 
-def _evaluate_serially(context: LayoutContext) -> Evaluate:
+def _evaluate_serially(context: LayoutContext, step: Callable[[str], None]) -> Evaluate:
     def evaluate(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-        return [plan_candidate(context, row) for row in rows]
+        planned = []
+        for row in rows:
+            step(f"planning x {row['x']:.3f} m, y {row['y']:.3f} m, yaw {row['yaw_deg']:.1f}°")
+            planned.append(plan_candidate(context, row))
+        return planned
     return evaluate
 
 
@@ -48,8 +53,8 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
     from scipy.optimize import minimize
 
     layout = context.layout
-    evaluate = evaluate or _evaluate_serially(context)
     step = step or (lambda label: None)
+    evaluate = evaluate or _evaluate_serially(context, step)
     seen: dict[tuple[float, ...], dict[str, Any]] = {}
 
     def assessed(pose: np.ndarray, source: str) -> dict[str, Any]:
@@ -66,7 +71,6 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
         grid[-1]["on_grid"] = True  # the given pose may be a grid point
     rows: list[dict[str, Any]] = [given, *(row for row in grid if row is not given)]
     reachable = [row for row in rows if row["reachable"]]
-    step(f"planning {len(reachable)} reachable candidates")
     for row, planned in zip(reachable, evaluate(reachable)):
         row.update(planned)
     energies = [r["cycle_energy_J"] for r in rows if r["cycle_energy_J"] is not None and r["on_grid"]]
@@ -94,7 +98,6 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
                 raise _BudgetSpent
             rows.append(row)
             if row["reachable"]:
-                step(f"refinement: {left} plans left")
                 left -= 1
                 row.update(evaluate([row])[0])
         value = row["cycle_energy_J"]
@@ -103,9 +106,7 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
     bounds = [((lo - c) / h, (hi - c) / h) for (lo, hi), c, h in zip(layout.ranges[axes], centre[axes], spacing[axes])]
     inward = np.array([0.5 if hi >= 0.5 else -0.5 for _, hi in bounds])  # half a step, into the region
     simplex = np.vstack([np.zeros(len(axes)), np.diag(inward)])
-    try:
+    with contextlib.suppress(_BudgetSpent):  # the budget is spent: the plans made so far are the refinement
         minimize(energy, np.zeros(len(axes)), method="Nelder-Mead", bounds=bounds,
                  options={"initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6})
-    except _BudgetSpent:
-        pass  # the budget is spent: the plans made so far are the refinement
     return rows

@@ -1,5 +1,6 @@
 """`zonetraj layout`: bad input is one line and status 2 with nothing written; a tiny region
-(two moves, three candidates planned with 2-point fronts) runs end to end into every file."""
+(two moves, three candidates planned with 2-point fronts) runs end to end into every file, and
+a rerun takes every plan from the task store."""
 
 from __future__ import annotations
 
@@ -75,3 +76,10 @@ def test_a_tiny_region_end_to_end(tmp_path, capsys):
     assert "data:image/png;base64" in (out / "report.html").read_text(encoding="utf-8")
     assert f"{best['cycle_energy_J']:.4g} J" in printed
     assert all(c["count"] == len(energies) for c in summary["correlations"])
+    attempts = sorted((tmp_path / "out.tasks" / "attempts").iterdir())
+    assert len(attempts) == sum(r["planned"] for r in rows)  # one task per planned candidate
+
+    first = (out / "layout.csv").read_text(encoding="utf-8")  # a rerun takes every plan from the store
+    assert main(["layout", str(cell), "--out", str(out), "--no-figures"]) == 0
+    assert sorted((tmp_path / "out.tasks" / "attempts").iterdir()) == attempts  # nothing planned again
+    assert (out / "layout.csv").read_text(encoding="utf-8") == first

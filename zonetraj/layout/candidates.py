@@ -34,6 +34,7 @@ from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.zone import Zone
 
 SEGMENT_SAMPLES = 101  # samples per straight joint segment, its ends included
+PLAN_FIELDS = ("planned", "reason", "cycle_energy_J", "cycle_time_s", "plan_cpu_s")  # what planning sets
 
 
 @dataclass(frozen=True)
@@ -131,7 +132,8 @@ def plan_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
     """``row`` of a reachable candidate with its planned cycle (the cell's run,
     :func:`zonetraj.cells.run.run_cell`, with the layout's front points): ``cycle_energy_J``
     of the energy-optimal split at the takt and ``cycle_time_s`` at full speed (Σ T_min + the
-    dwells); on failure ``reason`` says why and the energy stays None."""
+    dwells), and the CPU time of the plan ``plan_cpu_s``; on failure ``reason`` says why and the
+    energy stays None. The fields set are :data:`PLAN_FIELDS`."""
     pose = np.array([row["x"], row["y"], row["yaw_deg"]])
     cell = candidate_cell(context.layout, pose)
     started = time.process_time()
@@ -140,8 +142,7 @@ def plan_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
         try:
             run = run_cell(cell, scratch, front_points=context.layout.front_points)
         except (InputError, SolverError) as exc:
-            planned["reason"] = _short(str(exc), cell)
-            return planned
+            return dict(planned, reason=_short(str(exc), cell), plan_cpu_s=time.process_time() - started)
     planned["cycle_energy_J"] = run.strategies["energy_optimal"].cycle.energy_J
     planned["cycle_time_s"] = float(sum(f.minimum_duration_s for f in run.fronts.values()) + sum(cell.dwell_s))
     planned["plan_cpu_s"] = time.process_time() - started

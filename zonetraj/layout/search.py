@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from zonetraj.layout.candidates import LayoutContext, assess, given_pose, plan_candidate
+from zonetraj.layout.candidates import PLAN_FIELDS, LayoutContext, assess, given_pose, plan_candidate
 
 Evaluate = Callable[[list[dict[str, Any]]], list[dict[str, Any]]]
 POSE_DIGITS = 9  # poses equal to this many decimals are the same candidate (planned once)
@@ -72,7 +72,7 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
     rows: list[dict[str, Any]] = [given, *(row for row in grid if row is not given)]
     reachable = [row for row in rows if row["reachable"]]
     for row, planned in zip(reachable, evaluate(reachable)):
-        row.update(planned)
+        row.update({k: planned[k] for k in PLAN_FIELDS})
     energies = [r["cycle_energy_J"] for r in rows if r["cycle_energy_J"] is not None and r["on_grid"]]
     left = layout.budget - sum(r["planned"] for r in rows if r["on_grid"])
     axes = layout.free_axes
@@ -99,7 +99,7 @@ def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
             rows.append(row)
             if row["reachable"]:
                 left -= 1
-                row.update(evaluate([row])[0])
+                row.update({k: v for k, v in evaluate([row])[0].items() if k in PLAN_FIELDS})
         value = row["cycle_energy_J"]
         return penalty if value is None else float(value)
 

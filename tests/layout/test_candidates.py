@@ -33,7 +33,7 @@ def context(tmp_path_factory) -> LayoutContext:
                     moves=("home", "pick", "home"), dwell_s=(0.0, 0.0), takt_s=None, mode="inside",
                     energy="mechanical")
     layout = LayoutSpec(cell=cell, ranges=np.array([[0.0, 0.1], [-0.1, 0.0], [0.0, 30.0]]), z=Z, grid=(2, 2, 2),
-                        budget=8, front_points=2, screen_top=None, seed=0)
+                        budget=8, front_points=2, recheck=0, screen_top=None, seed=0)
     return LayoutContext.build(layout, folder / "model.xml")
 
 

@@ -57,6 +57,7 @@ def test_a_fixed_axis_is_not_a_refinement_variable(tmp_path):
     ({"spacing": "1"}, "[layout] spacing: unknown key"),
     ({"budget": None}, "[layout] budget: missing"),
     ({"points": "1"}, "[layout] points"),
+    ({"recheck": "3"}, "[layout] recheck: 3 is more than points = 2"),
 ])
 def test_a_wrong_key_is_one_line_naming_it(tmp_path, change, named):
     layout = {k: v for k, v in {**GOOD, **change}.items() if v is not None}

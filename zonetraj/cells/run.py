@@ -128,7 +128,7 @@ def _placed_in_zone(robot: Robot, zone: Zone, points: dict[str, CellPoint], wher
 
 def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[tuple[str, str, str]],
             mode: CellMode, front_points: int, span: float, options: PlanOptions,
-            step: Callable[[str], None]) -> dict[str, Front]:
+            step: Callable[[str], None], recheck: int = 2) -> dict[str, Front]:
     fronts = {}
     for name, a, b in moves:
         step(f"{name} {mode}: time-optimal plan")
@@ -137,15 +137,16 @@ def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[
             step(f"{name} {mode}: front point {i}/{total}")
 
         fronts[name] = energy_time_front(robot, points[a].q, points[b].q, zone, mode, points=front_points, span=span,
-                                         options=options, on_point=told)
+                                         options=options, recheck=recheck, on_point=told)
     return fronts
 
 
 def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POINTS, span: float = DEFAULT_SPAN,
-             compare_modes: bool = False, step: Callable[[str], None] | None = None) -> CellRun:
+             compare_modes: bool = False, step: Callable[[str], None] | None = None, recheck: int = 2) -> CellRun:
     """Run the cell ``spec`` (module docstring); the mounted model is written to
     ``out``/model.xml when the mounting changes it. ``step(label)`` is called before each of
-    the :func:`step_count` steps.
+    the :func:`step_count` steps. ``recheck``: the cold re-checks per front
+    (:func:`zonetraj.cells.front.energy_time_front`; ``zonetraj layout`` saves them).
 
     Raises:
         InputError, ModelError: the arm, a point or the takt do not fit (one line naming it).
@@ -172,7 +173,7 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
     timed("setup", started)
 
     started = time.process_time()
-    fronts = _fronts(robot, zone, points, moves, spec.mode, front_points, span, options, step)
+    fronts = _fronts(robot, zone, points, moves, spec.mode, front_points, span, options, step, recheck)
     timed("fronts", started)
     ordered = [fronts[name] for name, _, _ in moves]
     splits = {"energy_optimal": split_takt(ordered, dwell, spec.takt_s),

@@ -140,7 +140,7 @@ def plan_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
     planned = dict(row, planned=True)
     with tempfile.TemporaryDirectory(prefix="zonetraj-layout-") as scratch:  # run_cell's model.xml
         try:
-            run = run_cell(cell, scratch, front_points=context.layout.front_points)
+            run = run_cell(cell, scratch, front_points=context.layout.front_points, recheck=context.layout.recheck)
         except (InputError, SolverError) as exc:
             return dict(planned, reason=_short(str(exc), cell), plan_cpu_s=time.process_time() - started)
     planned["cycle_energy_J"] = run.strategies["energy_optimal"].cycle.energy_J

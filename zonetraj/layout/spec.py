@@ -9,6 +9,7 @@
     grid = [5, 5, 4]      # the coarse grid's points per axis (x, y, yaw); 1 on a fixed axis
     budget = 120          # candidates planned at most (the grid's reachable ones and the refinement's)
     points = 2            # energy-optimal points per move's front when a candidate is planned
+    recheck = 0           # cold re-checks per front (zonetraj cell makes 2; each costs a cold solve)
     screen_top = 10       # the screening: plan only the zone predictor's top k (default a quarter)
     seed = 0              # the bootstrap's seed
 
@@ -44,6 +45,7 @@ class LayoutSpec:
         grid: the coarse grid's points per axis (x, y, yaw).
         budget: candidates planned at most.
         front_points: front points per move when a candidate is planned.
+        recheck: cold re-checks per front (at most ``front_points``).
         screen_top: k of the screening (the zone predictor's top k planned).
         seed: the bootstrap's seed.
     """
@@ -54,6 +56,7 @@ class LayoutSpec:
     grid: tuple[int, int, int]
     budget: int
     front_points: int
+    recheck: int
     screen_top: int | None
     seed: int
 
@@ -99,6 +102,7 @@ def read_layout(path: str | Path) -> LayoutSpec:
                "yaw": "the base's yaw range [lo, hi], deg", "z": "the mounting height, m",
                "grid": "the coarse grid's points per axis [x, y, yaw]", "budget": "candidates planned at most",
                "points": "front points per move when a candidate is planned",
+               "recheck": "cold re-checks per front (default 0)",
                "screen_top": "k of the screening: plan only the zone predictor's top k",
                "seed": "the bootstrap's seed"}
     layout = table(data, key, allowed, required=("x", "y", "yaw", "grid", "budget"))
@@ -118,10 +122,14 @@ def read_layout(path: str | Path) -> LayoutSpec:
     if budget < total:
         raise (key / "budget").error(f"{budget} is below the grid's {total} candidates: raise the budget or "
                                      "coarsen the grid")
+    front_points = checks.integer(layout.get("points", 2), str(key / "points"), minimum=2)
+    recheck = checks.integer(layout.get("recheck", 0), str(key / "recheck"), minimum=0)
+    if recheck > front_points:
+        raise (key / "recheck").error(f"{recheck} is more than points = {front_points}: give at most that")
     screen_top = (checks.integer(layout["screen_top"], str(key / "screen_top"), minimum=1)
                   if "screen_top" in layout else None)
     return LayoutSpec(cell=cell, ranges=ranges,
                       z=checks.real(layout.get("z", cell.mounting.base_xyz[2]), str(key / "z")),
                       grid=(grid[0], grid[1], grid[2]), budget=budget,
-                      front_points=checks.integer(layout.get("points", 2), str(key / "points"), minimum=2),
-                      screen_top=screen_top, seed=checks.integer(layout.get("seed", 0), str(key / "seed"), minimum=0))
+                      front_points=front_points, recheck=recheck, screen_top=screen_top,
+                      seed=checks.integer(layout.get("seed", 0), str(key / "seed"), minimum=0))

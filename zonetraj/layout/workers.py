@@ -4,8 +4,8 @@ on a Dask ``LocalCluster`` of K single-threaded processes or on an existing Dask
 
 The store is ``DIR.tasks/`` beside the output folder (DIR itself is staged and swapped in at the
 end, so it cannot hold what a killed run leaves). A task's key is the digest of the checked cell
-(not its ``[layout]``) and its model file, the candidate's pose and the layout's front points: a
-stored result counts only for the same inputs. Each worker process builds the shared
+(not its ``[layout]``) and its model file, the candidate's pose and the layout's front points and
+re-checks: a stored result counts only for the same inputs. Each worker process builds the shared
 :class:`LayoutContext` (the mounted arm and its zone) once and keeps it.
 """
 
@@ -47,7 +47,8 @@ def task_key(layout: LayoutSpec, row: dict[str, Any]) -> tuple[str, str]:
     """(task id, key) of the candidate ``row``: its pose in the id, the digest of every input in the key."""
     cell = _cell_digest(layout)
     pose = [row["x"], row["y"], row["yaw_deg"], layout.z]
-    key = hashlib.sha256(json.dumps({"cell": cell, "pose": pose, "points": layout.front_points}).encode()).hexdigest()
+    inputs = {"cell": cell, "pose": pose, "points": layout.front_points, "recheck": layout.recheck}
+    key = hashlib.sha256(json.dumps(inputs).encode()).hexdigest()
     return "candidate-" + hashlib.sha256(json.dumps(pose).encode()).hexdigest()[:16], key
 
 

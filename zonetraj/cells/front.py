@@ -41,7 +41,6 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.model.energy import EnergyModel, model_energy_J, model_power_W
 from zonetraj.model.robot import Robot
 from zonetraj.planning import BSplineMotion, Mode, Plan, PlanOptions, plan
-from zonetraj.planning._bspline_nlp import DEGREE
 from zonetraj.zones.zone import Zone
 
 # The first point's T is (1 + FIRST_POINT_LEAD)·T_min: at T_min itself the energy NLP's feasible
@@ -57,7 +56,7 @@ class FrontPoint:
         duration_s: T, s.
         energy_J: the kept plan's energy under the front's energy model, J (dense samples,
             trapezoid rule: :func:`zonetraj.model.energy.model_energy_J`).
-        plan: the kept plan (the warm solve's, or the cold one's where that was lower).
+        plan: the kept plan: the lowest-energy solve of the point (warm, held or cold).
         iterations: IPOPT iterations of the warm solve (of the cold retry if the warm one failed).
         warm: the kept plan was warm-started from its neighbour (the first point: from the
             time-optimal plan), stretched or ``held``.
@@ -221,12 +220,11 @@ def durations_of(minimum_duration_s: float, points: int, span: float) -> np.ndar
 
 
 def recheck_indices(points: int, recheck: int) -> set[int]:
-    """The points re-checked by a cold solve: ``recheck`` of them spread over the continuation,
-    the last one included (the farthest from where it started), the first not (it starts from
-    the time-optimal plan, not from a neighbour)."""
-    if recheck == 0:
-        return set()
-    return {round(float(i)) for i in np.linspace(0, points - 1, recheck + 1)[1:]}
+    """The indices of the points re-checked by a cold solve (``recheck`` ≤ ``points`` of them,
+    distinct): every (points/recheck)-th from the last down (the farthest from where the
+    continuation started), so the first comes last (it starts from the time-optimal plan, not
+    from a neighbour): with 8 points, 2 re-checks are points 3 and 7."""
+    return {points - 1 - (k * points) // recheck for k in range(recheck)}
 
 
 def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, *,
@@ -279,12 +277,13 @@ def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Z
 
 def held_guess(previous: Plan, duration_s: float) -> Plan:
     """``previous`` followed by a hold at its goal up to ``duration_s`` (s, ≥ its duration), as a
-    guess Plan: a B-spline fit of as many spans as its motion (the guess is refitted by the NLP)."""
+    guess Plan: a cubic B-spline fit (ends at rest) of as many spans as its motion; the NLP refits
+    a guess to its own motion, so the fit need only be close."""
     motion = previous.motion
     control_points = motion.intervals + 3
     t = np.linspace(0.0, duration_s, 8 * control_points)
     q = motion.evaluate(np.minimum(t, motion.duration_s))[1]
-    return dataclasses.replace(previous, motion=BSplineMotion.fit(t, q, duration_s, control_points, DEGREE))
+    return dataclasses.replace(previous, motion=BSplineMotion.fit(t, q, duration_s, control_points, 3))
 
 
 def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode, duration_s: float,

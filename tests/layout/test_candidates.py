@@ -11,30 +11,12 @@ import mujoco
 import numpy as np
 import pytest
 
+from tests.layout.conftest import HOME, PICK, POSE, Z
 from tests.reference import mujoco_reference
 from zonetraj.cells.points import resolve_points
-from zonetraj.cells.spec import CellSpec, PointSpec
-from zonetraj.layout.candidates import LayoutContext, assess, candidate_cell, predictors
-from zonetraj.layout.spec import LayoutSpec
+from zonetraj.layout.candidates import assess, candidate_cell, predictors
 from zonetraj.model.kinematics import REACH_TOLERANCE_M
 from zonetraj.model.mounting import Mounting, mounted_robot
-
-POSE = np.array([0.07, -0.04, 25.0])  # x m, y m, yaw deg
-Z = 0.03
-HOME = (0.7, -0.1, -1.7)
-PICK = (0.44, 0.26, 0.54)  # m, in the cell
-
-
-@pytest.fixture(scope="module")
-def context(tmp_path_factory) -> LayoutContext:
-    folder = tmp_path_factory.mktemp("layout")
-    cell = CellSpec(path=folder / "cell.toml", name="t", model="rpr3", mounting=Mounting(), tool="tool",
-                    points={"home": PointSpec("home", q=HOME), "pick": PointSpec("pick", xyz=PICK)},
-                    moves=("home", "pick", "home"), dwell_s=(0.0, 0.0), takt_s=None, mode="inside",
-                    energy="mechanical")
-    layout = LayoutSpec(cell=cell, ranges=np.array([[0.0, 0.1], [-0.1, 0.0], [0.0, 30.0]]), z=Z, grid=(2, 2, 2),
-                        budget=8, front_points=2, recheck=0, screen_top=None, seed=0)
-    return LayoutContext.build(layout, folder / "model.xml")
 
 
 def test_the_ik_reaches_the_point_on_the_arm_mounted_there(context, tmp_path):

@@ -1,6 +1,7 @@
 """Heatmaps over the placement region's x, y: per grid cell the share of its yaws that reach
-every point, the best zone share over its yaws, and the lowest planned cycle energy over its
-yaws; the refinement's candidates, the best and the given placement marked."""
+every point, the best zone share over its yaws, the lowest planned cycle energy and the shortest
+cycle at full speed over its yaws; the refinement's candidates, the best and the given placement
+marked."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 PANELS = {"reachable": "share of yaws reaching every point", "zone_share": "best share in the zone over yaw",
-          "cycle_energy_J": "lowest planned cycle energy over yaw, J"}
+          "cycle_energy_J": "lowest planned cycle energy over yaw, J",
+          "cycle_time_s": "shortest cycle at full speed over yaw, s"}
 
 
 def _cell_values(rows: list[dict[str, Any]], xs: np.ndarray, ys: np.ndarray, name: str) -> np.ndarray:
@@ -28,18 +30,19 @@ def _cell_values(rows: list[dict[str, Any]], xs: np.ndarray, ys: np.ndarray, nam
 
 
 def heatmaps_figure(rows: list[dict[str, Any]], best: dict[str, Any] | None, given: dict[str, Any]) -> Figure:
-    """The three heatmaps (module docstring) of the grid's rows."""
+    """The four heatmaps (module docstring) of the grid's rows."""
     grid = [r for r in rows if r["on_grid"]]
     xs, ys = np.unique([r["x"] for r in grid]), np.unique([r["y"] for r in grid])
-    figure = Figure(figsize=(13, 4), layout="constrained")
-    for ax, (name, title) in zip(figure.subplots(1, 3), PANELS.items()):
+    figure = Figure(figsize=(17, 4), layout="constrained")
+    for ax, (name, title) in zip(figure.subplots(1, len(PANELS)), PANELS.items()):
         values = _cell_values(grid, xs, ys, name)
         extent = None
         if len(xs) > 1 and len(ys) > 1:
             dx, dy = np.diff(xs).min() / 2, np.diff(ys).min() / 2
             extent = (xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy)
-        image = ax.imshow(values, origin="lower", extent=extent, aspect="auto", cmap="viridis_r"
-                          if name == "cycle_energy_J" else "viridis")
+        shares = name in ("reachable", "zone_share")  # on [0, 1], so a constant one reads as what it is
+        image = ax.imshow(values, origin="lower", extent=extent, aspect="auto", vmin=0.0 if shares else None,
+                          vmax=1.0 if shares else None, cmap="viridis" if shares else "viridis_r")
         figure.colorbar(image, ax=ax)
         if extent is not None:
             refined = [r for r in rows if r["source"] == "refine"]

@@ -64,7 +64,7 @@ def handle(args: argparse.Namespace) -> int:
 
             with task_evaluator(layout, args.out, workers=args.workers, scheduler=args.scheduler,
                                 step=step) as evaluate:
-                rows = search_layout(context, evaluate=evaluate, step=step)
+                rows = search_layout(context, evaluate, step=step)
         summary = write_layout(layout, rows, out, figures=not args.no_figures,
                                cpu_time_s={"this_process": time.process_time() - started,
                                            "plans": sum(r.get("plan_cpu_s", 0.0) for r in rows)})

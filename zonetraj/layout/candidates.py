@@ -128,19 +128,20 @@ def assess(context: LayoutContext, pose: np.ndarray) -> dict[str, Any]:
     return row
 
 
-def plan_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any]:
+def plan_candidate(layout: LayoutSpec, row: dict[str, Any]) -> dict[str, Any]:
     """``row`` of a reachable candidate with its planned cycle (the cell's run,
-    :func:`zonetraj.cells.run.run_cell`, with the layout's front points): ``cycle_energy_J``
+    :func:`zonetraj.cells.run.run_cell`, which mounts the arm and analyses its zone itself, with
+    the layout's front points and re-checks): ``cycle_energy_J``
     of the energy-optimal split at the takt and ``cycle_time_s`` at full speed (Σ T_min + the
     dwells), and the CPU time of the plan ``plan_cpu_s``; on failure ``reason`` says why and the
     energy stays None. The fields set are :data:`PLAN_FIELDS`."""
     pose = np.array([row["x"], row["y"], row["yaw_deg"]])
-    cell = candidate_cell(context.layout, pose)
+    cell = candidate_cell(layout, pose)
     started = time.process_time()
     planned = dict(row, planned=True)
     with tempfile.TemporaryDirectory(prefix="zonetraj-layout-") as scratch:  # run_cell's model.xml
         try:
-            run = run_cell(cell, scratch, front_points=context.layout.front_points, recheck=context.layout.recheck)
+            run = run_cell(cell, scratch, front_points=layout.front_points, recheck=layout.recheck)
         except (InputError, SolverError) as exc:
             return dict(planned, reason=_short(str(exc), cell), plan_cpu_s=time.process_time() - started)
     planned["cycle_energy_J"] = run.strategies["energy_optimal"].cycle.energy_J

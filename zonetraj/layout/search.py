@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from zonetraj.layout.candidates import PLAN_FIELDS, LayoutContext, assess, given_pose, plan_candidate
+from zonetraj.layout.candidates import PLAN_FIELDS, LayoutContext, assess, given_pose
 
 Evaluate = Callable[[list[dict[str, Any]]], list[dict[str, Any]]]
 POSE_DIGITS = 9  # poses equal to this many decimals are the same candidate (planned once)
@@ -33,28 +33,17 @@ def _pose_key(pose: np.ndarray) -> tuple[float, ...]:
     return tuple(round(float(v), POSE_DIGITS) for v in pose)
 
 
-def _evaluate_serially(context: LayoutContext, step: Callable[[str], None]) -> Evaluate:
-    def evaluate(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-        planned = []
-        for row in rows:
-            step(f"planning x {row['x']:.3f} m, y {row['y']:.3f} m, yaw {row['yaw_deg']:.1f}°")
-            planned.append(plan_candidate(context, row))
-        return planned
-    return evaluate
-
-
-def search_layout(context: LayoutContext, *, evaluate: Evaluate | None = None,
+def search_layout(context: LayoutContext, evaluate: Evaluate, *,
                   step: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
     """Every candidate's row (:func:`zonetraj.layout.candidates.assess`, planned ones by
     :func:`~zonetraj.layout.candidates.plan_candidate`) with its ``source``: ``given`` (the
     cell's placement, planned besides the budget unless it is a grid point), ``grid`` or
-    ``refine``, and ``on_grid``. ``evaluate`` plans a list of rows (default: one after the
-    other in this process)."""
+    ``refine``, and ``on_grid``. ``evaluate`` plans a list of rows
+    (:func:`zonetraj.layout.workers.task_evaluator`: as tasks, here or on Dask)."""
     from scipy.optimize import minimize
 
     layout = context.layout
     step = step or (lambda label: None)
-    evaluate = evaluate or _evaluate_serially(context, step)
     seen: dict[tuple[float, ...], dict[str, Any]] = {}
 
     def assessed(pose: np.ndarray, source: str) -> dict[str, Any]:

@@ -5,8 +5,7 @@ on a Dask ``LocalCluster`` of K single-threaded processes or on an existing Dask
 The store is ``DIR.tasks/`` beside the output folder (DIR itself is staged and swapped in at the
 end, so it cannot hold what a killed run leaves). A task's key is the digest of the checked cell
 (not its ``[layout]``) and its model file, the candidate's pose and the layout's front points and
-re-checks: a stored result counts only for the same inputs. Each worker process builds the shared
-:class:`LayoutContext` (the mounted arm and its zone) once and keeps it.
+re-checks: a stored result counts only for the same inputs.
 """
 
 from __future__ import annotations
@@ -15,18 +14,15 @@ import contextlib
 import functools
 import hashlib
 import json
-import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
 from zonetraj.batch.runner import dask_client
 from zonetraj.batch.store import TaskStore
-from zonetraj.layout.candidates import LayoutContext, plan_candidate
+from zonetraj.layout.candidates import plan_candidate
 from zonetraj.layout.search import Evaluate
 from zonetraj.layout.spec import LayoutSpec
-
-_contexts: dict[str, LayoutContext] = {}  # per worker process: the layout's digest → its context
 
 
 def store_folder(out: str | Path) -> Path:
@@ -52,13 +48,6 @@ def task_key(layout: LayoutSpec, row: dict[str, Any]) -> tuple[str, str]:
     return "candidate-" + hashlib.sha256(json.dumps(pose).encode()).hexdigest()[:16], key
 
 
-def _context(layout: LayoutSpec, digest: str) -> LayoutContext:
-    if digest not in _contexts:
-        with tempfile.TemporaryDirectory(prefix="zonetraj-layout-") as scratch:  # the model is loaded, then unused
-            _contexts[digest] = LayoutContext.build(layout, Path(scratch) / "model.xml")
-    return _contexts[digest]
-
-
 def plan_task(layout: LayoutSpec, row: dict[str, Any], store: str) -> dict[str, Any]:
     """The planned ``row`` (:func:`~zonetraj.layout.candidates.plan_candidate`): read from the
     store when it holds it for the same inputs, else planned and stored."""
@@ -68,7 +57,7 @@ def plan_task(layout: LayoutSpec, row: dict[str, Any], store: str) -> dict[str, 
     if stored is not None:
         return stored["rows"][0]
     tasks.mark_attempt(task)
-    planned = plan_candidate(_context(layout, _cell_digest(layout)), row)
+    planned = plan_candidate(layout, row)
     tasks.write(task, key, [planned], failed=planned["cycle_energy_J"] is None)
     return planned
 

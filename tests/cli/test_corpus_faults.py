@@ -218,14 +218,14 @@ def test_a_scheduler_that_fails_dasks_handshake_after_the_check_is_an_input_erro
     # an OSError (a reset connection, "Timed out trying to connect … after 30 s").
     import distributed
 
-    from zonetraj.batch.runner import _client
+    from zonetraj.batch.runner import dask_client
 
     def unreachable(address, timeout):
         raise OSError(f"Timed out trying to connect to {address} after {timeout}")
 
     monkeypatch.setattr(distributed, "Client", unreachable)
     message = r"^--scheduler tcp://127.0.0.1:1: Timed out trying to connect to tcp://127.0.0.1:1 after 30s: start a"
-    with pytest.raises(InputError, match=message), _client(0, "tcp://127.0.0.1:1"):
+    with pytest.raises(InputError, match=message), dask_client(0, "tcp://127.0.0.1:1"):
         pass
 
 

@@ -15,32 +15,42 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from zonetraj._core import compiled
 from zonetraj._core.compiled import NumericFunction, cache_dir, cached_libraries, cached_library
 from zonetraj.errors import InputError
 
 SOURCE = "double zt_twice(double x) { return 2 * x; }\n"
 
 
-def test_concurrent_builds_of_one_key_all_get_the_whole_library(tmp_path, monkeypatch):
-    # Dask workers on a cold cache compile the same stages at once; none may see a partial file,
-    # fail on another's rename, or leave build files behind.
+def test_concurrent_builds_of_one_key_compile_it_once_and_all_get_the_whole_library(tmp_path, monkeypatch):
+    # Test or Dask workers on a cold cache need the same stages at once: one runs the compiler, the
+    # others wait for its library on the key's lock; none sees a partial file or leaves build files.
     monkeypatch.setenv("ZONETRAJ_CACHE_DIR", str(tmp_path / "cache"))
     builders = 8
-    all_compiled, run = threading.Barrier(builders, timeout=120), subprocess.run
+    arrived, arrivals, compiles = threading.Event(), [], []
+    open_locked, run = compiled.open_locked, subprocess.run
 
-    def compile_then_wait(*args, **kwargs):  # every builder finishes compiling, then all store at once
-        done = run(*args, **kwargs)
-        all_compiled.wait()
-        return done
+    def counting_lock(path, *, wait):
+        arrivals.append(path)
+        if len(arrivals) == builders:
+            arrived.set()
+        return open_locked(path, wait=wait)
 
-    monkeypatch.setattr(subprocess, "run", compile_then_wait)
+    def compile_once_all_arrived(*args, **kwargs):  # so every other builder asks while this one compiles
+        compiles.append(args)
+        arrived.wait(timeout=120)  # without a lock nobody arrives: the compile count below fails
+        return run(*args, **kwargs)
+
+    monkeypatch.setattr(compiled, "open_locked", counting_lock)
+    monkeypatch.setattr(subprocess, "run", compile_once_all_arrived)
     with ThreadPoolExecutor(max_workers=builders) as pool:
         libraries = list(pool.map(lambda _: cached_library("zt_test_twice", lambda: SOURCE), range(builders)))
+    assert len(compiles) == 1 and len(arrivals) == builders
     assert len(set(libraries)) == 1 and libraries[0] is not None
     twice = ctypes.CDLL(str(libraries[0])).zt_twice
     twice.restype, twice.argtypes = ctypes.c_double, [ctypes.c_double]
     assert twice(1.25) == 2.5
-    assert [path.name for path in cache_dir().iterdir()] == [libraries[0].name]
+    assert sorted(path.name for path in cache_dir().iterdir()) == [f".{libraries[0].name}.lock", libraries[0].name]
 
 
 def test_single_point_calls_from_threads_see_only_their_own_inputs():
@@ -145,4 +155,6 @@ def test_an_unwritable_cache_gives_way_to_a_temporary_one_with_one_warning(tmp_p
     assert [_twice(library) for library in libraries] == [2.5, 2.5]
     warnings = [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING]
     assert len(warnings) == 1 and warnings[0].startswith(f"cannot write the cache of compiled code {cache}")
-    assert not cache.exists() or list(cache.iterdir()) == []
+    # Nothing half-written: at most the empty files of the keys' build locks.
+    assert not cache.exists() or all(path.name.endswith(".so.lock") and path.stat().st_size == 0
+                                     for path in cache.iterdir())

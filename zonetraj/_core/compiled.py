@@ -5,7 +5,8 @@ CasADi's Python call costs ~15 µs however small the function, which is more tha
 with the system C compiler into a cache directory (keyed by the source's hash) and called
 through ctypes; a batch runs as a C loop over the points. Where no compiler is available the
 same interface falls back to CasADi's virtual machine (``Function.map``), with identical
-results up to rounding.
+results up to rounding. Processes needing the same library at once wait for one compiler run
+(a lock file per library beside it in the cache).
 
 Environment: ``ZONETRAJ_CACHE_DIR`` (default ``~/.cache/zonetraj``) holds the compiled
 libraries; ``ZONETRAJ_NO_COMPILE=1`` forces the fallback; ``CC`` names the compiler. A cache
@@ -32,6 +33,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from zonetraj._core.files import open_locked
 from zonetraj.errors import InputError
 
 _BATCH_TEMPLATE = """
@@ -129,11 +131,45 @@ def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | 
     with ThreadPoolExecutor(max_workers=min(len(missing), os.cpu_count() or 1)) as pool:
         builds = {}
         for key, library in missing.items():
-            _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
-            builds[key] = pool.submit(_build, compiler, key, library, sources[key](), optimization)
+            lock = _build_lock(library)
+            try:
+                if library.exists():  # another process built it while this one waited for the lock
+                    _release(lock)
+                    continue
+                _log.info("generating and compiling %s (once; cached in %s)", key, library.parent)
+                source = sources[key]()
+            except BaseException:
+                _release(lock)
+                raise
+            builds[key] = pool.submit(_build_and_release, lock, compiler, key, library, source, optimization)
         for key, build in builds.items():
             libraries[key] = build.result()
     return libraries
+
+
+def _build_lock(library: Path) -> int | None:
+    """A descriptor holding an exclusive lock on ``.NAME.lock`` beside ``library`` while it is
+    made: processes needing the same library at once (test or Dask workers on one machine) wait
+    for the first one's compiler instead of running their own. None when the cache cannot be
+    written (each process then compiles its own, as below)."""
+    try:
+        library.parent.mkdir(parents=True, exist_ok=True)
+        return open_locked(library.with_name(f".{library.name}.lock"), wait=True)
+    except OSError:
+        return None
+
+
+def _release(lock: int | None) -> None:
+    if lock is not None:
+        os.close(lock)
+
+
+def _build_and_release(lock: int | None, compiler: str, key: str, library: Path, source: str,
+                       optimization: str | None) -> Path | None:
+    try:
+        return _build(compiler, key, library, source, optimization)
+    finally:
+        _release(lock)
 
 
 def _build(compiler: str, key: str, library: Path, source: str, optimization: str | None) -> Path | None:

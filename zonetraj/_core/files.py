@@ -51,7 +51,7 @@ def _followed(path: Path) -> Path:
     return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
-def _open_locked(path: Path, *, wait: bool) -> int:
+def open_locked(path: Path, *, wait: bool) -> int:
     """A descriptor of the file ``path`` (created if absent, umask permissions) under an
     exclusive ``flock``; BlockingIOError when another open file holds it and ``wait`` is false."""
     while True:
@@ -105,7 +105,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     path.parent.mkdir(parents=True, exist_ok=True)
     _remove_leftovers(path, folders=False)
     tmp = _temporary_sibling(path)
-    fd = _open_locked(tmp, wait=True)
+    fd = open_locked(tmp, wait=True)
     try:
         yield tmp
         os.replace(tmp, path)
@@ -190,7 +190,7 @@ def _writing(path: Path, what: str) -> Iterator[None]:
     id) for the block; refuse when another command holds it."""
     lock = path.with_name(f".{path.name}.lock")
     try:
-        fd = _open_locked(lock, wait=False)
+        fd = open_locked(lock, wait=False)
     except BlockingIOError:
         try:
             holder = f"pid {int(lock.read_text())}"

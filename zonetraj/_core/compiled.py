@@ -91,11 +91,11 @@ def _temporary_cache(unwritable: Path, error: OSError) -> Path:
 # 3.0 MB of stages) took 21.9 s of CPU at -O0 against 18.3 s at -O1 (2026-12-21, docs/planning.md,
 # "Speed"): a cold plan saves 27 s for 20 % more on each warm one.
 _LARGE_SOURCE_BYTES = 64_000
-_HUGE_SOURCE_BYTES = 2_000_000
+HUGE_SOURCE_BYTES = 2_000_000
 
 
-def _optimization(source: str) -> str:
-    if len(source) > _HUGE_SOURCE_BYTES:
+def _optimization(source: str, unoptimized_above: int) -> str:
+    if len(source) > unoptimized_above:
         return "-O0"
     return "-O1" if len(source) > _LARGE_SOURCE_BYTES else "-O2"
 
@@ -106,15 +106,16 @@ def _compiler() -> str | None:
     return os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
 
 
-def cached_library(key: str, make_source: Callable[[], str], optimization: str | None = None) -> Path | None:
+def cached_library(key: str, make_source: Callable[[], str], unoptimized_above: int = HUGE_SOURCE_BYTES) -> Path | None:
     """The shared library named ``key`` in the cache, compiled from ``make_source()`` (called only
     when it is not there yet) and written atomically; None when compilation is off or fails.
     ``key`` must identify the source (a digest of it, or of what it is generated from);
-    ``optimization`` (``"-O0"`` …) overrides the level chosen by the source's size."""
-    return cached_libraries({key: make_source}, optimization)[key]
+    A source longer than ``unoptimized_above`` characters compiles at -O0 (below, at -O1 or -O2)."""
+    return cached_libraries({key: make_source}, unoptimized_above)[key]
 
 
-def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | None = None) -> dict[str, Path | None]:
+def cached_libraries(sources: dict[str, Callable[[], str]],
+                     unoptimized_above: int = HUGE_SOURCE_BYTES) -> dict[str, Path | None]:
     """:func:`cached_library` for several keys at once: the missing sources are made here, one
     after the other (making one may be CasADi symbolic work, which is not thread-safe), each
     compiled as soon as it is made, one C compiler per core."""
@@ -141,7 +142,7 @@ def cached_libraries(sources: dict[str, Callable[[], str]], optimization: str | 
             except BaseException:
                 _release(lock)
                 raise
-            builds[key] = pool.submit(_build_and_release, lock, compiler, key, library, source, optimization)
+            builds[key] = pool.submit(_build_and_release, lock, compiler, key, library, source, unoptimized_above)
         for key, build in builds.items():
             libraries[key] = build.result()
     return libraries
@@ -165,28 +166,28 @@ def _release(lock: int | None) -> None:
 
 
 def _build_and_release(lock: int | None, compiler: str, key: str, library: Path, source: str,
-                       optimization: str | None) -> Path | None:
+                       unoptimized_above: int) -> Path | None:
     try:
-        return _build(compiler, key, library, source, optimization)
+        return _build(compiler, key, library, source, unoptimized_above)
     finally:
         _release(lock)
 
 
-def _build(compiler: str, key: str, library: Path, source: str, optimization: str | None) -> Path | None:
+def _build(compiler: str, key: str, library: Path, source: str, unoptimized_above: int) -> Path | None:
     """Compile ``source`` into ``library``, or into the same name in a temporary cache when
     ``library``'s folder cannot be written; the library, or None (with a warning) when the
     compiler fails or neither cache can be written."""
     try:
-        return library if _compiled_into(compiler, key, library, source, optimization) else None
+        return library if _compiled_into(compiler, key, library, source, unoptimized_above) else None
     except OSError as exc:
         if library.parent in _temporary_caches.values():
             _log.warning("cannot write the temporary cache %s either (%s); evaluating %s in CasADi's virtual "
                          "machine instead", library.parent, exc.strerror or exc, key)
             return None
-        return _build(compiler, key, _temporary_cache(library.parent, exc) / library.name, source, optimization)
+        return _build(compiler, key, _temporary_cache(library.parent, exc) / library.name, source, unoptimized_above)
 
 
-def _compiled_into(compiler: str, key: str, library: Path, source: str, optimization: str | None) -> bool:
+def _compiled_into(compiler: str, key: str, library: Path, source: str, unoptimized_above: int) -> bool:
     """Compile ``source`` into ``library``; False (with a warning) when the compiler fails,
     OSError when the cache cannot be written."""
     started = time.perf_counter()
@@ -197,7 +198,7 @@ def _compiled_into(compiler: str, key: str, library: Path, source: str, optimiza
         c_file = Path(tmp) / "source.c"
         c_file.write_text(source)
         partial = Path(tmp) / "lib.so"
-        level = optimization or _optimization(source)
+        level = _optimization(source, unoptimized_above)
         done = subprocess.run([compiler, level, "-shared", "-fPIC", "-o", str(partial), str(c_file)],
                               capture_output=True, text=True)
         if done.returncode != 0:

@@ -38,6 +38,14 @@ _DERIVATION_CODE = hashlib.sha256(Path(__file__).read_bytes() + Path(compiled.__
                                   + ca.__version__.encode()).hexdigest()  # type: ignore[attr-defined]  # casadi's stubs omit it
 
 
+# Stage libraries over this many characters of C compile at -O0: their run time is a small part of
+# a solve's (IPOPT and MUMPS are the rest), their compile time a large part of a cold plan's. UR5's
+# 1.17 MB of free-mode stages compiled in 16.7 s of CPU at -O1 and 2.8 s at -O0, and 80 iterations of
+# its free plan took 11.17 s against 11.31 s (+1.3 %); rpr3's 113 kB stay optimized (-O0: ~+50 % on
+# its 132-iteration inside plan, which compiles in well under a second). 2026-12-22, gcc 12.
+UNOPTIMIZED_STAGES_ABOVE = 500_000
+
+
 @dataclass(frozen=True)
 class StageGroup:
     """M stages of one kind.
@@ -137,7 +145,7 @@ def stage_functions(groups: list[StageGroup]) -> tuple[list[StageFunctions], boo
         derived.extend(StageFunctions.of(group) for group in groups)
         return generated_source([f for stage in derived for f in stage.all()], "zt_stages")
 
-    library = cached_library(f"zt_stages_{_derivation_digest(groups)}", source)
+    library = cached_library(f"zt_stages_{_derivation_digest(groups)}", source, UNOPTIMIZED_STAGES_ABOVE)
     if library is None:
         return derived or [StageFunctions.of(group) for group in groups], False
     external = lambda name: ca.external(name, str(library))  # reverse mode: its adj1_ function

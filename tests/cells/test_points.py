@@ -52,6 +52,8 @@ def test_the_branches_by_zone_and_by_holding_effort(tmp_path, rpr3, rpr3_zone):
     (PointSpec("home", q=(0.7, -0.1)), "[points.home] q must have 3 values"),
     (PointSpec("home", q=(0.7, 0.9, 0.0)), "joint 'q2' = 0.9 is outside its range"),
     (PointSpec("home", xyz=(5.0, 0.0, 0.0)), "[points.home] xyz: 'tool' cannot reach"),
+    (PointSpec("home", xyz=TARGET, rpy=(0.0, 0.0, 0.0)),
+     "[points.home] xyz: a tool orientation needs at least 6 joints"),
 ])
 def test_bad_points_are_named(tmp_path, rpr3, rpr3_zone, point, message):
     with pytest.raises(InputError) as raised:

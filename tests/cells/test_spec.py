@@ -44,6 +44,7 @@ def test_a_good_file_reads_with_its_defaults(tmp_path):
     spec = read_cell(_write(tmp_path, GOOD))
     assert (spec.mode, spec.energy, spec.takt_s, spec.tool) == ("inside", "mechanical", 6.0, "tool")
     assert spec.points["pick"].xyz == (0.44, 0.26, 0.54) and spec.points["pick"].ik_choice == "zone"
+    assert spec.points["pick"].rpy is None
     assert spec.move_names == ["01_home-pick", "02_pick-home"]
     assert spec.dwell_s == (0.2, 0.3)
 
@@ -52,6 +53,12 @@ def test_one_dwell_for_every_stop_and_the_minimum_takt(tmp_path):
     spec = read_cell(_write(tmp_path, GOOD.replace("takt_s = 6.0", 'takt_s = "minimum"')
                             .replace("dwell_s = [0.2, 0.3]", "dwell_s = 0.5")))
     assert spec.takt_s is None and spec.dwell_s == (0.5, 0.5)
+
+
+def test_a_tool_orientation_reads_in_rad(tmp_path):
+    spec = read_cell(_write(tmp_path, GOOD.replace("xyz = [0.44, 0.26, 0.54]", "xyz = [0.44, 0.26, 0.54]\n"
+                                                                             "rpy = [3.14159, 0, -0.5]")))
+    assert spec.points["pick"].rpy == (3.14159, 0.0, -0.5)
 
 
 def test_a_tool_offset_adds_the_tool_site(tmp_path):
@@ -95,8 +102,10 @@ BAD = [
     (("dwell_s = [0.2, 0.3]", "dwell = 0.1"), "[cycle] dwell: unknown key"),
     (("[points.pick]\nxyz = [0.44, 0.26, 0.54]", "[points.pick]\nxyz = [0.44, 0.26, 0.54]\n[points.spare]\n"
                                                   "q = [1, 0, 0]"), "[points.spare]: is not in [cycle] moves"),
-    (("xyz = [0.44, 0.26, 0.54]", "xyz = [0.44, 0.26, 0.54]\nrpy = [0, 0, 1]"),
-     "[points.pick] rpy: tool orientations are not solved"),
+    (("q = [0.7, -0.1, -1.7]", "q = [0.7, -0.1, -1.7]\nrpy = [0, 0, 1]"),
+     "[points.home] rpy: orients a tool position: give xyz with it"),
+    (("xyz = [0.44, 0.26, 0.54]", "xyz = [0.44, 0.26, 0.54]\nrpy = [0, 1]"), "[points.pick] rpy: must be 3 numbers"),
+    (("xyz = [0.44, 0.26, 0.54]", "xyz = [0.44, 0.26, 0.54]\nquat = [1, 0, 0, 0]"), "[points.pick] quat: unknown key"),
     (("[cycle]", "[cycles]"), "unknown table or key 'cycles'"),
     (("takt_s = 6.0\n", ""), "missing 'takt_s'"),
 ]

@@ -5,6 +5,8 @@ mj_inverse and mj_fullM on it (gravity turned with a tilted base); a URDF's velo
 
 from __future__ import annotations
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -42,8 +44,8 @@ def mounted(tmp_path_factory):
 
 def test_the_base_pose_moves_the_tool(rpr3, mounted):
     rotation = Rotation.from_euler("xyz", RPY).as_matrix()
-    for q in Q:  # MjSpec.to_xml writes 6 significant digits: the base's quaternion to ~1e-6
-        assert np.allclose(_site(mounted, q, "tool"), rotation @ _site(rpr3, q, "tool") + XYZ, atol=1e-5)
+    for q in Q:  # the base's quaternion written in full (MjSpec.to_xml alone: 6 digits, ~1e-6 off)
+        assert np.allclose(_site(mounted, q, "tool"), rotation @ _site(rpr3, q, "tool") + XYZ, rtol=0, atol=1e-14)
 
 
 def test_the_tool_site_is_at_its_offset(mounted):
@@ -80,6 +82,39 @@ def test_the_dynamics_agree_with_mujoco_on_the_mounted_arm(mounted):
         assert np.allclose(mounted.dynamics.M(q), mass, rtol=1e-9, atol=1e-12)
 
 
+@pytest.mark.parametrize("arm_name", ["rpr3", "ur5"])
+def test_a_pose_of_many_digits_is_written_in_full(tmp_path, arm_name):
+    """Every body's world pose is the one without the base pose (the same file otherwise: the
+    source's own numbers written by MjSpec.to_xml) turned and shifted, to rounding: to_xml alone
+    writes 6 significant digits (errors ~1e-7 here); the tool offset and payload mass are kept exactly."""
+    if arm_name != "rpr3":
+        pytest.importorskip("cmeel")  # the named arms come with example-robot-data
+    xyz, rpy = (0.123456789012, -0.2345678901234, 0.3456789012345), (0.3123456789, -0.2123456789, 0.7123456789)
+    plain = load_robot(arm_name)
+    body = plain.links[-1].name
+    mounting = Mounting(base_xyz=xyz, base_rpy=rpy, tool_body=body, tool_offset=(0.0123456789012, 0.0, 0.0987654321),
+                        payload_body=body, payload_kg=1.23456789012, payload_pos=(0.0, 0.0123456789012, 0.0))
+    mounted = mounted_robot(arm_name, mounting, tmp_path / "model.xml")
+    unturned = mounted_robot(arm_name, dataclasses.replace(mounting, base_xyz=(0.0,) * 3, base_rpy=(0.0,) * 3),
+                             tmp_path / "unturned.xml")
+    rotation = Rotation.from_euler("xyz", rpy)
+    q = plain.bounds.mean(axis=1) + 0.1
+    poses = []
+    for robot in (unturned, mounted):
+        model = robot.mujoco_model()
+        data = mujoco.MjData(model)
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        poses.append((data.xpos[1:].copy(), data.xquat[1:].copy(), model))
+    (plain_pos, plain_quat, _), (pos, quat, model) = poses
+    assert np.allclose(pos, rotation.apply(plain_pos) + xyz, rtol=0, atol=1e-14)
+    turned = (rotation * Rotation.from_quat(plain_quat, scalar_first=True)).as_quat(scalar_first=True)
+    assert np.allclose(np.abs(np.sum(quat * turned, axis=1)), 1.0, rtol=0, atol=1e-14)
+    assert model.site(TOOL_SITE).pos.tolist() == list(mounting.tool_offset)
+    plain_mass = plain.mujoco_model().body(body).mass[0]
+    assert model.body(body).mass[0] == pytest.approx(plain_mass + 1.23456789012, rel=1e-15)
+
+
 def test_a_tilted_base_turns_gravity(rpr3, tmp_path):
     tilted = mounted_robot("rpr3", Mounting(base_rpy=(np.pi / 2, 0.0, 0.0)), tmp_path / "model.xml")
     rest = np.zeros((1, 3))
@@ -114,7 +149,7 @@ def test_a_payload_at_the_point_mass_is_a_heavier_point_mass(tmp_path):
     mounted = mounted_robot("rpr3", Mounting(payload_body="link3", payload_kg=2.0, payload_pos=(0.5, 0.0, 0.0)),
                             tmp_path / "model.xml")
     rest = np.zeros((1, 3))
-    for q in Q:  # to_xml's 6 significant digits
-        assert np.allclose(mounted.dynamics.M(q), expected.dynamics.M(q), rtol=1e-5, atol=1e-6)
+    for q in Q:  # the folded inertia written in full
+        assert np.allclose(mounted.dynamics.M(q), expected.dynamics.M(q), rtol=1e-12, atol=1e-12)
         gravity = [robot.dynamics.inverse(q[None], rest, rest) for robot in (mounted, expected)]
-        assert np.allclose(*gravity, rtol=1e-5, atol=1e-6)
+        assert np.allclose(*gravity, rtol=1e-12, atol=1e-12)

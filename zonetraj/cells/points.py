@@ -1,5 +1,5 @@
 """The cell's task points as configurations: joint values checked against the arm, tool
-positions solved by IK (:func:`zonetraj.model.solve_ik`) with the branch chosen by the zone
+positions (and orientations) solved by IK (:func:`zonetraj.model.solve_ik`) with the branch chosen by the zone
 (:func:`zonetraj.zones.prefer_in_zone`: inside it, lowest score) or by the holding effort."""
 
 from __future__ import annotations
@@ -22,7 +22,8 @@ from zonetraj.zones.zone import Zone
 @dataclass(frozen=True)
 class CellPoint:
     """A resolved task point: its configuration ``q`` (n,), the tool position there (3,) m
-    (None without a tool), and how q was found (``given``, or the IK's solutions and reason)."""
+    (None without a tool), the orientation asked of the tool (``rpy``, rad, or None), and how q
+    was found (``given``, or the IK's solutions and reason)."""
 
     name: str
     q: np.ndarray
@@ -31,10 +32,12 @@ class CellPoint:
     ik_choice: IKChoice | None = None
     ik_solutions: np.ndarray | None = None
     reason: str = "given as joint values"
+    rpy: tuple[float, float, float] | None = None
 
     def to_dict(self) -> dict:
         return {"name": self.name, "q": self.q.tolist(), "source": self.source,
-                "tool_xyz": None if self.tool_xyz is None else self.tool_xyz.tolist(), "ik_choice": self.ik_choice,
+                "tool_xyz": None if self.tool_xyz is None else self.tool_xyz.tolist(),
+                "tool_rpy": None if self.rpy is None else list(self.rpy), "ik_choice": self.ik_choice,
                 "ik_solutions": None if self.ik_solutions is None else self.ik_solutions.tolist(),
                 "reason": self.reason}
 
@@ -72,7 +75,7 @@ def _resolve(robot: Robot, point: PointSpec, tool: str | None, zone: Zone | None
         return CellPoint(point.name, q, None if tool_xyz is None else tool_xyz(q), "q")
     assert point.xyz is not None and tool is not None  # read_cell: exactly one of q, xyz; xyz needs a tool
     try:
-        found = solve_ik(robot, np.asarray(point.xyz), tool)
+        found = solve_ik(robot, np.asarray(point.xyz), tool, None if point.rpy is None else np.asarray(point.rpy))
     except InputError as exc:
         raise InputError(f"{where} xyz: {exc}") from None
     if point.ik_choice == "zone":
@@ -81,15 +84,16 @@ def _resolve(robot: Robot, point: PointSpec, tool: str | None, zone: Zone | None
     else:
         found = prefer_least_holding(robot, found)
     return CellPoint(point.name, found.q, tool_xyz(found.q) if tool_xyz else None, "ik", point.ik_choice,
-                     found.solutions, found.reason)
+                     found.solutions, found.reason, point.rpy)
 
 
 def resolve_points(spec: CellSpec, robot: Robot, zone: Zone | None) -> dict[str, CellPoint]:
     """Every point of ``spec`` as a configuration of ``robot`` (module docstring).
 
     Raises:
-        InputError: joint values of the wrong count or outside the joint box, or a tool
-            position out of reach (naming the point).
+        InputError: joint values of the wrong count or outside the joint box, a tool
+            position (or pose) out of reach, or an orientation asked of an arm of fewer than 6
+            joints (naming the point).
     """
     return {name: _resolve(robot, point, spec.tool, zone, f"{spec.path}: [points.{name}]")
             for name, point in spec.points.items()}

@@ -30,12 +30,15 @@ MODEL_SUFFIXES = (".xml", ".urdf", ".mjcf")
 @dataclass(frozen=True)
 class PointSpec:
     """A task point: joint values ``q`` (rad or m), or a tool position ``xyz`` (m, world frame
-    of the cell) solved by IK with the branch chosen by ``ik_choice``."""
+    of the cell) with an optional orientation ``rpy`` of the tool's frame (rad, as ``base_rpy``:
+    roll about x, pitch about y, yaw about z, Rz·Ry·Rx), solved by IK with the branch chosen by
+    ``ik_choice``."""
 
     name: str
     q: tuple[float, ...] | None = None
     xyz: tuple[float, float, float] | None = None
     ik_choice: IKChoice = "zone"
+    rpy: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -131,17 +134,16 @@ def _points(data: Any, key: Key, default_choice: IKChoice, tool: str | None) -> 
     if not isinstance(data, dict) or not data:
         raise key.error("must be tables [points.NAME] with q = [...] or xyz = [...]: give the cycle's points")
     allowed = {"q": "the joint values, rad or m", "xyz": "the tool position [x, y, z], m",
+               "rpy": "the tool frame's roll, pitch, yaw with xyz, rad",
                "ik_choice": f"how the IK branch is chosen: {', '.join(IK_CHOICES)}"}
     points = {}
     for name, entry in data.items():
         at = Key(key.path, f"points.{name}")
-        for given in ("rpy", "orientation", "quat"):
-            if isinstance(entry, dict) and given in entry:
-                raise (at / given).error("tool orientations are not solved (the IK is position-only): give xyz "
-                                         "alone, or q for this point")
         point = table(entry, at, allowed)
         if ("q" in point) == ("xyz" in point):
             raise at.error("give exactly one of q (joint values) or xyz (a tool position solved by IK)")
+        if "rpy" in point and "xyz" not in point:
+            raise (at / "rpy").error("orients a tool position: give xyz with it, or q alone")
         if "ik_choice" in point and "xyz" not in point:
             raise (at / "ik_choice").error("applies to xyz points only: a point given by q needs no IK")
         if "xyz" in point and tool is None:
@@ -150,7 +152,8 @@ def _points(data: Any, key: Key, default_choice: IKChoice, tool: str | None) -> 
         points[name] = PointSpec(
             name=name, q=_vector(point["q"], at / "q", "joint values") if "q" in point else None,
             xyz=position(point["xyz"], at / "xyz") if "xyz" in point else None,
-            ik_choice=checks.choice(point.get("ik_choice", default_choice), IK_CHOICES, str(at / "ik_choice")))
+            ik_choice=checks.choice(point.get("ik_choice", default_choice), IK_CHOICES, str(at / "ik_choice")),
+            rpy=_triple(point["rpy"], at / "rpy", "roll, pitch, yaw in rad") if "rpy" in point else None)
     return points
 
 

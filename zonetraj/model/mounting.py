@@ -5,12 +5,15 @@ Each change is made on the model's MjSpec (a URDF's or named arm's included, wit
 joints already frozen), and the result is written as MJCF and loaded from that file, so the
 dynamics, MuJoCo's replay and every law's model hash agree on the same arm. A URDF's velocity
 limits, which MJCF cannot hold, are carried over to the Robot. MjSpec.to_xml writes numbers to 6
-significant digits, so the mounted arm differs from its source file by up to ~1e-6 relative (its
-joint ranges, masses, the base's pose); everything downstream reads the written file.
+significant digits: what the mounting sets (the base's frame, the tool site's position, the
+payload body's inertia) is written again in full (``repr``, read back exactly), while the rest of
+the source (its joint ranges, other bodies' masses and poses) differs from its file by up to
+~1e-6 relative; everything downstream reads the written file.
 """
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,6 +27,7 @@ from zonetraj.model.real_arms import REAL_ARMS
 from zonetraj.model.robot import Robot
 
 TOOL_SITE = "cell_tool"  # the site a tool offset adds
+BASE_FRAME = "cell_base"  # the frame the base pose puts the arm in
 
 
 @dataclass(frozen=True)
@@ -108,12 +112,39 @@ def _mount(spec: mujoco.MjSpec, mounting: Mounting) -> None:
     if mounting.tool_body is not None:
         _body(spec, mounting.tool_body, "[arm] tool_body").add_site(name=TOOL_SITE, pos=list(mounting.tool_offset))
     if any(mounting.base_xyz) or any(mounting.base_rpy):
-        rotation, shift = rpy_quaternion(mounting.base_rpy), np.asarray(mounting.base_xyz, float)
-        for body in spec.worldbody.bodies:  # the arm's root: each child of the world moves with the base
-            pos, quat = np.empty(3), np.empty(4)
-            mujoco.mju_rotVecQuat(pos, np.asarray(body.pos, float), rotation)
-            mujoco.mju_mulQuat(quat, rotation, np.asarray(body.quat, float))
-            body.pos, body.quat = pos + shift, quat
+        # The arm's root (each child of the world, or the frame it sits in) put in a frame at the
+        # base pose: one element of the written file, named, so it can be written in full.
+        base = spec.worldbody.add_frame(name=BASE_FRAME, pos=np.asarray(mounting.base_xyz, float),
+                                        quat=rpy_quaternion(mounting.base_rpy))
+        for body in spec.worldbody.bodies:
+            (body if body.frame is None else body.frame).set_frame(base)
+
+
+def mjcf_numbers(values: np.ndarray | list[float] | tuple[float, ...]) -> str:
+    """Floats as MJCF text, in full (repr: they read back exactly; MjSpec.to_xml rounds to 6 digits)."""
+    return " ".join(repr(float(v)) for v in np.ravel(values))
+
+
+def _in_full(text: str, spec: mujoco.MjSpec, mounting: Mounting) -> str:
+    """``spec``'s MJCF ``text`` (MjSpec.to_xml) with what ``mounting`` set written in full: the
+    base frame's pos and quat, the tool site's pos, the payload body's inertial."""
+    root = ET.fromstring(text)
+    if any(mounting.base_xyz) or any(mounting.base_rpy):
+        frame = next(e for e in root.iter("frame") if e.get("name") == BASE_FRAME)
+        frame.set("pos", mjcf_numbers(mounting.base_xyz))
+        frame.set("quat", mjcf_numbers(rpy_quaternion(mounting.base_rpy)))
+    if mounting.tool_body is not None:
+        site = next(e for e in root.iter("site") if e.get("name") == TOOL_SITE)
+        site.set("pos", mjcf_numbers(mounting.tool_offset))
+    if mounting.payload_body is not None and mounting.payload_kg > 0:
+        body = spec.body(mounting.payload_body)
+        element = next(e for e in root.iter("body") if e.get("name") == mounting.payload_body)
+        inertial = element.find("inertial")
+        assert inertial is not None  # fold_payload made the inertia explicit
+        inertial.attrib.clear()
+        inertial.attrib.update(pos=mjcf_numbers(body.ipos), mass=repr(float(body.mass)),
+                               fullinertia=mjcf_numbers(body.fullinertia))
+    return ET.tostring(root, encoding="unicode")
 
 
 def mounted_robot(model: str | Path, mounting: Mounting, out: str | Path) -> Robot:
@@ -133,6 +164,6 @@ def mounted_robot(model: str | Path, mounting: Mounting, out: str | Path) -> Rob
     arm = REAL_ARMS.get(str(model))
     compiled = compile_model(path, dict.fromkeys(arm.locked if arm else ()), edit=lambda spec: _mount(spec, mounting))
     assert compiled.spec is not None  # compile_model keeps the spec it edits
-    out = write_atomically(out, compiled.spec.to_xml())
+    out = write_atomically(out, _in_full(compiled.spec.to_xml(), compiled.spec, mounting))
     written = compile_model(out, {})
     return robot_from_mjmodel(written.model, out, velocity_limits=compiled.velocity_limits)

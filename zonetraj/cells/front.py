@@ -46,6 +46,11 @@ from zonetraj.zones.zone import Zone
 # The first point's T is (1 + FIRST_POINT_LEAD)·T_min: at T_min itself the energy NLP's feasible
 # set is (nearly) the time-optimal motion alone, where IPOPT converges badly.
 FIRST_POINT_LEAD = 0.05
+# IPOPT's barrier for a solve warm-started from a neighbour's optimum: a small fixed first μ keeps
+# the first iterates near the guess (the planner's adaptive μ starts from the iterate's own
+# complementarity and pushes it into the interior). Measured on bench_cells' rpr3 cycle: the
+# fronts' CPU time −24 %, energies within ±0.3 % (docs/cells.md, "Speed").
+WARM_IPOPT = {"mu_strategy": "monotone", "mu_init": 1e-3}
 
 
 @dataclass(frozen=True)
@@ -293,6 +298,13 @@ def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Z
                  energy_model=options.objective_options.energy_model)
 
 
+def warm_options(options: PlanOptions, guess: Plan) -> PlanOptions:
+    """``options`` for a solve warm-started from ``guess``: that guess, and :data:`WARM_IPOPT`
+    under the options' own IPOPT settings (theirs win)."""
+    solver = dataclasses.replace(options.solver, ipopt={**WARM_IPOPT, **options.solver.ipopt})
+    return dataclasses.replace(options, guess=guess, solver=solver)
+
+
 def held_guess(previous: Plan, duration_s: float) -> Plan:
     """``previous`` followed by a hold at its goal up to ``duration_s`` (s, ≥ its duration), as a
     guess Plan: a cubic B-spline fit (ends at rest) of as many spans as its motion; the NLP refits
@@ -316,7 +328,7 @@ def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None,
     started = time.process_time()
     warm: Plan | None
     try:
-        warm = solve(dataclasses.replace(options, guess=neighbour))
+        warm = solve(warm_options(options, neighbour))
     except SolverError:
         warm = None
     cold = cold_cpu = cold_status = None
@@ -338,7 +350,7 @@ def _point(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None,
     held = held_energy = None
     if min(e for e in (warm_energy, cold_energy) if e is not None) > neighbour_energy:
         try:
-            held = solve(dataclasses.replace(options, guess=held_guess(neighbour, duration_s)))
+            held = solve(warm_options(options, held_guess(neighbour, duration_s)))
             held_energy = plan_energy_J(held, options)
         except SolverError:
             pass  # the first solve's plan stands

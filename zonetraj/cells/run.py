@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj.cells.cycle import CycleLaw, cycle_parts, join_laws
-from zonetraj.cells.front import Front, FrontOptions, energy_time_front
+from zonetraj.cells.front import Front, FrontOptions, energy_time_front, warm_options
 from zonetraj.cells.points import CellPoint, resolve_points
 from zonetraj.cells.spec import CellMode, CellSpec
 from zonetraj.cells.takt import TaktSplit, slowed_law, speed_override_split, split_takt, time_optimal_wait_split
@@ -43,6 +43,7 @@ DEFAULT_POINTS = 8
 DEFAULT_SPAN = 3.0
 LAW_PERIOD_S = 1e-3
 MODEL_FILE = "model.xml"  # the mounted arm, when the cell changes the model
+SAME_DURATION = 1e-9  # a split's T this close (relative) to a front plan's is that plan's
 
 
 @dataclass(frozen=True)
@@ -186,11 +187,7 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
     replans, optimal_laws = {}, {}
     for (name, a, b), T in zip(moves, splits["energy_optimal"].durations_s):
         step(f"{name}: re-planned at T = {T:.3f} s")
-        front = fronts[name]
-        nearest = min(front.points, key=lambda p: abs(p.duration_s - T))
-        guess = front.time_optimal if front.points[0].duration_s > T else nearest.plan
-        replans[name] = plan(robot, points[a].q, points[b].q, zone, spec.mode, "energy", duration_s=float(T),
-                             options=dataclasses.replace(options, guess=guess))
+        replans[name] = replan_at(robot, zone, spec.mode, points[a].q, points[b].q, fronts[name], float(T), options)
         optimal_laws[name] = nlp_law(robot, replans[name], limits, zone=kept, dt=LAW_PERIOD_S)
     fastest = {name: nlp_law(robot, fronts[name].time_optimal, limits, zone=kept, dt=LAW_PERIOD_S)
                for name, _, _ in moves}
@@ -223,6 +220,21 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
     return CellRun(spec=spec, robot=robot, zone=zone, points=points, point_notes=notes, fronts=fronts,
                    strategies=strategies, replans=replans, replay=replay, comparison=comparison,
                    front_points=front_points, span=span, cpu_time_s=clock)
+
+
+def replan_at(robot: Robot, zone: Zone, mode: CellMode, start: np.ndarray, goal: np.ndarray, front: Front,
+            duration_s: float, options: PlanOptions) -> Plan:
+    """The least-energy plan of the move at ``duration_s`` (s): the front's own plan where T is
+    T_min (the time-optimal plan, the only motion there) or a front point's duration (to
+    :data:`SAME_DURATION` relative: the split lands on the fits' vertices, measured plans), else
+    planned warm from the nearest front point (the time-optimal plan below the first point)."""
+    known = [(front.minimum_duration_s, front.time_optimal), *((p.duration_s, p.plan) for p in front.points)]
+    duration, kept = min(known, key=lambda known: abs(known[0] - duration_s))
+    if abs(duration - duration_s) <= SAME_DURATION * duration_s:
+        return kept
+    nearest = min(front.points, key=lambda p: abs(p.duration_s - duration_s))
+    guess = front.time_optimal if front.points[0].duration_s > duration_s else nearest.plan
+    return plan(robot, start, goal, zone, mode, "energy", duration_s=duration_s, options=warm_options(options, guess))
 
 
 def _other_mode(spec: CellSpec, robot: Robot, zone: Zone, points: dict[str, CellPoint],

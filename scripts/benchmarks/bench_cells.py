@@ -1,6 +1,6 @@
 """Benchmark of the energy–time fronts of a 4-move rpr3 cycle, against cold plans in the same run.
 
-    python scripts/benchmarks/bench_cells.py [--mode inside|free] [--points 8] [--recheck 2]
+    python scripts/benchmarks/bench_cells.py [--mode inside|free] [--points 8] [--recheck 1]
                                              [--takt-share 0.5]
 
 The cycle home → pick → place → via → home (CYCLE below, every point inside rpr3's zone with
@@ -44,7 +44,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mode", choices=("inside", "free"), default="inside")
     parser.add_argument("--points", type=int, default=8)
-    parser.add_argument("--recheck", type=int, default=2)
+    parser.add_argument("--recheck", type=int, default=1)
     parser.add_argument("--takt-share", type=float, default=0.5)
     args = parser.parse_args()
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")

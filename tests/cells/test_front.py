@@ -38,8 +38,9 @@ def progress() -> list[tuple[int, int]]:
 
 @pytest.fixture(scope="module")
 def front(rpr3, progress):
-    """PAIR_A's free front with the defaults (8 points, span 3, 2 re-checks)."""
-    return energy_time_front(rpr3, *PAIR_A, None, "free", on_point=lambda i, total: progress.append((i, total)))
+    """PAIR_A's free front with the defaults (8 points, span 3) and 2 re-checks."""
+    return energy_time_front(rpr3, *PAIR_A, None, "free", front=FrontOptions(recheck=2),
+                             on_point=lambda i, total: progress.append((i, total)))
 
 
 def test_points_run_from_above_the_minimum_time_to_span_times_it(front, progress):

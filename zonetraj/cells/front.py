@@ -48,8 +48,8 @@ from zonetraj.zones.zone import Zone
 FIRST_POINT_LEAD = 0.05
 # IPOPT's barrier for a solve warm-started from a neighbour's optimum: a small fixed first μ keeps
 # the first iterates near the guess (the planner's adaptive μ starts from the iterate's own
-# complementarity and pushes it into the interior). Measured on bench_cells' rpr3 cycle: the
-# fronts' CPU time −24 %, energies within ±0.3 % (docs/cells.md, "Speed").
+# complementarity and pushes it into the interior). On bench_cells' rpr3 cycle the points' CPU
+# time fell from 0.86 to 0.56 of cold solves', at as low energies (docs/cells.md, "Speed").
 WARM_IPOPT = {"mu_strategy": "monotone", "mu_init": 1e-3}
 
 
@@ -65,7 +65,7 @@ class FrontOptions:
 
     points: int = 8
     span: float = 3.0
-    recheck: int = 2
+    recheck: int = 1
 
     def __post_init__(self) -> None:
         checks.integer(self.points, "points", minimum=2)
@@ -251,7 +251,7 @@ def recheck_indices(points: int, recheck: int) -> set[int]:
     """The indices of the points re-checked by a cold solve (``recheck`` ≤ ``points`` of them,
     distinct): every (points/recheck)-th from the last down (the farthest from where the
     continuation started), so the first comes last (it starts from the time-optimal plan, not
-    from a neighbour): with 8 points, 2 re-checks are points 3 and 7."""
+    from a neighbour): with 8 points, 1 re-check is point 7, 2 are points 3 and 7."""
     return {points - 1 - (k * points) // recheck for k in range(recheck)}
 
 

@@ -129,7 +129,7 @@ def _placed_in_zone(robot: Robot, zone: Zone, points: dict[str, CellPoint], wher
 
 def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[tuple[str, str, str]],
             mode: CellMode, front_points: int, span: float, options: PlanOptions,
-            step: Callable[[str], None], recheck: int = 2) -> dict[str, Front]:
+            step: Callable[[str], None], recheck: int = 1) -> dict[str, Front]:
     fronts = {}
     for name, a, b in moves:
         step(f"{name} {mode}: time-optimal plan")
@@ -144,7 +144,7 @@ def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[
 
 
 def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POINTS, span: float = DEFAULT_SPAN,
-             compare_modes: bool = False, step: Callable[[str], None] | None = None, recheck: int = 2) -> CellRun:
+             compare_modes: bool = False, step: Callable[[str], None] | None = None, recheck: int = 1) -> CellRun:
     """Run the cell ``spec`` (module docstring); the mounted model is written to
     ``out``/model.xml when the mounting changes it. ``step(label)`` is called before each of
     the :func:`step_count` steps. ``recheck``: the cold re-checks per front

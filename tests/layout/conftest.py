@@ -10,7 +10,7 @@ from zonetraj.layout.candidates import LayoutContext
 from zonetraj.layout.spec import LayoutSpec
 from zonetraj.model.mounting import Mounting
 
-POSE = np.array([0.07, -0.04, 25.0])  # x m, y m, yaw deg
+POSE = np.array([0.07, -0.04, 25.0, 0.0, 0.0, 0.0])  # x m, y m, yaw deg, no shift
 Z = 0.03
 HOME = (0.7, -0.1, -1.7)
 PICK = (0.44, 0.26, 0.54)  # m, in the cell
@@ -23,6 +23,7 @@ def context(tmp_path_factory) -> LayoutContext:
                     points={"home": PointSpec("home", q=HOME), "pick": PointSpec("pick", xyz=PICK)},
                     moves=("home", "pick", "home"), dwell_s=(0.0, 0.0), takt_s=None, mode="inside",
                     energy="mechanical")
-    layout = LayoutSpec(cell=cell, ranges=np.array([[0.0, 0.1], [-0.1, 0.0], [0.0, 30.0]]), z=Z, grid=(2, 2, 2),
-                        budget=8, front_points=2, recheck=0, screen_top=None, seed=0)
+    ranges = np.array([[0.0, 0.1], [-0.1, 0.0], [0.0, 30.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]])
+    layout = LayoutSpec(cell=cell, ranges=ranges, z=Z, grid=(2, 2, 2, 1, 1, 1), budget=8, front_points=2, recheck=0,
+                        confirm=1, screen_top=None, seed=0)
     return LayoutContext.build(layout, folder / "model.xml")

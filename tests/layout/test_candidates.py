@@ -39,7 +39,7 @@ def test_joint_valued_points_do_not_move_with_the_base(context):
 
 
 def test_a_point_out_of_reach_is_a_row_with_the_reason(context):
-    row = assess(context, np.array([5.0, 0.0, 0.0]))
+    row = assess(context, np.array([5.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
     assert row["reachable"] is False and row["zone_share"] is None
     assert "[points.pick] xyz" in row["reason"] and "cannot reach" in row["reason"]
     assert str(context.layout.cell.path) not in row["reason"]

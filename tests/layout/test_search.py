@@ -25,8 +25,8 @@ def _fake_plans(rows):
 
 @pytest.mark.parametrize("budget", [9, 16])
 def test_the_refinement_beats_the_grid_within_the_budget(context, budget):
-    layout = dataclasses.replace(context.layout, ranges=np.array([[0.0, 0.1], [-0.1, 0.0], [0.0, 0.0]]),
-                                 grid=(3, 3, 1), budget=budget)
+    ranges = np.array([[0.0, 0.1], [-0.1, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]])
+    layout = dataclasses.replace(context.layout, ranges=ranges, grid=(3, 3, 1, 1, 1, 1), budget=budget)
     rows = search_layout(dataclasses.replace(context, layout=layout), _fake_plans)
     planned = [r for r in rows if r["planned"]]  # the given pose (0, 0, 0) is a grid point: in the budget
     assert len({(r["x"], r["y"]) for r in planned}) == len(planned) <= budget

@@ -57,7 +57,13 @@ def test_a_fixed_axis_is_not_a_refinement_variable(tmp_path):
     ({"spacing": "1"}, "[layout] spacing: unknown key"),
     ({"budget": None}, "[layout] budget: missing"),
     ({"points": "1"}, "[layout] points"),
-    ({"recheck": "3"}, "[layout] recheck: 3 is more than points = 2"),
+    ({"points": "2", "recheck": "3"}, "[layout] recheck: 3 is more than points = 2"),
+    ({"confirm": "-1"}, "[layout] confirm"),
+    ({"shift_x": "[0.0, 0.1]", "grid": "[3, 1, 2, 2, 1, 1]"}, "[layout] shift_x: varies with x"),
+    ({"shift_z": "[0.0, 0.1]"}, "[layout] grid: must be 6 integers"),
+    ({"shift_z": "[0.1, 0.0]"}, "[layout] shift_z: [0.1, 0] has lo > hi"),
+    ({"shift_z": "0.1"}, "[layout] shift_z: must be a non-empty array"),
+    ({"shift_z": "[0.0, 0.1]", "grid": "[3, 1, 2, 2, 1, 2]"}, "[layout] grid[3]: is 2 on the fixed axis shift_x"),
 ])
 def test_a_wrong_key_is_one_line_naming_it(tmp_path, change, named):
     layout = {k: v for k, v in {**GOOD, **change}.items() if v is not None}
@@ -66,6 +72,26 @@ def test_a_wrong_key_is_one_line_naming_it(tmp_path, change, named):
     assert named in str(raised.value) and "\n" not in str(raised.value)
 
 
+def test_a_shift_of_the_points_is_searched_with_the_base(tmp_path):
+    layout = read_layout(_write(tmp_path, {**GOOD, "x": "[0.0, 0.0]", "shift_x": "[-0.05, 0.05]",
+                                           "shift_z": "[0.0, 0.1]", "grid": "[1, 1, 2, 3, 1, 2]", "budget": "12"}))
+    assert layout.free_axes == [2, 3, 5] and layout.shifted
+    poses = layout.grid_poses()
+    assert poses.shape == (12, 6)
+    assert np.unique(poses[:, 3]).tolist() == [-0.05, 0.0, 0.05] and np.unique(poses[:, 5]).tolist() == [0.0, 0.1]
+    assert not read_layout(_write(tmp_path, GOOD)).shifted
+
+
 def test_a_cell_without_layout_says_so(tmp_path):
     with pytest.raises(InputError, match=r"no \[layout\] table"):
         read_layout(_write(tmp_path, None))
+
+
+def test_the_full_runs_front_defaults_are_zonetraj_cells():
+    import inspect
+
+    from zonetraj.cells.run import run_cell
+    from zonetraj.layout.spec import DEFAULT_POINTS, DEFAULT_RECHECK
+
+    defaults = inspect.signature(run_cell).parameters
+    assert (DEFAULT_POINTS, DEFAULT_RECHECK) == (defaults["front_points"].default, defaults["recheck"].default)

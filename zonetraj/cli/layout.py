@@ -3,11 +3,12 @@ where to put the arm (docs/layout.md).
 
 The cell file and its ``[layout]`` are checked whole before any work; the candidates of the
 placement region are assessed (reachability, the zone and inertia predictors) and the reachable
-ones planned (the cell's cycle at its takt, energy-optimal split), the grid first, then a local
-refinement within the budget. DIR is built in a staging folder and swapped in when the run ends
-(``layout.csv``, ``layout.json``, ``best_cell.toml``, ``figures/``, ``report.html``); each
-candidate's plan is a task stored in ``DIR.tasks/`` beside it, so a killed run resumes. Exit
-status 2 for bad input.
+ones ranked (the cell's cycle at its takt, every move at one speed factor and energy-optimal),
+the grid first, then a local refinement within the budget; the ranking's top few and the given
+placement then get the full cell run (energy-optimal split). DIR is built in a staging folder
+and swapped in when the run ends (``layout.csv``, ``layout.json``, ``best_cell.toml``,
+``best_cell/``, ``figures/``, ``report.html``); each candidate's plan is a task stored in
+``DIR.tasks/`` beside it, so a killed run resumes. Exit status 2 for bad input.
 """
 
 from __future__ import annotations
@@ -43,14 +44,17 @@ def handle(args: argparse.Namespace) -> int:
 
     if args.scheduler is not None and args.workers:
         raise InputError("give --workers or --scheduler, not both: a scheduler's cluster has its own workers")
+    from zonetraj.layout.outputs import check_best_cell
+
     layout = read_layout(args.cell)
+    check_best_cell(layout)
     check_output_folder(args.out, "--out", MARKER)
     from tqdm import tqdm
     from tqdm.contrib.logging import logging_redirect_tqdm
 
     from zonetraj.layout.candidates import LayoutContext
     from zonetraj.layout.outputs import sentences, write_layout
-    from zonetraj.layout.search import search_layout
+    from zonetraj.layout.search import confirm_top, search_layout
     from zonetraj.layout.workers import task_evaluator
 
     with output_folder(args.out, "--out", MARKER) as out:
@@ -63,13 +67,17 @@ def handle(args: argparse.Namespace) -> int:
                 bar.update(1)
 
             with task_evaluator(layout, args.out, workers=args.workers, scheduler=args.scheduler,
-                                step=step) as evaluate:
-                rows = search_layout(context, evaluate, step=step)
+                                figures=not args.no_figures, step=step) as evaluate:
+                rows = search_layout(context, evaluate.rank, step=step)
+                confirm_top(layout, rows, evaluate.confirm)
         summary = write_layout(layout, rows, out, figures=not args.no_figures,
                                cpu_time_s={"this_process": time.process_time() - started,
-                                           "plans": sum(r.get("plan_cpu_s", 0.0) for r in rows)})
+                                           "ranking": sum(r.get("plan_cpu_s", 0.0) for r in rows),
+                                           "full_runs": sum(r["confirm_cpu_s"] or 0.0 for r in rows)})
     for sentence in sentences(summary):
         print(f"- {sentence}")
     print(f"wrote {args.out}/: layout.csv, layout.json" + (", best_cell.toml" if summary["placements"]["best"] else "")
+          + (", best_cell/" if (args.out / "best_cell").is_dir() else "")
           + ("" if args.no_figures else ", figures/heatmaps.png, report.html"))
     return 0
+

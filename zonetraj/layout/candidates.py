@@ -1,22 +1,25 @@
-"""One candidate base pose, cheap to expensive: reachability of the task points, the zone and
-inertia predictors on the cycle's straight joint segments, then the planned cycle.
+"""One candidate pose, cheap to expensive: reachability of the task points, the zone and
+inertia predictors on the cycle's straight joint segments, the ranking cycle (one energy plan
+per move), and for the ranking's top few the full cell run.
 
-A candidate (x, y, yaw) moves the cell's base: x, y and the mounting height z in m, yaw in deg
-about the vertical. The arm is mounted once (:class:`LayoutContext`: the cell's roll, pitch,
-tool and payload, at the origin with no yaw), and a candidate's tool positions are mapped into
-that frame, p_arm = Rz(−yaw)·(p − (x, y, z)); since gravity is vertical, a translation and a yaw
-change neither the joint-space dynamics nor the zone. Points given by joint values do not move
-with the base: they are the same configuration, and the same predictors' inputs, at every
-candidate. A candidate that cannot be assessed or planned (a point out of reach, a point outside
-the zone in mode ``inside``, a takt below the cycle's minimum, a failed plan) is a row with the
-reason, not an error.
+A candidate's pose (:data:`zonetraj.layout.spec.AXES`: x, y, yaw, shift_x, shift_y, shift_z)
+moves the cell's base by x, y and the mounting height z in m and yaw in deg about the vertical,
+and every tool position of the task by the rigid shift s (m). The arm is mounted once
+(:class:`LayoutContext`: the cell's roll, pitch, tool and payload, at the origin with no yaw),
+and a candidate's tool positions are mapped into that frame, p_arm = Rz(−yaw)·(p + s − (x, y, z));
+since gravity is vertical, a translation and a yaw change neither the joint-space dynamics nor
+the zone. Points given by joint values move with neither the base nor the shift: they are the
+same configuration, and the same predictors' inputs, at every candidate. A candidate that
+cannot be assessed or planned (a point out of reach, a point outside the zone in mode
+``inside``, a takt below the cycle's minimum, a failed plan) is a row with the reason, not an
+error.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,16 +28,17 @@ import numpy as np
 
 from zonetraj.cells.points import resolve_points
 from zonetraj.cells.run import run_cell
-from zonetraj.cells.spec import CellSpec
+from zonetraj.cells.spec import CellSpec, PointSpec
 from zonetraj.errors import InputError, SolverError
-from zonetraj.layout.spec import LayoutSpec
+from zonetraj.layout.spec import POSE_COLUMNS, LayoutSpec
 from zonetraj.model.mounting import Mounting, mounted_robot
 from zonetraj.model.robot import Robot
 from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.zone import Zone
 
 SEGMENT_SAMPLES = 101  # samples per straight joint segment, its ends included
-PLAN_FIELDS = ("planned", "reason", "cycle_energy_J", "cycle_time_s", "plan_cpu_s")  # what planning sets
+PLAN_FIELDS = ("planned", "reason", "cycle_energy_J", "cycle_time_s", "plan_cpu_s")  # what ranking sets
+CONFIRM_FIELDS = ("confirmed_energy_J", "confirm_reason", "confirm_cpu_s", "gif")  # what confirming sets
 
 
 @dataclass(frozen=True)
@@ -61,32 +65,57 @@ def reference_mounting(mounting: Mounting) -> Mounting:
 
 
 def given_pose(cell: CellSpec) -> np.ndarray:
-    """(3,) the cell's own base (x m, y m, yaw deg)."""
+    """(6,) the cell's own pose (:data:`~zonetraj.layout.spec.AXES`): its base's x m, y m and
+    yaw deg, no shift."""
     x, y, _ = cell.mounting.base_xyz
-    return np.array([x, y, np.degrees(cell.mounting.base_rpy[2])])
+    return np.array([x, y, np.degrees(cell.mounting.base_rpy[2]), 0.0, 0.0, 0.0])
+
+
+def row_pose(row: dict[str, Any]) -> np.ndarray:
+    """(6,) the pose of a candidate's ``row`` (its :data:`~zonetraj.layout.spec.POSE_COLUMNS`)."""
+    return np.array([row[name] for name in POSE_COLUMNS], float)
+
+
+def shifted(xyz: tuple[float, float, float], pose: np.ndarray) -> np.ndarray:
+    """(3,) the cell position ``xyz`` (m) moved by ``pose``'s shift of the task points."""
+    return np.asarray(xyz, float) + pose[3:6]
 
 
 def to_arm_frame(xyz: np.ndarray, pose: np.ndarray, z: float) -> np.ndarray:
-    """A cell position ``xyz`` (3,) m in the frame of the arm with its base at ``pose`` (x m, y m,
-    yaw deg) and height ``z`` m: Rz(−yaw)·(xyz − (x, y, z))."""
+    """A cell position ``xyz`` (3,) m in the frame of the arm with its base at ``pose`` (6,) (x m,
+    y m, yaw deg; the shift s of the task points, m) and height ``z`` m: Rz(−yaw)·(xyz + s − (x, y, z))."""
     yaw = np.radians(pose[2])
     c, s = np.cos(yaw), np.sin(yaw)
-    d = np.asarray(xyz, float) - np.array([pose[0], pose[1], z])
+    d = shifted(xyz, pose) - np.array([pose[0], pose[1], z])
     return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]])
 
 
+def _moved_points(cell: CellSpec, move: Callable[[tuple[float, float, float]], np.ndarray]) -> dict[str, PointSpec]:
+    """The cell's points with every tool position replaced by ``move(xyz)`` (joint values unchanged)."""
+    def triple(v: np.ndarray) -> tuple[float, float, float]:
+        return float(v[0]), float(v[1]), float(v[2])
+
+    return {name: point if point.xyz is None else dataclasses.replace(point, xyz=triple(move(point.xyz)))
+            for name, point in cell.points.items()}
+
+
 def candidate_cell(layout: LayoutSpec, pose: np.ndarray) -> CellSpec:
-    """The cell as the mounted arm sees it with its base at ``pose``: the reference mounting and
-    every tool position mapped into the arm's frame (joint values unchanged)."""
+    """The cell as the mounted arm sees it with its base at ``pose`` (6,): the reference mounting
+    and every tool position shifted and mapped into the arm's frame (joint values unchanged)."""
     cell = layout.cell
-
-    def moved(xyz: tuple[float, float, float]) -> tuple[float, float, float]:
-        x, y, z = (float(v) for v in to_arm_frame(np.array(xyz), pose, layout.z))
-        return x, y, z
-
-    points = {name: point if point.xyz is None else dataclasses.replace(point, xyz=moved(point.xyz))
-              for name, point in cell.points.items()}
+    points = _moved_points(cell, lambda xyz: to_arm_frame(np.array(xyz), pose, layout.z))
     return dataclasses.replace(cell, mounting=reference_mounting(cell.mounting), points=points)
+
+
+def placed_cell(layout: LayoutSpec, pose: np.ndarray) -> CellSpec:
+    """The cell in its own frame with its base at ``pose`` (6,): [arm] base_xyz (x, y, z) and the
+    yaw set (the cell's roll and pitch kept), every tool position shifted: what best_cell.toml
+    says, the same task for the arm as :func:`candidate_cell`."""
+    cell = layout.cell
+    roll, pitch, _ = cell.mounting.base_rpy
+    mounting = dataclasses.replace(cell.mounting, base_xyz=(float(pose[0]), float(pose[1]), layout.z),
+                                   base_rpy=(roll, pitch, float(np.radians(pose[2]))))
+    return dataclasses.replace(cell, mounting=mounting, points=_moved_points(cell, lambda xyz: shifted(xyz, pose)))
 
 
 def straight_segments(q: list[np.ndarray], samples: int = SEGMENT_SAMPLES) -> tuple[np.ndarray, np.ndarray]:
@@ -111,13 +140,13 @@ def predictors(robot: Robot, zone: Zone, q: list[np.ndarray]) -> dict[str, float
 
 
 def assess(context: LayoutContext, pose: np.ndarray) -> dict[str, Any]:
-    """The cheap stages at ``pose`` (x m, y m, yaw deg): a row with ``reachable`` and ``reason``
+    """The cheap stages at ``pose`` (6,): a row with ``reachable`` and ``reason``
     and, when every point is reached, the :func:`predictors`."""
     cell = candidate_cell(context.layout, pose)
-    row: dict[str, Any] = {"x": float(pose[0]), "y": float(pose[1]), "yaw_deg": float(pose[2]),
-                           "z": context.layout.z, "reachable": False, "reason": "",
-                           "zone_share": None, "zone_score": None, "inertia": None, "planned": False,
-                           "cycle_energy_J": None, "cycle_time_s": None}
+    row: dict[str, Any] = {**{name: float(v) for name, v in zip(POSE_COLUMNS, pose)}, "z": context.layout.z,
+                           "reachable": False, "reason": "", "zone_share": None, "zone_score": None, "inertia": None,
+                           "planned": False, "cycle_energy_J": None, "cycle_time_s": None, "confirmed_energy_J": None,
+                           "confirm_reason": "", "confirm_cpu_s": None, "gif": None, "cell_folder": None}
     try:
         points = resolve_points(cell, context.robot, context.zone)
     except InputError as exc:
@@ -128,26 +157,77 @@ def assess(context: LayoutContext, pose: np.ndarray) -> dict[str, Any]:
     return row
 
 
-def plan_candidate(layout: LayoutSpec, row: dict[str, Any]) -> dict[str, Any]:
-    """``row`` of a reachable candidate with its planned cycle (the cell's run,
-    :func:`zonetraj.cells.run.run_cell`, which mounts the arm and analyses its zone itself, with
-    the layout's front points and re-checks): ``cycle_energy_J``
-    of the energy-optimal split at the takt and ``cycle_time_s`` at full speed (Σ T_min + the
-    dwells), and the CPU time of the plan ``plan_cpu_s``; on failure ``reason`` says why and the
-    energy stays None. The fields set are :data:`PLAN_FIELDS`."""
-    pose = np.array([row["x"], row["y"], row["yaw_deg"]])
-    cell = candidate_cell(layout, pose)
+def rank_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any]:
+    """``row`` of a reachable candidate with its ranking cycle (cheap, against the full cell run
+    of :func:`confirm_candidate`): each move's time-optimal plan, the takt filled by one speed
+    factor k ≥ 1 for every move (T_i = k·T_min,i, as the cells' speed override), each move then
+    planned energy-optimal at its T_i (a cold solve: from the straight line) and the moves and
+    dwells joined into the cycle law (:func:`zonetraj.cells.cycle.join_laws`). Sets
+    :data:`PLAN_FIELDS`: ``cycle_energy_J`` (the joined law's energy under the cell's energy
+    model), ``cycle_time_s`` at full speed (Σ T_min + the dwells) and ``plan_cpu_s``; on failure
+    ``reason`` says why and the energy stays None.
+
+    No energy–time front (the full run's dominant cost): one energy plan per move instead of a
+    front's points, a re-plan and the replay, about a quarter of the CPU (docs/layout.md)."""
+    from zonetraj.cells.cycle import cycle_parts, join_laws
+    from zonetraj.cells.run import LAW_PERIOD_S, _placed_in_zone, _plan_options
+    from zonetraj.laws.from_plans import nlp_law
+    from zonetraj.planning import plan
+
+    cell = candidate_cell(context.layout, row_pose(row))
+    robot, zone = context.robot, context.zone
     started = time.process_time()
     planned = dict(row, planned=True)
-    with tempfile.TemporaryDirectory(prefix="zonetraj-layout-") as scratch:  # run_cell's model.xml
-        try:
-            run = run_cell(cell, scratch, front_points=layout.front_points, recheck=layout.recheck)
-        except (InputError, SolverError) as exc:
-            return dict(planned, reason=_short(str(exc), cell), plan_cpu_s=time.process_time() - started)
-    planned["cycle_energy_J"] = run.strategies["energy_optimal"].cycle.energy_J
-    planned["cycle_time_s"] = float(sum(f.minimum_duration_s for f in run.fronts.values()) + sum(cell.dwell_s))
-    planned["plan_cpu_s"] = time.process_time() - started
-    return planned
+    try:
+        points = resolve_points(cell, robot, zone)
+        if cell.mode == "inside":
+            points, _ = _placed_in_zone(robot, zone, points, cell.path)
+        options = _plan_options(cell, robot)
+        assert options.limits is not None  # _plan_options sets them
+        moves = list(zip(cell.move_names, cell.moves[:-1], cell.moves[1:]))
+        fastest = [plan(robot, points[a].q, points[b].q, zone, cell.mode, "time", options=options)
+                   for _, a, b in moves]
+        minimum = float(sum(p.duration_s for p in fastest))
+        dwell = float(sum(cell.dwell_s))
+        factor = 1.0 if cell.takt_s is None else (cell.takt_s - dwell) / minimum
+        if factor < 1 - 1e-12:
+            raise InputError(f"takt {cell.takt_s:g} s is below the cycle's minimum {minimum + dwell:.6g} s (Σ T_min "
+                             f"{minimum:.6g} s + dwell {dwell:g} s): give a takt of at least that, or the minimum")
+        kept = zone if cell.mode == "inside" else None
+        laws = []
+        for (name, a, b), fast in zip(moves, fastest):
+            slow = fast if factor <= 1 + 1e-9 else plan(robot, points[a].q, points[b].q, zone, cell.mode, "energy",
+                                                      duration_s=factor * fast.duration_s, options=options)
+            laws.append((name, nlp_law(robot, slow, options.limits, zone=kept, dt=LAW_PERIOD_S)))
+        cycle = join_laws(robot, cycle_parts(laws, cell.dwell_s, robot, options.limits), options.limits,
+                          cell.energy, options.objective_options.motors)
+    except (InputError, SolverError) as exc:
+        return dict(planned, reason=_short(str(exc), cell), plan_cpu_s=time.process_time() - started)
+    return dict(planned, cycle_energy_J=cycle.energy_J, cycle_time_s=minimum + dwell,
+                plan_cpu_s=time.process_time() - started)
+
+
+def confirm_candidate(layout: LayoutSpec, row: dict[str, Any], out: str | Path, *,
+                      figures: bool = True) -> dict[str, Any]:
+    """The full cell run (:func:`zonetraj.cells.run.run_cell`, what ``zonetraj cell`` does: the
+    fronts with the layout's front points and re-checks, the energy-optimal split of the takt,
+    re-planned, joined and replayed) of the candidate ``row``'s placed cell
+    (:func:`placed_cell`), its files (:func:`zonetraj.cells.outputs.write_cell`, with the GIF
+    unless ``figures`` is off) written into ``out``. Returns :data:`CONFIRM_FIELDS`:
+    ``confirmed_energy_J`` (the energy-optimal cycle's energy; None on failure, ``confirm_reason``
+    then says why), ``confirm_cpu_s`` and ``gif`` (cell.json's account of the GIF, or None)."""
+    from zonetraj.cells.outputs import write_cell
+
+    cell = placed_cell(layout, row_pose(row))
+    started = time.process_time()
+    try:
+        run = run_cell(cell, out, front_points=layout.front_points, recheck=layout.recheck)
+        summary = write_cell(run, out, figures=figures)
+    except (InputError, SolverError) as exc:
+        return {"confirmed_energy_J": None, "confirm_reason": _short(str(exc), cell),
+                "confirm_cpu_s": time.process_time() - started, "gif": None}
+    return {"confirmed_energy_J": run.strategies["energy_optimal"].cycle.energy_J, "confirm_reason": "",
+            "confirm_cpu_s": time.process_time() - started, "gif": summary.get("figures", {}).get("gif")}
 
 
 def _short(message: str, cell: CellSpec) -> str:

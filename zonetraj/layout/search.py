@@ -1,6 +1,7 @@
 """The search over the placement region: the cell's own placement, the coarse grid (every
-candidate assessed, the reachable ones planned), then a local refinement around the grid's best
-by Nelder–Mead (:func:`scipy.optimize.minimize`) on the free axes, within the budget.
+candidate assessed, the reachable ones ranked), then a local refinement around the grid's best
+by Nelder–Mead (:func:`scipy.optimize.minimize`) on the free axes, within the budget; then the
+full cell run of the ranking's top few and of the given placement (:func:`confirm_top`).
 
 Why Nelder–Mead and not CMA-ES (``cma``): the search has 1–3 variables and a budget of tens of
 plans left after the grid; CMA-ES's default population in 3-D is 7 plans per generation and it
@@ -19,7 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from zonetraj.layout.candidates import PLAN_FIELDS, LayoutContext, assess, given_pose
+from zonetraj.layout.candidates import CONFIRM_FIELDS, PLAN_FIELDS, LayoutContext, assess, given_pose, row_pose
+from zonetraj.layout.spec import LayoutSpec
 
 Evaluate = Callable[[list[dict[str, Any]]], list[dict[str, Any]]]
 POSE_DIGITS = 9  # poses equal to this many decimals are the same candidate (planned once)
@@ -35,10 +37,10 @@ def _pose_key(pose: np.ndarray) -> tuple[float, ...]:
 
 def search_layout(context: LayoutContext, evaluate: Evaluate, *,
                   step: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
-    """Every candidate's row (:func:`zonetraj.layout.candidates.assess`, planned ones by
-    :func:`~zonetraj.layout.candidates.plan_candidate`) with its ``source``: ``given`` (the
-    cell's placement, planned besides the budget unless it is a grid point), ``grid`` or
-    ``refine``, and ``on_grid``. ``evaluate`` plans a list of rows
+    """Every candidate's row (:func:`zonetraj.layout.candidates.assess`, ranked ones by
+    :func:`~zonetraj.layout.candidates.rank_candidate`) with its ``source``: ``given`` (the
+    cell's placement, ranked besides the budget unless it is a grid point), ``grid`` or
+    ``refine``, and ``on_grid``. ``evaluate`` ranks a list of rows
     (:func:`zonetraj.layout.workers.task_evaluator`: as tasks, here or on Dask)."""
     from scipy.optimize import minimize
 
@@ -69,7 +71,7 @@ def search_layout(context: LayoutContext, evaluate: Evaluate, *,
         return rows
     penalty = 2.0 * max(energies)
     best = min((r for r in rows if r["cycle_energy_J"] is not None), key=lambda r: r["cycle_energy_J"])
-    centre = np.array([best["x"], best["y"], best["yaw_deg"]])
+    centre = row_pose(best)
     spacing = np.array([(hi - lo) / max(count - 1, 1) for (lo, hi), count in zip(layout.ranges, layout.grid)])
 
     def pose_of(u: np.ndarray) -> np.ndarray:
@@ -99,3 +101,16 @@ def search_layout(context: LayoutContext, evaluate: Evaluate, *,
         minimize(energy, np.zeros(len(axes)), method="Nelder-Mead", bounds=bounds,
                  options={"initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6})
     return rows
+
+
+def confirm_top(layout: LayoutSpec, rows: list[dict[str, Any]], confirm: Evaluate) -> None:
+    """Give the ranking's top ``layout.confirm`` rows (lowest ranking energy first) and the given
+    placement's, when ranked, the full cell run's fields (:data:`CONFIRM_FIELDS`, ``cell_folder``;
+    ``confirm`` runs them: :func:`zonetraj.layout.workers.task_evaluator`). None with confirm = 0."""
+    ranked = sorted((r for r in rows if r["cycle_energy_J"] is not None), key=lambda r: r["cycle_energy_J"])
+    chosen = ranked[:layout.confirm]
+    given = next(r for r in rows if r["source"] == "given")
+    if chosen and given["cycle_energy_J"] is not None and all(r is not given for r in chosen):
+        chosen.append(given)
+    for row, found in zip(chosen, confirm(chosen) if chosen else []):
+        row.update({k: found[k] for k in (*CONFIRM_FIELDS, "cell_folder")})

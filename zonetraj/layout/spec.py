@@ -6,16 +6,23 @@
     y = [-0.2, 0.2]       # m
     yaw = [-30.0, 30.0]   # deg, the base's rotation about the vertical
     z = 0.0               # m, the mounting height (default: the cell's base_xyz z)
-    grid = [5, 5, 4]      # the coarse grid's points per axis (x, y, yaw); 1 on a fixed axis
-    budget = 120          # candidates planned at most (the grid's reachable ones and the refinement's)
-    points = 2            # energy-optimal points per move's front when a candidate is planned
-    recheck = 0           # cold re-checks per front (zonetraj cell makes 2; each costs a cold solve)
+    shift_x = [0.0, 0.0]  # m, a rigid shift of every xyz task point (also shift_y, shift_z; default 0)
+    grid = [5, 5, 4]      # the coarse grid's points per axis (x, y, yaw), or 6 with the shifts'
+                          #   (x, y, yaw, shift_x, shift_y, shift_z); 1 on a fixed axis
+    budget = 120          # candidates ranked at most (the grid's reachable ones and the refinement's)
+    confirm = 3           # the ranking's top k (and the given placement) re-planned by the full cell run
+    points = 8            # energy-optimal points per move's front in a full cell run (as zonetraj cell)
+    recheck = 2           # cold re-checks per front in a full cell run (as zonetraj cell)
     screen_top = 10       # the screening: plan only the zone predictor's top k (default a quarter)
     seed = 0              # the bootstrap's seed
 
-Only the base's position and its yaw vary: a rotation about gravity and a translation leave the
-arm's joint-space dynamics and zone unchanged, so every candidate shares the arm mounted once
-with the cell's roll and pitch; what changes is where its task points lie in the arm's frame.
+Only the base's position and its yaw vary, and the task points may move together by a rigid
+shift (points given by joint values stay: they are configurations): a rotation about gravity
+and a translation leave the arm's joint-space dynamics and zone unchanged, so every candidate
+shares the arm mounted once with the cell's roll and pitch; what changes is where its task
+points lie in the arm's frame. Since only the points relative to the base matter, a shift along
+x (y) is the base moved by the opposite amount: the two may not both vary. ``shift_z`` is the
+one a fixed mounting height cannot give.
 """
 
 from __future__ import annotations
@@ -31,7 +38,15 @@ from zonetraj._core.tables import Key, array, read_toml, table
 from zonetraj.cells.spec import CellSpec, read_cell
 from zonetraj.errors import InputError
 
-AXES = ("x", "y", "yaw")
+AXES = ("x", "y", "yaw", "shift_x", "shift_y", "shift_z")  # a candidate's pose, in this order
+POSE_COLUMNS = ("x", "y", "yaw_deg", "shift_x", "shift_y", "shift_z")  # the rows' names of AXES
+UNITS = ("m", "m", "deg", "m", "m", "m")
+SHIFTS = AXES[3:]
+DEFAULT_CONFIRM = 3
+# zonetraj cell's front (zonetraj.cells.run.run_cell's defaults, not imported: that module loads
+# the planner; tests/layout/test_spec.py checks they agree).
+DEFAULT_POINTS = 8
+DEFAULT_RECHECK = 2
 MAX_GRID = 10_000  # candidates of the coarse grid at most: each is solved by IK
 
 
@@ -40,12 +55,14 @@ class LayoutSpec:
     """A checked ``[layout]`` (module docstring) of the cell ``cell``.
 
     Attributes:
-        ranges: (3, 2) the [lo, hi] of x (m), y (m) and yaw (deg).
+        ranges: (6, 2) the [lo, hi] of :data:`AXES`: x, y (m), yaw (deg) and the points'
+            shift x, y, z (m).
         z: the mounting height, m.
-        grid: the coarse grid's points per axis (x, y, yaw).
-        budget: candidates planned at most.
-        front_points: front points per move when a candidate is planned.
-        recheck: cold re-checks per front (at most ``front_points``).
+        grid: the coarse grid's points per axis (:data:`AXES`).
+        budget: candidates ranked at most.
+        front_points: front points per move of a full cell run.
+        recheck: cold re-checks per front of a full cell run (at most ``front_points``).
+        confirm: the ranking's top k re-planned by the full cell run.
         screen_top: k of the screening (the zone predictor's top k planned).
         seed: the bootstrap's seed.
     """
@@ -53,23 +70,29 @@ class LayoutSpec:
     cell: CellSpec
     ranges: np.ndarray
     z: float
-    grid: tuple[int, int, int]
+    grid: tuple[int, ...]
     budget: int
     front_points: int
     recheck: int
+    confirm: int
     screen_top: int | None
     seed: int
 
     @property
     def free_axes(self) -> list[int]:
         """The axes whose range is not a single value (the refinement's variables)."""
-        return [k for k in range(3) if self.ranges[k, 1] > self.ranges[k, 0]]
+        return [k for k in range(len(AXES)) if self.ranges[k, 1] > self.ranges[k, 0]]
+
+    @property
+    def shifted(self) -> bool:
+        """Whether the task points' shift is not zero everywhere (the rows and files then give it)."""
+        return bool(np.any(self.ranges[3:] != 0.0))
 
     def grid_poses(self) -> np.ndarray:
-        """(N, 3) the coarse grid's (x m, y m, yaw deg), x slowest, yaw fastest."""
+        """(N, 6) the coarse grid's poses (:data:`AXES`), x slowest, shift_z fastest."""
         axes = [np.linspace(lo, hi, count) if count > 1 else np.array([(lo + hi) / 2])
                 for (lo, hi), count in zip(self.ranges, self.grid)]
-        return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(AXES))
 
 
 def _range(value: Any, key: Key, unit: str, limit: float | None = None) -> tuple[float, float]:
@@ -82,6 +105,23 @@ def _range(value: Any, key: Key, unit: str, limit: float | None = None) -> tuple
     if limit is not None and max(abs(lo), abs(hi)) > limit:
         raise key.error(f"[{lo:g}, {hi:g}] leaves ±{limit:g} {unit}: give a range inside it")
     return lo, hi
+
+
+def _grid(value: Any, key: Key, ranges: np.ndarray) -> tuple[int, ...]:
+    """The grid's points per axis: 3 (x, y, yaw; the shifts fixed) or 6 (:data:`AXES`)."""
+    counts = array(value, key, "points per axis [x, y, yaw] or [x, y, yaw, shift_x, shift_y, shift_z]")
+    moving = [name for name, (lo, hi) in zip(SHIFTS, ranges[3:]) if hi > lo]
+    if len(counts) == 3 and not moving:
+        counts = [*counts, 1, 1, 1]
+    elif len(counts) != 6:
+        need = f"6 integers {list(AXES)} (the range of {moving[0]} is not one value)" if moving else \
+            "3 integers [x, y, yaw] or 6 with the shifts'"
+        raise key.error(f"must be {need}, got {value!r}")
+    grid = tuple(checks.integer(v, str(key / k), minimum=1) for k, v in enumerate(counts))
+    for k, (count, (lo, hi)) in enumerate(zip(grid, ranges)):
+        if lo == hi and count > 1:
+            raise (key / k).error(f"is {count} on the fixed axis {AXES[k]} ({lo:g}): give 1")
+    return grid
 
 
 def read_layout(path: str | Path) -> LayoutSpec:
@@ -100,21 +140,24 @@ def read_layout(path: str | Path) -> LayoutSpec:
                          "docs/layout.md)")
     allowed = {"x": "the base's x range [lo, hi], m", "y": "the base's y range [lo, hi], m",
                "yaw": "the base's yaw range [lo, hi], deg", "z": "the mounting height, m",
-               "grid": "the coarse grid's points per axis [x, y, yaw]", "budget": "candidates planned at most",
-               "points": "front points per move when a candidate is planned",
-               "recheck": "cold re-checks per front (default 0)",
+               **{name: f"the task points' rigid shift along {name[-1]}, a range [lo, hi], m" for name in SHIFTS},
+               "grid": "the coarse grid's points per axis [x, y, yaw] (or 6, with the shifts')",
+               "budget": "candidates ranked at most",
+               "points": f"front points per move of a full cell run (default {DEFAULT_POINTS})",
+               "recheck": f"cold re-checks per front of a full cell run (default {DEFAULT_RECHECK})",
+               "confirm": "the ranking's top k re-planned by the full cell run",
                "screen_top": "k of the screening: plan only the zone predictor's top k",
                "seed": "the bootstrap's seed"}
     layout = table(data, key, allowed, required=("x", "y", "yaw", "grid", "budget"))
     ranges = np.array([_range(layout["x"], key / "x", "m"), _range(layout["y"], key / "y", "m"),
-                       _range(layout["yaw"], key / "yaw", "deg", 360.0)])
-    counts = array(layout["grid"], key / "grid", "points per axis [x, y, yaw]")
-    if len(counts) != 3:
-        raise (key / "grid").error(f"must be 3 integers [x, y, yaw], got {layout['grid']!r}")
-    grid = tuple(checks.integer(v, str(key / "grid" / k), minimum=1) for k, v in enumerate(counts))
-    for k, (count, (lo, hi)) in enumerate(zip(grid, ranges)):
-        if lo == hi and count > 1:
-            raise (key / "grid" / k).error(f"is {count} on the fixed axis {AXES[k]} ({lo:g}): give 1")
+                       _range(layout["yaw"], key / "yaw", "deg", 360.0),
+                       *(_range(layout.get(name, [0.0, 0.0]), key / name, "m") for name in SHIFTS)])
+    free = ranges[:, 1] > ranges[:, 0]
+    for base, name in zip(("x", "y"), SHIFTS):
+        if free[AXES.index(base)] and free[AXES.index(name)]:
+            raise (key / name).error(f"varies with {base}: a shift of the points along {base} is the base moved "
+                                     f"by the opposite amount: give a range to one of them, one value to the other")
+    grid = _grid(layout["grid"], key / "grid", ranges)
     total = int(np.prod(grid))
     if total > MAX_GRID:
         raise (key / "grid").error(f"{list(grid)} makes {total} candidates, more than {MAX_GRID}: coarsen it")
@@ -122,14 +165,15 @@ def read_layout(path: str | Path) -> LayoutSpec:
     if budget < total:
         raise (key / "budget").error(f"{budget} is below the grid's {total} candidates: raise the budget or "
                                      "coarsen the grid")
-    front_points = checks.integer(layout.get("points", 2), str(key / "points"), minimum=2)
-    recheck = checks.integer(layout.get("recheck", 0), str(key / "recheck"), minimum=0)
+    front_points = checks.integer(layout.get("points", DEFAULT_POINTS), str(key / "points"), minimum=2)
+    recheck = checks.integer(layout.get("recheck", DEFAULT_RECHECK), str(key / "recheck"), minimum=0)
     if recheck > front_points:
         raise (key / "recheck").error(f"{recheck} is more than points = {front_points}: give at most that")
+    confirm = checks.integer(layout.get("confirm", DEFAULT_CONFIRM), str(key / "confirm"), minimum=0)
     screen_top = (checks.integer(layout["screen_top"], str(key / "screen_top"), minimum=1)
                   if "screen_top" in layout else None)
     return LayoutSpec(cell=cell, ranges=ranges,
                       z=checks.real(layout.get("z", cell.mounting.base_xyz[2]), str(key / "z")),
-                      grid=(grid[0], grid[1], grid[2]), budget=budget,
-                      front_points=front_points, recheck=recheck, screen_top=screen_top,
+                      grid=grid, budget=budget, front_points=front_points, recheck=recheck, confirm=confirm,
+                      screen_top=screen_top,
                       seed=checks.integer(layout.get("seed", 0), str(key / "seed"), minimum=0))

@@ -94,4 +94,4 @@ def test_the_full_runs_front_defaults_are_zonetraj_cells():
     from zonetraj.layout.spec import DEFAULT_POINTS, DEFAULT_RECHECK
 
     defaults = inspect.signature(run_cell).parameters
-    assert (DEFAULT_POINTS, DEFAULT_RECHECK) == (defaults["front_points"].default, defaults["recheck"].default)
+    assert (defaults["front_points"].default, defaults["recheck"].default) == (DEFAULT_POINTS, DEFAULT_RECHECK)

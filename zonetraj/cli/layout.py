@@ -52,14 +52,15 @@ def handle(args: argparse.Namespace) -> int:
     from tqdm import tqdm
     from tqdm.contrib.logging import logging_redirect_tqdm
 
-    from zonetraj.layout.candidates import LayoutContext
+    from zonetraj.layout.candidates import reference_mounting
     from zonetraj.layout.outputs import sentences, write_layout
     from zonetraj.layout.search import confirm_top, search_layout
     from zonetraj.layout.workers import task_evaluator
+    from zonetraj.model.mounting import mounted_robot
 
     with output_folder(args.out, "--out", MARKER) as out:
         started = time.process_time()
-        context = LayoutContext.build(layout, out / "model.xml")
+        mounted_robot(layout.cell.model, reference_mounting(layout.cell.mounting), out / "model.xml")
         with (tqdm(desc="layout", unit="step", file=sys.stderr, dynamic_ncols=True) as bar,
               logging_redirect_tqdm(loggers=[logging.getLogger("zonetraj")])):
             def step(label: str) -> None:
@@ -68,11 +69,11 @@ def handle(args: argparse.Namespace) -> int:
 
             with task_evaluator(layout, args.out, workers=args.workers, scheduler=args.scheduler,
                                 figures=not args.no_figures, step=step) as evaluate:
-                rows = search_layout(context, evaluate.rank, step=step)
+                rows = search_layout(layout, evaluate.rank)
                 confirm_top(layout, rows, evaluate.confirm)
         summary = write_layout(layout, rows, out, figures=not args.no_figures,
                                cpu_time_s={"this_process": time.process_time() - started,
-                                           "ranking": sum(r.get("plan_cpu_s", 0.0) for r in rows),
+                                           "tasks": sum(r.get("task_cpu_s", 0.0) for r in rows),
                                            "full_runs": sum(r["confirm_cpu_s"] or 0.0 for r in rows)})
     for sentence in sentences(summary):
         print(f"- {sentence}")

@@ -139,14 +139,20 @@ def predictors(robot: Robot, zone: Zone, q: list[np.ndarray]) -> dict[str, float
             "inertia": float(np.mean(inertia))}
 
 
+def blank_row(pose: np.ndarray, z: float) -> dict[str, Any]:
+    """The row of the candidate at ``pose`` (6,) and height ``z`` (m) before any stage: not
+    reached, not ranked, not run in full."""
+    return {**{name: float(v) for name, v in zip(POSE_COLUMNS, pose)}, "z": z, "reachable": False, "reason": "",
+            "zone_share": None, "zone_score": None, "inertia": None, "planned": False, "cycle_energy_J": None,
+            "cycle_time_s": None, "confirmed_energy_J": None, "confirm_reason": "", "confirm_cpu_s": None,
+            "gif": None, "cell_folder": None}
+
+
 def assess(context: LayoutContext, pose: np.ndarray) -> dict[str, Any]:
-    """The cheap stages at ``pose`` (6,): a row with ``reachable`` and ``reason``
-    and, when every point is reached, the :func:`predictors`."""
+    """The cheap stages at ``pose`` (6,): a row (:func:`blank_row`) with ``reachable`` and
+    ``reason`` and, when every point is reached, the :func:`predictors`."""
     cell = candidate_cell(context.layout, pose)
-    row: dict[str, Any] = {**{name: float(v) for name, v in zip(POSE_COLUMNS, pose)}, "z": context.layout.z,
-                           "reachable": False, "reason": "", "zone_share": None, "zone_score": None, "inertia": None,
-                           "planned": False, "cycle_energy_J": None, "cycle_time_s": None, "confirmed_energy_J": None,
-                           "confirm_reason": "", "confirm_cpu_s": None, "gif": None, "cell_folder": None}
+    row = blank_row(pose, context.layout.z)
     try:
         points = resolve_points(cell, context.robot, context.zone)
     except InputError as exc:
@@ -155,6 +161,15 @@ def assess(context: LayoutContext, pose: np.ndarray) -> dict[str, Any]:
     row["reachable"] = True
     row.update(predictors(context.robot, context.zone, [points[name].q for name in cell.moves]))
     return row
+
+
+def evaluate_candidate(context: LayoutContext, pose: np.ndarray) -> dict[str, Any]:
+    """The candidate at ``pose`` (6,) assessed (:func:`assess`) and, when every point is
+    reached, ranked (:func:`rank_candidate`): one task's work, its CPU time ``task_cpu_s``."""
+    started = time.process_time()
+    row = assess(context, pose)
+    row = rank_candidate(context, row) if row["reachable"] else row
+    return dict(row, task_cpu_s=time.process_time() - started)
 
 
 def rank_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any]:

@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from zonetraj.layout.candidates import CONFIRM_FIELDS, PLAN_FIELDS, LayoutContext, assess, given_pose, row_pose
-from zonetraj.layout.spec import LayoutSpec
+from zonetraj.layout.candidates import CONFIRM_FIELDS, given_pose, row_pose
+from zonetraj.layout.spec import POSE_COLUMNS, LayoutSpec
 
 Evaluate = Callable[[list[dict[str, Any]]], list[dict[str, Any]]]
 POSE_DIGITS = 9  # poses equal to this many decimals are the same candidate (planned once)
@@ -35,35 +35,31 @@ def _pose_key(pose: np.ndarray) -> tuple[float, ...]:
     return tuple(round(float(v), POSE_DIGITS) for v in pose)
 
 
-def search_layout(context: LayoutContext, evaluate: Evaluate, *,
-                  step: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
-    """Every candidate's row (:func:`zonetraj.layout.candidates.assess`, ranked ones by
-    :func:`~zonetraj.layout.candidates.rank_candidate`) with its ``source``: ``given`` (the
-    cell's placement, ranked besides the budget unless it is a grid point), ``grid`` or
-    ``refine``, and ``on_grid``. ``evaluate`` ranks a list of rows
+def _request(pose: np.ndarray, source: str) -> dict[str, Any]:
+    """What a task is given: the candidate's pose (:data:`~zonetraj.layout.spec.POSE_COLUMNS`) and source."""
+    return {**{name: float(v) for name, v in zip(POSE_COLUMNS, pose)}, "source": source}
+
+
+def search_layout(layout: LayoutSpec, evaluate: Evaluate) -> list[dict[str, Any]]:
+    """Every candidate's row (:func:`zonetraj.layout.candidates.evaluate_candidate`: assessed,
+    and ranked when every point is reached) with its ``source``: ``given`` (the cell's
+    placement, ranked besides the budget unless it is a grid point), ``grid`` or ``refine``, and
+    ``on_grid``. ``evaluate`` runs a list of requests (:func:`_request`: pose and source; all the
+    grid's at once, so workers run them side by side) and returns their rows
     (:func:`zonetraj.layout.workers.task_evaluator`: as tasks, here or on Dask)."""
     from scipy.optimize import minimize
 
-    layout = context.layout
-    step = step or (lambda label: None)
     seen: dict[tuple[float, ...], dict[str, Any]] = {}
-
-    def assessed(pose: np.ndarray, source: str) -> dict[str, Any]:
-        row = dict(assess(context, pose), source=source, on_grid=source == "grid")
-        seen[_pose_key(pose)] = row
-        return row
-
-    step("the given placement")
-    given = assessed(given_pose(layout.cell), "given")
-    grid = []
-    for k, pose in enumerate(layout.grid_poses()):
-        step(f"grid {k + 1}/{int(np.prod(layout.grid))}: reachability and predictors")
-        grid.append(seen.get(_pose_key(pose)) or assessed(pose, "grid"))
-        grid[-1]["on_grid"] = True  # the given pose may be a grid point
-    rows: list[dict[str, Any]] = [given, *(row for row in grid if row is not given)]
-    reachable = [row for row in rows if row["reachable"]]
-    for row, planned in zip(reachable, evaluate(reachable)):
-        row.update({k: planned[k] for k in PLAN_FIELDS})
+    given_at = given_pose(layout.cell)
+    grid_poses = layout.grid_poses()
+    on_grid = {_pose_key(pose) for pose in grid_poses}
+    requests = [_request(given_at, "given")] + [_request(pose, "grid") for pose in grid_poses
+                                                  if _pose_key(pose) != _pose_key(given_at)]
+    rows = []
+    for request, row in zip(requests, evaluate(requests)):
+        key = _pose_key(row_pose(request))
+        rows.append(dict(row, source=request["source"], on_grid=key in on_grid))  # a stored row's source may differ
+        seen[key] = rows[-1]
     energies = [r["cycle_energy_J"] for r in rows if r["cycle_energy_J"] is not None and r["on_grid"]]
     left = layout.budget - sum(r["planned"] for r in rows if r["on_grid"])
     axes = layout.free_axes
@@ -84,13 +80,12 @@ def search_layout(context: LayoutContext, evaluate: Evaluate, *,
         pose = pose_of(u)
         row = seen.get(_pose_key(pose))
         if row is None:
-            row = assessed(pose, "refine")
-            if row["reachable"] and left <= 0:
+            if left <= 0:
                 raise _BudgetSpent
+            row = dict(evaluate([_request(pose, "refine")])[0], source="refine", on_grid=False)
+            seen[_pose_key(pose)] = row
             rows.append(row)
-            if row["reachable"]:
-                left -= 1
-                row.update({k: v for k, v in evaluate([row])[0].items() if k in PLAN_FIELDS})
+            left -= row["planned"]
         value = row["cycle_energy_J"]
         return penalty if value is None else float(value)
 

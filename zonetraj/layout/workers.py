@@ -26,7 +26,7 @@ from typing import Any
 
 from zonetraj.batch.runner import dask_client
 from zonetraj.batch.store import TaskStore
-from zonetraj.layout.candidates import LayoutContext, confirm_candidate, rank_candidate
+from zonetraj.layout.candidates import LayoutContext, blank_row, confirm_candidate, evaluate_candidate, row_pose
 from zonetraj.layout.search import Evaluate
 from zonetraj.layout.spec import POSE_COLUMNS, LayoutSpec
 
@@ -66,15 +66,16 @@ def worker_context(layout: LayoutSpec, store: str | Path) -> LayoutContext:
 
 
 def plan_task(layout: LayoutSpec, row: dict[str, Any], store: str) -> dict[str, Any]:
-    """The ranked ``row`` (:func:`~zonetraj.layout.candidates.rank_candidate`): read from the
-    store when it holds it for the same inputs, else planned and stored."""
+    """The row of the candidate at ``row``'s pose, assessed and ranked
+    (:func:`~zonetraj.layout.candidates.evaluate_candidate`): read from the store when it holds
+    it for the same inputs, else evaluated and stored."""
     tasks = TaskStore(store)
     task, key = task_key(layout, row, "rank")
     stored = tasks.read(task, key)
     if stored is not None:
         return stored["rows"][0]
     tasks.mark_attempt(task)
-    planned = rank_candidate(worker_context(layout, store), row)
+    planned = evaluate_candidate(worker_context(layout, store), row_pose(row))
     tasks.write(task, key, [planned], failed=planned["cycle_energy_J"] is None)
     return planned
 
@@ -138,9 +139,9 @@ def task_evaluator(layout: LayoutSpec, out: str | Path, *, workers: int = 0, sch
                 try:
                     done[future] = future.result()
                 except Exception as exc:  # KilledWorker, a lost task: the row says so
-                    failed = {"planned": True} if stage == "rank" else {"confirmed_energy_J": None}
-                    why = "reason" if stage == "rank" else "confirm_reason"
-                    done[future] = dict(rows[futures.index(future)], **failed, **{why: f"{type(exc).__name__}: {exc}"})
+                    row, why = rows[futures.index(future)], f"{type(exc).__name__}: {exc}"
+                    done[future] = (dict(blank_row(row_pose(row), layout.z), reason=why) if stage == "rank"
+                                    else dict(row, confirmed_energy_J=None, confirm_reason=why))
                 told(stage, done[future])
             return [done[future] for future in futures]
         yield Evaluators(functools.partial(on_dask, "rank"), functools.partial(on_dask, "confirm"))

@@ -33,6 +33,7 @@ from zonetraj.errors import InputError, SolverError
 from zonetraj.layout.spec import POSE_COLUMNS, LayoutSpec
 from zonetraj.model.mounting import Mounting, mounted_robot
 from zonetraj.model.robot import Robot
+from zonetraj.planning import Plan
 from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.zone import Zone
 
@@ -185,23 +186,33 @@ def rank_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
     No energy–time front (the full run's dominant cost): one energy plan per move instead of a
     front's points, a re-plan and the replay, about a quarter of the CPU (docs/layout.md)."""
     from zonetraj.cells.cycle import cycle_parts, join_laws
-    from zonetraj.cells.run import LAW_PERIOD_S, _placed_in_zone, _plan_options
+    from zonetraj.cells.run import LAW_PERIOD_S
     from zonetraj.laws.from_plans import nlp_law
-    from zonetraj.planning import plan
+    from zonetraj.model.energy import require_motor_data
+    from zonetraj.model.limits import Limits
+    from zonetraj.planning import ObjectiveOptions, PlanOptions, plan
 
     cell = candidate_cell(context.layout, row_pose(row))
     robot, zone = context.robot, context.zone
     started = time.process_time()
     planned = dict(row, planned=True)
+    moves = list(zip(cell.move_names, cell.moves[:-1], cell.moves[1:]))
     try:
         points = resolve_points(cell, robot, zone)
-        if cell.mode == "inside":
-            points, _ = _placed_in_zone(robot, zone, points, cell.path)
-        options = _plan_options(cell, robot)
-        assert options.limits is not None  # _plan_options sets them
-        moves = list(zip(cell.move_names, cell.moves[:-1], cell.moves[1:]))
-        fastest = [plan(robot, points[a].q, points[b].q, zone, cell.mode, "time", options=options)
-                   for _, a, b in moves]
+        limits = Limits.for_robot(robot)
+        options = PlanOptions(limits=limits, objective_options=ObjectiveOptions(
+            energy_model=cell.energy, motors=require_motor_data(robot, cell.energy)))
+
+        def planned_move(name: str, a: str, b: str, objective: str, duration_s: float | None = None) -> Plan:
+            # The planner places each endpoint of an inside move itself (kept inside the zone, moved
+            # off its boundary layer), the same way for every move through a point, so the moves meet.
+            try:
+                return plan(robot, points[a].q, points[b].q, zone, cell.mode, objective, duration_s=duration_s,
+                            options=options)
+            except (InputError, SolverError) as exc:
+                raise type(exc)(f"move {name}: {exc}") from None
+
+        fastest = [planned_move(name, a, b, "time") for name, a, b in moves]
         minimum = float(sum(p.duration_s for p in fastest))
         dwell = float(sum(cell.dwell_s))
         factor = 1.0 if cell.takt_s is None else (cell.takt_s - dwell) / minimum
@@ -211,11 +222,10 @@ def rank_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
         kept = zone if cell.mode == "inside" else None
         laws = []
         for (name, a, b), fast in zip(moves, fastest):
-            slow = fast if factor <= 1 + 1e-9 else plan(robot, points[a].q, points[b].q, zone, cell.mode, "energy",
-                                                      duration_s=factor * fast.duration_s, options=options)
-            laws.append((name, nlp_law(robot, slow, options.limits, zone=kept, dt=LAW_PERIOD_S)))
-        cycle = join_laws(robot, cycle_parts(laws, cell.dwell_s, robot, options.limits), options.limits,
-                          cell.energy, options.objective_options.motors)
+            slow = fast if factor <= 1 + 1e-9 else planned_move(name, a, b, "energy", factor * fast.duration_s)
+            laws.append((name, nlp_law(robot, slow, limits, zone=kept, dt=LAW_PERIOD_S)))
+        cycle = join_laws(robot, cycle_parts(laws, cell.dwell_s, robot, limits), limits, cell.energy,
+                          options.objective_options.motors)
     except (InputError, SolverError) as exc:
         return dict(planned, reason=_short(str(exc), cell), plan_cpu_s=time.process_time() - started)
     return dict(planned, cycle_energy_J=cycle.energy_J, cycle_time_s=minimum + dwell,

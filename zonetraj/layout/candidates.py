@@ -34,6 +34,7 @@ from zonetraj.layout.spec import POSE_COLUMNS, LayoutSpec
 from zonetraj.model.mounting import Mounting, mounted_robot
 from zonetraj.model.robot import Robot
 from zonetraj.planning import Plan
+from zonetraj.planning.options import ObjectiveName
 from zonetraj.zones.analysis import ZoneOptions, analyze
 from zonetraj.zones.zone import Zone
 
@@ -77,7 +78,7 @@ def row_pose(row: dict[str, Any]) -> np.ndarray:
     return np.array([row[name] for name in POSE_COLUMNS], float)
 
 
-def shifted(xyz: tuple[float, float, float], pose: np.ndarray) -> np.ndarray:
+def shifted(xyz: tuple[float, float, float] | np.ndarray, pose: np.ndarray) -> np.ndarray:
     """(3,) the cell position ``xyz`` (m) moved by ``pose``'s shift of the task points."""
     return np.asarray(xyz, float) + pose[3:6]
 
@@ -203,7 +204,7 @@ def rank_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
         options = PlanOptions(limits=limits, objective_options=ObjectiveOptions(
             energy_model=cell.energy, motors=require_motor_data(robot, cell.energy)))
 
-        def planned_move(name: str, a: str, b: str, objective: str, duration_s: float | None = None) -> Plan:
+        def planned_move(name: str, a: str, b: str, objective: ObjectiveName, duration_s: float | None = None) -> Plan:
             # The planner places each endpoint of an inside move itself (kept inside the zone, moved
             # off its boundary layer), the same way for every move through a point, so the moves meet.
             try:

@@ -1,6 +1,6 @@
 """`zonetraj layout`: bad input is one line and status 2 with nothing written; a tiny region
-(two moves, three candidates planned with 2-point fronts) runs end to end into every file, and
-a rerun takes every plan from the task store."""
+(two moves, three candidates ranked, the best and the given one run in full with 2-point
+fronts) runs end to end into every file, and a rerun takes every task from the store."""
 
 from __future__ import annotations
 
@@ -32,6 +32,9 @@ y = [0.0, 0.0]
 yaw = [0.0, 0.0]
 grid = [2, 1, 1]
 budget = 3
+confirm = 1
+points = 2
+recheck = 0
 """
 
 
@@ -67,19 +70,23 @@ def test_a_tiny_region_end_to_end(tmp_path, capsys):
     assert sum(r["planned"] for r in rows) <= summary["budget"]
     assert any(r["source"] == "refine" for r in rows)  # the refinement got the budget's last plan
     energies = [float(r["cycle_energy_J"]) for r in table if r["cycle_energy_J"]]
+    confirmed = [r for r in rows if r["confirmed_energy_J"] is not None]
+    ranked_best = min(rows, key=lambda r: r["cycle_energy_J"] if r["cycle_energy_J"] is not None else np.inf)
+    assert ranked_best in confirmed and rows[0] in confirmed and len(confirmed) <= 2  # the top 1 and the given
     best = summary["placements"]["best"]
-    assert best["cycle_energy_J"] == min(energies)
+    assert best["confirmed_energy_J"] == min(r["confirmed_energy_J"] for r in confirmed)
     placed = read_layout(out / "best_cell.toml").cell.mounting
     assert placed.base_xyz == pytest.approx((best["x"], best["y"], 0.0))
     assert placed.base_rpy == pytest.approx((0.0, 0.0, np.radians(best["yaw_deg"])))
     assert (out / "figures" / "heatmaps.png").stat().st_size > 0
     assert "data:image/png;base64" in (out / "report.html").read_text(encoding="utf-8")
-    assert f"{best['cycle_energy_J']:.4g} J" in printed
+    assert f"{best['confirmed_energy_J']:.4g} J by the full cell run" in printed
+    assert (out / "best_cell" / "cell.json").is_file()
     assert all(c["count"] == len(energies) for c in summary["correlations"])
     attempts = sorted((tmp_path / "out.tasks" / "attempts").iterdir())
-    assert len(attempts) == sum(r["planned"] for r in rows)  # one task per planned candidate
+    assert len(attempts) == len(rows) + len(confirmed)  # one task per candidate, one per full run
 
-    first = (out / "layout.csv").read_text(encoding="utf-8")  # a rerun takes every plan from the store
-    assert main(["layout", str(cell), "--out", str(out), "--no-figures"]) == 0
+    first = (out / "layout.csv").read_text(encoding="utf-8")  # a rerun takes every task from the store
+    assert main(["layout", str(cell), "--out", str(out)]) == 0
     assert sorted((tmp_path / "out.tasks" / "attempts").iterdir()) == attempts  # nothing planned again
     assert (out / "layout.csv").read_text(encoding="utf-8") == first

@@ -5,6 +5,7 @@ against MuJoCo's mj_fullM."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 
 import mujoco
@@ -14,7 +15,7 @@ import pytest
 from tests.layout.conftest import HOME, PICK, POSE, Z
 from tests.reference import mujoco_reference
 from zonetraj.cells.points import resolve_points
-from zonetraj.layout.candidates import assess, candidate_cell, predictors
+from zonetraj.layout.candidates import assess, candidate_cell, predictors, rank_candidate
 from zonetraj.model.kinematics import REACH_TOLERANCE_M
 from zonetraj.model.mounting import Mounting, mounted_robot
 
@@ -85,3 +86,13 @@ def test_the_inertia_predictor_against_mujoco(context):
         masses, _ = mujoco_reference(robot, path, zeros, zeros)
         terms += [(b - a) @ m @ (b - a) for m in masses]
     assert found == pytest.approx(np.mean(terms), rel=1e-9)
+
+
+def test_a_takt_below_the_minimum_is_a_row_with_the_reason_and_the_minimum(context):
+    row = assess(context, POSE)
+    at_minimum = rank_candidate(context, row)  # the cell's takt is "minimum": every move time-optimal
+    assert at_minimum["cycle_energy_J"] is not None and at_minimum["reason"] == ""
+    short = dataclasses.replace(context.layout.cell, takt_s=0.5 * at_minimum["cycle_time_s"])
+    refused = rank_candidate(dataclasses.replace(context, layout=dataclasses.replace(context.layout, cell=short)), row)
+    assert refused["cycle_energy_J"] is None and "below the cycle's minimum" in refused["reason"]
+    assert refused["cycle_time_s"] == pytest.approx(at_minimum["cycle_time_s"], rel=1e-12)  # the same plans

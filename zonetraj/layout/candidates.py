@@ -181,8 +181,8 @@ def rank_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
     planned energy-optimal at its T_i (a cold solve: from the straight line) and the moves and
     dwells joined into the cycle law (:func:`zonetraj.cells.cycle.join_laws`). Sets
     :data:`PLAN_FIELDS`: ``cycle_energy_J`` (the joined law's energy under the cell's energy
-    model), ``cycle_time_s`` at full speed (Σ T_min + the dwells) and ``plan_cpu_s``; on failure
-    ``reason`` says why and the energy stays None.
+    model), ``cycle_time_s`` at full speed (Σ T_min + the dwells; also when the takt is below
+    it) and ``plan_cpu_s``; on failure ``reason`` says why and the energy stays None.
 
     No energy–time front (the full run's dominant cost): one energy plan per move instead of a
     front's points, a re-plan and the replay, about a quarter of the CPU (docs/layout.md)."""
@@ -217,9 +217,10 @@ def rank_candidate(context: LayoutContext, row: dict[str, Any]) -> dict[str, Any
         minimum = float(sum(p.duration_s for p in fastest))
         dwell = float(sum(cell.dwell_s))
         factor = 1.0 if cell.takt_s is None else (cell.takt_s - dwell) / minimum
-        if factor < 1 - 1e-12:
-            raise InputError(f"takt {cell.takt_s:g} s is below the cycle's minimum {minimum + dwell:.6g} s (Σ T_min "
-                             f"{minimum:.6g} s + dwell {dwell:g} s): give a takt of at least that, or the minimum")
+        if factor < 1 - 1e-12:  # not ranked, but its cycle time at full speed is known (the heatmap shows it)
+            return dict(planned, cycle_time_s=minimum + dwell, plan_cpu_s=time.process_time() - started,
+                        reason=f"takt {cell.takt_s:g} s is below the cycle's minimum {minimum + dwell:.6g} s (Σ T_min "
+                               f"{minimum:.6g} s + dwell {dwell:g} s): give a takt of at least that, or the minimum")
         kept = zone if cell.mode == "inside" else None
         laws = []
         for (name, a, b), fast in zip(moves, fastest):

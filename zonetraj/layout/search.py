@@ -3,9 +3,9 @@ candidate assessed, the reachable ones ranked), then a local refinement around t
 by Nelder–Mead (:func:`scipy.optimize.minimize`) on the free axes, within the budget; then the
 full cell run of the ranking's top few and of the given placement (:func:`confirm_top`).
 
-Why Nelder–Mead and not CMA-ES (``cma``): the search has 1–3 variables and a budget of tens of
+Why Nelder–Mead and not CMA-ES (``cma``): the search has 1–4 variables and a budget of tens of
 plans left after the grid; CMA-ES's default population in 3-D is 7 plans per generation and it
-needs several generations to adapt its covariance, while a Nelder–Mead simplex of 4 vertices
+needs several generations to adapt its covariance, while a Nelder–Mead simplex (d + 1 vertices)
 moves from its first reflection. It is deterministic, takes bounds, and SciPy is already a
 dependency; ``cma`` is not. Each axis is scaled by the grid's spacing, so the first simplex is
 half a grid step around the best grid point. A candidate that cannot be planned scores a

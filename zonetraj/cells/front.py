@@ -277,8 +277,24 @@ def energy_time_front(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Z
             status; the message names the point and its T).
     """
     checks.instance(front, FrontOptions, "front", "pass FrontOptions(points=…, span=…, recheck=…)")
-    points = front.points
-    fastest = plan(robot, start, goal, zone, mode, "time", options=dataclasses.replace(options, guess=None))
+    return front_above(robot, time_optimal_plan(robot, start, goal, zone, mode, options), zone, mode, front=front,
+                       options=options, on_point=on_point)
+
+
+def time_optimal_plan(robot: Robot, start: np.ndarray, goal: np.ndarray, zone: Zone | None, mode: Mode,
+                      options: PlanOptions = PlanOptions()) -> Plan:
+    """The move's minimum-time plan in ``mode`` (its duration is the front's T_min), solved from the
+    straight line whatever ``options.guess``. Errors as :func:`zonetraj.planning.plan`'s."""
+    return plan(robot, start, goal, zone, mode, "time", options=dataclasses.replace(options, guess=None))
+
+
+def front_above(robot: Robot, fastest: Plan, zone: Zone | None, mode: Mode, *, front: FrontOptions = FrontOptions(),
+                options: PlanOptions = PlanOptions(), on_point: Callable[[int, int], None] | None = None) -> Front:
+    """:func:`energy_time_front` of the move ``fastest`` (its :func:`time_optimal_plan`) goes
+    between, from that plan on: a caller can check the takt against every move's T_min before
+    planning any front's points. Errors as :func:`energy_time_front`'s."""
+    checks.instance(front, FrontOptions, "front", "pass FrontOptions(points=…, span=…, recheck=…)")
+    start, goal, points = fastest.start, fastest.goal, front.points
     cold_options = dataclasses.replace(options, guess=None)
     rechecked = recheck_indices(points, front.recheck)
     durations = durations_of(fastest.duration_s, points, front.span)

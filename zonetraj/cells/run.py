@@ -21,10 +21,17 @@ from pathlib import Path
 import numpy as np
 
 from zonetraj.cells.cycle import CycleLaw, cycle_parts, join_laws
-from zonetraj.cells.front import Front, FrontOptions, energy_time_front, warm_options
+from zonetraj.cells.front import Front, FrontOptions, front_above, time_optimal_plan, warm_options
 from zonetraj.cells.points import CellPoint, resolve_points
 from zonetraj.cells.spec import CellMode, CellSpec
-from zonetraj.cells.takt import TaktSplit, slowed_law, speed_override_split, split_takt, time_optimal_wait_split
+from zonetraj.cells.takt import (
+    TaktSplit,
+    check_takt,
+    slowed_law,
+    speed_override_split,
+    split_takt,
+    time_optimal_wait_split,
+)
 from zonetraj.errors import InputError
 from zonetraj.laws.from_plans import nlp_law
 from zonetraj.laws.law import MotionLaw
@@ -128,18 +135,22 @@ def _placed_in_zone(robot: Robot, zone: Zone, points: dict[str, CellPoint], wher
 
 
 def _fronts(robot: Robot, zone: Zone, points: dict[str, CellPoint], moves: list[tuple[str, str, str]],
-            mode: CellMode, front_points: int, span: float, options: PlanOptions,
-            step: Callable[[str], None], recheck: int = 1) -> dict[str, Front]:
-    fronts = {}
+            spec: CellSpec, mode: CellMode, front: FrontOptions, options: PlanOptions,
+            step: Callable[[str], None]) -> dict[str, Front]:
+    """Each move's front in ``mode``: every move's time-optimal plan first, so a takt below the
+    cycle's minimum is refused (InputError) before any front point is planned."""
+    fastest = {}
     for name, a, b in moves:
         step(f"{name} {mode}: time-optimal plan")
+        fastest[name] = time_optimal_plan(robot, points[a].q, points[b].q, zone, mode, options)
+    check_takt([plan_.duration_s for plan_ in fastest.values()], float(sum(spec.dwell_s)), spec.takt_s)
+    fronts = {}
+    for name, _, _ in moves:
 
         def told(i: int, total: int, name: str = name) -> None:
             step(f"{name} {mode}: front point {i}/{total}")
 
-        fronts[name] = energy_time_front(robot, points[a].q, points[b].q, zone, mode,
-                                         front=FrontOptions(points=front_points, span=span, recheck=recheck),
-                                         options=options, on_point=told)
+        fronts[name] = front_above(robot, fastest[name], zone, mode, front=front, options=options, on_point=told)
     return fronts
 
 
@@ -175,7 +186,8 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
     timed("setup", started)
 
     started = time.process_time()
-    fronts = _fronts(robot, zone, points, moves, spec.mode, front_points, span, options, step, recheck)
+    front = FrontOptions(points=front_points, span=span, recheck=recheck)
+    fronts = _fronts(robot, zone, points, moves, spec, spec.mode, front, options, step)
     timed("fronts", started)
     ordered = [fronts[name] for name, _, _ in moves]
     splits = {"energy_optimal": split_takt(ordered, dwell, spec.takt_s),
@@ -215,7 +227,7 @@ def run_cell(spec: CellSpec, out: str | Path, *, front_points: int = DEFAULT_POI
     comparison = None
     if compare_modes:
         started = time.process_time()
-        comparison = _other_mode(spec, robot, zone, points, moves, dwell, front_points, span, options, step)
+        comparison = _other_mode(spec, robot, zone, points, moves, dwell, front, options, step)
         timed("compare_modes", started)
     return CellRun(spec=spec, robot=robot, zone=zone, points=points, point_notes=notes, fronts=fronts,
                    strategies=strategies, replans=replans, replay=replay, comparison=comparison,
@@ -238,7 +250,7 @@ def replan_at(robot: Robot, zone: Zone, mode: CellMode, start: np.ndarray, goal:
 
 
 def _other_mode(spec: CellSpec, robot: Robot, zone: Zone, points: dict[str, CellPoint],
-                moves: list[tuple[str, str, str]], dwell: float, front_points: int, span: float,
+                moves: list[tuple[str, str, str]], dwell: float, front: FrontOptions,
                 options: PlanOptions, step: Callable[[str], None]) -> ModeComparison:
     """The energy-optimal split in the mode the cell does not use (:class:`ModeComparison`)."""
     other: CellMode = "free" if spec.mode == "inside" else "inside"
@@ -247,5 +259,5 @@ def _other_mode(spec: CellSpec, robot: Robot, zone: Zone, points: dict[str, Cell
             points, _ = _placed_in_zone(robot, zone, points, spec.path)
         except InputError as exc:
             return ModeComparison(other, skipped=str(exc))
-    fronts = _fronts(robot, zone, points, moves, other, front_points, span, options, step)
+    fronts = _fronts(robot, zone, points, moves, spec, other, dataclasses.replace(front, recheck=1), options, step)
     return ModeComparison(other, fronts, split_takt([fronts[name] for name, _, _ in moves], dwell, spec.takt_s))

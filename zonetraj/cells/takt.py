@@ -23,6 +23,7 @@ same holds at the same points for the same time in all three.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal, get_args
 
@@ -65,8 +66,19 @@ def _budget(fronts: list[Front], dwell_s: float, takt_s: float | None) -> tuple[
     """(the takt in s, the time beyond every move at T_min in s) of a takt (None: the minimum)."""
     if not fronts:
         raise InputError("a cycle needs at least one move: give one front per move")
+    return check_takt([f.minimum_duration_s for f in fronts], dwell_s, takt_s)
+
+
+def check_takt(minimum_durations_s: Sequence[float], dwell_s: float, takt_s: float | None) -> tuple[float, float]:
+    """(the takt in s, the time beyond every move at its minimum duration in s) of a cycle whose
+    moves take at least ``minimum_durations_s`` (s each) with ``dwell_s`` (s) of dwells in all,
+    for the takt ``takt_s`` (s; None: the minimum).
+
+    Raises:
+        InputError: a negative dwell, or takt < Σ T_min + dwell (the message gives that minimum).
+    """
     dwell = check_dwell(dwell_s)
-    minimum = sum(f.minimum_duration_s for f in fronts) + dwell
+    minimum = float(sum(minimum_durations_s)) + dwell
     if takt_s is None:
         return minimum, 0.0
     takt = checks.real(takt_s, "takt_s", positive=True)

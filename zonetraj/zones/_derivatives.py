@@ -30,7 +30,7 @@ from zonetraj.model.dynamics import Dynamics
 from zonetraj.zones.elements import Element
 
 _ELEMENTS_PER_LIBRARY = 32
-_OPTIMIZATION = "-O0"
+_UNOPTIMIZED_ABOVE = 0  # every element library at -O0 (module docstring)
 # What turns expressions into a library besides the expressions: CasADi and the two modules.
 _GENERATOR = hashlib.sha256(b"".join([ca.__version__.encode(),  # type: ignore[attr-defined]  # casadi's stubs omit it
                                       Path(__file__).read_bytes(),
@@ -55,7 +55,7 @@ class ElementDerivatives:
                   for start in range(0, len(elements), _ELEMENTS_PER_LIBRARY)]
         keys = [f"zt_elements_{self._digest(chunk)}" for chunk in chunks]
         libraries = cached_libraries({key: functools.partial(self._source, chunk) for key, chunk in zip(keys, chunks)},
-                                     _OPTIMIZATION)
+                                     _UNOPTIMIZED_ABOVE)
         self._evaluators: list[BatchEntry | NumericFunction] = []
         for key, chunk in zip(keys, chunks):
             library = libraries[key]

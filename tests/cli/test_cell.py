@@ -3,6 +3,8 @@ runs end to end (few front points) into a closed, replayed cycle with every file
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 from pathlib import Path
 
@@ -44,10 +46,21 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, make, extra,
     assert not out.exists()
 
 
-def test_the_rpr3_example_end_to_end(tmp_path, capsys):
-    out = tmp_path / "cell"
-    assert main(["cell", str(EXAMPLE), "--out", str(out), "--points", "2", "--no-figures"]) == 0
-    printed = capsys.readouterr().out
+@pytest.fixture(scope="module")
+def example(tmp_path_factory):
+    """The rpr3 example run once, with few front points, its figures and the mode comparison:
+    (its folder, what it printed). About a minute of CPU: slow, the quick tier's cells are
+    tests/cells/."""
+    out = tmp_path_factory.mktemp("cell") / "cell"
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert main(["cell", str(EXAMPLE), "--out", str(out), "--points", "2", "--compare-modes"]) == 0
+    return out, printed.getvalue()
+
+
+@pytest.mark.slow
+def test_the_rpr3_example_end_to_end(example):
+    out, printed = example
     assert "ended where it started" in printed
     summary = json.loads((out / "cell.json").read_text())
     for name in ("pareto.csv", "cycle.csv", "cycle.json", "cycle.trajectory.yaml", "replay/replay.json"):
@@ -66,13 +79,14 @@ def test_the_rpr3_example_end_to_end(tmp_path, capsys):
     assert summary["replay"]["closes"] and not summary["replay"]["failures"]
     assert max(summary["replay"]["closure_error"]) <= summary["replay"]["goal_tolerance"]
     rows = (out / "pareto.csv").read_text().splitlines()
-    assert rows[0] == "move,mode,duration_s,energy_J" and len(rows) == 1 + 2 * len(summary["moves"])
+    modes = [row.split(",")[1] for row in rows[1:]]  # the cell's mode and, compared, the other's
+    assert rows[0] == "move,mode,duration_s,energy_J"
+    assert modes.count("inside") == modes.count("free") == 2 * len(summary["moves"]) == len(modes) / 2
 
 
 @pytest.mark.slow
-def test_the_report_and_the_mode_comparison(tmp_path, capsys):
-    out = tmp_path / "cell"
-    assert main(["cell", str(EXAMPLE), "--out", str(out), "--points", "3", "--compare-modes"]) == 0
+def test_the_report_and_the_mode_comparison(example):
+    out, _ = example
     summary = json.loads((out / "cell.json").read_text())
     assert summary["mode_comparison"]["run"] and summary["mode_comparison"]["mode"] == "free"
     html = (out / "report.html").read_text()

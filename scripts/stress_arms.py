@@ -1,13 +1,15 @@
 """Energy plans on a real arm: iterations, CPU time, energy and outcome of every case.
 
     python scripts/stress_arms.py --arm ur5 [--pairs 3] [--seed 0] [--modes inside,free,outside,line]
-        [--factor 2] [--intervals K] [--starts direct,coarse] [--ipopt KEY=VALUE …] [--from-free] [--workers W]
+        [--factor 2] [--intervals K] [--starts direct,coarse] [--ipopt KEY=VALUE …] [--scaling PARTS]
+        [--from-free] [--workers W]
 
 The pairs are the study's (``zonetraj.study.draw_pairs`` inside the arm's default zone,
 ``zonetraj.analyze``, as ``zonetraj run`` draws them) and each is planned for energy in each
 mode at the study's T (``zonetraj.study.pair_duration``: ``--factor`` × the straight line's
 shortest T within the limits) from the direct start (``SolverOptions(starts=("direct",))``;
-``--starts`` chooses others).
+``--starts`` chooses others; ``--scaling`` the parts of the NLP scaled by the limits,
+``SolverOptions.scaling``, comma-separated, ``none`` for none).
 ``--from-free`` starts inside and outside from the pair's free plan (``plan(..., guess=free)``;
 free then runs first); their iterations and CPU time are their own solve's, without the free
 plan's. Printed per case: arm, pair, mode, status, IPOPT iterations (all solves of the plan),
@@ -31,7 +33,7 @@ import numpy as np
 import zonetraj
 from zonetraj.errors import SolverError
 from zonetraj.model import Limits, Robot
-from zonetraj.planning import MODES, Mode, Plan, SolverOptions, TranscriptionOptions
+from zonetraj.planning import MODES, SCALING_PARTS, Mode, Plan, SolverOptions, TranscriptionOptions
 from zonetraj.study import Pair, draw_pairs, pair_duration
 from zonetraj.zones import Zone
 
@@ -134,6 +136,8 @@ def main() -> int:
                         help="an IPOPT option over the planner's (repeatable)")
     parser.add_argument("--starts", default="direct",
                         help="the B-spline's starts from the straight line, comma-separated (default direct)")
+    parser.add_argument("--scaling", help="the NLP's parts scaled by the limits, comma-separated "
+                        f"({', '.join(SCALING_PARTS)}) or none (default: the planner's)")
     parser.add_argument("--from-free", action="store_true", help="start inside and outside from the free plan")
     parser.add_argument("--warm-up", action="store_true", help="plan the first pair once first, unmeasured")
     parser.add_argument("--workers", type=int, default=1, help="pairs planned in parallel processes (default 1)")
@@ -146,8 +150,11 @@ def main() -> int:
     if any("=" not in option for option in args.ipopt):
         parser.error("--ipopt takes KEY=VALUE")
     ipopt = {key: _ipopt_value(value) for key, value in (option.split("=", 1) for option in args.ipopt)}
+    scaling = {} if args.scaling is None else {"scaling": tuple(p for p in args.scaling.split(",") if p != "none")}
+    if not set(scaling.get("scaling", ())) <= set(SCALING_PARTS):
+        parser.error(f"--scaling {args.scaling}: give parts of {', '.join(SCALING_PARTS)}, or none")
     settings = Settings(args.factor, TranscriptionOptions(intervals=args.intervals),
-                        SolverOptions(ipopt=ipopt, starts=tuple(args.starts.split(","))), args.from_free)
+                        SolverOptions(ipopt=ipopt, starts=tuple(args.starts.split(",")), **scaling), args.from_free)
 
     robot = zonetraj.load_robot(args.arm)
     zone = zonetraj.analyze(robot).zone
@@ -156,6 +163,7 @@ def main() -> int:
     print(f"{robot.name}: {len(pairs)} pairs (seed {args.seed}) × {', '.join(modes)}, energy at T = "
           f"{args.factor:g}× the shortest; zone fraction {zone.fraction:.3f}; intervals "
           f"{args.intervals or 'default'}; starts {args.starts}; ipopt {ipopt or 'default'}; "
+          f"scaling {','.join(settings.solver.scaling) or 'none'}; "
           f"from free: {args.from_free}", flush=True)
     if args.warm_up:
         pair_cases(robot, zone, limits, pairs[0], modes, settings)

@@ -10,6 +10,7 @@ from zonetraj.planning.options import (
     NEEDS_DURATION,
     OBJECTIVES,
     REPRESENTATIONS,
+    SCALING_PARTS,
     STARTS,
     ZONE_MODES,
     Mode,
@@ -17,6 +18,7 @@ from zonetraj.planning.options import (
     ObjectiveOptions,
     PlanOptions,
     Representation,
+    ScalingPart,
     SolverOptions,
     Start,
     TranscriptionOptions,
@@ -33,8 +35,8 @@ from zonetraj.planning.planner import (
 from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint
 
-__all__ = ["MODES", "NEEDS_DURATION", "OBJECTIVES", "REPRESENTATIONS", "STARTS", "ZONE_MODES", "BSplineMotion",
-           "Knots", "Mode", "Motion", "Objective", "ObjectiveName", "ObjectiveOptions", "Plan", "PlanOptions",
-           "Representation", "SolverOptions", "Start", "TimeLaw", "TranscriptionOptions", "ZoneConstraint",
-           "ZoneModeOptions", "default_intervals", "objective_value", "plan", "shortest_naive_duration",
-           "straight_line", "straight_line_knots"]
+__all__ = ["MODES", "NEEDS_DURATION", "OBJECTIVES", "REPRESENTATIONS", "SCALING_PARTS", "STARTS", "ZONE_MODES",
+           "BSplineMotion", "Knots", "Mode", "Motion", "Objective", "ObjectiveName", "ObjectiveOptions", "Plan",
+           "PlanOptions", "Representation", "ScalingPart", "SolverOptions", "Start", "TimeLaw",
+           "TranscriptionOptions", "ZoneConstraint", "ZoneModeOptions", "default_intervals", "objective_value",
+           "plan", "shortest_naive_duration", "straight_line", "straight_line_knots"]

@@ -43,7 +43,10 @@ from zonetraj.planning._nlp import (
     point_guess,
     point_layout,
     point_terms,
+    point_units,
+    range_units,
     residual_bounds,
+    residual_units,
 )
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.bspline import BSplineMotion, basis_matrix, clamped_knots, derivative_matrix, span_of
@@ -177,6 +180,21 @@ class BSplineNLP(PlanningNLP):
         _, q, qd, qdd = motion.evaluate(self.fractions * T)
         column = point_guess(problem, self.structure, self.point, self.point_rows, self.fractions, q, qd, qdd)
         return np.concatenate([motion.control_points.ravel(), column.ravel(order="F"), alpha, [T]])
+
+    def variable_units(self, problem: NLPProblem) -> np.ndarray:
+        """(n_x,) the variables' units: each joint's range (control points), :func:`point_units`
+        (the check points' columns), 1 (α, T)."""
+        column = point_units(problem, self.structure, self.point, self.point_rows)
+        return np.concatenate([np.tile(range_units(problem), self.control_points), np.tile(column, self.points),
+                               np.ones(self.alphas + 1)])
+
+    def row_units(self, problem: NLPProblem) -> np.ndarray:
+        """(n_g,) the residual rows' units (:func:`residual_units`), in :meth:`bounds`' order."""
+        groups = [(self.point_blocks, self.points), (self.segment_blocks, self.control_points - 2)]
+        if self.line_blocks:
+            groups.append((self.line_blocks, self.alphas))
+        return np.concatenate([residual_units(blocks, stages, problem, self.structure).ravel(order="F")
+                               for blocks, stages in groups])
 
     def unpack(self, x: np.ndarray) -> tuple[BSplineMotion, np.ndarray]:
         """The motion and τ (P, n) at the check points, the NLP's own τ variables."""

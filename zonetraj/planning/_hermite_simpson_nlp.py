@@ -52,8 +52,12 @@ from zonetraj.planning._nlp import (
     point_guess,
     point_layout,
     point_terms,
+    point_units,
+    range_units,
     residual_bounds,
+    residual_units,
     rows,
+    units_of,
 )
 from zonetraj.planning._stage_nlp import StageGroup, stage_functions, stage_nlp
 from zonetraj.planning.hermite_simpson import Knots
@@ -188,6 +192,22 @@ class HermiteSimpsonNLP(PlanningNLP):
         point = point_guess(problem, self.structure, layout.point, layout.point_rows, fractions, q, qd, qdd)
         knots = np.hstack([guess.q, guess.qd, guess.qdd])  # (N+1, 3n): row k is knot k's column
         return np.concatenate([knots.ravel(), guess.qdd_mid.ravel(), point.ravel(order="F"), [guess.duration_s]])
+
+    def variable_units(self, problem: NLPProblem) -> np.ndarray:
+        """(n_x,) the variables' units: each joint's range and its velocity and acceleration
+        limits (knots' q, q̇, q̈; midpoints' q̈), :func:`point_units` (the check points'
+        columns), 1 (T)."""
+        N, limits = self.intervals, problem.limits
+        acceleration = units_of(limits.acceleration)
+        knot = np.concatenate([range_units(problem), units_of(limits.velocity), acceleration])
+        column = point_units(problem, self.structure, self.layout.point, self.layout.point_rows)
+        return np.concatenate([np.tile(knot, N + 1), np.tile(acceleration, N), np.tile(column, self.points), [1.0]])
+
+    def row_units(self, problem: NLPProblem) -> np.ndarray:
+        """(n_g,) the residual rows' units (:func:`residual_units`), in :meth:`bounds`' order."""
+        return np.concatenate([residual_units(blocks, stages, problem, self.structure).ravel(order="F")
+                               for blocks, stages in ((self.point_blocks, self.points),
+                                                      (self.interval_blocks, self.intervals))])
 
     def unpack(self, x: np.ndarray) -> tuple[Knots, np.ndarray]:
         """The motion and τ (2N+1, n) at [knots, midpoints], the NLP's own τ variables."""

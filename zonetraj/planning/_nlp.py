@@ -38,8 +38,9 @@ import numpy as np
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning._interrupt import StopOnInterrupt, deferred_sigint
+from zonetraj.planning._stage_nlp import scaled
 from zonetraj.planning.objectives import Objective
-from zonetraj.planning.options import Mode
+from zonetraj.planning.options import Mode, ScalingPart
 from zonetraj.planning.zone_modes import ZoneConstraint
 from zonetraj.zones.zone import Zone
 
@@ -63,7 +64,8 @@ class NLPProblem:
     ``intervals`` the transcription's size (Hermite–Simpson intervals, B-spline knot spans);
     ``guess`` any motion with ``duration_s`` and ``evaluate(t)``; ``smoothing_W`` ε (W) of a
     smoothed energy without slacks, None for the exact energy; ``on_line`` holds the path on the
-    straight segment from start to goal (mode ``line``: only the timing is optimized)."""
+    straight segment from start to goal (mode ``line``: only the timing is optimized); ``scaling``
+    the parts of the NLP IPOPT sees scaled by the limits (:meth:`PlanningNLP.scales`)."""
 
     robot: Robot
     start: np.ndarray
@@ -77,6 +79,7 @@ class NLPProblem:
     ipopt_options: dict = field(default_factory=dict)
     smoothing_W: float | None = None
     on_line: bool = False
+    scaling: tuple[ScalingPart, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -259,9 +262,53 @@ def residual_bounds(blocks: Blocks, fractions: np.ndarray, problem: NLPProblem) 
     return np.vstack(lower), np.vstack(upper)
 
 
+def units_of(values: np.ndarray) -> np.ndarray:
+    """The units of quantities limited by ``values``: the limits where finite and positive, else 1
+    (an unlimited quantity is left unscaled)."""
+    values = np.asarray(values, dtype=float)
+    return np.where(np.isfinite(values) & (values > 0), values, 1.0)
+
+
+def range_units(problem: NLPProblem) -> np.ndarray:
+    """(n,) each joint's largest |q| in its range, rad or m: the unit of its positions."""
+    return units_of(np.abs(problem.robot.bounds).max(axis=1))
+
+
+def power_units(problem: NLPProblem, structure: Structure) -> np.ndarray:
+    """The unit of the energy slacks and their power residuals, W: s·τ_max,i·q̇_max,i per joint
+    ((n,)), or their sum on the bus ((1,))."""
+    limits = problem.limits
+    power = units_of(limits.effort) * units_of(limits.velocity) * duration_scale(problem)
+    return np.array([power.sum()]) if structure.bus else power
+
+
+def point_units(problem: NLPProblem, structure: Structure, point: dict[str, slice], point_rows: int) -> np.ndarray:
+    """(point_rows,) the units of a check point's variables: τ_max for τ, :func:`power_units`
+    for p±, 1 for σ."""
+    units = np.ones(point_rows)
+    units[point["tau"]] = units_of(problem.limits.effort)
+    if structure.power:
+        units[point["p_plus"]] = units[point["p_minus"]] = power_units(problem, structure)
+    return units
+
+
+def residual_units(blocks: Blocks, stages: int, problem: NLPProblem, structure: Structure) -> np.ndarray:
+    """(rows, stages) the units of a group's residual rows (order of :func:`residual_bounds`):
+    τ_max (dynamics), :func:`power_units` (power), the range's, velocity's and acceleration's
+    limits (joint_range, velocity, acceleration), 1 for anything else (the zone's g, continuity,
+    the line)."""
+    limits = problem.limits
+    units = {"dynamics": units_of(limits.effort), "power": power_units(problem, structure),
+             "joint_range": range_units(problem), "velocity": units_of(limits.velocity),
+             "acceleration": units_of(limits.acceleration)}
+    return np.vstack([np.repeat(units.get(kind, np.ones(size))[:, None], stages, 1) for kind, size in blocks])
+
+
 def ipopt_solver(nlp: dict, callbacks: dict, ipopt_options: dict) -> tuple[ca.Function, StopOnInterrupt]:
-    """IPOPT on ``nlp`` with the assembled derivative ``callbacks`` and the planner's options, and
-    its iteration callback that stops it on Ctrl-C (which the solver's owner must keep alive)."""
+    """IPOPT on ``nlp`` with the assembled derivative ``callbacks`` (:func:`._stage_nlp.stage_nlp`)
+    in their scaled form (:func:`._stage_nlp.scaled`) and the planner's options, and its
+    iteration callback that stops it on Ctrl-C (which the solver's owner must keep alive)."""
+    nlp, callbacks = scaled(nlp, callbacks)  # its parameters: PlanningNLP.solve's
     stop = StopOnInterrupt(nlp["x"].numel(), nlp["g"].numel(), nlp["p"].numel())
     options: dict[str, Any] = {"print_time": False, "ipopt": {**IPOPT_OPTIONS, **ipopt_options},
                                "iteration_callback": stop}
@@ -311,17 +358,45 @@ class PlanningNLP(abc.ABC):
     def unpack(self, x: np.ndarray) -> tuple[Any, np.ndarray]:
         """The motion of the NLP's variables x, and τ (P, n) at the NLP's own points."""
 
+    @abc.abstractmethod
+    def variable_units(self, problem: NLPProblem) -> np.ndarray:
+        """(n_x,) the unit of each variable (positions by :func:`range_units`, τ and the slacks by
+        :func:`point_units`, the rest by their limits or 1)."""
+
+    @abc.abstractmethod
+    def row_units(self, problem: NLPProblem) -> np.ndarray:
+        """(n_g,) the unit of each residual row (:func:`residual_units`, in the rows' order)."""
+
+    def scales(self, problem: NLPProblem, x0: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+        """d, e, σ of the scaled NLP (:func:`._stage_nlp.scaled`) for ``problem``'s ``scaling``
+        parts, 1 for the others: ``variables`` d = the variables' units, ``rows`` e = 1/the
+        residuals' units, ``objective`` σ = 1/max(|f(x0)|, 1), so the start's objective (the
+        straight line's energy, J) is O(1)."""
+        parts = problem.scaling
+        n_x, n_g = self.nlp["x"].numel(), self.nlp["g"].numel()
+        d = self.variable_units(problem) if "variables" in parts else np.ones(n_x)
+        e = 1 / self.row_units(problem) if "rows" in parts else np.ones(n_g)
+        sigma = 1.0
+        if "objective" in parts:
+            f0, _ = self.callbacks["grad_f"](x0, w)
+            sigma = 1 / max(abs(float(f0)), 1.0)
+        return d, e, sigma
+
     def solve(self, problem: NLPProblem) -> NLPSolution:
         """Run IPOPT on ``problem`` from its guess; the values are the solution, or the last
         iterate on failure (``success`` tells). Ctrl-C during the solve stops IPOPT at its next
         iteration and raises KeyboardInterrupt (:mod:`._interrupt`)."""
         started = time.perf_counter()
-        arguments = {"x0": self.initial(problem), "p": parameters(problem), **self.bounds(problem)}
+        x0, w, bounds = self.initial(problem), parameters(problem), self.bounds(problem)
+        d, e, sigma = self.scales(problem, x0, w)
+        arguments = {"x0": x0 / d, "p": np.concatenate([w, d, e, [sigma]]), "lbx": bounds["lbx"] / d,
+                     "ubx": bounds["ubx"] / d, "lbg": bounds["lbg"] * e, "ubg": bounds["ubg"] * e}
         with deferred_sigint():
             result = self.solver(**arguments)
         wall = time.perf_counter() - started
         stats = self.solver.stats()
-        motion, tau = self.unpack(np.asarray(result["x"]).ravel())
-        return NLPSolution(motion=motion, tau=tau, objective=float(result["f"]), status=str(stats["return_status"]),
+        motion, tau = self.unpack(d * np.asarray(result["x"]).ravel())
+        return NLPSolution(motion=motion, tau=tau, objective=float(result["f"]) / sigma,
+                           status=str(stats["return_status"]),
                            success=stats["return_status"] in ACCEPTED_STATUSES, iterations=int(stats["iter_count"]),
                            wall_time_s=wall, compiled=self.compiled)

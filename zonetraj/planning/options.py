@@ -126,6 +126,8 @@ class TranscriptionOptions:
 
 Start = Literal["direct", "coarse"]
 STARTS: tuple[Start, ...] = get_args(Start)
+ScalingPart = Literal["variables", "rows", "objective"]
+SCALING_PARTS: tuple[ScalingPart, ...] = get_args(ScalingPart)
 
 
 @dataclass(frozen=True)
@@ -148,6 +150,11 @@ class SolverOptions:
             a few polish re-solves, and a Hermite–Simpson one after a failed B-spline, each
             capped; a solve that hits the CPU cap fails with status ``Maximum_CpuTime_Exceeded``
             and is not retried.
+        scaling: the parts of the NLP scaled by the limits for IPOPT (docs/planning.md, "Real
+            arms", round 3): ``variables`` (positions by their range, q̇ and q̈ by their limits,
+            τ by τ_max, the energy slacks by s·τ_max·q̇_max), ``rows`` (the dynamics, power and
+            limit residuals by the same units), ``objective`` (by the start's objective). The
+            optimum is the same NLP's; IPOPT's path to it differs.
     """
 
     ipopt: Mapping[str, Any] = field(default_factory=dict)
@@ -156,9 +163,14 @@ class SolverOptions:
     # (docs/planning.md, "Speed"), under 1000 iterations each; rpr3's plans take at most 1.5 s.
     max_iterations: int = 1000
     max_cpu_time_s: float = 1000.0
+    scaling: tuple[ScalingPart, ...] = ()
 
     def __post_init__(self) -> None:
         checks.integer(self.max_iterations, "max_iterations", minimum=1)
+        scaling = tuple(self.scaling)
+        if len(set(scaling)) != len(scaling) or not set(scaling) <= set(SCALING_PARTS):
+            raise InputError(f"scaling {scaling!r} must be distinct values of {', '.join(SCALING_PARTS)}")
+        object.__setattr__(self, "scaling", scaling)
         checks.real(self.max_cpu_time_s, "max_cpu_time_s", positive=True)
         starts = tuple(self.starts)
         if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):

@@ -223,7 +223,7 @@ def _problem(built: _Build) -> NLPProblem:
                       guess=guess.motion if guess is not None else built.line,
                       ipopt_options={"max_iter": int(solver.max_iterations),
                                      "max_cpu_time": float(solver.max_cpu_time_s), **solver.ipopt},
-                      on_line=task.mode == "line")
+                      on_line=task.mode == "line", scaling=solver.scaling)
 
 
 def _naive(built: _Build) -> Plan:

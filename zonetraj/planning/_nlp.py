@@ -38,7 +38,6 @@ import numpy as np
 from zonetraj.model.limits import Limits
 from zonetraj.model.robot import Robot
 from zonetraj.planning._interrupt import StopOnInterrupt, deferred_sigint
-from zonetraj.planning._stage_nlp import scaled
 from zonetraj.planning.objectives import Objective
 from zonetraj.planning.options import Mode, ScalingPart
 from zonetraj.planning.zone_modes import ZoneConstraint
@@ -304,9 +303,46 @@ def residual_units(blocks: Blocks, stages: int, problem: NLPProblem, structure: 
     return np.vstack([np.repeat(units.get(kind, np.ones(size))[:, None], stages, 1) for kind, size in blocks])
 
 
+def scaled(nlp: dict, callbacks: dict[str, ca.Function]) -> tuple[dict, dict[str, ca.Function]]:
+    """``nlp`` and its ``callbacks`` (:func:`._stage_nlp.stage_nlp`) in scaled form: the
+    variables x̃ = x/d, the residuals e·g and the objective σ·f, with the parameters
+    [w; d (n_x); e (n_g); σ].
+
+    A diagonal change of variables and rows, applied to the assembled arrays: ∇f̃ = σ d∘∇f,
+    ∂g̃/∂x̃ = diag(e) ∂g/∂x diag(d), ∇²L̃ = diag(d) ∇²(σλ̃_f f + (e∘λ̃)ᵀg) diag(d), all at x = d∘x̃.
+    The stage functions are untouched (the compiled libraries serve both forms; this lives
+    outside :mod:`._stage_nlp`, whose code names every stage library), and d = e = 1,
+    σ = 1 give the unscaled values to the bit (IEEE products by 1 are exact)."""
+    x, w = nlp["x"], nlp["p"]
+    n_x, n_g, n_w = x.numel(), nlp["g"].numel(), w.numel()
+    x_s, p_s = ca.MX.sym("x", n_x), ca.MX.sym("p", n_w + n_x + n_g + 1)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
+    w_s, d, e, sigma = p_s[:n_w], p_s[n_w:n_w + n_x], p_s[n_w + n_x:n_w + n_x + n_g], p_s[-1]
+    x_of = d * x_s
+    f, g = ca.Function("nlp_fg", [x, w], [nlp["f"], nlp["g"]])(x_of, w_s)
+
+    def rescale(matrix: ca.MX, sparsity: ca.Sparsity, left: ca.MX, right: ca.MX) -> ca.MX:
+        rows, cols = sparsity.get_triplet()  # of each nonzero, in CasADi's nonzero order
+        return ca.MX(sparsity, ca.vec(matrix.nz[:]) * left[rows] * right[cols])
+
+    f_grad, gradient = callbacks["grad_f"](x_of, w_s)
+    g_jac, jacobian = callbacks["jac_g"](x_of, w_s)
+    hessian = callbacks["hess_lag"](x_of, w_s, sigma * lam_f, e * lam_g)
+    jacobian = rescale(jacobian, callbacks["jac_g"].sparsity_out(1), e, d)
+    hessian = rescale(hessian, callbacks["hess_lag"].sparsity_out(0), d, d)
+    wrapped = {
+        "grad_f": ca.Function("nlp_grad_f", [x_s, p_s], [sigma * f_grad, sigma * d * gradient],
+                              ["x", "p"], ["f", "grad_f_x"]),
+        "jac_g": ca.Function("nlp_jac_g", [x_s, p_s], [e * g_jac, jacobian], ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("nlp_hess_l", [x_s, p_s, lam_f, lam_g], [hessian],
+                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]),
+    }
+    return {"x": x_s, "p": p_s, "f": sigma * f, "g": e * g}, wrapped
+
+
 def ipopt_solver(nlp: dict, callbacks: dict, ipopt_options: dict) -> tuple[ca.Function, StopOnInterrupt]:
     """IPOPT on ``nlp`` with the assembled derivative ``callbacks`` (:func:`._stage_nlp.stage_nlp`)
-    in their scaled form (:func:`._stage_nlp.scaled`) and the planner's options, and its
+    in their scaled form (:func:`scaled`) and the planner's options, and its
     iteration callback that stops it on Ctrl-C (which the solver's owner must keep alive)."""
     nlp, callbacks = scaled(nlp, callbacks)  # its parameters: PlanningNLP.solve's
     stop = StopOnInterrupt(nlp["x"].numel(), nlp["g"].numel(), nlp["p"].numel())
@@ -368,7 +404,7 @@ class PlanningNLP(abc.ABC):
         """(n_g,) the unit of each residual row (:func:`residual_units`, in the rows' order)."""
 
     def scales(self, problem: NLPProblem, x0: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-        """d, e, σ of the scaled NLP (:func:`._stage_nlp.scaled`) for ``problem``'s ``scaling``
+        """d, e, σ of the scaled NLP (:func:`scaled`) for ``problem``'s ``scaling``
         parts, 1 for the others: ``variables`` d = the variables' units, ``rows`` e = 1/the
         residuals' units, ``objective`` σ = 1/max(|f(x0)|, 1), so the start's objective (the
         straight line's energy, J) is O(1)."""

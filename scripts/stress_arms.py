@@ -113,6 +113,10 @@ def summary(cases: list[Case]) -> str:
             f"{np.median(its):.0f}, worst {max(its)}; CPU {sum(c.cpu_s for c in cases):.0f} s")
 
 
+def _scaling_name(scaling: tuple[str, ...] | None) -> str:
+    return "the planner's rule" if scaling is None else ",".join(scaling) or "none"
+
+
 def _ipopt_value(text: str) -> int | float | str:
     for kind in (int, float):
         try:
@@ -163,7 +167,7 @@ def main() -> int:
     print(f"{robot.name}: {len(pairs)} pairs (seed {args.seed}) × {', '.join(modes)}, energy at T = "
           f"{args.factor:g}× the shortest; zone fraction {zone.fraction:.3f}; intervals "
           f"{args.intervals or 'default'}; starts {args.starts}; ipopt {ipopt or 'default'}; "
-          f"scaling {','.join(settings.solver.scaling) or 'none'}; "
+          f"scaling {_scaling_name(settings.solver.scaling)}; "
           f"from free: {args.from_free}", flush=True)
     if args.warm_up:
         pair_cases(robot, zone, limits, pairs[0], modes, settings)

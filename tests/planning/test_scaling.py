@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from zonetraj.errors import InputError
-from zonetraj.model import Limits
+from zonetraj.model import Limits, load_robot
 from zonetraj.planning import (
     SCALING_PARTS,
     Objective,
@@ -16,8 +16,10 @@ from zonetraj.planning import (
     SolverOptions,
     TranscriptionOptions,
     plan,
+    planner,
     straight_line,
 )
+from zonetraj.planning._arguments import check_task
 from zonetraj.planning._bspline_nlp import BSplineNLP
 from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
 from zonetraj.planning._nlp import IPOPT_OPTIONS, NLPProblem, Structure, parameters, scaled
@@ -105,3 +107,35 @@ def test_the_scaled_nlp_has_the_unscaled_optimum(planar2r, representation):
     assert scaled_plan.objective_value == pytest.approx(unscaled.objective_value, rel=1e-6)
     np.testing.assert_allclose(scaled_plan.dense.q, unscaled.dense.q, atol=1e-5)
     assert IPOPT_OPTIONS["tol"] == 1e-8  # the tolerance the bounds above follow from
+
+
+
+def _endpoints(robot) -> tuple[np.ndarray, np.ndarray]:
+    """Two configurations a quarter and a third into each joint's range."""
+    lo, hi = robot.bounds.T
+    return lo + (hi - lo) / 4, lo + (hi - lo) / 3
+
+
+def _problem_of(robot, options: PlanOptions = PlanOptions()) -> NLPProblem:
+    """The NLP ``plan`` would solve for a free energy plan of ``robot`` with ``options``."""
+    task = check_task(robot, *_endpoints(robot), None, "free", "energy", 2.0, options)
+    return planner._problem(planner._build(task))
+
+
+def test_the_rule_scales_plans_from_the_straight_line_on_arms_of_six_joints_or_more(rpr3):
+    """chain7 (7 joints) from the straight line: variables scaled, IPOPT's gradient scaling off;
+    from a guess plan, on rpr3 (3 joints), or above ``scaled_joints``: neither; an explicit
+    ``scaling`` or IPOPT option wins over the rule."""
+    chain7 = load_robot("chain7")
+    ruled = _problem_of(chain7)
+    assert ruled.scaling == ("variables",) and ruled.ipopt_options["nlp_scaling_method"] == "none"
+    guess = plan(chain7, *_endpoints(chain7), mode="naive", duration_s=2.0)
+    for robot, solver, guess_plan in ((rpr3, SolverOptions(), None), (chain7, SolverOptions(scaled_joints=8), None),
+                                      (chain7, SolverOptions(scaled_joints=None), None),
+                                      (chain7, SolverOptions(), guess)):
+        unscaled = _problem_of(robot, PlanOptions(solver=solver, guess=guess_plan))
+        assert unscaled.scaling == () and "nlp_scaling_method" not in unscaled.ipopt_options
+    explicit = _problem_of(chain7, PlanOptions(solver=SolverOptions(scaling=("rows",))))
+    assert explicit.scaling == ("rows",) and "nlp_scaling_method" not in explicit.ipopt_options
+    chosen = _problem_of(chain7, PlanOptions(solver=SolverOptions(ipopt={"nlp_scaling_method": "gradient-based"})))
+    assert chosen.scaling == ("variables",) and chosen.ipopt_options["nlp_scaling_method"] == "gradient-based"

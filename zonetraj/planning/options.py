@@ -153,8 +153,12 @@ class SolverOptions:
         scaling: the parts of the NLP scaled by the limits for IPOPT (docs/planning.md, "Real
             arms", round 3): ``variables`` (positions by their range, q̇ and q̈ by their limits,
             τ by τ_max, the energy slacks by s·τ_max·q̇_max), ``rows`` (the dynamics, power and
-            limit residuals by the same units), ``objective`` (by the start's objective). The
-            optimum is the same NLP's; IPOPT's path to it differs.
+            limit residuals by the same units), ``objective`` (by the start's objective); the
+            optimum is the same NLP's, IPOPT's path to it differs. None: the planner's rule — a
+            plan from the straight line on an arm of ``scaled_joints`` joints or more scales its
+            variables and turns IPOPT's gradient-based scaling off (``nlp_scaling_method`` none,
+            unless ``ipopt`` sets it); any other plan is unscaled.
+        scaled_joints: the arm size from which the rule above applies; None: never.
     """
 
     ipopt: Mapping[str, Any] = field(default_factory=dict)
@@ -163,14 +167,21 @@ class SolverOptions:
     # (docs/planning.md, "Speed"), under 1000 iterations each; rpr3's plans take at most 1.5 s.
     max_iterations: int = 1000
     max_cpu_time_s: float = 1000.0
-    scaling: tuple[ScalingPart, ...] = ()
+    scaling: tuple[ScalingPart, ...] | None = None
+    # UR5's free plans from the straight line took half the iterations at the same energies;
+    # its inside plans from the free plan did not gain, and rpr3's plans lost (docs/planning.md,
+    # "Real arms", round 3), so the rule leaves 3-joint arms and warm starts alone.
+    scaled_joints: int | None = 6
 
     def __post_init__(self) -> None:
         checks.integer(self.max_iterations, "max_iterations", minimum=1)
-        scaling = tuple(self.scaling)
-        if len(set(scaling)) != len(scaling) or not set(scaling) <= set(SCALING_PARTS):
-            raise InputError(f"scaling {scaling!r} must be distinct values of {', '.join(SCALING_PARTS)}")
-        object.__setattr__(self, "scaling", scaling)
+        if self.scaling is not None:
+            scaling = tuple(self.scaling)
+            if len(set(scaling)) != len(scaling) or not set(scaling) <= set(SCALING_PARTS):
+                raise InputError(f"scaling {scaling!r} must be distinct values of {', '.join(SCALING_PARTS)}, or None")
+            object.__setattr__(self, "scaling", scaling)
+        if self.scaled_joints is not None:
+            checks.integer(self.scaled_joints, "scaled_joints", minimum=1)
         checks.real(self.max_cpu_time_s, "max_cpu_time_s", positive=True)
         starts = tuple(self.starts)
         if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):

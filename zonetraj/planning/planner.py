@@ -42,7 +42,7 @@ from zonetraj.planning._nlp import FREE_TIME_BOUNDS_S, NLPProblem, NLPSolution, 
 from zonetraj.planning.bspline import BSplineMotion
 from zonetraj.planning.hermite_simpson import Knots
 from zonetraj.planning.objectives import Objective
-from zonetraj.planning.options import ZONE_MODES, Mode, ObjectiveName, PlanOptions, Representation
+from zonetraj.planning.options import ZONE_MODES, Mode, ObjectiveName, PlanOptions, Representation, ScalingPart
 from zonetraj.planning.result import Motion, Plan, TimeLaw
 from zonetraj.planning.zone_modes import ZoneConstraint, inside_endpoints
 from zonetraj.planning.zone_path import line_leaves_zone, waypoint_motion, zone_waypoints
@@ -214,16 +214,29 @@ def _build(task: Task) -> _Build:
     return _Build(task, constraint, intervals, line, settings, notes)
 
 
+def _scaling(task: Task) -> tuple[tuple[ScalingPart, ...], dict]:
+    """The NLP's scaled parts and the IPOPT options that go with them (``SolverOptions.scaling``):
+    the solver's own, or by the rule, variables scaled and IPOPT's gradient-based scaling off for
+    a plan from the straight line on an arm of ``scaled_joints`` joints or more."""
+    solver = task.options.solver
+    if solver.scaling is not None:
+        return solver.scaling, {}
+    by_rule = (task.options.guess is None and solver.scaled_joints is not None
+               and task.robot.n >= solver.scaled_joints)
+    return (("variables",), {"nlp_scaling_method": "none"}) if by_rule else ((), {})
+
+
 def _problem(built: _Build) -> NLPProblem:
     """The NLP of the built task, from the guess plan's motion or the straight line."""
     task, solver, guess = built.task, built.task.options.solver, built.task.options.guess
+    scaling, scaling_ipopt = _scaling(task)
     return NLPProblem(robot=task.robot, start=task.start, goal=task.goal, intervals=built.intervals,
                       duration_s=task.duration_s, limits=_nlp_limits(task.robot, task.limits),
                       objective=task.objective, zone_constraint=built.constraint,
                       guess=guess.motion if guess is not None else built.line,
                       ipopt_options={"max_iter": int(solver.max_iterations),
-                                     "max_cpu_time": float(solver.max_cpu_time_s), **solver.ipopt},
-                      on_line=task.mode == "line", scaling=solver.scaling)
+                                     "max_cpu_time": float(solver.max_cpu_time_s), **scaling_ipopt, **solver.ipopt},
+                      on_line=task.mode == "line", scaling=scaling)
 
 
 def _naive(built: _Build) -> Plan:

@@ -4,6 +4,9 @@ integrand of the objective, the bounds of residual groups, and a per-thread solv
 A transcription (:mod:`._hermite_simpson_nlp`, :mod:`._bspline_nlp`) is a :class:`PlanningNLP`
 subclass that builds its stage groups (:mod:`._stage_nlp`) for one :class:`Structure` and size,
 and maps a problem to IPOPT's bounds and initial point and IPOPT's solution back to a motion.
+IPOPT sees the NLP in scaled form (:func:`scaled`): variables, residual rows and objective
+divided by units from the limits (:meth:`PlanningNLP.scales`), all 1 unless the problem's
+``scaling`` asks for them.
 
 The parameter vector w (:func:`parameters`): [w_T, w_power, w_effort (n), ρ_reg, 1/q̈_scale (n),
 ρ_out, ε, s, a⁺, a⁻, w_bus (n)]. The integrand (:func:`stage_cost`): (w_power/s) Σ(a⁺p⁺ + a⁻p⁻)

@@ -18,6 +18,8 @@ From the straight line the B-spline planner runs two starts and keeps the better
 joints or more whose straight line leaves the zone is solved again from a path through the zone
 (:mod:`zonetraj.planning.zone_path`). A B-spline solve that still fails, or whose motion fails a
 check, is retried with Hermite–Simpson (not in mode ``line``); ``Plan.start_from`` says what ran.
+On arms of 6 joints or more a plan from the straight line solves its NLP with the variables
+scaled by the limits and IPOPT's gradient-based scaling off (``SolverOptions.scaling``).
 """
 
 from __future__ import annotations

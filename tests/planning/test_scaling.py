@@ -1,5 +1,6 @@
 """The NLP scaled by the limits (``SolverOptions.scaling``): its assembled derivatives are those
-of the scaled functions, the scaled limits are ±1, and IPOPT reaches the unscaled NLP's optimum."""
+of the scaled functions, the scaled limits are ±1, IPOPT reaches the unscaled NLP's optimum, and
+the planner's rule picks the scaling by arm size and start."""
 
 from __future__ import annotations
 

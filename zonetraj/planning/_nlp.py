@@ -356,9 +356,9 @@ def ipopt_solver(nlp: dict, callbacks: dict, ipopt_options: dict) -> tuple[ca.Fu
 
 class PlanningNLP(abc.ABC):
     """The NLP of one :class:`Structure` at one size as an IPOPT solver: a subclass's
-    ``__init__(structure, size, ipopt_options)`` sets ``solver``, its ``stop`` callback
-    (:func:`ipopt_solver`) and ``compiled``, and it maps
-    problems and solutions with ``bounds``, ``initial`` and ``unpack``."""
+    ``__init__(structure, size, ipopt_options)`` sets ``nlp`` and ``callbacks``, ``solver``, its
+    ``stop`` callback (:func:`ipopt_solver`) and ``compiled``, and it maps problems and solutions
+    with ``bounds``, ``initial`` and ``unpack``, and gives the units of ``scales``."""
 
     # The most recently used solvers of each thread, by transcription, structure, size, options
     # and compile mode. Per thread: a CasADi solver's memory (IPOPT's iterates, its stats) must
@@ -368,6 +368,8 @@ class PlanningNLP(abc.ABC):
     solver: ca.Function
     stop: StopOnInterrupt
     compiled: bool
+    nlp: dict  # the unscaled NLP and its derivative callbacks (._stage_nlp.stage_nlp)
+    callbacks: dict[str, ca.Function]
 
     @abc.abstractmethod
     def __init__(self, structure: Structure, size: int, ipopt_options: dict) -> None:

@@ -4,6 +4,8 @@ the planner's rule picks the scaling by arm size and start."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -117,16 +119,16 @@ def _endpoints(robot) -> tuple[np.ndarray, np.ndarray]:
     return lo + (hi - lo) / 4, lo + (hi - lo) / 3
 
 
-def _problem_of(robot, options: PlanOptions = PlanOptions()) -> NLPProblem:
-    """The NLP ``plan`` would solve for a free energy plan of ``robot`` with ``options``."""
-    task = check_task(robot, *_endpoints(robot), None, "free", "energy", 2.0, options)
+def _problem_of(robot, options: PlanOptions = PlanOptions(), mode: str = "free") -> NLPProblem:
+    """The NLP ``plan`` would solve for an energy plan of ``robot`` in ``mode`` with ``options``."""
+    task = check_task(robot, *_endpoints(robot), None, mode, "energy", 2.0, options)
     return planner._problem(planner._build(task))
 
 
-def test_the_rule_scales_plans_from_the_straight_line_on_arms_of_six_joints_or_more(rpr3):
+def test_the_rule_scales_by_arm_size_start_and_mode(rpr3):
     """chain7 (7 joints) from the straight line: variables scaled, IPOPT's gradient scaling off;
-    from a guess plan, on rpr3 (3 joints), or above ``scaled_joints``: neither; an explicit
-    ``scaling`` or IPOPT option wins over the rule."""
+    inside from a guess plan: IPOPT's scaling off only; free from a guess, rpr3 (3 joints), or
+    above ``scaled_joints``: neither; an explicit ``scaling`` or IPOPT option wins over the rule."""
     chain7 = load_robot("chain7")
     ruled = _problem_of(chain7)
     assert ruled.scaling == ("variables",) and ruled.ipopt_options["nlp_scaling_method"] == "none"
@@ -136,6 +138,9 @@ def test_the_rule_scales_plans_from_the_straight_line_on_arms_of_six_joints_or_m
                                       (chain7, SolverOptions(), guess)):
         unscaled = _problem_of(robot, PlanOptions(solver=solver, guess=guess_plan))
         assert unscaled.scaling == () and "nlp_scaling_method" not in unscaled.ipopt_options
+    free_task = check_task(chain7, *_endpoints(chain7), None, "free", "energy", 2.0, PlanOptions(guess=guess))
+    assert planner._scaling(dataclasses.replace(free_task, mode="inside")) == ((), {"nlp_scaling_method": "none"})
+    assert planner._scaling(dataclasses.replace(free_task, mode="outside")) == ((), {})
     explicit = _problem_of(chain7, PlanOptions(solver=SolverOptions(scaling=("rows",))))
     assert explicit.scaling == ("rows",) and "nlp_scaling_method" not in explicit.ipopt_options
     chosen = _problem_of(chain7, PlanOptions(solver=SolverOptions(ipopt={"nlp_scaling_method": "gradient-based"})))

@@ -154,10 +154,11 @@ class SolverOptions:
             arms", round 3): ``variables`` (positions by their range, q̇ and q̈ by their limits,
             τ by τ_max, the energy slacks by s·τ_max·q̇_max), ``rows`` (the dynamics, power and
             limit residuals by the same units), ``objective`` (by the start's objective); the
-            optimum is the same NLP's, IPOPT's path to it differs. None: the planner's rule — a
-            plan from the straight line on an arm of ``scaled_joints`` joints or more scales its
+            optimum is the same NLP's, IPOPT's path to it differs. None: the planner's rule — on
+            an arm of ``scaled_joints`` joints or more a plan from the straight line scales its
             variables and turns IPOPT's gradient-based scaling off (``nlp_scaling_method`` none,
-            unless ``ipopt`` sets it); any other plan is unscaled.
+            unless ``ipopt`` sets it), an ``inside`` plan from a guess turns IPOPT's scaling off
+            only; any other plan is unscaled.
         scaled_joints: the arm size from which the rule above applies; None: never.
     """
 
@@ -169,8 +170,9 @@ class SolverOptions:
     max_cpu_time_s: float = 1000.0
     scaling: tuple[ScalingPart, ...] | None = None
     # UR5's free plans from the straight line took half the iterations at the same energies;
-    # its inside plans from the free plan did not gain, and rpr3's plans lost (docs/planning.md,
-    # "Real arms", round 3), so the rule leaves 3-joint arms and warm starts alone.
+    # its inside plans from the free plan wandered to dearer optima scaled and took fewer
+    # iterations with IPOPT's scaling off alone; its outside plans did best unscaled; rpr3's
+    # plans lost with every lever (docs/planning.md, "Real arms", round 3).
     scaled_joints: int | None = 6
 
     def __post_init__(self) -> None:

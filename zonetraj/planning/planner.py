@@ -19,7 +19,8 @@ joints or more whose straight line leaves the zone is solved again from a path t
 (:mod:`zonetraj.planning.zone_path`). A B-spline solve that still fails, or whose motion fails a
 check, is retried with Hermite–Simpson (not in mode ``line``); ``Plan.start_from`` says what ran.
 On arms of 6 joints or more a plan from the straight line solves its NLP with the variables
-scaled by the limits and IPOPT's gradient-based scaling off (``SolverOptions.scaling``).
+scaled by the limits and IPOPT's gradient-based scaling off, an ``inside`` plan from a guess with
+IPOPT's scaling off (``SolverOptions.scaling``).
 """
 
 from __future__ import annotations
@@ -218,14 +219,17 @@ def _build(task: Task) -> _Build:
 
 def _scaling(task: Task) -> tuple[tuple[ScalingPart, ...], dict]:
     """The NLP's scaled parts and the IPOPT options that go with them (``SolverOptions.scaling``):
-    the solver's own, or by the rule, variables scaled and IPOPT's gradient-based scaling off for
-    a plan from the straight line on an arm of ``scaled_joints`` joints or more."""
+    the solver's own, or by the rule on an arm of ``scaled_joints`` joints or more, variables
+    scaled and IPOPT's gradient-based scaling off for a plan from the straight line, IPOPT's
+    scaling off alone for an ``inside`` plan from a guess, and nothing for the rest."""
     solver = task.options.solver
     if solver.scaling is not None:
         return solver.scaling, {}
-    by_rule = (task.options.guess is None and solver.scaled_joints is not None
-               and task.robot.n >= solver.scaled_joints)
-    return (("variables",), {"nlp_scaling_method": "none"}) if by_rule else ((), {})
+    if solver.scaled_joints is None or task.robot.n < solver.scaled_joints:
+        return (), {}
+    if task.options.guess is None:
+        return ("variables",), {"nlp_scaling_method": "none"}
+    return (), {"nlp_scaling_method": "none"} if task.mode == "inside" else {}
 
 
 def _problem(built: _Build) -> NLPProblem:

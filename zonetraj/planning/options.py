@@ -126,6 +126,8 @@ class TranscriptionOptions:
 
 Start = Literal["direct", "coarse"]
 STARTS: tuple[Start, ...] = get_args(Start)
+ScalingPart = Literal["variables", "rows", "objective"]
+SCALING_PARTS: tuple[ScalingPart, ...] = get_args(ScalingPart)
 
 
 @dataclass(frozen=True)
@@ -148,6 +150,16 @@ class SolverOptions:
             a few polish re-solves, and a Hermite–Simpson one after a failed B-spline, each
             capped; a solve that hits the CPU cap fails with status ``Maximum_CpuTime_Exceeded``
             and is not retried.
+        scaling: the parts of the NLP scaled by the limits for IPOPT (docs/planning.md, "Real
+            arms", round 3): ``variables`` (positions by their range, q̇ and q̈ by their limits,
+            τ by τ_max, the energy slacks by s·τ_max·q̇_max), ``rows`` (the dynamics, power and
+            limit residuals by the same units), ``objective`` (by the start's objective); the
+            optimum is the same NLP's, IPOPT's path to it differs. None: the planner's rule — on
+            an arm of ``scaled_joints`` joints or more a plan from the straight line scales its
+            variables and turns IPOPT's gradient-based scaling off (``nlp_scaling_method`` none,
+            unless ``ipopt`` sets it), an ``inside`` plan from a guess turns IPOPT's scaling off
+            only; any other plan is unscaled.
+        scaled_joints: the arm size from which the rule above applies; None: never.
     """
 
     ipopt: Mapping[str, Any] = field(default_factory=dict)
@@ -156,9 +168,22 @@ class SolverOptions:
     # (docs/planning.md, "Speed"), under 1000 iterations each; rpr3's plans take at most 1.5 s.
     max_iterations: int = 1000
     max_cpu_time_s: float = 1000.0
+    scaling: tuple[ScalingPart, ...] | None = None
+    # UR5's free plans from the straight line took half the iterations at the same energies;
+    # its inside plans from the free plan wandered to dearer optima scaled and took fewer
+    # iterations with IPOPT's scaling off alone; its outside plans did best unscaled; rpr3's
+    # plans lost with every lever (docs/planning.md, "Real arms", round 3).
+    scaled_joints: int | None = 6
 
     def __post_init__(self) -> None:
         checks.integer(self.max_iterations, "max_iterations", minimum=1)
+        if self.scaling is not None:
+            scaling = tuple(self.scaling)
+            if len(set(scaling)) != len(scaling) or not set(scaling) <= set(SCALING_PARTS):
+                raise InputError(f"scaling {scaling!r} must be distinct values of {', '.join(SCALING_PARTS)}, or None")
+            object.__setattr__(self, "scaling", scaling)
+        if self.scaled_joints is not None:
+            checks.integer(self.scaled_joints, "scaled_joints", minimum=1)
         checks.real(self.max_cpu_time_s, "max_cpu_time_s", positive=True)
         starts = tuple(self.starts)
         if not starts or len(set(starts)) != len(starts) or not set(starts) <= set(STARTS):

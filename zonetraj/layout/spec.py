@@ -12,7 +12,7 @@
     budget = 120          # candidates ranked at most (the grid's reachable ones and the refinement's)
     confirm = 3           # the ranking's top k (and the given placement) re-planned by the full cell run
     points = 8            # energy-optimal points per move's front in a full cell run (as zonetraj cell)
-    recheck = 2           # cold re-checks per front in a full cell run (as zonetraj cell)
+    recheck = 1           # cold re-checks per front in a full cell run (as zonetraj cell)
     screen_top = 10       # the screening: plan only the zone predictor's top k (default a quarter)
     seed = 0              # the bootstrap's seed
 
@@ -46,7 +46,7 @@ DEFAULT_CONFIRM = 3
 # zonetraj cell's front (zonetraj.cells.run.run_cell's defaults, not imported: that module loads
 # the planner; tests/layout/test_spec.py checks they agree).
 DEFAULT_POINTS = 8
-DEFAULT_RECHECK = 2
+DEFAULT_RECHECK = 1
 MAX_GRID = 10_000  # candidates of the coarse grid at most: each is solved by IK
 
 

@@ -12,7 +12,7 @@ import pytest
 
 from zonetraj.cells.spec import read_cell
 from zonetraj.layout.candidates import LayoutContext, assess, confirm_candidate, given_pose, placed_cell, rank_candidate
-from zonetraj.layout.outputs import BEST_CELL, BEST_RUN, write_layout
+from zonetraj.layout.outputs import BEST_CELL, BEST_RUN, best_cell_text, write_layout
 from zonetraj.layout.spec import read_layout
 
 CELL = """name = "tiny"
@@ -86,8 +86,6 @@ def test_best_cell_toml_carries_the_shift(tmp_path):
     path = tmp_path / "cell.toml"
     path.write_text(CELL, encoding="utf-8")
     layout = read_layout(path)
-    from zonetraj.layout.outputs import best_cell_text
-
     pose = np.array([0.03, 0.0, 10.0, 0.0, 0.0, 0.01])
     (tmp_path / "best.toml").write_text(best_cell_text(CELL, placed_cell(layout, pose)), encoding="utf-8")
     written = read_cell(tmp_path / "best.toml")

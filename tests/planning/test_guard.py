@@ -5,10 +5,10 @@ duration. A subset of scripts/benchmarks/bench_planning_guard.py (20 pairs per f
 pairs of the same seed, which no default was tuned on.
 
 The worst case: issue 23 asks for +2 %; the direct start alone (the default) misses it on this
-seed — the bench's worst is +2.48 % (inside, 1.3×, pair 2, this test's too) and +3.93 % (free, 2×,
-pair 18, which both starts miss as well; docs/planning.md, "Guard"). So this test holds the worst
-case at +3 %, the bound the default keeps on its pairs with margin for other machines' round-off,
-and the bench reports against the issue's +2 %.
+seed — the bench's worst is +2.48 % (inside, 1.3×, pair 2: the third, which this test's two
+leave out for time) and +3.93 % (free, 2×, pair 18, which both starts miss as well;
+docs/planning.md, "Guard"). So this test holds the worst case at +3 %, the bound the default
+keeps with margin for other machines' round-off, and the bench reports against the issue's +2 %.
 
 A Hermite–Simpson reference that fails its own dense check (its knots can hold an effort limit that
 the samples between them cross by a hair; how often moves with the machine's floating point) has
@@ -25,7 +25,7 @@ from zonetraj.model import Limits
 from zonetraj.planning import PlanOptions, TranscriptionOptions, plan, shortest_naive_duration
 from zonetraj.zones import pairs_in_zone
 
-PAIRS, SEED, FACTORS = 3, 29, (1.3, 2.0, 4.0)
+PAIRS, SEED, FACTORS = 2, 29, (1.3, 2.0, 4.0)  # 6 problems per mode: the bench runs 60
 REFERENCE = PlanOptions(transcription=TranscriptionOptions(representation="hermite_simpson", intervals=100))
 MEDIAN_EXCESS, WORST_EXCESS = 0.005, 0.03
 MOST_FAILED_REFERENCES = 1

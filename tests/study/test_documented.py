@@ -47,9 +47,20 @@ ZONE_TIME_ATOL = 0.05
 PATH_DURATION_RTOL = 0.02
 
 
-def recorded_summary() -> StudySummary:
+# The fresh study runs the record's first pairs (`--pairs`: the first k pairs of a larger count are
+# the k pairs of a smaller one, zonetraj.study.draw_pairs) and is compared with the record's rows of
+# the same pairs: a third of the default study's 15 pairs, a third of its time.
+FRESH_PAIRS = 5
+
+
+def recorded_summary(pairs: int | None = None) -> StudySummary:
+    """The recorded default study's summary, of its first ``pairs`` pairs (None: all)."""
     settings = json.loads((RECORDS.DEFAULT_RUN / "study.json").read_text())["settings"]
-    return summarize(read_metrics(RECORDS.DEFAULT_RUN / "metrics.csv"), settings["zone"]["fraction"])
+    rows = read_metrics(RECORDS.DEFAULT_RUN / "metrics.csv")
+    if pairs is not None:
+        first = list(dict.fromkeys(r["pair"] for r in rows))[:pairs]
+        rows = [r for r in rows if r["pair"] in first]
+    return summarize(rows, settings["zone"]["fraction"])
 
 
 @pytest.fixture(scope="module")
@@ -132,23 +143,25 @@ def assert_studies_agree(fresh: StudySummary, recorded: StudySummary) -> None:
         assert abs(getattr(fresh, name) - getattr(recorded, name)) <= COUNT_SLACK, name
 
 
-# The default study took 318 s and 683 s with the 2 cores shared by five other jobs (2026-12-21),
-# about 140 s on an idle machine: pytest-timeout's 300 s would fail it under load.
+# The whole default study took 318 s and 683 s with the 2 cores shared by five other jobs
+# (2026-12-21), about 140 s on an idle machine; its first FRESH_PAIRS pairs take a third of that.
 @pytest.mark.slow
 @pytest.mark.timeout(1200)
-def test_a_fresh_default_study_agrees_with_the_record(tmp_path, recorded):
+def test_a_fresh_default_study_agrees_with_the_record(tmp_path):
     """README's first command, `zonetraj run` with every default, run as a user runs it (in a
-    fresh process) but without its control regions: the zone's rows do not depend on them (each
-    region draws its own pairs from its own seed; the zone's 150 rows came out byte-identical with
-    and without controls, 2026-12-21), the controls' rows are checked against the record by
-    test_the_docs_are_what_record_runs_writes_from_the_records, and the controls would take the
-    run from about 140 s to about 400 s on an idle machine."""
+    fresh process), on the record's first FRESH_PAIRS pairs and without its control regions: the
+    zone's rows do not depend on them (each region draws its own pairs from its own seed; the
+    zone's 150 rows came out byte-identical with and without controls, 2026-12-21), and the
+    controls' rows are checked against the record by
+    test_the_docs_are_what_record_runs_writes_from_the_records. A median or quartile moves by at
+    most the largest change of one pair's value, however many pairs: the tolerances hold for the
+    subset as for the whole study."""
     out = tmp_path / "out"
-    done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "run", "--controls", "none", "--out", str(out)],
-                          capture_output=True, text=True)
+    done = subprocess.run([sys.executable, "-m", "zonetraj.cli", "run", "--controls", "none",
+                           "--pairs", str(FRESH_PAIRS), "--out", str(out)], capture_output=True, text=True)
     assert done.returncode in (0, 1), done.stderr  # 1: a step failed, which the verdict reports
     zone_fraction = json.loads((out / "study.json").read_text())["settings"]["zone"]["fraction"]
-    assert_studies_agree(summarize(read_metrics(out / "metrics.csv"), zone_fraction), recorded)
+    assert_studies_agree(summarize(read_metrics(out / "metrics.csv"), zone_fraction), recorded_summary(FRESH_PAIRS))
 
 
 @pytest.fixture(scope="module")

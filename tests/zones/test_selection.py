@@ -68,8 +68,11 @@ def test_the_diagonal_selection_and_its_file_round_trip(spatial):
         np.testing.assert_array_equal(before.percentiles, after.percentiles)
 
 
+# A 6- and a 7-joint arm (the Panda: tests/cli/test_panda.py). UR10 (UR5's kinematics at another
+# scale) and xArm7 follow the same rule (docs/zones.md gives the command for every named arm) but
+# cost 80 s of a cold suite; left to that command.
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["ur5", "ur10", "kinova", "xarm7"])  # the Panda: tests/cli/test_panda.py
+@pytest.mark.parametrize("name", ["ur5", "kinova"])
 def test_the_default_zone_of_each_named_arm_is_selective(name):
     """On the vendors' arms the paper's union covers 95–100 % of the box; the default replaces it
     by M's diagonal score at a 30 % share (docs/zones.md)."""

@@ -22,14 +22,16 @@ LONG_ARMS = ("chain7", "skew5")
 PASSIVE3 = Path(__file__).parent / "data" / "passive3.xml"
 
 
-# The files that take longest (`python -m pytest --durations=0` on a cold cache, 2026-12-21: these ten
-# were 4.7 of the suite's 5.7 thousand test-seconds), handed out first: xdist's --dist loadfile gives
-# each worker the next file in collection order (--no-loadscope-reorder, pyproject.toml), so a long
-# file collected last leaves one worker idle while the other finishes it. Longest processing first.
-LONGEST_FIRST = ("tests/cli/test_panda.py", "tests/study/test_documented.py", "tests/zones/test_selection.py",
-                 "tests/cli/test_run.py", "tests/planning/test_guard.py", "tests/batch/test_runner.py",
-                 "tests/planning/test_chain7.py", "tests/laws/test_from_plans.py", "tests/core/test_lint.py",
-                 "tests/zones/test_extrema.py")
+# The files that take longest (`python -m pytest --durations=0` on a cold cache, 2026-12-22: these
+# fifteen were 1.2 of the suite's 1.7 thousand test-seconds before the cuts of that day), handed out
+# first: xdist's --dist loadfile gives each worker the next file in collection order
+# (--no-loadscope-reorder, pyproject.toml), so a long file collected last leaves one worker idle while
+# the other finishes it. Longest processing first.
+LONGEST_FIRST = ("tests/cli/test_panda.py", "tests/planning/test_guard.py", "tests/cli/test_run.py",
+                 "tests/cli/test_cell.py", "tests/batch/test_runner.py", "tests/study/test_documented.py",
+                 "tests/zones/test_selection.py", "tests/cli/test_layout.py", "tests/planning/test_chain7.py",
+                 "tests/layout/test_outputs.py", "tests/core/test_lint.py", "tests/planning/test_planner.py",
+                 "tests/laws/test_from_plans.py", "tests/layout/test_shift.py", "tests/zones/test_extrema.py")
 
 
 def pytest_collection_modifyitems(config, items):

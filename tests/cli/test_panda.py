@@ -1,16 +1,15 @@
-"""The whole pipeline on a 7-joint industrial arm from its vendor's URDF: `zonetraj analyze panda`,
-an inside plan between two of its zone's points, and a one-pair `zonetraj run panda` — the
-study's every mode planned, timed and replayed in MuJoCo through the motors the URDF lacks."""
+"""The whole pipeline on a 7-joint industrial arm from its vendor's URDF: `zonetraj analyze panda`
+and a one-pair `zonetraj run panda` — the study's every mode planned (inside between two of its
+zone's points), timed and replayed in MuJoCo through the motors the URDF lacks. (`zonetraj plan`
+itself is tested on rpr3, tests/cli/test_plan.py.)"""
 
 from __future__ import annotations
 
 import pytest
 
 from zonetraj.cli import main
-from zonetraj.model import load_robot
 from zonetraj.planning import MODES
 from zonetraj.study import read_metrics
-from zonetraj.study.pairs import draw_pairs
 from zonetraj.zones import SELECTIVE_SHARE, load_zone_analysis
 
 pytestmark = pytest.mark.slow
@@ -30,16 +29,6 @@ def test_the_pandas_default_zone_is_selective_and_built_on_its_inertia_diagonal(
     assert [t.name for t in analysis.zone.terms] == ["m11", "m22", "m33", "m44", "m55", "m66"]
     assert analysis.selection.startswith("automatic: the paper's union")
     assert analysis.measures.rank == 3 and analysis.measures.tool == "panda_link7"
-
-
-def test_an_inside_plan_between_zone_points_is_written(analysed, tmp_path):
-    robot = load_robot("panda")
-    zone = load_zone_analysis(analysed).zone
-    [pair] = draw_pairs(robot, zone, 1, seed=3)
-    status = main(["plan", "panda", "--zone", str(analysed), "--start=" + ",".join(map(str, pair.start)),
-                   "--goal=" + ",".join(map(str, pair.goal)), "--mode", "inside", "--duration", "6", *INTERVALS,
-                   "--out", str(tmp_path / "plan")])
-    assert status == 0 and all((tmp_path / "plan" / name).is_file() for name in ("plan.json", "path.csv", "plan.png"))
 
 
 def test_a_one_pair_study_plans_times_and_replays_every_mode(tmp_path):

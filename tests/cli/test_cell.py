@@ -36,6 +36,7 @@ def _changed(tmp_path: Path, old: str, new: str) -> Path:
      "[points.home] is not inside the zone"),
     (lambda tmp: _changed(tmp, "takt_s = 9.0", "takt_s = 2.0"), [], "takt 2 s is below the cycle's minimum"),
     (lambda tmp: EXAMPLE, ["--span", "1.01"], "--span 1.01 must exceed 1.05"),
+    (lambda tmp: EXAMPLE, ["--recheck", "3"], "--recheck 3 must be at most --points 2"),
     (lambda tmp: tmp / "none.toml", [], "cannot read the cell file"),
 ])
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, make, extra, message):
@@ -48,13 +49,14 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, make, extra,
 
 @pytest.fixture(scope="module")
 def example(tmp_path_factory):
-    """The rpr3 example run once, with few front points, its figures and the mode comparison:
+    """The rpr3 example run once, with few front points and no re-check, its figures and the mode comparison:
     (its folder, what it printed). About a minute of CPU: slow, the quick tier's cells are
     tests/cells/."""
     out = tmp_path_factory.mktemp("cell") / "cell"
     printed = io.StringIO()
     with contextlib.redirect_stdout(printed):
-        assert main(["cell", str(EXAMPLE), "--out", str(out), "--points", "2", "--compare-modes"]) == 0
+        argv = ["cell", str(EXAMPLE), "--out", str(out), "--points", "2", "--recheck", "0", "--compare-modes"]
+        assert main(argv) == 0
     return out, printed.getvalue()
 
 

@@ -259,5 +259,5 @@ def _other_mode(spec: CellSpec, robot: Robot, zone: Zone, points: dict[str, Cell
             points, _ = _placed_in_zone(robot, zone, points, spec.path)
         except InputError as exc:
             return ModeComparison(other, skipped=str(exc))
-    fronts = _fronts(robot, zone, points, moves, spec, other, dataclasses.replace(front, recheck=1), options, step)
+    fronts = _fronts(robot, zone, points, moves, spec, other, front, options, step)  # the cell's own front options
     return ModeComparison(other, fronts, split_takt([fronts[name] for name, _, _ in moves], dwell, spec.takt_s))

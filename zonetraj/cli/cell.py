@@ -31,6 +31,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                                                                           "(default 8)")
     parser.add_argument("--span", type=positive_float, default=3.0, help="each front runs from its time-optimal "
                                                                          "duration T_min to SPAN·T_min (default 3)")
+    parser.add_argument("--recheck", type=integer_from(0), default=1,
+                        help="front points per move also solved cold (from the straight line), the lower energy "
+                             "kept (default 1; 0 for none)")
     parser.add_argument("--compare-modes", action="store_true", help="plan the fronts and the energy-optimal split "
                                                                      "in the other mode too (inside ↔ free)")
     parser.add_argument("--no-figures", action="store_true", help="skip figures/, cycle.gif and report.html")
@@ -48,6 +51,9 @@ def handle(args: argparse.Namespace) -> int:
     if args.span <= 1 + FIRST_POINT_LEAD:
         raise InputError(f"--span {args.span:g} must exceed {1 + FIRST_POINT_LEAD:g}: a front runs from "
                          f"{1 + FIRST_POINT_LEAD:g}·T_min to SPAN·T_min")
+    if args.recheck > args.points:
+        raise InputError(f"--recheck {args.recheck} must be at most --points {args.points}: each re-check solves "
+                         "one front point again")
     from tqdm import tqdm
     from tqdm.contrib.logging import logging_redirect_tqdm
 
@@ -63,7 +69,7 @@ def handle(args: argparse.Namespace) -> int:
                 bar.update(1)
 
             run = run_cell(spec, out, front_points=args.points, span=args.span, compare_modes=args.compare_modes,
-                           step=step)
+                           step=step, recheck=args.recheck)
         summary = write_cell(run, out, figures=not args.no_figures)
     for sentence in sentences(summary):
         print(f"- {sentence}")

@@ -57,6 +57,7 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, old, new, me
     assert not out.exists()
 
 
+@pytest.mark.slow  # a whole layout search or cell run
 def test_a_tiny_region_end_to_end(tmp_path, capsys):
     cell, out = _cell(tmp_path), tmp_path / "out"
     assert main(["layout", str(cell), "--out", str(out)]) == 0

@@ -60,6 +60,7 @@ def _embedded_gifs(report: str) -> list[bytes]:
     return [base64.b64decode(data) for data in re.findall(r'src="data:image/gif;base64,([^"]+)"', report)]
 
 
+@pytest.mark.slow  # a whole layout search or cell run
 def test_the_report_embeds_the_best_cells_gif(tmp_path):
     layout, row, out = _layout_run(tmp_path, "rendered")
     if row["gif"] is not None and not row["gif"]["written"] and "no offscreen OpenGL" in row["gif"]["why_not"]:
@@ -73,6 +74,7 @@ def test_the_report_embeds_the_best_cells_gif(tmp_path):
     assert written.mounting == placed.mounting and written.points == placed.points
 
 
+@pytest.mark.slow  # a whole layout search or cell run
 def test_without_rendering_the_report_says_why(tmp_path, monkeypatch):
     monkeypatch.setenv("MUJOCO_GL", "no-such-backend")
     _, row, out = _layout_run(tmp_path, "unrendered")

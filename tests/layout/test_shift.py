@@ -45,6 +45,7 @@ def test_the_placed_cell_is_the_cell_moved_by_the_shift(timed):
     assert placed.mounting.base_rpy == (0.0, 0.0, pytest.approx(np.radians(POSE[2]), abs=1e-15))
 
 
+@pytest.mark.slow  # a whole layout search or cell run
 def test_a_shifted_candidate_plans_as_the_cell_with_its_points_moved(timed, tmp_path):
     layout, robot, zone = timed.layout, timed.robot, timed.zone
     pose = np.concatenate([POSE[:3], SHIFT])

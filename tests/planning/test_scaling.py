@@ -10,6 +10,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from tests.planning.test_transcription import GOAL, INTERVALS, START, TRANSCRIPTIONS
 from zonetraj.errors import InputError
 from zonetraj.model import Limits, load_robot
 from zonetraj.planning import (
@@ -23,13 +24,7 @@ from zonetraj.planning import (
     straight_line,
 )
 from zonetraj.planning._arguments import check_task
-from zonetraj.planning._bspline_nlp import BSplineNLP
-from zonetraj.planning._hermite_simpson_nlp import HermiteSimpsonNLP
 from zonetraj.planning._nlp import IPOPT_OPTIONS, NLPProblem, Structure, parameters, scaled
-
-START, GOAL = np.array([0.5, 0.3, 0.0]), np.array([2.5, -0.22, 1.5])
-INTERVALS = 3
-TRANSCRIPTIONS = {"hermite_simpson": HermiteSimpsonNLP, "bspline": BSplineNLP}
 
 
 def _problem(robot, representation: str, objective: str = "energy", start=START, goal=GOAL) -> NLPProblem:

@@ -26,7 +26,7 @@ from zonetraj.errors import InputError, ZonetrajError
 from zonetraj.model.kinematics import find_point, solve_ik
 from zonetraj.model.limits import Limits
 from zonetraj.model.loading import load_robot, resolve_model_path, robot_from_mjmodel
-from zonetraj.model.mounting import with_point_mass
+from zonetraj.model.mounting import mjcf_numbers, with_point_mass
 from zonetraj.model.robot import Robot
 from zonetraj.model.rpr3_generator import RPR3Parameters, rpr3_mjcf
 from zonetraj.model.urdf import is_urdf
@@ -55,11 +55,6 @@ def variant_folder(out: Path, variant: Variant) -> Path:
     return out / "variants" / variant.name
 
 
-def _numbers(values) -> str:
-    """Floats as MJCF text, in full (repr: they read back exactly; MjSpec.to_xml rounds to 6 digits)."""
-    return " ".join(repr(float(v)) for v in values)
-
-
 def _with_payload(text: str, model: mujoco.MjModel, body: str, mass_kg: float, pos: np.ndarray) -> str:
     """MJCF ``text`` (compiled: ``model``) with a point mass ``mass_kg`` at ``pos`` (m, the body's
     frame) folded into ``body``'s inertia: its ``<inertial>`` replaced by the compiled one's
@@ -77,7 +72,7 @@ def _with_payload(text: str, model: mujoco.MjModel, body: str, mass_kg: float, p
     for inertial in target.findall("inertial"):
         target.remove(inertial)
     full = [inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1], inertia[0, 2], inertia[1, 2]]
-    target.insert(0, ET.Element("inertial", pos=_numbers(centre), mass=repr(total), fullinertia=_numbers(full)))
+    target.insert(0, ET.Element("inertial", pos=mjcf_numbers(centre), mass=repr(total), fullinertia=mjcf_numbers(full)))
     return ET.tostring(root, encoding="unicode")
 
 
